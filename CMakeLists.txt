@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.25)
+project(nprbench VERSION 0.1 LANGUAGES C CXX)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+pkg_check_modules(CGLM REQUIRED IMPORTED_TARGET cglm)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+find_package(meshoptimizer REQUIRED)
+# pkg-config, not find_package: Debian 12's OpenImageIOConfig.cmake requires the
+# command-line tools of openimageio-tools, which the project does not need.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_path(GLCOREARB_INCLUDE_DIR GL/glcorearb.h REQUIRED)
+find_library(MATH_LIBRARY m)
+
+set(NPR_WARNINGS -Wall -Wextra -Wshadow -Wstrict-prototypes
+    -Wmissing-prototypes -Wno-unused-parameter
+    # Truncating long names into fixed fields with snprintf is deliberate.
+    -Wno-format-truncation)
+
+# Everything but main() is one library, so the tests drive the same code.
+add_library(npr STATIC
+  harness/backend.c
+  harness/backend_egl.c
+  harness/backend_osmesa.c
+  harness/camera.c
+  harness/cli.c
+  harness/gl.c
+  harness/malloc_tuning.c
+  harness/mesh.c
+  harness/mesh_gl.c
+  harness/model.c
+  harness/params.c
+  harness/runner.c
+  harness/spec.c
+  algorithms/gooch.c
+  variants/gooch_vertex.c
+  variants/registry.c
+  results/csv.c
+  results/runs_csv.c
+  results/image_oiio.cpp
+  results/stats.c
+)
+target_include_directories(npr PUBLIC harness algorithms variants results
+  ${GLCOREARB_INCLUDE_DIR})
+target_compile_options(npr PRIVATE $<$<COMPILE_LANGUAGE:C>:${NPR_WARNINGS}>)
+target_compile_definitions(npr PUBLIC
+  _POSIX_C_SOURCE=200809L
+  NPR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  NPR_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  NPR_COMPILER="${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION}")
+target_link_libraries(npr PUBLIC PkgConfig::EGL PkgConfig::CGLM
+  PkgConfig::ASSIMP meshoptimizer::meshoptimizer PkgConfig::OIIO
+  ${MATH_LIBRARY})
+if(OSMESA_FOUND)
+  target_link_libraries(npr PUBLIC PkgConfig::OSMESA)
+  target_compile_definitions(npr PUBLIC NPR_HAVE_OSMESA=1)
+else()
+  message(WARNING "libOSMesa not found: the osmesa backend will report "
+                  "that it was not built (install libosmesa6-dev)")
+endif()
+
+add_executable(nprbench harness/main.c)
+target_link_libraries(nprbench PRIVATE npr)
+target_compile_options(nprbench PRIVATE ${NPR_WARNINGS})
+
+enable_testing()
+if(EXISTS ${CMAKE_SOURCE_DIR}/tests/test_spec.c)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,41 @@
+/*
+ * Cool-to-warm shading after Gooch et al., "A Non-Photorealistic Lighting
+ * Model for Automatic Technical Illustration", SIGGRAPH 1998 (see gooch.h).
+ */
+#include "gooch.h"
+
+double npr_gooch_tone(double n_dot_l)
+{
+    double d = n_dot_l < -1.0 ? -1.0 : n_dot_l > 1.0 ? 1.0 : n_dot_l;
+    return 0.5 * (1.0 + d);
+}
+
+void npr_gooch_color(const float cool[3], const float warm[3], double n_dot_l,
+                     double out[3])
+{
+    double t = npr_gooch_tone(n_dot_l);
+    for (int k = 0; k < 3; k++)
+        out[k] = cool[k] + t * ((double)warm[k] - cool[k]);
+}
+
+/* The light is given in object space and normals are unit already, so the
+ * vertex stage needs neither a normal matrix nor a normalize: on llvmpipe,
+ * where the vertex front end is the bottleneck, that is measurable. */
+const char npr_gooch_vertex_vs[] =
+    "in vec3 a_position;\n"
+    "in vec3 a_normal;\n"
+    "uniform mat4 u_mvp;\n"
+    "uniform vec3 u_light;\n"
+    "uniform vec3 u_cool;\n"
+    "uniform vec3 u_warm;\n"
+    "out vec3 v_color;\n"
+    "void main() {\n"
+    "    float t = 0.5 * (1.0 + clamp(dot(a_normal, u_light), -1.0, 1.0));\n"
+    "    v_color = mix(u_cool, u_warm, t);\n"
+    "    gl_Position = u_mvp * vec4(a_position, 1.0);\n"
+    "}\n";
+
+const char npr_gooch_vertex_fs[] =
+    "in vec3 v_color;\n"
+    "out vec4 frag_color;\n"
+    "void main() { frag_color = vec4(v_color, 1.0); }\n";

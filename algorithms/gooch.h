@@ -1,0 +1,26 @@
+/*
+ * Cool-to-warm shading: the tone and colour functions and their GLSL.
+ *
+ * Gooch, Gooch, Shirley, Cohen, "A Non-Photorealistic Lighting Model for
+ * Automatic Technical Illustration", SIGGRAPH 1998. The 2004 program (and
+ * gooch.vertex) uses its simplest form: t = (1 + n.l) / 2 and
+ * colour = mix(cool, warm, t), evaluated per vertex.
+ */
+#ifndef NPR_GOOCH_H
+#define NPR_GOOCH_H
+
+/* t = (1 + n.l) / 2 with n.l clamped to [-1, 1], so rounding in unit
+ * vectors never leaves [0, 1]. */
+double npr_gooch_tone(double n_dot_l);
+
+/* out = mix(cool, warm, npr_gooch_tone(n_dot_l)), per channel. */
+void npr_gooch_color(const float cool[3], const float warm[3], double n_dot_l,
+                     double out[3]);
+
+/* GLSL (without #version) for per-vertex cool-to-warm: attributes
+ * a_position, a_normal (unit, object space); uniforms u_mvp, u_light (unit,
+ * object space), u_cool, u_warm. Mirrors npr_gooch_color. */
+extern const char npr_gooch_vertex_vs[];
+extern const char npr_gooch_vertex_fs[];
+
+#endif

@@ -1,0 +1,52 @@
+/*
+ * GL backends: an offscreen OpenGL 3.3+ core context made current on this
+ * thread, with the `gl` dispatch table filled from it.
+ *
+ * One backend per file (backend_egl.c, backend_osmesa.c) behind this small
+ * interface. Rendering always goes to an FBO (npr_target), never to a
+ * window-system or client buffer.
+ */
+#ifndef NPR_BACKEND_H
+#define NPR_BACKEND_H
+
+#include <stddef.h>
+
+#define NPR_BACKEND_KINDS(X)                                                 \
+    X(EGL, "egl", "EGL device if there is one, else EGL surfaceless")       \
+    X(EGL_DEVICE, "egl-device", "a hardware GPU via EGL_EXT_platform_device") \
+    X(EGL_SURFACELESS, "egl-surfaceless",                                    \
+      "Mesa's EGL_MESA_platform_surfaceless (llvmpipe without a GPU)")       \
+    X(OSMESA, "osmesa", "Mesa's OSMesa, core profile")
+
+typedef enum npr_backend_kind {
+#define NPR_BACKEND_ENUM(id, name, help) NPR_BACKEND_##id,
+    NPR_BACKEND_KINDS(NPR_BACKEND_ENUM)
+#undef NPR_BACKEND_ENUM
+    NPR_BACKEND_COUNT
+} npr_backend_kind;
+
+typedef struct npr_backend {
+    npr_backend_kind requested;
+    /* What actually started: "egl-device", "egl-surfaceless" or "osmesa". */
+    const char *name;
+    char gl_vendor[128], gl_renderer[256], gl_version[128];
+    void *impl; /* owned by the backend file */
+} npr_backend;
+
+/* Per-file entry points; npr_backend_open dispatches to them. */
+int npr_backend_egl_open(npr_backend *b, char *err, size_t errlen);
+void npr_backend_egl_close(npr_backend *b);
+int npr_backend_osmesa_open(npr_backend *b, char *err, size_t errlen);
+void npr_backend_osmesa_close(npr_backend *b);
+
+/* Creates the context, makes it current and loads `gl`. Returns 0, or -1
+ * with a message naming what is missing. b is zeroed on failure. */
+int npr_backend_open(npr_backend *b, npr_backend_kind kind, char *err,
+                     size_t errlen);
+void npr_backend_close(npr_backend *b);
+
+const char *npr_backend_kind_name(npr_backend_kind kind);
+/* Returns the kind named, or NPR_BACKEND_COUNT if none is. */
+npr_backend_kind npr_backend_kind_parse(const char *name);
+
+#endif

@@ -1,0 +1,71 @@
+/*
+ * The OpenGL entry points nprbench uses, as one X-macro list.
+ *
+ * X(type, name): `type` is the glcorearb.h pointer typedef, `name` the
+ * function without its "gl" prefix. gl.h turns the list into the dispatch
+ * table `gl` (so code calls gl.DrawElements(...)), and gl.c into the loader
+ * that fills it from the current backend's get-proc-address. Nothing in the
+ * project calls a gl* symbol directly, so neither libOSMesa's nor libEGL's
+ * exported symbols decide which driver a call reaches.
+ *
+ * Add a function here before using it.
+ */
+#define NPR_GL_FUNCS(X)                                                     \
+    X(PFNGLGETERRORPROC, GetError)                                          \
+    X(PFNGLGETSTRINGPROC, GetString)                                        \
+    X(PFNGLGETINTEGERVPROC, GetIntegerv)                                    \
+    X(PFNGLENABLEPROC, Enable)                                              \
+    X(PFNGLDISABLEPROC, Disable)                                            \
+    X(PFNGLCULLFACEPROC, CullFace)                                          \
+    X(PFNGLFRONTFACEPROC, FrontFace)                                        \
+    X(PFNGLDEPTHFUNCPROC, DepthFunc)                                        \
+    X(PFNGLVIEWPORTPROC, Viewport)                                          \
+    X(PFNGLCLEARCOLORPROC, ClearColor)                                      \
+    X(PFNGLCLEARDEPTHPROC, ClearDepth)                                      \
+    X(PFNGLCLEARPROC, Clear)                                                \
+    X(PFNGLFINISHPROC, Finish)                                              \
+    X(PFNGLFLUSHPROC, Flush)                                                \
+    X(PFNGLPIXELSTOREIPROC, PixelStorei)                                    \
+    X(PFNGLREADPIXELSPROC, ReadPixels)                                      \
+    X(PFNGLGENBUFFERSPROC, GenBuffers)                                      \
+    X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                \
+    X(PFNGLBINDBUFFERPROC, BindBuffer)                                      \
+    X(PFNGLBUFFERDATAPROC, BufferData)                                      \
+    X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                            \
+    X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                      \
+    X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                            \
+    X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)            \
+    X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                    \
+    X(PFNGLDRAWELEMENTSPROC, DrawElements)                                  \
+    X(PFNGLCREATESHADERPROC, CreateShader)                                  \
+    X(PFNGLDELETESHADERPROC, DeleteShader)                                  \
+    X(PFNGLSHADERSOURCEPROC, ShaderSource)                                  \
+    X(PFNGLCOMPILESHADERPROC, CompileShader)                                \
+    X(PFNGLGETSHADERIVPROC, GetShaderiv)                                    \
+    X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                          \
+    X(PFNGLCREATEPROGRAMPROC, CreateProgram)                                \
+    X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                                \
+    X(PFNGLATTACHSHADERPROC, AttachShader)                                  \
+    X(PFNGLBINDATTRIBLOCATIONPROC, BindAttribLocation)                      \
+    X(PFNGLBINDFRAGDATALOCATIONPROC, BindFragDataLocation)                  \
+    X(PFNGLLINKPROGRAMPROC, LinkProgram)                                    \
+    X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                                  \
+    X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)                        \
+    X(PFNGLUSEPROGRAMPROC, UseProgram)                                      \
+    X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                      \
+    X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                      \
+    X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)                          \
+    X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                          \
+    X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                            \
+    X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                      \
+    X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                            \
+    X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)            \
+    X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)              \
+    X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                            \
+    X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                          \
+    X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)                    \
+    X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                          \
+    X(PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC, RenderbufferStorageMultisample) \
+    X(PFNGLFENCESYNCPROC, FenceSync)                                        \
+    X(PFNGLCLIENTWAITSYNCPROC, ClientWaitSync)                              \
+    X(PFNGLDELETESYNCPROC, DeleteSync)

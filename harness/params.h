@@ -1,0 +1,65 @@
+/*
+ * Typed parameters: the harness's own keys and every variant's declared
+ * parameters share one description (npr_param_def) and one parser, so that
+ * `nprbench list`, error messages and the `params` column all agree.
+ */
+#ifndef NPR_PARAMS_H
+#define NPR_PARAMS_H
+
+#include <stddef.h>
+
+#define NPR_PARAM_TYPES(X)                                                   \
+    X(INT, "integer")                                                        \
+    X(FLOAT, "number")                                                       \
+    X(COLOR, "#rrggbb")                                                      \
+    X(ENUM, "one of")                                                        \
+    X(SIZE, "WxH")                                                           \
+    X(STRING, "text")
+
+typedef enum npr_param_type {
+#define NPR_PARAM_TYPE_ENUM(id, what) NPR_PARAM_##id,
+    NPR_PARAM_TYPES(NPR_PARAM_TYPE_ENUM)
+#undef NPR_PARAM_TYPE_ENUM
+    NPR_PARAM_TYPE_COUNT
+} npr_param_type;
+
+/* One parameter. Tables of these are static const and end with a NULL
+ * name. `def` is the default written as in a spec. min/max bound INT,
+ * FLOAT and each side of SIZE; `choices` lists ENUM values as "a|b|c". */
+typedef struct npr_param_def {
+    const char *name;
+    npr_param_type type;
+    const char *def;
+    double min, max;
+    const char *choices;
+    const char *help;
+} npr_param_def;
+
+enum { NPR_VALUE_TEXT_MAX = 256 };
+
+/* A parsed value: the canonical text (as written back into specs and CSV)
+ * and its decoded form. */
+typedef struct npr_value {
+    char text[NPR_VALUE_TEXT_MAX];
+    long i;       /* INT; ENUM: index into choices; SIZE: width */
+    long j;       /* SIZE: height */
+    double f;     /* FLOAT */
+    float rgb[3]; /* COLOR, each in [0,1] */
+} npr_value;
+
+/* Parses text for def into out. Returns 0, or -1 with a message that names
+ * the key, the bad value and what is allowed. */
+int npr_param_parse(const npr_param_def *def, const char *text,
+                    npr_value *out, char *err, size_t errlen);
+
+/* Writes "what is allowed" for def (e.g. "an integer in 1..1000000",
+ * "one of camera|world|object") into buf. */
+void npr_param_describe(const npr_param_def *def, char *buf, size_t n);
+
+/* Index of name in a NULL-terminated table, or -1. */
+int npr_param_find(const npr_param_def *defs, const char *name);
+
+/* Number of entries of a NULL-terminated table. */
+int npr_param_count(const npr_param_def *defs);
+
+#endif

@@ -1,0 +1,479 @@
+#include "spec.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+const npr_param_def npr_harness_params[] = {
+#define NPR_KEY_DEF(id, name, type, def, min, max, choices, help)            \
+    {name, NPR_PARAM_##type, def, min, max, choices, help},
+    NPR_HARNESS_KEYS(NPR_KEY_DEF)
+#undef NPR_KEY_DEF
+    {NULL, 0, NULL, 0, 0, NULL, NULL},
+};
+
+enum { MAX_KEYS = 64, MAX_SWEEP = 1024, MAX_LINE = 65536 };
+
+/* A spec split into keys, each with its sweep values. Strings point into
+ * `buf`, a private copy of the text. */
+typedef struct pair {
+    const char *key;
+    const char *values[MAX_SWEEP];
+    int nvalues;
+} pair;
+
+typedef struct parsed {
+    pair pairs[MAX_KEYS];
+    int n;
+    char *bufs[2]; /* the defaults' text and the spec's */
+    int nbufs;
+} parsed;
+
+static char *trim(char *s)
+{
+    while (isspace((unsigned char)*s))
+        s++;
+    char *e = s + strlen(s);
+    while (e > s && isspace((unsigned char)e[-1]))
+        *--e = '\0';
+    return s;
+}
+
+static pair *find_pair(parsed *p, const char *key)
+{
+    for (int i = 0; i < p->n; i++)
+        if (strcmp(p->pairs[i].key, key) == 0)
+            return &p->pairs[i];
+    return NULL;
+}
+
+/* Splits text into p; keys already in p (from defaults) are replaced in
+ * place, a key twice in the same text is an error. */
+static int split(const char *text, parsed *p, int first_own, const char *origin,
+                 char *err, size_t errlen)
+{
+    char *buf = strdup(text);
+    if (!buf) {
+        snprintf(err, errlen, "%s: out of memory", origin);
+        return -1;
+    }
+    p->bufs[p->nbufs++] = buf;
+
+    char *save = NULL;
+    for (char *tok = strtok_r(buf, ":", &save); tok;
+         tok = strtok_r(NULL, ":", &save)) {
+        tok = trim(tok);
+        if (!*tok)
+            continue;
+        char *eq = strchr(tok, '=');
+        if (!eq) {
+            snprintf(err, errlen, "%s: '%s' is not key=value", origin, tok);
+            return -1;
+        }
+        *eq = '\0';
+        char *key = trim(tok), *val = trim(eq + 1);
+        if (!*key) {
+            snprintf(err, errlen, "%s: '=%s' has no key", origin, val);
+            return -1;
+        }
+        pair *pr = find_pair(p, key);
+        if (pr && pr - p->pairs >= first_own) {
+            snprintf(err, errlen, "%s: key '%s' is given twice", origin, key);
+            return -1;
+        }
+        if (!pr) {
+            if (p->n == MAX_KEYS) {
+                snprintf(err, errlen, "%s: more than %d keys", origin,
+                         MAX_KEYS);
+                return -1;
+            }
+            pr = &p->pairs[p->n++];
+        }
+        pr->key = key;
+        pr->nvalues = 0;
+        /* A sweep: split on commas; every item must be non-empty. */
+        char *item = val;
+        for (;;) {
+            char *comma = strchr(item, ',');
+            if (comma)
+                *comma = '\0';
+            item = trim(item);
+            if (!*item) {
+                snprintf(err, errlen, "%s: %s= has an empty value%s", origin,
+                         key, comma ? " in its sweep" : "");
+                return -1;
+            }
+            if (pr->nvalues == MAX_SWEEP) {
+                snprintf(err, errlen, "%s: %s= sweeps more than %d values",
+                         origin, key, MAX_SWEEP);
+                return -1;
+            }
+            pr->values[pr->nvalues++] = item;
+            if (!comma)
+                break;
+            item = comma + 1;
+        }
+    }
+    return 0;
+}
+
+static void free_parsed(parsed *p)
+{
+    for (int i = 0; i < p->nbufs; i++)
+        free(p->bufs[i]);
+    p->nbufs = 0;
+}
+
+/* "cool, warm" for a variant, or "no parameters". */
+static void list_params(const npr_variant *v, char *buf, size_t n)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int i = 0; v->params && v->params[i].name && used < n; i++)
+        used += (size_t)snprintf(buf + used, n - used, "%s%s", i ? ", " : "",
+                                 v->params[i].name);
+    if (!buf[0])
+        snprintf(buf, n, "no parameters");
+}
+
+static void list_variants(npr_variant_kind kind, char *buf, size_t n)
+{
+    size_t used = (size_t)snprintf(buf, n, "none");
+    for (int i = 0; npr_variants[i] && used < n; i++)
+        if (npr_variants[i]->kind == kind)
+            used += (size_t)snprintf(buf + used, n - used, ", %s",
+                                     npr_variants[i]->name);
+}
+
+typedef struct expansion {
+    const parsed *p;
+    const char *origin;
+    const npr_variant *variant[NPR_KIND_COUNT];
+    int active[MAX_KEYS]; /* pair indices that apply to this variant pair */
+    int nactive;
+    int choice[MAX_KEYS]; /* chosen value per pair index */
+    npr_cell_list *out;
+    char *err;
+    size_t errlen;
+} expansion;
+
+static int is_harness_key(const char *key)
+{
+    return npr_param_find(npr_harness_params, key) >= 0;
+}
+
+static int emit(expansion *x)
+{
+    npr_cell_list *out = x->out;
+    if (out->count == NPR_MAX_CELLS) {
+        snprintf(x->err, x->errlen, "%s: the sweeps make more than %d cells",
+                 x->origin, NPR_MAX_CELLS);
+        return -1;
+    }
+    if (out->count == out->cap) {
+        size_t cap = out->cap ? out->cap * 2 : 16;
+        npr_cell *c = realloc(out->cells, cap * sizeof *c);
+        if (!c) {
+            snprintf(x->err, x->errlen, "%s: out of memory", x->origin);
+            return -1;
+        }
+        out->cells = c;
+        out->cap = cap;
+    }
+    npr_cell *c = &out->cells[out->count];
+    memset(c, 0, sizeof *c);
+    snprintf(c->origin, sizeof c->origin, "%s", x->origin);
+    char msg[512];
+    for (int k = 0; k < NPR_KEY_COUNT; k++)
+        if (npr_param_parse(&npr_harness_params[k], npr_harness_params[k].def,
+                            &c->key[k], msg, sizeof msg) != 0)
+            abort(); /* a default that does not parse is a programmer error */
+    for (int kind = 0; kind < NPR_KIND_COUNT; kind++) {
+        const npr_variant *v = x->variant[kind];
+        c->variant[kind] = v;
+        for (int i = 0; v && v->params && v->params[i].name; i++)
+            if (npr_param_parse(&v->params[i], v->params[i].def,
+                                &c->params[kind][i], msg, sizeof msg) != 0)
+                abort();
+    }
+    for (int a = 0; a < x->nactive; a++) {
+        const pair *pr = &x->p->pairs[x->active[a]];
+        const char *val = pr->values[x->choice[x->active[a]]];
+        int k = npr_param_find(npr_harness_params, pr->key);
+        if (k >= 0) {
+            if (npr_param_parse(&npr_harness_params[k], val, &c->key[k], msg,
+                                sizeof msg) != 0) {
+                snprintf(x->err, x->errlen, "%s: %s", x->origin, msg);
+                return -1;
+            }
+            continue;
+        }
+        for (int kind = 0; kind < NPR_KIND_COUNT; kind++) {
+            const npr_variant *v = x->variant[kind];
+            int i = v ? npr_param_find(v->params, pr->key) : -1;
+            if (i >= 0 && npr_param_parse(&v->params[i], val,
+                                          &c->params[kind][i], msg,
+                                          sizeof msg) != 0) {
+                snprintf(x->err, x->errlen, "%s: %s (a parameter of %s)",
+                         x->origin, msg, v->name);
+                return -1;
+            }
+        }
+    }
+    out->count++;
+    return 0;
+}
+
+static int product(expansion *x, int a)
+{
+    if (a == x->nactive)
+        return emit(x);
+    int idx = x->active[a];
+    for (int v = 0; v < x->p->pairs[idx].nvalues; v++) {
+        x->choice[idx] = v;
+        if (product(x, a + 1) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+static const npr_variant *variant_named(npr_variant_kind kind,
+                                        const char *name)
+{
+    return strcmp(name, "none") == 0 ? NULL : npr_variant_find(kind, name);
+}
+
+static int expand(const parsed *p, const char *origin, npr_cell_list *out,
+                  char *err, size_t errlen)
+{
+    static const char *const kind_key[NPR_KIND_COUNT] = {"shade", "lines"};
+    const char *none[1] = {"none"};
+    const char *const *names[NPR_KIND_COUNT];
+    int counts[NPR_KIND_COUNT];
+    char allowed[1024];
+
+    /* Variant names first: everything else is checked against them. */
+    for (int kind = 0; kind < NPR_KIND_COUNT; kind++) {
+        const pair *pr = find_pair((parsed *)p, kind_key[kind]);
+        names[kind] = pr ? pr->values : none;
+        counts[kind] = pr ? pr->nvalues : 1;
+        for (int i = 0; i < counts[kind]; i++)
+            if (strcmp(names[kind][i], "none") != 0 &&
+                !npr_variant_find((npr_variant_kind)kind, names[kind][i])) {
+                list_variants((npr_variant_kind)kind, allowed, sizeof allowed);
+                snprintf(err, errlen, "%s: %s=%s: no such %s variant "
+                         "(allowed: %s)", origin, kind_key[kind],
+                         names[kind][i], kind_key[kind], allowed);
+                return -1;
+            }
+    }
+    /* Every key must be the harness's or declared by some variant of the
+     * line; harness values are checked here so errors come before any
+     * cell runs. */
+    for (int i = 0; i < p->n; i++) {
+        const pair *pr = &p->pairs[i];
+        int k = npr_param_find(npr_harness_params, pr->key);
+        if (k >= 0) {
+            if (k == NPR_KEY_SHADE || k == NPR_KEY_LINES)
+                continue;
+            for (int v = 0; v < pr->nvalues; v++) {
+                npr_value tmp;
+                char msg[512];
+                if (npr_param_parse(&npr_harness_params[k], pr->values[v],
+                                    &tmp, msg, sizeof msg) != 0) {
+                    snprintf(err, errlen, "%s: %s", origin, msg);
+                    return -1;
+                }
+            }
+            continue;
+        }
+        int declared = 0;
+        size_t used = 0;
+        allowed[0] = '\0';
+        for (int kind = 0; kind < NPR_KIND_COUNT; kind++)
+            for (int j = 0; j < counts[kind]; j++) {
+                const npr_variant *v =
+                    variant_named((npr_variant_kind)kind, names[kind][j]);
+                if (!v)
+                    continue;
+                declared |= npr_param_find(v->params, pr->key) >= 0;
+                char plist[512];
+                list_params(v, plist, sizeof plist);
+                if (used < sizeof allowed)
+                    used += (size_t)snprintf(allowed + used,
+                                             sizeof allowed - used,
+                                             "; %s takes %s", v->name, plist);
+            }
+        if (!declared) {
+            snprintf(err, errlen, "%s: unknown key '%s': not a harness key "
+                     "(see `nprbench list`) nor a parameter of this line's "
+                     "variants%s", origin, pr->key,
+                     allowed[0] ? allowed : " (the line names none)");
+            return -1;
+        }
+    }
+
+    expansion x = {.p = p, .origin = origin, .out = out, .err = err,
+                   .errlen = errlen};
+    for (int s = 0; s < counts[NPR_KIND_SHADE]; s++)
+        for (int l = 0; l < counts[NPR_KIND_LINES]; l++) {
+            x.variant[NPR_KIND_SHADE] =
+                variant_named(NPR_KIND_SHADE, names[NPR_KIND_SHADE][s]);
+            x.variant[NPR_KIND_LINES] =
+                variant_named(NPR_KIND_LINES, names[NPR_KIND_LINES][l]);
+            x.nactive = 0;
+            for (int i = 0; i < p->n; i++) {
+                const char *key = p->pairs[i].key;
+                int applies = is_harness_key(key) &&
+                              strcmp(key, "shade") != 0 &&
+                              strcmp(key, "lines") != 0;
+                for (int kind = 0; kind < NPR_KIND_COUNT; kind++)
+                    applies |= x.variant[kind] &&
+                               npr_param_find(x.variant[kind]->params, key) >=
+                                   0;
+                if (applies)
+                    x.active[x.nactive++] = i;
+            }
+            if (product(&x, 0) != 0)
+                return -1;
+        }
+    return 0;
+}
+
+int npr_spec_expand(const char *spec, const char *defaults,
+                    const char *origin, npr_cell_list *out, char *err,
+                    size_t errlen)
+{
+    parsed *p = calloc(1, sizeof *p);
+    if (!p) {
+        snprintf(err, errlen, "%s: out of memory", origin);
+        return -1;
+    }
+    size_t before = out->count;
+    int rc = 0;
+    if (defaults && *defaults)
+        rc = split(defaults, p, 0, origin, err, errlen);
+    if (rc == 0)
+        rc = split(spec, p, p->n, origin, err, errlen);
+    if (rc == 0)
+        rc = expand(p, origin, out, err, errlen);
+    if (rc != 0)
+        out->count = before;
+    free_parsed(p);
+    free(p);
+    return rc;
+}
+
+/* Cuts a comment: '#' at the start or after white space. */
+static void strip_comment(char *line)
+{
+    for (char *c = line; *c; c++)
+        if (*c == '#' && (c == line || isspace((unsigned char)c[-1]))) {
+            *c = '\0';
+            return;
+        }
+}
+
+int npr_suite_load(const char *path, const char *base, npr_cell_list *out,
+                   char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    size_t before = out->count, cap = 0;
+    char *line = NULL, *defaults = strdup(base ? base : "");
+    ssize_t len;
+    int lineno = 0, rc = defaults ? 0 : -1;
+    if (!defaults)
+        snprintf(err, errlen, "%s: out of memory", path);
+    while (rc == 0 && (len = getline(&line, &cap, f)) >= 0) {
+        char origin[300];
+        lineno++;
+        snprintf(origin, sizeof origin, "%s:%d", path, lineno);
+        if (len > MAX_LINE) {
+            snprintf(err, errlen, "%s: the line is longer than %d bytes",
+                     origin, MAX_LINE);
+            rc = -1;
+            break;
+        }
+        if (memchr(line, '\0', (size_t)len)) {
+            snprintf(err, errlen, "%s: the line holds a NUL byte", origin);
+            rc = -1;
+            break;
+        }
+        strip_comment(line);
+        char *s = trim(line);
+        if (!*s)
+            continue;
+        if (*s == ':') {
+            /* Defaults: merge into the running defaults, checked as a spec
+             * of their own so a bad default is reported at its line. */
+            size_t n = strlen(defaults) + strlen(s) + 2;
+            char *d = malloc(n);
+            if (!d) {
+                snprintf(err, errlen, "%s: out of memory", origin);
+                rc = -1;
+                break;
+            }
+            snprintf(d, n, "%s:%s", defaults, s + 1);
+            free(defaults);
+            defaults = d;
+            continue;
+        }
+        rc = npr_spec_expand(s, defaults, origin, out, err, errlen);
+    }
+    if (rc == 0 && ferror(f)) {
+        snprintf(err, errlen, "%s: read error: %s", path, strerror(errno));
+        rc = -1;
+    }
+    if (rc == 0 && out->count == before) {
+        snprintf(err, errlen, "%s: the suite holds no spec", path);
+        rc = -1;
+    }
+    if (rc != 0)
+        out->count = before;
+    free(line);
+    free(defaults);
+    fclose(f);
+    return rc;
+}
+
+void npr_cell_list_free(npr_cell_list *l)
+{
+    free(l->cells);
+    memset(l, 0, sizeof *l);
+}
+
+void npr_cell_params_text(const npr_cell *c, char *buf, size_t n)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int kind = 0; kind < NPR_KIND_COUNT; kind++) {
+        const npr_variant *v = c->variant[kind];
+        for (int i = 0; v && v->params && v->params[i].name; i++)
+            if (used < n)
+                used += (size_t)snprintf(buf + used, n - used, "%s%s=%s",
+                                         used ? ":" : "", v->params[i].name,
+                                         c->params[kind][i].text);
+    }
+}
+
+void npr_cell_spec_text(const npr_cell *c, char *buf, size_t n)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int k = 0; k < NPR_KEY_COUNT && used < n; k++)
+        used += (size_t)snprintf(buf + used, n - used, "%s%s=%s",
+                                 k ? ":" : "", npr_harness_params[k].name,
+                                 c->key[k].text);
+    if (used < n) {
+        char params[4096];
+        npr_cell_params_text(c, params, sizeof params);
+        if (params[0])
+            snprintf(buf + used, n - used, ":%s", params);
+    }
+}

@@ -1,0 +1,105 @@
+/*
+ * Specs, sweeps and suites: from text to cells.
+ *
+ * A spec is key=value pairs joined by ':' (model=bunny:shade=gooch.vertex).
+ * A value with commas is a sweep: one cell per value, and the cells of a
+ * line are the product of all its sweeps. A suite file holds one spec a
+ * line; '#' at the start of a line or after white space starts a comment
+ * (so colours such as cool=#3045b5 need no escaping); a line starting with
+ * ':' sets defaults for the lines after it.
+ *
+ * The harness owns the keys in NPR_HARNESS_KEYS; every other key belongs to
+ * a variant. In a line that sweeps several variants, a variant key applies
+ * to the cells whose variants declare it; a key that no variant of the line
+ * declares is an error.
+ */
+#ifndef NPR_SPEC_H
+#define NPR_SPEC_H
+
+#include <stddef.h>
+
+#include "camera.h"
+#include "params.h"
+#include "variant.h"
+
+/* X(id, name, type, default, min, max, choices, help) */
+#define NPR_HARNESS_KEYS(X)                                                  \
+    X(MODEL, "model", STRING, "bunny", 0, 0, NULL,                           \
+      "a built-in model name or a mesh file path")                           \
+    X(SHADE, "shade", STRING, "none", 0, 0, NULL,                            \
+      "shading variant, or none")                                            \
+    X(LINES, "lines", STRING, "none", 0, 0, NULL, "line variant, or none")   \
+    X(BACKEND, "backend", ENUM, "egl", 0, 0,                                 \
+      "egl|egl-device|egl-surfaceless|osmesa", "GL backend")                 \
+    X(SIZE, "size", SIZE, "512x512", 1, 16384, NULL,                         \
+      "render target size in pixels")                                        \
+    X(SAMPLES, "samples", INT, "0", 0, 64, NULL,                             \
+      "MSAA samples (0: none)")                                              \
+    X(FRAMES, "frames", INT, "300", 1, 10000000, NULL,                       \
+      "timed frames per repetition")                                         \
+    X(WARMUP, "warmup", INT, "30", 0, 1000000, NULL,                         \
+      "untimed frames before each repetition")                               \
+    X(REPEAT, "repeat", INT, "3", 1, 1000, NULL, "repetitions of the cell") \
+    X(CAMERA, "camera", ENUM, "orbit", 0, 0, NPR_CAMERA_CHOICES,             \
+      "camera path")                                                         \
+    X(SPEED, "speed", FLOAT, "1", -360, 360, NULL,                           \
+      "camera path rate (1: one degree of orbit per frame)")                 \
+    X(LIGHT, "light", ENUM, "camera", 0, 0, "camera|world|object",           \
+      "frame the light is fixed in (world and object coincide: the model "  \
+      "does not move in the world)")                                         \
+    X(SEED, "seed", INT, "1", 0, 4294967295.0, NULL,                         \
+      "seed of every random choice")                                         \
+    X(SYNC, "sync", ENUM, "finish", 0, 0, "finish|fence",                    \
+      "how a frame's end is waited for: glFinish or a fence")                \
+    X(OPT, "opt", ENUM, "cache", 0, 0, "cache|none",                         \
+      "vertex order: meshoptimizer's cache and fetch order, or the file's")
+
+typedef enum npr_key {
+#define NPR_KEY_ENUM(id, ...) NPR_KEY_##id,
+    NPR_HARNESS_KEYS(NPR_KEY_ENUM)
+#undef NPR_KEY_ENUM
+    NPR_KEY_COUNT
+} npr_key;
+
+/* The harness keys as a parameter table (NULL-terminated). */
+extern const npr_param_def npr_harness_params[];
+
+enum { NPR_MAX_PARAMS = 16, NPR_MAX_CELLS = 20000 };
+
+/* One cell: a suite line after sweep expansion. */
+typedef struct npr_cell {
+    char origin[300];           /* "file.suite:12" or "-b #1" */
+    npr_value key[NPR_KEY_COUNT];
+    const npr_variant *variant[NPR_KIND_COUNT]; /* NULL for none */
+    npr_value params[NPR_KIND_COUNT][NPR_MAX_PARAMS];
+} npr_cell;
+
+typedef struct npr_cell_list {
+    npr_cell *cells;
+    size_t count, cap;
+} npr_cell_list;
+
+void npr_cell_list_free(npr_cell_list *l);
+
+/* Parses one spec (no comment, no leading ':') and appends its cells to out,
+ * with `defaults` (a spec, may be NULL or empty) under it. origin names the
+ * spec in messages. Returns 0, or -1 with a message that names origin, the
+ * key and what is allowed; out is unchanged on error. */
+int npr_spec_expand(const char *spec, const char *defaults,
+                    const char *origin, npr_cell_list *out, char *err,
+                    size_t errlen);
+
+/* Reads a suite file and appends all its cells, with `base` (a spec, may be
+ * NULL) as the defaults under the suite's own. Same error contract. */
+int npr_suite_load(const char *path, const char *base, npr_cell_list *out,
+                   char *err, size_t errlen);
+
+/* The cell's variant parameters with their effective values, in spec
+ * grammar ("cool=#3045b5:warm=#f2c84b"), shade's first; "" when none. */
+void npr_cell_params_text(const npr_cell *c, char *buf, size_t n);
+
+/* The cell's full spec: every harness key, then the params. Running it with
+ * -b reproduces the cell. */
+void npr_cell_spec_text(const npr_cell *c, char *buf, size_t n);
+
+#endif

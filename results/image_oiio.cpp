@@ -1,0 +1,42 @@
+// The C face of OpenImageIO for nprbench (see image.h).
+#include "image.h"
+
+#include <cstdio>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+using namespace OIIO;
+
+extern "C" int npr_image_write_png(const char *path, const unsigned char *rgba,
+                                   int w, int h, int bottom_up, char *err,
+                                   size_t errlen)
+{
+    ImageSpec spec(w, h, 4, TypeDesc::UINT8);
+    ImageBuf img(spec);
+    stride_t row = (stride_t)w * 4;
+    const unsigned char *first = bottom_up ? rgba + (size_t)(h - 1) * row : rgba;
+    img.set_pixels(ROI(0, w, 0, h), TypeDesc::UINT8, first, AutoStride,
+                   bottom_up ? -row : row);
+    if (!img.write(path, TypeDesc::UINT8, "png")) {
+        std::snprintf(err, errlen, "%s: %s", path, img.geterror().c_str());
+        return -1;
+    }
+    return 0;
+}
+
+extern "C" int npr_image_compare(const unsigned char *a, const unsigned char *b,
+                                 int w, int h, double fail, npr_image_diff *out)
+{
+    ImageSpec spec(w, h, 4, TypeDesc::UINT8);
+    ImageBuf ia(spec, (void *)a), ib(spec, (void *)b);
+    auto r = ImageBufAlgo::compare(ia, ib, (float)fail, (float)fail);
+    if (r.error)
+        return -1;
+    out->mean_error = r.meanerror;
+    out->rms_error = r.rms_error;
+    out->psnr = r.PSNR;
+    out->max_error = r.maxerror;
+    out->fail_count = (long long)r.nfail;
+    return 0;
+}

@@ -1,0 +1,91 @@
+#include "runs_csv.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "csv.h"
+
+const char *const npr_runs_column_names[] = {
+#define NPR_RUNS_NAME(name) #name,
+    NPR_RUNS_COLUMNS(NPR_RUNS_NAME)
+#undef NPR_RUNS_NAME
+};
+
+int npr_runs_csv_header(FILE *f)
+{
+    return npr_csv_write_row(f, npr_runs_column_names, NPR_RUNS_COLUMN_COUNT);
+}
+
+enum { FIELD = 64 };
+
+int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
+                     const npr_cell_result *res, const char *malloc_tuning)
+{
+    static char params[4096], spec[8192], rep_fps[4096];
+    char num[NPR_RUNS_COLUMN_COUNT][FIELD];
+    const char *v[NPR_RUNS_COLUMN_COUNT] = {0};
+    const npr_variant *shade = c->variant[NPR_KIND_SHADE];
+    const npr_variant *lines = c->variant[NPR_KIND_LINES];
+
+    npr_cell_params_text(c, params, sizeof params);
+    npr_cell_spec_text(c, spec, sizeof spec);
+#define NUM(col, ...) (snprintf(num[col], FIELD, __VA_ARGS__), v[col] = num[col])
+    NUM(NPR_RUNS_COL_cell, "%d", index);
+    v[NPR_RUNS_COL_origin] = c->origin;
+    v[NPR_RUNS_COL_model] = c->key[NPR_KEY_MODEL].text;
+    v[NPR_RUNS_COL_shade] = shade ? shade->name : "none";
+    v[NPR_RUNS_COL_lines] = lines ? lines->name : "none";
+    v[NPR_RUNS_COL_params] = params;
+    /* The backend that started, or the one asked for if none did. */
+    v[NPR_RUNS_COL_backend] =
+        res->backend[0] ? res->backend : c->key[NPR_KEY_BACKEND].text;
+    v[NPR_RUNS_COL_gl_vendor] = res->gl_vendor;
+    v[NPR_RUNS_COL_gl_renderer] = res->gl_renderer;
+    v[NPR_RUNS_COL_gl_version] = res->gl_version;
+    NUM(NPR_RUNS_COL_width, "%ld", c->key[NPR_KEY_SIZE].i);
+    NUM(NPR_RUNS_COL_height, "%ld", c->key[NPR_KEY_SIZE].j);
+    v[NPR_RUNS_COL_samples] = c->key[NPR_KEY_SAMPLES].text;
+    v[NPR_RUNS_COL_camera] = c->key[NPR_KEY_CAMERA].text;
+    v[NPR_RUNS_COL_speed] = c->key[NPR_KEY_SPEED].text;
+    v[NPR_RUNS_COL_light] = c->key[NPR_KEY_LIGHT].text;
+    v[NPR_RUNS_COL_seed] = c->key[NPR_KEY_SEED].text;
+    v[NPR_RUNS_COL_sync] = c->key[NPR_KEY_SYNC].text;
+    v[NPR_RUNS_COL_opt] = c->key[NPR_KEY_OPT].text;
+    v[NPR_RUNS_COL_frames] = c->key[NPR_KEY_FRAMES].text;
+    v[NPR_RUNS_COL_warmup] = c->key[NPR_KEY_WARMUP].text;
+    v[NPR_RUNS_COL_repeat] = c->key[NPR_KEY_REPEAT].text;
+    v[NPR_RUNS_COL_malloc_tuning] = malloc_tuning;
+    v[NPR_RUNS_COL_spec] = spec;
+    v[NPR_RUNS_COL_status] = res->ok ? "ok" : "error";
+    v[NPR_RUNS_COL_error] = res->ok ? "" : res->error;
+    if (res->vertices) {
+        NUM(NPR_RUNS_COL_vertices, "%u", res->vertices);
+        NUM(NPR_RUNS_COL_faces, "%u", res->faces);
+        NUM(NPR_RUNS_COL_cull, "%d", res->cull);
+        NUM(NPR_RUNS_COL_load_ms, "%.3f", res->load_ms);
+        NUM(NPR_RUNS_COL_prep_ms, "%.3f", res->prep_ms);
+        v[NPR_RUNS_COL_built] = res->built;
+    }
+    if (res->ok) {
+        const npr_ft_stats *s = &res->ft;
+        size_t used = 0;
+        rep_fps[0] = '\0';
+        for (int i = 0; i < res->repeats && used < sizeof rep_fps; i++)
+            used += (size_t)snprintf(rep_fps + used, sizeof rep_fps - used,
+                                     "%s%.3f", i ? ";" : "", res->rep_fps[i]);
+        v[NPR_RUNS_COL_rep_fps] = rep_fps;
+        NUM(NPR_RUNS_COL_fps, "%.3f", res->fps);
+        NUM(NPR_RUNS_COL_ft_mean_ms, "%.4f", s->mean);
+        NUM(NPR_RUNS_COL_ft_median_ms, "%.4f", s->median);
+        NUM(NPR_RUNS_COL_ft_p95_ms, "%.4f", s->p95);
+        NUM(NPR_RUNS_COL_ft_p99_ms, "%.4f", s->p99);
+        NUM(NPR_RUNS_COL_ft_min_ms, "%.4f", s->min);
+        NUM(NPR_RUNS_COL_ft_max_ms, "%.4f", s->max);
+        NUM(NPR_RUNS_COL_ft_sd_ms, "%.4f", s->sd);
+        NUM(NPR_RUNS_COL_ft_cv, "%.4f", s->cv);
+        NUM(NPR_RUNS_COL_ft_outliers, "%zu", s->outliers);
+        NUM(NPR_RUNS_COL_setup_ms, "%.3f", res->setup_ms);
+    }
+#undef NUM
+    return npr_csv_write_row(f, v, NPR_RUNS_COLUMN_COUNT);
+}

@@ -1,0 +1,40 @@
+/*
+ * runs.csv: one row per cell. Every column is documented in
+ * results/README.md; the names follow ../shared/METRICS.md.
+ */
+#ifndef NPR_RUNS_CSV_H
+#define NPR_RUNS_CSV_H
+
+#include <stdio.h>
+
+#include "runner.h"
+#include "spec.h"
+
+#define NPR_RUNS_COLUMNS(X)                                                  \
+    X(cell) X(origin) X(model) X(shade) X(lines) X(params) X(backend)        \
+    X(gl_vendor) X(gl_renderer) X(gl_version) X(width) X(height)             \
+    X(samples) X(camera) X(speed) X(light) X(seed) X(sync) X(opt)            \
+    X(frames) X(warmup) X(repeat) X(vertices) X(faces) X(cull)               \
+    X(malloc_tuning) X(fps) X(rep_fps) X(ft_mean_ms) X(ft_median_ms)         \
+    X(ft_p95_ms) X(ft_p99_ms) X(ft_min_ms) X(ft_max_ms) X(ft_sd_ms)          \
+    X(ft_cv) X(ft_outliers) X(load_ms) X(prep_ms) X(built) X(setup_ms)       \
+    X(spec) X(status) X(error)
+
+typedef enum npr_runs_column {
+#define NPR_RUNS_ENUM(name) NPR_RUNS_COL_##name,
+    NPR_RUNS_COLUMNS(NPR_RUNS_ENUM)
+#undef NPR_RUNS_ENUM
+    NPR_RUNS_COLUMN_COUNT
+} npr_runs_column;
+
+extern const char *const npr_runs_column_names[];
+
+/* Writes the header row. Returns 0 or -1 (I/O). */
+int npr_runs_csv_header(FILE *f);
+
+/* Writes the row of cell number `index` (1-based). malloc_tuning describes
+ * the allocator tuning in force. Returns 0 or -1 (I/O). */
+int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
+                     const npr_cell_result *res, const char *malloc_tuning);
+
+#endif

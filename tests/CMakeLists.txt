@@ -1,0 +1,20 @@
+# Unit and integration tests (cmocka under CTest). None needs a GPU: the
+# GL tests run on llvmpipe through EGL surfaceless and OSMesa.
+function(npr_test name)
+  add_executable(${name} ${name}.c)
+  target_link_libraries(${name} PRIVATE npr PkgConfig::CMOCKA)
+  target_compile_options(${name} PRIVATE ${NPR_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    NPR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    NPR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+endfunction()
+
+npr_test(test_spec)
+npr_test(test_stats)
+npr_test(test_csv)
+npr_test(test_mesh)
+npr_test(test_backend)
+npr_test(test_render)
+npr_test(test_cli)

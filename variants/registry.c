@@ -1,0 +1,28 @@
+#include <assert.h>
+#include <string.h>
+
+#include "variant.h"
+
+extern const npr_variant npr_variant_gooch_vertex;
+
+const npr_variant *const npr_variants[] = {
+    &npr_variant_gooch_vertex,
+    NULL,
+};
+
+const npr_variant *npr_variant_find(npr_variant_kind kind, const char *name)
+{
+    for (int i = 0; npr_variants[i]; i++)
+        if (npr_variants[i]->kind == kind &&
+            strcmp(npr_variants[i]->name, name) == 0)
+            return npr_variants[i];
+    return NULL;
+}
+
+const npr_value *npr_variant_param(const npr_variant *v,
+                                   const npr_value *params, const char *name)
+{
+    int i = npr_param_find(v->params, name);
+    assert(i >= 0 && "variant reads a parameter it does not declare");
+    return &params[i];
+}

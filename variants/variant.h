@@ -1,0 +1,83 @@
+/*
+ * The one interface every pluggable variant fills.
+ *
+ * A variant is a static const npr_variant: its name as written in specs,
+ * its parameter table, the derived model data it needs, and a glmark2-style
+ * lifecycle: setup (untimed), draw (timed, once per frame), teardown. The
+ * harness owns everything else: it parses parameters, builds what `needs`
+ * asks for, binds the cell's framebuffer, clears it, enables culling where
+ * the mesh allows it, and times and syncs each frame. A variant never
+ * writes files, reads the clock or parses options itself.
+ *
+ * Adding a variant is one file in variants/ and one line in registry.c.
+ */
+#ifndef NPR_VARIANT_H
+#define NPR_VARIANT_H
+
+#include <stddef.h>
+
+#include <cglm/cglm.h>
+
+#include "mesh.h"
+#include "mesh_gl.h"
+#include "params.h"
+
+typedef enum npr_variant_kind {
+    NPR_KIND_SHADE, /* `shade=`: fills the surface */
+    NPR_KIND_LINES, /* `lines=`: draws edges over it */
+    NPR_KIND_COUNT
+} npr_variant_kind;
+
+/* Derived model data a variant may ask for (bit set). */
+typedef enum npr_need {
+    NPR_NEED_NORMALS = 1u << 0,  /* area-weighted vertex normals */
+    NPR_NEED_GPU_MESH = 1u << 1, /* the mesh uploaded as npr_gpu_mesh */
+} npr_need;
+
+/* What setup receives. Everything is owned by the harness and outlives the
+ * variant's state. */
+typedef struct npr_scene {
+    const npr_mesh *mesh;
+    const npr_gpu_mesh *gpu;  /* NULL unless NPR_NEED_GPU_MESH */
+    const npr_value *params;  /* one per entry of the variant's table */
+    int width, height;
+    unsigned seed;
+} npr_scene;
+
+/* What draw receives each frame. The model matrix is the identity (models
+ * are normalised into the unit sphere at load), so object and world space
+ * coincide. */
+typedef struct npr_frame {
+    int index;             /* frame number along the camera path */
+    mat4 view, proj, mvp;
+    vec3 eye;              /* eye position in object space */
+    vec3 light;            /* unit direction towards the light, object space */
+} npr_frame;
+
+typedef struct npr_variant {
+    const char *name;     /* "gooch.vertex" */
+    npr_variant_kind kind;
+    const char *summary;  /* one line for `nprbench list` */
+    const char *cite;     /* the paper or program it follows */
+    const npr_param_def *params; /* NULL-terminated; may be NULL */
+    unsigned needs;       /* npr_need bits */
+    /* Creates GL objects for the cell. Returns 0, or -1 with a message. */
+    int (*setup)(const npr_scene *scene, void **state, char *err,
+                 size_t errlen);
+    /* Issues the frame's work. GL state it changes beyond programs, VAOs
+     * and textures it must restore. */
+    void (*draw)(void *state, const npr_frame *frame);
+    void (*teardown)(void *state);
+} npr_variant;
+
+/* The registry: a static NULL-terminated list (variants/registry.c). */
+extern const npr_variant *const npr_variants[];
+
+/* The variant of that kind and name, or NULL. */
+const npr_variant *npr_variant_find(npr_variant_kind kind, const char *name);
+
+/* A parameter's value by name; asserts that the variant declares it. */
+const npr_value *npr_variant_param(const npr_variant *v,
+                                   const npr_value *params, const char *name);
+
+#endif
