@@ -101,6 +101,8 @@ int npr_param_parse(const npr_param_def *d, const char *text, npr_value *out,
     switch (d->type) {
     case NPR_PARAM_INT:
         bad = parse_long(text, &out->i) || out->i < d->min || out->i > d->max;
+        if (!bad) /* canonical: "+010" is written back as "10" */
+            snprintf(out->text, sizeof out->text, "%ld", out->i);
         break;
     case NPR_PARAM_FLOAT: {
         char *end;
@@ -146,6 +148,8 @@ int npr_param_parse(const npr_param_def *d, const char *text, npr_value *out,
                   out->i < d->min || out->i > d->max || out->j < d->min ||
                   out->j > d->max;
         }
+        if (!bad)
+            snprintf(out->text, sizeof out->text, "%ldx%ld", out->i, out->j);
         break;
     }
     case NPR_PARAM_STRING:

@@ -22,6 +22,7 @@ typedef struct pair {
     const char *key;
     const char *values[MAX_SWEEP];
     int nvalues;
+    int text; /* the split() that set it last, counting from 1 */
 } pair;
 
 typedef struct parsed {
@@ -29,6 +30,7 @@ typedef struct parsed {
     int n;
     char *bufs[2]; /* the defaults' text and the spec's */
     int nbufs;
+    int spec_text; /* the `text` of pairs the spec itself set */
 } parsed;
 
 static char *trim(char *s)
@@ -50,9 +52,11 @@ static pair *find_pair(parsed *p, const char *key)
 }
 
 /* Splits text into p; keys already in p (from defaults) are replaced in
- * place, a key twice in the same text is an error. */
-static int split(const char *text, parsed *p, int first_own, const char *origin,
-                 char *err, size_t errlen)
+ * place. A key twice in the same text is an error, unless later_wins: the
+ * defaults are a suite's ':'-lines merged in order over the caller's base,
+ * and a later one overrides an earlier one. */
+static int split(const char *text, parsed *p, int later_wins,
+                 const char *origin, char *err, size_t errlen)
 {
     char *buf = strdup(text);
     if (!buf) {
@@ -60,6 +64,7 @@ static int split(const char *text, parsed *p, int first_own, const char *origin,
         return -1;
     }
     p->bufs[p->nbufs++] = buf;
+    int text_id = p->nbufs;
 
     char *save = NULL;
     for (char *tok = strtok_r(buf, ":", &save); tok;
@@ -79,7 +84,7 @@ static int split(const char *text, parsed *p, int first_own, const char *origin,
             return -1;
         }
         pair *pr = find_pair(p, key);
-        if (pr && pr - p->pairs >= first_own) {
+        if (pr && pr->text == text_id && !later_wins) {
             snprintf(err, errlen, "%s: key '%s' is given twice", origin, key);
             return -1;
         }
@@ -93,6 +98,7 @@ static int split(const char *text, parsed *p, int first_own, const char *origin,
         }
         pr->key = key;
         pr->nvalues = 0;
+        pr->text = text_id;
         /* A sweep: split on commas; every item must be non-empty. */
         char *item = val;
         for (;;) {
@@ -102,7 +108,7 @@ static int split(const char *text, parsed *p, int first_own, const char *origin,
             item = trim(item);
             if (!*item) {
                 snprintf(err, errlen, "%s: %s= has an empty value%s", origin,
-                         key, comma ? " in its sweep" : "");
+                         key, comma || pr->nvalues ? " in its sweep" : "");
                 return -1;
             }
             if (pr->nvalues == MAX_SWEEP) {
@@ -193,6 +199,9 @@ static int emit(expansion *x)
     for (int kind = 0; kind < NPR_KIND_COUNT; kind++) {
         const npr_variant *v = x->variant[kind];
         c->variant[kind] = v;
+        snprintf(c->key[kind == NPR_KIND_SHADE ? NPR_KEY_SHADE : NPR_KEY_LINES]
+                     .text,
+                 NPR_VALUE_TEXT_MAX, "%s", v ? v->name : "none");
         for (int i = 0; v && v->params && v->params[i].name; i++)
             if (npr_param_parse(&v->params[i], v->params[i].def,
                                 &c->params[kind][i], msg, sizeof msg) != 0)
@@ -245,6 +254,29 @@ static const npr_variant *variant_named(npr_variant_kind kind,
     return strcmp(name, "none") == 0 ? NULL : npr_variant_find(kind, name);
 }
 
+/* Parses every value of every harness key in p (shade and lines are
+ * checked against the registry elsewhere). */
+static int check_harness_values(const parsed *p, const char *origin,
+                                char *err, size_t errlen)
+{
+    for (int i = 0; i < p->n; i++) {
+        const pair *pr = &p->pairs[i];
+        int k = npr_param_find(npr_harness_params, pr->key);
+        if (k < 0 || k == NPR_KEY_SHADE || k == NPR_KEY_LINES)
+            continue;
+        for (int v = 0; v < pr->nvalues; v++) {
+            npr_value tmp;
+            char msg[512];
+            if (npr_param_parse(&npr_harness_params[k], pr->values[v], &tmp,
+                                msg, sizeof msg) != 0) {
+                snprintf(err, errlen, "%s: %s", origin, msg);
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
 static int expand(const parsed *p, const char *origin, npr_cell_list *out,
                   char *err, size_t errlen)
 {
@@ -269,26 +301,16 @@ static int expand(const parsed *p, const char *origin, npr_cell_list *out,
                 return -1;
             }
     }
-    /* Every key must be the harness's or declared by some variant of the
-     * line; harness values are checked here so errors come before any
-     * cell runs. */
+    /* Every key of the spec itself must be the harness's or declared by
+     * some variant of the line; a default that no variant of this line
+     * declares simply does not apply to it. Harness values are checked
+     * here so errors come before any cell runs. */
+    if (check_harness_values(p, origin, err, errlen) != 0)
+        return -1;
     for (int i = 0; i < p->n; i++) {
         const pair *pr = &p->pairs[i];
-        int k = npr_param_find(npr_harness_params, pr->key);
-        if (k >= 0) {
-            if (k == NPR_KEY_SHADE || k == NPR_KEY_LINES)
-                continue;
-            for (int v = 0; v < pr->nvalues; v++) {
-                npr_value tmp;
-                char msg[512];
-                if (npr_param_parse(&npr_harness_params[k], pr->values[v],
-                                    &tmp, msg, sizeof msg) != 0) {
-                    snprintf(err, errlen, "%s: %s", origin, msg);
-                    return -1;
-                }
-            }
+        if (is_harness_key(pr->key) || pr->text != p->spec_text)
             continue;
-        }
         int declared = 0;
         size_t used = 0;
         allowed[0] = '\0';
@@ -354,13 +376,47 @@ int npr_spec_expand(const char *spec, const char *defaults,
     size_t before = out->count;
     int rc = 0;
     if (defaults && *defaults)
-        rc = split(defaults, p, 0, origin, err, errlen);
+        rc = split(defaults, p, 1, origin, err, errlen);
     if (rc == 0)
-        rc = split(spec, p, p->n, origin, err, errlen);
+        rc = split(spec, p, 0, origin, err, errlen);
+    p->spec_text = p->nbufs;
     if (rc == 0)
         rc = expand(p, origin, out, err, errlen);
     if (rc != 0)
         out->count = before;
+    free_parsed(p);
+    free(p);
+    return rc;
+}
+
+/* Checks a suite's ':'-line on its own, so that its errors name its line:
+ * its syntax and the values of the harness keys it sets. Its variant keys
+ * apply to the lines under it whose variants declare them. */
+static int check_defaults(const char *text, const char *origin, char *err,
+                          size_t errlen)
+{
+    parsed *p = calloc(1, sizeof *p);
+    if (!p) {
+        snprintf(err, errlen, "%s: out of memory", origin);
+        return -1;
+    }
+    int rc = split(text, p, 0, origin, err, errlen);
+    if (rc == 0)
+        rc = check_harness_values(p, origin, err, errlen);
+    /* A key no variant declares at all is a typo, not a default that merely
+     * does not apply to some line. */
+    for (int i = 0; rc == 0 && i < p->n; i++) {
+        const char *key = p->pairs[i].key;
+        int known = is_harness_key(key);
+        for (int v = 0; !known && npr_variants[v]; v++)
+            known = npr_param_find(npr_variants[v]->params, key) >= 0;
+        if (!known) {
+            snprintf(err, errlen, "%s: unknown key '%s': neither a harness "
+                     "key nor a parameter of any variant (see `nprbench "
+                     "list`)", origin, key);
+            rc = -1;
+        }
+    }
     free_parsed(p);
     free(p);
     return rc;
@@ -412,6 +468,9 @@ int npr_suite_load(const char *path, const char *base, npr_cell_list *out,
         if (*s == ':') {
             /* Defaults: merge into the running defaults, checked as a spec
              * of their own so a bad default is reported at its line. */
+            rc = check_defaults(s + 1, origin, err, errlen);
+            if (rc != 0)
+                break;
             size_t n = strlen(defaults) + strlen(s) + 2;
             char *d = malloc(n);
             if (!d) {

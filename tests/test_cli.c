@@ -1,0 +1,274 @@
+/*
+ * The command line end to end: `nprbench run` writes a runs.csv whose rows
+ * parse back under the header's columns with values that agree with each
+ * other, a failing cell costs only its own row, an existing run is never
+ * overwritten, and bad command lines exit 2 before anything runs.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "csv.h"
+#include "runs_csv.h"
+
+static char tmpdir[256];
+
+static int cli(int argc, const char **argv)
+{
+    /* npr_cli_main takes argv as main() does; it never writes to it. */
+    return npr_cli_main(argc, (char **)argv);
+}
+
+#define CLI(...)                                                             \
+    cli((int)(sizeof((const char *[]){"nprbench", __VA_ARGS__}) /           \
+              sizeof(const char *)),                                         \
+        (const char *[]){"nprbench", __VA_ARGS__})
+
+static void path_in(char *out, size_t n, const char *name)
+{
+    snprintf(out, n, "%s/%s", tmpdir, name);
+}
+
+typedef struct table {
+    char **header;
+    int columns;
+    char **rows[8];
+    int fields[8];
+    int count;
+} table;
+
+static void read_table(const char *dir, table *t)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/runs.csv", dir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    memset(t, 0, sizeof *t);
+    t->columns = npr_csv_read_row(f, &t->header);
+    assert_int_equal(t->columns, NPR_RUNS_COLUMN_COUNT);
+    for (int i = 0; i < NPR_RUNS_COLUMN_COUNT; i++)
+        assert_string_equal(t->header[i], npr_runs_column_names[i]);
+    int n;
+    while (t->count < 8 && (n = npr_csv_read_row(f, &t->rows[t->count])) > 0)
+        t->fields[t->count++] = n;
+    fclose(f);
+}
+
+static void free_table(table *t)
+{
+    npr_csv_free_row(t->header, t->columns);
+    for (int i = 0; i < t->count; i++)
+        npr_csv_free_row(t->rows[i], t->fields[i]);
+}
+
+static const char *col(const table *t, int row, npr_runs_column c)
+{
+    assert_true(row < t->count);
+    assert_int_equal(t->fields[row], NPR_RUNS_COLUMN_COUNT);
+    return t->rows[row][c];
+}
+
+static void run_writes_a_row_per_cell_that_parses_back(void **unused)
+{
+    char out[512];
+    path_in(out, sizeof out, "one");
+    assert_int_equal(CLI("run", "-b",
+                         "model=bunny:shade=gooch.vertex:frames=20:warmup=2:"
+                         "repeat=1:size=128x128",
+                         "-b",
+                         "model=sphere:shade=gooch.vertex:frames=20:warmup=2:"
+                         "repeat=1:size=128x96:backend=osmesa",
+                         "--out", out),
+                     NPR_EXIT_OK);
+    table t;
+    read_table(out, &t);
+    assert_int_equal(t.count, 2);
+    assert_string_equal(col(&t, 0, NPR_RUNS_COL_status), "ok");
+    assert_string_equal(col(&t, 0, NPR_RUNS_COL_model), "bunny");
+    assert_string_equal(col(&t, 0, NPR_RUNS_COL_shade), "gooch.vertex");
+    assert_string_equal(col(&t, 0, NPR_RUNS_COL_lines), "none");
+    assert_string_equal(col(&t, 0, NPR_RUNS_COL_params),
+                        "cool=#3045b5:warm=#f2c84b");
+    assert_string_equal(col(&t, 0, NPR_RUNS_COL_width), "128");
+    assert_string_equal(col(&t, 0, NPR_RUNS_COL_faces), "69666");
+    assert_string_equal(col(&t, 0, NPR_RUNS_COL_cull), "1");
+    assert_string_equal(col(&t, 0, NPR_RUNS_COL_built), "cache_order,normals");
+    assert_true(strncmp(col(&t, 0, NPR_RUNS_COL_backend), "egl-", 4) == 0);
+    assert_true(strlen(col(&t, 0, NPR_RUNS_COL_gl_renderer)) > 0);
+
+    /* With one repetition, fps is frames over the summed frame times, so it
+     * must equal 1000 / mean frame time. */
+    double fps = atof(col(&t, 0, NPR_RUNS_COL_fps));
+    double mean = atof(col(&t, 0, NPR_RUNS_COL_ft_mean_ms));
+    assert_true(fps > 1.0 && fps < 100000.0);
+    assert_true(fabs(fps - 1000.0 / mean) / fps < 1e-3);
+    double med = atof(col(&t, 0, NPR_RUNS_COL_ft_median_ms));
+    double p95 = atof(col(&t, 0, NPR_RUNS_COL_ft_p95_ms));
+    double lo = atof(col(&t, 0, NPR_RUNS_COL_ft_min_ms));
+    double hi = atof(col(&t, 0, NPR_RUNS_COL_ft_max_ms));
+    assert_true(lo <= med && med <= p95 && p95 <= hi);
+
+    assert_string_equal(col(&t, 1, NPR_RUNS_COL_status), "ok");
+    assert_string_equal(col(&t, 1, NPR_RUNS_COL_backend), "osmesa");
+    assert_string_equal(col(&t, 1, NPR_RUNS_COL_height), "96");
+    free_table(&t);
+}
+
+static void a_rows_spec_reruns_as_the_same_cell(void **unused)
+{
+    char first[512], second[512];
+    path_in(first, sizeof first, "spec1");
+    path_in(second, sizeof second, "spec2");
+    assert_int_equal(CLI("run", "-b",
+                         "model=sphere:shade=gooch.vertex:frames=3:warmup=0:"
+                         "repeat=1:size=64x64:cool=#102030:speed=2.5",
+                         "--out", first),
+                     NPR_EXIT_OK);
+    table a, b;
+    read_table(first, &a);
+    char spec[4096];
+    snprintf(spec, sizeof spec, "%s", col(&a, 0, NPR_RUNS_COL_spec));
+    assert_non_null(strstr(spec, "cool=#102030"));
+    assert_non_null(strstr(spec, "speed=2.5"));
+    assert_int_equal(CLI("run", "-b", spec, "--out", second), NPR_EXIT_OK);
+    read_table(second, &b);
+    assert_string_equal(col(&b, 0, NPR_RUNS_COL_spec), spec);
+    assert_string_equal(col(&b, 0, NPR_RUNS_COL_params),
+                        col(&a, 0, NPR_RUNS_COL_params));
+    free_table(&a);
+    free_table(&b);
+}
+
+static void a_failing_cell_costs_only_its_own_row(void **unused)
+{
+    char out[512];
+    path_in(out, sizeof out, "fail");
+    assert_int_equal(CLI("run", "-b",
+                         "model=/nonexistent/mesh.obj,sphere:"
+                         "shade=gooch.vertex:frames=3:warmup=0:repeat=1:"
+                         "size=64x64",
+                         "--out", out),
+                     NPR_EXIT_CELLS);
+    table t;
+    read_table(out, &t);
+    assert_int_equal(t.count, 2);
+    assert_string_equal(col(&t, 0, NPR_RUNS_COL_status), "error");
+    assert_non_null(strstr(col(&t, 0, NPR_RUNS_COL_error),
+                           "/nonexistent/mesh.obj"));
+    assert_string_equal(col(&t, 0, NPR_RUNS_COL_fps), "");
+    assert_string_equal(col(&t, 1, NPR_RUNS_COL_status), "ok");
+    free_table(&t);
+}
+
+static void an_existing_run_is_never_overwritten(void **unused)
+{
+    char out[512], csv[600];
+    path_in(out, sizeof out, "keep");
+    snprintf(csv, sizeof csv, "%s/runs.csv", out);
+    mkdir(out, 0777);
+    FILE *f = fopen(csv, "w");
+    assert_non_null(f);
+    fputs("precious\n", f);
+    fclose(f);
+    assert_int_equal(CLI("run", "-b", "model=sphere:shade=gooch.vertex:"
+                         "frames=1:warmup=0:repeat=1:size=16x16",
+                         "--out", out),
+                     NPR_EXIT_OUTPUT);
+    char line[64] = "";
+    f = fopen(csv, "r");
+    assert_non_null(fgets(line, sizeof line, f));
+    fclose(f);
+    assert_string_equal(line, "precious\n");
+}
+
+static void an_output_directory_that_cannot_be_made_exits_3(void **unused)
+{
+    char file[512], out[600];
+    path_in(file, sizeof file, "plainfile");
+    FILE *f = fopen(file, "w");
+    assert_non_null(f);
+    fclose(f);
+    snprintf(out, sizeof out, "%s/sub", file);
+    assert_int_equal(CLI("run", "-b", "model=sphere:shade=gooch.vertex:"
+                         "frames=1:warmup=0:repeat=1:size=16x16",
+                         "--out", out),
+                     NPR_EXIT_OUTPUT);
+}
+
+static void bad_command_lines_exit_2_and_run_nothing(void **unused)
+{
+    char out[512];
+    path_in(out, sizeof out, "never");
+    assert_int_equal(CLI("frobnicate"), NPR_EXIT_USAGE);
+    assert_int_equal(CLI("run"), NPR_EXIT_USAGE);
+    assert_int_equal(CLI("run", "--bogus", "default"), NPR_EXIT_USAGE);
+    assert_int_equal(CLI("run", "-b"), NPR_EXIT_USAGE);
+    assert_int_equal(CLI("run", "-b", "model=sphere", "--out"),
+                     NPR_EXIT_USAGE);
+    assert_int_equal(CLI("run", "--backend", "vulkan", "-b", "model=sphere",
+                         "--out", out),
+                     NPR_EXIT_USAGE);
+    assert_int_equal(CLI("run", "-b", "model=sphere:nosuchkey=1", "--out",
+                         out),
+                     NPR_EXIT_USAGE);
+    assert_int_equal(CLI("run", "/nonexistent/suite.suite", "--out", out),
+                     NPR_EXIT_USAGE);
+    assert_int_equal(CLI("run", "no-such-suite-name", "--out", out),
+                     NPR_EXIT_USAGE);
+    assert_int_equal(CLI("list", "extra"), NPR_EXIT_USAGE);
+    struct stat st;
+    assert_int_not_equal(stat(out, &st), 0); /* nothing was created */
+}
+
+static void help_and_list_exit_0(void **unused)
+{
+    assert_int_equal(CLI("--help"), NPR_EXIT_OK);
+    assert_int_equal(CLI("run", "--help"), NPR_EXIT_OK);
+    assert_int_equal(CLI("list", "--help"), NPR_EXIT_OK);
+    assert_int_equal(CLI("list"), NPR_EXIT_OK);
+}
+
+static void the_default_suite_parses(void **unused)
+{
+    npr_cell_list cells = {0};
+    char err[1024];
+    assert_int_equal(npr_suite_load(NPR_SOURCE_DIR
+                                    "/harness/suites/default.suite",
+                                    NULL, &cells, err, sizeof err),
+                     0);
+    assert_true(cells.count >= 1);
+    npr_cell_list_free(&cells);
+}
+
+int main(void)
+{
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/nprbench-test-cli-XXXXXX");
+    if (!mkdtemp(tmpdir))
+        return 1;
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(run_writes_a_row_per_cell_that_parses_back),
+        cmocka_unit_test(a_rows_spec_reruns_as_the_same_cell),
+        cmocka_unit_test(a_failing_cell_costs_only_its_own_row),
+        cmocka_unit_test(an_existing_run_is_never_overwritten),
+        cmocka_unit_test(an_output_directory_that_cannot_be_made_exits_3),
+        cmocka_unit_test(bad_command_lines_exit_2_and_run_nothing),
+        cmocka_unit_test(help_and_list_exit_0),
+        cmocka_unit_test(the_default_suite_parses),
+    };
+    int failed = cmocka_run_group_tests(tests, NULL, NULL);
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    if (failed == 0 && system(cmd) != 0)
+        return 1;
+    return failed;
+}

@@ -1,0 +1,141 @@
+/*
+ * RFC 4180 CSV: what npr_csv_write_row writes, npr_csv_read_row reads back
+ * byte for byte (commas, quotes, CR, LF and empty fields included); the
+ * writer quotes exactly the fields that need it; CRLF files read like LF
+ * files; an unterminated quoted field is an error; end of file is 0.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "csv.h"
+
+/* A tmpfile() holding exactly text, rewound. */
+static FILE *file_with(const char *text)
+{
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    assert_int_equal(fwrite(text, 1, strlen(text), f), strlen(text));
+    rewind(f);
+    return f;
+}
+
+/* The whole content of f, from its start, into buf. */
+static void slurp(FILE *f, char *buf, size_t n)
+{
+    rewind(f);
+    size_t got = fread(buf, 1, n - 1, f);
+    buf[got] = '\0';
+    rewind(f);
+}
+
+/* Reads one row and asserts it is exactly the n fields of want. */
+static void assert_row(FILE *f, const char *const *want, int n)
+{
+    char **got = NULL;
+    assert_int_equal(npr_csv_read_row(f, &got), n);
+    assert_non_null(got);
+    for (int i = 0; i < n; i++)
+        assert_string_equal(got[i], want[i]);
+    npr_csv_free_row(got, n);
+}
+
+static void rows_with_commas_quotes_newlines_and_empties_round_trip(
+    void **state)
+{
+    const char *const row1[] = {"plain", "a,b", "say \"hi\"", "two\nlines",
+                                "", "cr\r\nlf", "\"", ",", ""};
+    const char *const row2[] = {"", "", ""};
+    const char *const row3[] = {"last"};
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    assert_int_equal(npr_csv_write_row(f, row1, 9), 0);
+    assert_int_equal(npr_csv_write_row(f, row2, 3), 0);
+    assert_int_equal(npr_csv_write_row(f, row3, 1), 0);
+    rewind(f);
+    assert_row(f, row1, 9);
+    assert_row(f, row2, 3);
+    assert_row(f, row3, 1);
+    char **fields = (char **)1;
+    assert_int_equal(npr_csv_read_row(f, &fields), 0);
+    assert_null(fields);
+    fclose(f);
+}
+
+static void writer_quotes_only_fields_that_need_it(void **state)
+{
+    const char *const row[] = {"x", "a,b", "q\"q", "", NULL, "n\nl"};
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    assert_int_equal(npr_csv_write_row(f, row, 6), 0);
+    char buf[256];
+    slurp(f, buf, sizeof buf);
+    /* a NULL field is written as empty */
+    assert_string_equal(buf, "x,\"a,b\",\"q\"\"q\",,,\"n\nl\"\n");
+    fclose(f);
+}
+
+static void crlf_line_ends_read_like_lf(void **state)
+{
+    FILE *f = file_with("id,name,fps\r\n1,\"gooch, vertex\",59.9\r\n"
+                        "2,,60\r\n");
+    const char *const header[] = {"id", "name", "fps"};
+    const char *const r1[] = {"1", "gooch, vertex", "59.9"};
+    const char *const r2[] = {"2", "", "60"};
+    assert_row(f, header, 3);
+    assert_row(f, r1, 3);
+    assert_row(f, r2, 3);
+    char **fields;
+    assert_int_equal(npr_csv_read_row(f, &fields), 0);
+    fclose(f);
+}
+
+static void last_row_without_newline_is_read_then_eof(void **state)
+{
+    FILE *f = file_with("a,b\nc,\"d\"");
+    const char *const r1[] = {"a", "b"};
+    const char *const r2[] = {"c", "d"};
+    assert_row(f, r1, 2);
+    assert_row(f, r2, 2);
+    char **fields;
+    assert_int_equal(npr_csv_read_row(f, &fields), 0);
+    assert_int_equal(npr_csv_read_row(f, &fields), 0);
+    fclose(f);
+}
+
+static void empty_file_is_eof(void **state)
+{
+    FILE *f = file_with("");
+    char **fields = (char **)1;
+    assert_int_equal(npr_csv_read_row(f, &fields), 0);
+    assert_null(fields);
+    fclose(f);
+}
+
+static void unterminated_quoted_field_is_an_error(void **state)
+{
+    FILE *f = file_with("ok,\"never closed\nstill, inside");
+    char **fields = (char **)1;
+    assert_int_equal(npr_csv_read_row(f, &fields), -1);
+    assert_null(fields);
+    fclose(f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(
+            rows_with_commas_quotes_newlines_and_empties_round_trip),
+        cmocka_unit_test(writer_quotes_only_fields_that_need_it),
+        cmocka_unit_test(crlf_line_ends_read_like_lf),
+        cmocka_unit_test(last_row_without_newline_is_read_then_eof),
+        cmocka_unit_test(empty_file_is_eof),
+        cmocka_unit_test(unterminated_quoted_field_is_an_error),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,827 @@
+/*
+ * Specs, sweeps and suites (harness/spec.h): a spec decodes into one cell
+ * with the given values over the defaults; sweeps make the product of their
+ * values in a fixed order; a variant key applies only to the cells whose
+ * variant declares it; a cell's spec text reproduces the cell; every bad
+ * input is an error whose message names the key or value and what is
+ * allowed, and leaves the cell list as it was. Suite files: comments,
+ * blank lines, ':'-line defaults (in order, over the caller's base),
+ * file:LINE in messages, and hostile files (missing, empty, a 1 MB line,
+ * NUL or non-UTF-8 bytes) that must fail cleanly.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "spec.h"
+
+/* ---- helpers ---------------------------------------------------------- */
+
+static char tmp_dir[64];
+static char tmp_files[32][128];
+static int ntmp_files;
+
+static int make_tmp_dir(void **state)
+{
+    snprintf(tmp_dir, sizeof tmp_dir, "/tmp/npr_test_spec.XXXXXX");
+    return mkdtemp(tmp_dir) ? 0 : -1;
+}
+
+static int remove_tmp_dir(void **state)
+{
+    for (int i = 0; i < ntmp_files; i++)
+        unlink(tmp_files[i]);
+    ntmp_files = 0;
+    return rmdir(tmp_dir);
+}
+
+/* Writes len bytes of text to a new file in the temp dir; returns its path
+ * (valid until the group ends). */
+static const char *write_suite(const char *name, const char *text,
+                               size_t len)
+{
+    assert_true(ntmp_files < 32);
+    char *path = tmp_files[ntmp_files++];
+    snprintf(path, sizeof tmp_files[0], "%s/%s", tmp_dir, name);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(text, 1, len, f), len);
+    assert_int_equal(fclose(f), 0);
+    return path;
+}
+
+static const char *write_suite_text(const char *name, const char *text)
+{
+    return write_suite(name, text, strlen(text));
+}
+
+static void assert_contains(const char *haystack, const char *needle)
+{
+    if (!strstr(haystack, needle))
+        fail_msg("message \"%s\" lacks \"%s\"", haystack, needle);
+}
+
+/* The cell's variant parameter by name. */
+static const npr_value *param(const npr_cell *c, npr_variant_kind kind,
+                              const char *name)
+{
+    assert_non_null(c->variant[kind]);
+    int i = npr_param_find(c->variant[kind]->params, name);
+    assert_true(i >= 0);
+    return &c->params[kind][i];
+}
+
+/* Expands spec into a fresh list and asserts it gives ncells cells. */
+static void expand_ok(const char *spec, const char *defaults,
+                      npr_cell_list *l, size_t ncells)
+{
+    char err[1024] = "";
+    memset(l, 0, sizeof *l);
+    if (npr_spec_expand(spec, defaults, "t", l, err, sizeof err) != 0)
+        fail_msg("spec \"%s\" failed: %s", spec, err);
+    assert_int_equal(l->count, ncells);
+}
+
+/* Asserts spec is an error whose message holds every string of the
+ * NULL-terminated list, and that a list already holding one cell is left
+ * with that cell, unchanged. */
+static void expand_fails(const char *spec, const char *defaults, ...)
+{
+    npr_cell_list l = {0};
+    char err[2048] = "", before[4096], after[4096];
+    assert_int_equal(npr_spec_expand("model=sphere:frames=7", NULL, "keep",
+                                     &l, err, sizeof err),
+                     0);
+    npr_cell_spec_text(&l.cells[0], before, sizeof before);
+
+    if (npr_spec_expand(spec, defaults, "t", &l, err, sizeof err) != -1)
+        fail_msg("spec \"%s\" was accepted", spec);
+    assert_contains(err, "t: ");
+    va_list ap;
+    va_start(ap, defaults);
+    for (const char *s; (s = va_arg(ap, const char *)) != NULL;)
+        assert_contains(err, s);
+    va_end(ap);
+
+    assert_int_equal(l.count, 1);
+    npr_cell_spec_text(&l.cells[0], after, sizeof after);
+    assert_string_equal(after, before);
+    assert_string_equal(l.cells[0].origin, "keep");
+    npr_cell_list_free(&l);
+}
+
+/* Loads path into a fresh list and asserts it gives ncells cells. */
+static void load_ok(const char *path, const char *base, npr_cell_list *l,
+                    size_t ncells)
+{
+    char err[1024] = "";
+    memset(l, 0, sizeof *l);
+    if (npr_suite_load(path, base, l, err, sizeof err) != 0)
+        fail_msg("suite %s failed: %s", path, err);
+    assert_int_equal(l->count, ncells);
+}
+
+/* Asserts loading path fails with a message holding every string of the
+ * NULL-terminated list, and appends nothing to a list holding one cell. */
+static void load_fails(const char *path, ...)
+{
+    npr_cell_list l = {0};
+    char err[2048] = "";
+    assert_int_equal(
+        npr_spec_expand("model=sphere", NULL, "keep", &l, err, sizeof err), 0);
+    if (npr_suite_load(path, NULL, &l, err, sizeof err) != -1)
+        fail_msg("suite %s was accepted", path);
+    va_list ap;
+    va_start(ap, path);
+    for (const char *s; (s = va_arg(ap, const char *)) != NULL;)
+        assert_contains(err, s);
+    va_end(ap);
+    assert_int_equal(l.count, 1);
+    assert_string_equal(l.cells[0].origin, "keep");
+    npr_cell_list_free(&l);
+}
+
+static const npr_variant *gooch(void)
+{
+    const npr_variant *v = npr_variant_find(NPR_KIND_SHADE, "gooch.vertex");
+    assert_non_null(v);
+    return v;
+}
+
+/* ---- specs ------------------------------------------------------------ */
+
+static void plain_spec_gives_one_cell_with_its_values_over_defaults(
+    void **state)
+{
+    npr_cell_list l;
+    expand_ok("model=sphere:size=512x512:frames=10:backend=osmesa:"
+              "shade=gooch.vertex:cool=#3045B5",
+              NULL, &l, 1);
+    const npr_cell *c = &l.cells[0];
+    assert_string_equal(c->origin, "t");
+
+    assert_string_equal(c->key[NPR_KEY_MODEL].text, "sphere");
+    assert_int_equal(c->key[NPR_KEY_SIZE].i, 512);
+    assert_int_equal(c->key[NPR_KEY_SIZE].j, 512);
+    assert_string_equal(c->key[NPR_KEY_SIZE].text, "512x512");
+    assert_int_equal(c->key[NPR_KEY_FRAMES].i, 10);
+    /* egl|egl-device|egl-surfaceless|osmesa */
+    assert_int_equal(c->key[NPR_KEY_BACKEND].i, 3);
+    assert_string_equal(c->key[NPR_KEY_BACKEND].text, "osmesa");
+
+    /* everything not given keeps its default */
+    assert_int_equal(c->key[NPR_KEY_WARMUP].i, 30);
+    assert_int_equal(c->key[NPR_KEY_REPEAT].i, 3);
+    assert_int_equal(c->key[NPR_KEY_SAMPLES].i, 0);
+    assert_int_equal(c->key[NPR_KEY_SEED].i, 1);
+    assert_string_equal(c->key[NPR_KEY_CAMERA].text, "orbit");
+    assert_int_equal(c->key[NPR_KEY_CAMERA].i, 0);
+    assert_true(c->key[NPR_KEY_SPEED].f == 1.0);
+    assert_string_equal(c->key[NPR_KEY_LIGHT].text, "camera");
+    assert_string_equal(c->key[NPR_KEY_SYNC].text, "finish");
+    assert_string_equal(c->key[NPR_KEY_OPT].text, "cache");
+    assert_string_equal(c->key[NPR_KEY_LINES].text, "none");
+    assert_null(c->variant[NPR_KIND_LINES]);
+
+    assert_ptr_equal(c->variant[NPR_KIND_SHADE], gooch());
+    const npr_value *cool = param(c, NPR_KIND_SHADE, "cool");
+    assert_string_equal(cool->text, "#3045b5"); /* canonical: lower case */
+    assert_true(cool->rgb[0] == 0x30 / 255.0f);
+    assert_true(cool->rgb[1] == 0x45 / 255.0f);
+    assert_true(cool->rgb[2] == 0xb5 / 255.0f);
+    const npr_value *warm = param(c, NPR_KIND_SHADE, "warm");
+    assert_string_equal(warm->text, "#f2c84b");
+    assert_true(warm->rgb[0] == 0xf2 / 255.0f);
+    assert_true(warm->rgb[1] == 0xc8 / 255.0f);
+    assert_true(warm->rgb[2] == 0x4b / 255.0f);
+    npr_cell_list_free(&l);
+}
+
+static void empty_spec_is_one_cell_of_defaults(void **state)
+{
+    npr_cell_list l;
+    expand_ok("", NULL, &l, 1);
+    const npr_cell *c = &l.cells[0];
+    assert_string_equal(c->key[NPR_KEY_MODEL].text, "bunny");
+    assert_int_equal(c->key[NPR_KEY_SIZE].i, 512);
+    assert_int_equal(c->key[NPR_KEY_SIZE].j, 512);
+    assert_int_equal(c->key[NPR_KEY_FRAMES].i, 300);
+    assert_int_equal(c->key[NPR_KEY_BACKEND].i, 0);
+    assert_string_equal(c->key[NPR_KEY_BACKEND].text, "egl");
+    assert_null(c->variant[NPR_KIND_SHADE]);
+    assert_null(c->variant[NPR_KIND_LINES]);
+    npr_cell_list_free(&l);
+}
+
+static void size_puts_width_in_i_and_height_in_j(void **state)
+{
+    npr_cell_list l;
+    expand_ok("size=640x480", NULL, &l, 1);
+    assert_int_equal(l.cells[0].key[NPR_KEY_SIZE].i, 640);
+    assert_int_equal(l.cells[0].key[NPR_KEY_SIZE].j, 480);
+    npr_cell_list_free(&l);
+}
+
+static void white_space_around_keys_and_values_is_trimmed(void **state)
+{
+    npr_cell_list l;
+    expand_ok("  frames = 10 , 20 : repeat= 2 ::", NULL, &l, 2);
+    assert_int_equal(l.cells[0].key[NPR_KEY_FRAMES].i, 10);
+    assert_int_equal(l.cells[1].key[NPR_KEY_FRAMES].i, 20);
+    assert_int_equal(l.cells[1].key[NPR_KEY_REPEAT].i, 2);
+    npr_cell_list_free(&l);
+}
+
+static void numbers_get_canonical_text(void **state)
+{
+    npr_cell_list l;
+    expand_ok("frames=+010:size=0640x0480:speed=0.50", NULL, &l, 1);
+    assert_int_equal(l.cells[0].key[NPR_KEY_FRAMES].i, 10);
+    assert_string_equal(l.cells[0].key[NPR_KEY_FRAMES].text, "10");
+    assert_string_equal(l.cells[0].key[NPR_KEY_SIZE].text, "640x480");
+    assert_string_equal(l.cells[0].key[NPR_KEY_SPEED].text, "0.5");
+    npr_cell_list_free(&l);
+}
+
+static void sweep_over_two_keys_makes_their_product(void **state)
+{
+    npr_cell_list l;
+    expand_ok("size=256x256,512x512:frames=10,20", NULL, &l, 4);
+    /* the first key varies slowest */
+    const long want[4][2] = {{256, 10}, {256, 20}, {512, 10}, {512, 20}};
+    for (int i = 0; i < 4; i++) {
+        assert_int_equal(l.cells[i].key[NPR_KEY_SIZE].i, want[i][0]);
+        assert_int_equal(l.cells[i].key[NPR_KEY_SIZE].j, want[i][0]);
+        assert_int_equal(l.cells[i].key[NPR_KEY_FRAMES].i, want[i][1]);
+        assert_string_equal(l.cells[i].origin, "t");
+    }
+    npr_cell_list_free(&l);
+}
+
+static void sweep_of_three_keys_makes_every_combination_once(void **state)
+{
+    npr_cell_list l;
+    expand_ok("frames=1,2,3:repeat=1,2:camera=orbit,static", NULL, &l, 12);
+    int seen[4][3][5] = {{{0}}};
+    for (size_t i = 0; i < l.count; i++)
+        seen[l.cells[i].key[NPR_KEY_FRAMES].i]
+            [l.cells[i].key[NPR_KEY_REPEAT].i]
+            [l.cells[i].key[NPR_KEY_CAMERA].i]++;
+    for (int f = 1; f <= 3; f++)
+        for (int r = 1; r <= 2; r++) {
+            assert_int_equal(seen[f][r][0], 1); /* orbit */
+            assert_int_equal(seen[f][r][3], 1); /* static */
+        }
+    /* the last key varies fastest */
+    assert_string_equal(l.cells[0].key[NPR_KEY_CAMERA].text, "orbit");
+    assert_string_equal(l.cells[1].key[NPR_KEY_CAMERA].text, "static");
+    assert_int_equal(l.cells[11].key[NPR_KEY_FRAMES].i, 3);
+    npr_cell_list_free(&l);
+}
+
+static void variant_key_applies_only_to_cells_whose_variant_declares_it(
+    void **state)
+{
+    npr_cell_list l;
+    expand_ok("shade=none,gooch.vertex:cool=#ffffff", NULL, &l, 2);
+    char buf[512];
+
+    const npr_cell *none = &l.cells[0];
+    assert_null(none->variant[NPR_KIND_SHADE]);
+    assert_string_equal(none->key[NPR_KEY_SHADE].text, "none");
+    npr_cell_params_text(none, buf, sizeof buf);
+    assert_string_equal(buf, "");
+
+    const npr_cell *g = &l.cells[1];
+    assert_ptr_equal(g->variant[NPR_KIND_SHADE], gooch());
+    assert_string_equal(g->key[NPR_KEY_SHADE].text, "gooch.vertex");
+    const npr_value *cool = param(g, NPR_KIND_SHADE, "cool");
+    assert_string_equal(cool->text, "#ffffff");
+    for (int k = 0; k < 3; k++)
+        assert_true(cool->rgb[k] == 1.0f);
+    npr_cell_params_text(g, buf, sizeof buf);
+    assert_string_equal(buf, "cool=#ffffff:warm=#f2c84b");
+    npr_cell_list_free(&l);
+}
+
+static void variant_key_sweep_multiplies_only_its_variants_cells(
+    void **state)
+{
+    npr_cell_list l;
+    expand_ok("shade=none,gooch.vertex:cool=#000000,#ffffff", NULL, &l, 3);
+    char buf[512];
+    assert_null(l.cells[0].variant[NPR_KIND_SHADE]);
+    npr_cell_params_text(&l.cells[1], buf, sizeof buf);
+    assert_string_equal(buf, "cool=#000000:warm=#f2c84b");
+    npr_cell_params_text(&l.cells[2], buf, sizeof buf);
+    assert_string_equal(buf, "cool=#ffffff:warm=#f2c84b");
+    npr_cell_list_free(&l);
+}
+
+static void cell_spec_text_expands_back_to_the_same_cell(void **state)
+{
+    npr_cell_list l, again;
+    expand_ok("model=sphere:shade=gooch.vertex:cool=#FFFFFF:size=640x480:"
+              "speed=0.50:seed=7:backend=osmesa:camera=tour",
+              NULL, &l, 1);
+    char spec[4096], spec2[4096], params[512], params2[512];
+    npr_cell_spec_text(&l.cells[0], spec, sizeof spec);
+    assert_string_equal(
+        spec, "model=sphere:shade=gooch.vertex:lines=none:backend=osmesa:"
+              "size=640x480:samples=0:frames=300:warmup=30:repeat=3:"
+              "camera=tour:speed=0.5:light=camera:seed=7:sync=finish:"
+              "opt=cache:cool=#ffffff:warm=#f2c84b");
+    npr_cell_params_text(&l.cells[0], params, sizeof params);
+    assert_string_equal(params, "cool=#ffffff:warm=#f2c84b");
+
+    expand_ok(spec, NULL, &again, 1);
+    npr_cell_spec_text(&again.cells[0], spec2, sizeof spec2);
+    assert_string_equal(spec2, spec);
+    npr_cell_params_text(&again.cells[0], params2, sizeof params2);
+    assert_string_equal(params2, params);
+    const npr_cell *a = &l.cells[0], *b = &again.cells[0];
+    assert_ptr_equal(b->variant[NPR_KIND_SHADE], a->variant[NPR_KIND_SHADE]);
+    assert_int_equal(b->key[NPR_KEY_SIZE].i, 640);
+    assert_int_equal(b->key[NPR_KEY_SIZE].j, 480);
+    assert_int_equal(b->key[NPR_KEY_CAMERA].i, a->key[NPR_KEY_CAMERA].i);
+    assert_true(b->key[NPR_KEY_SPEED].f == 0.5);
+    assert_memory_equal(param(b, NPR_KIND_SHADE, "cool")->rgb,
+                        param(a, NPR_KIND_SHADE, "cool")->rgb,
+                        sizeof(float[3]));
+    npr_cell_list_free(&l);
+    npr_cell_list_free(&again);
+}
+
+static void cell_spec_text_of_a_plain_cell_has_no_params(void **state)
+{
+    npr_cell_list l;
+    expand_ok("", NULL, &l, 1);
+    char spec[4096];
+    npr_cell_spec_text(&l.cells[0], spec, sizeof spec);
+    assert_string_equal(
+        spec, "model=bunny:shade=none:lines=none:backend=egl:size=512x512:"
+              "samples=0:frames=300:warmup=30:repeat=3:camera=orbit:"
+              "speed=1:light=camera:seed=1:sync=finish:opt=cache");
+    npr_cell_list_free(&l);
+}
+
+static void defaults_lie_under_the_spec(void **state)
+{
+    npr_cell_list l;
+    expand_ok("frames=10", "frames=20:repeat=5", &l, 1);
+    assert_int_equal(l.cells[0].key[NPR_KEY_FRAMES].i, 10);
+    assert_int_equal(l.cells[0].key[NPR_KEY_REPEAT].i, 5);
+    npr_cell_list_free(&l);
+    expand_ok("frames=10", "", &l, 1);
+    assert_int_equal(l.cells[0].key[NPR_KEY_REPEAT].i, 3);
+    npr_cell_list_free(&l);
+}
+
+static void expansion_appends_to_a_list(void **state)
+{
+    npr_cell_list l;
+    char err[256];
+    expand_ok("frames=1", NULL, &l, 1);
+    assert_int_equal(
+        npr_spec_expand("frames=2,3", NULL, "u", &l, err, sizeof err), 0);
+    assert_int_equal(l.count, 3);
+    assert_int_equal(l.cells[0].key[NPR_KEY_FRAMES].i, 1);
+    assert_string_equal(l.cells[0].origin, "t");
+    assert_int_equal(l.cells[2].key[NPR_KEY_FRAMES].i, 3);
+    assert_string_equal(l.cells[2].origin, "u");
+    npr_cell_list_free(&l);
+    assert_null(l.cells);
+    assert_int_equal(l.count, 0);
+}
+
+/* ---- bad specs -------------------------------------------------------- */
+
+static void unknown_key_is_an_error_naming_it(void **state)
+{
+    expand_fails("colour=red", NULL, "unknown key 'colour'",
+                 "not a harness key", "the line names none", NULL);
+    expand_fails("cool=#ffffff", NULL, "unknown key 'cool'",
+                 "the line names none", NULL);
+}
+
+static void unknown_variant_error_lists_allowed_variants(void **state)
+{
+    expand_fails("shade=nope", NULL, "shade=nope", "no such shade variant",
+                 "allowed: none, gooch.vertex", NULL);
+    expand_fails("shade=none,nope", NULL, "shade=nope", NULL);
+    expand_fails("lines=nope", NULL, "lines=nope", "no such lines variant",
+                 "allowed: none", NULL);
+}
+
+static void out_of_range_integers_are_errors_naming_the_range(void **state)
+{
+    expand_fails("frames=0", NULL, "frames=0",
+                 "frames must be an integer in 1..10000000", NULL);
+    expand_fails("frames=-1", NULL, "frames=-1", "an integer in 1..10000000",
+                 NULL);
+    expand_fails("repeat=100000", NULL, "repeat=100000",
+                 "repeat must be an integer in 1..1000", NULL);
+    expand_fails("samples=65", NULL, "samples=65", "0..64", NULL);
+    expand_fails("seed=4294967296", NULL, "seed=4294967296", NULL);
+    expand_fails("frames=10,0", NULL, "frames=0", NULL);
+}
+
+static void non_numbers_are_errors_naming_the_type(void **state)
+{
+    expand_fails("frames=ten", NULL, "frames=ten", "an integer", NULL);
+    expand_fails("frames=1.5", NULL, "frames=1.5", "an integer", NULL);
+    expand_fails("frames=99999999999999999999", NULL, "an integer", NULL);
+    expand_fails("speed=fast", NULL, "speed=fast", "a number in -360..360",
+                 NULL);
+    expand_fails("speed=nan", NULL, "speed=nan", NULL);
+    expand_fails("speed=1000", NULL, "speed=1000", "-360..360", NULL);
+}
+
+static void bad_sizes_are_errors_naming_the_bounds(void **state)
+{
+    const char *allowed = "size must be WxH with each side in 1..16384";
+    expand_fails("size=0x0", NULL, "size=0x0", allowed, NULL);
+    expand_fails("size=100000x100000", NULL, "size=100000x100000", allowed,
+                 NULL);
+    expand_fails("size=abc", NULL, "size=abc", allowed, NULL);
+    expand_fails("size=512", NULL, "size=512", allowed, NULL);
+    expand_fails("size=512x", NULL, "size=512x", allowed, NULL);
+    expand_fails("size=x512", NULL, "size=x512", allowed, NULL);
+    expand_fails("size=512x512x2", NULL, allowed, NULL);
+}
+
+static void bad_enum_value_lists_the_choices(void **state)
+{
+    expand_fails("backend=vulkan", NULL, "backend=vulkan",
+                 "one of egl|egl-device|egl-surfaceless|osmesa", NULL);
+    expand_fails("camera=spin", NULL, "camera=spin",
+                 "one of orbit|dolly|elevate|static|tour", NULL);
+    expand_fails("backend=EGL", NULL, "backend=EGL", NULL);
+}
+
+static void empty_values_are_errors_naming_the_key(void **state)
+{
+    expand_fails("frames=10,", NULL, "frames= has an empty value in its sweep",
+                 NULL);
+    expand_fails("frames=,10", NULL, "frames=", "in its sweep", NULL);
+    expand_fails("frames=10,,20", NULL, "in its sweep", NULL);
+    expand_fails("frames=", NULL, "frames= has an empty value", NULL);
+    expand_fails("model=sphere:frames= ", NULL, "frames= has an empty value",
+                 NULL);
+}
+
+static void pair_without_equals_is_an_error(void **state)
+{
+    expand_fails("model=sphere:frames", NULL, "'frames' is not key=value",
+                 NULL);
+    expand_fails("=5", NULL, "'=5' has no key", NULL);
+}
+
+static void key_given_twice_in_one_spec_is_an_error(void **state)
+{
+    expand_fails("frames=10:model=sphere:frames=20", NULL,
+                 "key 'frames' is given twice", NULL);
+    /* also when the defaults set it too */
+    expand_fails("frames=10:frames=20", "frames=5",
+                 "key 'frames' is given twice", NULL);
+}
+
+static void non_variant_key_error_lists_the_variants_parameters(
+    void **state)
+{
+    expand_fails("shade=gooch.vertex:levels=4", NULL, "unknown key 'levels'",
+                 "gooch.vertex takes cool, warm", NULL);
+}
+
+static void bad_colour_is_an_error_naming_the_variant(void **state)
+{
+    expand_fails("shade=gooch.vertex:cool=#12345", NULL, "cool=#12345",
+                 "cool must be #rrggbb", "gooch.vertex", NULL);
+    expand_fails("shade=gooch.vertex:cool=#12345g", NULL, "cool=#12345g",
+                 "#rrggbb", NULL);
+    expand_fails("shade=gooch.vertex:warm=3045b5", NULL, "warm=3045b5",
+                 "#rrggbb", NULL);
+    expand_fails("shade=gooch.vertex:cool=#1234567", NULL, "#rrggbb", NULL);
+}
+
+static void value_longer_than_the_text_limit_is_an_error(void **state)
+{
+    char spec[NPR_VALUE_TEXT_MAX + 64];
+    int n = snprintf(spec, sizeof spec, "model=");
+    memset(spec + n, 'a', NPR_VALUE_TEXT_MAX);
+    spec[n + NPR_VALUE_TEXT_MAX] = '\0';
+    expand_fails(spec, NULL, "model", "longer than 255 characters", NULL);
+
+    n = snprintf(spec, sizeof spec, "shade=gooch.vertex:cool=#");
+    memset(spec + n, 'f', NPR_VALUE_TEXT_MAX);
+    spec[n + NPR_VALUE_TEXT_MAX] = '\0';
+    expand_fails(spec, NULL, "cool", "longer than 255 characters", NULL);
+}
+
+static void longest_allowed_value_is_accepted(void **state)
+{
+    char spec[NPR_VALUE_TEXT_MAX + 64];
+    int n = snprintf(spec, sizeof spec, "model=");
+    memset(spec + n, 'a', NPR_VALUE_TEXT_MAX - 1);
+    spec[n + NPR_VALUE_TEXT_MAX - 1] = '\0';
+    npr_cell_list l;
+    expand_ok(spec, NULL, &l, 1);
+    assert_int_equal(strlen(l.cells[0].key[NPR_KEY_MODEL].text),
+                     NPR_VALUE_TEXT_MAX - 1);
+    npr_cell_list_free(&l);
+}
+
+static void error_in_a_later_cell_leaves_the_list_unchanged(void **state)
+{
+    /* the none cell expands before the gooch cell's bad colour is seen */
+    expand_fails("shade=none,gooch.vertex:cool=#12", NULL, "cool=#12", NULL);
+    /* and the harness keys are checked before any cell */
+    expand_fails("frames=1,2,3:repeat=1,0", NULL, "repeat=0", NULL);
+}
+
+static void too_many_cells_is_an_error(void **state)
+{
+    /* 200 x 200 = 40000 > NPR_MAX_CELLS */
+    char spec[4096];
+    size_t n = 0;
+    n += (size_t)snprintf(spec + n, sizeof spec - n, "frames=");
+    for (int i = 1; i <= 200; i++)
+        n += (size_t)snprintf(spec + n, sizeof spec - n, "%s%d",
+                              i > 1 ? "," : "", i);
+    n += (size_t)snprintf(spec + n, sizeof spec - n, ":warmup=");
+    for (int i = 1; i <= 200; i++)
+        n += (size_t)snprintf(spec + n, sizeof spec - n, "%s%d",
+                              i > 1 ? "," : "", i);
+    assert_true(n < sizeof spec);
+    expand_fails(spec, NULL, "more than 20000 cells", NULL);
+}
+
+/* ---- suites ----------------------------------------------------------- */
+
+static void suite_comments_are_cut_but_a_colour_hash_is_not(void **state)
+{
+    const char *path = write_suite_text(
+        "comments.suite", "# a comment line\n"
+                          "   # an indented comment\n"
+                          "shade=gooch.vertex:cool=#ffffff # trailing\n"
+                          "shade=gooch.vertex:cool=#3045b5\t# after a tab\n"
+                          "shade=gooch.vertex:warm=#000000\n");
+    npr_cell_list l;
+    load_ok(path, NULL, &l, 3);
+    char origin[300];
+    assert_string_equal(param(&l.cells[0], NPR_KIND_SHADE, "cool")->text,
+                        "#ffffff");
+    snprintf(origin, sizeof origin, "%s:3", path);
+    assert_string_equal(l.cells[0].origin, origin);
+    assert_string_equal(param(&l.cells[1], NPR_KIND_SHADE, "cool")->text,
+                        "#3045b5");
+    assert_string_equal(param(&l.cells[2], NPR_KIND_SHADE, "warm")->text,
+                        "#000000");
+    snprintf(origin, sizeof origin, "%s:5", path);
+    assert_string_equal(l.cells[2].origin, origin);
+    npr_cell_list_free(&l);
+}
+
+static void suite_blank_lines_are_skipped(void **state)
+{
+    const char *path = write_suite_text(
+        "blank.suite", "\n   \n\t\r\nmodel=sphere\r\n\n\nframes=5,6\n\n");
+    npr_cell_list l;
+    load_ok(path, NULL, &l, 3);
+    char origin[300];
+    snprintf(origin, sizeof origin, "%s:4", path);
+    assert_string_equal(l.cells[0].origin, origin);
+    assert_string_equal(l.cells[0].key[NPR_KEY_MODEL].text, "sphere");
+    snprintf(origin, sizeof origin, "%s:7", path);
+    assert_string_equal(l.cells[1].origin, origin);
+    assert_string_equal(l.cells[2].origin, origin);
+    assert_int_equal(l.cells[2].key[NPR_KEY_FRAMES].i, 6);
+    npr_cell_list_free(&l);
+}
+
+static void suite_defaults_apply_to_later_lines_and_accumulate(void **state)
+{
+    const char *path = write_suite_text(
+        "defaults.suite", "frames=11\n"              /* 1: before any ':' */
+                          ":frames=22:repeat=5\n"    /* 2 */
+                          "model=sphere\n"           /* 3 */
+                          " :frames=33:warmup=7\n"   /* 4: override, add */
+                          "model=sphere\n"           /* 5 */
+                          "frames=44:repeat=2\n");   /* 6: own values win */
+    npr_cell_list l;
+    load_ok(path, NULL, &l, 4);
+    const long want[4][3] = {
+        /* frames, repeat, warmup */
+        {11, 3, 30},
+        {22, 5, 30},
+        {33, 5, 7},
+        {44, 2, 7},
+    };
+    for (int i = 0; i < 4; i++) {
+        assert_int_equal(l.cells[i].key[NPR_KEY_FRAMES].i, want[i][0]);
+        assert_int_equal(l.cells[i].key[NPR_KEY_REPEAT].i, want[i][1]);
+        assert_int_equal(l.cells[i].key[NPR_KEY_WARMUP].i, want[i][2]);
+    }
+    assert_string_equal(l.cells[0].key[NPR_KEY_MODEL].text, "bunny");
+    npr_cell_list_free(&l);
+}
+
+static void suite_defaults_may_set_variant_keys(void **state)
+{
+    const char *path = write_suite_text(
+        "variant_defaults.suite", ":shade=gooch.vertex:cool=#ffffff\n"
+                                  "model=sphere\n"
+                                  "cool=#000000\n");
+    npr_cell_list l;
+    load_ok(path, NULL, &l, 2);
+    assert_string_equal(param(&l.cells[0], NPR_KIND_SHADE, "cool")->text,
+                        "#ffffff");
+    assert_string_equal(param(&l.cells[1], NPR_KIND_SHADE, "cool")->text,
+                        "#000000");
+    npr_cell_list_free(&l);
+}
+
+static void suite_variant_default_skips_lines_whose_variants_lack_it(
+    void **state)
+{
+    const char *path = write_suite_text(
+        "skip_default.suite", ":cool=#ffffff\n"
+                              "model=sphere:shade=none\n"
+                              "model=sphere:shade=gooch.vertex\n");
+    npr_cell_list l;
+    load_ok(path, NULL, &l, 2);
+    assert_null(l.cells[0].variant[NPR_KIND_SHADE]);
+    assert_string_equal(param(&l.cells[1], NPR_KIND_SHADE, "cool")->text,
+                        "#ffffff");
+    npr_cell_list_free(&l);
+}
+
+static void suite_default_key_no_variant_declares_is_an_error(void **state)
+{
+    const char *path = write_suite_text("typo_default.suite",
+                                        ":frmaes=10\nmodel=sphere\n");
+    char where[300];
+    snprintf(where, sizeof where, "%s:1: unknown key 'frmaes'", path);
+    load_fails(path, where, NULL);
+}
+
+static void suite_base_applies_and_a_lines_backend_wins(void **state)
+{
+    const char *path = write_suite_text(
+        "base.suite", "model=sphere\n"
+                      "model=sphere:backend=egl-device\n"
+                      ":backend=egl-surfaceless\n"
+                      "model=sphere\n");
+    npr_cell_list l;
+    load_ok(path, "backend=osmesa", &l, 3);
+    assert_string_equal(l.cells[0].key[NPR_KEY_BACKEND].text, "osmesa");
+    assert_int_equal(l.cells[0].key[NPR_KEY_BACKEND].i, 3);
+    assert_string_equal(l.cells[1].key[NPR_KEY_BACKEND].text, "egl-device");
+    assert_int_equal(l.cells[1].key[NPR_KEY_BACKEND].i, 1);
+    /* the suite's own defaults lie over the base */
+    assert_string_equal(l.cells[2].key[NPR_KEY_BACKEND].text,
+                        "egl-surfaceless");
+    npr_cell_list_free(&l);
+}
+
+static void suite_bad_line_error_names_file_and_line(void **state)
+{
+    const char *path = write_suite_text("bad.suite", "model=sphere\n"
+                                                     "\n"
+                                                     "# comment\n"
+                                                     "frames=0\n");
+    char where[300];
+    snprintf(where, sizeof where, "%s:4: frames=0", path);
+    load_fails(path, where, "an integer in 1..10000000", NULL);
+}
+
+static void suite_bad_default_line_error_names_its_line(void **state)
+{
+    const char *path = write_suite_text("bad_default.suite", "model=sphere\n"
+                                                             ":frames=0\n"
+                                                             "model=sphere\n");
+    char where[300];
+    snprintf(where, sizeof where, "%s:2: frames=0", path);
+    load_fails(path, where, NULL);
+
+    path = write_suite_text("twice_default.suite",
+                            ":frames=1:frames=2\nmodel=sphere\n");
+    snprintf(where, sizeof where, "%s:1: key 'frames' is given twice", path);
+    load_fails(path, where, NULL);
+}
+
+static void missing_suite_is_an_error_naming_the_path(void **state)
+{
+    char path[256];
+    snprintf(path, sizeof path, "%s/no-such.suite", tmp_dir);
+    load_fails(path, path, "No such file", NULL);
+}
+
+static void suite_of_only_comments_holds_no_spec(void **state)
+{
+    const char *path = write_suite_text(
+        "empty.suite", "# nothing here\n\n   # nor here\n:frames=10\n");
+    load_fails(path, path, "holds no spec", NULL);
+    path = write_suite("zero.suite", "", 0);
+    load_fails(path, "holds no spec", NULL);
+}
+
+static void suite_line_of_a_megabyte_is_an_error(void **state)
+{
+    size_t n = (size_t)1 << 20;
+    char *text = malloc(n + 8);
+    assert_non_null(text);
+    memcpy(text, "model=", 6);
+    memset(text + 6, 'a', n);
+    memcpy(text + 6 + n, "\n", 2);
+    const char *path = write_suite("long.suite", text, n + 7);
+    free(text);
+    char where[300];
+    snprintf(where, sizeof where, "%s:1", path);
+    load_fails(path, where, "longer than", NULL);
+}
+
+static void suite_with_a_nul_byte_is_an_error(void **state)
+{
+    static const char text[] = "model=sphere\nmodel=sph\0ere\n";
+    const char *path = write_suite("nul.suite", text, sizeof text - 1);
+    char where[300];
+    snprintf(where, sizeof where, "%s:2", path);
+    load_fails(path, where, "NUL byte", NULL);
+}
+
+static void suite_with_non_utf8_bytes_is_an_error(void **state)
+{
+    const char *path =
+        write_suite_text("latin1.suite", "model=sphere\n\xff\xfe=1\n");
+    char where[300];
+    snprintf(where, sizeof where, "%s:2", path);
+    load_fails(path, where, "unknown key", NULL);
+
+    path = write_suite_text("badenum.suite", "backend=egl\xc3\x28\n");
+    load_fails(path, "one of egl|egl-device|egl-surfaceless|osmesa", NULL);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(
+            plain_spec_gives_one_cell_with_its_values_over_defaults),
+        cmocka_unit_test(empty_spec_is_one_cell_of_defaults),
+        cmocka_unit_test(size_puts_width_in_i_and_height_in_j),
+        cmocka_unit_test(white_space_around_keys_and_values_is_trimmed),
+        cmocka_unit_test(numbers_get_canonical_text),
+        cmocka_unit_test(sweep_over_two_keys_makes_their_product),
+        cmocka_unit_test(sweep_of_three_keys_makes_every_combination_once),
+        cmocka_unit_test(
+            variant_key_applies_only_to_cells_whose_variant_declares_it),
+        cmocka_unit_test(
+            variant_key_sweep_multiplies_only_its_variants_cells),
+        cmocka_unit_test(cell_spec_text_expands_back_to_the_same_cell),
+        cmocka_unit_test(cell_spec_text_of_a_plain_cell_has_no_params),
+        cmocka_unit_test(defaults_lie_under_the_spec),
+        cmocka_unit_test(expansion_appends_to_a_list),
+
+        cmocka_unit_test(unknown_key_is_an_error_naming_it),
+        cmocka_unit_test(unknown_variant_error_lists_allowed_variants),
+        cmocka_unit_test(out_of_range_integers_are_errors_naming_the_range),
+        cmocka_unit_test(non_numbers_are_errors_naming_the_type),
+        cmocka_unit_test(bad_sizes_are_errors_naming_the_bounds),
+        cmocka_unit_test(bad_enum_value_lists_the_choices),
+        cmocka_unit_test(empty_values_are_errors_naming_the_key),
+        cmocka_unit_test(pair_without_equals_is_an_error),
+        cmocka_unit_test(key_given_twice_in_one_spec_is_an_error),
+        cmocka_unit_test(
+            non_variant_key_error_lists_the_variants_parameters),
+        cmocka_unit_test(bad_colour_is_an_error_naming_the_variant),
+        cmocka_unit_test(value_longer_than_the_text_limit_is_an_error),
+        cmocka_unit_test(longest_allowed_value_is_accepted),
+        cmocka_unit_test(error_in_a_later_cell_leaves_the_list_unchanged),
+        cmocka_unit_test(too_many_cells_is_an_error),
+
+        cmocka_unit_test(suite_comments_are_cut_but_a_colour_hash_is_not),
+        cmocka_unit_test(suite_blank_lines_are_skipped),
+        cmocka_unit_test(
+            suite_defaults_apply_to_later_lines_and_accumulate),
+        cmocka_unit_test(suite_defaults_may_set_variant_keys),
+        cmocka_unit_test(suite_base_applies_and_a_lines_backend_wins),
+        cmocka_unit_test(suite_bad_line_error_names_file_and_line),
+        cmocka_unit_test(suite_bad_default_line_error_names_its_line),
+        cmocka_unit_test(missing_suite_is_an_error_naming_the_path),
+        cmocka_unit_test(suite_of_only_comments_holds_no_spec),
+        cmocka_unit_test(
+            suite_variant_default_skips_lines_whose_variants_lack_it),
+        cmocka_unit_test(suite_default_key_no_variant_declares_is_an_error),
+        cmocka_unit_test(suite_line_of_a_megabyte_is_an_error),
+        cmocka_unit_test(suite_with_a_nul_byte_is_an_error),
+        cmocka_unit_test(suite_with_non_utf8_bytes_is_an_error),
+    };
+    return cmocka_run_group_tests(tests, make_tmp_dir, remove_tmp_dir);
+}
