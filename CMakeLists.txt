@@ -74,6 +74,4 @@ target_link_libraries(nprbench PRIVATE npr)
 target_compile_options(nprbench PRIVATE ${NPR_WARNINGS})
 
 enable_testing()
-if(EXISTS ${CMAKE_SOURCE_DIR}/tests/test_spec.c)
-  add_subdirectory(tests)
-endif()
+add_subdirectory(tests)

@@ -57,8 +57,8 @@ int npr_mesh_topology(npr_mesh *m);
 int npr_mesh_optimise(npr_mesh *m);
 
 /* A UV sphere of radius 1 with `rings` latitude bands and `segments`
- * longitude segments, closed (poles shared) and outward-oriented. Exact
- * normals (the positions). Returns 0 or -1. */
+ * longitude segments, closed (poles shared) and outward-oriented. Normals
+ * are left to npr_mesh_vertex_normals, as for any mesh. Returns 0 or -1. */
 int npr_mesh_sphere(npr_mesh *m, int rings, int segments);
 
 #endif

@@ -241,26 +241,35 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
     return x;
 }
 
-void npr_cell_light(const npr_cell *c, int frame, float light[3])
+/* The light for view v, as a unit vector towards the light in object
+ * space. Above, to the left of and in front of the viewer (light=camera)
+ * or of the world's +z axis (world, object): lit from the upper left, as
+ * illustrations conventionally are. */
+static void light_for_view(const npr_cell *c, const npr_view *v,
+                           float light[3])
 {
-    /* Above, to the left of and in front of the viewer (camera) or of the
-     * world's +z axis (world, object): lit from the upper left, as
-     * illustrations conventionally are. */
     vec3 l0 = {-0.3f, 0.5f, 1.0f};
     glm_vec3_normalize(l0);
     if (c->key[NPR_KEY_LIGHT].i != 0) { /* world, object: the same here */
         glm_vec3_copy(l0, light);
         return;
     }
-    npr_view v;
-    npr_camera_eval((npr_camera_path)c->key[NPR_KEY_CAMERA].i,
-                    c->key[NPR_KEY_SPEED].f, frame, 1.0, &v);
     /* View to object space: the transpose of the view's rotation. */
+    mat4 view;
     mat3 rot, inv;
-    glm_mat4_pick3(v.view, rot);
+    glm_mat4_copy((vec4 *)v->view, view); /* cglm takes no const */
+    glm_mat4_pick3(view, rot);
     glm_mat3_transpose_to(rot, inv);
     glm_mat3_mulv(inv, l0, light);
     glm_vec3_normalize(light);
+}
+
+void npr_cell_light(const npr_cell *c, int frame, float light[3])
+{
+    npr_view v;
+    npr_camera_eval((npr_camera_path)c->key[NPR_KEY_CAMERA].i,
+                    c->key[NPR_KEY_SPEED].f, frame, 1.0, &v);
+    light_for_view(c, &v, light);
 }
 
 void npr_cell_frame(npr_cell_ctx *x, int frame)
@@ -276,7 +285,7 @@ void npr_cell_frame(npr_cell_ctx *x, int frame)
     glm_mat4_copy(v.proj, f.proj);
     glm_mat4_mul(v.proj, v.view, f.mvp);
     glm_vec3_copy(v.eye, f.eye);
-    npr_cell_light(c, frame, f.light);
+    light_for_view(c, &v, f.light);
 
     npr_target_bind(&x->target);
     gl.ClearColor(1.0f, 1.0f, 1.0f, 1.0f);
@@ -324,12 +333,6 @@ void npr_cell_close(npr_cell_ctx *x)
     npr_gpu_mesh_destroy(&x->gpu);
     npr_target_destroy(&x->target);
     free(x);
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double p = *(const double *)a, q = *(const double *)b;
-    return (p > q) - (p < q);
 }
 
 void npr_cell_time(npr_runner *r, const npr_cell *c, npr_cell_result *res)
@@ -383,8 +386,7 @@ void npr_cell_time(npr_runner *r, const npr_cell *c, npr_cell_result *res)
         return;
     }
     memcpy(sorted, res->rep_fps, (size_t)repeat * sizeof *sorted);
-    qsort(sorted, (size_t)repeat, sizeof *sorted, cmp_double);
-    res->fps = npr_percentile_sorted(sorted, (size_t)repeat, 50.0);
+    res->fps = npr_median(sorted, (size_t)repeat);
     free(sorted);
     res->ok = 1;
 }

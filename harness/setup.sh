@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Installs the Debian packages nprbench needs (only those missing), then
+# configures and builds it into build/. Safe to run again: it skips what is
+# done. Run as root or as a user with sudo.
+#
+#   harness/setup.sh                 Release build in build/
+#   BUILD_DIR=b BUILD_TYPE=Debug harness/setup.sh
+set -euo pipefail
+
+cd "$(dirname "$0")/.."
+build_dir=${BUILD_DIR:-build}
+build_type=${BUILD_TYPE:-Release}
+
+# Everything the build, the tests and the default suite use. The Mesa
+# packages give EGL surfaceless and OSMesa on llvmpipe, so no GPU is needed;
+# glmark2-data provides the bunny, horse and cat models.
+packages=(
+    gcc g++ make cmake pkg-config
+    libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev
+    libopenimageio-dev libassimp-dev libcglm-dev libmeshoptimizer-dev
+    libcmocka-dev glmark2-data
+)
+
+missing=()
+for p in "${packages[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null |
+            grep -q 'install ok installed'; then
+        missing+=("$p")
+    fi
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+    if [ "$(id -u)" -eq 0 ]; then
+        sudo=()
+    elif command -v sudo >/dev/null 2>&1; then
+        sudo=(sudo)
+    else
+        echo "setup: these Debian packages are missing and installing them" \
+             "needs root or sudo: ${missing[*]}" >&2
+        exit 1
+    fi
+    echo "setup: installing ${missing[*]}" >&2
+    "${sudo[@]}" apt-get update -qq
+    "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive \
+        apt-get install -y -qq "${missing[@]}"
+fi
+
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" >/dev/null
+cmake --build "$build_dir" -j"$(nproc)"
