@@ -19,23 +19,24 @@ void npr_gooch_color(const float cool[3], const float warm[3], double n_dot_l,
 }
 
 /* The light is given in object space and normals are unit already, so the
- * vertex stage needs neither a normal matrix nor a normalize: on llvmpipe,
- * where the vertex front end is the bottleneck, that is measurable. */
+ * vertex stage needs neither a normal matrix nor a normalize. The vertex
+ * passes the tone t, not the colour: mix() is linear in t, so interpolating
+ * t and mixing per fragment gives exactly the Gouraud-interpolated colour,
+ * with one interpolant instead of three for llvmpipe's triangle setup. */
 const char npr_gooch_vertex_vs[] =
     "in vec3 a_position;\n"
     "in vec3 a_normal;\n"
     "uniform mat4 u_mvp;\n"
     "uniform vec3 u_light;\n"
-    "uniform vec3 u_cool;\n"
-    "uniform vec3 u_warm;\n"
-    "out vec3 v_color;\n"
+    "out float v_tone;\n"
     "void main() {\n"
-    "    float t = 0.5 * (1.0 + clamp(dot(a_normal, u_light), -1.0, 1.0));\n"
-    "    v_color = mix(u_cool, u_warm, t);\n"
+    "    v_tone = 0.5 * (1.0 + clamp(dot(a_normal, u_light), -1.0, 1.0));\n"
     "    gl_Position = u_mvp * vec4(a_position, 1.0);\n"
     "}\n";
 
 const char npr_gooch_vertex_fs[] =
-    "in vec3 v_color;\n"
+    "in float v_tone;\n"
+    "uniform vec3 u_cool;\n"
+    "uniform vec3 u_warm;\n"
     "out vec4 frag_color;\n"
-    "void main() { frag_color = vec4(v_color, 1.0); }\n";
+    "void main() { frag_color = vec4(mix(u_cool, u_warm, v_tone), 1.0); }\n";

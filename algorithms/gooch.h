@@ -19,7 +19,8 @@ void npr_gooch_color(const float cool[3], const float warm[3], double n_dot_l,
 
 /* GLSL (without #version) for per-vertex cool-to-warm: attributes
  * a_position, a_normal (unit, object space); uniforms u_mvp, u_light (unit,
- * object space), u_cool, u_warm. Mirrors npr_gooch_color. */
+ * object space) in the vertex stage, u_cool, u_warm in the fragment stage.
+ * Mirrors npr_gooch_color. */
 extern const char npr_gooch_vertex_vs[];
 extern const char npr_gooch_vertex_fs[];
 

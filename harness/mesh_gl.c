@@ -5,9 +5,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-int npr_gpu_mesh_create(npr_gpu_mesh *g, const npr_mesh *m)
+int npr_gpu_mesh_create(npr_gpu_mesh *g, const npr_mesh *m, int parts)
 {
-    assert(m->normals);
+    assert(m->normals && parts >= 1);
     memset(g, 0, sizeof *g);
     size_t nv = m->vertex_count, ni = (size_t)m->face_count * 3;
     int small = nv <= 65536;
@@ -49,6 +49,7 @@ int npr_gpu_mesh_create(npr_gpu_mesh *g, const npr_mesh *m)
     free(v);
     free(idx);
     g->index_count = (GLsizei)ni;
+    g->parts = parts;
     g->index_type = small ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT;
     g->bytes = vbytes + ibytes;
     return 0;
@@ -57,7 +58,18 @@ int npr_gpu_mesh_create(npr_gpu_mesh *g, const npr_mesh *m)
 void npr_gpu_mesh_draw(const npr_gpu_mesh *g)
 {
     gl.BindVertexArray(g->vao);
-    gl.DrawElements(GL_TRIANGLES, g->index_count, g->index_type, (void *)0);
+    GLsizei triangles = g->index_count / 3;
+    GLsizei per = (triangles + g->parts - 1) / g->parts * 3;
+    size_t index_size = g->index_type == GL_UNSIGNED_SHORT ? 2 : 4;
+    for (GLsizei first = 0; first < g->index_count; first += per) {
+        GLsizei n = g->index_count - first < per ? g->index_count - first : per;
+        gl.DrawElements(GL_TRIANGLES, n, g->index_type,
+                        (void *)((size_t)first * index_size));
+        /* Hands the part to the rasterizer now, so that on llvmpipe its
+         * threads fill pixels while this thread transforms the next part. */
+        if (first + per < g->index_count)
+            gl.Flush();
+    }
 }
 
 void npr_gpu_mesh_destroy(npr_gpu_mesh *g)

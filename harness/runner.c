@@ -205,7 +205,8 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
         return NULL;
     }
     if ((needs & NPR_NEED_GPU_MESH) &&
-        npr_gpu_mesh_create(&x->gpu, mesh) != 0) {
+        npr_gpu_mesh_create(&x->gpu, mesh,
+                            (int)c->key[NPR_KEY_SPLIT].i) != 0) {
         snprintf(res->error, sizeof res->error, "out of memory uploading "
                  "the mesh");
         npr_cell_close(x);

@@ -52,7 +52,10 @@
     X(SYNC, "sync", ENUM, "finish", 0, 0, "finish|fence",                    \
       "how a frame's end is waited for: glFinish or a fence")                \
     X(OPT, "opt", ENUM, "cache", 0, 0, "cache|none",                         \
-      "vertex order: meshoptimizer's cache and fetch order, or the file's")
+      "vertex order: meshoptimizer's cache and fetch order, or the file's")   \
+    X(SPLIT, "split", INT, "8", 1, 64, NULL,                                 \
+      "draw the mesh in N parts with a glFlush between (llvmpipe overlaps "  \
+      "rasterizing a part with transforming the next)")
 
 typedef enum npr_key {
 #define NPR_KEY_ENUM(id, ...) NPR_KEY_##id,

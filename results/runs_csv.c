@@ -51,6 +51,7 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
     v[NPR_RUNS_COL_seed] = c->key[NPR_KEY_SEED].text;
     v[NPR_RUNS_COL_sync] = c->key[NPR_KEY_SYNC].text;
     v[NPR_RUNS_COL_opt] = c->key[NPR_KEY_OPT].text;
+    v[NPR_RUNS_COL_split] = c->key[NPR_KEY_SPLIT].text;
     v[NPR_RUNS_COL_frames] = c->key[NPR_KEY_FRAMES].text;
     v[NPR_RUNS_COL_warmup] = c->key[NPR_KEY_WARMUP].text;
     v[NPR_RUNS_COL_repeat] = c->key[NPR_KEY_REPEAT].text;

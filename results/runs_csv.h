@@ -13,7 +13,7 @@
 #define NPR_RUNS_COLUMNS(X)                                                  \
     X(cell) X(origin) X(model) X(shade) X(lines) X(params) X(backend)        \
     X(gl_vendor) X(gl_renderer) X(gl_version) X(width) X(height)             \
-    X(samples) X(camera) X(speed) X(light) X(seed) X(sync) X(opt)            \
+    X(samples) X(camera) X(speed) X(light) X(seed) X(sync) X(opt) X(split)   \
     X(frames) X(warmup) X(repeat) X(vertices) X(faces) X(cull)               \
     X(malloc_tuning) X(fps) X(rep_fps) X(ft_mean_ms) X(ft_median_ms)         \
     X(ft_p95_ms) X(ft_p99_ms) X(ft_min_ms) X(ft_max_ms) X(ft_sd_ms)          \
