@@ -182,30 +182,46 @@ static int make_run_dir(const char *out_opt, const char *label, char *dir,
     return -1;
 }
 
-static void progress(int tty, size_t i, size_t n, const npr_cell *c,
-                     double elapsed, double done_cells)
-{
-    const npr_variant *s = c->variant[NPR_KIND_SHADE];
-    const npr_variant *l = c->variant[NPR_KIND_LINES];
-    char eta[32] = "?";
-    if (done_cells > 0) {
-        double left = elapsed / done_cells * (double)(n - i);
-        snprintf(eta, sizeof eta, "%.0fs", left);
-    }
-    fprintf(stderr, "%s[cell %zu/%zu] model=%s shade=%s lines=%s "
-            "backend=%s size=%s  elapsed %.0fs, about %s left%s",
-            tty ? "\r\033[K" : "", i + 1, n, c->key[NPR_KEY_MODEL].text,
-            s ? s->name : "none", l ? l->name : "none",
-            c->key[NPR_KEY_BACKEND].text, c->key[NPR_KEY_SIZE].text, elapsed,
-            eta, tty ? "" : "\n");
-    fflush(stderr);
-}
-
 static double wall_s(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return ts.tv_sec + ts.tv_nsec / 1e9;
+}
+
+/* Where the run is, for the progress line. */
+typedef struct progress_state {
+    int tty;
+    size_t index, count; /* the cell being run, 0-based, of count */
+    const npr_cell *cell;
+    double t0;
+} progress_state;
+
+/* One progress line: a rewritten line on a terminal, plain lines (one per
+ * cell) otherwise. The estimate assumes the cells left cost what the ones
+ * done did. */
+static void progress(void *user, int rep_done, int reps)
+{
+    const progress_state *p = user;
+    if (!p->tty && rep_done > 0)
+        return;
+    const npr_cell *c = p->cell;
+    const npr_variant *s = c->variant[NPR_KIND_SHADE];
+    const npr_variant *l = c->variant[NPR_KIND_LINES];
+    double elapsed = wall_s() - p->t0;
+    double done = (double)p->index + (double)rep_done / reps;
+    char eta[32] = "?";
+    if (done > 0)
+        snprintf(eta, sizeof eta, "%.0fs",
+                 elapsed / done * ((double)p->count - done));
+    fprintf(stderr, "%s[cell %zu/%zu, repetition %d/%d] model=%s shade=%s "
+            "lines=%s backend=%s size=%s  elapsed %.0fs, about %s left%s",
+            p->tty ? "\r\033[K" : "", p->index + 1, p->count,
+            rep_done < reps ? rep_done + 1 : reps, reps,
+            c->key[NPR_KEY_MODEL].text, s ? s->name : "none",
+            l ? l->name : "none", c->key[NPR_KEY_BACKEND].text,
+            c->key[NPR_KEY_SIZE].text, elapsed, eta, p->tty ? "" : "\n");
+    fflush(stderr);
 }
 
 typedef struct summary {
@@ -257,11 +273,14 @@ static int run_cells(const npr_cell_list *cells, const char *dir,
     }
     int tty = isatty(STDERR_FILENO), failed = 0, write_failed = 0;
     double t0 = wall_s();
+    progress_state ps = {.tty = tty, .count = cells->count, .t0 = t0};
     for (size_t i = 0; i < cells->count; i++) {
         const npr_cell *c = &cells->cells[i];
-        progress(tty, i, cells->count, c, wall_s() - t0, (double)i);
+        ps.index = i;
+        ps.cell = c;
+        progress(&ps, 0, (int)c->key[NPR_KEY_REPEAT].i);
         npr_cell_result res;
-        npr_cell_time(r, c, &res);
+        npr_cell_time(r, c, &res, progress, &ps);
         if (npr_runs_csv_row(csv, (int)i + 1, c, &res, tuning) != 0)
             write_failed = 1;
 

@@ -336,7 +336,8 @@ void npr_cell_close(npr_cell_ctx *x)
     free(x);
 }
 
-void npr_cell_time(npr_runner *r, const npr_cell *c, npr_cell_result *res)
+void npr_cell_time(npr_runner *r, const npr_cell *c, npr_cell_result *res,
+                   npr_progress_fn progress, void *user)
 {
     memset(res, 0, sizeof *res);
     npr_cell_ctx *x = npr_cell_open(r, c, res);
@@ -368,6 +369,8 @@ void npr_cell_time(npr_runner *r, const npr_cell *c, npr_cell_result *res)
             total += ms[i];
         }
         res->rep_fps[rep] = total > 0.0 ? frames / (total / 1e3) : 0.0;
+        if (progress)
+            progress(user, rep + 1, repeat);
     }
     res->repeats = repeat;
     res->frame_count = (size_t)frames * (size_t)repeat;

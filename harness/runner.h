@@ -57,9 +57,14 @@ void npr_cell_close(npr_cell_ctx *x);
  * for the cell's light= and camera path. */
 void npr_cell_light(const npr_cell *c, int frame, float light[3]);
 
-/* Opens, times (warmup then frames, repeat times) and closes the cell.
- * Never aborts the run: failures land in res->ok and res->error. */
-void npr_cell_time(npr_runner *r, const npr_cell *c, npr_cell_result *res);
+/* Called after each repetition with the number done and the total. */
+typedef void (*npr_progress_fn)(void *user, int done, int total);
+
+/* Opens, times (warmup then frames, repeat times) and closes the cell,
+ * calling progress (may be NULL) after each repetition, outside the timed
+ * frames. Never aborts the run: failures land in res->ok and res->error. */
+void npr_cell_time(npr_runner *r, const npr_cell *c, npr_cell_result *res,
+                   npr_progress_fn progress, void *user);
 
 void npr_cell_result_free(npr_cell_result *res);
 

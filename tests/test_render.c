@@ -369,7 +369,7 @@ static void missing_model_fails_naming_file_and_next_cell_runs(void **state)
     assert_int_equal(l.count, 2);
     npr_cell_result t[2];
     for (int i = 0; i < 2; i++)
-        npr_cell_time(r, &l.cells[i], &t[i]);
+        npr_cell_time(r, &l.cells[i], &t[i], NULL, NULL);
     assert_false(t[0].ok);
     assert_non_null(strstr(t[0].error, missing));
     assert_true(t[1].ok);
