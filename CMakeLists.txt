@@ -37,10 +37,13 @@ add_library(npr STATIC
   harness/gl.c
   harness/malloc_tuning.c
   harness/mesh.c
+  harness/mesh_cache.c
+  harness/mesh_edges.c
   harness/mesh_gl.c
   harness/model.c
   harness/params.c
   harness/runner.c
+  harness/shapes.c
   harness/spec.c
   algorithms/gooch.c
   variants/gooch_vertex.c

@@ -56,12 +56,15 @@ static const char usage_run[] =
     "2 bad command line, suite or spec, 3 the output could not be written.\n";
 
 static const char usage_list[] =
-    "usage: nprbench list\n"
+    "usage: nprbench list [keys|variants|models|suites]\n"
     "\n"
-    "Prints the harness keys, every variant with its parameters (type,\n"
-    "range, default), the built-in models and the suites.\n";
+    "With no argument: the harness keys, every variant with its parameters\n"
+    "(type, range, default), the model sets with their models, and the\n"
+    "suites. `list models` also loads every built-in model and prints its\n"
+    "counts (vertices, faces, edges, border, non-manifold and degenerate,\n"
+    "components, closed, oriented).\n";
 
-static int print_list(void)
+static void list_keys(void)
 {
     char allowed[256];
     printf("harness keys (any spec):\n");
@@ -70,10 +73,17 @@ static int print_list(void)
         printf("  %-8s %s; default %s\n           %s\n", d->name, allowed,
                d->def, d->help);
     }
+    printf("  %-8s a model set (below); sweeps model= over its models\n",
+           "set");
+}
+
+static void list_variants(void)
+{
+    char allowed[256];
     static const char *const kind_names[] = {"shading (shade=)",
                                              "line (lines=)"};
     for (int kind = 0; kind < NPR_KIND_COUNT; kind++) {
-        printf("\n%s variants:\n", kind_names[kind]);
+        printf("%s%s variants:\n", kind ? "\n" : "", kind_names[kind]);
         int any = 0;
         for (int i = 0; npr_variants[i]; i++) {
             const npr_variant *v = npr_variants[i];
@@ -90,10 +100,46 @@ static int print_list(void)
         if (!any)
             printf("  (none yet)\n");
     }
-    printf("\nmodels (or give a mesh file path):\n");
-    for (const npr_model_info *m = npr_models; m->name; m++)
-        printf("  %-8s %s\n", m->name, m->about);
-    printf("\nsuites (%s):\n", SUITES_DIR);
+}
+
+/* The sets and their models; with counts, each model is loaded. */
+static void list_models(int counts)
+{
+    printf("model sets (set=NAME; model= also takes a mesh file path):\n");
+    if (counts)
+        printf("  %-14s %9s %9s %9s %7s %7s %7s %5s %6s %8s\n", "model",
+               "vertices", "faces", "edges", "border", "nonman", "degen",
+               "comp", "closed", "oriented");
+    for (const npr_model_set *set = npr_model_sets; set->name; set++) {
+        printf("%s: %s\n", set->name, set->about);
+        for (int i = 0; set->models[i]; i++) {
+            const npr_model_info *m = npr_model_find(set->models[i]);
+            if (!counts) {
+                printf("  %-14s %s\n", m->name, m->about);
+                continue;
+            }
+            npr_mesh mesh;
+            char err[1024];
+            if (npr_model_load(m->name, &mesh, err, sizeof err) != 0 ||
+                npr_mesh_topology(&mesh) != 0) {
+                printf("  %-14s rejected: %s\n", m->name, err);
+                npr_mesh_free(&mesh);
+                continue;
+            }
+            const npr_mesh_stats *st = &mesh.stats;
+            printf("  %-14s %9u %9u %9u %7u %7u %7u %5u %6s %8s\n", m->name,
+                   mesh.vertex_count, mesh.face_count, st->edges,
+                   st->border_edges, st->nonmanifold_edges,
+                   st->degenerate_faces, st->components,
+                   st->closed ? "yes" : "no", st->oriented ? "yes" : "no");
+            npr_mesh_free(&mesh);
+        }
+    }
+}
+
+static void list_suites(void)
+{
+    printf("suites (%s):\n", SUITES_DIR);
     DIR *d = opendir(SUITES_DIR);
     for (struct dirent *e; d && (e = readdir(d));) {
         size_t n = strlen(e->d_name);
@@ -102,6 +148,40 @@ static int print_list(void)
     }
     if (d)
         closedir(d);
+}
+
+static int cmd_list(int argc, char **argv)
+{
+    if (argc > 1) {
+        fprintf(stderr, "nprbench list: one topic at most\n%s", usage_list);
+        return NPR_EXIT_USAGE;
+    }
+    const char *what = argc ? argv[0] : NULL;
+    if (what && (strcmp(what, "-h") == 0 || strcmp(what, "--help") == 0)) {
+        fputs(usage_list, stdout);
+        return NPR_EXIT_OK;
+    }
+    if (!what) {
+        list_keys();
+        printf("\n");
+        list_variants();
+        printf("\n");
+        list_models(0);
+        printf("\n");
+        list_suites();
+    } else if (strcmp(what, "keys") == 0) {
+        list_keys();
+    } else if (strcmp(what, "variants") == 0) {
+        list_variants();
+    } else if (strcmp(what, "models") == 0) {
+        list_models(1);
+    } else if (strcmp(what, "suites") == 0) {
+        list_suites();
+    } else {
+        fprintf(stderr, "nprbench list: unknown topic '%s'\n%s", what,
+                usage_list);
+        return NPR_EXIT_USAGE;
+    }
     return NPR_EXIT_OK;
 }
 
@@ -437,19 +517,8 @@ int npr_cli_main(int argc, char **argv)
     }
     if (strcmp(cmd, "run") == 0)
         return cmd_run(argc - 2, argv + 2);
-    if (strcmp(cmd, "list") == 0) {
-        if (argc > 2 && (strcmp(argv[2], "-h") == 0 ||
-                         strcmp(argv[2], "--help") == 0)) {
-            fputs(usage_list, stdout);
-            return NPR_EXIT_OK;
-        }
-        if (argc > 2) {
-            fprintf(stderr, "nprbench list: unexpected argument %s\n%s",
-                    argv[2], usage_list);
-            return NPR_EXIT_USAGE;
-        }
-        return print_list();
-    }
+    if (strcmp(cmd, "list") == 0)
+        return cmd_list(argc - 2, argv + 2);
     fprintf(stderr, "nprbench: unknown command '%s'\n%s", cmd, usage_main);
     return NPR_EXIT_USAGE;
 }

@@ -3,6 +3,7 @@
 #include <assert.h>
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -55,6 +56,134 @@ int npr_mesh_weld_exact(npr_mesh *m)
     int rc = remap(m, map, n);
     free(map);
     return rc;
+}
+
+/* Grid cells for welding: a key from integer cell coordinates. */
+static uint64_t cell_key(int64_t x, int64_t y, int64_t z)
+{
+    /* 21 bits a coordinate, wrapped: distinct cells may share a key, which
+     * only costs a distance test. */
+    return ((uint64_t)(x & 0x1fffff) << 42) | ((uint64_t)(y & 0x1fffff) << 21) |
+           (uint64_t)(z & 0x1fffff);
+}
+
+static uint64_t mix64(uint64_t k)
+{
+    k ^= k >> 33;
+    k *= 0xff51afd7ed558ccdull;
+    k ^= k >> 33;
+    return k;
+}
+
+/* Tolerance welding, written here because meshoptimizer merges only exact
+ * duplicates: a hash grid of cells one tolerance wide, so that every vertex
+ * within the tolerance of v lies in v's cell or one of its 26 neighbours. */
+int npr_mesh_weld(npr_mesh *m, double relative)
+{
+    if (npr_mesh_weld_exact(m) != 0)
+        return -1;
+    if (m->vertex_count == 0 || relative <= 0.0)
+        return 0;
+    double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX};
+    double hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
+    for (uint32_t v = 0; v < m->vertex_count; v++)
+        for (int k = 0; k < 3; k++) {
+            double x = m->positions[3 * v + k];
+            lo[k] = x < lo[k] ? x : lo[k];
+            hi[k] = x > hi[k] ? x : hi[k];
+        }
+    double diag = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
+                       (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                       (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    double tol = relative * diag;
+    if (!(tol > 0.0) || !isfinite(tol))
+        return 0;
+
+    size_t nv = m->vertex_count, cap = 1;
+    while (cap < 2 * nv)
+        cap <<= 1;
+    /* Open addressing: slot -> first vertex of a chain of vertices whose
+     * cells share the key; next[] links the chain. */
+    uint32_t *slot = malloc(cap * sizeof *slot);
+    uint64_t *slot_key = malloc(cap * sizeof *slot_key);
+    uint32_t *next = malloc(nv * sizeof *next);
+    unsigned int *map = malloc(nv * sizeof *map);
+    if (!slot || !slot_key || !next || !map) {
+        free(slot);
+        free(slot_key);
+        free(next);
+        free(map);
+        return -1;
+    }
+    memset(slot, 0xff, cap * sizeof *slot);
+    uint32_t kept = 0;
+    for (uint32_t v = 0; v < nv; v++) {
+        const float *p = &m->positions[3 * v];
+        int64_t c[3];
+        for (int k = 0; k < 3; k++)
+            c[k] = (int64_t)floor((p[k] - lo[k]) / tol);
+        uint32_t found = UINT32_MAX;
+        for (int dx = -1; dx <= 1 && found == UINT32_MAX; dx++)
+            for (int dy = -1; dy <= 1 && found == UINT32_MAX; dy++)
+                for (int dz = -1; dz <= 1 && found == UINT32_MAX; dz++) {
+                    uint64_t key = cell_key(c[0] + dx, c[1] + dy, c[2] + dz);
+                    size_t h = mix64(key) & (cap - 1);
+                    for (; slot[h] != UINT32_MAX; h = (h + 1) & (cap - 1)) {
+                        if (slot_key[h] != key)
+                            continue;
+                        for (uint32_t u = slot[h]; u != UINT32_MAX;
+                             u = next[u]) {
+                            double d2 = 0.0;
+                            for (int k = 0; k < 3; k++) {
+                                double d = (double)p[k] -
+                                           m->positions[3 * u + k];
+                                d2 += d * d;
+                            }
+                            if (d2 <= tol * tol) {
+                                found = u;
+                                break;
+                            }
+                        }
+                        break;
+                    }
+                }
+        if (found != UINT32_MAX) {
+            map[v] = map[found];
+            continue;
+        }
+        map[v] = kept++;
+        uint64_t key = cell_key(c[0], c[1], c[2]);
+        size_t h = mix64(key) & (cap - 1);
+        while (slot[h] != UINT32_MAX && slot_key[h] != key)
+            h = (h + 1) & (cap - 1);
+        next[v] = slot[h]; /* UINT32_MAX when the slot was empty */
+        slot[h] = v;
+        slot_key[h] = key;
+    }
+    int rc = kept < nv ? remap(m, map, kept) : 0;
+    free(slot);
+    free(slot_key);
+    free(next);
+    free(map);
+    return rc;
+}
+
+int npr_mesh_validate(const npr_mesh *m, char *err, size_t errlen)
+{
+    for (uint32_t v = 0; v < m->vertex_count; v++)
+        for (int k = 0; k < 3; k++)
+            if (!isfinite(m->positions[3 * v + k])) {
+                snprintf(err, errlen, "vertex %u has a NaN or infinite "
+                         "coordinate", v);
+                return -1;
+            }
+    for (size_t i = 0; i < (size_t)m->face_count * 3; i++)
+        if (m->indices[i] >= m->vertex_count) {
+            snprintf(err, errlen, "face %zu uses vertex %u of %u", i / 3,
+                     m->indices[i], m->vertex_count);
+            return -1;
+        }
+    return 0;
 }
 
 void npr_mesh_normalise(npr_mesh *m)
@@ -123,76 +252,6 @@ int npr_mesh_vertex_normals(npr_mesh *m)
     return 0;
 }
 
-/* An undirected edge key (low vertex in the high word) and the direction in
- * which its face used it, for sorting. */
-typedef struct edge_use {
-    uint64_t key;
-    int forward; /* 1 when the face went from the lower to the higher index */
-} edge_use;
-
-static int edge_use_cmp(const void *a, const void *b)
-{
-    uint64_t x = ((const edge_use *)a)->key, y = ((const edge_use *)b)->key;
-    return (x > y) - (x < y);
-}
-
-static int face_degenerate(const npr_mesh *m, const uint32_t *t)
-{
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
-        return 1;
-    vec3 e1, e2, cr;
-    glm_vec3_sub(&m->positions[3 * t[1]], &m->positions[3 * t[0]], e1);
-    glm_vec3_sub(&m->positions[3 * t[2]], &m->positions[3 * t[0]], e2);
-    glm_vec3_cross(e1, e2, cr);
-    return glm_vec3_norm2(cr) == 0.0f;
-}
-
-int npr_mesh_topology(npr_mesh *m)
-{
-    npr_mesh_stats s = {0};
-    size_t n = 0;
-    edge_use *uses = malloc(((size_t)m->face_count * 3 + 1) * sizeof *uses);
-    if (!uses)
-        return -1;
-    for (uint32_t f = 0; f < m->face_count; f++) {
-        const uint32_t *t = &m->indices[3 * f];
-        s.degenerate_faces += (uint32_t)face_degenerate(m, t);
-        vec3 cr;
-        glm_vec3_cross(&m->positions[3 * t[1]], &m->positions[3 * t[2]], cr);
-        s.signed_volume += glm_vec3_dot(&m->positions[3 * t[0]], cr) / 6.0;
-        for (int k = 0; k < 3; k++) {
-            uint32_t a = t[k], b = t[(k + 1) % 3];
-            if (a == b)
-                continue;
-            uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
-            uses[n].key = ((uint64_t)lo << 32) | hi;
-            uses[n].forward = a < b;
-            n++;
-        }
-    }
-    qsort(uses, n, sizeof *uses, edge_use_cmp);
-    s.oriented = 1;
-    for (size_t i = 0; i < n;) {
-        size_t j = i, fwd = 0;
-        for (; j < n && uses[j].key == uses[i].key; j++)
-            fwd += (size_t)uses[j].forward;
-        size_t faces = j - i;
-        s.edges++;
-        if (faces == 1)
-            s.border_edges++;
-        else if (faces > 2)
-            s.nonmanifold_edges++;
-        else if (fwd != 1)
-            s.oriented = 0;
-        i = j;
-    }
-    s.closed = m->face_count > 0 && s.border_edges == 0 &&
-               s.nonmanifold_edges == 0;
-    free(uses);
-    m->stats = s;
-    return 0;
-}
-
 int npr_mesh_optimise(npr_mesh *m)
 {
     if (m->face_count == 0)
@@ -205,6 +264,37 @@ int npr_mesh_optimise(npr_mesh *m)
     size_t n = meshopt_optimizeVertexFetchRemap(map, m->indices, ic,
                                                 m->vertex_count);
     int rc = remap(m, map, n);
+    free(map);
+    return rc;
+}
+
+int npr_mesh_simplify(npr_mesh *m, double ratio, double *error)
+{
+    assert(!m->normals);
+    *error = 0.0;
+    if (ratio >= 1.0 || m->face_count == 0)
+        return 0;
+    size_t ic = (size_t)m->face_count * 3;
+    size_t target = (size_t)(ratio * (double)m->face_count) * 3;
+    unsigned int *dst = malloc(ic * sizeof *dst);
+    if (!dst)
+        return -1;
+    float err = 0.0f;
+    /* target_error 1: stop at the face count, not at an error bound. */
+    size_t n = meshopt_simplify(dst, m->indices, ic, m->positions,
+                                m->vertex_count, 3 * sizeof(float), target,
+                                1.0f, 0, &err);
+    memcpy(m->indices, dst, n * sizeof *dst);
+    free(dst);
+    m->face_count = (uint32_t)(n / 3);
+    *error = err;
+    /* Drop the vertices no face uses any more. */
+    unsigned int *map = malloc((m->vertex_count + 1) * sizeof *map);
+    if (!map)
+        return -1;
+    size_t kept = meshopt_optimizeVertexFetchRemap(map, m->indices, n,
+                                                   m->vertex_count);
+    int rc = remap(m, map, kept);
     free(map);
     return rc;
 }

@@ -15,6 +15,7 @@ typedef struct npr_mesh_stats {
     uint32_t border_edges;      /* edges with one face */
     uint32_t nonmanifold_edges; /* edges with three or more faces */
     uint32_t degenerate_faces;  /* repeated index or zero area */
+    uint32_t components;        /* sets of faces connected through vertices */
     int closed;                 /* no border and no non-manifold edge */
     int oriented;               /* every two-face edge used in opposite
                                    directions by its faces */
@@ -30,6 +31,7 @@ typedef struct npr_mesh {
     double model_scale;     /* radius of the original bounding sphere */
     double model_center[3]; /* its centre in the file's coordinates */
     npr_mesh_stats stats;   /* filled by npr_mesh_topology */
+    const char *source;     /* "file", "cache" or "generated" (static) */
 } npr_mesh;
 
 void npr_mesh_free(npr_mesh *m);
@@ -38,6 +40,19 @@ void npr_mesh_free(npr_mesh *m);
  * position stream alone), so that faces split only by normals or texture
  * coordinates in the file share vertices again. Drops unused vertices. */
 int npr_mesh_weld_exact(npr_mesh *m);
+
+/* The default weld tolerance, relative to the bounding box's diagonal. */
+#define NPR_WELD_TOLERANCE 1e-6
+
+/* Merges vertices closer than `relative` times the bounding box's diagonal
+ * (each to the first vertex found within that distance), then drops unused
+ * vertices. Exact duplicates are merged whatever the tolerance. Returns 0
+ * or -1 (memory). */
+int npr_mesh_weld(npr_mesh *m, double relative);
+
+/* Returns 0 when every coordinate is finite and every index is below
+ * vertex_count, else -1 with what is wrong in err (vertex or face number). */
+int npr_mesh_validate(const npr_mesh *m, char *err, size_t errlen);
 
 /* Moves and scales positions into the unit sphere around the origin: the
  * centre is the bounding box's centre, the radius the farthest vertex from
@@ -49,12 +64,61 @@ void npr_mesh_normalise(npr_mesh *m);
  * +z at the origin), never NaN or a zero vector. Returns 0 or -1 (memory). */
 int npr_mesh_vertex_normals(npr_mesh *m);
 
-/* Edge and orientation statistics into m->stats. Returns 0 or -1. */
+/* Edge and orientation statistics into m->stats. Indices must be valid
+ * (npr_mesh_validate). Returns 0 or -1 (memory). */
 int npr_mesh_topology(npr_mesh *m);
 
 /* Vertex-cache then vertex-fetch order (meshoptimizer). Positions and
  * normals (if built) are reordered together. Returns 0 or -1. */
 int npr_mesh_optimise(npr_mesh *m);
+
+/* Simplifies to about ratio * face_count faces with meshopt_simplify
+ * (topology-preserving edge collapses), then drops unused vertices. Normals
+ * must not be built yet. *error gets meshoptimizer's resulting error,
+ * relative to the mesh's extent. ratio >= 1 leaves m alone. Returns 0 or
+ * -1 (memory). */
+int npr_mesh_simplify(npr_mesh *m, double ratio, double *error);
+
+/* Unit face normals, 3 floats per face into `out` (face_count * 3 floats);
+ * (0,0,0) for a degenerate face. */
+void npr_mesh_face_normals(const npr_mesh *m, float *out);
+
+/* The angle in degrees between two vectors, as atan2(|a x b|, a . b): exact
+ * near 0 and 180 degrees where acos of a rounded dot product is not, and
+ * never outside [0, 180]. 0 when either vector is zero. */
+double npr_angle_deg(const float a[3], const float b[3]);
+
+#define NPR_NO_FACE UINT32_MAX
+
+/* One undirected edge and the faces that use it. */
+typedef struct npr_edge {
+    uint32_t v0, v1;     /* v0 < v1 */
+    uint32_t first;      /* its faces: faces[first .. first + count - 1] */
+    uint32_t count;      /* 1: border, 2: manifold, >= 3: non-manifold */
+} npr_edge;
+
+/* Edge adjacency: every undirected edge of non-zero length with its faces,
+ * in order of (v0, v1). */
+typedef struct npr_adjacency {
+    npr_edge *edges;
+    uint32_t edge_count;
+    uint32_t *faces;     /* the faces of all edges, edge by edge */
+    uint32_t border, nonmanifold;
+} npr_adjacency;
+
+/* Builds a's arrays (the caller frees with npr_adjacency_free). Returns 0 or
+ * -1 (memory). */
+int npr_adjacency_build(const npr_mesh *m, npr_adjacency *a);
+void npr_adjacency_free(npr_adjacency *a);
+
+/* Crease edges for a threshold in degrees: edges with exactly two faces,
+ * both non-degenerate, whose face normals are more than `degrees` apart
+ * (npr_angle_deg). Border, non-manifold and degenerate-face edges are never
+ * creases. face_normals as from npr_mesh_face_normals. *edges gets a
+ * malloc'd list of edge indices into a (NULL when *count is 0). Returns 0
+ * or -1 (memory). */
+int npr_creases_build(const npr_adjacency *a, const float *face_normals,
+                      double degrees, uint32_t **edges, uint32_t *count);
 
 /* A UV sphere of radius 1 with `rings` latitude bands and `segments`
  * longitude segments, closed (poles shared) and outward-oriented. Normals

@@ -11,16 +11,116 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include "mesh_cache.h"
+#include "shapes.h"
+
 #define GLMARK2_MODELS "/usr/share/glmark2/models/"
+#define ASSIMP_MODELS "/usr/share/assimp/models/"
+
+/* Generated models at fixed resolutions: one small wrapper each, so the
+ * tables below stay static data. */
+static int uv_sphere(npr_mesh *m) { return npr_shape_uv_sphere(m, 64, 128); }
+static int uv_sphere_16(npr_mesh *m) { return npr_shape_uv_sphere(m, 16, 32); }
+static int icosphere_1(npr_mesh *m) { return npr_shape_icosphere(m, 1); }
+static int icosphere_3(npr_mesh *m) { return npr_shape_icosphere(m, 3); }
+static int icosphere_5(npr_mesh *m) { return npr_shape_icosphere(m, 5); }
+static int torus(npr_mesh *m) { return npr_shape_torus(m, 1.0, 0.4, 96, 48); }
+static int torus_coarse(npr_mesh *m)
+{
+    return npr_shape_torus(m, 1.0, 0.4, 12, 4);
+}
+static int cylinder(npr_mesh *m) { return npr_shape_cylinder(m, 64, 8); }
+static int grid(npr_mesh *m) { return npr_shape_grid(m, 32, 32); }
+static int bumpy_1k(npr_mesh *m) { return npr_shape_bumpy(m, 1000); }
+static int bumpy_10k(npr_mesh *m) { return npr_shape_bumpy(m, 10000); }
+static int bumpy_100k(npr_mesh *m) { return npr_shape_bumpy(m, 100000); }
+static int bumpy_1m(npr_mesh *m) { return npr_shape_bumpy(m, 1000000); }
+#define EXTREME(fn, which)                                                   \
+    static int fn(npr_mesh *m) { return npr_shape_extreme(m, which); }
+EXTREME(slivers, NPR_EXTREME_SLIVERS)
+EXTREME(duplicates, NPR_EXTREME_DUPLICATES)
+EXTREME(fan, NPR_EXTREME_FAN)
+EXTREME(flipped, NPR_EXTREME_FLIPPED)
+EXTREME(tiny, NPR_EXTREME_TINY)
+EXTREME(huge, NPR_EXTREME_HUGE)
+EXTREME(far, NPR_EXTREME_FAR)
+EXTREME(nan_coord, NPR_EXTREME_NAN)
+#undef EXTREME
 
 const npr_model_info npr_models[] = {
-    {"bunny", GLMARK2_MODELS "bunny.obj",
-     "Stanford bunny from glmark2-data (69,666 triangles, closed)"},
-    {"horse", GLMARK2_MODELS "horse.3ds", "horse from glmark2-data"},
-    {"cat", GLMARK2_MODELS "cat.3ds", "cat from glmark2-data"},
-    {"sphere", NULL, "analytic unit UV sphere, 64 rings x 128 segments"},
+    {"bunny", GLMARK2_MODELS "bunny.obj", NULL,
+     "Stanford bunny, glmark2-data (OBJ)"},
+    {"horse", GLMARK2_MODELS "horse.3ds", NULL, "horse, glmark2-data (3DS)"},
+    {"cat", GLMARK2_MODELS "cat.3ds", NULL, "cat, glmark2-data (3DS)"},
+    {"wuson", ASSIMP_MODELS "PLY/Wuson.ply", NULL,
+     "Wuson, assimp-testmodels (PLY)"},
+    {"wuson-off", ASSIMP_MODELS "OFF/Wuson.off", NULL,
+     "Wuson, assimp-testmodels (OFF)"},
+    {"cube-ply", ASSIMP_MODELS "PLY/cube_binary.ply", NULL,
+     "cube, assimp-testmodels (binary PLY)"},
+    {"sphere", NULL, uv_sphere, "UV sphere, 64 rings x 128 segments"},
+    {"sphere-16", NULL, uv_sphere_16, "UV sphere, 16 rings x 32 segments"},
+    {"icosphere-1", NULL, icosphere_1, "icosahedron subdivided once"},
+    {"icosphere-3", NULL, icosphere_3, "icosahedron subdivided 3 times"},
+    {"icosphere-5", NULL, icosphere_5, "icosahedron subdivided 5 times"},
+    {"torus", NULL, torus, "torus, R 1, r 0.4, 96 x 48"},
+    {"torus-coarse", NULL, torus_coarse, "torus, R 1, r 0.4, 12 x 4"},
+    {"cube", NULL, npr_shape_cube, "cube, 8 shared corners: 12 creases"},
+    {"cube-split", NULL, npr_shape_cube_split,
+     "cube stored as 24 vertices (split normals): welds to 8"},
+    {"cylinder", NULL, cylinder, "open cylinder: two rings of border edges"},
+    {"grid", NULL, grid, "flat 32 x 32 grid: all border, no silhouette"},
+    {"bumpy-1k", NULL, bumpy_1k, "bumpy closed surface, ~10^3 triangles"},
+    {"bumpy-10k", NULL, bumpy_10k, "bumpy closed surface, ~10^4 triangles"},
+    {"bumpy-100k", NULL, bumpy_100k, "bumpy closed surface, ~10^5 triangles"},
+    {"bumpy-1m", NULL, bumpy_1m, "bumpy closed surface, ~10^6 triangles"},
+    {"slivers", NULL, slivers, "needle and zero-area triangles"},
+    {"duplicates", NULL, duplicates, "every 4th face twice"},
+    {"fan", NULL, fan, "non-manifold fan: 3+ faces on an edge"},
+    {"flipped", NULL, flipped, "some faces reversed"},
+    {"tiny", NULL, tiny, "icosphere scaled by 1e-6"},
+    {"huge", NULL, huge, "icosphere scaled by 1e6"},
+    {"far", NULL, far, "icosphere translated by 1e5"},
+    {"nan", NULL, nan_coord, "a NaN and an infinite coordinate (rejected)"},
+    {NULL, NULL, NULL, NULL},
+};
+
+static const char *const set_standard[] = {
+    "bunny", "horse", "cat", "wuson", "wuson-off", "cube-ply", NULL};
+static const char *const set_analytic[] = {
+    "sphere", "sphere-16", "icosphere-1", "icosphere-3", "icosphere-5",
+    "torus", "torus-coarse", "cube", "cube-split", "cylinder", "grid", NULL};
+static const char *const set_scaling[] = {
+    "bumpy-1k", "bumpy-10k", "bunny", "bumpy-100k", "bumpy-1m", NULL};
+static const char *const set_extremes[] = {
+    "slivers", "duplicates", "fan", "flipped", "tiny", "huge", "far", "nan",
+    NULL};
+
+const npr_model_set npr_model_sets[] = {
+    {"standard", "the mesh files of glmark2-data and assimp-testmodels",
+     set_standard},
+    {"analytic", "generated shapes with known edge counts", set_analytic},
+    {"scaling", "10^3 to 10^6 triangles, for cost against size",
+     set_scaling},
+    {"extremes", "meshes made to break numerics", set_extremes},
     {NULL, NULL, NULL},
 };
+
+const npr_model_info *npr_model_find(const char *name)
+{
+    for (const npr_model_info *i = npr_models; i->name; i++)
+        if (strcmp(i->name, name) == 0)
+            return i;
+    return NULL;
+}
+
+const npr_model_set *npr_model_set_find(const char *name)
+{
+    for (const npr_model_set *s = npr_model_sets; s->name; s++)
+        if (strcmp(s->name, name) == 0)
+            return s;
+    return NULL;
+}
 
 /* Copies every triangle of every mesh of the scene (already transformed to
  * world space by aiProcess_PreTransformVertices) into m. */
@@ -54,11 +154,6 @@ static int from_scene(const struct aiScene *sc, npr_mesh *m, const char *path,
         const struct aiMesh *am = sc->mMeshes[i];
         for (unsigned v = 0; v < am->mNumVertices; v++) {
             const struct aiVector3D *p = &am->mVertices[v];
-            if (!isfinite(p->x) || !isfinite(p->y) || !isfinite(p->z)) {
-                snprintf(err, errlen, "%s: vertex %zu has a NaN or infinite "
-                         "coordinate", path, v0 + v);
-                return -1;
-            }
             m->positions[3 * (v0 + v) + 0] = p->x;
             m->positions[3 * (v0 + v) + 1] = p->y;
             m->positions[3 * (v0 + v) + 2] = p->z;
@@ -95,10 +190,12 @@ static int load_file(const char *path, npr_mesh *m, char *err, size_t errlen)
         snprintf(err, errlen, "%s: not a regular file", path);
         return -1;
     }
+    /* No aiProcess_JoinIdenticalVertices: it keeps apart vertices that
+     * differ in normal or uv (npr_mesh_weld joins by position) and took half
+     * of the bunny's load time. */
     const struct aiScene *sc = aiImportFile(
-        path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                  aiProcess_PreTransformVertices | aiProcess_SortByPType |
-                  aiProcess_ValidateDataStructure);
+        path, aiProcess_Triangulate | aiProcess_PreTransformVertices |
+                  aiProcess_SortByPType | aiProcess_ValidateDataStructure);
     if (!sc) {
         snprintf(err, errlen, "%s: assimp cannot read it: %s", path,
                  aiGetErrorString());
@@ -113,27 +210,36 @@ int npr_model_load(const char *name, npr_mesh *m, char *err, size_t errlen)
 {
     memset(m, 0, sizeof *m);
     err[0] = '\0';
-    const npr_model_info *info = NULL;
-    for (const npr_model_info *i = npr_models; i->name; i++)
-        if (strcmp(i->name, name) == 0)
-            info = i;
-
+    const npr_model_info *info = npr_model_find(name);
+    const char *path = info && info->path ? info->path : name;
     int rc;
-    if (info && !info->path)
-        rc = npr_mesh_sphere(m, 64, 128);
-    else
-        rc = load_file(info ? info->path : name, m, err, errlen);
-    if (rc == 0 && npr_mesh_weld_exact(m) != 0)
+    if (info && info->generate) {
+        rc = info->generate(m);
+        if (rc != 0)
+            snprintf(err, errlen, "%s: out of memory generating it", name);
+        m->source = "generated";
+    } else if (npr_mesh_cache_load(path, m) == 0) {
+        m->source = "cache";
+        return 0; /* stored checked, welded and normalised */
+    } else {
+        rc = load_file(path, m, err, errlen);
+        m->source = "file";
+    }
+    char why[256];
+    if (rc == 0 && npr_mesh_validate(m, why, sizeof why) != 0) {
+        snprintf(err, errlen, "%s: %s", path, why);
         rc = -1;
-    if (rc == 0) {
-        npr_mesh_normalise(m);
-        rc = npr_mesh_topology(m);
+    }
+    if (rc == 0 && npr_mesh_weld(m, NPR_WELD_TOLERANCE) != 0) {
+        snprintf(err, errlen, "%s: out of memory welding", name);
+        rc = -1;
     }
     if (rc != 0) {
-        if (!err[0])
-            snprintf(err, errlen, "%s: out of memory", name);
         npr_mesh_free(m);
         return -1;
     }
+    npr_mesh_normalise(m);
+    if (strcmp(m->source, "file") == 0)
+        npr_mesh_cache_store(path, m);
     return 0;
 }

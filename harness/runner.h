@@ -21,7 +21,12 @@ typedef struct npr_cell_result {
     char error[1024];
     char backend[32]; /* what started: egl-device, egl-surfaceless, osmesa */
     char gl_vendor[128], gl_renderer[256], gl_version[128];
+    int loaded;          /* the model loaded: the fields below are set */
     unsigned vertices, faces;
+    npr_mesh_stats stats; /* of the mesh as drawn */
+    double model_scale;  /* the file's bounding-sphere radius */
+    const char *model_source; /* "file", "cache" or "generated" */
+    double lod_error;    /* meshopt_simplify's relative error (lod < 1) */
     int cull;            /* back faces culled (closed, oriented mesh) */
     double load_ms;      /* reading and welding the model (0 if cached) */
     double prep_ms;      /* derived data this cell built */

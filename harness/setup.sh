@@ -11,14 +11,14 @@ cd "$(dirname "$0")/.."
 build_dir=${BUILD_DIR:-build}
 build_type=${BUILD_TYPE:-Release}
 
-# Everything the build, the tests and the default suite use. The Mesa
-# packages give EGL surfaceless and OSMesa on llvmpipe, so no GPU is needed;
-# glmark2-data provides the bunny, horse and cat models.
+# Everything the build, the tests and the suites use. The Mesa packages
+# give EGL surfaceless and OSMesa on llvmpipe, so no GPU is needed;
+# glmark2-data and assimp-testmodels provide the `standard` model set.
 packages=(
     gcc g++ make cmake pkg-config
     libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev
     libopenimageio-dev libassimp-dev libcglm-dev libmeshoptimizer-dev
-    libcmocka-dev glmark2-data
+    libcmocka-dev glmark2-data assimp-testmodels
 )
 
 missing=()

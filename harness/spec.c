@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model.h"
+
 const npr_param_def npr_harness_params[] = {
 #define NPR_KEY_DEF(id, name, type, def, min, max, choices, help)            \
     {name, NPR_PARAM_##type, def, min, max, choices, help},
@@ -364,6 +366,66 @@ static int expand(const parsed *p, const char *origin, npr_cell_list *out,
     return 0;
 }
 
+/* set=NAME,...: one expansion per set, with model= swept over the set's
+ * models; a line without set= expands as it is. */
+static int expand_sets(parsed *p, const char *origin, npr_cell_list *out,
+                       char *err, size_t errlen)
+{
+    pair *sp = find_pair(p, "set");
+    if (!sp)
+        return expand(p, origin, out, err, errlen);
+    pair *mp = find_pair(p, "model");
+    if (mp && mp->text == sp->text) {
+        snprintf(err, errlen, "%s: give model= or set=, not both", origin);
+        return -1;
+    }
+    parsed *q = malloc(sizeof *q);
+    if (!q) {
+        snprintf(err, errlen, "%s: out of memory", origin);
+        return -1;
+    }
+    int rc = 0;
+    for (int v = 0; rc == 0 && v < sp->nvalues; v++) {
+        const npr_model_set *set = npr_model_set_find(sp->values[v]);
+        if (!set) {
+            char names[256];
+            size_t used = 0;
+            names[0] = '\0';
+            for (const npr_model_set *t = npr_model_sets; t->name; t++)
+                used += (size_t)snprintf(names + used, sizeof names - used,
+                                         "%s%s", used ? ", " : "", t->name);
+            snprintf(err, errlen, "%s: set=%s: no such model set (sets: %s)",
+                     origin, sp->values[v], names);
+            rc = -1;
+            break;
+        }
+        /* The line as if it named the set's models; the copy shares p's
+         * strings and frees nothing. */
+        memcpy(q, p, sizeof *q);
+        q->nbufs = 0;
+        pair *qs = find_pair(q, "set");
+        pair *qm = find_pair(q, "model");
+        if (!qm) {
+            qm = qs; /* reuse the set's slot for model= */
+        } else {   /* drop set=, then find model= where it now is */
+            *qs = q->pairs[--q->n];
+            qm = find_pair(q, "model");
+        }
+        qm->key = "model";
+        qm->text = sp->text;
+        qm->nvalues = 0;
+        for (int i = 0; set->models[i] && qm->nvalues < MAX_SWEEP; i++)
+            qm->values[qm->nvalues++] = set->models[i];
+        size_t before = out->count;
+        rc = expand(q, origin, out, err, errlen);
+        for (size_t i = before; rc == 0 && i < out->count; i++)
+            snprintf(out->cells[i].set, sizeof out->cells[i].set, "%s",
+                     set->name);
+    }
+    free(q);
+    return rc;
+}
+
 int npr_spec_expand(const char *spec, const char *defaults,
                     const char *origin, npr_cell_list *out, char *err,
                     size_t errlen)
@@ -381,7 +443,7 @@ int npr_spec_expand(const char *spec, const char *defaults,
         rc = split(spec, p, 0, origin, err, errlen);
     p->spec_text = p->nbufs;
     if (rc == 0)
-        rc = expand(p, origin, out, err, errlen);
+        rc = expand_sets(p, origin, out, err, errlen);
     if (rc != 0)
         out->count = before;
     free_parsed(p);
@@ -407,7 +469,7 @@ static int check_defaults(const char *text, const char *origin, char *err,
      * does not apply to some line. */
     for (int i = 0; rc == 0 && i < p->n; i++) {
         const char *key = p->pairs[i].key;
-        int known = is_harness_key(key);
+        int known = is_harness_key(key) || strcmp(key, "set") == 0;
         for (int v = 0; !known && npr_variants[v]; v++)
             known = npr_param_find(npr_variants[v]->params, key) >= 0;
         if (!known) {

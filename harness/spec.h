@@ -53,6 +53,8 @@
       "how a frame's end is waited for: glFinish or a fence")                \
     X(OPT, "opt", ENUM, "cache", 0, 0, "cache|none",                         \
       "vertex order: meshoptimizer's cache and fetch order, or the file's")   \
+    X(LOD, "lod", FLOAT, "1", 0.0001, 1, NULL,                               \
+      "level of detail: target fraction of the triangles (meshopt_simplify)") \
     X(SPLIT, "split", INT, "8", 1, 64, NULL,                                 \
       "draw the mesh in N parts with a glFlush between (llvmpipe overlaps "  \
       "rasterizing a part with transforming the next)")
@@ -72,6 +74,7 @@ enum { NPR_MAX_PARAMS = 16, NPR_MAX_CELLS = 20000 };
 /* One cell: a suite line after sweep expansion. */
 typedef struct npr_cell {
     char origin[300];           /* "file.suite:12" or "-b #1" */
+    char set[64];               /* the set= its model came from, or "" */
     npr_value key[NPR_KEY_COUNT];
     const npr_variant *variant[NPR_KIND_COUNT]; /* NULL for none */
     npr_value params[NPR_KIND_COUNT][NPR_MAX_PARAMS];

@@ -32,6 +32,7 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
 #define NUM(col, ...) (snprintf(num[col], FIELD, __VA_ARGS__), v[col] = num[col])
     NUM(NPR_RUNS_COL_cell, "%d", index);
     v[NPR_RUNS_COL_origin] = c->origin;
+    v[NPR_RUNS_COL_set] = c->set[0] ? c->set : "";
     v[NPR_RUNS_COL_model] = c->key[NPR_KEY_MODEL].text;
     v[NPR_RUNS_COL_shade] = shade ? shade->name : "none";
     v[NPR_RUNS_COL_lines] = lines ? lines->name : "none";
@@ -51,6 +52,7 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
     v[NPR_RUNS_COL_seed] = c->key[NPR_KEY_SEED].text;
     v[NPR_RUNS_COL_sync] = c->key[NPR_KEY_SYNC].text;
     v[NPR_RUNS_COL_opt] = c->key[NPR_KEY_OPT].text;
+    v[NPR_RUNS_COL_lod] = c->key[NPR_KEY_LOD].text;
     v[NPR_RUNS_COL_split] = c->key[NPR_KEY_SPLIT].text;
     v[NPR_RUNS_COL_frames] = c->key[NPR_KEY_FRAMES].text;
     v[NPR_RUNS_COL_warmup] = c->key[NPR_KEY_WARMUP].text;
@@ -59,9 +61,20 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
     v[NPR_RUNS_COL_spec] = spec;
     v[NPR_RUNS_COL_status] = res->ok ? "ok" : "error";
     v[NPR_RUNS_COL_error] = res->ok ? "" : res->error;
-    if (res->vertices) {
+    if (res->loaded) {
+        const npr_mesh_stats *ms = &res->stats;
         NUM(NPR_RUNS_COL_vertices, "%u", res->vertices);
         NUM(NPR_RUNS_COL_faces, "%u", res->faces);
+        NUM(NPR_RUNS_COL_edges, "%u", ms->edges);
+        NUM(NPR_RUNS_COL_border_edges, "%u", ms->border_edges);
+        NUM(NPR_RUNS_COL_nonmanifold_edges, "%u", ms->nonmanifold_edges);
+        NUM(NPR_RUNS_COL_degenerate_faces, "%u", ms->degenerate_faces);
+        NUM(NPR_RUNS_COL_components, "%u", ms->components);
+        NUM(NPR_RUNS_COL_closed, "%d", ms->closed);
+        NUM(NPR_RUNS_COL_oriented, "%d", ms->oriented);
+        NUM(NPR_RUNS_COL_model_scale, "%.9g", res->model_scale);
+        v[NPR_RUNS_COL_model_source] = res->model_source;
+        NUM(NPR_RUNS_COL_lod_error, "%.6g", res->lod_error);
         NUM(NPR_RUNS_COL_cull, "%d", res->cull);
         NUM(NPR_RUNS_COL_load_ms, "%.3f", res->load_ms);
         NUM(NPR_RUNS_COL_prep_ms, "%.3f", res->prep_ms);

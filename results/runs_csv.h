@@ -11,10 +11,14 @@
 #include "spec.h"
 
 #define NPR_RUNS_COLUMNS(X)                                                  \
-    X(cell) X(origin) X(model) X(shade) X(lines) X(params) X(backend)        \
-    X(gl_vendor) X(gl_renderer) X(gl_version) X(width) X(height)             \
-    X(samples) X(camera) X(speed) X(light) X(seed) X(sync) X(opt) X(split)   \
-    X(frames) X(warmup) X(repeat) X(vertices) X(faces) X(cull)               \
+    X(cell) X(origin) X(set) X(model) X(shade) X(lines) X(params)            \
+    X(backend) X(gl_vendor) X(gl_renderer) X(gl_version) X(width)            \
+    X(height) X(samples) X(camera) X(speed) X(light) X(seed) X(sync)         \
+    X(opt) X(lod) X(split) X(frames) X(warmup) X(repeat) X(vertices)         \
+    X(faces) X(edges) X(border_edges) X(nonmanifold_edges)                   \
+    X(degenerate_faces) X(components) X(closed) X(oriented) X(model_scale)   \
+    X(model_source)                                                          \
+    X(lod_error) X(cull)                                                     \
     X(malloc_tuning) X(fps) X(rep_fps) X(ft_mean_ms) X(ft_median_ms)         \
     X(ft_p95_ms) X(ft_p99_ms) X(ft_min_ms) X(ft_max_ms) X(ft_sd_ms)          \
     X(ft_cv) X(ft_outliers) X(load_ms) X(prep_ms) X(built) X(setup_ms)       \

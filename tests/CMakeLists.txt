@@ -8,13 +8,17 @@ function(npr_test name)
     NPR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     NPR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+  # The tests keep their mesh cache in the build tree, not in $HOME.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600
+    ENVIRONMENT "NPR_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 endfunction()
 
 npr_test(test_spec)
 npr_test(test_stats)
 npr_test(test_csv)
 npr_test(test_mesh)
+npr_test(test_shapes)
 npr_test(test_backend)
 npr_test(test_render)
+npr_test(test_derive)
 npr_test(test_cli)

@@ -436,8 +436,11 @@ static void model_load_bunny_has_known_counts_closed_oriented(void **st)
     int rc = npr_model_load("bunny", &m, err, sizeof err);
     if (rc != 0)
         fail_msg("%s", err);
+    assert_int_equal(npr_mesh_topology(&m), 0);
     assert_int_equal(m.vertex_count, 34835);
     assert_int_equal(m.face_count, 69666);
+    assert_int_equal(m.stats.components, 1);
+    assert_int_equal(m.stats.degenerate_faces, 0);
     assert_true(m.stats.closed);
     assert_true(m.stats.oriented);
     assert_int_equal(m.stats.border_edges, 0);

@@ -28,17 +28,28 @@ typedef enum npr_variant_kind {
     NPR_KIND_COUNT
 } npr_variant_kind;
 
-/* Derived model data a variant may ask for (bit set). */
+/* Derived model data a variant may ask for (bit set). The harness builds
+ * each at most once per model per run, and only for cells that ask. */
 typedef enum npr_need {
-    NPR_NEED_NORMALS = 1u << 0,  /* area-weighted vertex normals */
-    NPR_NEED_GPU_MESH = 1u << 1, /* the mesh uploaded as npr_gpu_mesh */
+    NPR_NEED_NORMALS = 1u << 0,      /* area-weighted vertex normals */
+    NPR_NEED_GPU_MESH = 1u << 1,     /* the mesh as npr_gpu_mesh (implies
+                                        normals) */
+    NPR_NEED_FACE_NORMALS = 1u << 2, /* unit face normals */
+    NPR_NEED_ADJACENCY = 1u << 3,    /* npr_adjacency */
+    NPR_NEED_CREASES = 1u << 4,      /* crease edges at the threshold in the
+                                        variant's `crease_param` (implies
+                                        adjacency and face normals) */
 } npr_need;
 
 /* What setup receives. Everything is owned by the harness and outlives the
- * variant's state. */
+ * variant's state; what the variant did not ask for is NULL. */
 typedef struct npr_scene {
     const npr_mesh *mesh;
-    const npr_gpu_mesh *gpu;  /* NULL unless NPR_NEED_GPU_MESH */
+    const npr_gpu_mesh *gpu;
+    const float *face_normals;       /* 3 per face */
+    const npr_adjacency *adjacency;
+    const uint32_t *creases;         /* edge indices into adjacency */
+    uint32_t crease_count;
     const npr_value *params;  /* one per entry of the variant's table */
     int width, height;
     unsigned seed;
@@ -61,6 +72,8 @@ typedef struct npr_variant {
     const char *cite;     /* the paper or program it follows */
     const npr_param_def *params; /* NULL-terminated; may be NULL */
     unsigned needs;       /* npr_need bits */
+    const char *crease_param; /* FLOAT parameter, degrees, for
+                                 NPR_NEED_CREASES */
     /* Creates GL objects for the cell. Returns 0, or -1 with a message. */
     int (*setup)(const npr_scene *scene, void **state, char *err,
                  size_t errlen);
