@@ -152,6 +152,12 @@ static void load_entry(model_entry *e, const npr_cell *c,
     t0 = now_ms();
     oom |= npr_mesh_topology(&e->mesh) != 0;
     res->load_ms += now_ms() - t0;
+    if (!oom && e->mesh.stats.degenerate_faces == e->mesh.face_count) {
+        snprintf(e->error, sizeof e->error, "%s: all %u faces are degenerate "
+                 "(zero area): nothing to draw", name, e->mesh.face_count);
+        e->failed = 1;
+        return;
+    }
     if (e->opt == 0) {
         t0 = now_ms();
         oom |= npr_mesh_optimise(&e->mesh) != 0;

@@ -42,8 +42,8 @@ static void path_in(char *out, size_t n, const char *name)
 typedef struct table {
     char **header;
     int columns;
-    char **rows[8];
-    int fields[8];
+    char **rows[16];
+    int fields[16];
     int count;
 } table;
 
@@ -59,7 +59,7 @@ static void read_table(const char *dir, table *t)
     for (int i = 0; i < NPR_RUNS_COLUMN_COUNT; i++)
         assert_string_equal(t->header[i], npr_runs_column_names[i]);
     int n;
-    while (t->count < 8 && (n = npr_csv_read_row(f, &t->rows[t->count])) > 0)
+    while (t->count < 16 && (n = npr_csv_read_row(f, &t->rows[t->count])) > 0)
         t->fields[t->count++] = n;
     fclose(f);
 }
@@ -170,6 +170,42 @@ static void a_failing_cell_costs_only_its_own_row(void **unused)
     free_table(&t);
 }
 
+static void bad_model_files_fail_their_cells_and_the_suite_runs_on(
+    void **unused)
+{
+    static const char *const bad[] = {
+        "/usr/share/assimp/models/OFF/invalid.off",       /* degenerate */
+        "/usr/share/assimp/models/invalid/empty.ply",
+        "/usr/share/assimp/models/invalid/empty.off",
+        "/usr/share/assimp/models/invalid/OutOfMemory.off",
+        "/usr/share/assimp/models/PLY/points.ply",        /* no faces */
+        "nan",                                            /* NaN, Inf */
+    };
+    char suite[512], out[512];
+    path_in(suite, sizeof suite, "bad-models.suite");
+    path_in(out, sizeof out, "bad-models");
+    FILE *f = fopen(suite, "w");
+    assert_non_null(f);
+    fprintf(f, ":shade=gooch.vertex:frames=2:warmup=0:repeat=1:size=32x32\n");
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++)
+        fprintf(f, "model=%s\nmodel=cube\n", bad[i]);
+    fclose(f);
+    assert_int_equal(CLI("run", suite, "--out", out), NPR_EXIT_CELLS);
+    table t;
+    read_table(out, &t);
+    assert_int_equal(t.count, 12);
+    for (int i = 0; i < t.count; i++) {
+        if (i % 2 == 0) {
+            assert_string_equal(col(&t, i, NPR_RUNS_COL_status), "error");
+            assert_non_null(strstr(col(&t, i, NPR_RUNS_COL_error),
+                                   bad[i / 2]));
+        } else {
+            assert_string_equal(col(&t, i, NPR_RUNS_COL_status), "ok");
+        }
+    }
+    free_table(&t);
+}
+
 static void an_existing_run_is_never_overwritten(void **unused)
 {
     char out[512], csv[600];
@@ -259,6 +295,8 @@ int main(void)
         cmocka_unit_test(run_writes_a_row_per_cell_that_parses_back),
         cmocka_unit_test(a_rows_spec_reruns_as_the_same_cell),
         cmocka_unit_test(a_failing_cell_costs_only_its_own_row),
+        cmocka_unit_test(
+            bad_model_files_fail_their_cells_and_the_suite_runs_on),
         cmocka_unit_test(an_existing_run_is_never_overwritten),
         cmocka_unit_test(an_output_directory_that_cannot_be_made_exits_3),
         cmocka_unit_test(bad_command_lines_exit_2_and_run_nothing),
