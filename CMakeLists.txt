@@ -33,6 +33,7 @@ add_library(npr STATIC
   harness/backend_egl.c
   harness/backend_osmesa.c
   harness/camera.c
+  harness/capture.c
   harness/cli.c
   harness/gl.c
   harness/malloc_tuning.c
@@ -42,16 +43,24 @@ add_library(npr STATIC
   harness/mesh_gl.c
   harness/model.c
   harness/params.c
+  harness/run.c
   harness/runner.c
   harness/shapes.c
   harness/spec.c
   algorithms/gooch.c
+  variants/gooch_common.c
+  variants/gooch_pixel.c
   variants/gooch_vertex.c
   variants/registry.c
+  variants/test_variants.c
+  results/compare.c
   results/csv.c
+  results/env.c
+  results/pareto.c
   results/runs_csv.c
   results/image_oiio.cpp
   results/stats.c
+  results/stability.c
 )
 target_include_directories(npr PUBLIC harness algorithms variants results
   ${GLCOREARB_INCLUDE_DIR})

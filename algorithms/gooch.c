@@ -40,3 +40,28 @@ const char npr_gooch_vertex_fs[] =
     "uniform vec3 u_warm;\n"
     "out vec4 frag_color;\n"
     "void main() { frag_color = vec4(mix(u_cool, u_warm, v_tone), 1.0); }\n";
+
+/* Per fragment: the interpolated normal is renormalised before the tone,
+ * so the tone is exact for the interpolated normal field. */
+const char npr_gooch_pixel_vs[] =
+    "in vec3 a_position;\n"
+    "in vec3 a_normal;\n"
+    "uniform mat4 u_mvp;\n"
+    "out vec3 v_normal;\n"
+    "void main() {\n"
+    "    v_normal = a_normal;\n"
+    "    gl_Position = u_mvp * vec4(a_position, 1.0);\n"
+    "}\n";
+
+const char npr_gooch_pixel_fs[] =
+    "in vec3 v_normal;\n"
+    "uniform vec3 u_light;\n"
+    "uniform vec3 u_cool;\n"
+    "uniform vec3 u_warm;\n"
+    "out vec4 frag_color;\n"
+    "void main() {\n"
+    "    float len = length(v_normal);\n"
+    "    vec3 n = len > 0.0 ? v_normal / len : vec3(0.0, 0.0, 1.0);\n"
+    "    float t = 0.5 * (1.0 + clamp(dot(n, u_light), -1.0, 1.0));\n"
+    "    frag_color = vec4(mix(u_cool, u_warm, t), 1.0);\n"
+    "}\n";

@@ -24,4 +24,9 @@ void npr_gooch_color(const float cool[3], const float warm[3], double n_dot_l,
 extern const char npr_gooch_vertex_vs[];
 extern const char npr_gooch_vertex_fs[];
 
+/* The same per fragment, from the interpolated and renormalised normal:
+ * uniforms u_mvp (vertex), u_light, u_cool, u_warm (fragment). */
+extern const char npr_gooch_pixel_vs[];
+extern const char npr_gooch_pixel_fs[];
+
 #endif

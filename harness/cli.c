@@ -10,10 +10,10 @@
 #include <unistd.h>
 
 #include "backend.h"
+#include "compare.h"
 #include "malloc_tuning.h"
 #include "model.h"
-#include "runner.h"
-#include "runs_csv.h"
+#include "run.h"
 #include "spec.h"
 
 #define SUITES_DIR NPR_SOURCE_DIR "/harness/suites"
@@ -28,6 +28,7 @@ static const char usage_main[] =
     "  run SUITE...       run suites (a file, or a name in harness/suites/)\n"
     "  run -b SPEC ...    run specs given on the command line\n"
     "  list               variants with their parameters, models, suites\n"
+    "  compare BASE NEW   compare two run directories cell by cell\n"
     "\n"
     "`nprbench COMMAND --help` tells more.\n";
 
@@ -35,8 +36,9 @@ static const char usage_run[] =
     "usage: nprbench run [options] SUITE...\n"
     "       nprbench run [options] -b SPEC [-b SPEC ...]\n"
     "\n"
-    "Runs every cell of the suites or specs, writes runs.csv into the run\n"
-    "directory and prints a table of cells and fps.\n"
+    "Runs every cell of the suites or specs, each in its own process, writes\n"
+    "runs.csv, frames.csv and env.json into the run directory and prints a\n"
+    "table of cells and fps. Ctrl-C stops after the current cell.\n"
     "\n"
     "A spec is key=value pairs joined by ':', e.g.\n"
     "  model=bunny:shade=gooch.vertex:frames=300\n"
@@ -50,9 +52,16 @@ static const char usage_run[] =
     "  --out DIR            write the run into DIR (created; must not hold a\n"
     "                       run already). Default: results/runs/NAME-UTCTIME\n"
     "  --no-malloc-tuning   leave glibc's allocator as it is (see README)\n"
+    "  --interleave         run the repetitions of all cells in a shuffled\n"
+    "                       order, so a slow phase of the machine does not\n"
+    "                       land on one cell\n"
+    "  --interleave-seed N  the shuffle's seed (implies --interleave; 1)\n"
+    "  --in-process         run cells in this process, not each in its own\n"
+    "                       child (faster start, but a crash ends the run)\n"
     "  -h, --help           this text\n"
     "\n"
-    "exit status: 0 every cell ran, 1 some cells failed (their rows say why),\n"
+    "exit status: 0 every cell ran, 1 some cells failed or the run was\n"
+    "interrupted (their rows say why),\n"
     "2 bad command line, suite or spec, 3 the output could not be written.\n";
 
 static const char usage_list[] =
@@ -262,152 +271,12 @@ static int make_run_dir(const char *out_opt, const char *label, char *dir,
     return -1;
 }
 
-static double wall_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec / 1e9;
-}
-
-/* Where the run is, for the progress line. */
-typedef struct progress_state {
-    int tty;
-    size_t index, count; /* the cell being run, 0-based, of count */
-    const npr_cell *cell;
-    double t0;
-} progress_state;
-
-/* One progress line: a rewritten line on a terminal, plain lines (one per
- * cell) otherwise. The estimate assumes the cells left cost what the ones
- * done did. */
-static void progress(void *user, int rep_done, int reps)
-{
-    const progress_state *p = user;
-    if (!p->tty && rep_done > 0)
-        return;
-    const npr_cell *c = p->cell;
-    const npr_variant *s = c->variant[NPR_KIND_SHADE];
-    const npr_variant *l = c->variant[NPR_KIND_LINES];
-    double elapsed = wall_s() - p->t0;
-    double done = (double)p->index + (double)rep_done / reps;
-    char eta[32] = "?";
-    if (done > 0)
-        snprintf(eta, sizeof eta, "%.0fs",
-                 elapsed / done * ((double)p->count - done));
-    fprintf(stderr, "%s[cell %zu/%zu, repetition %d/%d] model=%s shade=%s "
-            "lines=%s backend=%s size=%s  elapsed %.0fs, about %s left%s",
-            p->tty ? "\r\033[K" : "", p->index + 1, p->count,
-            rep_done < reps ? rep_done + 1 : reps, reps,
-            c->key[NPR_KEY_MODEL].text, s ? s->name : "none",
-            l ? l->name : "none", c->key[NPR_KEY_BACKEND].text,
-            c->key[NPR_KEY_SIZE].text, elapsed, eta, p->tty ? "" : "\n");
-    fflush(stderr);
-}
-
-typedef struct summary {
-    char model[48], shade[24], lines[24], backend[20], size[16];
-    double fps, median_ms;
-    int ok;
-    char error[120];
-} summary;
-
-static void print_table(const summary *rows, size_t n)
-{
-    printf("%-4s %-14s %-14s %-10s %-16s %-10s %9s %10s  %s\n", "cell",
-           "model", "shade", "lines", "backend", "size", "fps", "median_ms",
-           "status");
-    for (size_t i = 0; i < n; i++) {
-        const summary *r = &rows[i];
-        if (r->ok)
-            printf("%-4zu %-14s %-14s %-10s %-16s %-10s %9.1f %10.3f  ok\n",
-                   i + 1, r->model, r->shade, r->lines, r->backend, r->size,
-                   r->fps, r->median_ms);
-        else
-            printf("%-4zu %-14s %-14s %-10s %-16s %-10s %9s %10s  error: "
-                   "%s\n", i + 1, r->model, r->shade, r->lines, r->backend,
-                   r->size, "-", "-", r->error);
-    }
-}
-
-static int run_cells(const npr_cell_list *cells, const char *dir,
-                     const char *tuning)
-{
-    char path[4200];
-    snprintf(path, sizeof path, "%s/runs.csv", dir);
-    FILE *csv = fopen(path, "w");
-    if (!csv || npr_runs_csv_header(csv) != 0) {
-        fprintf(stderr, "nprbench: cannot write %s: %s\n", path,
-                strerror(errno));
-        if (csv)
-            fclose(csv);
-        return NPR_EXIT_OUTPUT;
-    }
-    npr_runner *r = npr_runner_create();
-    summary *rows = calloc(cells->count, sizeof *rows);
-    if (!r || !rows) {
-        fprintf(stderr, "nprbench: out of memory\n");
-        fclose(csv);
-        npr_runner_destroy(r);
-        free(rows);
-        return NPR_EXIT_OUTPUT;
-    }
-    int tty = isatty(STDERR_FILENO), failed = 0, write_failed = 0;
-    double t0 = wall_s();
-    progress_state ps = {.tty = tty, .count = cells->count, .t0 = t0};
-    for (size_t i = 0; i < cells->count; i++) {
-        const npr_cell *c = &cells->cells[i];
-        ps.index = i;
-        ps.cell = c;
-        progress(&ps, 0, (int)c->key[NPR_KEY_REPEAT].i);
-        npr_cell_result res;
-        npr_cell_time(r, c, &res, progress, &ps);
-        if (npr_runs_csv_row(csv, (int)i + 1, c, &res, tuning) != 0)
-            write_failed = 1;
-
-        summary *s = &rows[i];
-        const npr_variant *sv = c->variant[NPR_KIND_SHADE];
-        const npr_variant *lv = c->variant[NPR_KIND_LINES];
-        snprintf(s->model, sizeof s->model, "%s", c->key[NPR_KEY_MODEL].text);
-        snprintf(s->shade, sizeof s->shade, "%s", sv ? sv->name : "none");
-        snprintf(s->lines, sizeof s->lines, "%s", lv ? lv->name : "none");
-        snprintf(s->backend, sizeof s->backend, "%s",
-                 res.backend[0] ? res.backend : c->key[NPR_KEY_BACKEND].text);
-        snprintf(s->size, sizeof s->size, "%s", c->key[NPR_KEY_SIZE].text);
-        s->ok = res.ok;
-        s->fps = res.fps;
-        s->median_ms = res.ft.median;
-        snprintf(s->error, sizeof s->error, "%s", res.error);
-        if (!res.ok) {
-            failed++;
-            fprintf(stderr, "%snprbench: cell %zu (%s): %s\n", tty ? "\n" : "",
-                    i + 1, c->origin, res.error);
-        }
-        npr_cell_result_free(&res);
-    }
-    if (tty)
-        fprintf(stderr, "\r\033[K");
-    fprintf(stderr, "%zu cells in %.1fs\n", cells->count, wall_s() - t0);
-    npr_runner_destroy(r);
-    if (fclose(csv) != 0)
-        write_failed = 1;
-    print_table(rows, cells->count);
-    free(rows);
-    printf("\nresults: %s\n", path);
-    if (write_failed) {
-        fprintf(stderr, "nprbench: writing %s failed: %s\n", path,
-                strerror(errno));
-        return NPR_EXIT_OUTPUT;
-    }
-    if (failed)
-        fprintf(stderr, "nprbench: %d of %zu cells failed; their rows in "
-                "runs.csv say why\n", failed, cells->count);
-    return failed ? NPR_EXIT_CELLS : NPR_EXIT_OK;
-}
-
-static int cmd_run(int argc, char **argv)
+static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
 {
     const char *out = NULL, *backend = NULL;
-    int tuning_on = 1, nspecs = 0, nsuites = 0;
+    int tuning_on = 1, nspecs = 0, nsuites = 0, interleave = 0;
+    int in_process = 0;
+    unsigned interleave_seed = 1;
     const char **specs = calloc((size_t)argc, sizeof *specs);
     const char **suites = calloc((size_t)argc, sizeof *suites);
     npr_cell_list cells = {0};
@@ -441,6 +310,25 @@ static int cmd_run(int argc, char **argv)
                 backend = v;
         } else if (strcmp(a, "--no-malloc-tuning") == 0) {
             tuning_on = 0;
+        } else if (strcmp(a, "--interleave") == 0) {
+            interleave = 1;
+        } else if (strcmp(a, "--interleave-seed") == 0) {
+            char *end;
+            if (!has_next) {
+                fprintf(stderr, "nprbench run: %s needs an argument\n%s", a,
+                        usage_run);
+                goto done;
+            }
+            unsigned long v = strtoul(argv[++i], &end, 10);
+            if (*end || end == argv[i] || v > 4294967295ul) {
+                fprintf(stderr, "nprbench run: --interleave-seed %s: not an "
+                        "integer in 0..4294967295\n", argv[i]);
+                goto done;
+            }
+            interleave = 1;
+            interleave_seed = (unsigned)v;
+        } else if (strcmp(a, "--in-process") == 0) {
+            in_process = 1;
         } else if (a[0] == '-') {
             fprintf(stderr, "nprbench run: unknown option %s\n%s", a,
                     usage_run);
@@ -495,7 +383,12 @@ static int cmd_run(int argc, char **argv)
         rc = NPR_EXIT_OUTPUT;
         goto done;
     }
-    rc = run_cells(&cells, dir, tuning);
+    npr_run_opts opts = {.dir = dir, .malloc_tuning = tuning,
+                         .interleave = interleave,
+                         .interleave_seed = interleave_seed,
+                         .in_process = in_process, .argc = full_argc,
+                         .argv = full_argv};
+    rc = npr_run_cells(&cells, &opts);
 done:
     npr_cell_list_free(&cells);
     free(specs);
@@ -516,7 +409,9 @@ int npr_cli_main(int argc, char **argv)
         return NPR_EXIT_OK;
     }
     if (strcmp(cmd, "run") == 0)
-        return cmd_run(argc - 2, argv + 2);
+        return cmd_run(argc - 2, argv + 2, argc, argv);
+    if (strcmp(cmd, "compare") == 0)
+        return npr_compare_main(argc - 2, argv + 2);
     if (strcmp(cmd, "list") == 0)
         return cmd_list(argc - 2, argv + 2);
     fprintf(stderr, "nprbench: unknown command '%s'\n%s", cmd, usage_main);

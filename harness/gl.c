@@ -108,6 +108,14 @@ static int framebuffer(GLuint *fbo, GLuint color, GLuint depth)
 int npr_target_create(npr_target *t, int width, int height, int samples,
                       char *err, size_t errlen)
 {
+    return npr_target_create_format(t, width, height, samples, GL_RGBA8, err,
+                                    errlen);
+}
+
+int npr_target_create_format(npr_target *t, int width, int height,
+                             int samples, GLenum color_format, char *err,
+                             size_t errlen)
+{
     GLint max_size = 0, max_samples = 0;
 
     memset(t, 0, sizeof *t);
@@ -128,12 +136,15 @@ int npr_target_create(npr_target *t, int width, int height, int samples,
     t->width = width;
     t->height = height;
     t->samples = samples;
-    t->color_rb = renderbuffer(GL_RGBA8, samples, width, height);
+    t->color_format = color_format;
+    t->color_rb = renderbuffer(color_format, samples, width, height);
     t->depth_rb = renderbuffer(GL_DEPTH_COMPONENT24, samples, width, height);
     int bad = framebuffer(&t->fbo, t->color_rb, t->depth_rb);
     if (!bad && samples > 0) {
-        t->resolve_rb = renderbuffer(GL_RGBA8, 0, width, height);
-        bad = framebuffer(&t->resolve_fbo, t->resolve_rb, 0);
+        t->resolve_rb = renderbuffer(color_format, 0, width, height);
+        t->resolve_depth_rb =
+            renderbuffer(GL_DEPTH_COMPONENT24, 0, width, height);
+        bad = framebuffer(&t->resolve_fbo, t->resolve_rb, t->resolve_depth_rb);
     }
     if (bad) {
         snprintf(err, errlen, "the %dx%d framebuffer (samples=%d) is "
@@ -151,19 +162,41 @@ void npr_target_bind(const npr_target *t)
     gl.Viewport(0, 0, t->width, t->height);
 }
 
-void npr_target_read_rgba(const npr_target *t, unsigned char *rgba)
+/* Binds the single-sample framebuffer that holds what to read, resolving
+ * `mask` (colour and/or depth) into it first when multisampled. */
+static void bind_for_read(const npr_target *t, GLbitfield mask)
 {
     GLuint src = t->fbo;
     if (t->resolve_fbo) {
         gl.BindFramebuffer(GL_READ_FRAMEBUFFER, t->fbo);
         gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, t->resolve_fbo);
         gl.BlitFramebuffer(0, 0, t->width, t->height, 0, 0, t->width,
-                           t->height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+                           t->height, mask, GL_NEAREST);
         src = t->resolve_fbo;
     }
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, src);
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+}
+
+void npr_target_read_rgba(const npr_target *t, unsigned char *rgba)
+{
+    bind_for_read(t, GL_COLOR_BUFFER_BIT);
     gl.ReadPixels(0, 0, t->width, t->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+    npr_target_bind(t);
+}
+
+void npr_target_read_rgba_float(const npr_target *t, float *rgba)
+{
+    bind_for_read(t, GL_COLOR_BUFFER_BIT);
+    gl.ReadPixels(0, 0, t->width, t->height, GL_RGBA, GL_FLOAT, rgba);
+    npr_target_bind(t);
+}
+
+void npr_target_read_depth(const npr_target *t, float *depth)
+{
+    bind_for_read(t, GL_DEPTH_BUFFER_BIT);
+    gl.ReadPixels(0, 0, t->width, t->height, GL_DEPTH_COMPONENT, GL_FLOAT,
+                  depth);
     npr_target_bind(t);
 }
 
@@ -172,9 +205,10 @@ void npr_target_destroy(npr_target *t)
     if (!gl.DeleteFramebuffers)
         return;
     GLuint fbos[2] = {t->fbo, t->resolve_fbo};
-    GLuint rbs[3] = {t->color_rb, t->depth_rb, t->resolve_rb};
+    GLuint rbs[4] = {t->color_rb, t->depth_rb, t->resolve_rb,
+                     t->resolve_depth_rb};
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
     gl.DeleteFramebuffers(2, fbos);
-    gl.DeleteRenderbuffers(3, rbs);
+    gl.DeleteRenderbuffers(4, rbs);
     memset(t, 0, sizeof *t);
 }

@@ -46,18 +46,28 @@ GLuint npr_gl_program(const char *name, const char *vs, const char *fs,
  * that readback reads. */
 typedef struct npr_target {
     int width, height, samples;
+    GLenum color_format; /* GL_RGBA8, or GL_RGBA32F for float targets */
     GLuint fbo, color_rb, depth_rb;
-    GLuint resolve_fbo, resolve_rb;
+    GLuint resolve_fbo, resolve_rb, resolve_depth_rb;
 } npr_target;
 
 /* Creates the target and leaves its FBO bound. Returns 0, or -1 with a
  * message (size too large, MSAA samples unsupported, incomplete FBO). */
 int npr_target_create(npr_target *t, int width, int height, int samples,
                       char *err, size_t errlen);
+/* The same with a colour format of choice (GL_RGBA32F for the capture
+ * pass's position buffer). */
+int npr_target_create_format(npr_target *t, int width, int height,
+                             int samples, GLenum color_format, char *err,
+                             size_t errlen);
 void npr_target_bind(const npr_target *t);
 /* Reads the colour buffer into rgba (width*height*4 bytes, bottom row
  * first, as GL stores it), resolving multisampling first. Never timed. */
 void npr_target_read_rgba(const npr_target *t, unsigned char *rgba);
+/* Reads RGBA as floats (width*height*4) from a GL_RGBA32F target. */
+void npr_target_read_rgba_float(const npr_target *t, float *rgba);
+/* Reads window depth (width*height floats), resolving first. */
+void npr_target_read_depth(const npr_target *t, float *depth);
 void npr_target_destroy(npr_target *t);
 
 #endif

@@ -37,6 +37,7 @@
     X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)            \
     X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                    \
     X(PFNGLDRAWELEMENTSPROC, DrawElements)                                  \
+    X(PFNGLDRAWARRAYSPROC, DrawArrays)                                      \
     X(PFNGLCREATESHADERPROC, CreateShader)                                  \
     X(PFNGLDELETESHADERPROC, DeleteShader)                                  \
     X(PFNGLSHADERSOURCEPROC, ShaderSource)                                  \
@@ -68,4 +69,11 @@
     X(PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC, RenderbufferStorageMultisample) \
     X(PFNGLFENCESYNCPROC, FenceSync)                                        \
     X(PFNGLCLIENTWAITSYNCPROC, ClientWaitSync)                              \
-    X(PFNGLDELETESYNCPROC, DeleteSync)
+    X(PFNGLDELETESYNCPROC, DeleteSync)                                      \
+    X(PFNGLGENQUERIESPROC, GenQueries)                                      \
+    X(PFNGLDELETEQUERIESPROC, DeleteQueries)                                \
+    X(PFNGLBEGINQUERYPROC, BeginQuery)                                      \
+    X(PFNGLENDQUERYPROC, EndQuery)                                          \
+    X(PFNGLGETQUERYOBJECTUI64VPROC, GetQueryObjectui64v)                    \
+    X(PFNGLUNIFORM1FPROC, Uniform1f)                                        \
+    X(PFNGLUNIFORM1IPROC, Uniform1i)

@@ -5,7 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <assimp/cimport.h>
 #include <assimp/postprocess.h>
@@ -178,6 +180,29 @@ static int from_scene(const struct aiScene *sc, npr_mesh *m, const char *path,
     return 0;
 }
 
+/* Headroom for one import beyond what the process maps already. */
+#define IMPORT_HEADROOM (4LL << 30)
+
+/* Lowers the soft address-space limit to the current size plus
+ * IMPORT_HEADROOM. Returns 1 when it did (old gets the previous limit). */
+static int cap_address_space(struct rlimit *old)
+{
+    long long pages = 0, page = sysconf(_SC_PAGESIZE);
+    FILE *f = fopen("/proc/self/statm", "r");
+    if (!f)
+        return 0;
+    int ok = fscanf(f, "%lld", &pages) == 1;
+    fclose(f);
+    if (!ok || getrlimit(RLIMIT_AS, old) != 0)
+        return 0;
+    struct rlimit cap = *old;
+    rlim_t want = (rlim_t)(pages * page + IMPORT_HEADROOM);
+    if (old->rlim_cur != RLIM_INFINITY && old->rlim_cur <= want)
+        return 0;
+    cap.rlim_cur = want;
+    return setrlimit(RLIMIT_AS, &cap) == 0;
+}
+
 static int load_file(const char *path, npr_mesh *m, char *err, size_t errlen)
 {
     struct stat st;
@@ -190,12 +215,20 @@ static int load_file(const char *path, npr_mesh *m, char *err, size_t errlen)
         snprintf(err, errlen, "%s: not a regular file", path);
         return -1;
     }
+    /* A file whose header claims billions of elements (assimp-testmodels'
+     * invalid/OutOfMemory.off) makes assimp touch gigabytes before it
+     * notices: cap the address space while it reads, so the allocation
+     * fails at once and assimp reports it. */
+    struct rlimit old_limit;
+    int limited = cap_address_space(&old_limit);
     /* No aiProcess_JoinIdenticalVertices: it keeps apart vertices that
      * differ in normal or uv (npr_mesh_weld joins by position) and took half
      * of the bunny's load time. */
     const struct aiScene *sc = aiImportFile(
         path, aiProcess_Triangulate | aiProcess_PreTransformVertices |
                   aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+    if (limited)
+        setrlimit(RLIMIT_AS, &old_limit);
     if (!sc) {
         snprintf(err, errlen, "%s: assimp cannot read it: %s", path,
                  aiGetErrorString());

@@ -79,6 +79,29 @@ static int parse_enum(const char *choices, const char *s, long *index)
     return -1;
 }
 
+/* The shortest text that reads back as x: plain decimals where they are
+ * short (120, 0.5), exponent form otherwise (1e-09). */
+static void canonical_float(double x, char *out, size_t n)
+{
+    char t[64];
+    snprintf(out, n, "%.17g", x);
+    if (fabs(x) < 1e15 && (x == 0.0 || fabs(x) >= 1e-4))
+        for (int d = 0; d <= 17; d++) {
+            snprintf(t, sizeof t, "%.*f", d, x);
+            if (strtod(t, NULL) == x) {
+                snprintf(out, n, "%s", t);
+                return;
+            }
+        }
+    for (int prec = 1; prec < 17; prec++) {
+        snprintf(t, sizeof t, "%.*g", prec, x);
+        if (strtod(t, NULL) == x) {
+            snprintf(out, n, "%s", t);
+            return;
+        }
+    }
+}
+
 static int hexval(int c)
 {
     return isdigit(c) ? c - '0' : tolower(c) - 'a' + 10;
@@ -110,17 +133,8 @@ int npr_param_parse(const npr_param_def *d, const char *text, npr_value *out,
         out->f = strtod(text, &end);
         bad = errno || end == text || *end || !isfinite(out->f) ||
               out->f < d->min || out->f > d->max;
-        if (!bad) /* canonical: shortest text that reads back the same */
-            snprintf(out->text, sizeof out->text, "%.17g", out->f);
         if (!bad)
-            for (int prec = 1; prec < 17; prec++) {
-                char t[64];
-                snprintf(t, sizeof t, "%.*g", prec, out->f);
-                if (strtod(t, NULL) == out->f) {
-                    snprintf(out->text, sizeof out->text, "%s", t);
-                    break;
-                }
-            }
+            canonical_float(out->f, out->text, sizeof out->text);
         break;
     }
     case NPR_PARAM_COLOR:

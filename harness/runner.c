@@ -50,6 +50,8 @@ struct npr_runner {
     int model_count;
 };
 
+enum { GPU_QUERIES = 4 };
+
 struct npr_cell_ctx {
     const npr_cell *cell;
     npr_runner *runner;
@@ -59,7 +61,18 @@ struct npr_cell_ctx {
     void *state[NPR_KIND_COUNT];
     int cull;
     GLenum front_face;
+    int software;                 /* llvmpipe & co: no GPU timer queries */
+    GLuint queries[GPU_QUERIES];  /* GL_TIME_ELAPSED ring, made on first use */
+    unsigned next_query;
 };
+
+/* Timer queries on a software rasterizer do not track its work
+ * (../shared/PERFORMANCE.md), so gpu_ms is left empty there. */
+static int is_software(const char *renderer)
+{
+    return strstr(renderer, "llvmpipe") || strstr(renderer, "softpipe") ||
+           strstr(renderer, "swrast") || strstr(renderer, "Software");
+}
 
 static double now_ms(void)
 {
@@ -261,13 +274,56 @@ static model_entry *get_model(npr_runner *r, const npr_cell *c,
     return e;
 }
 
-npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
-                            npr_cell_result *res)
+static unsigned cell_needs(const npr_cell *c)
 {
     unsigned needs = 0;
     for (int k = 0; k < NPR_KIND_COUNT; k++)
         if (c->variant[k])
             needs |= c->variant[k]->needs;
+    /* The capture pass draws the mesh itself: positions and a tone image. */
+    if (c->key[NPR_KEY_CAPTURES].i > 0)
+        needs |= NPR_NEED_GPU_MESH;
+    return needs;
+}
+
+/* The prepared model entry of the cell, or NULL with res->error. */
+static model_entry *prepare(npr_runner *r, const npr_cell *c,
+                            npr_cell_result *res)
+{
+    model_entry *e = get_model(r, c, res);
+    if (e->failed) {
+        snprintf(res->error, sizeof res->error, "%s", e->error);
+        return NULL;
+    }
+    if (build_needs(e, cell_needs(c), res) != 0) {
+        snprintf(res->error, sizeof res->error, "%s: out of memory building "
+                 "derived data", e->name);
+        return NULL;
+    }
+    res->loaded = 1;
+    res->vertices = e->mesh.vertex_count;
+    res->faces = e->mesh.face_count;
+    res->stats = e->mesh.stats;
+    res->model_scale = e->mesh.model_scale;
+    res->model_source = e->mesh.source;
+    res->lod_error = e->lod_error;
+    res->cull = e->mesh.stats.closed && e->mesh.stats.oriented;
+    return e;
+}
+
+int npr_cell_prepare(npr_runner *r, const npr_cell *c, npr_cell_result *res)
+{
+    return prepare(r, c, res) ? 0 : -1;
+}
+
+npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
+                            npr_cell_result *res)
+{
+    unsigned needs = cell_needs(c);
+    model_entry *e = prepare(r, c, res);
+    if (!e)
+        return NULL;
+    npr_mesh *mesh = &e->mesh;
 
     char err[1024] = "";
     if (use_backend(r, (npr_backend_kind)c->key[NPR_KEY_BACKEND].i, err,
@@ -283,25 +339,6 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
     snprintf(res->gl_version, sizeof res->gl_version, "%s",
              r->backend.gl_version);
 
-    model_entry *e = get_model(r, c, res);
-    if (e->failed) {
-        snprintf(res->error, sizeof res->error, "%s", e->error);
-        return NULL;
-    }
-    if (build_needs(e, needs, res) != 0) {
-        snprintf(res->error, sizeof res->error, "%s: out of memory building "
-                 "derived data", e->name);
-        return NULL;
-    }
-    npr_mesh *mesh = &e->mesh;
-    res->loaded = 1;
-    res->vertices = mesh->vertex_count;
-    res->faces = mesh->face_count;
-    res->stats = mesh->stats;
-    res->model_scale = mesh->model_scale;
-    res->model_source = mesh->source;
-    res->lod_error = e->lod_error;
-
     npr_cell_ctx *x = calloc(1, sizeof *x);
     if (!x) {
         snprintf(res->error, sizeof res->error, "out of memory");
@@ -312,9 +349,9 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
     x->mesh = mesh;
     /* Culling is only right when every back face is hidden by a front
      * face: a closed mesh whose faces agree on their orientation. */
-    x->cull = mesh->stats.closed && mesh->stats.oriented;
+    x->cull = res->cull;
     x->front_face = mesh->stats.signed_volume >= 0 ? GL_CCW : GL_CW;
-    res->cull = x->cull;
+    x->software = is_software(r->backend.gl_renderer);
 
     double t0 = now_ms();
     int w = (int)c->key[NPR_KEY_SIZE].i, h = (int)c->key[NPR_KEY_SIZE].j;
@@ -413,25 +450,23 @@ void npr_cell_light(const npr_cell *c, int frame, float light[3])
     light_for_view(c, &v, light);
 }
 
-void npr_cell_frame(npr_cell_ctx *x, int frame)
+void npr_cell_frame_info(const npr_cell_ctx *x, int frame, npr_frame *f)
 {
     const npr_cell *c = x->cell;
-    npr_frame f;
     npr_view v;
     npr_camera_eval((npr_camera_path)c->key[NPR_KEY_CAMERA].i,
                     c->key[NPR_KEY_SPEED].f, frame,
                     (double)x->target.width / x->target.height, &v);
-    f.index = frame;
-    glm_mat4_copy(v.view, f.view);
-    glm_mat4_copy(v.proj, f.proj);
-    glm_mat4_mul(v.proj, v.view, f.mvp);
-    glm_vec3_copy(v.eye, f.eye);
-    light_for_view(c, &v, f.light);
+    f->index = frame;
+    glm_mat4_copy(v.view, f->view);
+    glm_mat4_copy(v.proj, f->proj);
+    glm_mat4_mul(v.proj, v.view, f->mvp);
+    glm_vec3_copy(v.eye, f->eye);
+    light_for_view(c, &v, f->light);
+}
 
-    npr_target_bind(&x->target);
-    gl.ClearColor(1.0f, 1.0f, 1.0f, 1.0f);
-    gl.ClearDepth(1.0);
-    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+void npr_cell_apply_state(const npr_cell_ctx *x)
+{
     gl.Enable(GL_DEPTH_TEST);
     gl.DepthFunc(GL_LESS);
     if (x->cull) {
@@ -441,6 +476,18 @@ void npr_cell_frame(npr_cell_ctx *x, int frame)
     } else {
         gl.Disable(GL_CULL_FACE);
     }
+}
+
+void npr_cell_frame(npr_cell_ctx *x, int frame)
+{
+    const npr_cell *c = x->cell;
+    npr_frame f;
+    npr_cell_frame_info(x, frame, &f);
+    npr_target_bind(&x->target);
+    gl.ClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+    gl.ClearDepth(1.0);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    npr_cell_apply_state(x);
     for (int k = 0; k < NPR_KIND_COUNT; k++)
         if (c->variant[k])
             c->variant[k]->draw(x->state[k], &f);
@@ -464,6 +511,19 @@ void npr_cell_read_rgba(npr_cell_ctx *x, unsigned char *rgba)
     npr_target_read_rgba(&x->target, rgba);
 }
 
+void npr_cell_read_depth(npr_cell_ctx *x, float *depth)
+{
+    npr_target_read_depth(&x->target, depth);
+}
+
+const npr_cell *npr_cell_of(const npr_cell_ctx *x) { return x->cell; }
+int npr_cell_width(const npr_cell_ctx *x) { return x->target.width; }
+int npr_cell_height(const npr_cell_ctx *x) { return x->target.height; }
+const npr_gpu_mesh *npr_cell_gpu_mesh(const npr_cell_ctx *x)
+{
+    return &x->gpu;
+}
+
 void npr_cell_close(npr_cell_ctx *x)
 {
     if (!x)
@@ -471,74 +531,179 @@ void npr_cell_close(npr_cell_ctx *x)
     for (int k = 0; k < NPR_KIND_COUNT; k++)
         if (x->state[k])
             x->cell->variant[k]->teardown(x->state[k]);
+    if (x->queries[0] && gl.DeleteQueries)
+        gl.DeleteQueries(GPU_QUERIES, x->queries);
     npr_gpu_mesh_destroy(&x->gpu);
     npr_target_destroy(&x->target);
     free(x);
+}
+
+int npr_cell_result_init(npr_cell_result *res, const npr_cell *c)
+{
+    int n = (int)c->key[NPR_KEY_REPEAT].i;
+    res->repeats = n;
+    res->rep_ms = calloc((size_t)n, sizeof *res->rep_ms);
+    res->rep_frames = calloc((size_t)n, sizeof *res->rep_frames);
+    res->rep_fps = calloc((size_t)n, sizeof *res->rep_fps);
+    if (!res->rep_ms || !res->rep_frames || !res->rep_fps) {
+        snprintf(res->error, sizeof res->error, "out of memory");
+        return -1;
+    }
+    return 0;
+}
+
+/* One timed frame: the variant's work and its sync, and the GPU time of
+ * the frame's draws where timer queries mean something. */
+static double timed_frame(npr_cell_ctx *x, int frame, npr_cell_result *res)
+{
+    GLuint q = 0;
+    if (!x->software) {
+        if (!x->queries[0])
+            gl.GenQueries(GPU_QUERIES, x->queries);
+        /* A ring, so that no query is reused while it may be in flight
+         * (sync=fence returns before every query has landed). */
+        q = x->queries[x->next_query++ % GPU_QUERIES];
+        gl.BeginQuery(GL_TIME_ELAPSED, q);
+    }
+    double t0 = now_ms();
+    npr_cell_frame(x, frame);
+    if (q)
+        gl.EndQuery(GL_TIME_ELAPSED);
+    npr_cell_sync(x);
+    double ms = now_ms() - t0;
+    if (q) { /* after the clock stopped: reading the query is not timed */
+        GLuint64 ns = 0;
+        gl.GetQueryObjectui64v(q, GL_QUERY_RESULT, &ns);
+        res->gpu_ms_sum += (double)ns / 1e6;
+        res->gpu_frames++;
+    }
+    return ms;
+}
+
+int npr_cell_run_rep(npr_cell_ctx *x, int rep, npr_cell_result *res)
+{
+    const npr_cell *c = x->cell;
+    int frames = (int)c->key[NPR_KEY_FRAMES].i;
+    int warmup = (int)c->key[NPR_KEY_WARMUP].i;
+    double duration_ms = c->key[NPR_KEY_DURATION].f * 1e3;
+    size_t cap = duration_ms > 0 ? 1024 : (size_t)frames;
+    double *ms = malloc(cap * sizeof *ms);
+    if (!ms) {
+        snprintf(res->error, sizeof res->error, "out of memory for %zu frame "
+                 "times", cap);
+        return -1;
+    }
+    for (int i = 0; i < warmup; i++) {
+        npr_cell_frame(x, i);
+        npr_cell_sync(x);
+    }
+    double total = 0.0;
+    size_t n = 0;
+    for (;;) {
+        if (duration_ms > 0 ? total >= duration_ms : n == (size_t)frames)
+            break;
+        if (n == cap) {
+            double *grown = realloc(ms, 2 * cap * sizeof *ms);
+            if (!grown) {
+                free(ms);
+                snprintf(res->error, sizeof res->error, "out of memory for "
+                         "frame times");
+                return -1;
+            }
+            ms = grown;
+            cap *= 2;
+        }
+        ms[n] = timed_frame(x, (int)n, res);
+        total += ms[n];
+        n++;
+    }
+    GLenum glerr = gl.GetError();
+    if (glerr != GL_NO_ERROR) {
+        free(ms);
+        snprintf(res->error, sizeof res->error, "GL error 0x%x while drawing",
+                 glerr);
+        return -1;
+    }
+    free(res->rep_ms[rep]);
+    res->rep_ms[rep] = ms;
+    res->rep_frames[rep] = (int)n;
+    res->rep_fps[rep] = total > 0.0 ? (double)n / (total / 1e3) : 0.0;
+    return 0;
+}
+
+int npr_cell_result_finish(const npr_cell *c, npr_cell_result *res)
+{
+    size_t n = 0;
+    for (int r = 0; r < res->repeats; r++) {
+        if (!res->rep_ms[r]) {
+            snprintf(res->error, sizeof res->error, "repetition %d did not "
+                     "run", r + 1);
+            return -1;
+        }
+        n += (size_t)res->rep_frames[r];
+    }
+    free(res->frame_ms);
+    res->frame_ms = malloc((n + 1) * sizeof *res->frame_ms);
+    double *fps = malloc(((size_t)res->repeats + 1) * sizeof *fps);
+    if (!res->frame_ms || !fps || n == 0) {
+        free(fps);
+        snprintf(res->error, sizeof res->error, "out of memory for statistics");
+        return -1;
+    }
+    size_t at = 0;
+    for (int r = 0; r < res->repeats; r++) {
+        memcpy(&res->frame_ms[at], res->rep_ms[r],
+               (size_t)res->rep_frames[r] * sizeof(double));
+        at += (size_t)res->rep_frames[r];
+    }
+    res->frame_count = n;
+    memcpy(fps, res->rep_fps, (size_t)res->repeats * sizeof *fps);
+    res->fps = npr_median(fps, (size_t)res->repeats);
+    npr_bootstrap_median_ci(res->rep_fps, (size_t)res->repeats, 2000,
+                            (unsigned)c->key[NPR_KEY_SEED].i, 0.95,
+                            &res->fps_ci_lo, &res->fps_ci_hi);
+    free(fps);
+    if (npr_ft_stats_compute(res->frame_ms, n, &res->ft) != 0) {
+        snprintf(res->error, sizeof res->error, "out of memory for statistics");
+        return -1;
+    }
+    res->ok = 1;
+    snprintf(res->status, sizeof res->status, "ok");
+    return 0;
 }
 
 void npr_cell_time(npr_runner *r, const npr_cell *c, npr_cell_result *res,
                    npr_progress_fn progress, void *user)
 {
     memset(res, 0, sizeof *res);
+    snprintf(res->status, sizeof res->status, "error");
+    if (npr_cell_result_init(res, c) != 0)
+        return;
     npr_cell_ctx *x = npr_cell_open(r, c, res);
     if (!x)
         return;
-    int frames = (int)c->key[NPR_KEY_FRAMES].i;
-    int warmup = (int)c->key[NPR_KEY_WARMUP].i;
-    int repeat = (int)c->key[NPR_KEY_REPEAT].i;
-    res->frame_ms = malloc((size_t)frames * (size_t)repeat * sizeof(double));
-    res->rep_fps = malloc((size_t)repeat * sizeof(double));
-    if (!res->frame_ms || !res->rep_fps) {
-        snprintf(res->error, sizeof res->error, "out of memory for %d x %d "
-                 "frame times", repeat, frames);
-        npr_cell_close(x);
-        return;
-    }
-    for (int rep = 0; rep < repeat; rep++) {
-        for (int i = 0; i < warmup; i++) {
-            npr_cell_frame(x, i);
-            npr_cell_sync(x);
+    for (int rep = 0; rep < res->repeats; rep++) {
+        if (npr_cell_run_rep(x, rep, res) != 0) {
+            npr_cell_close(x);
+            return;
         }
-        double total = 0.0;
-        double *ms = &res->frame_ms[(size_t)rep * (size_t)frames];
-        for (int i = 0; i < frames; i++) {
-            double t0 = now_ms();
-            npr_cell_frame(x, i);
-            npr_cell_sync(x);
-            ms[i] = now_ms() - t0;
-            total += ms[i];
-        }
-        res->rep_fps[rep] = total > 0.0 ? frames / (total / 1e3) : 0.0;
         if (progress)
-            progress(user, rep + 1, repeat);
+            progress(user, rep + 1, res->repeats);
     }
-    res->repeats = repeat;
-    res->frame_count = (size_t)frames * (size_t)repeat;
-    GLenum glerr = gl.GetError();
     npr_cell_close(x);
-    if (glerr != GL_NO_ERROR) {
-        snprintf(res->error, sizeof res->error, "GL error 0x%x while drawing",
-                 glerr);
-        return;
-    }
-    double *sorted = malloc((size_t)repeat * sizeof *sorted);
-    if (!sorted || npr_ft_stats_compute(res->frame_ms, res->frame_count,
-                                        &res->ft) != 0) {
-        free(sorted);
-        snprintf(res->error, sizeof res->error, "out of memory for "
-                 "statistics");
-        return;
-    }
-    memcpy(sorted, res->rep_fps, (size_t)repeat * sizeof *sorted);
-    res->fps = npr_median(sorted, (size_t)repeat);
-    free(sorted);
-    res->ok = 1;
+    npr_cell_result_finish(c, res);
 }
 
 void npr_cell_result_free(npr_cell_result *res)
 {
-    free(res->frame_ms);
+    for (int r = 0; res->rep_ms && r < res->repeats; r++)
+        free(res->rep_ms[r]);
+    free(res->rep_ms);
+    free(res->rep_frames);
     free(res->rep_fps);
-    res->frame_ms = NULL;
+    free(res->frame_ms);
+    res->rep_ms = NULL;
+    res->rep_frames = NULL;
     res->rep_fps = NULL;
+    res->frame_ms = NULL;
 }

@@ -12,12 +12,14 @@
 
 #include "spec.h"
 #include "stats.h"
+#include "variant.h"
 
 typedef struct npr_runner npr_runner;
 typedef struct npr_cell_ctx npr_cell_ctx;
 
 typedef struct npr_cell_result {
     int ok;
+    char status[16];     /* ok, error, crashed, timeout ("" until known) */
     char error[1024];
     char backend[32]; /* what started: egl-device, egl-surfaceless, osmesa */
     char gl_vendor[128], gl_renderer[256], gl_version[128];
@@ -32,12 +34,27 @@ typedef struct npr_cell_result {
     double prep_ms;      /* derived data this cell built */
     char built[128];     /* what it built, "normals,cache_order"; "" if none */
     double setup_ms;     /* uploads, framebuffer, variants' setup */
-    double fps;          /* median over repetitions of frames / sum(times) */
-    double *rep_fps;     /* one per repetition */
-    int repeats;
-    double *frame_ms;    /* every timed frame, repetitions one after another */
+
+    /* Repetitions: filled one by one (in any order with --interleave). */
+    int repeats;         /* asked for */
+    double **rep_ms;     /* rep_ms[r]: rep_frames[r] frame times, or NULL */
+    int *rep_frames;
+    double *rep_fps;     /* frames / sum of frame times, per repetition */
+    double gpu_ms_sum;   /* GL_TIME_ELAPSED over timed frames (GPUs only) */
+    long gpu_frames;
+
+    /* Filled by npr_cell_result_finish. */
+    double fps;          /* median over repetitions */
+    double fps_ci_lo, fps_ci_hi; /* 95% bootstrap interval of that median */
+    double *frame_ms;    /* every timed frame, repetitions in order */
     size_t frame_count;
     npr_ft_stats ft;     /* over all timed frames */
+
+    /* Filled by the capture pass; has_* say whether they are. */
+    int has_stability, has_line_pop, has_ref;
+    double flicker, static_diff, shower_door, flicker_tone, line_pop;
+    double rmse_ref, psnr_ref, maxerr_ref, fail_pct_ref;
+    int captures;        /* frames captured */
 } npr_cell_result;
 
 npr_runner *npr_runner_create(void);
@@ -65,11 +82,47 @@ void npr_cell_light(const npr_cell *c, int frame, float light[3]);
 /* Called after each repetition with the number done and the total. */
 typedef void (*npr_progress_fn)(void *user, int done, int total);
 
-/* Opens, times (warmup then frames, repeat times) and closes the cell,
- * calling progress (may be NULL) after each repetition, outside the timed
- * frames. Never aborts the run: failures land in res->ok and res->error. */
+/* Allocates res's per-repetition arrays for the cell's repeat=. Returns 0
+ * or -1 (memory, with res->error set). */
+int npr_cell_result_init(npr_cell_result *res, const npr_cell *c);
+
+/* Runs repetition `rep` of an open cell: warmup frames untimed, then
+ * frames= timed frames (or as many as fit in duration= seconds), storing
+ * them in res->rep_ms[rep]. Returns 0 or -1 (memory, GL error; res->error
+ * set). */
+int npr_cell_run_rep(npr_cell_ctx *x, int rep, npr_cell_result *res);
+
+/* Computes fps, its interval and the frame-time statistics from every
+ * repetition in res, and sets ok and status. Returns 0 or -1 (a repetition
+ * is missing, or memory). */
+int npr_cell_result_finish(const npr_cell *c, npr_cell_result *res);
+
+/* In one process: opens the cell, runs every repetition (calling progress,
+ * which may be NULL, after each, outside the timed frames), closes it and
+ * finishes res. No capture pass. Never aborts the run: failures land in
+ * res->ok and res->error. */
 void npr_cell_time(npr_runner *r, const npr_cell *c, npr_cell_result *res,
                    npr_progress_fn progress, void *user);
+
+/* The CPU half of npr_cell_open: loads the model and builds the derived
+ * data the cell's variants need, and vertex normals for the capture pass
+ * when captures= > 0, filling res's model fields. No GL. Returns 0, or -1
+ * with res->error. A parent process calls it before forking the cell, so
+ * that derived data is built once per model per run. */
+int npr_cell_prepare(npr_runner *r, const npr_cell *c, npr_cell_result *res);
+
+/* The open cell's target, frame matrices and mesh, for the capture pass. */
+const npr_cell *npr_cell_of(const npr_cell_ctx *x);
+int npr_cell_width(const npr_cell_ctx *x);
+int npr_cell_height(const npr_cell_ctx *x);
+/* Reads the depth buffer (width*height floats, window depth). */
+void npr_cell_read_depth(npr_cell_ctx *x, float *depth);
+/* The frame's matrices and light, as the variants get them. */
+void npr_cell_frame_info(const npr_cell_ctx *x, int frame, npr_frame *f);
+/* Draws the mesh with the cell's culling and depth state through the
+ * harness's own program (the capture pass's position and tone images). */
+const npr_gpu_mesh *npr_cell_gpu_mesh(const npr_cell_ctx *x);
+void npr_cell_apply_state(const npr_cell_ctx *x);
 
 void npr_cell_result_free(npr_cell_result *res);
 

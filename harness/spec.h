@@ -55,6 +55,18 @@
       "vertex order: meshoptimizer's cache and fetch order, or the file's")   \
     X(LOD, "lod", FLOAT, "1", 0.0001, 1, NULL,                               \
       "level of detail: target fraction of the triangles (meshopt_simplify)") \
+    X(DURATION, "duration", FLOAT, "0", 0, 86400, NULL,                      \
+      "seconds of timed frames per repetition instead of frames= (0: off)")  \
+    X(CAPTURES, "captures", INT, "32", 0, 100000, NULL,                      \
+      "frames replayed untimed for the stability and accuracy metrics")      \
+    X(CAPTURE_STRIDE, "capture_stride", INT, "1", 1, 10000, NULL,            \
+      "path frames between captures")                                        \
+    X(SAVE, "save", ENUM, "none", 0, 0, "none|frames|all",                    \
+      "keep captured frames: PNG (frames), plus depth and position EXR (all)")\
+    X(REF, "ref", ENUM, "off", 0, 0, "off|on",                                \
+      "render the family's reference at 4x4 supersampling and compare")      \
+    X(CELL_TIMEOUT, "cell_timeout", FLOAT, "120", 1, 86400, NULL,            \
+      "seconds a cell's process may take before it is stopped")             \
     X(SPLIT, "split", INT, "8", 1, 64, NULL,                                 \
       "draw the mesh in N parts with a glFlush between (llvmpipe overlaps "  \
       "rasterizing a part with transforming the next)")

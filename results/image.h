@@ -17,6 +17,12 @@ extern "C" {
 int npr_image_write_png(const char *path, const unsigned char *rgba, int w,
                         int h, int bottom_up, char *err, size_t errlen);
 
+/* Writes a float image of `channels` channels (depth 1, position 4) as
+ * OpenEXR, rows flipped like npr_image_write_png. Returns 0 or -1. */
+int npr_image_write_exr(const char *path, const float *pixels, int w, int h,
+                        int channels, int bottom_up, char *err,
+                        size_t errlen);
+
 /* What OpenImageIO's ImageBufAlgo::compare reports for two 8-bit RGBA
  * images of equal size, on values scaled to [0,1], with `fail` as the
  * per-channel failure threshold. */

@@ -25,6 +25,25 @@ extern "C" int npr_image_write_png(const char *path, const unsigned char *rgba,
     return 0;
 }
 
+extern "C" int npr_image_write_exr(const char *path, const float *pixels,
+                                   int w, int h, int channels, int bottom_up,
+                                   char *err, size_t errlen)
+{
+    ImageSpec spec(w, h, channels, TypeDesc::FLOAT);
+    ImageBuf img(spec);
+    stride_t row = (stride_t)w * channels * (stride_t)sizeof(float);
+    const char *first = (const char *)pixels;
+    if (bottom_up)
+        first += (size_t)(h - 1) * (size_t)row;
+    img.set_pixels(ROI(0, w, 0, h), TypeDesc::FLOAT, first, AutoStride,
+                   bottom_up ? -row : row);
+    if (!img.write(path, TypeDesc::FLOAT, "openexr")) {
+        std::snprintf(err, errlen, "%s: %s", path, img.geterror().c_str());
+        return -1;
+    }
+    return 0;
+}
+
 extern "C" int npr_image_compare(const unsigned char *a, const unsigned char *b,
                                  int w, int h, double fail, npr_image_diff *out)
 {

@@ -57,9 +57,14 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
     v[NPR_RUNS_COL_frames] = c->key[NPR_KEY_FRAMES].text;
     v[NPR_RUNS_COL_warmup] = c->key[NPR_KEY_WARMUP].text;
     v[NPR_RUNS_COL_repeat] = c->key[NPR_KEY_REPEAT].text;
+    v[NPR_RUNS_COL_duration] = c->key[NPR_KEY_DURATION].text;
+    v[NPR_RUNS_COL_captures] = c->key[NPR_KEY_CAPTURES].text;
+    v[NPR_RUNS_COL_capture_stride] = c->key[NPR_KEY_CAPTURE_STRIDE].text;
+    v[NPR_RUNS_COL_ref] = c->key[NPR_KEY_REF].text;
     v[NPR_RUNS_COL_malloc_tuning] = malloc_tuning;
     v[NPR_RUNS_COL_spec] = spec;
-    v[NPR_RUNS_COL_status] = res->ok ? "ok" : "error";
+    v[NPR_RUNS_COL_status] =
+        res->status[0] ? res->status : res->ok ? "ok" : "error";
     v[NPR_RUNS_COL_error] = res->ok ? "" : res->error;
     if (res->loaded) {
         const npr_mesh_stats *ms = &res->stats;
@@ -89,6 +94,25 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
                                      "%s%.3f", i ? ";" : "", res->rep_fps[i]);
         v[NPR_RUNS_COL_rep_fps] = rep_fps;
         NUM(NPR_RUNS_COL_fps, "%.3f", res->fps);
+        NUM(NPR_RUNS_COL_fps_ci_lo, "%.3f", res->fps_ci_lo);
+        NUM(NPR_RUNS_COL_fps_ci_hi, "%.3f", res->fps_ci_hi);
+        if (res->gpu_frames > 0)
+            NUM(NPR_RUNS_COL_gpu_ms, "%.4f",
+                res->gpu_ms_sum / (double)res->gpu_frames);
+        if (res->has_stability) {
+            NUM(NPR_RUNS_COL_flicker, "%.6f", res->flicker);
+            NUM(NPR_RUNS_COL_static_diff, "%.6f", res->static_diff);
+            NUM(NPR_RUNS_COL_shower_door, "%.6f", res->shower_door);
+            NUM(NPR_RUNS_COL_flicker_tone, "%.6f", res->flicker_tone);
+        }
+        if (res->has_line_pop)
+            NUM(NPR_RUNS_COL_line_pop, "%.6f", res->line_pop);
+        if (res->has_ref) {
+            NUM(NPR_RUNS_COL_rmse_ref, "%.6f", res->rmse_ref);
+            NUM(NPR_RUNS_COL_psnr_ref, "%.3f", res->psnr_ref);
+            NUM(NPR_RUNS_COL_maxerr_ref, "%.6f", res->maxerr_ref);
+            NUM(NPR_RUNS_COL_fail_pct_ref, "%.4f", res->fail_pct_ref);
+        }
         NUM(NPR_RUNS_COL_ft_mean_ms, "%.4f", s->mean);
         NUM(NPR_RUNS_COL_ft_median_ms, "%.4f", s->median);
         NUM(NPR_RUNS_COL_ft_p95_ms, "%.4f", s->p95);

@@ -19,10 +19,15 @@
     X(degenerate_faces) X(components) X(closed) X(oriented) X(model_scale)   \
     X(model_source)                                                          \
     X(lod_error) X(cull)                                                     \
-    X(malloc_tuning) X(fps) X(rep_fps) X(ft_mean_ms) X(ft_median_ms)         \
+    X(duration) X(captures) X(capture_stride) X(ref)                         \
+    X(malloc_tuning) X(fps) X(fps_ci_lo) X(fps_ci_hi) X(rep_fps)             \
+    X(ft_mean_ms) X(ft_median_ms)                                            \
     X(ft_p95_ms) X(ft_p99_ms) X(ft_min_ms) X(ft_max_ms) X(ft_sd_ms)          \
-    X(ft_cv) X(ft_outliers) X(load_ms) X(prep_ms) X(built) X(setup_ms)       \
-    X(spec) X(status) X(error)
+    X(ft_cv) X(ft_outliers) X(gpu_ms) X(load_ms) X(prep_ms) X(built)         \
+    X(setup_ms) X(flicker) X(static_diff) X(shower_door) X(flicker_tone)     \
+    X(line_pop) X(rmse_ref) X(psnr_ref) X(maxerr_ref) X(fail_pct_ref)        \
+    X(sil_precision) X(sil_recall) X(edges_tested) X(pareto) X(spec)         \
+    X(status) X(error)
 
 typedef enum npr_runs_column {
 #define NPR_RUNS_ENUM(name) NPR_RUNS_COL_##name,

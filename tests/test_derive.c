@@ -114,7 +114,7 @@ static void creases_are_built_once_per_model_and_threshold(void **state)
 {
     npr_cell c;
     npr_cell_result res;
-    make_cell(&c, "model=cube:size=32x32", "30");
+    make_cell(&c, "model=cube:size=32x32:captures=0", "30");
     open_close(&c, &res);
     assert_string_equal(res.built,
                         "cache_order,face_normals,adjacency,creases(30)");
@@ -132,13 +132,14 @@ static void creases_are_built_once_per_model_and_threshold(void **state)
 
     /* Another threshold: only its crease set is new. 100 degrees is more
      * than the cube's 90, so there is none. */
-    make_cell(&c, "model=cube:size=32x32", "100");
+    make_cell(&c, "model=cube:size=32x32:captures=0", "100");
     open_close(&c, &res);
     assert_string_equal(res.built, "creases(100)");
     assert_int_equal(seen.crease_count, 0);
 
     /* Adding shading later builds just the vertex normals. */
-    make_cell(&c, "model=cube:shade=gooch.vertex:size=32x32", "30");
+    make_cell(&c, "model=cube:shade=gooch.vertex:size=32x32:captures=0",
+              "30");
     open_close(&c, &res);
     assert_string_equal(res.built, "normals");
     assert_int_equal(seen.crease_count, 12);

@@ -337,7 +337,9 @@ static void cell_spec_text_expands_back_to_the_same_cell(void **state)
         spec, "model=sphere:shade=gooch.vertex:lines=none:backend=osmesa:"
               "size=640x480:samples=0:frames=300:warmup=30:repeat=3:"
               "camera=tour:speed=0.5:light=camera:seed=7:sync=finish:"
-              "opt=cache:lod=1:split=8:cool=#ffffff:warm=#f2c84b");
+              "opt=cache:lod=1:duration=0:captures=32:capture_stride=1:"
+              "save=none:ref=off:cell_timeout=120:split=8:cool=#ffffff:"
+              "warm=#f2c84b");
     npr_cell_params_text(&l.cells[0], params, sizeof params);
     assert_string_equal(params, "cool=#ffffff:warm=#f2c84b");
 
@@ -368,7 +370,9 @@ static void cell_spec_text_of_a_plain_cell_has_no_params(void **state)
     assert_string_equal(
         spec, "model=bunny:shade=none:lines=none:backend=egl:size=512x512:"
               "samples=0:frames=300:warmup=30:repeat=3:camera=orbit:"
-              "speed=1:light=camera:seed=1:sync=finish:opt=cache:lod=1:split=8");
+              "speed=1:light=camera:seed=1:sync=finish:opt=cache:lod=1:"
+              "duration=0:captures=32:capture_stride=1:save=none:ref=off:"
+              "cell_timeout=120:split=8");
     npr_cell_list_free(&l);
 }
 

@@ -3,13 +3,15 @@
  * percentiles by linear interpolation at rank p/100 * (n - 1), the median
  * of an even count, mean, standard deviation with n - 1, coefficient of
  * variation, min/max, Tukey outliers outside Q1 - 1.5 IQR .. Q3 + 1.5 IQR,
- * and the one-sample case.
+ * and the one-sample case; the bootstrap intervals and the Mann-Whitney
+ * U test against textbook cases and hand-counted distributions.
  */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -134,6 +136,208 @@ static void ft_stats_of_one_sample_have_zero_sd_and_equal_percentiles(
     assert_int_equal(s.outliers, 0);
 }
 
+/* ---- bootstrap --------------------------------------------------------- */
+
+/* The test's own generator (a 64-bit LCG, top 53 bits), so the data do
+ * not depend on the C library. */
+static double uniform01(uint64_t *s)
+{
+    *s = *s * 6364136223846793005u + 1442695040888963407u;
+    return (double)(*s >> 11) / 9007199254740992.0;
+}
+
+static void bootstrap_ci_of_large_uniform_sample_holds_true_median(
+    void **state)
+{
+    enum { N = 10001 };
+    double *v = malloc(N * sizeof *v), *copy = malloc(N * sizeof *v);
+    assert_non_null(v);
+    assert_non_null(copy);
+    uint64_t s = 42;
+    for (int i = 0; i < N; i++)
+        v[i] = uniform01(&s);
+    memcpy(copy, v, N * sizeof *v);
+    double lo, hi;
+    assert_int_equal(npr_bootstrap_median_ci(v, N, NPR_BOOTSTRAP_RESAMPLES,
+                                             7u, 0.95, &lo, &hi),
+                     0);
+    /* The population median of U(0,1) is 0.5. The sample median's
+     * standard error is 1 / (2 f(m) sqrt(n)) = 0.005, so the 95% interval
+     * is about 2 * 1.96 * 0.005 = 0.0196 wide. */
+    assert_true(lo < 0.5 && 0.5 < hi);
+    assert_true(hi - lo > 0.012 && hi - lo < 0.03);
+    double median = npr_median(copy, N);
+    assert_true(lo <= median && median <= hi);
+    /* v is not modified (copy was reordered by npr_median, so compare the
+     * regenerated sequence) */
+    s = 42;
+    for (int i = 0; i < N; i++)
+        assert_true(v[i] == uniform01(&s));
+    free(v);
+    free(copy);
+}
+
+static void bootstrap_ci_is_reproducible_for_a_fixed_seed(void **state)
+{
+    double v[200], lo1, hi1, lo2, hi2, lo3, hi3;
+    uint64_t s = 3;
+    for (int i = 0; i < 200; i++)
+        v[i] = 60.0 + 4.0 * uniform01(&s);
+    assert_int_equal(npr_bootstrap_median_ci(v, 200, 999, 123u, 0.95, &lo1,
+                                             &hi1), 0);
+    assert_int_equal(npr_bootstrap_median_ci(v, 200, 999, 123u, 0.95, &lo2,
+                                             &hi2), 0);
+    assert_true(lo1 == lo2 && hi1 == hi2);
+    assert_true(lo1 < hi1);
+    /* Another seed draws other resamples, so the percentiles land on other
+     * resample medians (200 values: each median is the mean of two). */
+    int differs = 0;
+    for (unsigned seed = 1; seed <= 8 && !differs; seed++) {
+        assert_int_equal(npr_bootstrap_median_ci(v, 200, 999, seed, 0.95,
+                                                 &lo3, &hi3), 0);
+        differs = lo3 != lo1 || hi3 != hi1;
+    }
+    assert_true(differs);
+}
+
+/* Of few values (an fps per repetition), a median's interval stays within
+ * their range, and an odd count's resample medians are data values. */
+static void bootstrap_ci_of_few_values_lies_within_their_range(void **state)
+{
+    const double v[] = {61.2, 59.8, 60.4, 62.9, 58.1};
+    double lo, hi;
+    assert_int_equal(npr_bootstrap_median_ci(v, 5, 2000, 1u, 0.95, &lo, &hi),
+                     0);
+    assert_true(lo >= 58.1 && hi <= 62.9 && lo < 60.4 && 60.4 < hi);
+}
+
+static void bootstrap_ci_of_one_value_or_constant_data_is_that_value(
+    void **state)
+{
+    const double one[] = {16.25}, same[] = {8.5, 8.5, 8.5, 8.5};
+    double lo, hi;
+    assert_int_equal(npr_bootstrap_median_ci(one, 1, 100, 1u, 0.95, &lo,
+                                             &hi), 0);
+    assert_near(lo, 16.25, 0.0);
+    assert_near(hi, 16.25, 0.0);
+    assert_int_equal(npr_bootstrap_median_ci(same, 4, 100, 1u, 0.95, &lo,
+                                             &hi), 0);
+    assert_near(lo, 8.5, 0.0);
+    assert_near(hi, 8.5, 0.0);
+}
+
+static void bootstrap_ratio_ci_of_a_20_percent_slowdown_holds_0_2(
+    void **state)
+{
+    enum { N = 600 };
+    double base[N], slow[N];
+    uint64_t s = 9;
+    for (int i = 0; i < N; i++) {
+        base[i] = 10.0 + uniform01(&s); /* 10..11 ms, median ~10.5 */
+        slow[i] = 1.2 * (10.0 + uniform01(&s));
+    }
+    double lo, hi;
+    assert_int_equal(npr_bootstrap_ratio_ci(base, N, slow, N, 2000, 5u,
+                                            0.95, &lo, &hi), 0);
+    assert_true(lo < 0.2 && 0.2 < hi);
+    /* Each median has a standard error of about 1 / (2 sqrt(600)) = 0.02
+     * ms of 10.5: the ratio's interval is about +-0.5% wide. */
+    assert_true(hi - lo > 0.004 && hi - lo < 0.03);
+
+    const double same[] = {5.0, 5.0, 5.0};
+    assert_int_equal(npr_bootstrap_ratio_ci(same, 3, same, 3, 100, 1u, 0.95,
+                                            &lo, &hi), 0);
+    assert_near(lo, 0.0, 0.0);
+    assert_near(hi, 0.0, 0.0);
+}
+
+/* ---- Mann-Whitney U ---------------------------------------------------- */
+
+/* The tortoise and the hare (Wikipedia's "Mann-Whitney U test", after
+ * Aesop): finishing order T H H H H H T T T T T H, so the tortoises
+ * finish at places 1, 7, 8, 9, 10, 11 and the hares at 2..6, 12. U of the
+ * tortoises' places, counting pairs where a tortoise finished behind a
+ * hare: 0 + 5 + 5 + 5 + 5 + 5 = 25; U of the hares 1 + 1 + 1 + 1 + 1 + 6 =
+ * 11 = 36 - 25. No ties and 6 against 6, so p is exact: 143 of the C(12,
+ * 6) = 924 arrangements have U <= 11, p = 2 * 143 / 924. */
+static void mann_whitney_tortoise_and_hare_is_25_and_exact_p(void **state)
+{
+    const double tortoise[] = {1, 7, 8, 9, 10, 11};
+    const double hare[] = {2, 3, 4, 5, 6, 12};
+    double u, p;
+    assert_int_equal(npr_mann_whitney_u(tortoise, 6, hare, 6, &u, &p), 0);
+    assert_near(u, 25.0, 0.0);
+    assert_near(p, 2.0 * 143.0 / 924.0, 1e-12);
+    assert_int_equal(npr_mann_whitney_u(hare, 6, tortoise, 6, &u, &p), 0);
+    assert_near(u, 11.0, 0.0);
+    assert_near(p, 2.0 * 143.0 / 924.0, 1e-12);
+}
+
+/* {1, 3, 5} against {2, 4, 6}: pairs with a > b are 3 > 2, 5 > 2, 5 > 4,
+ * U = 3. For 3 against 3 the number of arrangements with U = 0..9 is 1,
+ * 1, 2, 3, 3, 3, 3, 2, 1, 1 (of 20), so P(U <= 3) = 7 / 20, p = 0.7.
+ * Completely separated 4 against 5: U = 0, one arrangement of C(9, 4) =
+ * 126 on each side, p = 2 / 126. */
+static void mann_whitney_small_samples_use_the_exact_distribution(
+    void **state)
+{
+    const double a[] = {1, 3, 5}, b[] = {2, 4, 6};
+    double u, p;
+    assert_int_equal(npr_mann_whitney_u(a, 3, b, 3, &u, &p), 0);
+    assert_near(u, 3.0, 0.0);
+    assert_near(p, 0.7, 1e-12);
+    const double lo[] = {1.1, 2.2, 3.3, 4.4}, hi[] = {5.5, 6.6, 7.7, 8.8, 9.9};
+    assert_int_equal(npr_mann_whitney_u(lo, 4, hi, 5, &u, &p), 0);
+    assert_near(u, 0.0, 0.0);
+    assert_near(p, 2.0 / 126.0, 1e-12);
+    /* identical single values: a tie, so the normal path, and p = 1 */
+    const double x[] = {3.0};
+    assert_int_equal(npr_mann_whitney_u(x, 1, x, 1, &u, &p), 0);
+    assert_near(u, 0.5, 0.0);
+    assert_near(p, 1.0, 0.0);
+}
+
+/* a = {1, 2, 2, 3}, b = {2, 3, 4, 5}. Pooled and sorted: 1a 2a 2a 2b 3a 3b
+ * 4b 5b; the three 2s share rank (2+3+4)/3 = 3, the two 3s (5+6)/2 = 5.5.
+ * R_a = 1 + 3 + 3 + 5.5 = 12.5, U_a = 12.5 - 4*5/2 = 2.5 (by pairs: 2, 2
+ * tie one b each: 0.5 + 0.5; 3 beats 2 and ties 3: 1.5). Ties: t = 3 and
+ * t = 2, sum(t^3 - t) = 24 + 6 = 30. Variance 16/12 * (9 - 30/56) =
+ * 11.285714..., z = (|2.5 - 8| - 0.5) / sqrt(11.2857) = 1.48838, p =
+ * erfc(z / sqrt 2) = 0.136658. */
+static void mann_whitney_with_ties_uses_corrected_normal_approximation(
+    void **state)
+{
+    const double a[] = {1, 2, 2, 3}, b[] = {2, 3, 4, 5};
+    double u, p;
+    assert_int_equal(npr_mann_whitney_u(a, 4, b, 4, &u, &p), 0);
+    assert_near(u, 2.5, 0.0);
+    assert_near(p, erfc(5.0 / sqrt(2.0 * 16.0 / 12.0 * (9.0 - 30.0 / 56.0))),
+                1e-12);
+    assert_near(p, 0.13665824773814744, 1e-12);
+}
+
+/* 0..29 against 10.5..39.5 (30 against 30: C(60, 30) is past 2^53, so the
+ * normal approximation): a_i > b_j when i - j >= 11, sum_{d=11}^{29} (30 -
+ * d) = 190 pairs. Mean 450, variance 900/12 * 61 = 4575, z = (260 - 0.5)
+ * / sqrt(4575), p = erfc(z / sqrt 2) = 1.2477e-4. */
+static void mann_whitney_large_samples_use_the_normal_approximation(
+    void **state)
+{
+    double a[30], b[30], u, p;
+    for (int i = 0; i < 30; i++) {
+        a[i] = i;
+        b[i] = i + 10.5;
+    }
+    assert_int_equal(npr_mann_whitney_u(a, 30, b, 30, &u, &p), 0);
+    assert_near(u, 190.0, 0.0);
+    assert_near(p, 0.0001247705378909993, 1e-15);
+    /* all values tied: nothing to tell apart */
+    const double same[] = {2, 2, 2, 2, 2};
+    assert_int_equal(npr_mann_whitney_u(same, 2, same, 5, &u, &p), 0);
+    assert_near(u, 5.0, 0.0);
+    assert_near(p, 1.0, 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -147,6 +351,21 @@ int main(void)
             ft_stats_of_constant_data_have_no_spread_or_outliers),
         cmocka_unit_test(
             ft_stats_of_one_sample_have_zero_sd_and_equal_percentiles),
+        cmocka_unit_test(
+            bootstrap_ci_of_large_uniform_sample_holds_true_median),
+        cmocka_unit_test(bootstrap_ci_is_reproducible_for_a_fixed_seed),
+        cmocka_unit_test(bootstrap_ci_of_few_values_lies_within_their_range),
+        cmocka_unit_test(
+            bootstrap_ci_of_one_value_or_constant_data_is_that_value),
+        cmocka_unit_test(
+            bootstrap_ratio_ci_of_a_20_percent_slowdown_holds_0_2),
+        cmocka_unit_test(mann_whitney_tortoise_and_hare_is_25_and_exact_p),
+        cmocka_unit_test(
+            mann_whitney_small_samples_use_the_exact_distribution),
+        cmocka_unit_test(
+            mann_whitney_with_ties_uses_corrected_normal_approximation),
+        cmocka_unit_test(
+            mann_whitney_large_samples_use_the_normal_approximation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -2,72 +2,16 @@
  * gooch.vertex: the 2004 program's cool-to-warm shading, per vertex and
  * Gouraud-interpolated (Gooch et al. 1998; algorithms/gooch.h).
  */
-#include <stdio.h>
-#include <stdlib.h>
-
-#include "gl.h"
 #include "gooch.h"
-#include "variant.h"
-
-static const npr_param_def params[] = {
-    {"cool", NPR_PARAM_COLOR, "#3045b5", 0, 0, NULL,
-     "colour facing away from the light (the 2004 \"Low\" colour)"},
-    {"warm", NPR_PARAM_COLOR, "#f2c84b", 0, 0, NULL,
-     "colour facing the light (the 2004 \"High\" colour)"},
-    {NULL, 0, NULL, 0, 0, NULL, NULL},
-};
-
-typedef struct state {
-    const npr_gpu_mesh *gpu;
-    GLuint program;
-    GLint u_mvp, u_light;
-} state;
+#include "gooch_common.h"
 
 extern const npr_variant npr_variant_gooch_vertex;
 
-static int setup(const npr_scene *scene, void **out, char *err,
+static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
-    static const char *const attribs[] = {"a_position", "a_normal", NULL};
-    state *s = calloc(1, sizeof *s);
-    if (!s) {
-        snprintf(err, errlen, "out of memory");
-        return -1;
-    }
-    s->gpu = scene->gpu;
-    s->program = npr_gl_program("gooch.vertex", npr_gooch_vertex_vs,
-                                npr_gooch_vertex_fs, attribs, err, errlen);
-    if (!s->program) {
-        free(s);
-        return -1;
-    }
-    const npr_variant *v = &npr_variant_gooch_vertex;
-    gl.UseProgram(s->program);
-    s->u_mvp = gl.GetUniformLocation(s->program, "u_mvp");
-    s->u_light = gl.GetUniformLocation(s->program, "u_light");
-    gl.Uniform3fv(gl.GetUniformLocation(s->program, "u_cool"), 1,
-                  npr_variant_param(v, scene->params, "cool")->rgb);
-    gl.Uniform3fv(gl.GetUniformLocation(s->program, "u_warm"), 1,
-                  npr_variant_param(v, scene->params, "warm")->rgb);
-    *out = s;
-    return 0;
-}
-
-static void draw(void *p, const npr_frame *f)
-{
-    state *s = p;
-    gl.UseProgram(s->program);
-    gl.UniformMatrix4fv(s->u_mvp, 1, GL_FALSE, (const GLfloat *)f->mvp);
-    gl.Uniform3fv(s->u_light, 1, f->light);
-    npr_gpu_mesh_draw(s->gpu);
-}
-
-static void teardown(void *p)
-{
-    state *s = p;
-    if (gl.DeleteProgram)
-        gl.DeleteProgram(s->program);
-    free(s);
+    return npr_gooch_setup(&npr_variant_gooch_vertex, npr_gooch_vertex_vs,
+                           npr_gooch_vertex_fs, scene, state, err, errlen);
 }
 
 const npr_variant npr_variant_gooch_vertex = {
@@ -75,9 +19,10 @@ const npr_variant npr_variant_gooch_vertex = {
     .kind = NPR_KIND_SHADE,
     .summary = "cool-to-warm per vertex, Gouraud-interpolated (2004)",
     .cite = "Gooch et al. 1998, SIGGRAPH",
-    .params = params,
+    .params = npr_gooch_params,
     .needs = NPR_NEED_NORMALS | NPR_NEED_GPU_MESH,
     .setup = setup,
-    .draw = draw,
-    .teardown = teardown,
+    .draw = npr_gooch_draw,
+    .teardown = npr_gooch_teardown,
+    .reference = "gooch.pixel",
 };

@@ -4,9 +4,22 @@
 #include "variant.h"
 
 extern const npr_variant npr_variant_gooch_vertex;
+extern const npr_variant npr_variant_gooch_pixel;
+extern const npr_variant npr_variant_test_screen;
+extern const npr_variant npr_variant_test_surface;
+extern const npr_variant npr_variant_test_random;
+extern const npr_variant npr_variant_test_crash;
+extern const npr_variant npr_variant_test_triangle;
 
 const npr_variant *const npr_variants[] = {
     &npr_variant_gooch_vertex,
+    &npr_variant_gooch_pixel,
+    /* For the harness's own tests (variants/test_variants.c). */
+    &npr_variant_test_screen,
+    &npr_variant_test_surface,
+    &npr_variant_test_random,
+    &npr_variant_test_crash,
+    &npr_variant_test_triangle,
     NULL,
 };
 

@@ -74,6 +74,10 @@ typedef struct npr_variant {
     unsigned needs;       /* npr_need bits */
     const char *crease_param; /* FLOAT parameter, degrees, for
                                  NPR_NEED_CREASES */
+    /* The family's reference: the most accurate way the harness renders
+     * what this variant approximates, a variant of the same kind. It gets
+     * this variant's values for the parameters they share. NULL: none. */
+    const char *reference;
     /* Creates GL objects for the cell. Returns 0, or -1 with a message. */
     int (*setup)(const npr_scene *scene, void **state, char *err,
                  size_t errlen);

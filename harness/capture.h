@@ -1,0 +1,30 @@
+/*
+ * The capture pass: after the timed repetitions, the cell's camera path is
+ * replayed untimed for captures= frames (every capture_stride-th path
+ * frame), reading back the variant's colour and, from a pass the harness
+ * draws itself, the depth and object-space position of the visible surface
+ * and a plain diffuse tone image. results/stability.h turns consecutive
+ * captures into flicker, static_diff, shower_door and flicker_tone; with
+ * ref=on the family's reference variant is rendered along the same frames
+ * at 4x4 supersampling, box-filtered down and compared (rmse_ref ...).
+ */
+#ifndef NPR_CAPTURE_H
+#define NPR_CAPTURE_H
+
+#include "runner.h"
+
+/* Window-depth tolerance of the stability mask: a reprojected point whose
+ * depth under the earlier frame differs from that frame's depth buffer by
+ * more is taken as occluded. The cameras keep near and far at distance
+ * +-1.05 around the unit sphere, so 2e-3 is about 4e-3 object units. */
+#define NPR_CAPTURE_DEPTH_TOLERANCE 2e-3
+
+/* Runs the capture pass of an open cell into res (has_stability, the
+ * stability columns, has_ref and the accuracy columns, captures). With
+ * save_dir non-empty (save=frames or all) the captured frames are written
+ * there as PNG (and depth and position as EXR with save=all). Returns 0,
+ * or -1 with res->error. */
+int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
+                     npr_cell_result *res);
+
+#endif

@@ -1,0 +1,34 @@
+/*
+ * A run: every cell of a suite, each in its own child process, with rows
+ * written as cells finish.
+ *
+ * The parent loads models and builds derived data (no GL), then forks one
+ * child per unit of work (one repetition, or the capture pass) which opens
+ * its own GL context, does the work and sends its numbers back through a
+ * pipe. A child that crashes, aborts or outlives cell_timeout becomes a
+ * row with status crashed or timeout; the run carries on.
+ */
+#ifndef NPR_RUN_H
+#define NPR_RUN_H
+
+#include "spec.h"
+
+typedef struct npr_run_opts {
+    const char *dir;           /* the run directory, created by the caller */
+    const char *malloc_tuning; /* what npr_malloc_tune applied */
+    int interleave;            /* shuffle the repetitions of all cells */
+    unsigned interleave_seed;
+    int in_process;            /* no child processes (debugging; no crash
+                                  safety) */
+    int argc;                  /* the command line, for env.json */
+    char **argv;
+} npr_run_opts;
+
+/* Runs every cell, writing runs.csv, frames.csv and env.json into o->dir,
+ * printing progress on stderr and the table of cells on stdout. Returns the
+ * exit status: 0 when every cell succeeded, 1 when some did not or the run
+ * was interrupted (Ctrl-C stops after the current cell), 3 when the output
+ * could not be written. */
+int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o);
+
+#endif

@@ -1,0 +1,224 @@
+#include "env.h"
+
+#include <assert.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/utsname.h>
+#include <unistd.h>
+
+void npr_env_format_time(time_t t, char out[NPR_ENV_TIME_LEN])
+{
+    struct tm tm;
+    if (!gmtime_r(&t, &tm) ||
+        strftime(out, NPR_ENV_TIME_LEN, "%Y-%m-%dT%H:%M:%SZ", &tm) == 0)
+        snprintf(out, NPR_ENV_TIME_LEN, "unknown");
+}
+
+/* Length of the well-formed UTF-8 sequence at s (RFC 3629: no overlong
+ * forms, no surrogates, nothing above U+10FFFF), or 0. */
+static int utf8_len(const unsigned char *s)
+{
+    unsigned c = s[0];
+    int n = c >= 0xf0 && c <= 0xf4 ? 4 : c >= 0xe0 ? 3 : c >= 0xc2 ? 2 : 0;
+    if (c >= 0xf5 || n == 0)
+        return 0;
+    for (int i = 1; i < n; i++)
+        if ((s[i] & 0xc0) != 0x80)
+            return 0;
+    if ((c == 0xe0 && s[1] < 0xa0) || (c == 0xed && s[1] > 0x9f) ||
+        (c == 0xf0 && s[1] < 0x90) || (c == 0xf4 && s[1] > 0x8f))
+        return 0;
+    return n;
+}
+
+/* A JSON string, or null for NULL. */
+static void json_string(FILE *f, const char *str)
+{
+    if (!str) {
+        fputs("null", f);
+        return;
+    }
+    const unsigned char *s = (const unsigned char *)str;
+    fputc('"', f);
+    while (*s) {
+        unsigned c = *s;
+        if (c == '"' || c == '\\') {
+            fputc('\\', f);
+            fputc((int)c, f);
+        } else if (c == '\n') {
+            fputs("\\n", f);
+        } else if (c == '\t') {
+            fputs("\\t", f);
+        } else if (c == '\r') {
+            fputs("\\r", f);
+        } else if (c < 0x20) {
+            fprintf(f, "\\u%04x", c);
+        } else if (c >= 0x80) {
+            int n = utf8_len(s);
+            if (n == 0) {
+                fputs("\\ufffd", f);
+                s++;
+                continue;
+            }
+            fwrite(s, 1, (size_t)n, f);
+            s += n;
+            continue;
+        } else {
+            fputc((int)c, f);
+        }
+        s++;
+    }
+    fputc('"', f);
+}
+
+static void json_key(FILE *f, const char *key, int first)
+{
+    fputs(first ? "\n  " : ",\n  ", f);
+    json_string(f, key);
+    fputs(": ", f);
+}
+
+static void json_field(FILE *f, const char *key, const char *value)
+{
+    json_key(f, key, 0);
+    json_string(f, value);
+}
+
+/* "model name : X" from /proc/cpuinfo into out; 0 when found. */
+static int cpu_model(char *out, size_t n)
+{
+    FILE *f = fopen("/proc/cpuinfo", "r");
+    if (!f)
+        return -1;
+    char *line = NULL;
+    size_t cap = 0;
+    int found = -1;
+    while (found != 0 && getline(&line, &cap, f) > 0) {
+        char *colon = strchr(line, ':');
+        if (strncmp(line, "model name", 10) != 0 || !colon)
+            continue;
+        char *v = colon + 1;
+        v += strspn(v, " \t");
+        v[strcspn(v, "\r\n")] = '\0';
+        snprintf(out, n, "%s", v);
+        found = 0;
+    }
+    free(line);
+    fclose(f);
+    return found;
+}
+
+/* Runs `git -C <source dir> <args>` and keeps the first line of its
+ * output in out (which may be NULL to only drain it). Returns the number
+ * of bytes git printed, or -1 when it could not run or failed. */
+static long git(const char *args, char *out, size_t n)
+{
+    /* The directory single-quoted for sh: ' becomes '\''. */
+    char cmd[4096], *p = cmd;
+    const char *dir = NPR_SOURCE_DIR, *end = cmd + sizeof cmd - 64;
+    p += snprintf(p, (size_t)(end - p), "git -C '");
+    for (; *dir && p + 4 < end; dir++) {
+        if (*dir == '\'') {
+            memcpy(p, "'\\''", 4);
+            p += 4;
+        } else {
+            *p++ = *dir;
+        }
+    }
+    if (*dir || strlen(args) >= sizeof cmd - (size_t)(p - cmd) - 32)
+        return -1;
+    snprintf(p, sizeof cmd - (size_t)(p - cmd), "' %s 2>/dev/null", args);
+
+    FILE *f = popen(cmd, "r");
+    if (!f)
+        return -1;
+    char buf[512];
+    long total = 0;
+    size_t got;
+    /* Read to the end, so git never dies of SIGPIPE and fails. */
+    while ((got = fread(buf, 1, sizeof buf, f)) > 0) {
+        if (out && total == 0) {
+            size_t k = got < n - 1 ? got : n - 1;
+            memcpy(out, buf, k);
+            out[k] = '\0';
+            out[strcspn(out, "\r\n")] = '\0';
+        }
+        total += (long)got;
+    }
+    return pclose(f) == 0 ? total : -1;
+}
+
+int npr_env_write(const char *path, const npr_env_info *info)
+{
+    assert(path);
+    static const npr_env_info none;
+    if (!info)
+        info = &none;
+    char now[NPR_ENV_TIME_LEN], cpu[256], rev[128] = "", host[256];
+    npr_env_format_time(time(NULL), now);
+    int have_cpu = cpu_model(cpu, sizeof cpu) == 0;
+    int have_rev = git("rev-parse HEAD", rev, sizeof rev) > 0 && rev[0];
+    /* --no-optional-locks: status must not rewrite the index under a
+     * concurrent git command. */
+    long dirty = git("--no-optional-locks status --porcelain", NULL, 0);
+    int have_host = gethostname(host, sizeof host) == 0;
+    host[sizeof host - 1] = '\0';
+    struct utsname un;
+    char os[3 * sizeof un.release + 8];
+    int have_os = uname(&un) == 0;
+    if (have_os)
+        snprintf(os, sizeof os, "%s %s %s", un.sysname, un.release,
+                 un.machine);
+
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return -1;
+    fputc('{', f);
+    json_key(f, "start_time", 1);
+    json_string(f, info->start_time ? info->start_time : now);
+    json_key(f, "command_line", 0);
+    fputc('[', f);
+    for (int i = 0; i < info->argc; i++) {
+        if (i)
+            fputs(", ", f);
+        json_string(f, info->argv[i]);
+    }
+    fputc(']', f);
+    json_field(f, "backend", info->backend);
+    json_field(f, "gl_vendor", info->gl_vendor);
+    json_field(f, "gl_renderer", info->gl_renderer);
+    json_field(f, "gl_version", info->gl_version);
+    json_field(f, "malloc_tuning", info->malloc_tuning);
+    json_field(f, "cpu_model", have_cpu ? cpu : NULL);
+    json_key(f, "cpu_count", 0);
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    if (ncpu > 0)
+        fprintf(f, "%ld", ncpu);
+    else
+        fputs("null", f);
+    json_key(f, "environment", 0);
+    fputs("{\"LP_NUM_THREADS\": ", f);
+    json_string(f, getenv("LP_NUM_THREADS"));
+    fputs(", \"GALLIUM_DRIVER\": ", f);
+    json_string(f, getenv("GALLIUM_DRIVER"));
+    fputc('}', f);
+    json_field(f, "build_type", NPR_BUILD_TYPE);
+    json_field(f, "compiler", NPR_COMPILER);
+    json_field(f, "git_revision", have_rev ? rev : "unknown");
+    json_key(f, "git_dirty", 0);
+    fputs(dirty < 0 ? "null" : dirty > 0 ? "true" : "false", f);
+    json_field(f, "hostname", have_host ? host : NULL);
+    json_field(f, "os", have_os ? os : NULL);
+    fputs("\n}\n", f);
+
+    int err = ferror(f) ? EIO : 0;
+    if (fclose(f) != 0 && !err)
+        err = errno;
+    if (err) {
+        errno = err;
+        return -1;
+    }
+    return 0;
+}

@@ -1,0 +1,57 @@
+/*
+ * env.json: what a run ran on and how it was built, so that two runs'
+ * numbers can be judged comparable (or not) long after the machine is
+ * gone. One JSON object, written once per run directory:
+ *
+ *   start_time       UTC, ISO 8601 ("2024-05-01T12:34:56Z")
+ *   command_line     argv as an array of strings
+ *   backend, gl_vendor, gl_renderer, gl_version, malloc_tuning
+ *                    as the caller passes them (null when not given)
+ *   cpu_model        /proc/cpuinfo "model name" (null when absent, e.g. on
+ *                    most ARM kernels)
+ *   cpu_count        sysconf(_SC_NPROCESSORS_ONLN) (null if unknown)
+ *   environment      {"LP_NUM_THREADS": ..., "GALLIUM_DRIVER": ...}: the
+ *                    values, or null when unset
+ *   build_type, compiler
+ *                    of the npr library (CMAKE_BUILD_TYPE, compiler id and
+ *                    version)
+ *   git_revision     `git rev-parse HEAD` of the source tree, "unknown"
+ *                    when git or the repository is not there
+ *   git_dirty        true when `git status --porcelain` lists anything
+ *                    (untracked files included), null when unknown
+ *   hostname, os     gethostname; uname's sysname, release and machine
+ *
+ * Strings are escaped per RFC 8259; bytes that are not valid UTF-8 are
+ * written as U+FFFD, so the file always parses.
+ */
+#ifndef NPR_ENV_H
+#define NPR_ENV_H
+
+#include <stddef.h>
+#include <time.h>
+
+/* What only the caller knows. Valid when zero-initialised: a NULL string
+ * is written as null, start_time NULL as the time of the call. Nothing is
+ * retained or freed by npr_env_write. */
+typedef struct npr_env_info {
+    const char *backend; /* the backend that started, e.g. "egl-device" */
+    const char *gl_vendor, *gl_renderer, *gl_version;
+    int argc;
+    char *const *argv; /* argc entries */
+    const char *start_time; /* UTC ISO 8601, see npr_env_format_time */
+    const char *malloc_tuning; /* npr_malloc_tune's description */
+} npr_env_info;
+
+/* Room for "YYYY-MM-DDTHH:MM:SSZ" and its NUL. */
+#define NPR_ENV_TIME_LEN 21
+
+/* Formats t as UTC ISO 8601 with a Z suffix into out. */
+void npr_env_format_time(time_t t, char out[NPR_ENV_TIME_LEN]);
+
+/* Gathers the machine's details, writes env.json to path (created or
+ * truncated) and returns 0; -1 with errno set when the file cannot be
+ * written. info may be NULL (as if zero-initialised). Runs git twice
+ * through popen (tens of ms). */
+int npr_env_write(const char *path, const npr_env_info *info);
+
+#endif

@@ -1,0 +1,16 @@
+/*
+ * The `pareto` column: 1 where no other cell of the same family, model,
+ * backend and size is both faster (higher fps) and more accurate (lower
+ * rmse_ref), as ../shared/METRICS.md defines it. A family is a variant
+ * name's part before the dot (gooch.vertex: gooch). Cells without fps or
+ * rmse_ref get an empty pareto.
+ */
+#ifndef NPR_PARETO_H
+#define NPR_PARETO_H
+
+/* Rewrites runs.csv at path with the pareto column filled, atomically (a
+ * temporary file renamed over it), so the file stays valid if this is
+ * interrupted. Returns 0 or -1 (the file is then left as it was). */
+int npr_pareto_fill(const char *path);
+
+#endif

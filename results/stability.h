@@ -1,0 +1,71 @@
+/*
+ * Image-stability metrics from a capture pass, exactly as
+ * ../shared/METRICS.md defines them: the warping error of Lai et al.,
+ * "Learning Blind Video Temporal Consistency", ECCV 2018, with the exact
+ * geometric flow (each pixel's object-space position reprojected into the
+ * previous frame) instead of an estimated optical flow, and an L1 norm.
+ *
+ * GL-free: the harness renders and reads back the buffers; these functions
+ * only compute.
+ */
+#ifndef NPR_STABILITY_H
+#define NPR_STABILITY_H
+
+#include <stddef.h>
+
+/* One captured frame. All buffers are width*height, bottom row first (as
+ * glReadPixels returns them); pixel (x, y) is at index y*width + x and its
+ * centre at window coordinates (x + 0.5, y + 0.5). */
+typedef struct npr_capture {
+    int width, height;
+    const unsigned char *rgba; /* 4 bytes a pixel: the variant's image */
+    const float *depth;        /* window depth in [0,1]; 1 where no surface */
+    const float *position;     /* 4 floats a pixel: object-space x, y, z of
+                                  the visible surface, w = 1 there, w = 0
+                                  where there is no surface */
+    float view_proj[16];       /* clip = view_proj * (x, y, z, 1), column-
+                                  major (cglm's mat4); the model matrix is
+                                  the identity */
+    const unsigned char *line; /* 1 where a line pixel, else 0; NULL when
+                                  the cell draws no lines */
+} npr_capture;
+
+/* The per-pair errors of a = t and b = t + 1. */
+typedef struct npr_pair_errors {
+    double e_warp;   /* mean |Y_b(p) - Y_a(q)| over the mask M */
+    double e_static; /* mean |Y_b(p) - Y_a(p)| over S */
+    long mask_pixels, static_pixels; /* |M| and |S| */
+    double line_pop; /* the symmetric line-pop fraction; < 0 when either
+                        frame has no line mask or no line pixel */
+} npr_pair_errors;
+
+/* Luminance in [0,1] of 8-bit RGB: (0.2126 R + 0.7152 G + 0.0722 B) / 255. */
+double npr_luminance(const unsigned char *rgb);
+
+/* Computes the errors between consecutive captures a and b (same size).
+ * depth_tolerance bounds |depth of X under a - a's depth at q| for p to be
+ * in the mask (occlusion and disocclusion leave it). Returns 0, or -1 when
+ * the sizes differ. An empty mask or S gives 0 for that error. */
+int npr_stability_pair(const npr_capture *a, const npr_capture *b,
+                       double depth_tolerance, npr_pair_errors *out);
+
+/* The columns, averaged over pairs. */
+typedef struct npr_stability {
+    double flicker;     /* mean e_warp */
+    double static_diff; /* mean e_static */
+    double shower_door; /* flicker / (flicker + static_diff); 0 when both 0 */
+    double line_pop;    /* mean over pairs with lines; < 0 when none */
+    int pairs;
+} npr_stability;
+
+/* Accumulates pair errors into running sums; npr_stability_finish turns
+ * them into the columns. */
+typedef struct npr_stability_sum {
+    double warp, stat, pop;
+    int pairs, pop_pairs;
+} npr_stability_sum;
+
+void npr_stability_add(npr_stability_sum *s, const npr_pair_errors *e);
+void npr_stability_finish(const npr_stability_sum *s, npr_stability *out);
+
+#endif
