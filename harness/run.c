@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -301,8 +302,16 @@ static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
         return -1;
     }
     if (pid == 0) {
-        /* The child: Ctrl-C is the parent's to act on. */
+        /* The child: Ctrl-C is the parent's to act on, and a crash leaves
+         * a row, not a core file. */
         signal(SIGINT, SIG_IGN);
+        /* Die of a fault, whatever handlers the parent installed. */
+        static const int faults[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL,
+                                     SIGABRT};
+        for (size_t i = 0; i < sizeof faults / sizeof faults[0]; i++)
+            signal(faults[i], SIG_DFL);
+        struct rlimit no_core = {0, 0};
+        setrlimit(RLIMIT_CORE, &no_core);
         close(fds[0]);
         reply rp;
         double *ms;
@@ -412,6 +421,12 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
     snprintf(env_path, sizeof env_path, "%s/env.json", o->dir);
     FILE *csv = fopen(runs_path, "w");
     FILE *frames = fopen(frames_path, "w");
+    /* Big buffers: each row reaches the file in one write at its flush, so
+     * even kill -9 leaves whole rows. */
+    if (csv)
+        setvbuf(csv, NULL, _IOFBF, 1 << 16);
+    if (frames)
+        setvbuf(frames, NULL, _IOFBF, 1 << 20);
     if (!csv || !frames || npr_runs_csv_header(csv) != 0 ||
         fprintf(frames, "cell,repetition,frame,ms\n") < 0) {
         fprintf(stderr, "nprbench: cannot write into %s: %s\n", o->dir,

@@ -21,6 +21,11 @@ npr_test(test_mesh)
 npr_test(test_shapes)
 npr_test(test_backend)
 npr_test(test_render)
+npr_test(test_capture)
 npr_test(test_derive)
 npr_test(test_cli)
 npr_test(test_stability)
+
+# test_cli also runs the real binary, to kill it mid-run.
+target_compile_definitions(test_cli PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")
+add_dependencies(test_cli nprbench)

@@ -14,7 +14,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -206,6 +209,83 @@ static void bad_model_files_fail_their_cells_and_the_suite_runs_on(
     free_table(&t);
 }
 
+static void crashing_and_hanging_cells_leave_every_other_row(void **unused)
+{
+    char suite[512], out[512];
+    path_in(suite, sizeof suite, "crash.suite");
+    path_in(out, sizeof out, "crash");
+    FILE *f = fopen(suite, "w");
+    assert_non_null(f);
+    fputs(":frames=3:warmup=0:repeat=2:size=32x32:captures=2\n"
+          "model=cube:shade=gooch.vertex\n"
+          "model=cube:shade=test.crash:mode=segv\n"
+          "model=cube:shade=gooch.vertex\n"
+          "model=cube:shade=test.crash:mode=abort\n"
+          "model=cube:shade=test.crash:mode=hang:cell_timeout=2\n"
+          "model=cube:shade=gooch.vertex\n",
+          f);
+    fclose(f);
+    assert_int_equal(CLI("run", suite, "--out", out), NPR_EXIT_CELLS);
+    table t;
+    read_table(out, &t);
+    assert_int_equal(t.count, 6);
+    static const char *const status[] = {"ok", "crashed", "ok", "crashed",
+                                         "timeout", "ok"};
+    for (int i = 0; i < 6; i++)
+        assert_string_equal(col(&t, i, NPR_RUNS_COL_status), status[i]);
+    assert_non_null(strstr(col(&t, 1, NPR_RUNS_COL_error), "signal 11"));
+    assert_non_null(strstr(col(&t, 3, NPR_RUNS_COL_error), "signal 6"));
+    assert_non_null(strstr(col(&t, 4, NPR_RUNS_COL_error), "cell_timeout=2"));
+    assert_true(atof(col(&t, 5, NPR_RUNS_COL_fps)) > 0.0);
+    free_table(&t);
+}
+
+/* Lines of a file, or -1 when it cannot be read. */
+static int count_lines(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return -1;
+    int n = 0;
+    for (int c; (c = fgetc(f)) != EOF;)
+        n += c == '\n';
+    fclose(f);
+    return n;
+}
+
+static void kill_9_mid_run_leaves_csvs_that_parse(void **unused)
+{
+    char out[512], csv[600];
+    path_in(out, sizeof out, "killed");
+    snprintf(csv, sizeof csv, "%s/runs.csv", out);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        freopen("/dev/null", "w", stdout);
+        freopen("/dev/null", "w", stderr);
+        execl(NPR_BINARY, "nprbench", "run", "-b",
+              "model=cube,sphere,cube,sphere,cube,sphere,cube,sphere:"
+              "shade=gooch.vertex:frames=20:warmup=0:repeat=2:size=64x64:"
+              "captures=2",
+              "--out", out, (char *)NULL);
+        _exit(127);
+    }
+    /* Wait for two rows, then kill it without warning. */
+    struct timespec tick = {0, 50 * 1000 * 1000};
+    for (int i = 0; i < 600 && count_lines(csv) < 3; i++)
+        nanosleep(&tick, NULL);
+    kill(pid, SIGKILL);
+    int st;
+    waitpid(pid, &st, 0);
+    assert_true(WIFSIGNALED(st));
+    table t;
+    read_table(out, &t); /* asserts the header and every row's width */
+    assert_true(t.count >= 2 && t.count < 8);
+    for (int i = 0; i < t.count; i++)
+        assert_string_equal(col(&t, i, NPR_RUNS_COL_status), "ok");
+    free_table(&t);
+}
+
 static void an_existing_run_is_never_overwritten(void **unused)
 {
     char out[512], csv[600];
@@ -297,6 +377,8 @@ int main(void)
         cmocka_unit_test(a_failing_cell_costs_only_its_own_row),
         cmocka_unit_test(
             bad_model_files_fail_their_cells_and_the_suite_runs_on),
+        cmocka_unit_test(crashing_and_hanging_cells_leave_every_other_row),
+        cmocka_unit_test(kill_9_mid_run_leaves_csvs_that_parse),
         cmocka_unit_test(an_existing_run_is_never_overwritten),
         cmocka_unit_test(an_output_directory_that_cannot_be_made_exits_3),
         cmocka_unit_test(bad_command_lines_exit_2_and_run_nothing),

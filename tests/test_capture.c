@@ -1,0 +1,135 @@
+/*
+ * The capture pass against cases with known answers, on llvmpipe: a still
+ * camera changes nothing; a pattern fixed on the screen over a turning
+ * model is all shower door; a pattern fixed on the surface is none of it
+ * and flickers no more than the plain tone image does; a pattern redrawn at
+ * random every frame sits in between. The reference comparison is exact
+ * for a variant compared with itself only up to its supersampling.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <string.h>
+
+#include "capture.h"
+#include "runner.h"
+#include "spec.h"
+
+static npr_runner *runner;
+
+static int group_setup(void **state)
+{
+    runner = npr_runner_create();
+    return runner ? 0 : -1;
+}
+
+static int group_teardown(void **state)
+{
+    npr_runner_destroy(runner);
+    return 0;
+}
+
+/* Runs the capture pass of the cell `spec` in this process. */
+static void capture(const char *spec, npr_cell_result *res)
+{
+    npr_cell_list l = {0};
+    char err[1024];
+    if (npr_spec_expand(spec, NULL, "test", &l, err, sizeof err) != 0)
+        fail_msg("%s: %s", spec, err);
+    memset(res, 0, sizeof *res);
+    assert_int_equal(npr_cell_result_init(res, &l.cells[0]), 0);
+    npr_cell_ctx *x = npr_cell_open(runner, &l.cells[0], res);
+    if (!x)
+        fail_msg("%s: %s", spec, res->error);
+    if (npr_cell_capture(x, "", res) != 0)
+        fail_msg("%s: %s", spec, res->error);
+    npr_cell_close(x);
+    npr_cell_list_free(&l);
+    npr_cell_result_free(res);
+    assert_true(res->has_stability);
+    printf("%-60s flicker %.5f static %.5f shower_door %.3f tone %.5f\n",
+           spec, res->flicker, res->static_diff, res->shower_door,
+           res->flicker_tone);
+}
+
+#define TURNING "model=sphere:size=128x128:camera=orbit:speed=3:light=object:" \
+                "captures=8"
+
+static void still_camera_changes_nothing(void **state)
+{
+    npr_cell_result r;
+    capture("model=bunny:shade=gooch.vertex:size=128x128:camera=static:"
+            "light=object:captures=6",
+            &r);
+    assert_true(r.flicker == 0.0);
+    assert_true(r.static_diff == 0.0);
+    assert_true(r.shower_door == 0.0);
+    assert_true(r.flicker_tone == 0.0);
+}
+
+static void screen_pattern_on_a_turning_model_is_shower_door(void **state)
+{
+    npr_cell_result r;
+    capture(TURNING ":shade=test.screen", &r);
+    assert_true(r.shower_door >= 0.9);
+}
+
+static void surface_pattern_sticks_and_flickers_like_the_tone(void **state)
+{
+    npr_cell_result r;
+    capture(TURNING ":shade=test.surface", &r);
+    assert_true(r.shower_door <= 0.1);
+    /* Both are resampling only: the pattern's and the tone's. */
+    assert_true(r.flicker <= 2.0 * r.flicker_tone);
+    assert_true(r.flicker >= 0.5 * r.flicker_tone);
+}
+
+static void random_pattern_is_half_and_half(void **state)
+{
+    npr_cell_result r;
+    capture(TURNING ":shade=test.random", &r);
+    assert_true(r.shower_door >= 0.4 && r.shower_door <= 0.6);
+}
+
+static void object_light_gooch_sticks_to_the_surface(void **state)
+{
+    npr_cell_result r;
+    capture(TURNING ":shade=gooch.vertex", &r);
+    assert_true(r.shower_door <= 0.1);
+}
+
+static void gooch_against_its_reference_is_close_but_not_equal(void **state)
+{
+    npr_cell_result pixel, vertex;
+    capture("model=sphere-16:shade=gooch.pixel:size=128x128:captures=3:"
+            "ref=on",
+            &pixel);
+    capture("model=sphere-16:shade=gooch.vertex:size=128x128:captures=3:"
+            "ref=on",
+            &vertex);
+    assert_true(pixel.has_ref && vertex.has_ref);
+    /* Against itself supersampled, only edge pixels differ. */
+    assert_true(pixel.rmse_ref > 0.0 && pixel.rmse_ref < 0.05);
+    assert_true(pixel.psnr_ref > 25.0);
+    /* Per-vertex shading on a coarse sphere adds interpolation error. */
+    assert_true(vertex.rmse_ref > pixel.rmse_ref);
+    printf("rmse_ref: gooch.pixel %.5f gooch.vertex %.5f\n", pixel.rmse_ref,
+           vertex.rmse_ref);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(still_camera_changes_nothing),
+        cmocka_unit_test(screen_pattern_on_a_turning_model_is_shower_door),
+        cmocka_unit_test(surface_pattern_sticks_and_flickers_like_the_tone),
+        cmocka_unit_test(random_pattern_is_half_and_half),
+        cmocka_unit_test(object_light_gooch_sticks_to_the_surface),
+        cmocka_unit_test(gooch_against_its_reference_is_close_but_not_equal),
+    };
+    return cmocka_run_group_tests(tests, group_setup, group_teardown);
+}
