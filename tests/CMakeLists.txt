@@ -29,3 +29,9 @@ npr_test(test_stability)
 # test_cli also runs the real binary, to kill it mid-run.
 target_compile_definitions(test_cli PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_cli nprbench)
+
+# Not a test: the bare GL loop that the harness's own cost is measured
+# against (README, benchmarking notes).
+add_executable(npr_bare_loop bare_loop.c)
+target_link_libraries(npr_bare_loop PRIVATE npr)
+target_compile_options(npr_bare_loop PRIVATE ${NPR_WARNINGS})
