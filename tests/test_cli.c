@@ -253,30 +253,56 @@ static int count_lines(const char *path)
     return n;
 }
 
-static void kill_9_mid_run_leaves_csvs_that_parse(void **unused)
+/* Starts the real binary on `spec` into out, waits for `rows` rows in its
+ * runs.csv, then sends it sig and returns its wait status. */
+static int interrupt_run(const char *spec, const char *out, int rows, int sig)
 {
-    char out[512], csv[600];
-    path_in(out, sizeof out, "killed");
+    char csv[600];
     snprintf(csv, sizeof csv, "%s/runs.csv", out);
     pid_t pid = fork();
     assert_true(pid >= 0);
     if (pid == 0) {
         freopen("/dev/null", "w", stdout);
         freopen("/dev/null", "w", stderr);
-        execl(NPR_BINARY, "nprbench", "run", "-b",
-              "model=cube,sphere,cube,sphere,cube,sphere,cube,sphere:"
-              "shade=gooch.vertex:frames=20:warmup=0:repeat=2:size=64x64:"
-              "captures=2",
-              "--out", out, (char *)NULL);
+        execl(NPR_BINARY, "nprbench", "run", "-b", spec, "--out", out,
+              (char *)NULL);
         _exit(127);
     }
-    /* Wait for two rows, then kill it without warning. */
     struct timespec tick = {0, 50 * 1000 * 1000};
-    for (int i = 0; i < 600 && count_lines(csv) < 3; i++)
+    for (int i = 0; i < 600 && count_lines(csv) < rows + 1; i++)
         nanosleep(&tick, NULL);
-    kill(pid, SIGKILL);
+    kill(pid, sig);
     int st;
     waitpid(pid, &st, 0);
+    return st;
+}
+
+static void ctrl_c_stops_after_the_current_cell(void **unused)
+{
+    char out[512];
+    path_in(out, sizeof out, "interrupted");
+    int st = interrupt_run("model=cube,sphere,cube,sphere,cube,sphere:"
+                           "shade=gooch.vertex:frames=40:warmup=0:repeat=2:"
+                           "size=64x64:captures=2",
+                           out, 1, SIGINT);
+    assert_true(WIFEXITED(st));
+    assert_int_equal(WEXITSTATUS(st), NPR_EXIT_CELLS);
+    table t;
+    read_table(out, &t);
+    assert_true(t.count >= 1 && t.count < 6);
+    for (int i = 0; i < t.count; i++)
+        assert_string_equal(col(&t, i, NPR_RUNS_COL_status), "ok");
+    free_table(&t);
+}
+
+static void kill_9_mid_run_leaves_csvs_that_parse(void **unused)
+{
+    char out[512];
+    path_in(out, sizeof out, "killed");
+    int st = interrupt_run("model=cube,sphere,cube,sphere,cube,sphere,cube,"
+                           "sphere:shade=gooch.vertex:frames=20:warmup=0:"
+                           "repeat=2:size=64x64:captures=2",
+                           out, 2, SIGKILL);
     assert_true(WIFSIGNALED(st));
     table t;
     read_table(out, &t); /* asserts the header and every row's width */
@@ -379,6 +405,7 @@ int main(void)
             bad_model_files_fail_their_cells_and_the_suite_runs_on),
         cmocka_unit_test(crashing_and_hanging_cells_leave_every_other_row),
         cmocka_unit_test(kill_9_mid_run_leaves_csvs_that_parse),
+        cmocka_unit_test(ctrl_c_stops_after_the_current_cell),
         cmocka_unit_test(an_existing_run_is_never_overwritten),
         cmocka_unit_test(an_output_directory_that_cannot_be_made_exits_3),
         cmocka_unit_test(bad_command_lines_exit_2_and_run_nothing),

@@ -1,0 +1,95 @@
+/*
+ * The pareto column: a cell is on the front unless another cell of its
+ * family, model, backend and size is both faster and more accurate; cells
+ * without accuracy stay empty; the file is rewritten whole.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "csv.h"
+#include "pareto.h"
+#include "runs_csv.h"
+
+/* One row: shade, model, width, fps, rmse_ref ("" for none). */
+typedef struct fake {
+    const char *shade, *model, *width, *fps, *rmse;
+} fake;
+
+static void write_runs(const char *path, const fake *rows, int n)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    assert_int_equal(npr_runs_csv_header(f), 0);
+    for (int i = 0; i < n; i++) {
+        const char *v[NPR_RUNS_COLUMN_COUNT] = {0};
+        v[NPR_RUNS_COL_shade] = rows[i].shade;
+        v[NPR_RUNS_COL_model] = rows[i].model;
+        v[NPR_RUNS_COL_backend] = "egl-surfaceless";
+        v[NPR_RUNS_COL_width] = rows[i].width;
+        v[NPR_RUNS_COL_height] = rows[i].width;
+        v[NPR_RUNS_COL_fps] = rows[i].fps;
+        v[NPR_RUNS_COL_rmse_ref] = rows[i].rmse;
+        v[NPR_RUNS_COL_status] = "ok";
+        assert_int_equal(npr_csv_write_row(f, v, NPR_RUNS_COLUMN_COUNT), 0);
+    }
+    fclose(f);
+}
+
+static void front_is_the_cells_no_other_beats_on_both(void **state)
+{
+    char path[] = "/tmp/nprbench-test-pareto-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    static const fake rows[] = {
+        {"gooch.vertex", "bunny", "512", "150", "0.020"}, /* fast, rough */
+        {"gooch.pixel", "bunny", "512", "120", "0.010"},  /* slower, better */
+        {"gooch.slow", "bunny", "512", "100", "0.030"},   /* beaten by both */
+        {"gooch.vertex", "sphere", "512", "90", "0.050"}, /* alone: front */
+        {"gooch.vertex", "bunny", "256", "80", "0.040"},  /* other size */
+        {"gooch.pixel", "bunny", "512", "110", ""},       /* no accuracy */
+        {"cel.texture", "bunny", "512", "200", "0.001"},  /* other family */
+    };
+    static const char *const want[] = {"1", "1", "0", "1", "1", "", "1"};
+    write_runs(path, rows, 7);
+    assert_int_equal(npr_pareto_fill(path), 0);
+
+    FILE *f = fopen(path, "r");
+    char **fields;
+    int n = npr_csv_read_row(f, &fields);
+    assert_int_equal(n, NPR_RUNS_COLUMN_COUNT);
+    npr_csv_free_row(fields, n);
+    for (int i = 0; i < 7; i++) {
+        n = npr_csv_read_row(f, &fields);
+        assert_int_equal(n, NPR_RUNS_COLUMN_COUNT);
+        assert_string_equal(fields[NPR_RUNS_COL_pareto], want[i]);
+        assert_string_equal(fields[NPR_RUNS_COL_fps], rows[i].fps);
+        npr_csv_free_row(fields, n);
+    }
+    assert_int_equal(npr_csv_read_row(f, &fields), 0);
+    fclose(f);
+    unlink(path);
+}
+
+static void a_missing_file_is_an_error_and_creates_nothing(void **state)
+{
+    assert_int_equal(npr_pareto_fill("/nonexistent/runs.csv"), -1);
+    assert_int_equal(access("/nonexistent/runs.csv.tmp", F_OK), -1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(front_is_the_cells_no_other_beats_on_both),
+        cmocka_unit_test(a_missing_file_is_an_error_and_creates_nothing),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
