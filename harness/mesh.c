@@ -58,6 +58,21 @@ int npr_mesh_weld_exact(npr_mesh *m)
     return rc;
 }
 
+/* The bounding box of m's positions (m must have vertices). */
+static void bounds(const npr_mesh *m, double lo[3], double hi[3])
+{
+    for (int k = 0; k < 3; k++) {
+        lo[k] = DBL_MAX;
+        hi[k] = -DBL_MAX;
+    }
+    for (uint32_t v = 0; v < m->vertex_count; v++)
+        for (int k = 0; k < 3; k++) {
+            double x = m->positions[3 * v + k];
+            lo[k] = x < lo[k] ? x : lo[k];
+            hi[k] = x > hi[k] ? x : hi[k];
+        }
+}
+
 /* Grid cells for welding: a key from integer cell coordinates. */
 static uint64_t cell_key(int64_t x, int64_t y, int64_t z)
 {
@@ -84,14 +99,8 @@ int npr_mesh_weld(npr_mesh *m, double relative)
         return -1;
     if (m->vertex_count == 0 || relative <= 0.0)
         return 0;
-    double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX};
-    double hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
-    for (uint32_t v = 0; v < m->vertex_count; v++)
-        for (int k = 0; k < 3; k++) {
-            double x = m->positions[3 * v + k];
-            lo[k] = x < lo[k] ? x : lo[k];
-            hi[k] = x > hi[k] ? x : hi[k];
-        }
+    double lo[3], hi[3];
+    bounds(m, lo, hi);
     double diag = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
                        (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                        (hi[2] - lo[2]) * (hi[2] - lo[2]));
@@ -190,14 +199,8 @@ void npr_mesh_normalise(npr_mesh *m)
 {
     if (m->vertex_count == 0)
         return;
-    double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX};
-    double hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
-    for (uint32_t v = 0; v < m->vertex_count; v++)
-        for (int k = 0; k < 3; k++) {
-            double x = m->positions[3 * v + k];
-            lo[k] = x < lo[k] ? x : lo[k];
-            hi[k] = x > hi[k] ? x : hi[k];
-        }
+    double lo[3], hi[3];
+    bounds(m, lo, hi);
     double c[3], r2 = 0;
     for (int k = 0; k < 3; k++)
         c[k] = 0.5 * (lo[k] + hi[k]);
