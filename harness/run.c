@@ -252,6 +252,7 @@ static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
         memcpy(cell->gl_renderer, u->gl_renderer, sizeof cell->gl_renderer);
         memcpy(cell->gl_version, u->gl_version, sizeof cell->gl_version);
         cell->setup_ms = u->setup_ms;
+        cell->gpu_bytes = u->gpu_bytes;
     }
     if (un->rep >= 0) {
         free(cell->rep_ms[un->rep]);
@@ -259,6 +260,8 @@ static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
         cell->rep_frames[un->rep] = frames;
         cell->gpu_ms_sum += u->gpu_ms_sum;
         cell->gpu_frames += u->gpu_frames;
+        cell->cpu_ms_sum += u->cpu_ms_sum;
+        cell->cpu_frames += u->cpu_frames;
         return;
     }
     cell->has_stability = u->has_stability;

@@ -62,6 +62,7 @@ struct npr_cell_ctx {
     int cull;
     GLenum front_face;
     int software;                 /* llvmpipe & co: no GPU timer queries */
+    int has_cpu_stage;            /* a variant has a cpu() hook */
     GLuint queries[GPU_QUERIES];  /* GL_TIME_ELAPSED ring, made on first use */
     unsigned next_query;
 };
@@ -274,6 +275,14 @@ static model_entry *get_model(npr_runner *r, const npr_cell *c,
     return e;
 }
 
+/* Colour and depth, 4 bytes a sample each, plus the resolve buffers. */
+static size_t target_bytes(const npr_target *t)
+{
+    size_t px = (size_t)t->width * (size_t)t->height;
+    size_t samples = t->samples > 0 ? (size_t)t->samples : 1;
+    return px * 8 * samples + (t->samples > 0 ? px * 8 : 0);
+}
+
 static unsigned cell_needs(const npr_cell *c)
 {
     unsigned needs = 0;
@@ -407,6 +416,13 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
             return NULL;
         }
     }
+    res->gpu_bytes = x->gpu.bytes + target_bytes(&x->target);
+    for (int k = 0; k < NPR_KIND_COUNT; k++) {
+        const npr_variant *v = c->variant[k];
+        x->has_cpu_stage |= v && v->cpu;
+        if (v && v->gpu_bytes)
+            res->gpu_bytes += v->gpu_bytes(x->state[k]);
+    }
     gl.Finish();
     GLenum glerr = gl.GetError();
     if (glerr != GL_NO_ERROR) {
@@ -478,11 +494,19 @@ void npr_cell_apply_state(const npr_cell_ctx *x)
     }
 }
 
-void npr_cell_frame(npr_cell_ctx *x, int frame)
+/* The frame: the variants' CPU stages (timed on their own into *cpu_ms
+ * when it is not NULL), then the clear and their draws. */
+static void frame(npr_cell_ctx *x, int index, double *cpu_ms)
 {
     const npr_cell *c = x->cell;
     npr_frame f;
-    npr_cell_frame_info(x, frame, &f);
+    npr_cell_frame_info(x, index, &f);
+    double t0 = now_ms();
+    for (int k = 0; k < NPR_KIND_COUNT; k++)
+        if (c->variant[k] && c->variant[k]->cpu)
+            c->variant[k]->cpu(x->state[k], &f);
+    if (cpu_ms)
+        *cpu_ms = now_ms() - t0;
     npr_target_bind(&x->target);
     gl.ClearColor(1.0f, 1.0f, 1.0f, 1.0f);
     gl.ClearDepth(1.0);
@@ -491,6 +515,11 @@ void npr_cell_frame(npr_cell_ctx *x, int frame)
     for (int k = 0; k < NPR_KIND_COUNT; k++)
         if (c->variant[k])
             c->variant[k]->draw(x->state[k], &f);
+}
+
+void npr_cell_frame(npr_cell_ctx *x, int index)
+{
+    frame(x, index, NULL);
 }
 
 void npr_cell_sync(npr_cell_ctx *x)
@@ -554,7 +583,7 @@ int npr_cell_result_init(npr_cell_result *res, const npr_cell *c)
 
 /* One timed frame: the variant's work and its sync, and the GPU time of
  * the frame's draws where timer queries mean something. */
-static double timed_frame(npr_cell_ctx *x, int frame, npr_cell_result *res)
+static double timed_frame(npr_cell_ctx *x, int index, npr_cell_result *res)
 {
     GLuint q = 0;
     if (!x->software) {
@@ -565,8 +594,8 @@ static double timed_frame(npr_cell_ctx *x, int frame, npr_cell_result *res)
         q = x->queries[x->next_query++ % GPU_QUERIES];
         gl.BeginQuery(GL_TIME_ELAPSED, q);
     }
-    double t0 = now_ms();
-    npr_cell_frame(x, frame);
+    double t0 = now_ms(), cpu_ms = 0.0;
+    frame(x, index, &cpu_ms);
     if (q)
         gl.EndQuery(GL_TIME_ELAPSED);
     npr_cell_sync(x);
@@ -576,6 +605,10 @@ static double timed_frame(npr_cell_ctx *x, int frame, npr_cell_result *res)
         gl.GetQueryObjectui64v(q, GL_QUERY_RESULT, &ns);
         res->gpu_ms_sum += (double)ns / 1e6;
         res->gpu_frames++;
+    }
+    if (x->has_cpu_stage) {
+        res->cpu_ms_sum += cpu_ms;
+        res->cpu_frames++;
     }
     return ms;
 }

@@ -42,6 +42,9 @@ typedef struct npr_cell_result {
     double *rep_fps;     /* frames / sum of frame times, per repetition */
     double gpu_ms_sum;   /* GL_TIME_ELAPSED over timed frames (GPUs only) */
     long gpu_frames;
+    double cpu_ms_sum;   /* variants' CPU stages over timed frames */
+    long cpu_frames;     /* 0 when no variant of the cell has one */
+    size_t gpu_bytes;    /* mesh, targets and the variants' own buffers */
 
     /* Filled by npr_cell_result_finish. */
     double fps;          /* median over repetitions */

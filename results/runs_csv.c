@@ -96,6 +96,10 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
         NUM(NPR_RUNS_COL_fps, "%.3f", res->fps);
         NUM(NPR_RUNS_COL_fps_ci_lo, "%.3f", res->fps_ci_lo);
         NUM(NPR_RUNS_COL_fps_ci_hi, "%.3f", res->fps_ci_hi);
+        if (res->cpu_frames > 0)
+            NUM(NPR_RUNS_COL_cpu_ms, "%.4f",
+                res->cpu_ms_sum / (double)res->cpu_frames);
+        NUM(NPR_RUNS_COL_gpu_bytes, "%zu", res->gpu_bytes);
         if (res->gpu_frames > 0)
             NUM(NPR_RUNS_COL_gpu_ms, "%.4f",
                 res->gpu_ms_sum / (double)res->gpu_frames);

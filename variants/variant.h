@@ -81,9 +81,17 @@ typedef struct npr_variant {
     /* Creates GL objects for the cell. Returns 0, or -1 with a message. */
     int (*setup)(const npr_scene *scene, void **state, char *err,
                  size_t errlen);
+    /* Optional: the frame's CPU work before any draw is submitted (edge
+     * extraction, face binning, texture choice). The harness calls it just
+     * before draw, inside the frame's time, and also times it on its own
+     * as cpu_ms. NULL when the variant has no CPU stage. */
+    void (*cpu)(void *state, const npr_frame *frame);
     /* Issues the frame's work. GL state it changes beyond programs, VAOs
      * and textures it must restore. */
     void (*draw)(void *state, const npr_frame *frame);
+    /* Optional: bytes of GL buffers and textures the variant allocated in
+     * setup (beyond the harness's mesh and target), for gpu_bytes. */
+    size_t (*gpu_bytes)(const void *state);
     void (*teardown)(void *state);
 } npr_variant;
 
