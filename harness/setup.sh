@@ -19,6 +19,7 @@ packages=(
     libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev
     libopenimageio-dev libassimp-dev libcglm-dev libmeshoptimizer-dev
     libcmocka-dev glmark2-data assimp-testmodels
+    python3  # the tests check env.json with its json module
 )
 
 missing=()
