@@ -496,8 +496,8 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
                 npr_cell_prepare(r, c, cr) != 0)
                 snprintf(cr->status, sizeof cr->status, "error");
         }
-        int done_before = strcmp(cr->status, "running") != 0;
-        if (!done_before) {
+        int failed_already = strcmp(cr->status, "running") != 0;
+        if (!failed_already) {
             progress(&ps, u->cell, cells->count, c, u->rep,
                      (int)c->key[NPR_KEY_REPEAT].i);
             char save_dir[4300] = "";
