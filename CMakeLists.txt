@@ -47,7 +47,11 @@ add_library(npr STATIC
   harness/runner.c
   harness/shapes.c
   harness/spec.c
+  algorithms/cel.c
   algorithms/gooch.c
+  variants/cel_common.c
+  variants/cel_pixel.c
+  variants/cel_texture.c
   variants/gooch_common.c
   variants/gooch_pixel.c
   variants/gooch_vertex.c

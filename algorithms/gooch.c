@@ -18,6 +18,16 @@ void npr_gooch_color(const float cool[3], const float warm[3], double n_dot_l,
         out[k] = cool[k] + t * ((double)warm[k] - cool[k]);
 }
 
+void npr_gooch98_colors(const float kd[3], double b, double y, double alpha,
+                        double beta, float cool[3], float warm[3])
+{
+    const double blue[3] = {0.0, 0.0, b}, yellow[3] = {y, y, 0.0};
+    for (int k = 0; k < 3; k++) {
+        cool[k] = (float)(blue[k] + alpha * kd[k]);
+        warm[k] = (float)(yellow[k] + beta * kd[k]);
+    }
+}
+
 /* The light is given in object space and normals are unit already, so the
  * vertex stage needs neither a normal matrix nor a normalize. The vertex
  * passes the tone t, not the colour: mix() is linear in t, so interpolating

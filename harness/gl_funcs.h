@@ -76,4 +76,10 @@
     X(PFNGLENDQUERYPROC, EndQuery)                                          \
     X(PFNGLGETQUERYOBJECTUI64VPROC, GetQueryObjectui64v)                    \
     X(PFNGLUNIFORM1FPROC, Uniform1f)                                        \
-    X(PFNGLUNIFORM1IPROC, Uniform1i)
+    X(PFNGLUNIFORM1IPROC, Uniform1i)                                        \
+    X(PFNGLGENTEXTURESPROC, GenTextures)                                    \
+    X(PFNGLDELETETEXTURESPROC, DeleteTextures)                              \
+    X(PFNGLBINDTEXTUREPROC, BindTexture)                                    \
+    X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                                \
+    X(PFNGLTEXPARAMETERIPROC, TexParameteri)                                \
+    X(PFNGLTEXIMAGE1DPROC, TexImage1D)

@@ -107,6 +107,53 @@ static int hexval(int c)
     return isdigit(c) ? c - '0' : tolower(c) - 'a' + 10;
 }
 
+/* Parses one "#rrggbb" (exactly 7 characters at s) into rgb; 0 on success. */
+static int parse_color(const char *s, size_t len, float rgb[3])
+{
+    if (len != 7 || s[0] != '#')
+        return -1;
+    for (int k = 1; k < 7; k++)
+        if (!isxdigit((unsigned char)s[k]))
+            return -1;
+    for (int k = 0; k < 3; k++)
+        rgb[k] = (float)(hexval(s[1 + 2 * k]) * 16 + hexval(s[2 + 2 * k])) /
+                 255.0f;
+    return 0;
+}
+
+/* Counts and checks a COLOR_LIST text; -1 when an item is not #rrggbb. */
+static long parse_color_list(const char *text)
+{
+    float rgb[3];
+    long n = 0;
+    if (strcmp(text, "none") == 0)
+        return 0;
+    for (const char *c = text;; n++) {
+        const char *plus = strchr(c, '+');
+        size_t len = plus ? (size_t)(plus - c) : strlen(c);
+        if (parse_color(c, len, rgb) != 0)
+            return -1;
+        if (!plus)
+            return n + 1;
+        c = plus + 1;
+    }
+}
+
+int npr_param_color_list(const npr_value *v, float out[][3], int max)
+{
+    assert(max >= 0);
+    int n = 0;
+    if (v->i == 0)
+        return 0;
+    for (const char *c = v->text; n < max && n < v->i; n++) {
+        int ok = parse_color(c, 7, out[n]) == 0;
+        assert(ok && "COLOR_LIST value was not parsed by npr_param_parse");
+        (void)ok;
+        c += 8; /* "#rrggbb+" */
+    }
+    return n;
+}
+
 int npr_param_parse(const npr_param_def *d, const char *text, npr_value *out,
                     char *err, size_t errlen)
 {
@@ -168,6 +215,12 @@ int npr_param_parse(const npr_param_def *d, const char *text, npr_value *out,
     }
     case NPR_PARAM_STRING:
         bad = text[0] == '\0';
+        break;
+    case NPR_PARAM_COLOR_LIST:
+        out->i = parse_color_list(text);
+        bad = out->i < 0;
+        for (char *c = out->text; !bad && *c; c++)
+            *c = (char)tolower((unsigned char)*c);
         break;
     default:
         assert(!"unknown parameter type");

@@ -14,7 +14,8 @@
     X(COLOR, "#rrggbb")                                                      \
     X(ENUM, "one of")                                                        \
     X(SIZE, "WxH")                                                           \
-    X(STRING, "text")
+    X(STRING, "text")                                                        \
+    X(COLOR_LIST, "none, or #rrggbb colours joined by +")
 
 typedef enum npr_param_type {
 #define NPR_PARAM_TYPE_ENUM(id, what) NPR_PARAM_##id,
@@ -41,7 +42,8 @@ enum { NPR_VALUE_TEXT_MAX = 256 };
  * and its decoded form. */
 typedef struct npr_value {
     char text[NPR_VALUE_TEXT_MAX];
-    long i;       /* INT; ENUM: index into choices; SIZE: width */
+    long i;       /* INT; ENUM: index into choices; SIZE: width;
+                     COLOR_LIST: number of colours (0 for "none") */
     long j;       /* SIZE: height */
     double f;     /* FLOAT */
     float rgb[3]; /* COLOR, each in [0,1] */
@@ -51,6 +53,17 @@ typedef struct npr_value {
  * the key, the bad value and what is allowed. */
 int npr_param_parse(const npr_param_def *def, const char *text,
                     npr_value *out, char *err, size_t errlen);
+
+/* COLOR_LIST: "none" (no colours) or #rrggbb items joined by '+', since
+ * ',' already means a sweep (colors=#ff0000+#00ff00). Only the count is
+ * kept in the value, so that cells stay small; a list is at most
+ * NPR_COLOR_LIST_MAX colours, which is what the value's text holds. */
+enum { NPR_COLOR_LIST_MAX = NPR_VALUE_TEXT_MAX / 8 };
+
+/* Decodes a parsed COLOR_LIST value into out (room for max colours, each
+ * channel in [0,1]). Returns the number of colours written: the list's
+ * count, or max if that is smaller. */
+int npr_param_color_list(const npr_value *v, float out[][3], int max);
 
 /* Writes "what is allowed" for def (e.g. "an integer in 1..1000000",
  * "one of camera|world|object") into buf. */

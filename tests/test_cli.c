@@ -101,7 +101,8 @@ static void run_writes_a_row_per_cell_that_parses_back(void **unused)
     assert_string_equal(col(&t, 0, NPR_RUNS_COL_shade), "gooch.vertex");
     assert_string_equal(col(&t, 0, NPR_RUNS_COL_lines), "none");
     assert_string_equal(col(&t, 0, NPR_RUNS_COL_params),
-                        "cool=#3045b5:warm=#f2c84b");
+                        "cool=#3045b5:warm=#f2c84b:formula=simple:"
+                        "kd=#ffffff:b=0.4:y=0.4:alpha=0.2:beta=0.6");
     assert_string_equal(col(&t, 0, NPR_RUNS_COL_width), "128");
     assert_string_equal(col(&t, 0, NPR_RUNS_COL_faces), "69666");
     assert_string_equal(col(&t, 0, NPR_RUNS_COL_cull), "1");

@@ -24,6 +24,11 @@
 
 /* ---- helpers ---------------------------------------------------------- */
 
+
+/* The gooch.* parameters after cool and warm, at their defaults. */
+#define GOOCH_REST \
+    ":formula=simple:kd=#ffffff:b=0.4:y=0.4:alpha=0.2:beta=0.6"
+
 static char tmp_dir[64];
 static char tmp_files[32][128];
 static int ntmp_files;
@@ -307,7 +312,7 @@ static void variant_key_applies_only_to_cells_whose_variant_declares_it(
     for (int k = 0; k < 3; k++)
         assert_true(cool->rgb[k] == 1.0f);
     npr_cell_params_text(g, buf, sizeof buf);
-    assert_string_equal(buf, "cool=#ffffff:warm=#f2c84b");
+    assert_string_equal(buf, "cool=#ffffff:warm=#f2c84b" GOOCH_REST);
     npr_cell_list_free(&l);
 }
 
@@ -319,9 +324,9 @@ static void variant_key_sweep_multiplies_only_its_variants_cells(
     char buf[512];
     assert_null(l.cells[0].variant[NPR_KIND_SHADE]);
     npr_cell_params_text(&l.cells[1], buf, sizeof buf);
-    assert_string_equal(buf, "cool=#000000:warm=#f2c84b");
+    assert_string_equal(buf, "cool=#000000:warm=#f2c84b" GOOCH_REST);
     npr_cell_params_text(&l.cells[2], buf, sizeof buf);
-    assert_string_equal(buf, "cool=#ffffff:warm=#f2c84b");
+    assert_string_equal(buf, "cool=#ffffff:warm=#f2c84b" GOOCH_REST);
     npr_cell_list_free(&l);
 }
 
@@ -339,9 +344,9 @@ static void cell_spec_text_expands_back_to_the_same_cell(void **state)
               "camera=tour:speed=0.5:light=camera:seed=7:sync=finish:"
               "opt=cache:lod=1:duration=0:captures=32:capture_stride=1:"
               "save=none:ref=off:cell_timeout=120:split=8:cool=#ffffff:"
-              "warm=#f2c84b");
+              "warm=#f2c84b" GOOCH_REST);
     npr_cell_params_text(&l.cells[0], params, sizeof params);
-    assert_string_equal(params, "cool=#ffffff:warm=#f2c84b");
+    assert_string_equal(params, "cool=#ffffff:warm=#f2c84b" GOOCH_REST);
 
     expand_ok(spec, NULL, &again, 1);
     npr_cell_spec_text(&again.cells[0], spec2, sizeof spec2);

@@ -8,10 +8,20 @@
 
 #include "variant.h"
 
-/* The parameters every gooch.* variant declares (cool, warm). */
+/* The parameters every gooch.* variant declares: cool, warm, and formula
+ * with kd, b, y, alpha, beta for formula=gooch98. */
 extern const npr_param_def npr_gooch_params[];
 
-/* Compiles vs/fs as `name`, sets cool and warm from v's parameters. */
+/* Values of formula= (the order of its choices). */
+enum { NPR_GOOCH_FORMULA_SIMPLE, NPR_GOOCH_FORMULA_98 };
+
+/* The effective cool and warm colours of v's parameters: cool= and warm=
+ * for formula=simple, the paper's k_cool and k_warm for formula=gooch98. */
+void npr_gooch_params_colors(const npr_variant *v, const npr_value *params,
+                             float cool[3], float warm[3]);
+
+/* Compiles vs/fs as `name`, sets u_cool and u_warm from v's parameters
+ * (npr_gooch_params_colors). */
 int npr_gooch_setup(const npr_variant *v, const char *vs, const char *fs,
                     const npr_scene *scene, void **state, char *err,
                     size_t errlen);

@@ -5,6 +5,8 @@
 
 extern const npr_variant npr_variant_gooch_vertex;
 extern const npr_variant npr_variant_gooch_pixel;
+extern const npr_variant npr_variant_cel_texture;
+extern const npr_variant npr_variant_cel_pixel;
 extern const npr_variant npr_variant_test_screen;
 extern const npr_variant npr_variant_test_surface;
 extern const npr_variant npr_variant_test_random;
@@ -14,6 +16,8 @@ extern const npr_variant npr_variant_test_triangle;
 const npr_variant *const npr_variants[] = {
     &npr_variant_gooch_vertex,
     &npr_variant_gooch_pixel,
+    &npr_variant_cel_texture,
+    &npr_variant_cel_pixel,
     /* For the harness's own tests (variants/test_variants.c). */
     &npr_variant_test_screen,
     &npr_variant_test_surface,
