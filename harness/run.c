@@ -63,25 +63,26 @@ typedef struct summary {
     char model[48], shade[24], lines[24], backend[20], size[16];
     char status[16], error[120];
     double fps, median_ms;
+    char rmse[16], shower_door[16]; /* "" when not measured */
 } summary;
 
 static void print_table(const summary *rows, size_t n)
 {
-    printf("%-4s %-14s %-14s %-10s %-16s %-10s %9s %10s  %s\n", "cell",
+    printf("%-4s %-12s %-13s %-9s %-16s %-9s %8s %9s %8s %7s  %s\n", "cell",
            "model", "shade", "lines", "backend", "size", "fps", "median_ms",
-           "status");
+           "rmse_ref", "shower", "status");
     for (size_t i = 0; i < n; i++) {
         const summary *r = &rows[i];
         if (!r->status[0])
             continue; /* not run: interrupted */
         if (strcmp(r->status, "ok") == 0)
-            printf("%-4zu %-14s %-14s %-10s %-16s %-10s %9.1f %10.3f  ok\n",
-                   i + 1, r->model, r->shade, r->lines, r->backend, r->size,
-                   r->fps, r->median_ms);
+            printf("%-4zu %-12s %-13s %-9s %-16s %-9s %8.1f %9.3f %8s %7s  "
+                   "ok\n", i + 1, r->model, r->shade, r->lines, r->backend,
+                   r->size, r->fps, r->median_ms, r->rmse, r->shower_door);
         else
-            printf("%-4zu %-14s %-14s %-10s %-16s %-10s %9s %10s  %s: %s\n",
-                   i + 1, r->model, r->shade, r->lines, r->backend, r->size,
-                   "-", "-", r->status, r->error);
+            printf("%-4zu %-12s %-13s %-9s %-16s %-9s %8s %9s %8s %7s  %s: "
+                   "%s\n", i + 1, r->model, r->shade, r->lines, r->backend,
+                   r->size, "-", "-", "", "", r->status, r->error);
     }
 }
 
@@ -557,6 +558,11 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
         snprintf(s->error, sizeof s->error, "%s", cr->error);
         s->fps = cr->fps;
         s->median_ms = cr->ft.median;
+        if (cr->ok && cr->has_ref)
+            snprintf(s->rmse, sizeof s->rmse, "%.4f", cr->rmse_ref);
+        if (cr->ok && cr->has_stability)
+            snprintf(s->shower_door, sizeof s->shower_door, "%.3f",
+                     cr->shower_door);
         npr_cell_result_free(cr);
         cells_done++;
     }
