@@ -30,32 +30,13 @@
 #include "runner.h"
 #include "spec.h"
 
+#include "gl_test.h"
+
 static const double pi = 3.14159265358979323846;
 /* camera.h: every path has a 45 degree vertical field of view. */
 static const double fov_y = 45.0 * 3.14159265358979323846 / 180.0;
 
-static int group_setup(void **state)
-{
-    *state = npr_runner_create();
-    return *state ? 0 : -1;
-}
 
-static int group_teardown(void **state)
-{
-    npr_runner_destroy(*state);
-    return 0;
-}
-
-/* The cells of one spec, or the test fails with the parser's message. */
-static npr_cell_list expand(const char *spec)
-{
-    npr_cell_list l = {0};
-    char err[1024] = "";
-    if (npr_spec_expand(spec, NULL, "test_render", &l, err, sizeof err) != 0)
-        fail_msg("%s", err);
-    assert_true(l.count > 0);
-    return l;
-}
 
 /* Opens the cell, draws frame 0, syncs, reads it back (rows bottom first)
  * and closes. Returns the pixels (caller frees); fails the test with the
@@ -133,7 +114,7 @@ static long pixel_centres_in_disc(double r, int w, int h)
 static void sphere_coverage_matches_projected_disc(void **state)
 {
     npr_runner *r = *state;
-    npr_cell_list l = expand(
+    npr_cell_list l = gl_test_expand(
         "model=sphere:shade=gooch.vertex:size=256x256:camera=static");
     const npr_cell *c = &l.cells[0];
     int w = (int)c->key[NPR_KEY_SIZE].i, h = (int)c->key[NPR_KEY_SIZE].j;
@@ -169,7 +150,7 @@ static void sphere_coverage_matches_projected_disc(void **state)
 static void bunny_coverage_is_a_share_of_its_bounding_disc(void **state)
 {
     npr_runner *r = *state;
-    npr_cell_list l = expand(
+    npr_cell_list l = gl_test_expand(
         "model=bunny:shade=gooch.vertex:size=512x512:camera=static");
     const npr_cell *c = &l.cells[0];
     int w = (int)c->key[NPR_KEY_SIZE].i, h = (int)c->key[NPR_KEY_SIZE].j;
@@ -203,7 +184,7 @@ static void bunny_coverage_is_a_share_of_its_bounding_disc(void **state)
  * visible point, normal = normalize(eye). Returns n.l. */
 static double check_centre_colour(npr_runner *r, const char *spec)
 {
-    npr_cell_list l = expand(spec);
+    npr_cell_list l = gl_test_expand(spec);
     const npr_cell *c = &l.cells[0];
     int w = (int)c->key[NPR_KEY_SIZE].i, h = (int)c->key[NPR_KEY_SIZE].j;
     npr_cell_result res;
@@ -275,7 +256,7 @@ static void centre_pixel_is_gooch_colour_of_eye_facing_point(void **state)
 static void egl_surfaceless_and_osmesa_render_the_same_image(void **state)
 {
     npr_runner *r = *state;
-    npr_cell_list l = expand(
+    npr_cell_list l = gl_test_expand(
         "model=bunny:shade=gooch.vertex:size=256x256:camera=orbit:"
         "backend=egl-surfaceless,osmesa");
     assert_int_equal(l.count, 2);
@@ -311,7 +292,7 @@ static void egl_surfaceless_and_osmesa_render_the_same_image(void **state)
 static void msaa_renders_with_the_same_coverage(void **state)
 {
     npr_runner *r = *state;
-    npr_cell_list l = expand(
+    npr_cell_list l = gl_test_expand(
         "model=sphere:shade=gooch.vertex:size=256x256:camera=static:"
         "samples=0,4");
     assert_int_equal(l.count, 2);
@@ -352,7 +333,7 @@ static void missing_model_fails_naming_file_and_next_cell_runs(void **state)
 
     snprintf(spec, sizeof spec, "model=%s:shade=gooch.vertex:size=64x64:"
              "camera=static", missing);
-    npr_cell_list l = expand(spec);
+    npr_cell_list l = gl_test_expand(spec);
     npr_cell_result res;
     memset(&res, 0, sizeof res);
     assert_null(npr_cell_open(r, &l.cells[0], &res));
@@ -365,7 +346,7 @@ static void missing_model_fails_naming_file_and_next_cell_runs(void **state)
     snprintf(spec, sizeof spec, "model=%s,sphere:shade=gooch.vertex:"
              "size=64x64:camera=static:frames=3:warmup=1:repeat=2",
              missing);
-    l = expand(spec);
+    l = gl_test_expand(spec);
     assert_int_equal(l.count, 2);
     npr_cell_result t[2];
     for (int i = 0; i < 2; i++)
@@ -382,7 +363,8 @@ static void missing_model_fails_naming_file_and_next_cell_runs(void **state)
     npr_cell_list_free(&l);
 
     /* And a plain render afterwards is unaffected. */
-    l = expand("model=sphere:shade=gooch.vertex:size=64x64:camera=static");
+    l = gl_test_expand(
+        "model=sphere:shade=gooch.vertex:size=64x64:camera=static");
     unsigned char *px = render(r, &l.cells[0], &res);
     assert_true(coverage(px, 64, 64) > 0);
     free(px);
@@ -400,5 +382,6 @@ int main(void)
         cmocka_unit_test(msaa_renders_with_the_same_coverage),
         cmocka_unit_test(missing_model_fails_naming_file_and_next_cell_runs),
     };
-    return cmocka_run_group_tests(tests, group_setup, group_teardown);
+    return cmocka_run_group_tests(tests, gl_test_group_setup,
+                                       gl_test_group_teardown);
 }

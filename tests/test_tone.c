@@ -36,27 +36,9 @@
 #include "runner.h"
 #include "spec.h"
 
-static int group_setup(void **state)
-{
-    *state = npr_runner_create();
-    return *state ? 0 : -1;
-}
+#include "gl_test.h"
 
-static int group_teardown(void **state)
-{
-    npr_runner_destroy(*state);
-    return 0;
-}
 
-static npr_cell_list expand(const char *spec)
-{
-    npr_cell_list l = {0};
-    char err[1024] = "";
-    if (npr_spec_expand(spec, NULL, "test_tone", &l, err, sizeof err) != 0)
-        fail_msg("%s", err);
-    assert_true(l.count > 0);
-    return l;
-}
 
 /* `levels` distinct, non-black colours joined by '+': band k is
  * (20 + 29k, 230 - 29k, 128). */
@@ -137,8 +119,9 @@ static void tone_ends_and_out_of_range_n_dot_l_clamp(void **state)
 
 static void gooch98_gives_the_papers_cool_and_warm(void **state)
 {
-    npr_cell_list l = expand("model=sphere:shade=gooch.pixel:formula=gooch98:"
-                             "kd=#ff8000:b=0.5:y=0.3:alpha=0.25:beta=0.5");
+    npr_cell_list l =
+        gl_test_expand("model=sphere:shade=gooch.pixel:formula=gooch98:"
+                       "kd=#ff8000:b=0.5:y=0.3:alpha=0.25:beta=0.5");
     const npr_cell *c = &l.cells[0];
     float cool[3], warm[3];
     npr_gooch_params_colors(c->variant[NPR_KIND_SHADE],
@@ -153,7 +136,7 @@ static void gooch98_gives_the_papers_cool_and_warm(void **state)
     npr_cell_list_free(&l);
 
     /* Paper defaults, white kd: (0.2, 0.2, 0.6) to (1.0, 1.0, 0.6). */
-    l = expand("model=sphere:shade=gooch.vertex:formula=gooch98");
+    l = gl_test_expand("model=sphere:shade=gooch.vertex:formula=gooch98");
     npr_gooch_params_colors(l.cells[0].variant[NPR_KIND_SHADE],
                             l.cells[0].params[NPR_KIND_SHADE], cool, warm);
     assert_float_equal(cool[0], 0.2, 1e-6);
@@ -163,7 +146,8 @@ static void gooch98_gives_the_papers_cool_and_warm(void **state)
     npr_cell_list_free(&l);
 
     /* formula=simple is cool= and warm= as given. */
-    l = expand("model=sphere:shade=gooch.vertex:cool=#000000:warm=#ffffff");
+    l = gl_test_expand(
+        "model=sphere:shade=gooch.vertex:cool=#000000:warm=#ffffff");
     npr_gooch_params_colors(l.cells[0].variant[NPR_KIND_SHADE],
                             l.cells[0].params[NPR_KIND_SHADE], cool, warm);
     assert_true(cool[0] == 0.0f && warm[0] == 1.0f);
@@ -212,7 +196,7 @@ static void color_lists_parse_with_plus_and_keep_their_count(void **state)
 static void a_color_count_other_than_levels_is_an_error_naming_both(
     void **state)
 {
-    npr_cell_list l = expand("model=sphere:shade=cel.pixel:levels=4:"
+    npr_cell_list l = gl_test_expand("model=sphere:shade=cel.pixel:levels=4:"
                              "colors=#ff0000+#00ff00+#0000ff");
     float palette[NPR_CEL_MAX_LEVELS][3];
     char err[512] = "";
@@ -262,7 +246,7 @@ static void one_level_is_one_flat_colour(void **state)
         "model=bunny:shade=cel.pixel:levels=1:size=256x256:camera=static",
     };
     for (int s = 0; s < 2; s++) {
-        npr_cell_list l = expand(specs[s]);
+        npr_cell_list l = gl_test_expand(specs[s]);
         unsigned char *px = render_frame(*state, &l.cells[0], 0);
         long covered = 0, off = 0;
         const unsigned char *first = NULL;
@@ -302,7 +286,7 @@ static void levels_256_match_smooth_gooch_within_one_step(void **state)
         snprintf(b, sizeof b, "model=%s:shade=cel.pixel:levels=256:"
                  "size=256x256:camera=static:shadow=#3045b5:base=#f2c84b",
                  models[m]);
-        npr_cell_list la = expand(a), lb = expand(b);
+        npr_cell_list la = gl_test_expand(a), lb = gl_test_expand(b);
         unsigned char *pa = render_frame(*state, &la.cells[0], 0);
         unsigned char *pb = render_frame(*state, &lb.cells[0], 0);
         int worst = 0;
@@ -398,7 +382,7 @@ static void light_along_and_across_a_cube_face_gives_the_expected_band(
             snprintf(spec, sizeof spec, "model=cube:shade=%s:levels=%d:"
                      "colors=%s:size=128x128:camera=static", shades[s], L,
                      colors);
-            npr_cell_list l = expand(spec);
+            npr_cell_list l = gl_test_expand(spec);
             const npr_cell *c = &l.cells[0];
             const npr_variant *v = c->variant[NPR_KIND_SHADE];
             npr_cell_result res;
@@ -458,7 +442,7 @@ static void degenerate_faces_render_no_black_pixel(void **state)
         "camera=orbit:speed=45",
     };
     for (int s = 0; s < 3; s++) {
-        npr_cell_list l = expand(specs[s]);
+        npr_cell_list l = gl_test_expand(specs[s]);
         for (int frame = 0; frame < 8; frame += 2) {
             unsigned char *px = render_frame(*state, &l.cells[0], frame);
             long covered = 0, black = 0;
@@ -499,7 +483,7 @@ static void zero_vertex_normals_shade_as_perpendicular(void **state)
         snprintf(spec, sizeof spec, "model=sphere-16:shade=%s:levels=%d:"
                  "colors=%s:size=%dx%d:camera=static", shades[s], L, colors,
                  W, W);
-        npr_cell_list l = expand(spec);
+        npr_cell_list l = gl_test_expand(spec);
         const npr_cell *c = &l.cells[0];
         const npr_variant *v = c->variant[NPR_KIND_SHADE];
         npr_cell_result res;
@@ -559,7 +543,7 @@ static void sphere_band_errors(npr_runner *r, const char *model,
     snprintf(spec, sizeof spec, "model=%s:shade=%s:levels=%d:colors=%s:"
              "size=%dx%d:camera=static:light=camera", model, shade, L,
              colors, W, W);
-    npr_cell_list l = expand(spec);
+    npr_cell_list l = gl_test_expand(spec);
     const npr_cell *c = &l.cells[0];
     npr_cell_result res;
     memset(&res, 0, sizeof res);
@@ -703,5 +687,6 @@ int main(void)
         cmocka_unit_test(zero_vertex_normals_shade_as_perpendicular),
         cmocka_unit_test(sphere_bands_lie_within_one_pixel_of_the_iso_lines),
     };
-    return cmocka_run_group_tests(tests, group_setup, group_teardown);
+    return cmocka_run_group_tests(tests, gl_test_group_setup,
+                                       gl_test_group_teardown);
 }

@@ -1,0 +1,34 @@
+/*
+ * What the GL tests share: a runner for the whole group (cmocka's group
+ * state) and cells made from a spec. Include after <cmocka.h>.
+ */
+#ifndef NPR_GL_TEST_H
+#define NPR_GL_TEST_H
+
+#include "runner.h"
+#include "spec.h"
+
+static inline int gl_test_group_setup(void **state)
+{
+    *state = npr_runner_create();
+    return *state ? 0 : -1;
+}
+
+static inline int gl_test_group_teardown(void **state)
+{
+    npr_runner_destroy(*state);
+    return 0;
+}
+
+/* The cells of one spec, or the test fails with the parser's message. */
+static inline npr_cell_list gl_test_expand(const char *spec)
+{
+    npr_cell_list l = {0};
+    char err[1024] = "";
+    if (npr_spec_expand(spec, NULL, "test", &l, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_true(l.count > 0);
+    return l;
+}
+
+#endif
