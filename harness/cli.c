@@ -27,7 +27,7 @@ static const char usage_main[] =
     "commands:\n"
     "  run SUITE...       run suites (a file, or a name in harness/suites/)\n"
     "  run -b SPEC ...    run specs given on the command line\n"
-    "  list               variants with their parameters, models, suites\n"
+    "  list [TOPIC]       keys, variants and parameters, models, suites\n"
     "  compare BASE NEW   compare two run directories cell by cell\n"
     "\n"
     "`nprbench COMMAND --help` tells more.\n";
@@ -60,9 +60,9 @@ static const char usage_run[] =
     "                       child (faster start, but a crash ends the run)\n"
     "  -h, --help           this text\n"
     "\n"
-    "exit status: 0 every cell ran, 1 some cells failed or the run was\n"
-    "interrupted (their rows say why),\n"
-    "2 bad command line, suite or spec, 3 the output could not be written.\n";
+    "exit status: 0 every cell ran; 1 some cells failed (their rows say\n"
+    "why) or the run was interrupted; 2 bad command line, suite or spec;\n"
+    "3 the output could not be written.\n";
 
 static const char usage_list[] =
     "usage: nprbench list [keys|variants|models|suites]\n"
