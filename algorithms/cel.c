@@ -63,16 +63,6 @@ const char npr_cel_texture_fs[] =
     "out vec4 frag_color;\n"
     "void main() { frag_color = vec4(texture(u_ramp, v_tone).rgb, 1.0); }\n";
 
-const char npr_cel_pixel_vs[] =
-    "in vec3 a_position;\n"
-    "in vec3 a_normal;\n"
-    "uniform mat4 u_mvp;\n"
-    "out vec3 v_normal;\n"
-    "void main() {\n"
-    "    v_normal = a_normal;\n"
-    "    gl_Position = u_mvp * vec4(a_position, 1.0);\n"
-    "}\n";
-
 const char npr_cel_pixel_fs[] =
     "in vec3 v_normal;\n"
     "uniform vec3 u_light;\n"

@@ -53,8 +53,8 @@ extern const char npr_cel_texture_vs[];
 extern const char npr_cel_texture_fs[];
 
 /* cel.pixel: the band per fragment from the interpolated, renormalised
- * normal; u_levels (int) is the texture's width, read with texelFetch. */
-extern const char npr_cel_pixel_vs[];
+ * normal; u_levels (int) is the texture's width, read with texelFetch. Its
+ * vertex stage is npr_normal_vs (surface.h). */
 extern const char npr_cel_pixel_fs[];
 
 #endif

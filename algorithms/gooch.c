@@ -53,16 +53,6 @@ const char npr_gooch_vertex_fs[] =
 
 /* Per fragment: the interpolated normal is renormalised before the tone,
  * so the tone is exact for the interpolated normal field. */
-const char npr_gooch_pixel_vs[] =
-    "in vec3 a_position;\n"
-    "in vec3 a_normal;\n"
-    "uniform mat4 u_mvp;\n"
-    "out vec3 v_normal;\n"
-    "void main() {\n"
-    "    v_normal = a_normal;\n"
-    "    gl_Position = u_mvp * vec4(a_position, 1.0);\n"
-    "}\n";
-
 const char npr_gooch_pixel_fs[] =
     "in vec3 v_normal;\n"
     "uniform vec3 u_light;\n"

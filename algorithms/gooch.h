@@ -39,9 +39,9 @@ void npr_gooch98_colors(const float kd[3], double b, double y, double alpha,
 extern const char npr_gooch_vertex_vs[];
 extern const char npr_gooch_vertex_fs[];
 
-/* The same per fragment, from the interpolated and renormalised normal:
- * uniforms u_mvp (vertex), u_light, u_cool, u_warm (fragment). */
-extern const char npr_gooch_pixel_vs[];
+/* The same per fragment, from the interpolated and renormalised normal
+ * (vertex stage: npr_normal_vs in surface.h): uniforms u_light, u_cool,
+ * u_warm. */
 extern const char npr_gooch_pixel_fs[];
 
 #endif
