@@ -494,13 +494,12 @@ void npr_cell_apply_state(const npr_cell_ctx *x)
     }
 }
 
-/* The frame: the variants' CPU stages (timed on their own into *cpu_ms
+/* The frame f: the variants' CPU stages (timed on their own into *cpu_ms
  * when it is not NULL), then the clear and their draws. */
-static void frame(npr_cell_ctx *x, int index, double *cpu_ms)
+static void frame(npr_cell_ctx *x, const npr_frame *fp, double *cpu_ms)
 {
     const npr_cell *c = x->cell;
-    npr_frame f;
-    npr_cell_frame_info(x, index, &f);
+    npr_frame f = *fp;
     double t0 = now_ms();
     for (int k = 0; k < NPR_KIND_COUNT; k++)
         if (c->variant[k] && c->variant[k]->cpu)
@@ -519,7 +518,9 @@ static void frame(npr_cell_ctx *x, int index, double *cpu_ms)
 
 void npr_cell_frame(npr_cell_ctx *x, int index)
 {
-    frame(x, index, NULL);
+    npr_frame f;
+    npr_cell_frame_info(x, index, &f);
+    frame(x, &f, NULL);
 }
 
 void npr_cell_sync(npr_cell_ctx *x)
@@ -594,8 +595,11 @@ static double timed_frame(npr_cell_ctx *x, int index, npr_cell_result *res)
         q = x->queries[x->next_query++ % GPU_QUERIES];
         gl.BeginQuery(GL_TIME_ELAPSED, q);
     }
+    /* The camera and light are the harness's work: outside the clock. */
+    npr_frame f;
+    npr_cell_frame_info(x, index, &f);
     double t0 = now_ms(), cpu_ms = 0.0;
-    frame(x, index, &cpu_ms);
+    frame(x, &f, &cpu_ms);
     if (q)
         gl.EndQuery(GL_TIME_ELAPSED);
     npr_cell_sync(x);
