@@ -50,6 +50,7 @@ add_library(npr STATIC
   algorithms/cel.c
   algorithms/gooch.c
   algorithms/lines.c
+  algorithms/pencil_tex.c
   algorithms/silhouette.c
   algorithms/silhouette_gpu.c
   algorithms/silhouette_random.c
