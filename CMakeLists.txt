@@ -51,6 +51,7 @@ add_library(npr STATIC
   algorithms/gooch.c
   algorithms/lines.c
   algorithms/pencil_bins.c
+  algorithms/pencil_tex.c
   algorithms/silhouette.c
   algorithms/silhouette_gpu.c
   algorithms/silhouette_random.c
