@@ -63,6 +63,10 @@ add_library(npr STATIC
   variants/gooch_common.c
   variants/gooch_pixel.c
   variants/gooch_vertex.c
+  variants/pencil_bins.c
+  variants/pencil_common.c
+  variants/pencil_shader.c
+  variants/pencil_tam.c
   variants/registry.c
   variants/silhouette_cached.c
   variants/silhouette_common.c

@@ -91,4 +91,9 @@
     X(PFNGLISENABLEDPROC, IsEnabled)                                        \
     X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                      \
     X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)                  \
-    X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)
+    X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)                                \
+    X(PFNGLTEXIMAGE3DPROC, TexImage3D)                                      \
+    X(PFNGLTEXSUBIMAGE3DPROC, TexSubImage3D)                                \
+    X(PFNGLGENERATEMIPMAPPROC, GenerateMipmap)                              \
+    X(PFNGLUNIFORM1IVPROC, Uniform1iv)                                      \
+    X(PFNGLUNIFORM4FPROC, Uniform4f)

@@ -34,6 +34,7 @@ npr_test(test_sil_random)
 npr_test(test_sil_tree)
 npr_test(test_pencil_bins)
 npr_test(test_pencil_tex)
+npr_test(test_pencil)
 
 # test_cli also runs the real binary, to kill it mid-run.
 target_compile_definitions(test_cli PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")

@@ -5,6 +5,7 @@
 #ifndef NPR_GL_TEST_H
 #define NPR_GL_TEST_H
 
+#include <stdlib.h>
 #include <string.h>
 
 #include "capture.h"
@@ -50,6 +51,27 @@ static inline void gl_test_capture(npr_runner *r, const char *spec,
     npr_cell_close(x);
     npr_cell_list_free(&l);
     npr_cell_result_free(res);
+}
+
+/* Opens cell c, draws path frame `frame`, reads it back (width * height *
+ * 4 bytes, rows bottom first; the caller frees it) and closes the cell, or
+ * the test fails with the cell's error. */
+static inline unsigned char *gl_test_render(npr_runner *r, const npr_cell *c,
+                                            int frame)
+{
+    npr_cell_result res;
+    memset(&res, 0, sizeof res);
+    npr_cell_ctx *x = npr_cell_open(r, c, &res);
+    if (!x)
+        fail_msg("%s: %s", c->origin, res.error);
+    int w = (int)c->key[NPR_KEY_SIZE].i, h = (int)c->key[NPR_KEY_SIZE].j;
+    unsigned char *px = malloc((size_t)w * (size_t)h * 4);
+    assert_non_null(px);
+    npr_cell_frame(x, frame);
+    npr_cell_sync(x);
+    npr_cell_read_rgba(x, px);
+    npr_cell_close(x);
+    return px;
 }
 
 #endif

@@ -519,7 +519,8 @@ static void faces_off_needs_lines_and_no_shading(void **state)
 }
 
 /* Every suite the project ships loads, and the lines suite runs every
- * line variant there is on the three sets, along both paths. */
+ * line variant there is on the three sets, along both paths, and the
+ * pencil suite every pencil variant on its whole sweep. */
 static void shipped_suites_load(void **state)
 {
     DIR *d = opendir(NPR_SOURCE_DIR "/harness/suites");
@@ -549,11 +550,29 @@ static void shipped_suites_load(void **state)
                     fail_msg("lines.suite: %s in %d cells", v->name, cells);
             }
         }
+        if (strcmp(de->d_name, "pencil.suite") == 0) {
+            /* 2 models x 2 paths x 2 texture counts x 2 swaps x 3
+             * spaces, for each pencil variant */
+            static const char *const pencils[] = {"pencil.bins",
+                                                  "pencil.shader",
+                                                  "pencil.tam"};
+            for (int i = 0; i < 3; i++) {
+                int cells = 0;
+                for (size_t c = 0; c < l.count; c++) {
+                    const npr_variant *v = l.cells[c].variant[NPR_KIND_SHADE];
+                    cells += v && strcmp(v->name, pencils[i]) == 0 &&
+                             l.cells[c].key[NPR_KEY_CAPTURES].i > 0;
+                }
+                if (cells != 48)
+                    fail_msg("pencil.suite: %s in %d captured cells",
+                             pencils[i], cells);
+            }
+        }
         npr_cell_list_free(&l);
         suites++;
     }
     closedir(d);
-    assert_true(suites >= 3);
+    assert_true(suites >= 4);
 }
 
 static void non_variant_key_error_lists_the_variants_parameters(

@@ -64,25 +64,6 @@ static int is_background(const unsigned char *p)
     return p[0] == 255 && p[1] == 255 && p[2] == 255;
 }
 
-/* Opens the cell, draws `frame`, reads it back (rows bottom first). */
-static unsigned char *render_frame(npr_runner *r, const npr_cell *c,
-                                   int frame)
-{
-    npr_cell_result res;
-    memset(&res, 0, sizeof res);
-    npr_cell_ctx *x = npr_cell_open(r, c, &res);
-    if (!x)
-        fail_msg("%s: %s", c->origin, res.error);
-    int w = (int)c->key[NPR_KEY_SIZE].i, h = (int)c->key[NPR_KEY_SIZE].j;
-    unsigned char *px = malloc((size_t)w * (size_t)h * 4);
-    assert_non_null(px);
-    npr_cell_frame(x, frame);
-    npr_cell_sync(x);
-    npr_cell_read_rgba(x, px);
-    npr_cell_close(x);
-    return px;
-}
-
 /* ---- the band rule, on the CPU ---- */
 
 static void tone_on_a_threshold_is_in_the_upper_band(void **state)
@@ -247,7 +228,7 @@ static void one_level_is_one_flat_colour(void **state)
     };
     for (int s = 0; s < 2; s++) {
         npr_cell_list l = gl_test_expand(specs[s]);
-        unsigned char *px = render_frame(*state, &l.cells[0], 0);
+        unsigned char *px = gl_test_render(*state, &l.cells[0], 0);
         long covered = 0, off = 0;
         const unsigned char *first = NULL;
         for (long i = 0; i < 256L * 256; i++) {
@@ -287,8 +268,8 @@ static void levels_256_match_smooth_gooch_within_one_step(void **state)
                  "size=256x256:camera=static:shadow=#3045b5:base=#f2c84b",
                  models[m]);
         npr_cell_list la = gl_test_expand(a), lb = gl_test_expand(b);
-        unsigned char *pa = render_frame(*state, &la.cells[0], 0);
-        unsigned char *pb = render_frame(*state, &lb.cells[0], 0);
+        unsigned char *pa = gl_test_render(*state, &la.cells[0], 0);
+        unsigned char *pb = gl_test_render(*state, &lb.cells[0], 0);
         int worst = 0;
         long at_one = 0, covered = 0;
         for (long i = 0; i < 256L * 256; i++) {
@@ -444,7 +425,7 @@ static void degenerate_faces_render_no_black_pixel(void **state)
     for (int s = 0; s < 3; s++) {
         npr_cell_list l = gl_test_expand(specs[s]);
         for (int frame = 0; frame < 8; frame += 2) {
-            unsigned char *px = render_frame(*state, &l.cells[0], frame);
+            unsigned char *px = gl_test_render(*state, &l.cells[0], frame);
             long covered = 0, black = 0;
             for (long i = 0; i < 256L * 256; i++) {
                 const unsigned char *p = px + 4 * i;

@@ -7,6 +7,9 @@ extern const npr_variant npr_variant_gooch_vertex;
 extern const npr_variant npr_variant_gooch_pixel;
 extern const npr_variant npr_variant_cel_texture;
 extern const npr_variant npr_variant_cel_pixel;
+extern const npr_variant npr_variant_pencil_bins;
+extern const npr_variant npr_variant_pencil_shader;
+extern const npr_variant npr_variant_pencil_tam;
 extern const npr_variant npr_variant_silhouette_perframe;
 extern const npr_variant npr_variant_silhouette_cached;
 extern const npr_variant npr_variant_silhouette_exact;
@@ -25,6 +28,9 @@ const npr_variant *const npr_variants[] = {
     &npr_variant_gooch_pixel,
     &npr_variant_cel_texture,
     &npr_variant_cel_pixel,
+    &npr_variant_pencil_bins,
+    &npr_variant_pencil_shader,
+    &npr_variant_pencil_tam,
     &npr_variant_silhouette_perframe,
     &npr_variant_silhouette_cached,
     &npr_variant_silhouette_randomized,
