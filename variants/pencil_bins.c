@@ -15,6 +15,9 @@
 #include "pencil_bins.h"
 #include "pencil_common.h"
 
+_Static_assert((int)NPR_BINS_MAX_LEVELS >= (int)NPR_PENCIL_MAX_LEVELS,
+               "the bins hold every band levels= allows");
+
 extern const npr_variant npr_variant_pencil_bins;
 
 static const npr_param_def params[] = {

@@ -33,7 +33,7 @@ static const char vs_body[] =
 static const char fs_body[] =
     "uniform sampler2DArray u_tex;\n"
     "uniform int u_levels;\n"
-    "uniform int u_layer[16];\n"
+    "uniform int u_layer[MAX_LEVELS];\n"
     "uniform int u_bin_level;\n"
     "uniform vec4 u_anchor;\n"
     "uniform float u_inv_tile;\n"
@@ -243,8 +243,8 @@ int npr_pencil_setup(const npr_variant *v, npr_pencil_kind kind,
     char head[256];
     snprintf(head, sizeof head,
              "#define SPACE %d\n#define KIND %d\n#define SHOW_LEVEL %d\n"
-             "#define TEXSIZE %d\n",
-             p->space, (int)kind, p->show, p->texsize);
+             "#define TEXSIZE %d\n#define MAX_LEVELS %d\n",
+             p->space, (int)kind, p->show, p->texsize, NPR_PENCIL_MAX_LEVELS);
     size_t vl = strlen(head) + sizeof vs_body, fl = strlen(head) + sizeof fs_body;
     char *vs = malloc(vl), *fs = malloc(fl);
     if (!vs || !fs) {
