@@ -8,8 +8,8 @@
  * replays the same choices after a jump, and keeps texture 0 under
  * swap=none or with one texture; the anchored fit recovers an exact zoom
  * (an orthographic dolly) and stays the identity for a still camera;
- * strokes=fewer than levels is an error naming both; gpu_bytes counts the
- * textures.
+ * strokes=fewer than levels is an error naming both, and so are textures
+ * past the memory cap; gpu_bytes counts the textures.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -224,6 +224,22 @@ static void fewer_strokes_than_levels_is_an_error_naming_both(void **state)
     npr_cell_list_free(&l);
 }
 
+static void textures_beyond_the_cap_are_an_error_naming_the_sizes(
+    void **state)
+{
+    /* 16 x 16 layers of 4096^2 with mip levels: 5.3 GiB */
+    npr_cell_list l = gl_test_expand("model=sphere:shade=pencil.shader:"
+                                     "levels=16:textures=16:texsize=4096:"
+                                     "size=64x64");
+    npr_cell_result res;
+    memset(&res, 0, sizeof res);
+    npr_cell_ctx *x = npr_cell_open(*state, &l.cells[0], &res);
+    assert_null(x);
+    assert_non_null(strstr(res.error, "texsize=4096"));
+    assert_non_null(strstr(res.error, "5.3 GiB"));
+    npr_cell_list_free(&l);
+}
+
 static void gpu_bytes_count_every_texture(void **state)
 {
     npr_cell_list l;
@@ -256,6 +272,8 @@ int main(void)
             random_swap_changes_every_band_every_frame_and_replays),
         cmocka_unit_test(anchored_fit_recovers_an_orthographic_zoom),
         cmocka_unit_test(fewer_strokes_than_levels_is_an_error_naming_both),
+        cmocka_unit_test(
+            textures_beyond_the_cap_are_an_error_naming_the_sizes),
         cmocka_unit_test(gpu_bytes_count_every_texture),
     };
     return cmocka_run_group_tests(tests, gl_test_group_setup,

@@ -212,6 +212,19 @@ int npr_pencil_setup(const npr_variant *v, npr_pencil_kind kind,
                  "a tonal art map's mip chain needs", v->name, p->texsize);
         return -1;
     }
+    /* A cap well under what llvmpipe or a GPU would take before failing
+     * the allocation mid-setup: a whole mip chain of every layer. */
+    double bytes = (double)p->texsize * p->texsize * 4.0 / 3.0 *
+                   p->levels * p->textures;
+    if (bytes > NPR_PENCIL_MAX_TEXTURE_BYTES) {
+        snprintf(err, errlen, "%s: levels=%d x textures=%d textures of "
+                 "texsize=%d would take %.1f GiB with mip levels, over the "
+                 "%.0f GiB this harness allows; lower one of them",
+                 v->name, p->levels, p->textures, p->texsize,
+                 bytes / (1u << 30),
+                 NPR_PENCIL_MAX_TEXTURE_BYTES / (1u << 30));
+        return -1;
+    }
     /* tile=0: a tile spans as many units as texsize pixels do at the
      * orbit's distance 3 (45 degree field of view). */
     double tile = param_f(p, scene, "tile");

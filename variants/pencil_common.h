@@ -65,6 +65,10 @@
 
 enum { NPR_PENCIL_SCREEN, NPR_PENCIL_OBJECT, NPR_PENCIL_ANCHORED };
 
+/* Setup refuses stroke textures (all layers, full mip chains) beyond
+ * this: 2 GiB. */
+#define NPR_PENCIL_MAX_TEXTURE_BYTES 2147483648.0
+
 /* How a variant's fragment stage picks its texture layer. */
 typedef enum npr_pencil_kind {
     NPR_PENCIL_KIND_BINS,   /* one band per draw, from u_bin_level */
