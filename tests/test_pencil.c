@@ -211,33 +211,34 @@ static void anchored_fit_recovers_an_orthographic_zoom(void **state)
     npr_cell_list_free(&l);
 }
 
-static void fewer_strokes_than_levels_is_an_error_naming_both(void **state)
+/* The cell of spec fails to open with a message holding a and b. */
+static void assert_setup_error(npr_runner *r, const char *spec,
+                               const char *a, const char *b)
 {
-    npr_cell_list l = gl_test_expand("model=sphere:shade=pencil.shader:"
-                                     "levels=8:strokes=4:size=64x64");
+    npr_cell_list l = gl_test_expand(spec);
     npr_cell_result res;
     memset(&res, 0, sizeof res);
-    npr_cell_ctx *x = npr_cell_open(*state, &l.cells[0], &res);
+    npr_cell_ctx *x = npr_cell_open(r, &l.cells[0], &res);
     assert_null(x);
-    assert_non_null(strstr(res.error, "strokes=4"));
-    assert_non_null(strstr(res.error, "levels=8"));
+    if (!strstr(res.error, a) || !strstr(res.error, b))
+        fail_msg("%s: the error names not both %s and %s: %s", spec, a, b,
+                 res.error);
     npr_cell_list_free(&l);
+}
+
+static void fewer_strokes_than_levels_is_an_error_naming_both(void **state)
+{
+    assert_setup_error(*state, "model=sphere:shade=pencil.shader:levels=8:"
+                       "strokes=4:size=64x64", "strokes=4", "levels=8");
 }
 
 static void textures_beyond_the_cap_are_an_error_naming_the_sizes(
     void **state)
 {
     /* 16 x 16 layers of 4096^2 with mip levels: 5.3 GiB */
-    npr_cell_list l = gl_test_expand("model=sphere:shade=pencil.shader:"
-                                     "levels=16:textures=16:texsize=4096:"
-                                     "size=64x64");
-    npr_cell_result res;
-    memset(&res, 0, sizeof res);
-    npr_cell_ctx *x = npr_cell_open(*state, &l.cells[0], &res);
-    assert_null(x);
-    assert_non_null(strstr(res.error, "texsize=4096"));
-    assert_non_null(strstr(res.error, "5.3 GiB"));
-    npr_cell_list_free(&l);
+    assert_setup_error(*state, "model=sphere:shade=pencil.tam:levels=16:"
+                       "textures=16:texsize=4096:size=64x64",
+                       "texsize=4096", "5.3 GiB");
 }
 
 static void gpu_bytes_count_every_texture(void **state)

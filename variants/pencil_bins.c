@@ -20,11 +20,6 @@ _Static_assert((int)NPR_BINS_MAX_LEVELS >= (int)NPR_PENCIL_MAX_LEVELS,
 
 extern const npr_variant npr_variant_pencil_bins;
 
-static const npr_param_def params[] = {
-    NPR_PENCIL_PARAMS,
-    {NULL, 0, NULL, 0, 0, NULL, NULL},
-};
-
 typedef struct state {
     npr_pencil pencil;
     npr_bins bins;
@@ -181,7 +176,7 @@ const npr_variant npr_variant_pencil_bins = {
     .summary = "pencil strokes the 2004 way: faces binned and cut per band "
                "on the CPU each frame, one draw a band",
     .cite = "the 2004 program's pencil shading",
-    .params = params,
+    .params = npr_pencil_params,
     .needs = NPR_NEED_NORMALS,
     .setup = setup,
     .cpu = cpu,

@@ -5,6 +5,35 @@
 #include <stdlib.h>
 #include <string.h>
 
+const npr_param_def npr_pencil_params[] = {
+    {"levels", NPR_PARAM_INT, "4", 1, NPR_PENCIL_MAX_LEVELS, NULL,
+     "tone bands; band k of L holds t = (1+n.l)/2 in [k/L, (k+1)/L), band "
+     "0 the darkest"},
+    {"textures", NPR_PARAM_INT, "5", 1, 16, NULL,
+     "stroke textures per band, each from its own seed (2004: 5)"},
+    {"swap", NPR_PARAM_ENUM, "random", 0, 0, "none|random",
+     "random: each frame each band takes a texture it did not use the "
+     "frame before (2004); none: texture 0 always"},
+    {"space", NPR_PARAM_ENUM, "screen", 0, 0, "screen|object|anchored",
+     "texture coordinates: screen position (2004), tri-planar object "
+     "position, or screen patterns moved with the model (Breslav 2007)"},
+    {"texsize", NPR_PARAM_INT, "256", NPR_PENCIL_MIN_SIZE,
+     NPR_PENCIL_MAX_SIZE, NULL, "texels a side of each stroke texture"},
+    {"strokes", NPR_PARAM_INT, "96", 1, 4096, NULL,
+     "strokes in the darkest band's texture (at least levels)"},
+    {"jitter", NPR_PARAM_FLOAT, "0.3", 0, 1, NULL,
+     "up-and-down wander of a stroke, fraction of its section's height"},
+    {"width", NPR_PARAM_FLOAT, "2", 0.25, 16, NULL,
+     "stroke width in texels"},
+    {"tile", NPR_PARAM_FLOAT, "0", 0, 1000, NULL,
+     "space=object: object-space units per texture tile (0: texels the "
+     "size of pixels at the orbit's distance)"},
+    {"show", NPR_PARAM_ENUM, "strokes", 0, 0, "strokes|level",
+     "level: each band in a flat grey (k+0.5)/L instead of its strokes, to "
+     "see the bands"},
+    {NULL, 0, NULL, 0, 0, NULL, NULL},
+};
+
 /* The vertex stage of every kind: the tone (1+n.l)/2 per vertex, and the
  * object-space position and normal where the space needs them. */
 static const char vs_body[] =
@@ -478,9 +507,9 @@ void npr_pencil_bind(const npr_pencil *p, const npr_frame *f)
     }
 }
 
-size_t npr_pencil_gpu_bytes(const npr_pencil *p)
+size_t npr_pencil_gpu_bytes(const void *p)
 {
-    return p->texture_bytes;
+    return ((const npr_pencil *)p)->texture_bytes;
 }
 
 void npr_pencil_teardown(npr_pencil *p)
@@ -492,4 +521,39 @@ void npr_pencil_teardown(npr_pencil *p)
     free(p->samples);
     p->samples = NULL;
     p->texture = p->program = 0;
+}
+
+int npr_pencil_create(const npr_variant *v, npr_pencil_kind kind,
+                      const npr_scene *scene, void **state, char *err,
+                      size_t errlen)
+{
+    npr_pencil *p = malloc(sizeof *p);
+    if (!p) {
+        snprintf(err, errlen, "%s: out of memory", v->name);
+        return -1;
+    }
+    if (npr_pencil_setup(v, kind, scene, p, err, errlen) != 0) {
+        free(p);
+        return -1;
+    }
+    *state = p;
+    return 0;
+}
+
+void npr_pencil_cpu(void *state, const npr_frame *f)
+{
+    npr_pencil_frame(state, f);
+}
+
+void npr_pencil_draw(void *state, const npr_frame *f)
+{
+    npr_pencil *p = state;
+    npr_pencil_bind(p, f);
+    npr_gpu_mesh_draw(p->gpu);
+}
+
+void npr_pencil_destroy(void *state)
+{
+    npr_pencil_teardown(state);
+    free(state);
 }

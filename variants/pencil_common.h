@@ -35,33 +35,8 @@
 #include "variant.h"
 
 /* levels, textures, swap, space, texsize, strokes, jitter, width, tile,
- * show. */
-#define NPR_PENCIL_PARAMS                                                    \
-    {"levels", NPR_PARAM_INT, "4", 1, NPR_PENCIL_MAX_LEVELS, NULL,           \
-     "tone bands; band k of L holds t = (1+n.l)/2 in [k/L, (k+1)/L), band "  \
-     "0 the darkest"},                                                       \
-    {"textures", NPR_PARAM_INT, "5", 1, 16, NULL,                            \
-     "stroke textures per band, each from its own seed (2004: 5)"},          \
-    {"swap", NPR_PARAM_ENUM, "random", 0, 0, "none|random",                  \
-     "random: each frame each band takes a texture it did not use the "      \
-     "frame before (2004); none: texture 0 always"},                         \
-    {"space", NPR_PARAM_ENUM, "screen", 0, 0, "screen|object|anchored",      \
-     "texture coordinates: screen position (2004), tri-planar object "       \
-     "position, or screen patterns moved with the model (Breslav 2007)"},    \
-    {"texsize", NPR_PARAM_INT, "256", NPR_PENCIL_MIN_SIZE,                   \
-     NPR_PENCIL_MAX_SIZE, NULL, "texels a side of each stroke texture"},     \
-    {"strokes", NPR_PARAM_INT, "96", 1, 4096, NULL,                          \
-     "strokes in the darkest band's texture (at least levels)"},             \
-    {"jitter", NPR_PARAM_FLOAT, "0.3", 0, 1, NULL,                           \
-     "up-and-down wander of a stroke, fraction of its section's height"},    \
-    {"width", NPR_PARAM_FLOAT, "2", 0.25, 16, NULL,                          \
-     "stroke width in texels"},                                              \
-    {"tile", NPR_PARAM_FLOAT, "0", 0, 1000, NULL,                            \
-     "space=object: object-space units per texture tile (0: texels the "     \
-     "size of pixels at the orbit's distance)"},                             \
-    {"show", NPR_PARAM_ENUM, "strokes", 0, 0, "strokes|level",               \
-     "level: each band in a flat grey (k+0.5)/L instead of its strokes, to "\
-     "see the bands"}
+ * show: every pencil variant's parameters. */
+extern const npr_param_def npr_pencil_params[];
 
 enum { NPR_PENCIL_SCREEN, NPR_PENCIL_OBJECT, NPR_PENCIL_ANCHORED };
 
@@ -112,9 +87,21 @@ void npr_pencil_frame(npr_pencil *p, const npr_frame *f);
 /* Binds the program and texture and sets the frame's uniforms. */
 void npr_pencil_bind(const npr_pencil *p, const npr_frame *f);
 
-/* Texture memory. */
-size_t npr_pencil_gpu_bytes(const npr_pencil *p);
+/* Texture memory (p: an npr_pencil). */
+size_t npr_pencil_gpu_bytes(const void *p);
 
+/* Frees p's GL objects and samples, not p itself. */
 void npr_pencil_teardown(npr_pencil *p);
+
+/* The hooks of variants whose state is an npr_pencil drawing the
+ * harness's GPU mesh in one call (pencil.shader, pencil.tam): create
+ * allocates and sets up, cpu is npr_pencil_frame, draw binds and draws,
+ * destroy tears down and frees. */
+int npr_pencil_create(const npr_variant *v, npr_pencil_kind kind,
+                      const npr_scene *scene, void **state, char *err,
+                      size_t errlen);
+void npr_pencil_cpu(void *state, const npr_frame *f);
+void npr_pencil_draw(void *state, const npr_frame *f);
+void npr_pencil_destroy(void *state);
 
 #endif
