@@ -9,6 +9,17 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# ASan + UBSan for the library, the binary and every test (BUILD_DIR=build-asan
+# NPR_SANITIZE=ON harness/setup.sh; .ci/run runs its tests too). UBSan stops
+# at the first report, so a test that trips it fails.
+option(NPR_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(NPR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(NPR_SANITIZE=1)
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)

@@ -5,11 +5,14 @@
 #
 #   harness/setup.sh                 Release build in build/
 #   BUILD_DIR=b BUILD_TYPE=Debug harness/setup.sh
+#   BUILD_DIR=build-asan NPR_SANITIZE=ON harness/setup.sh
+#                                    ASan + UBSan build (what .ci/run tests)
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
 build_dir=${BUILD_DIR:-build}
 build_type=${BUILD_TYPE:-Release}
+sanitize=${NPR_SANITIZE:-OFF}
 
 # Everything the build, the tests and the suites use. The Mesa packages
 # give EGL surfaceless and OSMesa on llvmpipe, so no GPU is needed;
@@ -46,5 +49,6 @@ if [ ${#missing[@]} -gt 0 ]; then
         apt-get install -y -qq "${missing[@]}"
 fi
 
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" >/dev/null
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" \
+    -DNPR_SANITIZE="$sanitize" >/dev/null
 cmake --build "$build_dir" -j"$(nproc)"

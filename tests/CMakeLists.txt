@@ -1,5 +1,18 @@
 # Unit and integration tests (cmocka under CTest). None needs a GPU: the
 # GL tests run on llvmpipe through EGL surfaceless and OSMesa.
+if(NPR_SANITIZE)
+  # A stack frame in nprbench's own sources or binaries, as LeakSanitizer
+  # prints it with debug information ("in f /src/x.c:12") or without
+  # ("in f (/src/build/tests/t+0x34)").
+  string(REGEX REPLACE "([][+.*()^$?|\\\\])" "\\\\\\1" NPR_SOURCE_RE
+    "${CMAKE_SOURCE_DIR}")
+  set(NPR_OWN_FRAME_RE "#[0-9]+ 0x[0-9a-f]+ in [^ ]+ [(]?${NPR_SOURCE_RE}/")
+  set(NPR_SANITIZER_ENV
+    "ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1"
+    "LSAN_OPTIONS=exitcode=0:print_suppressions=0:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp"
+    "UBSAN_OPTIONS=print_stacktrace=1")
+endif()
+
 function(npr_test name)
   add_executable(${name} ${name}.c)
   target_link_libraries(${name} PRIVATE npr PkgConfig::CMOCKA)
@@ -9,8 +22,17 @@ function(npr_test name)
     NPR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   add_test(NAME ${name} COMMAND ${name})
   # The tests keep their mesh cache in the build tree, not in $HOME.
-  set_tests_properties(${name} PROPERTIES TIMEOUT 600
-    ENVIRONMENT "NPR_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+  set(env "NPR_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache"
+    ${NPR_SANITIZER_ENV})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600 ENVIRONMENT "${env}")
+  if(NPR_SANITIZE)
+    # Leaks do not set the exit status (the GL drivers keep memory until
+    # exit, some of it in modules unloaded by then, which no suppression
+    # can name); a leak whose stack reaches nprbench's own code fails the
+    # test through its output instead.
+    set_tests_properties(${name} PROPERTIES FAIL_REGULAR_EXPRESSION
+      "${NPR_OWN_FRAME_RE}")
+  endif()
 endfunction()
 
 npr_test(test_spec)

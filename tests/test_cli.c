@@ -181,7 +181,13 @@ static void bad_model_files_fail_their_cells_and_the_suite_runs_on(
         "/usr/share/assimp/models/OFF/invalid.off",       /* degenerate */
         "/usr/share/assimp/models/invalid/empty.ply",
         "/usr/share/assimp/models/invalid/empty.off",
+#ifndef NPR_SANITIZE
+        /* A header claiming 16 GB. Under AddressSanitizer assimp's
+         * allocation is fatal whatever allocator_may_return_null says (its
+         * operator new then returns NULL and assimp writes through it), so
+         * the sanitizer build leaves this one case out. */
         "/usr/share/assimp/models/invalid/OutOfMemory.off",
+#endif
         "/usr/share/assimp/models/PLY/points.ply",        /* no faces */
         "nan",                                            /* NaN, Inf */
     };
@@ -197,7 +203,7 @@ static void bad_model_files_fail_their_cells_and_the_suite_runs_on(
     assert_int_equal(CLI("run", suite, "--out", out), NPR_EXIT_CELLS);
     table t;
     read_table(out, &t);
-    assert_int_equal(t.count, 12);
+    assert_int_equal(t.count, 2 * (int)(sizeof bad / sizeof bad[0]));
     for (int i = 0; i < t.count; i++) {
         if (i % 2 == 0) {
             assert_string_equal(col(&t, i, NPR_RUNS_COL_status), "error");

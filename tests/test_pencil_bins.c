@@ -217,8 +217,9 @@ static void assert_still_closed(const npr_bins *b, const npr_mesh *m)
     assert_true(out.positions && out.indices);
     memcpy(out.positions, m->positions,
            (size_t)b->vertex_count * 3 * sizeof(float));
-    memcpy(out.positions + 3 * (size_t)b->vertex_count, b->new_pos,
-           (size_t)b->new_count * 3 * sizeof(float));
+    if (b->new_count)
+        memcpy(out.positions + 3 * (size_t)b->vertex_count, b->new_pos,
+               (size_t)b->new_count * 3 * sizeof(float));
     n = 0;
     for (int k = 0; k < b->levels; k++) {
         memcpy(out.indices + n, b->bin[k], b->bin_len[k] * sizeof(uint32_t));
