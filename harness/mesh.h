@@ -33,7 +33,7 @@ typedef struct npr_mesh {
     double model_scale;     /* radius of the original bounding sphere */
     double model_center[3]; /* its centre in the file's coordinates */
     npr_mesh_stats stats;   /* filled by npr_mesh_topology */
-    const char *source;     /* "file", "cache" or "generated" (static) */
+    const char *source; /* "file", "cache", "generated", "memory" (static) */
 } npr_mesh;
 
 void npr_mesh_free(npr_mesh *m);

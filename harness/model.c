@@ -1,6 +1,7 @@
 #include "model.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -204,6 +205,38 @@ static int cap_address_space(struct rlimit *old)
     return setrlimit(RLIMIT_AS, &cap) == 0;
 }
 
+/* Reads through assimp, from the file at path or, when bytes is not NULL,
+ * from n bytes in the format `hint` names (path then only names it in
+ * messages), and converts the scene into m. */
+static int import(const char *path, const void *bytes, size_t n,
+                  const char *hint, npr_mesh *m, char *err, size_t errlen)
+{
+    /* A file whose header claims billions of elements (assimp-testmodels'
+     * invalid/OutOfMemory.off) makes assimp touch gigabytes before it
+     * notices: cap the address space while it reads, so the allocation
+     * fails at once and assimp reports it. */
+    struct rlimit old_limit;
+    int limited = cap_address_space(&old_limit);
+    /* No aiProcess_JoinIdenticalVertices: it keeps apart vertices that
+     * differ in normal or uv (npr_mesh_weld joins by position) and took half
+     * of the bunny's load time. */
+    unsigned flags = aiProcess_Triangulate | aiProcess_PreTransformVertices |
+                     aiProcess_SortByPType | aiProcess_ValidateDataStructure;
+    const struct aiScene *sc =
+        bytes ? aiImportFileFromMemory(bytes, (unsigned)n, flags, hint)
+              : aiImportFile(path, flags);
+    if (limited)
+        setrlimit(RLIMIT_AS, &old_limit);
+    if (!sc) {
+        snprintf(err, errlen, "%s: assimp cannot read it: %s", path,
+                 aiGetErrorString());
+        return -1;
+    }
+    int rc = from_scene(sc, m, path, err, errlen);
+    aiReleaseImport(sc);
+    return rc;
+}
+
 static int load_file(const char *path, npr_mesh *m, char *err, size_t errlen)
 {
     struct stat st;
@@ -216,28 +249,7 @@ static int load_file(const char *path, npr_mesh *m, char *err, size_t errlen)
         snprintf(err, errlen, "%s: not a regular file", path);
         return -1;
     }
-    /* A file whose header claims billions of elements (assimp-testmodels'
-     * invalid/OutOfMemory.off) makes assimp touch gigabytes before it
-     * notices: cap the address space while it reads, so the allocation
-     * fails at once and assimp reports it. */
-    struct rlimit old_limit;
-    int limited = cap_address_space(&old_limit);
-    /* No aiProcess_JoinIdenticalVertices: it keeps apart vertices that
-     * differ in normal or uv (npr_mesh_weld joins by position) and took half
-     * of the bunny's load time. */
-    const struct aiScene *sc = aiImportFile(
-        path, aiProcess_Triangulate | aiProcess_PreTransformVertices |
-                  aiProcess_SortByPType | aiProcess_ValidateDataStructure);
-    if (limited)
-        setrlimit(RLIMIT_AS, &old_limit);
-    if (!sc) {
-        snprintf(err, errlen, "%s: assimp cannot read it: %s", path,
-                 aiGetErrorString());
-        return -1;
-    }
-    int rc = from_scene(sc, m, path, err, errlen);
-    aiReleaseImport(sc);
-    return rc;
+    return import(path, NULL, 0, NULL, m, err, errlen);
 }
 
 int npr_model_load(const char *name, npr_mesh *m, char *err, size_t errlen)
@@ -275,5 +287,35 @@ int npr_model_load(const char *name, npr_mesh *m, char *err, size_t errlen)
     npr_mesh_normalise(m);
     if (strcmp(m->source, "file") == 0)
         npr_mesh_cache_store(path, m);
+    return 0;
+}
+
+int npr_model_load_memory(const void *bytes, size_t n, const char *hint,
+                          npr_mesh *m, char *err, size_t errlen)
+{
+    memset(m, 0, sizeof *m);
+    err[0] = '\0';
+    char what[64];
+    snprintf(what, sizeof what, "<%zu bytes of %s>", n, hint);
+    if (n == 0 || n > UINT_MAX) {
+        snprintf(err, errlen, "%s: empty or too large for assimp", what);
+        return -1;
+    }
+    int rc = import(what, bytes, n, hint, m, err, errlen);
+    m->source = "memory";
+    char why[256];
+    if (rc == 0 && npr_mesh_validate(m, why, sizeof why) != 0) {
+        snprintf(err, errlen, "%s: %s", what, why);
+        rc = -1;
+    }
+    if (rc == 0 && npr_mesh_weld(m, NPR_WELD_TOLERANCE) != 0) {
+        snprintf(err, errlen, "%s: out of memory welding", what);
+        rc = -1;
+    }
+    if (rc != 0) {
+        npr_mesh_free(m);
+        return -1;
+    }
+    npr_mesh_normalise(m);
     return 0;
 }

@@ -42,4 +42,10 @@ const npr_model_set *npr_model_set_find(const char *name);
  * own where it has one). The caller frees m with npr_mesh_free. */
 int npr_model_load(const char *name, npr_mesh *m, char *err, size_t errlen);
 
+/* npr_model_load for n bytes of a mesh file in memory, in the format whose
+ * extension `hint` is ("obj", "ply", "off", "stl"); no cache. Same checks,
+ * weld, normalisation and error contract; messages name "<n bytes of hint>". */
+int npr_model_load_memory(const void *bytes, size_t n, const char *hint,
+                          npr_mesh *m, char *err, size_t errlen);
+
 #endif

@@ -502,35 +502,43 @@ static void strip_comment(char *line)
         }
 }
 
-int npr_suite_load(const char *path, const char *base, npr_cell_list *out,
-                   char *err, size_t errlen)
+int npr_suite_parse(const char *text, size_t n, const char *name,
+                    const char *base, npr_cell_list *out, char *err,
+                    size_t errlen)
 {
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
-        return -1;
-    }
-    size_t before = out->count, cap = 0;
+    size_t before = out->count;
     char *line = NULL, *defaults = strdup(base ? base : "");
-    ssize_t len;
     int lineno = 0, rc = defaults ? 0 : -1;
     if (!defaults)
-        snprintf(err, errlen, "%s: out of memory", path);
-    while (rc == 0 && (len = getline(&line, &cap, f)) >= 0) {
+        snprintf(err, errlen, "%s: out of memory", name);
+    for (size_t at = 0; rc == 0 && at < n;) {
+        const char *nl = memchr(text + at, '\n', n - at);
+        size_t len = nl ? (size_t)(nl - (text + at)) + 1 : n - at;
         char origin[300];
         lineno++;
-        snprintf(origin, sizeof origin, "%s:%d", path, lineno);
+        snprintf(origin, sizeof origin, "%s:%d", name, lineno);
         if (len > MAX_LINE) {
             snprintf(err, errlen, "%s: the line is longer than %d bytes",
                      origin, MAX_LINE);
             rc = -1;
             break;
         }
-        if (memchr(line, '\0', (size_t)len)) {
+        if (memchr(text + at, '\0', len)) {
             snprintf(err, errlen, "%s: the line holds a NUL byte", origin);
             rc = -1;
             break;
         }
+        /* A private copy: comments are cut and the spec trimmed in place. */
+        free(line);
+        line = malloc(len + 1);
+        if (!line) {
+            snprintf(err, errlen, "%s: out of memory", origin);
+            rc = -1;
+            break;
+        }
+        memcpy(line, text + at, len);
+        line[len] = '\0';
+        at += len;
         strip_comment(line);
         char *s = trim(line);
         if (!*s)
@@ -541,33 +549,68 @@ int npr_suite_load(const char *path, const char *base, npr_cell_list *out,
             rc = check_defaults(s + 1, origin, err, errlen);
             if (rc != 0)
                 break;
-            size_t n = strlen(defaults) + strlen(s) + 2;
-            char *d = malloc(n);
+            size_t dn = strlen(defaults) + strlen(s) + 2;
+            char *d = malloc(dn);
             if (!d) {
                 snprintf(err, errlen, "%s: out of memory", origin);
                 rc = -1;
                 break;
             }
-            snprintf(d, n, "%s:%s", defaults, s + 1);
+            snprintf(d, dn, "%s:%s", defaults, s + 1);
             free(defaults);
             defaults = d;
             continue;
         }
         rc = npr_spec_expand(s, defaults, origin, out, err, errlen);
     }
-    if (rc == 0 && ferror(f)) {
-        snprintf(err, errlen, "%s: read error: %s", path, strerror(errno));
-        rc = -1;
-    }
     if (rc == 0 && out->count == before) {
-        snprintf(err, errlen, "%s: the suite holds no spec", path);
+        snprintf(err, errlen, "%s: the suite holds no spec", name);
         rc = -1;
     }
     if (rc != 0)
         out->count = before;
     free(line);
     free(defaults);
+    return rc;
+}
+
+int npr_suite_load(const char *path, const char *base, npr_cell_list *out,
+                   char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    /* The whole file, read in chunks (it may be a pipe). */
+    char *text = NULL;
+    size_t n = 0, cap = 0;
+    int rc = 0;
+    for (;;) {
+        if (n == cap) {
+            size_t ncap = cap ? cap * 2 : 4096;
+            char *t = realloc(text, ncap);
+            if (!t) {
+                snprintf(err, errlen, "%s: out of memory", path);
+                rc = -1;
+                break;
+            }
+            text = t;
+            cap = ncap;
+        }
+        size_t got = fread(text + n, 1, cap - n, f);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    if (rc == 0 && ferror(f)) {
+        snprintf(err, errlen, "%s: read error: %s", path, strerror(errno));
+        rc = -1;
+    }
     fclose(f);
+    if (rc == 0)
+        rc = npr_suite_parse(text, n, path, base, out, err, errlen);
+    free(text);
     return rc;
 }
 

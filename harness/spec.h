@@ -119,6 +119,12 @@ int npr_spec_expand(const char *spec, const char *defaults,
 int npr_suite_load(const char *path, const char *base, npr_cell_list *out,
                    char *err, size_t errlen);
 
+/* npr_suite_load for suite text in memory: n bytes (no NUL needed), `name`
+ * standing for the file in origins and messages ("name:12"). */
+int npr_suite_parse(const char *text, size_t n, const char *name,
+                    const char *base, npr_cell_list *out, char *err,
+                    size_t errlen);
+
 /* The cell's variant parameters with their effective values, in spec
  * grammar ("cool=#3045b5:warm=#f2c84b"), shade's first; "" when none. */
 void npr_cell_params_text(const npr_cell *c, char *buf, size_t n);

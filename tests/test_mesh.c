@@ -8,7 +8,8 @@
  * degenerate face uses); normalisation into the unit sphere; exact welding;
  * that cache optimisation keeps the triangle set; and that npr_model_load
  * reads the bunny with its known counts and fails with the path named on a
- * missing, an empty and a garbage file.
+ * missing, an empty and a garbage file; and that npr_model_load_memory reads
+ * a cube from OBJ text and refuses garbage in every format fuzz/ feeds it.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -511,6 +512,52 @@ static void model_load_missing_empty_garbage_fail_naming_the_path(void **st)
     assert_int_equal(rmdir(dir), 0);
 }
 
+/* The unit cube as OBJ text: 8 corners, 6 quads wound counter-clockwise
+ * seen from outside (assimp triangulates them). */
+static const char cube_obj[] =
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+    "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n";
+
+static void model_load_memory_reads_cube_obj_and_rejects_garbage(void **st)
+{
+    (void)st;
+    npr_mesh m;
+    char err[1024] = "";
+    if (npr_model_load_memory(cube_obj, sizeof cube_obj - 1, "obj", &m, err,
+                              sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_int_equal(npr_mesh_topology(&m), 0);
+    assert_int_equal(m.vertex_count, 8);
+    assert_int_equal(m.face_count, 12);
+    assert_int_equal(m.stats.edges, 18);
+    assert_true(m.stats.closed);
+    assert_true(m.stats.oriented);
+    assert_true(m.stats.signed_volume > 0.0);
+    assert_float_equal(m.model_scale, sqrt(3.0) / 2.0, 1e-6);
+    assert_float_equal(m.model_center[0], 0.5, 1e-6);
+    assert_string_equal(m.source, "memory");
+    npr_mesh_free(&m);
+
+    static const char garbage[] = "\x7f\x01 not a mesh }{\nf 1 2 x\n";
+    const char *hints[] = {"obj", "ply", "off", "stl"};
+    for (int i = 0; i < 4; i++) {
+        err[0] = '\0';
+        assert_int_equal(npr_model_load_memory(garbage, sizeof garbage - 1,
+                                               hints[i], &m, err, sizeof err),
+                         -1);
+        print_message("%s\n", err);
+        assert_non_null(strstr(err, "bytes of"));
+        assert_non_null(strstr(err, hints[i]));
+        assert_null(m.positions);
+        assert_null(m.indices);
+    }
+    assert_int_equal(npr_model_load_memory(cube_obj, 0, "obj", &m, err,
+                                           sizeof err),
+                     -1);
+    assert_non_null(strstr(err, "empty"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -530,6 +577,7 @@ int main(void)
         cmocka_unit_test(model_load_bunny_has_known_counts_closed_oriented),
         cmocka_unit_test(
             model_load_missing_empty_garbage_fail_naming_the_path),
+        cmocka_unit_test(model_load_memory_reads_cube_obj_and_rejects_garbage),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

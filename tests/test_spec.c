@@ -851,6 +851,29 @@ static void suite_with_non_utf8_bytes_is_an_error(void **state)
     load_fails(path, "one of egl|egl-device|egl-surfaceless|osmesa", NULL);
 }
 
+static void suite_text_in_memory_parses_without_a_final_newline(void **state)
+{
+    /* Not NUL-terminated where n ends: "XX" must not be read. */
+    static const char text[] = "# c\n:frames=7\nmodel=sphere,cube  # two\nXX";
+    npr_cell_list l = {0};
+    char err[1024] = "";
+    if (npr_suite_parse(text, sizeof text - 3, "mem", NULL, &l, err,
+                        sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_int_equal(l.count, 2);
+    assert_string_equal(l.cells[1].origin, "mem:3");
+    assert_string_equal(l.cells[1].key[NPR_KEY_MODEL].text, "cube");
+    assert_int_equal(l.cells[0].key[NPR_KEY_FRAMES].i, 7);
+    npr_cell_list_free(&l);
+
+    assert_int_equal(npr_suite_parse(text, sizeof text - 1, "mem", NULL, &l,
+                                     err, sizeof err),
+                     -1);
+    assert_contains(err, "mem:4");
+    assert_int_equal(l.count, 0);
+    npr_cell_list_free(&l);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -906,6 +929,7 @@ int main(void)
         cmocka_unit_test(suite_line_of_a_megabyte_is_an_error),
         cmocka_unit_test(suite_with_a_nul_byte_is_an_error),
         cmocka_unit_test(suite_with_non_utf8_bytes_is_an_error),
+        cmocka_unit_test(suite_text_in_memory_parses_without_a_final_newline),
     };
     return cmocka_run_group_tests(tests, make_tmp_dir, remove_tmp_dir);
 }
