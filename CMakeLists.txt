@@ -22,10 +22,19 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_path(GLCOREARB_INCLUDE_DIR GL/glcorearb.h REQUIRED)
 find_library(MATH_LIBRARY m)
 
+option(NPR_FUZZ "libFuzzer build: the npr library and fuzz/ only (clang)" OFF)
+if(NPR_FUZZ AND NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "NPR_FUZZ needs clang (CC=clang CXX=clang++), not "
+                      "${CMAKE_C_COMPILER_ID}")
+endif()
+
 set(NPR_WARNINGS -Wall -Wextra -Wshadow -Wstrict-prototypes
-    -Wmissing-prototypes -Wno-unused-parameter
-    # Truncating long names into fixed fields with snprintf is deliberate.
-    -Wno-format-truncation)
+    -Wmissing-prototypes -Wno-unused-parameter)
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  # Truncating long names into fixed fields with snprintf is deliberate
+  # (clang has no such warning, nor the option).
+  list(APPEND NPR_WARNINGS -Wno-format-truncation)
+endif()
 
 # Everything but main() is one library, so the tests drive the same code.
 add_library(npr STATIC
@@ -89,6 +98,12 @@ add_library(npr STATIC
 target_include_directories(npr PUBLIC harness algorithms variants results
   ${GLCOREARB_INCLUDE_DIR})
 target_compile_options(npr PRIVATE $<$<COMPILE_LANGUAGE:C>:${NPR_WARNINGS}>)
+if(NPR_FUZZ)
+  # UB aborts rather than printing and going on, so libFuzzer sees it.
+  set(NPR_FUZZ_COMPILE -fsanitize=fuzzer-no-link,address,undefined
+      -fno-sanitize-recover=undefined)
+  target_compile_options(npr PRIVATE ${NPR_FUZZ_COMPILE})
+endif()
 target_compile_definitions(npr PUBLIC
   _POSIX_C_SOURCE=200809L
   NPR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -105,9 +120,14 @@ else()
                   "that it was not built (install libosmesa6-dev)")
 endif()
 
+enable_testing()
+if(NPR_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 add_executable(nprbench harness/main.c)
 target_link_libraries(nprbench PRIVATE npr)
 target_compile_options(nprbench PRIVATE ${NPR_WARNINGS})
 
-enable_testing()
 add_subdirectory(tests)

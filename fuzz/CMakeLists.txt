@@ -1,0 +1,38 @@
+# libFuzzer targets (NPR_FUZZ=ON, clang only): the suite/spec parser and
+# mesh import plus preparation, from bytes. fuzz_<name>_60s is the bounded
+# run that the test suite includes (through tests/' fuzz_smoke); the
+# fuzz-long target runs each for 30 minutes.
+set(NPR_FUZZ_LINK -fsanitize=fuzzer,address,undefined)
+
+function(npr_fuzz name seconds_long)
+  add_executable(fuzz_${name} fuzz_${name}.c)
+  target_link_libraries(fuzz_${name} PRIVATE npr)
+  target_compile_options(fuzz_${name} PRIVATE ${NPR_WARNINGS}
+    ${NPR_FUZZ_COMPILE})
+  target_link_options(fuzz_${name} PRIVATE ${NPR_FUZZ_LINK})
+  set(dict)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict)
+    set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict)
+  endif()
+  set(run ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:fuzz_${name}>
+      ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  add_test(NAME fuzz_${name}_60s
+    COMMAND ${run} ${CMAKE_CURRENT_BINARY_DIR}/${name}-60s 60 ${dict})
+  set_tests_properties(fuzz_${name}_60s PROPERTIES TIMEOUT 180)
+  # Inputs that once crashed, replayed: each must now run clean.
+  file(GLOB crashes ${CMAKE_SOURCE_DIR}/tests/data/fuzz-crashes/${name}/*)
+  if(crashes)
+    add_test(NAME fuzz_${name}_crashes COMMAND fuzz_${name} ${crashes})
+    set_tests_properties(fuzz_${name}_crashes PROPERTIES TIMEOUT 120
+      ENVIRONMENT
+      "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  endif()
+  set(long_${name} ${run} ${CMAKE_CURRENT_BINARY_DIR}/${name}-long
+      ${seconds_long} ${dict} PARENT_SCOPE)
+endfunction()
+
+npr_fuzz(spec 1800)
+npr_fuzz(mesh 1800)
+# One after the other: each run uses every core libFuzzer is given (one).
+add_custom_target(fuzz-long COMMAND ${long_spec} COMMAND ${long_mesh}
+  DEPENDS fuzz_spec fuzz_mesh USES_TERMINAL VERBATIM)
