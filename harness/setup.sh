@@ -5,6 +5,7 @@
 #
 #   harness/setup.sh                 Release build in build/
 #   BUILD_DIR=b BUILD_TYPE=Debug harness/setup.sh
+#   FUZZ_BUILD_DIR=bf harness/setup.sh   the libFuzzer tree (default build-fuzz)
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -47,5 +48,17 @@ if [ ${#missing[@]} -gt 0 ]; then
         apt-get install -y -qq "${missing[@]}"
 fi
 
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" >/dev/null
+# With clang, first the libFuzzer build (fuzz/): only the library and the
+# two targets. The main build's CTest runs its bounded fuzz runs as
+# fuzz_smoke when this tree exists (tests/CMakeLists.txt).
+fuzz_dir=${FUZZ_BUILD_DIR:-build-fuzz}
+case $fuzz_dir in /*) ;; *) fuzz_dir=$PWD/$fuzz_dir ;; esac
+if command -v clang >/dev/null 2>&1; then
+    CC=clang CXX=clang++ cmake -S . -B "$fuzz_dir" -DNPR_FUZZ=ON \
+        -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+    cmake --build "$fuzz_dir" -j"$(nproc)"
+fi
+
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" \
+    -DNPR_FUZZ_DIR="$fuzz_dir" >/dev/null
 cmake --build "$build_dir" -j"$(nproc)"

@@ -45,3 +45,15 @@ add_dependencies(test_cli nprbench)
 add_executable(npr_bare_loop bare_loop.c)
 target_link_libraries(npr_bare_loop PRIVATE npr)
 target_compile_options(npr_bare_loop PRIVATE ${NPR_WARNINGS})
+
+# The libFuzzer tree that harness/setup.sh builds with clang (fuzz/): its
+# bounded runs (about 60 s a target) and crash replays, as one test. It
+# builds that tree first, so a changed library is what gets fuzzed.
+set(NPR_FUZZ_DIR ${CMAKE_SOURCE_DIR}/build-fuzz CACHE PATH
+    "libFuzzer build tree whose fuzz_ tests fuzz_smoke runs")
+if(EXISTS ${NPR_FUZZ_DIR}/CTestTestfile.cmake)
+  add_test(NAME fuzz_smoke COMMAND sh -c
+    "cmake --build \"$1\" && ctest --test-dir \"$1\" -R fuzz_ --output-on-failure"
+    sh ${NPR_FUZZ_DIR})
+  set_tests_properties(fuzz_smoke PROPERTIES TIMEOUT 600)
+endif()
