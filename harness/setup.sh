@@ -7,6 +7,7 @@
 #   BUILD_DIR=b BUILD_TYPE=Debug harness/setup.sh
 #   BUILD_DIR=build-asan NPR_SANITIZE=ON harness/setup.sh
 #                                    ASan + UBSan build (what .ci/run tests)
+#   FUZZ_BUILD_DIR=bf harness/setup.sh   the libFuzzer tree (default build-fuzz)
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -23,6 +24,7 @@ packages=(
     libopenimageio-dev libassimp-dev libcglm-dev libmeshoptimizer-dev
     libcmocka-dev glmark2-data assimp-testmodels
     python3  # the tests check env.json with its json module
+    clang libclang-rt-14-dev  # the libFuzzer build in build-fuzz/ (fuzz/)
 )
 
 missing=()
@@ -49,6 +51,20 @@ if [ ${#missing[@]} -gt 0 ]; then
         apt-get install -y -qq "${missing[@]}"
 fi
 
+# With clang, first the libFuzzer build (fuzz/): only the library and the
+# two targets. The main build's CTest runs its bounded fuzz runs as
+# fuzz_smoke when this tree exists (tests/CMakeLists.txt). The sanitizer
+# build does not repeat them.
+fuzz_args=()
+if [ "$sanitize" = OFF ] && command -v clang >/dev/null 2>&1; then
+    fuzz_dir=${FUZZ_BUILD_DIR:-build-fuzz}
+    case $fuzz_dir in /*) ;; *) fuzz_dir=$PWD/$fuzz_dir ;; esac
+    CC=clang CXX=clang++ cmake -S . -B "$fuzz_dir" -DNPR_FUZZ=ON \
+        -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+    cmake --build "$fuzz_dir" -j"$(nproc)"
+    fuzz_args=(-DNPR_FUZZ_DIR="$fuzz_dir")
+fi
+
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" \
-    -DNPR_SANITIZE="$sanitize" >/dev/null
+    -DNPR_SANITIZE="$sanitize" "${fuzz_args[@]}" >/dev/null
 cmake --build "$build_dir" -j"$(nproc)"
