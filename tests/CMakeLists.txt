@@ -73,7 +73,7 @@ target_compile_options(npr_bare_loop PRIVATE ${NPR_WARNINGS})
 # builds that tree first, so a changed library is what gets fuzzed.
 set(NPR_FUZZ_DIR ${CMAKE_SOURCE_DIR}/build-fuzz CACHE PATH
     "libFuzzer build tree whose fuzz_ tests fuzz_smoke runs")
-if(EXISTS ${NPR_FUZZ_DIR}/CTestTestfile.cmake)
+if(NOT NPR_SANITIZE AND EXISTS ${NPR_FUZZ_DIR}/CTestTestfile.cmake)
   add_test(NAME fuzz_smoke COMMAND sh -c
     "cmake --build \"$1\" && ctest --test-dir \"$1\" -R fuzz_ --output-on-failure"
     sh ${NPR_FUZZ_DIR})
