@@ -1,5 +1,9 @@
 #include "run.h"
 
+#ifdef NPR_SANITIZE
+#include <sanitizer/lsan_interface.h>
+#endif
+
 #include <errno.h>
 #include <poll.h>
 #include <signal.h>
@@ -334,6 +338,13 @@ static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
             (rp.frames && write_all(fds[1], ms, (size_t)rp.frames *
                                                      sizeof(double)) != 0))
             _exit(1);
+#ifdef NPR_SANITIZE
+        /* _exit skips LeakSanitizer's check at exit: what the cell left
+         * allocated is checked here instead (the runner's models are still
+         * reachable, so only the cell's own leaks show). */
+        free(ms);
+        __lsan_do_recoverable_leak_check();
+#endif
         _exit(0);
     }
     close(fds[1]);
