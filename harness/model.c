@@ -181,6 +181,38 @@ static int from_scene(const struct aiScene *sc, npr_mesh *m, const char *path,
     return 0;
 }
 
+/* Opens the file and looks at its start, for what assimp reports badly:
+ * a file it cannot open (assimp says only "Unable to open file", not why),
+ * and a PLY header cut short, on which assimp 5.2 loops forever. */
+static int check_head(const char *path, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot open it: %s", path,
+                 strerror(errno));
+        return -1;
+    }
+    static char head[65536];
+    size_t n = fread(head, 1, sizeof head - 1, f);
+    int failed = ferror(f);
+    fclose(f);
+    if (failed) {
+        snprintf(err, errlen, "%s: cannot read it: %s", path,
+                 strerror(errno));
+        return -1;
+    }
+    head[n] = '\0';
+    int ply = n >= 4 && (strncmp(head, "ply", 3) == 0 ||
+                         strncmp(head, "PLY", 3) == 0) &&
+              (head[3] == '\n' || head[3] == '\r');
+    if (ply && !strstr(head, "end_header")) {
+        snprintf(err, errlen, "%s: the PLY header is cut short (no "
+                 "end_header in its first %zu bytes)", path, n);
+        return -1;
+    }
+    return 0;
+}
+
 /* Headroom for one import beyond what the process maps already. */
 #define IMPORT_HEADROOM (4LL << 30)
 
@@ -216,6 +248,8 @@ static int load_file(const char *path, npr_mesh *m, char *err, size_t errlen)
         snprintf(err, errlen, "%s: not a regular file", path);
         return -1;
     }
+    if (check_head(path, err, errlen) != 0)
+        return -1;
     /* A file whose header claims billions of elements (assimp-testmodels'
      * invalid/OutOfMemory.off) makes assimp touch gigabytes before it
      * notices: cap the address space while it reads, so the allocation
