@@ -1,5 +1,6 @@
 #include "model.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -181,9 +182,36 @@ static int from_scene(const struct aiScene *sc, npr_mesh *m, const char *path,
     return 0;
 }
 
-/* Opens the file and looks at its start, for what assimp reports badly:
- * a file it cannot open (assimp says only "Unable to open file", not why),
- * and a PLY header cut short, on which assimp 5.2 loops forever. */
+/* Counts the lines of f from its current position that hold anything but
+ * white space; `rest` is what was read of them already. */
+static unsigned long long count_lines(FILE *f, const char *rest, size_t n,
+                                      char *buf, size_t cap)
+{
+    unsigned long long lines = 0;
+    int content = 0;
+    for (;;) {
+        for (size_t i = 0; i < n; i++) {
+            if (rest[i] == '\n') {
+                lines += content;
+                content = 0;
+            } else if (!isspace((unsigned char)rest[i])) {
+                content = 1;
+            }
+        }
+        n = fread(buf, 1, cap, f);
+        rest = buf;
+        if (n == 0)
+            return lines + content;
+    }
+}
+
+/* Opens the file and looks at its start, for what assimp reports badly
+ * or not at all: a file it cannot open (assimp says only "Unable to open
+ * file", not why); a PLY header cut short, on which assimp 5.2 loops
+ * forever; and an ASCII PLY with fewer lines than its header declares
+ * elements (one line each), which assimp reads as zeros, aborts on (an
+ * ai_assert when the vertex list is short) or, for a header claiming
+ * billions, allocates gigabytes for. */
 static int check_head(const char *path, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "rb");
@@ -194,23 +222,45 @@ static int check_head(const char *path, char *err, size_t errlen)
     }
     static char head[65536];
     size_t n = fread(head, 1, sizeof head - 1, f);
-    int failed = ferror(f);
-    fclose(f);
-    if (failed) {
-        snprintf(err, errlen, "%s: cannot read it: %s", path,
-                 strerror(errno));
-        return -1;
-    }
+    int rc = 0;
     head[n] = '\0';
     int ply = n >= 4 && (strncmp(head, "ply", 3) == 0 ||
                          strncmp(head, "PLY", 3) == 0) &&
               (head[3] == '\n' || head[3] == '\r');
-    if (ply && !strstr(head, "end_header")) {
+    char *end = ply ? strstr(head, "end_header") : NULL;
+    if (ply && !end) {
         snprintf(err, errlen, "%s: the PLY header is cut short (no "
                  "end_header in its first %zu bytes)", path, n);
-        return -1;
+        rc = -1;
+    } else if (ply && strstr(head, "format ascii") &&
+               strstr(head, "format ascii") < end) {
+        unsigned long long declared = 0, count;
+        char kind[64];
+        for (const char *l = head; l && l < end;) {
+            if (sscanf(l, "element %63s %llu", kind, &count) == 2)
+                declared += count;
+            l = strchr(l, '\n');
+            l = l ? l + 1 : NULL;
+        }
+        char *body = strchr(end, '\n');
+        body = body ? body + 1 : head + n;
+        static char buf[65536];
+        unsigned long long lines =
+            count_lines(f, body, (size_t)(head + n - body), buf, sizeof buf);
+        if (lines < declared) {
+            snprintf(err, errlen, "%s: the file is cut short: its PLY "
+                     "header declares %llu elements, one a line, but only "
+                     "%llu lines follow it", path, declared, lines);
+            rc = -1;
+        }
     }
-    return 0;
+    if (rc == 0 && ferror(f)) {
+        snprintf(err, errlen, "%s: cannot read it: %s", path,
+                 strerror(errno));
+        rc = -1;
+    }
+    fclose(f);
+    return rc;
 }
 
 /* Headroom for one import beyond what the process maps already. */
