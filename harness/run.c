@@ -15,6 +15,7 @@
 #include "capture.h"
 #include "csv.h"
 #include "env.h"
+#include "model.h"
 #include "pareto.h"
 #include "runner.h"
 #include "runs_csv.h"
@@ -384,6 +385,99 @@ static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
     return 0;
 }
 
+/* Reads a model file once in a child process before the parent loads it.
+ * The parent loads each model for all the children of its cells, so a
+ * file that makes assimp abort (an ai_assert on a PLY cut short in its
+ * vertex list) or loop would otherwise end or hang the whole run. A load
+ * that succeeds fills the mesh cache, so the parent's own load that
+ * follows reads the cache. Generated models are not probed. Returns 0, or
+ * -1 with cell's error set. */
+static int probe_model_isolated(const npr_cell *c, double seconds,
+                                npr_cell_result *cell)
+{
+    const char *name = c->key[NPR_KEY_MODEL].text;
+    const npr_model_info *info = npr_model_find(name);
+    if (info && info->generate)
+        return 0;
+    int fds[2];
+    if (pipe(fds) != 0) {
+        snprintf(cell->error, sizeof cell->error, "pipe: %s", strerror(errno));
+        return -1;
+    }
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) {
+        snprintf(cell->error, sizeof cell->error, "fork: %s", strerror(errno));
+        close(fds[0]);
+        close(fds[1]);
+        return -1;
+    }
+    if (pid == 0) {
+        signal(SIGINT, SIG_IGN);
+        signal(SIGABRT, SIG_DFL);
+        signal(SIGSEGV, SIG_DFL);
+        struct rlimit no_core = {0, 0};
+        setrlimit(RLIMIT_CORE, &no_core);
+        close(fds[0]);
+        npr_mesh m;
+        char err[sizeof cell->error];
+        if (npr_model_load(name, &m, err, sizeof err) == 0)
+            _exit(0);
+        write_all(fds[1], err, strlen(err));
+        _exit(1);
+    }
+    close(fds[1]);
+    double deadline = wall_s() + seconds;
+    char msg[sizeof cell->error];
+    size_t got = 0;
+    int timed_out = 0;
+    for (;;) {
+        double left = deadline - wall_s();
+        struct pollfd pfd = {fds[0], POLLIN, 0};
+        int rc = left > 0 ? poll(&pfd, 1, (int)(left * 1000) + 1) : 0;
+        if (rc < 0 && errno == EINTR)
+            continue;
+        if (rc == 0) {
+            timed_out = 1;
+            break;
+        }
+        ssize_t r = read(fds[0], msg + got, sizeof msg - 1 - got);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r <= 0)
+            break;
+        got += (size_t)r;
+        if (got == sizeof msg - 1)
+            break;
+    }
+    msg[got] = '\0';
+    close(fds[0]);
+    if (timed_out)
+        kill(pid, SIGKILL);
+    int wstatus = 0;
+    while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR)
+        ;
+    if (timed_out) {
+        snprintf(cell->error, sizeof cell->error, "%s: reading the model "
+                 "took longer than cell_timeout=%gs; its process was killed",
+                 name, seconds);
+        return -1;
+    }
+    if (WIFSIGNALED(wstatus)) {
+        snprintf(cell->error, sizeof cell->error, "%s: reading the model "
+                 "killed its process with signal %d (%s): the file is "
+                 "broken in a way the importer does not report", name,
+                 WTERMSIG(wstatus), signal_name(WTERMSIG(wstatus)));
+        return -1;
+    }
+    if (WEXITSTATUS(wstatus) != 0) {
+        snprintf(cell->error, sizeof cell->error, "%s",
+                 got ? msg : "the model's process failed without a message");
+        return -1;
+    }
+    return 0;
+}
+
 static int run_unit_in_process(npr_runner *r, const npr_cell *c,
                                const unit *u, const char *save_dir,
                                npr_cell_result *cell)
@@ -502,9 +596,14 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
             if (interrupted)
                 break; /* stop between cells, never inside one */
             snprintf(cr->status, sizeof cr->status, "running");
+            double t0 = wall_s();
             if (npr_cell_result_init(cr, c) != 0 ||
+                (!o->in_process &&
+                 probe_model_isolated(c, c->key[NPR_KEY_CELL_TIMEOUT].f,
+                                      cr) != 0) ||
                 npr_cell_prepare(r, c, cr) != 0)
                 snprintf(cr->status, sizeof cr->status, "error");
+            spent[u->cell] += wall_s() - t0;
         }
         int failed_already = strcmp(cr->status, "running") != 0;
         if (!failed_already) {
