@@ -35,10 +35,15 @@ npr_test(test_sil_tree)
 npr_test(test_pencil_bins)
 npr_test(test_pencil_tex)
 npr_test(test_pencil)
+npr_test(test_bad_input)
 
 # test_cli also runs the real binary, to kill it mid-run.
 target_compile_definitions(test_cli PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_cli nprbench)
+# test_bad_input runs it on every case of the bad-input corpus.
+target_compile_definitions(test_bad_input PRIVATE
+  NPR_BINARY="$<TARGET_FILE:nprbench>")
+add_dependencies(test_bad_input nprbench)
 
 # Not a test: the bare GL loop that the harness's own cost is measured
 # against (README, benchmarking notes).

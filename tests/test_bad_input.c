@@ -1,0 +1,467 @@
+/*
+ * The bad-input corpus (issue 9), run through the real binary: every case
+ * is generated here into a temp directory and gets a message naming the
+ * input and the problem, the right exit status and no death by signal.
+ * Model files run as one suite, each bad line followed by a good
+ * model=cube line: the bad rows say error, every good row is ok and no
+ * row is lost. Suite, spec and command-line cases exit 2 (3 for an output
+ * directory that cannot be made) and write nothing.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "csv.h"
+#include "runs_csv.h"
+
+static char tmpdir[256];
+
+#define TINY "frames=2:warmup=0:repeat=1:size=32x32:captures=0"
+
+static void path_in(char *out, size_t n, const char *name)
+{
+    snprintf(out, n, "%s/%s", tmpdir, name);
+}
+
+static void write_bytes(const char *path, const void *p, size_t n)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(p, 1, n, f), n);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* Runs the binary with argv (NULL-terminated, argv[0] included), stderr
+ * into err_path; fails on a death by signal or after 120 s. Returns the
+ * exit status. */
+static int run_binary(const char *const *argv, const char *err_path)
+{
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        int fd = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+        int null = open("/dev/null", O_WRONLY);
+        if (fd < 0 || null < 0)
+            _exit(127);
+        dup2(null, 1);
+        dup2(fd, 2);
+        execv(NPR_BINARY, (char *const *)argv);
+        _exit(127);
+    }
+    struct timespec tick = {0, 20 * 1000 * 1000};
+    int st = 0;
+    for (int i = 0; i < 6000; i++) {
+        pid_t w = waitpid(pid, &st, WNOHANG);
+        if (w == pid)
+            break;
+        assert_int_equal(w, 0);
+        nanosleep(&tick, NULL);
+    }
+    if (waitpid(pid, &st, WNOHANG) == 0) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &st, 0);
+        fail_msg("%s: still running after 120 s", argv[2]);
+    }
+    if (WIFSIGNALED(st))
+        fail_msg("the binary died of signal %d", WTERMSIG(st));
+    assert_true(WIFEXITED(st));
+    assert_int_not_equal(WEXITSTATUS(st), 127);
+    return WEXITSTATUS(st);
+}
+
+static char *read_text(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    static char buf[1 << 16];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = '\0';
+    return buf;
+}
+
+static void assert_contains(const char *what, const char *text,
+                            const char *needle)
+{
+    if (!strstr(text, needle))
+        fail_msg("%s: '%s' does not say '%s'", what, text, needle);
+}
+
+/* ---- model files ---------------------------------------------------- */
+
+#define PLY_HEAD(format, nv, nf)                                             \
+    "ply\nformat " format " 1.0\nelement vertex " nv "\n"                   \
+    "property float x\nproperty float y\nproperty float z\n"                \
+    "element face " nf "\nproperty list uchar int vertex_indices\n"        \
+    "end_header\n"
+#define TET_V "0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+#define TET_F "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"
+#define TET_OBJ                                                              \
+    "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"                                  \
+    "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+#define TRI_V "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
+
+static void make_garbage(const char *path)
+{
+    unsigned char b[4096];
+    uint32_t x = 12345;
+    for (size_t i = 0; i < sizeof b; i++) {
+        x = x * 1664525u + 1013904223u;
+        b[i] = (unsigned char)(x >> 24);
+    }
+    b[0] = 0x8f; /* no "ply" magic by chance */
+    write_bytes(path, b, sizeof b);
+}
+
+static void make_binary_ply_cut(const char *path)
+{
+    static const char head[] = PLY_HEAD("binary_little_endian", "4", "4");
+    char b[sizeof head + 20];
+    memcpy(b, head, sizeof head - 1);
+    memset(b + sizeof head - 1, 0, 20); /* 5 of the 12 floats, no faces */
+    write_bytes(path, b, sizeof head - 1 + 20);
+}
+
+static void make_stl_overclaim(const char *path)
+{
+    unsigned char b[80 + 4 + 50] = {0};
+    uint32_t count = 1000000; /* one triangle follows */
+    memcpy(b + 80, &count, 4);
+    write_bytes(path, b, sizeof b);
+}
+
+static void make_polygon_1000(const char *path)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    for (int i = 0; i < 1000; i++)
+        fprintf(f, "v %.6f %.6f 0\n", cos(i * 6.283185307179586 / 1000),
+                sin(i * 6.283185307179586 / 1000));
+    fputc('f', f);
+    for (int i = 1; i <= 1000; i++)
+        fprintf(f, " %d", i);
+    fputc('\n', f);
+    assert_int_equal(fclose(f), 0);
+}
+
+static void make_huge_claim(const char *path)
+{
+    char b[200];
+    int n = snprintf(b, sizeof b, "%s", PLY_HEAD("ascii", "2000000000",
+                                                 "1"));
+    memset(b + n, '\n', sizeof b - (size_t)n);
+    memcpy(b + n, "0 0 0\n", 6);
+    write_bytes(path, b, sizeof b);
+}
+
+static void make_directory(const char *path)
+{
+    assert_int_equal(mkdir(path, 0777), 0);
+}
+
+typedef struct model_case {
+    const char *file;
+    const char *text;            /* the file's content, or NULL: make */
+    void (*make)(const char *path);
+    const char *problem;         /* in the row's error; NULL: it loads */
+} model_case;
+
+static const model_case model_cases[] = {
+    {"empty.obj", "", NULL, "too small"},
+    {"cut-in-vertex.obj", "v 0 0 0\nv 1 0 0\nv 0 1", NULL, "no faces"},
+    {"cut-in-face.obj", TRI_V "f 1 2", NULL, "is a LINE"},
+    {"cut-in-header.ply", "ply\nformat ascii 1.0\nelement vertex 4\nprope",
+     NULL, "header is cut short"},
+    {"cut-after-header.ply", PLY_HEAD("ascii", "4", "4"), NULL,
+     "declares 8 elements, one a line, but only 0"},
+    {"cut-in-vertices.ply", PLY_HEAD("ascii", "4", "4") "0 0 0\n1 0 0\n0 1",
+     NULL, "but only 3 lines"},
+    {"cut-in-faces.ply", PLY_HEAD("ascii", "4", "4") TET_V "3 0 2 1\n3 0 1",
+     NULL, "but only 6 lines"},
+    {"cut-binary.ply", NULL, make_binary_ply_cut, "out of range"},
+    {"overclaim.stl", NULL, make_stl_overclaim, "STL"},
+    {"garbage.obj", NULL, make_garbage, "mNumMeshes is 0"},
+    {"garbage.ply", NULL, make_garbage, "magic number"},
+    {"obj-named.ply", TET_OBJ, NULL, "magic number"},
+    {"ply-named.stl", PLY_HEAD("ascii", "4", "4") TET_V TET_F, NULL, "STL"},
+    {"index-past-end.obj", TRI_V "f 1 2 7\n", NULL, "index out of range"},
+    {"index-zero.obj", TRI_V "f 0 1 2\n", NULL, "Invalid face index"},
+    {"index-negative.obj", TRI_V "f -100 1 2\n", NULL, "index out of range"},
+    {"face-of-1.obj", TRI_V "f 1\n", NULL, "is a POINT"},
+    {"face-of-2.obj", TRI_V "f 1 2\n", NULL, "is a LINE"},
+    {"polygon-1000.obj", NULL, make_polygon_1000, NULL},
+    {"no-faces.obj", TRI_V, NULL, "no faces"},
+    {"points.ply",
+     "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+     "property float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n",
+     NULL, "no faces"},
+    {"nan.obj",
+     "v 0 0 0\nv nan 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n"
+     "f 2 3 4\n", NULL, "NaN or infinite"},
+    {"inf.obj",
+     "v 0 0 0\nv 1 0 0\nv 0 inf 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n"
+     "f 2 3 4\n", NULL, "NaN or infinite"},
+    {"huge-claim.ply", NULL, make_huge_claim,
+     "declares 2000000001 elements"},
+    {"a-directory.obj", NULL, make_directory, "not a regular file"},
+};
+enum { MODEL_CASES = sizeof model_cases / sizeof model_cases[0] };
+
+/* A file this process cannot read: a mode-000 file, or, as root (whom
+ * modes do not stop), a write-only sysfs attribute; NULL when neither. */
+static const char *unreadable_file(char *buf, size_t n)
+{
+    if (geteuid() != 0) {
+        path_in(buf, n, "no-permission.obj");
+        write_bytes(buf, TET_OBJ, sizeof TET_OBJ - 1);
+        assert_int_equal(chmod(buf, 0), 0);
+        return buf;
+    }
+    static const char *const sysfs[] = {"/sys/bus/cpu/drivers_probe",
+                                        "/sys/bus/pci/drivers_probe",
+                                        "/sys/bus/acpi/drivers_probe", NULL};
+    for (int i = 0; sysfs[i]; i++) {
+        struct stat st;
+        int fd = open(sysfs[i], O_RDONLY);
+        if (fd >= 0)
+            close(fd);
+        else if (errno == EACCES && stat(sysfs[i], &st) == 0 &&
+                 S_ISREG(st.st_mode)) {
+            snprintf(buf, n, "%s", sysfs[i]);
+            return buf;
+        }
+    }
+    return NULL;
+}
+
+typedef struct rows {
+    char **row[128];
+    int fields[128];
+    int count;
+} rows;
+
+static void read_rows(const char *dir, rows *t)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/runs.csv", dir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char **header;
+    int n = npr_csv_read_row(f, &header);
+    assert_int_equal(n, NPR_RUNS_COLUMN_COUNT);
+    npr_csv_free_row(header, n);
+    memset(t, 0, sizeof *t);
+    while (t->count < 128 && (n = npr_csv_read_row(f, &t->row[t->count])) > 0)
+        t->fields[t->count++] = n;
+    fclose(f);
+}
+
+static const char *col(const rows *t, int i, npr_runs_column c)
+{
+    assert_int_equal(t->fields[i], NPR_RUNS_COLUMN_COUNT);
+    return t->row[i][c];
+}
+
+static void bad_model_files_fail_their_rows_and_every_other_row_runs(
+    void **unused)
+{
+    char paths[MODEL_CASES + 1][512], suite[512], out[512], err[512];
+    const char *problem[MODEL_CASES + 1];
+    int n = 0;
+    for (; n < MODEL_CASES; n++) {
+        const model_case *m = &model_cases[n];
+        path_in(paths[n], sizeof paths[n], m->file);
+        if (m->make)
+            m->make(paths[n]);
+        else
+            write_bytes(paths[n], m->text, strlen(m->text));
+        problem[n] = m->problem;
+    }
+    if (unreadable_file(paths[n], sizeof paths[n]))
+        problem[n++] = "Permission denied";
+    else
+        print_message("skipped: no read permission (running as root and "
+                      "no write-only sysfs attribute refuses reading)\n");
+
+    path_in(suite, sizeof suite, "models.suite");
+    path_in(out, sizeof out, "models");
+    path_in(err, sizeof err, "models.err");
+    FILE *f = fopen(suite, "w");
+    assert_non_null(f);
+    fprintf(f, ":shade=gooch.vertex:" TINY "\n");
+    for (int i = 0; i < n; i++)
+        fprintf(f, "model=%s\nmodel=cube\n", paths[i]);
+    assert_int_equal(fclose(f), 0);
+
+    const char *argv[] = {"nprbench", "run", suite, "--out", out, NULL};
+    assert_int_equal(run_binary(argv, err), NPR_EXIT_CELLS);
+    rows t;
+    read_rows(out, &t);
+    assert_int_equal(t.count, 2 * n);
+    for (int i = 0; i < n; i++) {
+        const char *status = col(&t, 2 * i, NPR_RUNS_COL_status);
+        const char *error = col(&t, 2 * i, NPR_RUNS_COL_error);
+        print_message("%-22s %s %s\n", strrchr(paths[i], '/') + 1, status,
+                      error[0] ? error : col(&t, 2 * i, NPR_RUNS_COL_faces));
+        assert_string_equal(col(&t, 2 * i, NPR_RUNS_COL_model), paths[i]);
+        if (problem[i]) {
+            assert_string_equal(status, "error");
+            assert_contains(paths[i], error, paths[i]);
+            assert_contains(paths[i], error, problem[i]);
+        } else {
+            /* The 1,000-gon loads: assimp fans it into 998 triangles. */
+            assert_string_equal(status, "ok");
+            assert_string_equal(col(&t, 2 * i, NPR_RUNS_COL_faces), "998");
+        }
+        assert_string_equal(col(&t, 2 * i + 1, NPR_RUNS_COL_status), "ok");
+        assert_string_equal(col(&t, 2 * i + 1, NPR_RUNS_COL_model), "cube");
+    }
+    for (int i = 0; i < t.count; i++)
+        npr_csv_free_row(t.row[i], t.fields[i]);
+}
+
+/* ---- suites, specs and the command line ----------------------------- */
+
+typedef enum { IN_SUITE, IN_SPEC, IN_ARGS } where;
+
+typedef struct usage_case {
+    const char *name;
+    where where;
+    const char *text;      /* suite text, spec, or one argument */
+    int exit;
+    const char *problem;
+} usage_case;
+
+static const usage_case usage_cases[] = {
+    {"unknown-key", IN_SUITE, "model=cube:shade=gooch.vertex:bogus=1\n",
+     NPR_EXIT_USAGE, "unknown key 'bogus'"},
+    {"unknown-variant", IN_SUITE, "model=cube:shade=gooch.nosuch\n",
+     NPR_EXIT_USAGE, "no such shade variant"},
+    {"out-of-range", IN_SUITE, "model=cube:shade=cel.pixel:levels=9999\n",
+     NPR_EXIT_USAGE, "levels must be an integer in 1..256"},
+    {"size-0x0", IN_SUITE, "model=cube:shade=gooch.vertex:size=0x0\n",
+     NPR_EXIT_USAGE, "size=0x0: size must be WxH"},
+    {"size-huge", IN_SUITE,
+     "model=cube:shade=gooch.vertex:size=100000x100000\n", NPR_EXIT_USAGE,
+     "each side in 1..16384"},
+    {"frames-negative", IN_SUITE, "model=cube:shade=gooch.vertex:frames=-1\n",
+     NPR_EXIT_USAGE, "frames=-1: frames must be an integer"},
+    {"empty-sweep-value", IN_SUITE,
+     "model=cube:shade=gooch.vertex,,cel.pixel\n", NPR_EXIT_USAGE,
+     "shade= has an empty value in its sweep"},
+    {"megabyte-line", IN_SUITE, NULL, NPR_EXIT_USAGE, "longer than 65536"},
+    {"non-utf8-value", IN_SUITE, "model=cube:shade=gooch\xff\xfe.vertex\n",
+     NPR_EXIT_USAGE, "no such shade variant"},
+    {"non-utf8-key", IN_SUITE, "model=cube:shade=gooch.vertex:\xff\xfe=1\n",
+     NPR_EXIT_USAGE, "unknown key '\xff\xfe'"},
+    {"missing-suite", IN_SUITE, NULL, NPR_EXIT_USAGE,
+     "No such file or directory"},
+    {"spec-unknown-key", IN_SPEC, "model=cube:nosuchkey=1", NPR_EXIT_USAGE,
+     "unknown key 'nosuchkey'"},
+    {"unknown-flag", IN_ARGS, "--frobnicate", NPR_EXIT_USAGE,
+     "unknown option --frobnicate"},
+    {"bench-no-argument", IN_ARGS, "-b", NPR_EXIT_USAGE,
+     "-b needs an argument"},
+    {"out-no-argument", IN_ARGS, "--out", NPR_EXIT_USAGE,
+     "--out needs an argument"},
+    {"out-under-a-file", IN_ARGS, NULL, NPR_EXIT_OUTPUT, "Not a directory"},
+};
+
+static void bad_suites_specs_and_command_lines_exit_and_say_why(
+    void **unused)
+{
+    for (size_t i = 0; i < sizeof usage_cases / sizeof usage_cases[0]; i++) {
+        const usage_case *u = &usage_cases[i];
+        char input[512], out[512], err[512], name[64];
+        snprintf(name, sizeof name, "%s.suite", u->name);
+        path_in(input, sizeof input, name);
+        snprintf(name, sizeof name, "%s.out", u->name);
+        path_in(out, sizeof out, name);
+        snprintf(name, sizeof name, "%s.err", u->name);
+        path_in(err, sizeof err, name);
+        const char *spec = "model=cube:shade=gooch.vertex:" TINY;
+        const char *argv[8] = {"nprbench", "run"};
+        int argc = 2;
+        const char *named = input; /* what the message must name */
+        if (u->where == IN_SUITE) {
+            if (strcmp(u->name, "megabyte-line") == 0) {
+                size_t n = (size_t)1 << 20;
+                char *text = malloc(n + 40);
+                assert_non_null(text);
+                int h = snprintf(text, 40, "model=cube:seed=");
+                memset(text + h, '1', n);
+                text[h + n] = '\n';
+                write_bytes(input, text, (size_t)h + n + 1);
+                free(text);
+            } else if (u->text) {
+                write_bytes(input, u->text, strlen(u->text));
+            }
+            argv[argc++] = input;
+        } else if (u->where == IN_SPEC) {
+            argv[argc++] = "-b";
+            argv[argc++] = u->text;
+            named = "-b #1";
+        } else if (u->text) {
+            argv[argc++] = "-b";
+            argv[argc++] = spec;
+            argv[argc++] = u->text;
+            named = u->text;
+        } else { /* --out under a regular file */
+            char file[512];
+            path_in(file, sizeof file, "plain-file");
+            write_bytes(file, "x", 1);
+            snprintf(out, sizeof out, "%s/sub", file);
+            argv[argc++] = "-b";
+            argv[argc++] = spec;
+            named = out;
+        }
+        if (!(u->where == IN_ARGS && u->text)) {
+            argv[argc++] = "--out";
+            argv[argc++] = out;
+        }
+        argv[argc] = NULL;
+        int rc = run_binary(argv, err);
+        const char *msg = read_text(err);
+        print_message("%-18s exit %d: %.*s\n", u->name, rc,
+                      (int)strcspn(msg, "\n"), msg);
+        assert_int_equal(rc, u->exit);
+        assert_contains(u->name, msg, named);
+        assert_contains(u->name, msg, u->problem);
+        struct stat st;
+        if (u->exit == NPR_EXIT_USAGE)
+            assert_int_not_equal(stat(out, &st), 0); /* nothing written */
+    }
+}
+
+int main(void)
+{
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/nprbench-test-bad-XXXXXX");
+    if (!mkdtemp(tmpdir))
+        return 1;
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(
+            bad_model_files_fail_their_rows_and_every_other_row_runs),
+        cmocka_unit_test(bad_suites_specs_and_command_lines_exit_and_say_why),
+    };
+    int failed = cmocka_run_group_tests(tests, NULL, NULL);
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    if (failed == 0 && system(cmd) != 0)
+        return 1;
+    return failed;
+}
