@@ -596,14 +596,12 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
             if (interrupted)
                 break; /* stop between cells, never inside one */
             snprintf(cr->status, sizeof cr->status, "running");
-            double t0 = wall_s();
             if (npr_cell_result_init(cr, c) != 0 ||
                 (!o->in_process &&
                  probe_model_isolated(c, c->key[NPR_KEY_CELL_TIMEOUT].f,
                                       cr) != 0) ||
                 npr_cell_prepare(r, c, cr) != 0)
                 snprintf(cr->status, sizeof cr->status, "error");
-            spent[u->cell] += wall_s() - t0;
         }
         int failed_already = strcmp(cr->status, "running") != 0;
         if (!failed_already) {
