@@ -1,5 +1,6 @@
 #include "model.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -182,6 +183,95 @@ static int from_scene(const struct aiScene *sc, npr_mesh *m, const char *path,
     return 0;
 }
 
+/* Counts the lines of f from its current position that hold anything but
+ * white space; `rest` is what was read of them already. */
+static unsigned long long count_lines(FILE *f, const char *rest, size_t n,
+                                      char *buf, size_t cap)
+{
+    unsigned long long lines = 0;
+    int content = 0;
+    for (;;) {
+        for (size_t i = 0; i < n; i++) {
+            if (rest[i] == '\n') {
+                lines += content;
+                content = 0;
+            } else if (!isspace((unsigned char)rest[i])) {
+                content = 1;
+            }
+        }
+        n = fread(buf, 1, cap, f);
+        rest = buf;
+        if (n == 0)
+            return lines + content;
+    }
+}
+
+/* Looks at the start of a file (or of bytes in memory), for what assimp
+ * reports badly or not at all: a PLY header cut short, on which assimp
+ * 5.2 loops forever; and an ASCII PLY with fewer lines than its header declares
+ * elements (one line each), which assimp reads as zeros, aborts on (an
+ * ai_assert when the vertex list is short) or, for a header claiming
+ * billions, allocates gigabytes for. */
+static int check_stream(FILE *f, const char *path, char *err,
+                        size_t errlen)
+{
+    static char head[65536];
+    size_t n = fread(head, 1, sizeof head - 1, f);
+    int rc = 0;
+    head[n] = '\0';
+    int ply = n >= 4 && (strncmp(head, "ply", 3) == 0 ||
+                         strncmp(head, "PLY", 3) == 0) &&
+              (head[3] == '\n' || head[3] == '\r');
+    char *end = ply ? strstr(head, "end_header") : NULL;
+    if (ply && !end) {
+        snprintf(err, errlen, "%s: the PLY header is cut short (no "
+                 "end_header in its first %zu bytes)", path, n);
+        rc = -1;
+    } else if (ply && strstr(head, "format ascii") &&
+               strstr(head, "format ascii") < end) {
+        unsigned long long declared = 0, count;
+        char kind[64];
+        for (const char *l = head; l && l < end;) {
+            if (sscanf(l, "element %63s %llu", kind, &count) == 2)
+                declared += count;
+            l = strchr(l, '\n');
+            l = l ? l + 1 : NULL;
+        }
+        char *body = strchr(end, '\n');
+        body = body ? body + 1 : head + n;
+        static char buf[65536];
+        unsigned long long lines =
+            count_lines(f, body, (size_t)(head + n - body), buf, sizeof buf);
+        if (lines < declared) {
+            snprintf(err, errlen, "%s: the file is cut short: its PLY "
+                     "header declares %llu elements, one a line, but only "
+                     "%llu lines follow it", path, declared, lines);
+            rc = -1;
+        }
+    }
+    if (rc == 0 && ferror(f)) {
+        snprintf(err, errlen, "%s: cannot read it: %s", path,
+                 strerror(errno));
+        rc = -1;
+    }
+    return rc;
+}
+
+/* check_stream on the file, which is opened here: assimp says only
+ * "Unable to open file", not why. */
+static int check_head(const char *path, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot open it: %s", path,
+                 strerror(errno));
+        return -1;
+    }
+    int rc = check_stream(f, path, err, errlen);
+    fclose(f);
+    return rc;
+}
+
 /* Headroom for one import beyond what the process maps already. */
 #define IMPORT_HEADROOM (4LL << 30)
 
@@ -249,6 +339,8 @@ static int load_file(const char *path, npr_mesh *m, char *err, size_t errlen)
         snprintf(err, errlen, "%s: not a regular file", path);
         return -1;
     }
+    if (check_head(path, err, errlen) != 0)
+        return -1;
     return import(path, NULL, 0, NULL, m, err, errlen);
 }
 
@@ -301,7 +393,16 @@ int npr_model_load_memory(const void *bytes, size_t n, const char *hint,
         snprintf(err, errlen, "%s: empty or too large for assimp", what);
         return -1;
     }
-    int rc = import(what, bytes, n, hint, m, err, errlen);
+    /* The same look at the start as for files (check_head). */
+    FILE *f = fmemopen((void *)bytes, n, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: fmemopen: %s", what, strerror(errno));
+        return -1;
+    }
+    int rc = check_stream(f, what, err, errlen);
+    fclose(f);
+    if (rc == 0)
+        rc = import(what, bytes, n, hint, m, err, errlen);
     m->source = "memory";
     char why[256];
     if (rc == 0 && npr_mesh_validate(m, why, sizeof why) != 0) {
