@@ -1,6 +1,7 @@
 #include "capture.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -192,6 +193,36 @@ static void reference_close(reference *ref)
     npr_target_destroy(&ref->target);
     free(ref->big);
     free(ref->small);
+}
+
+/* Renders captures 0..n-1 (path frames i * stride) into a float target
+ * and counts the pixels with a non-finite channel. Returns 0, or -1 when
+ * the target or the memory cannot be had (the column then stays empty). */
+static int count_nan_pixels(npr_cell_ctx *x, int n, int stride, long *out)
+{
+    int w = npr_cell_width(x), h = npr_cell_height(x);
+    npr_target t;
+    char err[256];
+    if (npr_target_create_format(&t, w, h, 0, GL_RGBA32F, err,
+                                 sizeof err) != 0)
+        return -1;
+    float *px = malloc((size_t)w * (size_t)h * 4 * sizeof *px);
+    if (!px) {
+        npr_target_destroy(&t);
+        return -1;
+    }
+    long bad = 0;
+    for (int i = 0; i < n; i++) {
+        npr_cell_frame_into(x, i * stride, &t);
+        npr_target_read_rgba_float(&t, px);
+        for (size_t p = 0; p < (size_t)w * (size_t)h; p++)
+            bad += !isfinite(px[4 * p]) || !isfinite(px[4 * p + 1]) ||
+                   !isfinite(px[4 * p + 2]) || !isfinite(px[4 * p + 3]);
+    }
+    free(px);
+    npr_target_destroy(&t);
+    *out = bad;
+    return 0;
 }
 
 /* Scoring a line cell: sil_precision and sil_recall against
@@ -471,6 +502,12 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
         if (npr_stability_pair(&ca, &cb, NPR_CAPTURE_DEPTH_TOLERANCE, &e) == 0)
             npr_stability_add(&tone, &e);
     }
+    /* The captured frames again into a float target, where a NaN or an
+     * infinity the variant's shaders compute survives (an 8-bit target
+     * turns it into some colour): nan_pixels. After the pass above, so
+     * that stateful variants replay it undisturbed. */
+    if (n > 0 && count_nan_pixels(x, n, stride, &res->nan_pixels) == 0)
+        res->has_nan = 1;
     GLenum glerr = gl.GetError();
     if (glerr != GL_NO_ERROR) {
         snprintf(res->error, sizeof res->error, "GL error 0x%x in the "

@@ -279,6 +279,8 @@ static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
     cell->has_ref = u->has_ref;
     cell->has_sil = u->has_sil;
     cell->has_tested = u->has_tested;
+    cell->has_nan = u->has_nan;
+    cell->nan_pixels = u->nan_pixels;
     cell->sil_precision = u->sil_precision;
     cell->sil_recall = u->sil_recall;
     cell->edges_tested = u->edges_tested;

@@ -575,9 +575,11 @@ void npr_cell_draw_surface(npr_cell_ctx *x, const npr_frame *f,
         gl.Disable(GL_POLYGON_OFFSET_FILL);
 }
 
-/* The frame f: the variants' CPU stages (timed on their own into *cpu_ms
- * when it is not NULL), then the clear, the surface and the lines. */
-static void frame(npr_cell_ctx *x, const npr_frame *fp, double *cpu_ms)
+/* The frame f into target t: the variants' CPU stages (timed on their own
+ * into *cpu_ms when it is not NULL), then the clear, the surface and the
+ * lines. */
+static void frame(npr_cell_ctx *x, const npr_frame *fp, npr_target *t,
+                  double *cpu_ms)
 {
     const npr_cell *c = x->cell;
     npr_frame f = *fp;
@@ -587,7 +589,7 @@ static void frame(npr_cell_ctx *x, const npr_frame *fp, double *cpu_ms)
             c->variant[k]->cpu(x->state[k], &f);
     if (cpu_ms)
         *cpu_ms = now_ms() - t0;
-    npr_target_bind(&x->target);
+    npr_target_bind(t);
     gl.ClearColor(1.0f, 1.0f, 1.0f, 1.0f);
     gl.ClearDepth(1.0);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -598,9 +600,14 @@ static void frame(npr_cell_ctx *x, const npr_frame *fp, double *cpu_ms)
 
 void npr_cell_frame(npr_cell_ctx *x, int index)
 {
+    npr_cell_frame_into(x, index, &x->target);
+}
+
+void npr_cell_frame_into(npr_cell_ctx *x, int index, npr_target *t)
+{
     npr_frame f;
     npr_cell_frame_info(x, index, &f);
-    frame(x, &f, NULL);
+    frame(x, &f, t, NULL);
 }
 
 void npr_cell_sync(npr_cell_ctx *x)
@@ -695,7 +702,7 @@ static double timed_frame(npr_cell_ctx *x, int index, npr_cell_result *res)
     npr_frame f;
     npr_cell_frame_info(x, index, &f);
     double t0 = now_ms(), cpu_ms = 0.0;
-    frame(x, &f, &cpu_ms);
+    frame(x, &f, &x->target, &cpu_ms);
     if (q)
         gl.EndQuery(GL_TIME_ELAPSED);
     npr_cell_sync(x);

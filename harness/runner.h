@@ -55,7 +55,9 @@ typedef struct npr_cell_result {
     npr_ft_stats ft;     /* over all timed frames */
 
     /* Filled by the capture pass; has_* say whether they are. */
-    int has_stability, has_line_pop, has_ref, has_sil, has_tested;
+    int has_stability, has_line_pop, has_ref, has_sil, has_tested, has_nan;
+    long nan_pixels;     /* non-finite pixels over all captures, float
+                            target */
     double flicker, static_diff, shower_door, flicker_tone, line_pop;
     double sil_precision, sil_recall; /* against silhouette.exact */
     double edges_tested;              /* fraction, mean over captures */
@@ -75,6 +77,9 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
                             npr_cell_result *res);
 /* Clears the target and issues frame `frame` of the path; does not sync. */
 void npr_cell_frame(npr_cell_ctx *x, int frame);
+/* The same into another target of the cell's size (the capture pass's
+ * float target, where a NaN the shaders make survives). */
+void npr_cell_frame_into(npr_cell_ctx *x, int frame, npr_target *t);
 /* Waits for the GPU as the cell's sync= says. */
 void npr_cell_sync(npr_cell_ctx *x);
 /* Reads the colour buffer (width*height*4 bytes, bottom row first). */

@@ -118,6 +118,8 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
         }
         if (res->has_tested)
             NUM(NPR_RUNS_COL_edges_tested, "%.6f", res->edges_tested);
+        if (res->has_nan)
+            NUM(NPR_RUNS_COL_nan_pixels, "%ld", res->nan_pixels);
         if (res->has_ref) {
             NUM(NPR_RUNS_COL_rmse_ref, "%.6f", res->rmse_ref);
             NUM(NPR_RUNS_COL_psnr_ref, "%.3f", res->psnr_ref);

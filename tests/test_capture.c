@@ -5,6 +5,8 @@
  * and flickers no more than the plain tone image does; a pattern redrawn at
  * random every frame sits in between. The reference comparison is exact
  * for a variant compared with itself only up to its supersampling.
+ * nan_pixels counts exactly the pixels a shader made NaN, and none for a
+ * finite one.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -13,6 +15,7 @@
 #include <cmocka.h>
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "gl_test.h"
@@ -106,6 +109,36 @@ static void gooch_against_its_reference_is_close_but_not_equal(void **state)
            vertex.rmse_ref);
 }
 
+static void nan_pixels_count_what_the_shader_made_not_a_finite_number(
+    void **state)
+{
+    /* Coverage from gooch.vertex's image: the same mesh and camera
+     * rasterise to the same pixels. */
+    const char *cell = "model=sphere:size=96x96:camera=static:captures=3";
+    char spec[256];
+    snprintf(spec, sizeof spec, "%s:shade=gooch.vertex", cell);
+    npr_cell_list l = gl_test_expand(spec);
+    unsigned char *px = gl_test_render(runner, &l.cells[0], 0);
+    long even = 0;
+    for (int y = 0; y < 96; y++)
+        for (int x = 0; x < 96; x += 2) {
+            const unsigned char *p = px + 4 * (96 * y + x);
+            even += !(p[0] == 255 && p[1] == 255 && p[2] == 255);
+        }
+    free(px);
+    npr_cell_list_free(&l);
+    assert_true(even > 500);
+
+    npr_cell_result r;
+    gl_test_capture(runner, spec, &r);
+    assert_true(r.has_nan);
+    assert_int_equal(r.nan_pixels, 0);
+    snprintf(spec, sizeof spec, "%s:shade=test.nan", cell);
+    gl_test_capture(runner, spec, &r);
+    assert_true(r.has_nan);
+    assert_int_equal(r.nan_pixels, 3 * even); /* three captures */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -115,6 +148,8 @@ int main(void)
         cmocka_unit_test(random_pattern_is_half_and_half),
         cmocka_unit_test(object_light_gooch_sticks_to_the_surface),
         cmocka_unit_test(gooch_against_its_reference_is_close_but_not_equal),
+        cmocka_unit_test(
+            nan_pixels_count_what_the_shader_made_not_a_finite_number),
     };
     return cmocka_run_group_tests(tests, group_setup, group_teardown);
 }

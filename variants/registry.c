@@ -20,6 +20,7 @@ extern const npr_variant npr_variant_silhouette_image;
 extern const npr_variant npr_variant_test_screen;
 extern const npr_variant npr_variant_test_surface;
 extern const npr_variant npr_variant_test_random;
+extern const npr_variant npr_variant_test_nan;
 extern const npr_variant npr_variant_test_crash;
 extern const npr_variant npr_variant_test_triangle;
 
@@ -42,6 +43,7 @@ const npr_variant *const npr_variants[] = {
     &npr_variant_test_screen,
     &npr_variant_test_surface,
     &npr_variant_test_random,
+    &npr_variant_test_nan,
     &npr_variant_test_crash,
     &npr_variant_test_triangle,
     NULL,

@@ -25,12 +25,15 @@ static const char pattern_vs[] =
     "}\n";
 
 /* u_mode 0: fixed on the screen; 1: fixed on the surface; 2: redrawn at
- * random every frame (a hash of pixel, frame and seed). */
+ * random every frame (a hash of pixel, frame and seed); 3: NaN on every
+ * even column of the surface (0/0 through a uniform left at 0, so the
+ * compiler cannot fold it away), grey on the others. */
 static const char pattern_fs[] =
     "in vec3 v_position;\n"
     "uniform int u_mode;\n"
     "uniform int u_frame;\n"
     "uniform int u_seed;\n"
+    "uniform float u_zero;\n"
     "out vec4 frag_color;\n"
     "uint hash(uint x) {\n"
     "    x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu;\n"
@@ -43,6 +46,8 @@ static const char pattern_fs[] =
     "    } else if (u_mode == 1) {\n"
     "        vec3 p = v_position;\n"
     "        g = 0.5 + 0.5 * sin(7.0 * p.x) * sin(7.0 * p.y) * sin(7.0 * p.z + 1.0);\n"
+    "    } else if (u_mode == 3) {\n"
+    "        g = (int(gl_FragCoord.x) & 1) == 0 ? u_zero / u_zero : 0.5;\n"
     "    } else {\n"
     "        uvec2 q = uvec2(gl_FragCoord.xy);\n"
     "        uint h = hash(q.x + 4099u * q.y + 16777619u * uint(u_frame)\n"
@@ -97,6 +102,11 @@ static int random_setup(const npr_scene *sc, void **st, char *e, size_t n)
     return pattern_setup(sc, st, 2, e, n);
 }
 
+static int nan_setup(const npr_scene *sc, void **st, char *e, size_t n)
+{
+    return pattern_setup(sc, st, 3, e, n);
+}
+
 static void pattern_draw(void *p, const npr_frame *f)
 {
     pattern *s = p;
@@ -133,6 +143,8 @@ PATTERN(npr_variant_test_surface, "test.surface",
         "test only: a pattern fixed on the surface", surface_setup)
 PATTERN(npr_variant_test_random, "test.random",
         "test only: a pattern redrawn at random every frame", random_setup)
+PATTERN(npr_variant_test_nan, "test.nan",
+        "test only: NaN on every even pixel column", nan_setup)
 #undef PATTERN
 
 /* ---- a variant that fails on purpose --------------------------------- */
