@@ -57,6 +57,7 @@ npr_test(test_sil_tree)
 npr_test(test_pencil_bins)
 npr_test(test_pencil_tex)
 npr_test(test_pencil)
+npr_test(test_extremes)
 npr_test(test_bad_input)
 
 # test_cli also runs the real binary, to kill it mid-run.
