@@ -1,9 +1,17 @@
 #include "camera.h"
 
 #include <math.h>
+#include <stdio.h>
 
 void npr_camera_eval(npr_camera_path path, double speed, int frame,
                      double aspect, int ortho, npr_view *out)
+{
+    npr_camera_eval_planes(path, speed, frame, aspect, ortho, 0.0, 0.0, out);
+}
+
+void npr_camera_eval_planes(npr_camera_path path, double speed, int frame,
+                            double aspect, int ortho, double near_key,
+                            double far_key, npr_view *out)
 {
     const double deg = 3.14159265358979323846 / 180.0;
     double t = speed * frame; /* degrees of the path's main motion */
@@ -35,9 +43,10 @@ void npr_camera_eval(npr_camera_path path, double speed, int frame,
                 (float)(distance * ce * cos(azimuth * deg))};
     glm_lookat(eye, (vec3){0.0f, 0.0f, 0.0f}, (vec3){0.0f, 1.0f, 0.0f},
                out->view);
-    /* Near and far hug the unit sphere for depth precision; the closest
-     * dolly position (2.2) still leaves the whole sphere inside. */
-    float near = (float)(distance - 1.05), far = (float)(distance + 1.05);
+    float near = (float)(near_key > 0.0 ? near_key
+                                        : distance - NPR_CAMERA_MARGIN);
+    float far = (float)(far_key > 0.0 ? far_key
+                                      : distance + NPR_CAMERA_MARGIN);
     if (ortho) {
         float half = (float)(distance * tan(22.5 * deg));
         glm_ortho(-half * (float)aspect, half * (float)aspect, -half, half,
@@ -48,4 +57,60 @@ void npr_camera_eval(npr_camera_path path, double speed, int frame,
     }
     glm_vec3_copy(eye, out->eye);
     out->distance = (float)distance;
+    out->near = near;
+    out->far = far;
+}
+
+/* The bounds of the swings in npr_camera_eval_planes. */
+void npr_camera_distance_range(npr_camera_path path, double *lo, double *hi)
+{
+    switch (path) {
+    case NPR_CAMERA_DOLLY:
+        *lo = 3.0 - 0.8;
+        *hi = 3.0 + 0.8;
+        break;
+    case NPR_CAMERA_TOUR:
+        *lo = 3.0 - 0.5;
+        *hi = 3.0 + 0.5;
+        break;
+    default:
+        *lo = *hi = 3.0;
+        break;
+    }
+}
+
+int npr_camera_planes_check(npr_camera_path path, double near, double far,
+                            char *err, size_t errlen)
+{
+    double lo, hi;
+    npr_camera_distance_range(path, &lo, &hi);
+    /* With one plane automatic, the other must clear it at every distance
+     * of the path: the automatic far is nearest at the path's least
+     * distance, the automatic near farthest at its greatest. */
+    double n = near > 0.0 ? near : hi - NPR_CAMERA_MARGIN;
+    double f = far > 0.0 ? far : lo + NPR_CAMERA_MARGIN;
+    if (f > n && (float)f > (float)n)
+        return 0;
+    char nt[48], ft[48];
+    if (near > 0.0)
+        snprintf(nt, sizeof nt, "%g", near);
+    else
+        snprintf(nt, sizeof nt, "0 (automatic, up to %g)", n);
+    if (far > 0.0)
+        snprintf(ft, sizeof ft, "%g", far);
+    else
+        snprintf(ft, sizeof ft, "0 (automatic, from %g)", f);
+    snprintf(err, errlen, "near=%s and far=%s: the far plane must lie beyond "
+             "the near one (set far= greater than near=, or 0 for automatic)",
+             nt, ft);
+    return -1;
+}
+
+double npr_camera_depth_step(int ortho, double near, double far, double z,
+                             int bits)
+{
+    double units = ldexp(1.0, bits);
+    if (ortho)
+        return (far - near) / units;
+    return z * z * (far - near) / (far * near * units);
 }

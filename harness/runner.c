@@ -510,10 +510,11 @@ void npr_cell_frame_info(const npr_cell_ctx *x, int frame, npr_frame *f)
 {
     const npr_cell *c = x->cell;
     npr_view v;
-    npr_camera_eval((npr_camera_path)c->key[NPR_KEY_CAMERA].i,
-                    c->key[NPR_KEY_SPEED].f, frame,
-                    (double)x->target.width / x->target.height,
-                    (int)c->key[NPR_KEY_PROJECTION].i, &v);
+    npr_camera_eval_planes((npr_camera_path)c->key[NPR_KEY_CAMERA].i,
+                           c->key[NPR_KEY_SPEED].f, frame,
+                           (double)x->target.width / x->target.height,
+                           (int)c->key[NPR_KEY_PROJECTION].i,
+                           c->key[NPR_KEY_NEAR].f, c->key[NPR_KEY_FAR].f, &v);
     f->index = frame;
     f->ortho = (int)c->key[NPR_KEY_PROJECTION].i;
     f->width = x->target.width;

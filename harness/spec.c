@@ -241,6 +241,12 @@ static int emit(expansion *x)
                  c->key[NPR_KEY_LINES].text);
         return -1;
     }
+    if (npr_camera_planes_check((npr_camera_path)c->key[NPR_KEY_CAMERA].i,
+                                c->key[NPR_KEY_NEAR].f, c->key[NPR_KEY_FAR].f,
+                                msg, sizeof msg) != 0) {
+        snprintf(x->err, x->errlen, "%s: %s", x->origin, msg);
+        return -1;
+    }
     out->count++;
     return 0;
 }

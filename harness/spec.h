@@ -49,6 +49,13 @@
     X(PROJECTION, "projection", ENUM, "perspective", 0, 0,                   \
       "perspective|ortho", "camera projection (ortho: the same view height "\
       "at the origin as perspective's 45 degrees)")                          \
+    X(NEAR, "near", FLOAT, "0", 0, 1e9, NULL,                                \
+      "near plane's distance from the eye, in model units (the model fills " \
+      "the unit sphere; 0: automatic, the path's distance - 1.05)")         \
+    X(FAR, "far", FLOAT, "0", 0, 1e9, NULL,                                  \
+      "far plane's distance from the eye, in model units (0: automatic, "   \
+      "distance + 1.05); must exceed near= when both are set; a 24-bit "    \
+      "depth buffer too coarse for the pair is reported in `warning`")      \
     X(SPEED, "speed", FLOAT, "1", -360, 360, NULL,                           \
       "camera path rate (1: one degree of orbit per frame)")                 \
     X(LIGHT, "light", ENUM, "camera", 0, 0, "camera|world|object",           \
