@@ -45,6 +45,9 @@ GLuint npr_gl_program_gs(const char *name, const char *vs, const char *gs,
                          const char *fs, const char *const *attribs,
                          char *err, size_t errlen);
 
+/* The depth buffer's bits in every target (GL_DEPTH_COMPONENT24). */
+enum { NPR_TARGET_DEPTH_BITS = 24 };
+
 /* An offscreen render target: RGBA8 colour and 24-bit depth, optionally
  * multisampled, in which case resolve_fbo holds the single-sample copy
  * that readback reads. */

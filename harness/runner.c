@@ -317,6 +317,63 @@ static unsigned cell_needs(const npr_cell *c)
     return needs;
 }
 
+/* The coarsest depth step, in model units at the model's back, at which
+ * lines are still hidden. The hidden-line offset (glPolygonOffset(1, 1),
+ * algorithms/lines.h) pushes the surface back by its depth slope plus one
+ * depth step, so a line less than about a step behind a surface shows
+ * through it, and outlines widen as more of their inner half clears the
+ * surface. Measured on the torus at camera=static, 256x256, against the
+ * automatic planes (tests/test_depth.c): up to a step of 0.095 units every
+ * line pixel lies within a pixel of the automatic planes' lines (outlines
+ * up to a pixel thicker: 0.0095 units, far/near = 1e6, changes 9.7% of the
+ * line pixels); at 0.32 units hidden lines appear, at 0.95 units 82
+ * pixels of them. 0.02 is 1% of the unit sphere's diameter, a factor of
+ * five under the last clean step, for models with thinner gaps between a
+ * line and the surface in front of it than the torus has. */
+#define NPR_DEPTH_STEP_MAX 0.02
+
+/* Appends to warning (n bytes, "; " after what is there) what the cell's
+ * near= and far= cost: a depth buffer too coarse at the model's back
+ * (eye distance + 1, at the path's greatest distance, where a perspective
+ * step is largest) for the hidden-line offset, or planes that cut into
+ * the unit sphere at some distance of the path. Automatic planes never
+ * warn: 2.1 units over 2^24 steps. */
+static void depth_warning(const npr_cell *c, char *warning, size_t n)
+{
+    double near_key = c->key[NPR_KEY_NEAR].f, far_key = c->key[NPR_KEY_FAR].f;
+    if (near_key <= 0.0 && far_key <= 0.0)
+        return;
+    int ortho = (int)c->key[NPR_KEY_PROJECTION].i;
+    double lo, hi;
+    npr_camera_distance_range((npr_camera_path)c->key[NPR_KEY_CAMERA].i, &lo,
+                              &hi);
+    double near = near_key > 0.0 ? near_key : hi - NPR_CAMERA_MARGIN;
+    double far = far_key > 0.0 ? far_key : hi + NPR_CAMERA_MARGIN;
+    double back = hi + 1.0;
+    double step = npr_camera_depth_step(ortho, near, far, back,
+                                        NPR_TARGET_DEPTH_BITS);
+    char msg[256] = "";
+    if (step > NPR_DEPTH_STEP_MAX)
+        snprintf(msg, sizeof msg, "depth buffer resolves only %.3g units at "
+                 "the model's back (near=%s, far=%s, %d-bit depth): %s",
+                 step, c->key[NPR_KEY_NEAR].text, c->key[NPR_KEY_FAR].text,
+                 NPR_TARGET_DEPTH_BITS,
+                 c->variant[NPR_KIND_LINES]
+                     ? "hidden lines may show through"
+                     : "surfaces closer than that may show through each "
+                       "other");
+    else if ((near_key > 0.0 && near_key > lo - 1.0) ||
+             (far_key > 0.0 && far_key < hi + 1.0))
+        snprintf(msg, sizeof msg, "near=%s, far=%s cut into the model, "
+                 "which lies %g to %g units from the eye on this path",
+                 c->key[NPR_KEY_NEAR].text, c->key[NPR_KEY_FAR].text, lo - 1.0,
+                 hi + 1.0);
+    if (!msg[0])
+        return;
+    size_t used = strlen(warning);
+    snprintf(warning + used, n - used, "%s%s", used ? "; " : "", msg);
+}
+
 /* The prepared model entry of the cell, or NULL with res->error. */
 static model_entry *prepare(npr_runner *r, const npr_cell *c,
                             npr_cell_result *res)
@@ -339,11 +396,15 @@ static model_entry *prepare(npr_runner *r, const npr_cell *c,
     res->model_source = e->mesh.source;
     res->lod_error = e->lod_error;
     res->cull = e->mesh.stats.closed && e->mesh.stats.oriented;
+    /* Written whole, not appended to: the parent prepares a cell and
+     * npr_cell_open prepares it again. */
+    res->warning[0] = '\0';
     if (c->variant[NPR_KIND_LINES] && e->mesh.stats.misoriented_edges)
         snprintf(res->warning, sizeof res->warning, "%u edges join faces "
                  "wound opposite ways (flipped faces): the silhouette test "
                  "negates one normal there (algorithms/silhouette.h)",
                  e->mesh.stats.misoriented_edges);
+    depth_warning(c, res->warning, sizeof res->warning);
     return e;
 }
 
