@@ -12,6 +12,12 @@
  * two normals and a position for each edge. (Normals packed in 16-bit
  * fixed point, 10 bytes a face, were measured no faster on the bunny and
  * cost 2e-4 of sil_recall, so they are not offered.)
+ *
+ * precision=double tests every edge with npr_sil_test_d instead, as
+ * silhouette.exact does. It cannot reuse the face codes: the double test
+ * measures from the edge's own v0, and a plane through the face's first
+ * vertex rounds differently where the eye grazes the face, which is the
+ * only place the two precisions differ.
  */
 #include <stdint.h>
 #include <stdio.h>
@@ -120,6 +126,13 @@ static int setup(const npr_scene *scene, void **state, char *err,
 static void cpu(void *state, const npr_frame *f)
 {
     npr_sil_state *s = state;
+    if (s->precision == NPR_SIL_DOUBLE) {
+        npr_sil_view v;
+        npr_sil_view_set(&v, f->eye, f->ortho);
+        s->found_count = npr_sil_exact(&s->sm, &v, s->found);
+        s->dirty = 1;
+        return;
+    }
     cached *c = s->algo;
     float ex = f->eye[0], ey = f->eye[1], ez = f->eye[2];
     float ortho = f->ortho ? 0.0f : 1.0f; /* ortho: n . dir, no offset */
@@ -165,7 +178,7 @@ const npr_variant npr_variant_silhouette_cached = {
     .summary = "borders and creases once, silhouettes by brute force over "
                "all edges each frame (2004)",
     .cite = "Markosian et al. 1997, SIGGRAPH (the silhouette test)",
-    .params = npr_sil_params,
+    .params = npr_sil_precision_params,
     .needs = NPR_SIL_NEEDS | NPR_NEED_CREASES,
     .crease_param = "crease",
     .reference = "silhouette.exact",

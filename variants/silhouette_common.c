@@ -9,6 +9,12 @@ const npr_param_def npr_sil_params[] = {
     {NULL, 0, NULL, 0, 0, NULL, NULL},
 };
 
+const npr_param_def npr_sil_precision_params[] = {
+    NPR_SIL_COMMON_PARAMS,
+    NPR_SIL_PRECISION_PARAM,
+    {NULL, 0, NULL, 0, 0, NULL, NULL},
+};
+
 int npr_sil_setup(const npr_variant *v, const npr_scene *scene,
                   int fixed_lines, npr_sil_state **out, char *err,
                   size_t errlen)
@@ -24,6 +30,9 @@ int npr_sil_setup(const npr_variant *v, const npr_scene *scene,
     s->adj = scene->adjacency;
     npr_sil_stroke(v, scene->params, &s->width, s->color);
     s->crease = npr_variant_param(v, scene->params, "crease")->f;
+    if (npr_param_find(v->params, "precision") >= 0)
+        s->precision = (npr_sil_precision)npr_variant_param(
+            v, scene->params, "precision")->i;
     npr_lines_create(&s->fixed);
     npr_lines_create(&s->live);
     npr_lines_create(&s->other);

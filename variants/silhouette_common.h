@@ -31,7 +31,25 @@
      "crease threshold: the angle in degrees between two faces' normals "    \
      "above which their edge is drawn (the 2004 crease bar)"}
 
+/* precision=: the arithmetic of a brute-force variant's per-frame
+ * silhouette test. The zero value is the 2004 program's float test;
+ * double is npr_sil_test_d, so that the variant's edge set is
+ * silhouette.exact's on every view, grazing ones included. */
+typedef enum npr_sil_precision {
+    NPR_SIL_FLOAT,
+    NPR_SIL_DOUBLE,
+    NPR_SIL_PRECISION_COUNT
+} npr_sil_precision;
+
+#define NPR_SIL_PRECISION_PARAM                                              \
+    {"precision", NPR_PARAM_ENUM, "float", 0, 0, "float|double",             \
+     "arithmetic of the per-frame silhouette test: float (the 2004 "         \
+     "program) or double, which finds silhouette.exact's edges also at "     \
+     "grazing views"}
+
+/* NPR_SIL_COMMON_PARAMS, and the table with precision= as well. */
 extern const npr_param_def npr_sil_params[];
+extern const npr_param_def npr_sil_precision_params[];
 
 /* The needs of every CPU line variant. */
 #define NPR_SIL_NEEDS (NPR_NEED_ADJACENCY | NPR_NEED_FACE_NORMALS)
@@ -53,6 +71,8 @@ typedef struct npr_sil_state {
     npr_lines other;      /* the frame's other lines (perframe) */
     float width, color[3];
     double crease;        /* degrees */
+    npr_sil_precision precision; /* precision= where the variant has it,
+                                    else NPR_SIL_FLOAT */
     uint32_t *found;      /* the frame's silhouettes (edge_count room) */
     uint32_t found_count;
     uint32_t *others;     /* the frame's other lines, when the variant finds

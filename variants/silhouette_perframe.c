@@ -6,7 +6,8 @@
  * algorithms/silhouette.h defines them, in single precision. The crease
  * test compares the normals' dot product with cos(crease), the cheap form
  * a per-frame loop would use; at exactly the threshold it can differ from
- * the harness's angle test by rounding.
+ * the harness's angle test by rounding. precision=double makes the
+ * silhouette test npr_sil_test_d (the crease test stays in float).
  */
 #include <math.h>
 #include <stdio.h>
@@ -41,6 +42,9 @@ static void cpu(void *state, const npr_frame *f)
     const npr_adjacency *a = s->adj;
     const npr_mesh *m = s->mesh;
     const float *fn = s->sm.normals;
+    int dbl = s->precision == NPR_SIL_DOUBLE;
+    npr_sil_view view;
+    npr_sil_view_set(&view, f->eye, f->ortho);
     uint32_t n = 0, other = 0;
     for (uint32_t e = 0; e < a->edge_count; e++) {
         const npr_edge *ed = &a->edges[e];
@@ -55,6 +59,11 @@ static void cpu(void *state, const npr_frame *f)
         float flip = npr_edge_misoriented(m, a, e) ? -1.0f : 1.0f;
         if (flip * dot3(n0, n1) < cos_crease)
             s->others[other++] = e;
+        if (dbl) {
+            if (npr_sil_test_d(&s->sm, e, &view))
+                s->found[n++] = e;
+            continue;
+        }
         const float *p = &m->positions[3 * ed->v0];
         float v[3];
         for (int k = 0; k < 3; k++)
@@ -75,7 +84,7 @@ const npr_variant npr_variant_silhouette_perframe = {
     .summary = "borders, creases and silhouettes all recomputed every frame "
                "(the baseline before caching)",
     .cite = "Markosian et al. 1997, SIGGRAPH (the silhouette test)",
-    .params = npr_sil_params,
+    .params = npr_sil_precision_params,
     .needs = NPR_SIL_NEEDS,
     .reference = "silhouette.exact",
     .setup = setup,
