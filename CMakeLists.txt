@@ -103,6 +103,7 @@ add_library(npr STATIC
   results/pareto.c
   results/runs_csv.c
   results/image_oiio.cpp
+  results/merge.c
   results/stats.c
   results/stability.c
 )

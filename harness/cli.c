@@ -11,7 +11,9 @@
 
 #include "backend.h"
 #include "compare.h"
+#include "env.h"
 #include "malloc_tuning.h"
+#include "merge.h"
 #include "model.h"
 #include "run.h"
 #include "spec.h"
@@ -29,6 +31,8 @@ static const char usage_main[] =
     "  run -b SPEC ...    run specs given on the command line\n"
     "  list [TOPIC]       keys, variants and parameters, models, suites\n"
     "  compare BASE NEW   compare two run directories cell by cell\n"
+    "  merge DIR... --out DIR\n"
+    "                     join the run directories of a suite's shards\n"
     "\n"
     "`nprbench COMMAND --help` tells more.\n";
 
@@ -58,6 +62,10 @@ static const char usage_run[] =
     "  --interleave-seed N  the shuffle's seed (implies --interleave; 1)\n"
     "  --in-process         run cells in this process, not each in its own\n"
     "                       child (faster start, but a crash ends the run)\n"
+    "  --shard I/N          run only shard I of N (1 <= I <= N): the cells\n"
+    "                       whose number in the whole suite is I modulo N,\n"
+    "                       keeping those numbers; join the shards' run\n"
+    "                       directories with `nprbench merge`\n"
     "  -h, --help           this text\n"
     "\n"
     "exit status: 0 every cell ran; 1 some cells failed (their rows say\n"
@@ -275,8 +283,11 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
 {
     const char *out = NULL, *backend = NULL;
     int tuning_on = 1, nspecs = 0, nsuites = 0, interleave = 0;
-    int in_process = 0;
+    int in_process = 0, shard_i = 0, shard_n = 0;
     unsigned interleave_seed = 1;
+    int *numbers = NULL;
+    char **specs_text = NULL; /* every cell's full spec, for the digest */
+    size_t nspecs_text = 0;
     const char **specs = calloc((size_t)argc, sizeof *specs);
     const char **suites = calloc((size_t)argc, sizeof *suites);
     npr_cell_list cells = {0};
@@ -329,6 +340,25 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
             interleave_seed = (unsigned)v;
         } else if (strcmp(a, "--in-process") == 0) {
             in_process = 1;
+        } else if (strcmp(a, "--shard") == 0) {
+            char *end;
+            if (!has_next) {
+                fprintf(stderr, "nprbench run: %s needs an argument\n%s", a,
+                        usage_run);
+                goto done;
+            }
+            const char *v = argv[++i];
+            long si = strtol(v, &end, 10), sn = 0;
+            if (*end == '/')
+                sn = strtol(end + 1, &end, 10);
+            if (*end || si < 1 || sn < si || sn > NPR_MAX_CELLS) {
+                fprintf(stderr, "nprbench run: --shard %s: give I/N with "
+                        "1 <= I <= N <= %d, e.g. --shard 2/4\n", v,
+                        NPR_MAX_CELLS);
+                goto done;
+            }
+            shard_i = (int)si;
+            shard_n = (int)sn;
         } else if (a[0] == '-') {
             fprintf(stderr, "nprbench run: unknown option %s\n%s", a,
                     usage_run);
@@ -376,6 +406,37 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
     if (nsuites == 0)
         snprintf(label, sizeof label, "bench");
 
+    /* The whole suite's identity for env.json, then this shard's cells
+     * with their numbers in it. */
+    char digest[17], shard[32] = "";
+    long total = (long)cells.count;
+    nspecs_text = cells.count;
+    specs_text = calloc(cells.count + 1, sizeof *specs_text);
+    numbers = calloc(cells.count + 1, sizeof *numbers);
+    if (!specs_text || !numbers) {
+        fprintf(stderr, "nprbench: out of memory\n");
+        goto done;
+    }
+    for (size_t k = 0; k < cells.count; k++) {
+        specs_text[k] = malloc(8192);
+        if (!specs_text[k]) {
+            fprintf(stderr, "nprbench: out of memory\n");
+            goto done;
+        }
+        npr_cell_spec_text(&cells.cells[k], specs_text[k], 8192);
+    }
+    npr_env_digest((const char *const *)specs_text, cells.count, digest);
+    size_t kept = 0;
+    for (size_t k = 0; k < cells.count; k++)
+        if (!shard_n || (int)(k % (size_t)shard_n) == shard_i - 1) {
+            if (kept != k)
+                cells.cells[kept] = cells.cells[k];
+            numbers[kept++] = (int)k + 1;
+        }
+    cells.count = kept;
+    if (shard_n)
+        snprintf(shard, sizeof shard, "%d/%d", shard_i, shard_n);
+
     char tuning[256], dir[4096];
     /* Before any GL context exists: llvmpipe's allocations follow. */
     npr_malloc_tune(tuning_on, tuning, sizeof tuning);
@@ -387,9 +448,15 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
                          .interleave = interleave,
                          .interleave_seed = interleave_seed,
                          .in_process = in_process, .argc = full_argc,
-                         .argv = full_argv};
+                         .argv = full_argv, .numbers = numbers,
+                         .shard = shard_n ? shard : NULL,
+                         .cells_total = total, .suite_digest = digest};
     rc = npr_run_cells(&cells, &opts);
 done:
+    for (size_t k = 0; specs_text && k < nspecs_text; k++)
+        free(specs_text[k]);
+    free(specs_text);
+    free(numbers);
     npr_cell_list_free(&cells);
     free(specs);
     free(suites);
@@ -412,6 +479,8 @@ int npr_cli_main(int argc, char **argv)
         return cmd_run(argc - 2, argv + 2, argc, argv);
     if (strcmp(cmd, "compare") == 0)
         return npr_compare_main(argc - 2, argv + 2);
+    if (strcmp(cmd, "merge") == 0)
+        return npr_merge_main(argc - 2, argv + 2);
     if (strcmp(cmd, "list") == 0)
         return cmd_list(argc - 2, argv + 2);
     fprintf(stderr, "nprbench: unknown command '%s'\n%s", cmd, usage_main);

@@ -69,6 +69,7 @@ typedef struct summary {
     char status[16], error[120];
     double fps, median_ms;
     char rmse[16], shower_door[16], recall[16]; /* "" when not measured */
+    int number;          /* the cell's number in the whole suite */
 } summary;
 
 /* The closing table: the accuracy of shading cells is rmse_ref, that of
@@ -84,12 +85,12 @@ static void print_table(const summary *rows, size_t n)
             continue; /* not run: interrupted */
         if (strcmp(r->status, "ok") == 0)
             printf("%-4zu %-12s %-13s %-21s %-16s %-9s %8.1f %9.3f %8s %6s "
-                   "%7s  ok\n", i + 1, r->model, r->shade, r->lines,
+                   "%7s  ok\n", (size_t)r->number, r->model, r->shade, r->lines,
                    r->backend, r->size, r->fps, r->median_ms, r->rmse,
                    r->recall, r->shower_door);
         else
             printf("%-4zu %-12s %-13s %-21s %-16s %-9s %8s %9s %8s %6s %7s  "
-                   "%s: %s\n", i + 1, r->model, r->shade, r->lines,
+                   "%s: %s\n", (size_t)r->number, r->model, r->shade, r->lines,
                    r->backend, r->size, "-", "-", "", "", "", r->status,
                    r->error);
     }
@@ -564,7 +565,9 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
     npr_env_format_time(time(NULL), start);
     npr_env_info env = {.argc = o->argc, .argv = o->argv,
                         .malloc_tuning = o->malloc_tuning,
-                        .start_time = start};
+                        .start_time = start, .shard = o->shard,
+                        .cells_total = o->cells_total,
+                        .suite_digest = o->suite_digest};
     npr_env_write(env_path, &env);
 
     npr_runner *r = npr_runner_create();
@@ -604,6 +607,8 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
         const unit *u = &sched[k];
         const npr_cell *c = &cells->cells[u->cell];
         npr_cell_result *cr = &res[u->cell];
+        /* Shards number their cells as the whole suite does. */
+        int number = o->numbers ? o->numbers[u->cell] : (int)u->cell + 1;
         int first = cr->repeats == 0 && !cr->status[0];
         if (first) {
             if (interrupted)
@@ -622,8 +627,8 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
                      (int)c->key[NPR_KEY_REPEAT].i);
             char save_dir[4300] = "";
             if (c->key[NPR_KEY_SAVE].i > 0)
-                snprintf(save_dir, sizeof save_dir, "%s/frames/cell-%03zu",
-                         o->dir, u->cell + 1);
+                snprintf(save_dir, sizeof save_dir, "%s/frames/cell-%03d",
+                         o->dir, number);
             double t0 = wall_s();
             double left = c->key[NPR_KEY_CELL_TIMEOUT].f - spent[u->cell];
             int rc = o->in_process
@@ -645,12 +650,12 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
         if (!cr->ok) {
             failed++;
             fprintf(stderr, "%snprbench: cell %zu (%s): %s: %s\n",
-                    ps.tty ? "\n" : "", u->cell + 1, c->origin, cr->status,
+                    ps.tty ? "\n" : "", (size_t)number, c->origin, cr->status,
                     cr->error);
         }
-        if (npr_runs_csv_row(csv, (int)u->cell + 1, c, cr, o->malloc_tuning) !=
+        if (npr_runs_csv_row(csv, number, c, cr, o->malloc_tuning) !=
                 0 ||
-            (cr->ok && write_frames(frames, (int)u->cell + 1, cr) != 0))
+            (cr->ok && write_frames(frames, number, cr) != 0))
             write_failed = 1;
         if (cr->ok && !env.gl_renderer) {
             snprintf(gl_strings[0], sizeof gl_strings[0], "%s", cr->backend);
@@ -665,6 +670,7 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
             env.gl_version = gl_strings[3];
         }
         summary *s = &rows[u->cell];
+        s->number = number;
         const npr_variant *sv = c->variant[NPR_KIND_SHADE];
         const npr_variant *lv = c->variant[NPR_KIND_LINES];
         snprintf(s->model, sizeof s->model, "%s", c->key[NPR_KEY_MODEL].text);

@@ -22,6 +22,14 @@ typedef struct npr_run_opts {
                                   safety) */
     int argc;                  /* the command line, for env.json */
     char **argv;
+    /* --shard: the cells' numbers in the whole suite (1-based, one per
+     * cell; NULL: 1, 2, ...), the shard as "i/N", the whole suite's cell
+     * count and digest (env.json). All NULL/0 for an unsharded run, which
+     * still records its count and digest when suite_digest is set. */
+    const int *numbers;
+    const char *shard;
+    long cells_total;
+    const char *suite_digest;
 } npr_run_opts;
 
 /* Runs every cell, writing runs.csv, frames.csv and env.json into o->dir,

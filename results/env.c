@@ -1,5 +1,7 @@
 #include "env.h"
 
+#include <stdint.h>
+
 #include <assert.h>
 #include <errno.h>
 #include <stdio.h>
@@ -150,6 +152,19 @@ static long git(const char *args, char *out, size_t n)
     return pclose(f) == 0 ? total : -1;
 }
 
+void npr_env_digest(const char *const *strings, size_t n, char out[17])
+{
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (size_t i = 0; i < n; i++)
+        for (const unsigned char *c = (const unsigned char *)strings[i];;
+             c++) {
+            h = (h ^ *c) * 0x100000001b3ull;
+            if (!*c)
+                break;
+        }
+    snprintf(out, 17, "%016llx", (unsigned long long)h);
+}
+
 int npr_env_write(const char *path, const npr_env_info *info)
 {
     assert(path);
@@ -211,6 +226,13 @@ int npr_env_write(const char *path, const npr_env_info *info)
     fputs(dirty < 0 ? "null" : dirty > 0 ? "true" : "false", f);
     json_field(f, "hostname", have_host ? host : NULL);
     json_field(f, "os", have_os ? os : NULL);
+    json_field(f, "shard", info->shard);
+    json_key(f, "cells_total", 0);
+    if (info->cells_total >= 0 && (info->cells_total || info->suite_digest))
+        fprintf(f, "%ld", info->cells_total);
+    else
+        fputs("null", f);
+    json_field(f, "suite_digest", info->suite_digest);
     fputs("\n}\n", f);
 
     int err = ferror(f) ? EIO : 0;

@@ -20,6 +20,11 @@
  *   git_dirty        true when `git status --porcelain` lists anything
  *                    (untracked files included), null when unknown
  *   hostname, os     gethostname; uname's sysname, release and machine
+ *   shard            "i/N" for a run of shard i of N (--shard), else null
+ *   cells_total      cells of the whole suite, before sharding
+ *   suite_digest     16 hex digits: FNV-1a over every cell's full spec,
+ *                    before sharding; shards of one suite share it, and
+ *                    `nprbench merge` joins only those
  *
  * Strings are escaped per RFC 8259; bytes that are not valid UTF-8 are
  * written as U+FFFD, so the file always parses.
@@ -40,6 +45,9 @@ typedef struct npr_env_info {
     char *const *argv; /* argc entries */
     const char *start_time; /* UTC ISO 8601, see npr_env_format_time */
     const char *malloc_tuning; /* npr_malloc_tune's description */
+    const char *shard;         /* "i/N", or NULL */
+    long cells_total;          /* < 0: not written */
+    const char *suite_digest;  /* NULL: not written */
 } npr_env_info;
 
 /* Room for "YYYY-MM-DDTHH:MM:SSZ" and its NUL. */
@@ -47,6 +55,10 @@ typedef struct npr_env_info {
 
 /* Formats t as UTC ISO 8601 with a Z suffix into out. */
 void npr_env_format_time(time_t t, char out[NPR_ENV_TIME_LEN]);
+
+/* The suite digest of env.json: FNV-1a 64 over the strings, each with its
+ * terminating NUL, as 16 lowercase hex digits into out[17]. */
+void npr_env_digest(const char *const *strings, size_t n, char out[17]);
 
 /* Gathers the machine's details, writes env.json to path (created or
  * truncated) and returns 0; -1 with errno set when the file cannot be

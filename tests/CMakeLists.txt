@@ -59,11 +59,15 @@ npr_test(test_pencil_bins)
 npr_test(test_pencil_tex)
 npr_test(test_pencil)
 npr_test(test_extremes)
+npr_test(test_shard)
 npr_test(test_bad_input)
 
 # test_cli also runs the real binary, to kill it mid-run.
 target_compile_definitions(test_cli PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_cli nprbench)
+# test_shard runs it through GNU parallel, two shards at once.
+target_compile_definitions(test_shard PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")
+add_dependencies(test_shard nprbench)
 # test_bad_input runs it on every case of the bad-input corpus.
 target_compile_definitions(test_bad_input PRIVATE
   NPR_BINARY="$<TARGET_FILE:nprbench>")

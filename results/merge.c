@@ -1,0 +1,396 @@
+/*
+ * nprbench merge: joins the run directories of the shards of one suite
+ * (`nprbench run SUITE --shard I/N`) into one run directory, as if the
+ * suite had run on one machine: runs.csv with every row in cell order and
+ * the pareto column filled over all of them, frames.csv with every frame
+ * (shard by shard), env.json (the first shard's, with shard null), and
+ * shards.csv naming where each shard ran.
+ *
+ * The shards must be of one suite and one build: their env.json files
+ * agree on suite_digest (every cell's full spec), cells_total,
+ * git_revision, build_type and compiler, and their runs.csv headers are
+ * the same. Machines may differ; shards.csv records each one's host, GL
+ * renderer and start time, and a reader comparing fps across shards must
+ * look there first.
+ */
+#include "merge.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "csv.h"
+#include "pareto.h"
+
+enum { EXIT_OK = 0, EXIT_CELLS = 1, EXIT_USAGE = 2, EXIT_OUTPUT = 3 };
+
+static const char usage[] =
+    "usage: nprbench merge DIR... --out DIR [--partial]\n"
+    "\n"
+    "Joins the run directories of the shards of one suite (nprbench run\n"
+    "SUITE --shard I/N) into one run directory: runs.csv in cell order with\n"
+    "pareto over all rows, frames.csv, env.json and shards.csv.\n"
+    "The shards must come from one suite and one build (env.json's\n"
+    "suite_digest, cells_total, git_revision, build_type, compiler).\n"
+    "\n"
+    "  --out DIR   the merged run directory (created; must not exist)\n"
+    "  --partial   allow shards to be missing (their cells have no row)\n"
+    "\n"
+    "exit status: 0 every cell of the suite has an ok row; 1 some cell\n"
+    "failed or is missing; 2 bad arguments or shards that do not match;\n"
+    "3 the output could not be written.\n";
+
+/* The whole of a small file, NUL-terminated, or NULL. */
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    size_t cap = 4096, n = 0;
+    char *s = malloc(cap);
+    for (size_t r; s && (r = fread(s + n, 1, cap - n - 1, f)) > 0;) {
+        n += r;
+        if (n + 1 == cap) {
+            char *t = realloc(s, cap *= 2);
+            if (!t)
+                free(s);
+            s = t;
+        }
+    }
+    fclose(f);
+    if (s)
+        s[n] = '\0';
+    return s;
+}
+
+/* The value of "key" in env.json's flat object, as text: a string's
+ * contents (escapes left as written, which suffices for comparing), a
+ * number, or "" for null or absent. */
+static void json_value(const char *json, const char *key, char *out,
+                       size_t n)
+{
+    char pat[64];
+    snprintf(pat, sizeof pat, "\"%s\": ", key);
+    const char *p = strstr(json, pat);
+    out[0] = '\0';
+    if (!p)
+        return;
+    p += strlen(pat);
+    if (*p == '"') {
+        size_t i = 0;
+        for (p++; *p && *p != '"' && i + 1 < n; p++) {
+            if (*p == '\\' && p[1])
+                out[i++] = *p++;
+            out[i++] = *p;
+        }
+        out[i] = '\0';
+    } else if (strncmp(p, "null", 4) != 0) {
+        size_t len = strcspn(p, ",\n}");
+        snprintf(out, n, "%.*s", (int)len, p);
+    }
+}
+
+typedef struct shard {
+    const char *dir;
+    char *env;
+    int index, count;
+} shard;
+
+typedef struct row {
+    char **f;
+    int n;
+    long cell;
+} row;
+
+static int by_cell(const void *a, const void *b)
+{
+    long x = ((const row *)a)->cell, y = ((const row *)b)->cell;
+    return (x > y) - (x < y);
+}
+
+/* Reads dir/runs.csv's rows onto *rows (growing it), checking its header
+ * against *header (set from the first file). Returns 0, or -1 with a
+ * message. */
+static int read_runs(const char *dir, char ***header, int *nheader,
+                     row **rows, size_t *nrows, size_t *cap)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/runs.csv", dir);
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        fprintf(stderr, "nprbench merge: %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    char **h;
+    int nh = npr_csv_read_row(f, &h);
+    int rc = -1;
+    if (nh <= 0) {
+        fprintf(stderr, "nprbench merge: %s: no header row\n", path);
+        goto done;
+    }
+    if (!*header) {
+        *header = h;
+        *nheader = nh;
+    } else {
+        int same = nh == *nheader;
+        for (int i = 0; same && i < nh; i++)
+            same = strcmp(h[i], (*header)[i]) == 0;
+        npr_csv_free_row(h, nh);
+        if (!same) {
+            fprintf(stderr, "nprbench merge: %s: its columns differ from "
+                    "the first shard's: not the same build\n", path);
+            goto done;
+        }
+    }
+    for (;;) {
+        char **fields;
+        int n = npr_csv_read_row(f, &fields);
+        if (n == 0)
+            break;
+        if (n < 0 || n != *nheader) {
+            if (n > 0)
+                npr_csv_free_row(fields, n);
+            fprintf(stderr, "nprbench merge: %s: a malformed row\n", path);
+            goto done;
+        }
+        if (*nrows == *cap) {
+            size_t c = *cap ? 2 * *cap : 256;
+            row *g = realloc(*rows, c * sizeof *g);
+            if (!g) {
+                npr_csv_free_row(fields, n);
+                fprintf(stderr, "nprbench merge: out of memory\n");
+                goto done;
+            }
+            *rows = g;
+            *cap = c;
+        }
+        (*rows)[(*nrows)++] = (row){fields, n, strtol(fields[0], NULL, 10)};
+    }
+    rc = 0;
+done:
+    fclose(f);
+    return rc;
+}
+
+/* Appends dir/frames.csv's rows, without its header, to out. */
+static int append_frames(const char *dir, FILE *out, int first)
+{
+    char path[4200], line[4096];
+    snprintf(path, sizeof path, "%s/frames.csv", dir);
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        fprintf(stderr, "nprbench merge: %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    int header = 1;
+    while (fgets(line, sizeof line, f)) {
+        if (!header || first)
+            fputs(line, out);
+        header = header && !strchr(line, '\n');
+    }
+    fclose(f);
+    return ferror(out) ? -1 : 0;
+}
+
+int npr_merge_main(int argc, char **argv)
+{
+    const char *out = NULL;
+    int partial = 0, nshards = 0, rc = EXIT_USAGE;
+    shard *sh = calloc((size_t)argc + 1, sizeof *sh);
+    row *rows = NULL;
+    size_t nrows = 0, cap = 0;
+    char **header = NULL;
+    int nheader = 0;
+    if (!sh) {
+        fprintf(stderr, "nprbench merge: out of memory\n");
+        return EXIT_USAGE;
+    }
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+            fputs(usage, stdout);
+            rc = EXIT_OK;
+            goto done;
+        } else if (strcmp(argv[i], "--out") == 0) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "nprbench merge: --out needs an argument\n%s",
+                        usage);
+                goto done;
+            }
+            out = argv[++i];
+        } else if (strcmp(argv[i], "--partial") == 0) {
+            partial = 1;
+        } else if (argv[i][0] == '-') {
+            fprintf(stderr, "nprbench merge: unknown option %s\n%s", argv[i],
+                    usage);
+            goto done;
+        } else {
+            sh[nshards++].dir = argv[i];
+        }
+    }
+    if (!out || nshards == 0) {
+        fprintf(stderr, "nprbench merge: give the shards' run directories "
+                "and --out DIR\n%s", usage);
+        goto done;
+    }
+
+    /* One suite, one build, each shard once. */
+    static const char *const same[] = {"suite_digest", "cells_total",
+                                       "git_revision", "build_type",
+                                       "compiler"};
+    char first[5][256];
+    for (int s = 0; s < nshards; s++) {
+        char path[4200], v[256];
+        snprintf(path, sizeof path, "%s/env.json", sh[s].dir);
+        sh[s].env = slurp(path);
+        if (!sh[s].env) {
+            fprintf(stderr, "nprbench merge: %s: %s (not a run directory?)\n",
+                    path, strerror(errno));
+            goto done;
+        }
+        for (int k = 0; k < 5; k++) {
+            json_value(sh[s].env, same[k], v, sizeof v);
+            if (k < 2 && !v[0]) {
+                fprintf(stderr, "nprbench merge: %s has no %s: made by an "
+                        "older nprbench, it cannot be matched\n", path,
+                        same[k]);
+                goto done;
+            }
+            if (s == 0) {
+                snprintf(first[k], sizeof first[k], "%s", v);
+            } else if (strcmp(v, first[k]) != 0) {
+                fprintf(stderr, "nprbench merge: %s: %s is %s, but %s/env.json "
+                        "says %s: not shards of one suite and build\n", path,
+                        same[k], v[0] ? v : "null", sh[0].dir, first[k]);
+                goto done;
+            }
+        }
+        json_value(sh[s].env, "shard", v, sizeof v);
+        if (sscanf(v, "%d/%d", &sh[s].index, &sh[s].count) != 2) {
+            sh[s].index = 1; /* an unsharded run: the one shard of one */
+            sh[s].count = 1;
+        }
+        if (sh[s].count != sh[0].count) {
+            fprintf(stderr, "nprbench merge: %s is shard %d/%d but %s is "
+                    "of %d shards\n", sh[s].dir, sh[s].index, sh[s].count,
+                    sh[0].dir, sh[0].count);
+            goto done;
+        }
+        for (int t = 0; t < s; t++)
+            if (sh[t].index == sh[s].index) {
+                fprintf(stderr, "nprbench merge: %s and %s are both shard "
+                        "%d/%d\n", sh[t].dir, sh[s].dir, sh[s].index,
+                        sh[s].count);
+                goto done;
+            }
+    }
+    if (nshards < sh[0].count && !partial) {
+        fprintf(stderr, "nprbench merge: %d of %d shards given; name them "
+                "all, or --partial to merge what there is\n", nshards,
+                sh[0].count);
+        goto done;
+    }
+
+    for (int s = 0; s < nshards; s++)
+        if (read_runs(sh[s].dir, &header, &nheader, &rows, &nrows, &cap) != 0)
+            goto done;
+    qsort(rows, nrows, sizeof *rows, by_cell);
+    for (size_t i = 1; i < nrows; i++)
+        if (rows[i].cell == rows[i - 1].cell) {
+            fprintf(stderr, "nprbench merge: cell %ld has two rows\n",
+                    rows[i].cell);
+            goto done;
+        }
+
+    rc = EXIT_OUTPUT;
+    if (mkdir(out, 0777) != 0) {
+        fprintf(stderr, "nprbench merge: cannot create %s: %s\n", out,
+                strerror(errno));
+        goto done;
+    }
+    char path[4200];
+    snprintf(path, sizeof path, "%s/runs.csv", out);
+    FILE *f = fopen(path, "wb");
+    int bad = !f || npr_csv_write_row(f, (const char *const *)header,
+                                      nheader) != 0;
+    int status_col = -1;
+    for (int i = 0; i < nheader; i++)
+        if (strcmp(header[i], "status") == 0)
+            status_col = i;
+    long ok = 0;
+    for (size_t i = 0; !bad && i < nrows; i++) {
+        bad = npr_csv_write_row(f, (const char *const *)rows[i].f,
+                                rows[i].n) != 0;
+        ok += status_col >= 0 && strcmp(rows[i].f[status_col], "ok") == 0;
+    }
+    if (f && fclose(f) != 0)
+        bad = 1;
+    if (bad || npr_pareto_fill(path) != 0) {
+        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+        goto done;
+    }
+    snprintf(path, sizeof path, "%s/frames.csv", out);
+    f = fopen(path, "wb");
+    for (int s = 0; !bad && f && s < nshards; s++)
+        bad = append_frames(sh[s].dir, f, s == 0) != 0;
+    if (!f || fclose(f) != 0 || bad) {
+        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+        goto done;
+    }
+    snprintf(path, sizeof path, "%s/shards.csv", out);
+    f = fopen(path, "wb");
+    static const char *const cols[] = {"shard", "dir", "hostname",
+                                       "gl_renderer", "start_time"};
+    bad = !f || npr_csv_write_row(f, cols, 5) != 0;
+    for (int s = 0; !bad && s < nshards; s++) {
+        char v[4][512], idx[32];
+        snprintf(idx, sizeof idx, "%d/%d", sh[s].index, sh[s].count);
+        json_value(sh[s].env, "hostname", v[1], sizeof v[1]);
+        json_value(sh[s].env, "gl_renderer", v[2], sizeof v[2]);
+        json_value(sh[s].env, "start_time", v[3], sizeof v[3]);
+        const char *fields[] = {idx, sh[s].dir, v[1], v[2], v[3]};
+        bad = npr_csv_write_row(f, fields, 5) != 0;
+    }
+    if (!f || fclose(f) != 0 || bad) {
+        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+        goto done;
+    }
+    /* env.json: the first shard's, as the whole is of its suite and build;
+     * the machines of all of them are in shards.csv. */
+    snprintf(path, sizeof path, "%s/env.json", out);
+    f = fopen(path, "wb");
+    bad = !f;
+    if (f) {
+        char *shard_at = strstr(sh[0].env, "\"shard\": ");
+        if (shard_at) {
+            const char *after = shard_at + strlen("\"shard\": ");
+            after += strcspn(after, ",\n}");
+            fprintf(f, "%.*s\"shard\": null%s", (int)(shard_at - sh[0].env),
+                    sh[0].env, after);
+        } else {
+            fputs(sh[0].env, f);
+        }
+        bad = fclose(f) != 0;
+    }
+    if (bad) {
+        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+        goto done;
+    }
+    long total = strtol(first[1], NULL, 10);
+    printf("merged %d shard%s of %ld cells: %zu rows, %ld ok, %ld failed, "
+           "%ld missing\nresults: %s/runs.csv\n", nshards,
+           nshards == 1 ? "" : "s", total, nrows, ok, (long)nrows - ok,
+           total - (long)nrows, out);
+    rc = ok == total ? EXIT_OK : EXIT_CELLS;
+done:
+    for (size_t i = 0; i < nrows; i++)
+        npr_csv_free_row(rows[i].f, rows[i].n);
+    free(rows);
+    if (header)
+        npr_csv_free_row(header, nheader);
+    for (int s = 0; s < nshards; s++)
+        free(sh[s].env);
+    free(sh);
+    return rc;
+}

@@ -1,0 +1,201 @@
+/*
+ * Runs spread over machines: `nprbench run --shard I/N` and `nprbench
+ * merge` (results/merge.c).
+ *
+ * Proves: two shards run at once by GNU parallel, then merged, give the
+ * same cells, with the same numbers and specs, as one unsharded run, and
+ * their frames; shards keep the whole suite's cell numbers; merge refuses
+ * shards of another suite, a missing shard (unless --partial, which then
+ * exits 1), a shard given twice, and an output that exists; --shard
+ * refuses values that are not I/N with 1 <= I <= N.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "csv.h"
+
+static char tmp[256];
+
+#define CLI(...)                                                             \
+    npr_cli_main((int)(sizeof((const char *[]){"nprbench", __VA_ARGS__}) /  \
+                       sizeof(const char *)),                                \
+                 (char **)(const char *[]){"nprbench", __VA_ARGS__})
+
+static void path_in(char *out, size_t n, const char *name)
+{
+    snprintf(out, n, "%s/%s", tmp, name);
+}
+
+/* The suite: 7 tiny cells, so the two shards are of 4 and 3. */
+static void write_suite(const char *path, const char *extra)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, ":frames=3:warmup=0:repeat=1:captures=0:size=32x32\n"
+               "model=sphere,cube,torus:shade=gooch.vertex,cel.pixel\n"
+               "model=cube:shade=gooch.vertex:lines=silhouette.cached%s\n",
+            extra);
+    fclose(f);
+}
+
+typedef struct rows {
+    char cell[16][16], spec[16][4096];
+    int n;
+} rows;
+
+/* The cell and spec columns of dir/runs.csv. */
+static void read_rows(const char *dir, rows *r)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/runs.csv", dir);
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    char **h;
+    int nh = npr_csv_read_row(f, &h), spec_col = -1;
+    assert_true(nh > 0);
+    for (int i = 0; i < nh; i++)
+        if (strcmp(h[i], "spec") == 0)
+            spec_col = i;
+    assert_true(spec_col >= 0);
+    r->n = 0;
+    for (char **row; r->n < 16;) {
+        int n = npr_csv_read_row(f, &row);
+        if (n == 0)
+            break;
+        assert_int_equal(n, nh);
+        snprintf(r->cell[r->n], sizeof r->cell[0], "%s", row[0]);
+        snprintf(r->spec[r->n], sizeof r->spec[0], "%s", row[spec_col]);
+        r->n++;
+        npr_csv_free_row(row, n);
+    }
+    npr_csv_free_row(h, nh);
+    fclose(f);
+}
+
+static long lines_of(const char *dir, const char *file)
+{
+    char path[512], line[4096];
+    snprintf(path, sizeof path, "%s/%s", dir, file);
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    long n = 0;
+    while (fgets(line, sizeof line, f))
+        n++;
+    fclose(f);
+    return n;
+}
+
+static void parallel_shards_merge_into_the_unsharded_run(void **unused)
+{
+    char suite[512], whole[512], merged[512], s1[512], s2[512], cmd[4096];
+    path_in(suite, sizeof suite, "seven.suite");
+    path_in(whole, sizeof whole, "whole");
+    path_in(merged, sizeof merged, "merged");
+    path_in(s1, sizeof s1, "shard-1");
+    path_in(s2, sizeof s2, "shard-2");
+    write_suite(suite, "");
+    assert_int_equal(CLI("run", suite, "--out", whole), 0);
+
+    /* Both shards at once, as on two machines. */
+    snprintf(cmd, sizeof cmd,
+             "parallel --will-cite --halt now,fail=1 '%s' run '%s' --shard "
+             "{}/2 --out '%s/shard-{}' '>' /dev/null '2>&1' ::: 1 2",
+             NPR_BINARY, suite, tmp);
+    int st = system(cmd);
+    if (st == -1 || !WIFEXITED(st) || WEXITSTATUS(st) == 127)
+        fail_msg("GNU parallel did not run (harness/setup.sh installs the "
+                 "Debian package parallel): %s", cmd);
+    assert_int_equal(WEXITSTATUS(st), 0);
+
+    rows a, b, m;
+    read_rows(s1, &a);
+    read_rows(s2, &b);
+    assert_int_equal(a.n, 4);
+    assert_int_equal(b.n, 3);
+    assert_string_equal(a.cell[1], "3"); /* shard 1 holds 1, 3, 5, 7 */
+    assert_string_equal(b.cell[0], "2");
+
+    assert_int_equal(CLI("merge", s2, s1, "--out", merged), 0);
+    rows w;
+    read_rows(whole, &w);
+    read_rows(merged, &m);
+    assert_int_equal(m.n, w.n);
+    for (int i = 0; i < w.n; i++) {
+        assert_string_equal(m.cell[i], w.cell[i]);
+        assert_string_equal(m.spec[i], w.spec[i]);
+    }
+    /* Every frame of both shards, one header. */
+    assert_int_equal(lines_of(merged, "frames.csv"),
+                     lines_of(s1, "frames.csv") +
+                         lines_of(s2, "frames.csv") - 1);
+    assert_int_equal(lines_of(merged, "shards.csv"), 3);
+}
+
+static void merge_refuses_what_is_not_one_suite(void **unused)
+{
+    char suite[512], other[512], s1[512], s2[512], o1[512], out[512];
+    path_in(suite, sizeof suite, "seven.suite");
+    path_in(other, sizeof other, "other.suite");
+    path_in(s1, sizeof s1, "shard-1");
+    path_in(s2, sizeof s2, "shard-2");
+    path_in(o1, sizeof o1, "other-1");
+    path_in(out, sizeof out, "refused");
+    write_suite(other, ":crease=45");
+    assert_int_equal(CLI("run", other, "--shard", "1/2", "--out", o1), 0);
+
+    /* Another suite's shard; a shard twice; a shard missing. */
+    assert_int_equal(CLI("merge", s2, o1, "--out", out), 2);
+    assert_int_equal(CLI("merge", s1, s1, "--out", out), 2);
+    assert_int_equal(CLI("merge", s1, "--out", out), 2);
+    struct stat sb;
+    assert_int_not_equal(stat(out, &sb), 0); /* nothing written */
+    /* --partial merges what there is, and says cells are missing. */
+    assert_int_equal(CLI("merge", s1, "--partial", "--out", out), 1);
+    rows m;
+    read_rows(out, &m);
+    assert_int_equal(m.n, 4);
+    /* An output that exists is never written into. */
+    assert_int_equal(CLI("merge", s1, s2, "--out", out), 3);
+    (void)suite;
+}
+
+static void bad_shard_values_exit_2(void **unused)
+{
+    static const char *const bad[] = {"0/2", "3/2", "1", "1/", "/2", "a/b",
+                                      "2/1", "1/2x"};
+    char suite[512], out[512];
+    path_in(suite, sizeof suite, "seven.suite");
+    path_in(out, sizeof out, "never");
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++)
+        assert_int_equal(CLI("run", suite, "--shard", bad[i], "--out", out),
+                         2);
+    struct stat sb;
+    assert_int_not_equal(stat(out, &sb), 0);
+}
+
+int main(void)
+{
+    snprintf(tmp, sizeof tmp, "%s/shard-XXXXXX", NPR_TEST_TMP);
+    mkdir(NPR_TEST_TMP, 0777);
+    if (!mkdtemp(tmp)) {
+        perror(tmp);
+        return 1;
+    }
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(parallel_shards_merge_into_the_unsharded_run),
+        cmocka_unit_test(merge_refuses_what_is_not_one_suite),
+        cmocka_unit_test(bad_shard_values_exit_2),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
