@@ -303,13 +303,13 @@ static const char *signal_name(int sig)
     return s ? s : "unknown signal";
 }
 
-/* Runs a unit in a child process with `seconds` to finish. On success the
- * reply is merged into cell; otherwise cell gets status and error. */
-static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
-                             const char *save_dir, double seconds,
-                             npr_cell_result *cell)
+/* Forks a child with a pipe to the parent: fds[1] is the child's end,
+ * fds[0] the parent's (each closes the other). In the child, Ctrl-C is
+ * the parent's to act on, a fault kills it whatever handlers the parent
+ * installed, and it leaves no core file. Returns the pid (0 in the child),
+ * or -1 with cell's error set. */
+static pid_t fork_child(int fds[2], npr_cell_result *cell)
 {
-    int fds[2];
     if (pipe(fds) != 0) {
         snprintf(cell->error, sizeof cell->error, "pipe: %s", strerror(errno));
         return -1;
@@ -323,10 +323,7 @@ static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
         return -1;
     }
     if (pid == 0) {
-        /* The child: Ctrl-C is the parent's to act on, and a crash leaves
-         * a row, not a core file. */
         signal(SIGINT, SIG_IGN);
-        /* Die of a fault, whatever handlers the parent installed. */
         static const int faults[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL,
                                      SIGABRT};
         for (size_t i = 0; i < sizeof faults / sizeof faults[0]; i++)
@@ -334,6 +331,23 @@ static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
         struct rlimit no_core = {0, 0};
         setrlimit(RLIMIT_CORE, &no_core);
         close(fds[0]);
+    } else {
+        close(fds[1]);
+    }
+    return pid;
+}
+
+/* Runs a unit in a child process with `seconds` to finish. On success the
+ * reply is merged into cell; otherwise cell gets status and error. */
+static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
+                             const char *save_dir, double seconds,
+                             npr_cell_result *cell)
+{
+    int fds[2];
+    pid_t pid = fork_child(fds, cell);
+    if (pid < 0)
+        return -1;
+    if (pid == 0) {
         reply rp;
         double *ms;
         int rc = do_unit(r, c, u, save_dir, &rp.res, &ms, &rp.frames);
@@ -351,7 +365,6 @@ static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
 #endif
         _exit(0);
     }
-    close(fds[1]);
     double deadline = wall_s() + seconds;
     reply rp;
     int rc = read_all(fds[0], &rp, sizeof rp, deadline);
@@ -414,25 +427,10 @@ static int probe_model_isolated(const npr_cell *c, double seconds,
     if (info && info->generate)
         return 0;
     int fds[2];
-    if (pipe(fds) != 0) {
-        snprintf(cell->error, sizeof cell->error, "pipe: %s", strerror(errno));
+    pid_t pid = fork_child(fds, cell);
+    if (pid < 0)
         return -1;
-    }
-    fflush(NULL);
-    pid_t pid = fork();
-    if (pid < 0) {
-        snprintf(cell->error, sizeof cell->error, "fork: %s", strerror(errno));
-        close(fds[0]);
-        close(fds[1]);
-        return -1;
-    }
     if (pid == 0) {
-        signal(SIGINT, SIG_IGN);
-        signal(SIGABRT, SIG_DFL);
-        signal(SIGSEGV, SIG_DFL);
-        struct rlimit no_core = {0, 0};
-        setrlimit(RLIMIT_CORE, &no_core);
-        close(fds[0]);
         npr_mesh m;
         char err[sizeof cell->error];
         if (npr_model_load(name, &m, err, sizeof err) == 0)
@@ -440,7 +438,6 @@ static int probe_model_isolated(const npr_cell *c, double seconds,
         write_all(fds[1], err, strlen(err));
         _exit(1);
     }
-    close(fds[1]);
     double deadline = wall_s() + seconds;
     char msg[sizeof cell->error];
     size_t got = 0;
