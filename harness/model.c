@@ -206,6 +206,23 @@ static unsigned long long count_lines(FILE *f, const char *rest, size_t n,
     }
 }
 
+/* The line "end_header" that ends a PLY header, or NULL. It must be the
+ * whole line (up to trailing white space): assimp 5.2 reads the header
+ * word by word and loops forever when no word is exactly end_header, as
+ * in "end_headerfloat x" (found by fuzz_mesh). */
+static char *header_end(char *head)
+{
+    for (char *p = strstr(head, "end_header"); p;
+         p = strstr(p + 1, "end_header")) {
+        const char *q = p + strlen("end_header");
+        while (*q == ' ' || *q == '\t' || *q == '\r')
+            q++;
+        if ((p == head || p[-1] == '\n') && (*q == '\n' || *q == '\0'))
+            return p;
+    }
+    return NULL;
+}
+
 /* Looks at the start of a file (or of bytes in memory), for what assimp
  * reports badly or not at all: a PLY header cut short, on which assimp
  * 5.2 loops forever; and an ASCII PLY with fewer lines than its header declares
@@ -222,10 +239,10 @@ static int check_stream(FILE *f, const char *path, char *err,
     int ply = n >= 4 && (strncmp(head, "ply", 3) == 0 ||
                          strncmp(head, "PLY", 3) == 0) &&
               (head[3] == '\n' || head[3] == '\r');
-    char *end = ply ? strstr(head, "end_header") : NULL;
+    char *end = ply ? header_end(head) : NULL;
     if (ply && !end) {
         snprintf(err, errlen, "%s: the PLY header is cut short (no "
-                 "end_header in its first %zu bytes)", path, n);
+                 "line end_header in its first %zu bytes)", path, n);
         rc = -1;
     } else if (ply && strstr(head, "format ascii") &&
                strstr(head, "format ascii") < end) {

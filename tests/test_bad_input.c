@@ -187,6 +187,9 @@ static const model_case model_cases[] = {
     {"cut-in-face.obj", TRI_V "f 1 2", NULL, "is a LINE"},
     {"cut-in-header.ply", "ply\nformat ascii 1.0\nelement vertex 4\nprope",
      NULL, "header is cut short"},
+    /* Found by fuzz_mesh: no line is exactly end_header. */
+    {"end-header-glued.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
+     "end_headerfloat x\n0\n", NULL, "header is cut short"},
     {"cut-after-header.ply", PLY_HEAD("ascii", "4", "4"), NULL,
      "declares 8 elements, one a line, but only 0"},
     {"cut-in-vertices.ply", PLY_HEAD("ascii", "4", "4") "0 0 0\n1 0 0\n0 1",
