@@ -184,19 +184,32 @@ static int from_scene(const struct aiScene *sc, npr_mesh *m, const char *path,
 }
 
 /* Counts the lines of f from its current position that hold anything but
- * white space; `rest` is what was read of them already. */
+ * white space; `rest` is what was read of them already. Sets *bad to the
+ * first byte that cannot be part of a number (an ASCII PLY body holds
+ * numbers only; assimp 5.2 turns a word there into a face whose index
+ * count its triangulation then asserts on, found by fuzz_mesh), with
+ * *bad_line its line (1 = the first after the header); *bad stays 0 when
+ * there is none. nan and inf are let through: the loader names them. */
 static unsigned long long count_lines(FILE *f, const char *rest, size_t n,
-                                      char *buf, size_t cap)
+                                      char *buf, size_t cap, int *bad,
+                                      unsigned long long *bad_line)
 {
-    unsigned long long lines = 0;
+    unsigned long long lines = 0, line = 1;
     int content = 0;
+    *bad = 0;
     for (;;) {
         for (size_t i = 0; i < n; i++) {
-            if (rest[i] == '\n') {
+            unsigned char c = (unsigned char)rest[i];
+            if (c == '\n') {
                 lines += content;
                 content = 0;
-            } else if (!isspace((unsigned char)rest[i])) {
+                line++;
+            } else if (!isspace(c)) {
                 content = 1;
+                if (!*bad && !isdigit(c) && !strchr("+-.eEnaNAifIFtyTY", c)) {
+                    *bad = c;
+                    *bad_line = line;
+                }
             }
         }
         n = fread(buf, 1, cap, f);
@@ -257,9 +270,18 @@ static int check_stream(FILE *f, const char *path, char *err,
         char *body = strchr(end, '\n');
         body = body ? body + 1 : head + n;
         static char buf[65536];
+        int bad;
+        unsigned long long bad_line = 0;
         unsigned long long lines =
-            count_lines(f, body, (size_t)(head + n - body), buf, sizeof buf);
-        if (lines < declared) {
+            count_lines(f, body, (size_t)(head + n - body), buf, sizeof buf,
+                        &bad, &bad_line);
+        if (bad) {
+            snprintf(err, errlen, "%s: line %llu after the PLY header "
+                     "holds '%c' (byte 0x%02x), which is part of no "
+                     "number; an ASCII PLY body holds numbers only", path,
+                     bad_line, bad >= 0x20 && bad < 0x7f ? bad : '?', bad);
+            rc = -1;
+        } else if (lines < declared) {
             snprintf(err, errlen, "%s: the file is cut short: its PLY "
                      "header declares %llu elements, one a line, but only "
                      "%llu lines follow it", path, declared, lines);
