@@ -16,10 +16,18 @@ function(npr_fuzz name seconds_long)
   endif()
   set(run ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:fuzz_${name}>
       ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
-  # A fixed seed, so that CI walks the same mutations every time (a new
-  # find there is a bug to fix, not luck of the draw); fuzz-long draws.
+  # A fixed seed and a fixed number of inputs (about 60 s on a 2-core
+  # machine; 120 s at most), so that CI tries the same inputs every time on
+  # any machine: a find there is a bug to fix, not the luck of the draw.
+  # fuzz-long draws afresh.
+  if(name STREQUAL "mesh")
+    set(runs 1000)
+  else()
+    set(runs 6000)
+  endif()
   add_test(NAME fuzz_${name}_60s
-    COMMAND ${run} ${CMAKE_CURRENT_BINARY_DIR}/${name}-60s 60 -seed=1 ${dict})
+    COMMAND ${run} ${CMAKE_CURRENT_BINARY_DIR}/${name}-60s 120 -seed=1
+      -runs=${runs} ${dict})
   set_tests_properties(fuzz_${name}_60s PROPERTIES TIMEOUT 180)
   # Inputs that once crashed, replayed: each must now run clean.
   file(GLOB crashes ${CMAKE_SOURCE_DIR}/tests/data/fuzz-crashes/${name}/*)

@@ -219,6 +219,102 @@ static unsigned long long count_lines(FILE *f, const char *rest, size_t n,
     }
 }
 
+/* An ASCII PLY body against its header: each line holds exactly its
+ * element's numbers, a list property its count and then that many, and a
+ * list is not empty. assimp 5.2 makes faces of whatever it finds and its
+ * triangulation asserts on the miscounted ones (fuzz_mesh found several
+ * ways there); this names the line instead. head..end is the header, the
+ * body starts at byte `body` of f. Returns 0, or -1 with a message. */
+enum { PLY_MAX_ELEMENTS = 32, PLY_MAX_PROPS = 64 };
+
+static int check_ply_body(FILE *f, const char *head, const char *end,
+                          long body, const char *path, char *err,
+                          size_t errlen)
+{
+    struct {
+        unsigned long long count;
+        int props;
+        unsigned char list[PLY_MAX_PROPS]; /* 1: a list property */
+    } el[PLY_MAX_ELEMENTS];
+    int nel = 0;
+    for (const char *l = head; l && l < end;) {
+        unsigned long long count;
+        char word[64];
+        if (sscanf(l, "element %63s %llu", word, &count) == 2) {
+            if (nel == PLY_MAX_ELEMENTS) {
+                snprintf(err, errlen, "%s: the PLY header declares more "
+                         "than %d elements", path, PLY_MAX_ELEMENTS);
+                return -1;
+            }
+            el[nel].count = count;
+            el[nel++].props = 0;
+        } else if (strncmp(l, "property", 8) == 0 && nel > 0) {
+            if (el[nel - 1].props == PLY_MAX_PROPS) {
+                snprintf(err, errlen, "%s: a PLY element has more than %d "
+                         "properties", path, PLY_MAX_PROPS);
+                return -1;
+            }
+            el[nel - 1].list[el[nel - 1].props++] =
+                sscanf(l, "property %63s", word) == 1 &&
+                strcmp(word, "list") == 0;
+        }
+        l = strchr(l, '\n');
+        l = l ? l + 1 : NULL;
+    }
+    if (fseek(f, body, SEEK_SET) != 0)
+        return 0; /* not seekable: leave it to assimp */
+    char *line = NULL;
+    size_t cap = 0;
+    unsigned long long number = 0;
+    int rc = 0;
+    for (int e = 0; e < nel && rc == 0; e++)
+        for (unsigned long long i = 0; i < el[e].count && rc == 0;) {
+            if (getline(&line, &cap, f) < 0)
+                goto done; /* cut short: counted by the caller */
+            number++;
+            char *p = line, *next;
+            while (isspace((unsigned char)*p))
+                p++;
+            if (!*p)
+                continue; /* blank lines are skipped, as the count does */
+            i++;
+            const char *why = NULL;
+            for (int k = 0; k < el[e].props && !why; k++) {
+                double v = strtod(p, &next);
+                if (next == p) {
+                    why = "has fewer numbers than its element's properties";
+                    break;
+                }
+                p = next;
+                if (!el[e].list[k])
+                    continue;
+                if (v < 1 || v > 1e6 || v != (double)(long)v) {
+                    why = "has a list whose length is not a whole number "
+                          "from 1 to 10^6";
+                    break;
+                }
+                for (long j = 0; j < (long)v && !why; j++) {
+                    strtod(p, &next);
+                    if (next == p)
+                        why = "has fewer list entries than its length says";
+                    p = next;
+                }
+            }
+            while (!why && isspace((unsigned char)*p))
+                p++;
+            if (!why && *p)
+                why = "has more numbers than its element's properties";
+            if (why) {
+                snprintf(err, errlen, "%s: line %llu after the PLY header "
+                         "%s", path, number, why);
+                rc = -1;
+            }
+        }
+done:
+    free(line);
+    return rc;
+}
+
 /* The line "end_header" that ends a PLY header, or NULL. It must be the
  * whole line (up to trailing white space): assimp 5.2 reads the header
  * word by word and loops forever when no word is exactly end_header, as
@@ -249,9 +345,10 @@ static int check_stream(FILE *f, const char *path, char *err,
     size_t n = fread(head, 1, sizeof head - 1, f);
     int rc = 0;
     head[n] = '\0';
-    int ply = n >= 4 && (strncmp(head, "ply", 3) == 0 ||
-                         strncmp(head, "PLY", 3) == 0) &&
-              (head[3] == '\n' || head[3] == '\r');
+    /* As assimp decides it: the first three bytes, whatever follows them
+     * ("PLYpl9" is read as a PLY header too, and hangs it as one). */
+    int ply = n >= 3 && (strncmp(head, "ply", 3) == 0 ||
+                         strncmp(head, "PLY", 3) == 0);
     char *end = ply ? header_end(head) : NULL;
     if (ply && !end) {
         snprintf(err, errlen, "%s: the PLY header is cut short (no "
@@ -286,6 +383,9 @@ static int check_stream(FILE *f, const char *path, char *err,
                      "header declares %llu elements, one a line, but only "
                      "%llu lines follow it", path, declared, lines);
             rc = -1;
+        } else {
+            rc = check_ply_body(f, head, end, (long)(body - head), path, err,
+                                errlen);
         }
     }
     if (rc == 0 && ferror(f)) {
