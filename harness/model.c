@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -316,9 +317,10 @@ done:
 }
 
 /* The line "end_header" that ends a PLY header, or NULL. It must be the
- * whole line (up to trailing white space): assimp 5.2 reads the header
- * word by word and loops forever when no word is exactly end_header, as
- * in "end_headerfloat x" (found by fuzz_mesh). */
+ * whole line (up to trailing white space) and end in a newline: assimp
+ * 5.2 reads the header word by word and can loop forever otherwise, on
+ * "end_headerfloat x" or on a file that stops right after end_header
+ * (both found by fuzz_mesh). */
 static char *header_end(char *head)
 {
     for (char *p = strstr(head, "end_header"); p;
@@ -326,7 +328,7 @@ static char *header_end(char *head)
         const char *q = p + strlen("end_header");
         while (*q == ' ' || *q == '\t' || *q == '\r')
             q++;
-        if ((p == head || p[-1] == '\n') && (*q == '\n' || *q == '\0'))
+        if ((p == head || p[-1] == '\n') && *q == '\n')
             return p;
     }
     return NULL;
@@ -345,10 +347,10 @@ static int check_stream(FILE *f, const char *path, char *err,
     size_t n = fread(head, 1, sizeof head - 1, f);
     int rc = 0;
     head[n] = '\0';
-    /* As assimp decides it: the first three bytes, whatever follows them
-     * ("PLYpl9" is read as a PLY header too, and hangs it as one). */
-    int ply = n >= 3 && (strncmp(head, "ply", 3) == 0 ||
-                         strncmp(head, "PLY", 3) == 0);
+    /* As assimp decides it: the first three bytes in any case, whatever
+     * follows them ("PLYpl9" and "Ply" are PLY headers to it, and hang it
+     * as such). */
+    int ply = n >= 3 && strncasecmp(head, "ply", 3) == 0;
     char *end = ply ? header_end(head) : NULL;
     if (ply && !end) {
         snprintf(err, errlen, "%s: the PLY header is cut short (no "
