@@ -286,8 +286,7 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
     int in_process = 0, shard_i = 0, shard_n = 0;
     unsigned interleave_seed = 1;
     int *numbers = NULL;
-    char **specs_text = NULL; /* every cell's full spec, for the digest */
-    size_t nspecs_text = 0;
+    char *spec = NULL; /* a cell's full spec, for the digest */
     const char **specs = calloc((size_t)argc, sizeof *specs);
     const char **suites = calloc((size_t)argc, sizeof *suites);
     npr_cell_list cells = {0};
@@ -410,22 +409,18 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
      * with their numbers in it. */
     char digest[17], shard[32] = "";
     long total = (long)cells.count;
-    nspecs_text = cells.count;
-    specs_text = calloc(cells.count + 1, sizeof *specs_text);
     numbers = calloc(cells.count + 1, sizeof *numbers);
-    if (!specs_text || !numbers) {
+    spec = malloc(8192);
+    if (!numbers || !spec) {
         fprintf(stderr, "nprbench: out of memory\n");
         goto done;
     }
+    unsigned long long h = NPR_ENV_DIGEST_INIT;
     for (size_t k = 0; k < cells.count; k++) {
-        specs_text[k] = malloc(8192);
-        if (!specs_text[k]) {
-            fprintf(stderr, "nprbench: out of memory\n");
-            goto done;
-        }
-        npr_cell_spec_text(&cells.cells[k], specs_text[k], 8192);
+        npr_cell_spec_text(&cells.cells[k], spec, 8192);
+        h = npr_env_digest_add(h, spec);
     }
-    npr_env_digest((const char *const *)specs_text, cells.count, digest);
+    npr_env_digest_format(h, digest);
     size_t kept = 0;
     for (size_t k = 0; k < cells.count; k++)
         if (!shard_n || (int)(k % (size_t)shard_n) == shard_i - 1) {
@@ -453,9 +448,7 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
                          .cells_total = total, .suite_digest = digest};
     rc = npr_run_cells(&cells, &opts);
 done:
-    for (size_t k = 0; specs_text && k < nspecs_text; k++)
-        free(specs_text[k]);
-    free(specs_text);
+    free(spec);
     free(numbers);
     npr_cell_list_free(&cells);
     free(specs);

@@ -1,7 +1,5 @@
 #include "env.h"
 
-#include <stdint.h>
-
 #include <assert.h>
 #include <errno.h>
 #include <stdio.h>
@@ -152,17 +150,18 @@ static long git(const char *args, char *out, size_t n)
     return pclose(f) == 0 ? total : -1;
 }
 
-void npr_env_digest(const char *const *strings, size_t n, char out[17])
+unsigned long long npr_env_digest_add(unsigned long long h, const char *s)
 {
-    uint64_t h = 0xcbf29ce484222325ull;
-    for (size_t i = 0; i < n; i++)
-        for (const unsigned char *c = (const unsigned char *)strings[i];;
-             c++) {
-            h = (h ^ *c) * 0x100000001b3ull;
-            if (!*c)
-                break;
-        }
-    snprintf(out, 17, "%016llx", (unsigned long long)h);
+    for (const unsigned char *c = (const unsigned char *)s;; c++) {
+        h = (h ^ *c) * 0x100000001b3ull;
+        if (!*c)
+            return h;
+    }
+}
+
+void npr_env_digest_format(unsigned long long h, char out[17])
+{
+    snprintf(out, 17, "%016llx", h);
 }
 
 int npr_env_write(const char *path, const npr_env_info *info)

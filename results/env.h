@@ -56,9 +56,12 @@ typedef struct npr_env_info {
 /* Formats t as UTC ISO 8601 with a Z suffix into out. */
 void npr_env_format_time(time_t t, char out[NPR_ENV_TIME_LEN]);
 
-/* The suite digest of env.json: FNV-1a 64 over the strings, each with its
- * terminating NUL, as 16 lowercase hex digits into out[17]. */
-void npr_env_digest(const char *const *strings, size_t n, char out[17]);
+/* The suite digest of env.json: FNV-1a 64 over strings, each with its
+ * terminating NUL. Start from NPR_ENV_DIGEST_INIT, add each string, then
+ * format it as 16 lowercase hex digits into out[17]. */
+#define NPR_ENV_DIGEST_INIT 0xcbf29ce484222325ull
+unsigned long long npr_env_digest_add(unsigned long long h, const char *s);
+void npr_env_digest_format(unsigned long long h, char out[17]);
 
 /* Gathers the machine's details, writes env.json to path (created or
  * truncated) and returns 0; -1 with errno set when the file cannot be
