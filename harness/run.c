@@ -412,7 +412,8 @@ static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
     return 0;
 }
 
-/* Reads a model file once in a child process before the parent loads it.
+/* Reads a model file once in a child process before the parent loads it
+ * (only while the runner does not hold it already).
  * The parent loads each model for all the children of its cells, so a
  * file that makes assimp abort (an ai_assert on a PLY cut short in its
  * vertex list) or loop would otherwise end or hang the whole run. A load
@@ -613,6 +614,7 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
             snprintf(cr->status, sizeof cr->status, "running");
             if (npr_cell_result_init(cr, c) != 0 ||
                 (!o->in_process &&
+                 !npr_runner_has_model(r, c->key[NPR_KEY_MODEL].text) &&
                  probe_model_isolated(c, c->key[NPR_KEY_CELL_TIMEOUT].f,
                                       cr) != 0) ||
                 npr_cell_prepare(r, c, cr) != 0)

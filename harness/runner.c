@@ -288,6 +288,14 @@ static model_entry *get_model(npr_runner *r, const npr_cell *c,
     return e;
 }
 
+int npr_runner_has_model(const npr_runner *r, const char *name)
+{
+    for (int i = 0; i < r->model_count; i++)
+        if (strcmp(r->models[i].name, name) == 0 && !r->models[i].error[0])
+            return 1;
+    return 0;
+}
+
 /* Colour and depth, 4 bytes a sample each, plus the resolve buffers. */
 static size_t target_bytes(const npr_target *t)
 {

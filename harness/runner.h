@@ -66,6 +66,8 @@ typedef struct npr_cell_result {
 } npr_cell_result;
 
 npr_runner *npr_runner_create(void);
+/* 1 when the runner holds the model of that name, loaded without error. */
+int npr_runner_has_model(const npr_runner *r, const char *name);
 /* Closes the backend and frees the models. */
 void npr_runner_destroy(npr_runner *r);
 
