@@ -12,8 +12,9 @@ extern "C" {
 #endif
 
 /* Writes 8-bit RGBA as a PNG. bottom_up: rows are stored bottom row first,
- * as glReadPixels returns them; the file is written top row first. Returns
- * 0, or -1 with OpenImageIO's message. */
+ * as glReadPixels returns them; the file is written top row first. The
+ * bytes are stored as given (alpha not premultiplied). Returns 0, or -1
+ * with OpenImageIO's message. */
 int npr_image_write_png(const char *path, const unsigned char *rgba, int w,
                         int h, int bottom_up, char *err, size_t errlen);
 

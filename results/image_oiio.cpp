@@ -13,6 +13,9 @@ extern "C" int npr_image_write_png(const char *path, const unsigned char *rgba,
                                    size_t errlen)
 {
     ImageSpec spec(w, h, 4, TypeDesc::UINT8);
+    // The bytes as given: without this OpenImageIO takes them for
+    // premultiplied and divides colour by alpha on the way out.
+    spec.attribute("oiio:UnassociatedAlpha", 1);
     ImageBuf img(spec);
     stride_t row = (stride_t)w * 4;
     const unsigned char *first = bottom_up ? rgba + (size_t)(h - 1) * row : rgba;
