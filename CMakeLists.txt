@@ -106,6 +106,7 @@ add_library(npr STATIC
   results/merge.c
   results/stats.c
   results/stability.c
+  results/table.c
 )
 target_include_directories(npr PUBLIC harness algorithms variants results
   ${GLCOREARB_INCLUDE_DIR})

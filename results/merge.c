@@ -23,6 +23,7 @@
 
 #include "csv.h"
 #include "pareto.h"
+#include "table.h"
 
 enum { EXIT_OK = 0, EXIT_CELLS = 1, EXIT_USAGE = 2, EXIT_OUTPUT = 3 };
 
@@ -41,56 +42,6 @@ static const char usage[] =
     "exit status: 0 every cell of the suite has an ok row; 1 some cell\n"
     "failed or is missing; 2 bad arguments or shards that do not match;\n"
     "3 the output could not be written.\n";
-
-/* The whole of a small file, NUL-terminated, or NULL. */
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 4096, n = 0;
-    char *s = malloc(cap);
-    for (size_t r; s && (r = fread(s + n, 1, cap - n - 1, f)) > 0;) {
-        n += r;
-        if (n + 1 == cap) {
-            char *t = realloc(s, cap *= 2);
-            if (!t)
-                free(s);
-            s = t;
-        }
-    }
-    fclose(f);
-    if (s)
-        s[n] = '\0';
-    return s;
-}
-
-/* The value of "key" in env.json's flat object, as text: a string's
- * contents (escapes left as written, which suffices for comparing), a
- * number, or "" for null or absent. */
-static void json_value(const char *json, const char *key, char *out,
-                       size_t n)
-{
-    char pat[64];
-    snprintf(pat, sizeof pat, "\"%s\": ", key);
-    const char *p = strstr(json, pat);
-    out[0] = '\0';
-    if (!p)
-        return;
-    p += strlen(pat);
-    if (*p == '"') {
-        size_t i = 0;
-        for (p++; *p && *p != '"' && i + 1 < n; p++) {
-            if (*p == '\\' && p[1])
-                out[i++] = *p++;
-            out[i++] = *p;
-        }
-        out[i] = '\0';
-    } else if (strncmp(p, "null", 4) != 0) {
-        size_t len = strcspn(p, ",\n}");
-        snprintf(out, n, "%.*s", (int)len, p);
-    }
-}
 
 typedef struct shard {
     const char *dir;
@@ -243,14 +194,14 @@ int npr_merge_main(int argc, char **argv)
     for (int s = 0; s < nshards; s++) {
         char path[4200], v[256];
         snprintf(path, sizeof path, "%s/env.json", sh[s].dir);
-        sh[s].env = slurp(path);
+        sh[s].env = npr_file_slurp(path);
         if (!sh[s].env) {
             fprintf(stderr, "nprbench merge: %s: %s (not a run directory?)\n",
                     path, strerror(errno));
             goto done;
         }
         for (int k = 0; k < 5; k++) {
-            json_value(sh[s].env, same[k], v, sizeof v);
+            npr_json_flat_value(sh[s].env, same[k], v, sizeof v);
             if (k < 2 && !v[0]) {
                 fprintf(stderr, "nprbench merge: %s has no %s: made by an "
                         "older nprbench, it cannot be matched\n", path,
@@ -266,7 +217,7 @@ int npr_merge_main(int argc, char **argv)
                 goto done;
             }
         }
-        json_value(sh[s].env, "shard", v, sizeof v);
+        npr_json_flat_value(sh[s].env, "shard", v, sizeof v);
         if (sscanf(v, "%d/%d", &sh[s].index, &sh[s].count) != 2) {
             sh[s].index = 1; /* an unsharded run: the one shard of one */
             sh[s].count = 1;
@@ -346,9 +297,9 @@ int npr_merge_main(int argc, char **argv)
     for (int s = 0; !bad && s < nshards; s++) {
         char v[4][512], idx[32];
         snprintf(idx, sizeof idx, "%d/%d", sh[s].index, sh[s].count);
-        json_value(sh[s].env, "hostname", v[1], sizeof v[1]);
-        json_value(sh[s].env, "gl_renderer", v[2], sizeof v[2]);
-        json_value(sh[s].env, "start_time", v[3], sizeof v[3]);
+        npr_json_flat_value(sh[s].env, "hostname", v[1], sizeof v[1]);
+        npr_json_flat_value(sh[s].env, "gl_renderer", v[2], sizeof v[2]);
+        npr_json_flat_value(sh[s].env, "start_time", v[3], sizeof v[3]);
         const char *fields[] = {idx, sh[s].dir, v[1], v[2], v[3]};
         bad = npr_csv_write_row(f, fields, 5) != 0;
     }
