@@ -324,3 +324,33 @@ int npr_mann_whitney_u(const double *a, size_t na, const double *b,
     *p = var <= 0.0 || d <= 0.0 ? 1.0 : fmin(1.0, erfc(d / sqrt(2.0 * var)));
     return 0;
 }
+
+int npr_fit_power(const double *x, const double *y, int n, double *slope,
+                  double *c, double *r2)
+{
+    double sx = 0, sy = 0;
+    int m = 0;
+    for (int i = 0; i < n; i++)
+        if (x[i] > 0 && y[i] > 0) {
+            sx += log(x[i]);
+            sy += log(y[i]);
+            m++;
+        }
+    if (m < 2)
+        return -m;
+    double mx = sx / m, my = sy / m, sxx = 0, sxy = 0, syy = 0;
+    for (int i = 0; i < n; i++)
+        if (x[i] > 0 && y[i] > 0) {
+            double dx = log(x[i]) - mx, dy = log(y[i]) - my;
+            sxx += dx * dx;
+            sxy += dx * dy;
+            syy += dy * dy;
+        }
+    if (sxx <= 0)
+        return -m;
+    double b = sxy / sxx;
+    *slope = b;
+    *c = exp(my - b * mx);
+    *r2 = syy > 0 ? fmin(1.0, b * sxy / syy) : 1.0;
+    return m;
+}

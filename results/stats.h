@@ -80,4 +80,14 @@ int npr_bootstrap_ratio_ci(const double *base, size_t nb, const double *new_,
 int npr_mann_whitney_u(const double *a, size_t na, const double *b,
                        size_t nb, double *u, double *p);
 
+/* A power law y = c x^slope fitted by least squares on log x and log y,
+ * over the n points with x > 0 and y > 0 (others are skipped): for cost
+ * against size, slope 1 is linear growth. r2 is the coefficient of
+ * determination on the logs (1 when every point lies on the line; 1 also
+ * when every log y is equal). Returns the number of points used; slope,
+ * c and r2 are set only when at least two points with distinct x remain,
+ * else the return is that count negated (or 0) and they are untouched. */
+int npr_fit_power(const double *x, const double *y, int n, double *slope,
+                  double *c, double *r2);
+
 #endif

@@ -338,6 +338,42 @@ static void mann_whitney_large_samples_use_the_normal_approximation(
     assert_near(p, 1.0, 0.0);
 }
 
+/* cost = 0.002 * faces^0.5 at 10^3..10^6 faces: slope 0.5 and c 0.002
+ * back; a point with y = 0 is skipped, not a log of zero. */
+static void power_fit_recovers_a_square_root_law(void **state)
+{
+    (void)state;
+    double x[] = {1e3, 1e4, 1e5, 1e6, 5e5}, y[5];
+    for (int i = 0; i < 4; i++)
+        y[i] = 0.002 * sqrt(x[i]);
+    y[4] = 0.0;
+    double slope = 0, c = 0, r2 = 0;
+    assert_int_equal(npr_fit_power(x, y, 5, &slope, &c, &r2), 4);
+    assert_float_equal(slope, 0.5, 1e-12);
+    assert_float_equal(c, 0.002, 1e-12);
+    assert_float_equal(r2, 1.0, 1e-12);
+}
+
+/* Scattered points: the slope is the least-squares one on the logs,
+ * computed here by hand for x = 1, 10, 100 and y = 1, 100, 1000 (log10:
+ * 0,1,2 against 0,2,3: slope 1.5, r2 = 1.5 * 3 / 4.667 = 0.9643). One
+ * point, or points at one x, give no fit. */
+static void power_fit_of_scattered_points_is_least_squares(void **state)
+{
+    (void)state;
+    double x[] = {1, 10, 100}, y[] = {1, 100, 1000};
+    double slope = 0, c = 0, r2 = 0;
+    assert_int_equal(npr_fit_power(x, y, 3, &slope, &c, &r2), 3);
+    assert_float_equal(slope, 1.5, 1e-12);
+    assert_float_equal(r2, 4.5 / (14.0 / 3.0), 1e-12);
+    assert_float_equal(c, pow(10.0, 5.0 / 3.0 - 1.5), 1e-9);
+    double same_x[] = {4, 4};
+    slope = -7;
+    assert_int_equal(npr_fit_power(same_x, y, 2, &slope, &c, &r2), -2);
+    assert_int_equal(npr_fit_power(x, y, 1, &slope, &c, &r2), -1);
+    assert_float_equal(slope, -7, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -354,6 +390,8 @@ int main(void)
         cmocka_unit_test(
             bootstrap_ci_of_large_uniform_sample_holds_true_median),
         cmocka_unit_test(bootstrap_ci_is_reproducible_for_a_fixed_seed),
+        cmocka_unit_test(power_fit_recovers_a_square_root_law),
+        cmocka_unit_test(power_fit_of_scattered_points_is_least_squares),
         cmocka_unit_test(bootstrap_ci_of_few_values_lies_within_their_range),
         cmocka_unit_test(
             bootstrap_ci_of_one_value_or_constant_data_is_that_value),
