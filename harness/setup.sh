@@ -26,6 +26,7 @@ packages=(
     python3  # the tests check env.json with its json module
     parallel  # the shard test runs two shards at once with GNU parallel
     clang libclang-rt-14-dev  # the libFuzzer build in build-fuzz/ (fuzz/)
+    fonts-dejavu-core  # the labels of contact sheets (npr_image_sheet)
 )
 
 missing=()
