@@ -107,6 +107,8 @@ add_library(npr STATIC
   results/stats.c
   results/stability.c
   results/table.c
+  results/report.c
+  results/report_plot.c
 )
 target_include_directories(npr PUBLIC harness algorithms variants results
   ${GLCOREARB_INCLUDE_DIR})

@@ -15,6 +15,7 @@
 #include "malloc_tuning.h"
 #include "merge.h"
 #include "model.h"
+#include "report.h"
 #include "run.h"
 #include "spec.h"
 
@@ -33,6 +34,8 @@ static const char usage_main[] =
     "  compare BASE NEW   compare two run directories cell by cell\n"
     "  merge DIR... --out DIR\n"
     "                     join the run directories of a suite's shards\n"
+    "  report RUN_DIR     write RUN_DIR/report/: a page with plots and\n"
+    "                     contact sheets, and summary.md\n"
     "\n"
     "`nprbench COMMAND --help` tells more.\n";
 
@@ -474,6 +477,8 @@ int npr_cli_main(int argc, char **argv)
         return npr_compare_main(argc - 2, argv + 2);
     if (strcmp(cmd, "merge") == 0)
         return npr_merge_main(argc - 2, argv + 2);
+    if (strcmp(cmd, "report") == 0)
+        return npr_report_main(argc - 2, argv + 2);
     if (strcmp(cmd, "list") == 0)
         return cmd_list(argc - 2, argv + 2);
     fprintf(stderr, "nprbench: unknown command '%s'\n%s", cmd, usage_main);

@@ -22,6 +22,7 @@
 #include "model.h"
 #include "pareto.h"
 #include "runner.h"
+#include "report.h"
 #include "runs_csv.h"
 
 static double wall_s(void)
@@ -706,6 +707,9 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
     npr_env_write(env_path, &env);
     print_table(rows, cells->count);
     printf("\nresults: %s\n", runs_path);
+    /* the report reads back what was written; it failing loses nothing */
+    if (!write_failed && npr_report_write(o->dir, NULL, stderr) == 0)
+        printf("report: %s/report/index.html\n", o->dir);
     for (size_t i = 0; i < cells->count; i++)
         npr_cell_result_free(&res[i]);
     free(rows);

@@ -4,7 +4,9 @@
  * suite had run on one machine: runs.csv with every row in cell order and
  * the pareto column filled over all of them, frames.csv with every frame
  * (shard by shard), env.json (the first shard's, with shard null), and
- * shards.csv naming where each shard ran.
+ * shards.csv naming where each shard ran; then the report of the whole
+ * (report.h), whose contact sheets find the frames in the shards'
+ * directories.
  *
  * The shards must be of one suite and one build: their env.json files
  * agree on suite_digest (every cell's full spec), cells_total,
@@ -23,6 +25,7 @@
 
 #include "csv.h"
 #include "pareto.h"
+#include "report.h"
 #include "table.h"
 
 enum { EXIT_OK = 0, EXIT_CELLS = 1, EXIT_USAGE = 2, EXIT_OUTPUT = 3 };
@@ -334,6 +337,8 @@ int npr_merge_main(int argc, char **argv)
            nshards == 1 ? "" : "s", total, nrows, ok, (long)nrows - ok,
            total - (long)nrows, out);
     rc = ok == total ? EXIT_OK : EXIT_CELLS;
+    if (npr_report_write(out, NULL, stderr) == 0)
+        printf("report: %s/report/index.html\n", out);
 done:
     for (size_t i = 0; i < nrows; i++)
         npr_csv_free_row(rows[i].f, rows[i].n);

@@ -1,0 +1,1585 @@
+/*
+ * nprbench report: a run directory turned into a page and a Markdown
+ * summary (see report.h for what goes where).
+ *
+ * Every number shown is a runs.csv or frames.csv field as the run wrote
+ * it, or is computed here from them and says how: ratios to a named cell,
+ * the Pareto front over (fps, error), power-law exponents fitted by least
+ * squares on the logs (npr_fit_power), frame-time quantiles. Nothing is
+ * rounded away in the table of all cells.
+ */
+#include "report.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "image.h"
+#include "report_plot.h"
+#include "runs_csv.h"
+#include "stats.h"
+#include "table.h"
+
+enum { EXIT_OK = 0, EXIT_USAGE = 2, EXIT_OUTPUT = 3 };
+
+static const char usage[] =
+    "usage: nprbench report RUN_DIR [--out DIR]\n"
+    "\n"
+    "Writes RUN_DIR/report/: index.html (one self-contained page),\n"
+    "summary.md (its tables), plots/ (gnuplot scripts with their SVG and\n"
+    "PNG) and sheets/ (contact sheets of the captured frames). Every\n"
+    "`nprbench run` writes its report when it ends; this command writes it\n"
+    "again, e.g. after `nprbench merge` or for a run made before.\n"
+    "results/README.md tells how to read it.\n"
+    "\n"
+    "  --out DIR   write the report there instead of RUN_DIR/report\n"
+    "\n"
+    "exit status: 0 written (plots or sheets that could not be made are\n"
+    "named on the page); 2 bad arguments or no readable runs.csv; 3 the\n"
+    "report could not be written.\n";
+
+/* ---- the run as read back ---------------------------------------------- */
+
+typedef struct run {
+    const char *dir;
+    npr_table t;
+    int col[NPR_RUNS_COLUMN_COUNT];
+    npr_table frames; /* empty when there is no frames.csv */
+    npr_table shards; /* a merged run's shards.csv, else empty */
+    char *env;        /* env.json, or NULL */
+} run;
+
+static const char *fld(const run *r, size_t i, npr_runs_column c)
+{
+    return npr_table_get(&r->t, i, r->col[c]);
+}
+
+/* A numeric field, NaN when empty or not a number. */
+static double num(const run *r, size_t i, npr_runs_column c)
+{
+    const char *s = fld(r, i, c);
+    char *end;
+    double v = strtod(s, &end);
+    return *s && !*end ? v : NAN;
+}
+
+static int is_ok(const run *r, size_t i)
+{
+    return strcmp(fld(r, i, NPR_RUNS_COL_status), "ok") == 0;
+}
+
+static int has_lines(const run *r, size_t i)
+{
+    const char *l = fld(r, i, NPR_RUNS_COL_lines);
+    return *l && strcmp(l, "none") != 0;
+}
+
+/* The family a cell is judged in: its line variant's when it has one,
+ * else its shading variant's; the name up to the dot. */
+static void family_of(const run *r, size_t i, char *out, size_t n)
+{
+    const char *v = has_lines(r, i) ? fld(r, i, NPR_RUNS_COL_lines)
+                                    : fld(r, i, NPR_RUNS_COL_shade);
+    snprintf(out, n, "%.*s", (int)strcspn(v, "."), v);
+}
+
+/* The value of key= in a spec ("" when absent). */
+static void spec_get(const char *spec, const char *key, char *out, size_t n)
+{
+    size_t k = strlen(key);
+    out[0] = '\0';
+    for (const char *p = spec; *p;) {
+        size_t len = strcspn(p, ":");
+        if (len > k && strncmp(p, key, k) == 0 && p[k] == '=') {
+            snprintf(out, n, "%.*s", (int)(len - k - 1), p + k + 1);
+            return;
+        }
+        p += len;
+        if (*p == ':')
+            p++;
+    }
+}
+
+/* The spec without its key= token: cells that differ only there. */
+static void spec_without(const char *spec, const char *key, char *out,
+                         size_t n)
+{
+    size_t k = strlen(key), o = 0;
+    out[0] = '\0';
+    for (const char *p = spec; *p;) {
+        size_t len = strcspn(p, ":");
+        if (!(len > k && strncmp(p, key, k) == 0 && p[k] == '=') &&
+            o + len + 2 < n) {
+            o += (size_t)snprintf(out + o, n - o, "%s%.*s", o ? ":" : "",
+                                  (int)len, p);
+        }
+        p += len;
+        if (*p == ':')
+            p++;
+    }
+}
+
+enum { LABEL_LEN = 160 };
+
+/* The variants of cell i, "shade" or "shade+lines". */
+static void variants_of(const run *r, size_t i, char *out, size_t n)
+{
+    if (has_lines(r, i))
+        snprintf(out, n, "%s+%s", fld(r, i, NPR_RUNS_COL_shade),
+                 fld(r, i, NPR_RUNS_COL_lines));
+    else
+        snprintf(out, n, "%s", fld(r, i, NPR_RUNS_COL_shade));
+}
+
+/* Short labels for the cells idx[0..n-1]: the variants, then each spec
+ * key=value of the cell that some other of these cells with the same
+ * variants has otherwise (save and cell_timeout aside, and model unless
+ * show_model): "pencil.shader space=object textures=1". */
+static void label_cells(const run *r, const size_t *idx, size_t n,
+                        int show_model, char (*out)[LABEL_LEN])
+{
+    for (size_t j = 0; j < n; j++) {
+        size_t i = idx[j];
+        char vi[LABEL_LEN];
+        variants_of(r, i, vi, sizeof vi);
+        int o = snprintf(out[j], LABEL_LEN, "%s", vi);
+        const char *s = fld(r, i, NPR_RUNS_COL_spec);
+        for (const char *p = s; *p && o < LABEL_LEN - 1;) {
+            size_t len = strcspn(p, ":"), klen = strcspn(p, "=");
+            char key[64], val[256];
+            snprintf(key, sizeof key, "%.*s", (int)(klen < len ? klen : len), p);
+            snprintf(val, sizeof val, "%.*s",
+                     klen < len ? (int)(len - klen - 1) : 0, p + klen + 1);
+            int show = strcmp(key, "shade") != 0 && strcmp(key, "lines") != 0 &&
+                       strcmp(key, "save") != 0 &&
+                       strcmp(key, "cell_timeout") != 0 &&
+                       (show_model || strcmp(key, "model") != 0);
+            int differs = 0;
+            for (size_t k = 0; show && !differs && k < n; k++) {
+                char vk[LABEL_LEN], other[256];
+                variants_of(r, idx[k], vk, sizeof vk);
+                if (k == j || strcmp(vk, vi) != 0)
+                    continue;
+                spec_get(fld(r, idx[k], NPR_RUNS_COL_spec), key, other,
+                         sizeof other);
+                differs = strcmp(other, val) != 0;
+            }
+            if (differs)
+                o += snprintf(out[j] + o, LABEL_LEN - (size_t)o, " %.*s",
+                              (int)len, p);
+            p += len;
+            if (*p == ':')
+                p++;
+        }
+    }
+}
+
+/* ---- the page and the summary, written side by side -------------------- */
+
+typedef struct doc {
+    FILE *html, *md;
+    int in_table;
+} doc;
+
+static void html_esc(FILE *f, const char *s)
+{
+    for (; *s; s++)
+        switch (*s) {
+        case '<': fputs("&lt;", f); break;
+        case '>': fputs("&gt;", f); break;
+        case '&': fputs("&amp;", f); break;
+        case '"': fputs("&quot;", f); break;
+        default: fputc(*s, f);
+        }
+}
+
+/* Markdown table cells: a bar would end the cell, a newline the row. */
+static void md_esc(FILE *f, const char *s)
+{
+    for (; *s; s++) {
+        if (*s == '|')
+            fputc('\\', f);
+        fputc(*s == '\n' ? ' ' : *s, f);
+    }
+}
+
+static void doc_h(doc *d, int level, const char *id, const char *title)
+{
+    fprintf(d->html, "<h%d id=\"%s\">", level, id);
+    html_esc(d->html, title);
+    fprintf(d->html, "</h%d>\n", level);
+    fprintf(d->md, "\n%.*s %s\n\n", level, "####", title);
+}
+
+static void doc_text(doc *d, const char *fmt, ...)
+{
+    char buf[4096];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    fputs("<p>", d->html);
+    html_esc(d->html, buf);
+    fputs("</p>\n", d->html);
+    fprintf(d->md, "%s\n\n", buf);
+}
+
+/* A paragraph that should not be missed. */
+static void doc_warn(doc *d, const char *text)
+{
+    fputs("<p class=\"warn\">", d->html);
+    html_esc(d->html, text);
+    fputs("</p>\n", d->html);
+    fprintf(d->md, "**%s**\n\n", text);
+}
+
+static void doc_table(doc *d, const char *cls, const char *const *cols,
+                      int n)
+{
+    fprintf(d->html, "<table class=\"%s\"><thead><tr>", cls);
+    for (int c = 0; c < n; c++) {
+        fputs("<th>", d->html);
+        html_esc(d->html, cols[c]);
+        fputs("</th>", d->html);
+    }
+    fputs("</tr></thead><tbody>\n", d->html);
+    fputs("|", d->md);
+    for (int c = 0; c < n; c++) {
+        fputc(' ', d->md);
+        md_esc(d->md, cols[c]);
+        fputs(" |", d->md);
+    }
+    fputs("\n|", d->md);
+    for (int c = 0; c < n; c++)
+        fputs(" --- |", d->md);
+    fputc('\n', d->md);
+}
+
+/* One row; cell is the runs.csv cell number for data-cell, or NULL. */
+static void doc_row(doc *d, const char *cell, const char *const *v, int n)
+{
+    if (cell) {
+        fputs("<tr data-cell=\"", d->html);
+        html_esc(d->html, cell);
+        fputs("\">", d->html);
+    } else {
+        fputs("<tr>", d->html);
+    }
+    fputs("|", d->md);
+    for (int c = 0; c < n; c++) {
+        fputs("<td>", d->html);
+        html_esc(d->html, v[c]);
+        fputs("</td>", d->html);
+        fputc(' ', d->md);
+        md_esc(d->md, v[c]);
+        fputs(" |", d->md);
+    }
+    fputs("</tr>\n", d->html);
+    fputc('\n', d->md);
+}
+
+static void doc_table_end(doc *d)
+{
+    fputs("</tbody></table>\n", d->html);
+    fputc('\n', d->md);
+}
+
+/* An image of the report directory (src relative to it). */
+static void doc_img(doc *d, const char *src, const char *alt)
+{
+    fputs("<figure><a href=\"", d->html);
+    html_esc(d->html, src);
+    fputs("\"><img src=\"", d->html);
+    html_esc(d->html, src);
+    fputs("\" alt=\"", d->html);
+    html_esc(d->html, alt);
+    fputs("\"></a><figcaption>", d->html);
+    html_esc(d->html, alt);
+    fputs("</figcaption></figure>\n", d->html);
+    fprintf(d->md, "![%s](%s)\n\n", alt, src);
+}
+
+static const char page_head[] =
+    "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+    "<title>nprbench report</title>\n<style>\n"
+    "body{font-family:sans-serif;margin:1.5em;max-width:110em;color:#222}\n"
+    "table{border-collapse:collapse;margin:.5em 0 1.5em;font-size:.85em}\n"
+    "th,td{border:1px solid #ccc;padding:.15em .4em;text-align:left;"
+    "vertical-align:top}\n"
+    "th{background:#eee;position:sticky;top:0}\n"
+    "tbody tr:nth-child(even){background:#f8f8f8}\n"
+    "table.cells td:last-child{font-size:.8em;color:#555}\n"
+    "figure{display:inline-block;margin:.5em}\n"
+    "figure img{max-width:100%;border:1px solid #ddd}\n"
+    "figure img[src$=\".svg\"]{width:800px}\n"
+    "figcaption{font-size:.85em;color:#555}\n"
+    "p.warn{color:#a00}\n"
+    "</style></head><body>\n";
+
+/* ---- the report's context ---------------------------------------------- */
+
+typedef struct report {
+    run r;
+    doc d;
+    char out[4096], plots[4200], sheets[4200];
+    int gnuplot;   /* gnuplot found on PATH */
+    int plots_failed;
+    FILE *log;
+} report;
+
+/* Renders plots/name.gp and puts the image on the page, or says why not. */
+static void show_plot(report *rp, const char *name, const char *caption)
+{
+    char src[300], err[4600];
+    snprintf(src, sizeof src, "plots/%s.svg", name);
+    if (!rp->gnuplot)
+        return; /* said once, at the top */
+    if (npr_gp_render(rp->plots, name, err, sizeof err) != 0) {
+        rp->plots_failed++;
+        fprintf(rp->log, "nprbench report: %s\n", err);
+        doc_text(&rp->d, "Plot %s could not be drawn: %s", name, err);
+        return;
+    }
+    doc_img(&rp->d, src, caption);
+}
+
+/* The ok cells for which keep(r, i) holds. Returns their count; *idx is
+ * malloc'd (NULL when none). */
+static size_t select_cells(const run *r, int (*keep)(const run *, size_t),
+                           size_t **idx)
+{
+    *idx = malloc((r->t.nrows ? r->t.nrows : 1) * sizeof **idx);
+    size_t n = 0;
+    for (size_t i = 0; *idx && i < r->t.nrows; i++)
+        if (is_ok(r, i) && keep(r, i))
+            (*idx)[n++] = i;
+    return n;
+}
+
+static void fmt_g(char *out, size_t n, double v, const char *fmt)
+{
+    if (isnan(v))
+        snprintf(out, n, "%s", "");
+    else
+        snprintf(out, n, fmt, v);
+}
+
+/* ---- sections ---------------------------------------------------------- */
+
+static void section_run(report *rp)
+{
+    run *r = &rp->r;
+    doc *d = &rp->d;
+    static const char *const keys[] = {
+        "start_time", "command_line", "shard", "backend", "gl_renderer",
+        "gl_version", "cpu_model", "cpu_count", "malloc_tuning",
+        "build_type", "compiler", "git_revision", "git_dirty", "hostname",
+        "os"};
+    doc_h(d, 1, "top", "nprbench report");
+    size_t ok = 0, failed = 0;
+    for (size_t i = 0; i < r->t.nrows; i++)
+        is_ok(r, i) ? ok++ : failed++;
+    doc_text(d, "Run directory %s: %zu cells, %zu ok, %zu failed.", r->dir,
+             r->t.nrows, ok, failed);
+    if (!r->env) {
+        doc_text(d, "No env.json in the run directory: what the run ran on "
+                 "is not known.");
+        return;
+    }
+    static const char *const cols[] = {"env.json", "value"};
+    doc_table(d, "env", cols, 2);
+    for (size_t k = 0; k < sizeof keys / sizeof *keys; k++) {
+        char v[2048];
+        npr_json_flat_value(r->env, keys[k], v, sizeof v);
+        if (!v[0])
+            continue;
+        const char *row[] = {keys[k], v};
+        doc_row(d, NULL, row, 2);
+    }
+    doc_table_end(d);
+}
+
+static int exact_line_variant(const char *lines)
+{
+    return strcmp(lines, "silhouette.perframe") == 0 ||
+           strcmp(lines, "silhouette.cached") == 0 ||
+           strcmp(lines, "silhouette.tree") == 0;
+}
+
+static void section_problems(report *rp)
+{
+    run *r = &rp->r;
+    doc *d = &rp->d;
+    doc_h(d, 2, "problems", "Problems");
+
+    size_t failed = 0;
+    for (size_t i = 0; i < r->t.nrows; i++)
+        failed += !is_ok(r, i);
+    if (failed) {
+        doc_text(d, "%zu cells did not run to the end (status error, crashed "
+                 "or timeout):", failed);
+        static const char *const cols[] = {"cell", "model", "shade", "lines",
+                                           "status", "error"};
+        doc_table(d, "failed", cols, 6);
+        for (size_t i = 0; i < r->t.nrows; i++) {
+            if (is_ok(r, i))
+                continue;
+            const char *v[] = {
+                fld(r, i, NPR_RUNS_COL_cell), fld(r, i, NPR_RUNS_COL_model),
+                fld(r, i, NPR_RUNS_COL_shade), fld(r, i, NPR_RUNS_COL_lines),
+                fld(r, i, NPR_RUNS_COL_status), fld(r, i, NPR_RUNS_COL_error)};
+            doc_row(d, NULL, v, 6);
+        }
+        doc_table_end(d);
+    } else {
+        doc_text(d, "Every cell ran: no errors, crashes or timeouts.");
+    }
+
+    /* NaN pixels: must be 0 */
+    double nan_total = 0;
+    size_t counted = 0, with_nan = 0;
+    for (size_t i = 0; i < r->t.nrows; i++) {
+        double v = num(r, i, NPR_RUNS_COL_nan_pixels);
+        if (isnan(v))
+            continue;
+        counted++;
+        nan_total += v;
+        with_nan += v > 0;
+    }
+    if (counted)
+        doc_text(d, "NaN or infinite pixels (nan_pixels, must be 0): %.0f, "
+                 "in %zu of the %zu cells that counted them.", nan_total,
+                 with_nan, counted);
+    else
+        doc_text(d, "No cell counted NaN pixels (no captures, or a run "
+                 "from before the nan_pixels column).");
+    if (with_nan) {
+        static const char *const cols[] = {"cell", "model", "shade", "lines",
+                                           "nan_pixels"};
+        doc_table(d, "nan", cols, 5);
+        for (size_t i = 0; i < r->t.nrows; i++)
+            if (num(r, i, NPR_RUNS_COL_nan_pixels) > 0) {
+                const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
+                                   fld(r, i, NPR_RUNS_COL_model),
+                                   fld(r, i, NPR_RUNS_COL_shade),
+                                   fld(r, i, NPR_RUNS_COL_lines),
+                                   fld(r, i, NPR_RUNS_COL_nan_pixels)};
+                doc_row(d, NULL, v, 5);
+            }
+        doc_table_end(d);
+    }
+
+    /* exact line variants against the double-precision edge set */
+    size_t exact = 0, differ = 0;
+    for (size_t i = 0; i < r->t.nrows; i++) {
+        if (!is_ok(r, i) || !exact_line_variant(fld(r, i, NPR_RUNS_COL_lines)))
+            continue;
+        double p = num(r, i, NPR_RUNS_COL_sil_precision);
+        double rc = num(r, i, NPR_RUNS_COL_sil_recall);
+        if (isnan(p) || isnan(rc))
+            continue;
+        exact++;
+        differ += p < 1 || rc < 1;
+    }
+    if (exact) {
+        doc_text(d, "Exact line variants (perframe, cached, tree) whose "
+                 "silhouette edges differ from the double-precision "
+                 "reference (silhouette.exact) in some captured frame: %zu "
+                 "of %zu cells. With precision=float these are float/double "
+                 "disagreements.", differ, exact);
+        if (differ) {
+            static const char *const cols[] = {"cell", "model", "lines",
+                                               "precision", "sil_precision",
+                                               "sil_recall"};
+            doc_table(d, "disagree", cols, 6);
+            for (size_t i = 0; i < r->t.nrows; i++) {
+                if (!is_ok(r, i) ||
+                    !exact_line_variant(fld(r, i, NPR_RUNS_COL_lines)))
+                    continue;
+                double p = num(r, i, NPR_RUNS_COL_sil_precision);
+                double rc = num(r, i, NPR_RUNS_COL_sil_recall);
+                if (!(p < 1 || rc < 1))
+                    continue;
+                char prec[32];
+                spec_get(fld(r, i, NPR_RUNS_COL_spec), "precision", prec,
+                         sizeof prec);
+                const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
+                                   fld(r, i, NPR_RUNS_COL_model),
+                                   fld(r, i, NPR_RUNS_COL_lines), prec,
+                                   fld(r, i, NPR_RUNS_COL_sil_precision),
+                                   fld(r, i, NPR_RUNS_COL_sil_recall)};
+                doc_row(d, NULL, v, 6);
+            }
+            doc_table_end(d);
+        }
+    }
+
+    size_t warned = 0;
+    for (size_t i = 0; i < r->t.nrows; i++)
+        warned += fld(r, i, NPR_RUNS_COL_warning)[0] != '\0';
+    if (warned) {
+        doc_text(d, "%zu cells carry a warning to read their numbers with:",
+                 warned);
+        static const char *const cols[] = {"cell", "model", "shade", "lines",
+                                           "warning"};
+        doc_table(d, "warnings", cols, 5);
+        for (size_t i = 0; i < r->t.nrows; i++)
+            if (fld(r, i, NPR_RUNS_COL_warning)[0]) {
+                const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
+                                   fld(r, i, NPR_RUNS_COL_model),
+                                   fld(r, i, NPR_RUNS_COL_shade),
+                                   fld(r, i, NPR_RUNS_COL_lines),
+                                   fld(r, i, NPR_RUNS_COL_warning)};
+                doc_row(d, NULL, v, 5);
+            }
+        doc_table_end(d);
+    }
+}
+
+/* The 2004 write-up's table (Radeon 9700, Stanford bunny): what each
+ * technique's row matches in a run, and its fps then. */
+typedef struct seed_row {
+    const char *technique;
+    double fps_2004;
+    const char *family;     /* variant name prefix, of lines= for lines */
+    const char *variant_2004;
+    const char *param;      /* spec key=value the cell must have, or NULL */
+} seed_row;
+
+static const seed_row seed_rows[] = {
+    {"silhouettes only (faces=off)", 112, "silhouette.",
+     "silhouette.cached", "faces=off"},
+    {"cool-to-warm (Gooch)", 88, "gooch.", "gooch.vertex", NULL},
+    {"cartoon, 4 levels", 80, "cel.", "cel.texture", "levels=4"},
+    {"pencil, 5 textures", 24, "pencil.", "pencil.bins", "textures=5"},
+};
+#define SEED_BASE_2004 88.0 /* the table's cool-to-warm: the ratios' base */
+
+static int spec_has(const char *spec, const char *kv)
+{
+    char key[64];
+    snprintf(key, sizeof key, "%.*s", (int)strcspn(kv, "="), kv);
+    char v[128];
+    spec_get(spec, key, v, sizeof v);
+    return strcmp(v, kv + strlen(key) + 1) == 0;
+}
+
+/* Whether cell i is one of technique s's cells: on the bunny, of its
+ * family, lines only for the lines row and shading only for the others. */
+static int seed_match(const run *r, size_t i, const seed_row *s)
+{
+    const char *spec = fld(r, i, NPR_RUNS_COL_spec);
+    if (!is_ok(r, i) || strcmp(fld(r, i, NPR_RUNS_COL_model), "bunny") != 0)
+        return 0;
+    int lines_row = strcmp(s->family, "silhouette.") == 0;
+    const char *v = lines_row ? fld(r, i, NPR_RUNS_COL_lines)
+                              : fld(r, i, NPR_RUNS_COL_shade);
+    if (strncmp(v, s->family, strlen(s->family)) != 0)
+        return 0;
+    if (lines_row ? strcmp(fld(r, i, NPR_RUNS_COL_shade), "none") != 0
+                  : has_lines(r, i))
+        return 0;
+    return !s->param || spec_has(spec, s->param);
+}
+
+static void section_seed(report *rp)
+{
+    run *r = &rp->r;
+    doc *d = &rp->d;
+    /* the base: the 2004 cool-to-warm (gooch.vertex, default parameters
+     * aside from the light) on the bunny; the first such cell */
+    long base = -1;
+    int any = 0;
+    for (size_t i = 0; i < r->t.nrows; i++) {
+        for (size_t s = 0; s < sizeof seed_rows / sizeof *seed_rows; s++)
+            any |= seed_match(r, i, &seed_rows[s]);
+        if (base < 0 && seed_match(r, i, &seed_rows[1]) &&
+            strcmp(fld(r, i, NPR_RUNS_COL_shade), "gooch.vertex") == 0)
+            base = (long)i;
+    }
+    if (!any || base < 0)
+        return;
+    double base_fps = num(r, (size_t)base, NPR_RUNS_COL_fps);
+    doc_h(d, 2, "seed", "The 2004 table, re-run");
+    doc_text(d, "The 2004 program's frame rates on the Stanford bunny "
+             "(Radeon 9700) beside this run's, as ratios to cool-to-warm "
+             "shading (the 2004 method, gooch.vertex: cell %s, %s fps here, "
+             "%.0f fps then), since absolute fps on different hardware do "
+             "not compare. Rows marked 2004 are the 2004 program's own "
+             "variants; the others are later methods of the same technique.",
+             fld(r, (size_t)base, NPR_RUNS_COL_cell),
+             fld(r, (size_t)base, NPR_RUNS_COL_fps), SEED_BASE_2004);
+    static const char *const cols[] = {
+        "technique", "2004 fps", "2004 ratio", "cell", "variant", "method",
+        "fps", "ratio"};
+    doc_table(d, "seed", cols, 8);
+    for (size_t s = 0; s < sizeof seed_rows / sizeof *seed_rows; s++) {
+        const seed_row *sr = &seed_rows[s];
+        size_t *idx = malloc(r->t.nrows * sizeof *idx), n = 0;
+        if (!idx)
+            return;
+        /* the 2004 variant first, then the later ones */
+        for (int pass = 0; pass < 2; pass++)
+            for (size_t i = 0; i < r->t.nrows; i++) {
+                if (!seed_match(r, i, sr))
+                    continue;
+                const char *v = strcmp(sr->family, "silhouette.") == 0
+                                    ? fld(r, i, NPR_RUNS_COL_lines)
+                                    : fld(r, i, NPR_RUNS_COL_shade);
+                if ((strcmp(v, sr->variant_2004) == 0) == (pass == 0))
+                    idx[n++] = i;
+            }
+        char (*lab)[LABEL_LEN] = calloc(n ? n : 1, sizeof *lab);
+        if (lab)
+            label_cells(r, idx, n, 0, lab);
+        char f04[32], q04[32];
+        snprintf(f04, sizeof f04, "%.0f", sr->fps_2004);
+        snprintf(q04, sizeof q04, "%.2f", sr->fps_2004 / SEED_BASE_2004);
+        if (n == 0) {
+            const char *v[] = {sr->technique, f04, q04, "", "not in this run",
+                               "", "", ""};
+            doc_row(d, NULL, v, 8);
+        }
+        for (size_t j = 0; j < n && lab; j++) {
+            size_t i = idx[j];
+            const char *v = strcmp(sr->family, "silhouette.") == 0
+                                ? fld(r, i, NPR_RUNS_COL_lines)
+                                : fld(r, i, NPR_RUNS_COL_shade);
+            char ratio[32];
+            fmt_g(ratio, sizeof ratio, num(r, i, NPR_RUNS_COL_fps) / base_fps,
+                  "%.2f");
+            const char *row[] = {
+                j ? "" : sr->technique, j ? "" : f04, j ? "" : q04,
+                fld(r, i, NPR_RUNS_COL_cell), lab[j],
+                strcmp(v, sr->variant_2004) == 0 ? "2004" : "later",
+                fld(r, i, NPR_RUNS_COL_fps), ratio};
+            doc_row(d, NULL, row, 8);
+        }
+        free(lab);
+        free(idx);
+    }
+    doc_table_end(d);
+}
+
+/* The error a cell is judged by in its family: rmse_ref for shading, and
+ * for lines 1 - F1 of sil_precision and sil_recall. NaN when none. */
+static double cell_error(const run *r, size_t i)
+{
+    if (!has_lines(r, i))
+        return num(r, i, NPR_RUNS_COL_rmse_ref);
+    double p = num(r, i, NPR_RUNS_COL_sil_precision);
+    double rc = num(r, i, NPR_RUNS_COL_sil_recall);
+    if (isnan(p) || isnan(rc))
+        return NAN;
+    return p + rc > 0 ? 1.0 - 2.0 * p * rc / (p + rc) : 1.0;
+}
+
+static int has_error(const run *r, size_t i)
+{
+    return !isnan(cell_error(r, i)) && !isnan(num(r, i, NPR_RUNS_COL_fps));
+}
+
+/* Whether cell i is on the front of the cells idx: no cell of its model
+ * (and size and backend) is at least as fast and as accurate and better
+ * in one. */
+static int on_front(const run *r, const size_t *idx, size_t n, size_t i)
+{
+    double f = num(r, i, NPR_RUNS_COL_fps), e = cell_error(r, i);
+    for (size_t j = 0; j < n; j++) {
+        size_t k = idx[j];
+        if (k == i ||
+            strcmp(fld(r, k, NPR_RUNS_COL_model),
+                   fld(r, i, NPR_RUNS_COL_model)) != 0 ||
+            strcmp(fld(r, k, NPR_RUNS_COL_width),
+                   fld(r, i, NPR_RUNS_COL_width)) != 0 ||
+            strcmp(fld(r, k, NPR_RUNS_COL_height),
+                   fld(r, i, NPR_RUNS_COL_height)) != 0 ||
+            strcmp(fld(r, k, NPR_RUNS_COL_backend),
+                   fld(r, i, NPR_RUNS_COL_backend)) != 0)
+            continue;
+        double fk = num(r, k, NPR_RUNS_COL_fps), ek = cell_error(r, k);
+        if (fk >= f && ek <= e && (fk > f || ek < e))
+            return 0;
+    }
+    return 1;
+}
+
+static int by_fps_desc_ctx_cmp(const run *r, size_t a, size_t b)
+{
+    int m = strcmp(fld(r, a, NPR_RUNS_COL_model), fld(r, b, NPR_RUNS_COL_model));
+    if (m)
+        return m;
+    double fa = num(r, a, NPR_RUNS_COL_fps), fb = num(r, b, NPR_RUNS_COL_fps);
+    return (fa < fb) - (fa > fb);
+}
+
+/* Sorts idx by model, then fps falling (insertion sort: families hold
+ * tens to hundreds of cells). */
+static void sort_by_model_fps(const run *r, size_t *idx, size_t n)
+{
+    for (size_t a = 1; a < n; a++)
+        for (size_t b = a; b > 0 && by_fps_desc_ctx_cmp(r, idx[b - 1], idx[b]) > 0;
+             b--) {
+            size_t t = idx[b];
+            idx[b] = idx[b - 1];
+            idx[b - 1] = t;
+        }
+}
+
+/* Distinct values of column c among idx, in order of first appearance. */
+static size_t distinct(const run *r, const size_t *idx, size_t n,
+                       npr_runs_column c, const char **out, size_t max)
+{
+    size_t k = 0;
+    for (size_t j = 0; j < n; j++) {
+        const char *v = fld(r, idx[j], c);
+        size_t q = 0;
+        while (q < k && strcmp(out[q], v) != 0)
+            q++;
+        if (q == k && k < max)
+            out[k++] = v;
+    }
+    return k;
+}
+
+static void section_tradeoff(report *rp)
+{
+    run *r = &rp->r;
+    doc *d = &rp->d;
+    size_t *all;
+    size_t nall = select_cells(r, has_error, &all);
+    if (!nall) {
+        free(all);
+        return;
+    }
+    doc_h(d, 2, "tradeoff", "Speed against accuracy");
+    doc_text(d, "Per family: fps against the error the family is judged by "
+             "(rmse_ref against the family's reference for shading; 1 - F1 "
+             "of sil_precision and sil_recall against silhouette.exact for "
+             "lines). A cell is on the front when no cell of the same "
+             "model, size and backend is at least as fast and as accurate "
+             "(for shading, runs.csv's pareto column).");
+    const char *fams[32];
+    char fambuf[32][64];
+    size_t nf = 0;
+    for (size_t j = 0; j < nall; j++) {
+        char f[64];
+        family_of(r, all[j], f, sizeof f);
+        size_t q = 0;
+        while (q < nf && strcmp(fams[q], f) != 0)
+            q++;
+        if (q == nf && nf < 32) {
+            snprintf(fambuf[nf], sizeof fambuf[nf], "%s", f);
+            fams[nf] = fambuf[nf];
+            nf++;
+        }
+    }
+    for (size_t q = 0; q < nf; q++) {
+        size_t *idx = malloc(nall * sizeof *idx), n = 0;
+        if (!idx)
+            break;
+        for (size_t j = 0; j < nall; j++) {
+            char f[64];
+            family_of(r, all[j], f, sizeof f);
+            if (strcmp(f, fams[q]) == 0)
+                idx[n++] = all[j];
+        }
+        sort_by_model_fps(r, idx, n);
+        char (*lab)[LABEL_LEN] = calloc(n, sizeof *lab);
+        if (!lab) {
+            free(idx);
+            break;
+        }
+        label_cells(r, idx, n, 0, lab);
+        int lines = has_lines(r, idx[0]);
+        char title[128], name[96];
+        snprintf(title, sizeof title, "%s family", fams[q]);
+        doc_h(d, 3, fams[q], title);
+        snprintf(name, sizeof name, "tradeoff-%s", fams[q]);
+        char err[4400];
+        FILE *f = npr_gp_begin(rp->plots, name, title,
+                               lines ? "error: 1 - F1 of silhouette edges"
+                                     : "error: rmse_ref",
+                               "fps", err, sizeof err);
+        const char *models[64];
+        size_t nm = distinct(r, idx, n, NPR_RUNS_COL_model, models, 64);
+        if (f) {
+            double lo = INFINITY, hi = 0;
+            for (size_t j = 0; j < n; j++) {
+                double e = cell_error(r, idx[j]);
+                lo = e > 0 && e < lo ? e : lo;
+                hi = e > hi ? e : hi;
+            }
+            if (lo > 0 && isfinite(lo) && hi / lo > 50) {
+                int zero = 0;
+                for (size_t j = 0; j < n; j++)
+                    zero |= !(cell_error(r, idx[j]) > 0);
+                if (!zero)
+                    fputs("set logscale x\n", f);
+            }
+            for (size_t m = 0; m < nm; m++) {
+                fprintf(f, "$cells%zu << EOD\n", m);
+                for (size_t j = 0; j < n; j++)
+                    if (strcmp(fld(r, idx[j], NPR_RUNS_COL_model), models[m]) == 0)
+                        fprintf(f, "%.9g %.9g \"%s\"\n", cell_error(r, idx[j]),
+                                num(r, idx[j], NPR_RUNS_COL_fps),
+                                fld(r, idx[j], NPR_RUNS_COL_cell));
+                fprintf(f, "EOD\n$front%zu << EOD\n", m);
+                /* the front from accurate to fast: sorted by error */
+                size_t *fr = malloc(n * sizeof *fr), nfr = 0;
+                for (size_t j = 0; fr && j < n; j++)
+                    if (strcmp(fld(r, idx[j], NPR_RUNS_COL_model), models[m]) == 0 &&
+                        on_front(r, idx, n, idx[j]))
+                        fr[nfr++] = idx[j];
+                for (size_t a = 1; a < nfr; a++)
+                    for (size_t b = a; b > 0 && cell_error(r, fr[b - 1]) >
+                                                    cell_error(r, fr[b]); b--) {
+                        size_t t = fr[b];
+                        fr[b] = fr[b - 1];
+                        fr[b - 1] = t;
+                    }
+                for (size_t j = 0; j < nfr; j++)
+                    fprintf(f, "%.9g %.9g\n", cell_error(r, fr[j]),
+                            num(r, fr[j], NPR_RUNS_COL_fps));
+                free(fr);
+                fputs("EOD\n", f);
+            }
+            fputs("plot ", f);
+            for (size_t m = 0; m < nm; m++) {
+                fprintf(f, "%s$cells%zu using 1:2 with points pt 7 ps 1.2 "
+                        "lc %zu title ", m ? ", " : "", m, m + 1);
+                npr_gp_quote(f, models[m]);
+                fprintf(f, ", $front%zu using 1:2 with steps dt 2 lc %zu "
+                        "title ", m, m + 1);
+                npr_gp_quote(f, "front");
+                if (n <= 40)
+                    fprintf(f, ", $cells%zu using 1:2:3 with labels offset "
+                            "0.6,0.6 font ',8' notitle", m);
+            }
+            fputs("\n", f);
+            if (npr_gp_end(f, name) == 0)
+                show_plot(rp, name, "fps against error, front dashed; "
+                          "points labelled with their cell number");
+        } else {
+            fprintf(rp->log, "nprbench report: %s\n", err);
+        }
+        static const char *const cols[] = {"cell", "model", "cell's variant",
+                                           "fps", "error", "front"};
+        doc_table(d, "tradeoff", cols, 6);
+        for (size_t j = 0; j < n; j++) {
+            char e[32];
+            fmt_g(e, sizeof e, cell_error(r, idx[j]), "%.6g");
+            const char *v[] = {fld(r, idx[j], NPR_RUNS_COL_cell),
+                               fld(r, idx[j], NPR_RUNS_COL_model), lab[j],
+                               fld(r, idx[j], NPR_RUNS_COL_fps), e,
+                               on_front(r, idx, n, idx[j]) ? "yes" : ""};
+            doc_row(d, NULL, v, 6);
+        }
+        doc_table_end(d);
+        free(lab);
+        free(idx);
+    }
+    free(all);
+}
+
+static int has_stability(const run *r, size_t i)
+{
+    return !isnan(num(r, i, NPR_RUNS_COL_shower_door)) &&
+           !isnan(num(r, i, NPR_RUNS_COL_flicker));
+}
+
+static int file_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+/* Where capture k of cell i was saved: in the run directory, or for a
+ * merged run in the shard's directory that ran it. */
+static void capture_path(const run *r, size_t i, int k, char *out, size_t n)
+{
+    long cell = strtol(fld(r, i, NPR_RUNS_COL_cell), NULL, 10);
+    snprintf(out, n, "%s/frames/cell-%03ld/capture-%04d.png", r->dir, cell,
+             k);
+    int dir = npr_table_col(&r->shards, "dir");
+    for (size_t s = 0; dir >= 0 && !file_exists(out) && s < r->shards.nrows;
+         s++) {
+        snprintf(out, n, "%s/frames/cell-%03ld/capture-%04d.png",
+                 r->shards.rows[s][dir], cell, k);
+    }
+    if (!file_exists(out)) /* the name to report as missing */
+        snprintf(out, n, "%s/frames/cell-%03ld/capture-%04d.png", r->dir,
+                 cell, k);
+}
+
+enum { STRIP_FRAMES = 6 };
+
+static void section_stability(report *rp)
+{
+    run *r = &rp->r;
+    doc *d = &rp->d;
+    size_t *idx;
+    size_t n = select_cells(r, has_stability, &idx);
+    if (!n) {
+        free(idx);
+        return;
+    }
+    char (*lab)[LABEL_LEN] = calloc(n, sizeof *lab);
+    if (!lab) {
+        free(idx);
+        return;
+    }
+    label_cells(r, idx, n, 0, lab);
+    doc_h(d, 2, "stability", "Image stability");
+    doc_text(d, "flicker against shower_door (../shared/METRICS.md): a "
+             "pattern fixed to the screen has shower_door near 1, one fixed "
+             "to the surface near 0, one redrawn at random about 0.5. "
+             "Marker size grows with gpu_bytes (mesh, render targets and "
+             "the variant's textures: pencil variants differ by their "
+             "stroke textures).");
+    double maxb = 0;
+    for (size_t j = 0; j < n; j++) {
+        double b = num(r, idx[j], NPR_RUNS_COL_gpu_bytes);
+        maxb = b > maxb ? b : maxb;
+    }
+    char err[4400];
+    FILE *f = npr_gp_begin(rp->plots, "stability", "image stability",
+                           "shower_door", "flicker", err, sizeof err);
+    if (f) {
+        const char *models[64];
+        size_t nm = distinct(r, idx, n, NPR_RUNS_COL_model, models, 64);
+        for (size_t m = 0; m < nm; m++) {
+            fprintf(f, "$m%zu << EOD\n", m);
+            for (size_t j = 0; j < n; j++) {
+                size_t i = idx[j];
+                if (strcmp(fld(r, i, NPR_RUNS_COL_model), models[m]) != 0)
+                    continue;
+                double b = num(r, i, NPR_RUNS_COL_gpu_bytes);
+                double ps = maxb > 0 && !isnan(b) ? 0.6 + 2.4 * sqrt(b / maxb)
+                                                  : 1.0;
+                fprintf(f, "%.9g %.9g %.3f \"%s\"\n",
+                        num(r, i, NPR_RUNS_COL_shower_door),
+                        num(r, i, NPR_RUNS_COL_flicker), ps,
+                        fld(r, i, NPR_RUNS_COL_cell));
+            }
+            fputs("EOD\n", f);
+        }
+        fputs("plot ", f);
+        for (size_t m = 0; m < nm; m++) {
+            fprintf(f, "%s$m%zu using 1:2:3 with points pt 6 ps variable "
+                    "lc %zu title ", m ? ", " : "", m, m + 1);
+            npr_gp_quote(f, models[m]);
+            if (n <= 40)
+                fprintf(f, ", $m%zu using 1:2:4 with labels offset 0.8,0.8 "
+                        "font ',8' notitle", m);
+        }
+        fputs("\n", f);
+        if (npr_gp_end(f, "stability") == 0)
+            show_plot(rp, "stability", "flicker against shower_door; marker "
+                      "area grows with gpu_bytes; labels are cell numbers");
+    } else {
+        fprintf(rp->log, "nprbench report: %s\n", err);
+    }
+    static const char *const cols[] = {"cell", "model", "cell's variant",
+                                       "flicker", "flicker_tone",
+                                       "static_diff", "shower_door",
+                                       "line_pop", "gpu_bytes"};
+    doc_table(d, "stability", cols, 9);
+    for (size_t j = 0; j < n; j++) {
+        size_t i = idx[j];
+        const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
+                           fld(r, i, NPR_RUNS_COL_model), lab[j],
+                           fld(r, i, NPR_RUNS_COL_flicker),
+                           fld(r, i, NPR_RUNS_COL_flicker_tone),
+                           fld(r, i, NPR_RUNS_COL_static_diff),
+                           fld(r, i, NPR_RUNS_COL_shower_door),
+                           fld(r, i, NPR_RUNS_COL_line_pop),
+                           fld(r, i, NPR_RUNS_COL_gpu_bytes)};
+        doc_row(d, NULL, v, 9);
+    }
+    doc_table_end(d);
+
+    /* strips of consecutive frames, for the cells that kept several */
+    int strips = 0;
+    for (size_t j = 0; j < n; j++) {
+        size_t i = idx[j];
+        char paths[STRIP_FRAMES][4400];
+        const char *pp[STRIP_FRAMES], *ll[STRIP_FRAMES];
+        char labels[STRIP_FRAMES][32];
+        int k = 0;
+        while (k < STRIP_FRAMES) {
+            capture_path(r, i, k, paths[k], sizeof paths[k]);
+            if (!file_exists(paths[k]))
+                break;
+            pp[k] = paths[k];
+            snprintf(labels[k], sizeof labels[k], "capture %d", k);
+            ll[k] = labels[k];
+            k++;
+        }
+        if (k < 2)
+            continue;
+        if (!strips++)
+            doc_text(d, "Consecutive captured frames of the cells that kept "
+                     "them (save=frames), so the numbers above can be seen:");
+        char out[4400], src[128], alt[LABEL_LEN + 64];
+        snprintf(src, sizeof src, "sheets/strip-cell-%s.png",
+                 fld(r, i, NPR_RUNS_COL_cell));
+        snprintf(out, sizeof out, "%s/%s", rp->out, src);
+        int sheet = npr_image_sheet(out, pp, ll, k, k, 160, err, sizeof err);
+        if (sheet > 0) /* written, without labels: no font */
+            fprintf(rp->log, "nprbench report: %s\n", err);
+        if (sheet < 0) {
+            fprintf(rp->log, "nprbench report: %s\n", err);
+            doc_text(d, "Strip of cell %s could not be made: %s",
+                     fld(r, i, NPR_RUNS_COL_cell), err);
+            continue;
+        }
+        snprintf(alt, sizeof alt, "cell %s, %s: %s",
+                 fld(r, i, NPR_RUNS_COL_cell), fld(r, i, NPR_RUNS_COL_model),
+                 lab[j]);
+        doc_img(d, src, alt);
+    }
+    free(lab);
+    free(idx);
+}
+
+/* One cost-against-size group: cells alike but for the model (x: faces)
+ * or the size (x: pixels). */
+typedef struct scale_group {
+    size_t *idx;
+    size_t n;
+    char key[8192];
+} scale_group;
+
+static double scale_x(const run *r, size_t i, int pixels)
+{
+    return pixels ? num(r, i, NPR_RUNS_COL_width) *
+                        num(r, i, NPR_RUNS_COL_height)
+                  : num(r, i, NPR_RUNS_COL_faces);
+}
+
+/* Groups ok cells with a frame time by their spec without `key`; keeps the
+ * groups with at least 3 distinct x. Returns the count; *out malloc'd. */
+static size_t scale_groups(const run *r, const char *key, int pixels,
+                           scale_group **out)
+{
+    size_t ng = 0;
+    scale_group *g = calloc(r->t.nrows ? r->t.nrows : 1, sizeof *g);
+    *out = g;
+    if (!g)
+        return 0;
+    for (size_t i = 0; i < r->t.nrows; i++) {
+        if (!is_ok(r, i) || isnan(num(r, i, NPR_RUNS_COL_ft_median_ms)) ||
+            !(scale_x(r, i, pixels) > 0))
+            continue;
+        char k[8192];
+        spec_without(fld(r, i, NPR_RUNS_COL_spec), key, k, sizeof k);
+        size_t q = 0;
+        while (q < ng && strcmp(g[q].key, k) != 0)
+            q++;
+        if (q == ng) {
+            g[q].idx = malloc(r->t.nrows * sizeof *g[q].idx);
+            if (!g[q].idx)
+                break;
+            snprintf(g[q].key, sizeof g[q].key, "%s", k);
+            ng++;
+        }
+        g[q].idx[g[q].n++] = i;
+    }
+    size_t kept = 0;
+    for (size_t q = 0; q < ng; q++) {
+        double xs[3];
+        size_t nx = 0;
+        for (size_t j = 0; j < g[q].n && nx < 3; j++) {
+            double x = scale_x(r, g[q].idx[j], pixels);
+            size_t t = 0;
+            while (t < nx && xs[t] != x)
+                t++;
+            if (t == nx)
+                xs[nx++] = x;
+        }
+        if (nx >= 3)
+            g[kept++] = g[q];
+        else
+            free(g[q].idx);
+    }
+    return kept;
+}
+
+static void fit_column(const run *r, const scale_group *g, int pixels,
+                       npr_runs_column c, double *slope, double *coef,
+                       double *r2, int *used)
+{
+    double *x = malloc(g->n * sizeof *x), *y = malloc(g->n * sizeof *y);
+    *used = 0;
+    *slope = *coef = *r2 = NAN;
+    if (x && y) {
+        for (size_t j = 0; j < g->n; j++) {
+            x[j] = scale_x(r, g->idx[j], pixels);
+            y[j] = num(r, g->idx[j], c);
+            if (isnan(y[j]))
+                y[j] = 0; /* skipped by the fit */
+        }
+        *used = npr_fit_power(x, y, (int)g->n, slope, coef, r2);
+    }
+    free(x);
+    free(y);
+}
+
+/* *header: whether the section's heading is written yet. */
+static void section_scaling_axis(report *rp, int pixels, int *header)
+{
+    run *r = &rp->r;
+    doc *d = &rp->d;
+    scale_group *g;
+    size_t ng = scale_groups(r, pixels ? "size" : "model", pixels, &g);
+    if (!ng) {
+        free(g);
+        return;
+    }
+    const char *axis = pixels ? "pixels" : "triangles";
+    char title[128], name[64], err[4400];
+    if (!(*header)++)
+        doc_h(d, 2, "scaling", "Cost against size");
+    snprintf(title, sizeof title, "Cost against %s", axis);
+    doc_h(d, 3, pixels ? "scaling-pixels" : "scaling-triangles", title);
+    doc_text(d, "Cells alike but for the %s, each group fitted with a power "
+             "law ms = c * %s^b by least squares on the logs (b = 1: cost "
+             "in proportion; b near 0: a fixed cost dominates). ft_median_ms "
+             "is the whole frame; cpu_ms the variant's CPU stage alone, "
+             "where it has one.",
+             pixels ? "render size (size=)" : "model (faces)",
+             pixels ? "pixels" : "faces");
+    /* one label per group: its first cell's, against the other groups */
+    size_t *first = malloc(ng * sizeof *first);
+    char (*lab)[LABEL_LEN] = calloc(ng, sizeof *lab);
+    if (!first || !lab) {
+        free(first);
+        free(lab);
+        for (size_t q = 0; q < ng; q++)
+            free(g[q].idx);
+        free(g);
+        return;
+    }
+    for (size_t q = 0; q < ng; q++)
+        first[q] = g[q].idx[0];
+    label_cells(r, first, ng, pixels, lab);
+    snprintf(name, sizeof name, "scaling-%s", axis);
+    FILE *f = npr_gp_begin(rp->plots, name, title,
+                           pixels ? "pixels (width x height)" : "triangles",
+                           "median frame time (ms)", err, sizeof err);
+    static const char *const cols[] = {"group", "cells", "x from", "x to",
+                                       "b (ft_median_ms)", "r2",
+                                       "b (cpu_ms)", "r2 (cpu_ms)"};
+    if (f)
+        fputs("set logscale xy\nset key outside right top font ',8'\n", f);
+    for (size_t q = 0; f && q < ng; q++) {
+        fprintf(f, "$g%zu << EOD\n", q);
+        for (size_t j = 0; j < g[q].n; j++)
+            fprintf(f, "%.9g %.9g\n", scale_x(r, g[q].idx[j], pixels),
+                    num(r, g[q].idx[j], NPR_RUNS_COL_ft_median_ms));
+        fputs("EOD\n", f);
+    }
+    if (f)
+        fputs("plot ", f);
+    doc_table(d, "scaling", cols, 8);
+    for (size_t q = 0; q < ng; q++) {
+        double b, c, r2, bc, cc, r2c;
+        int used, usedc;
+        fit_column(r, &g[q], pixels, NPR_RUNS_COL_ft_median_ms, &b, &c, &r2,
+                   &used);
+        fit_column(r, &g[q], pixels, NPR_RUNS_COL_cpu_ms, &bc, &cc, &r2c,
+                   &usedc);
+        double lo = INFINITY, hi = 0;
+        for (size_t j = 0; j < g[q].n; j++) {
+            double x = scale_x(r, g[q].idx[j], pixels);
+            lo = x < lo ? x : lo;
+            hi = x > hi ? x : hi;
+        }
+        char cells[16], slo[32], shi[32], sb[32], sr2[32], sbc[32], sr2c[32];
+        snprintf(cells, sizeof cells, "%zu", g[q].n);
+        snprintf(slo, sizeof slo, "%.0f", lo);
+        snprintf(shi, sizeof shi, "%.0f", hi);
+        fmt_g(sb, sizeof sb, used >= 2 ? b : NAN, "%.3f");
+        fmt_g(sr2, sizeof sr2, used >= 2 ? r2 : NAN, "%.3f");
+        fmt_g(sbc, sizeof sbc, usedc >= 2 ? bc : NAN, "%.3f");
+        fmt_g(sr2c, sizeof sr2c, usedc >= 2 ? r2c : NAN, "%.3f");
+        const char *v[] = {lab[q], cells, slo, shi, sb, sr2, sbc, sr2c};
+        doc_row(d, NULL, v, 8);
+        if (f) {
+            char t[LABEL_LEN + 32];
+            snprintf(t, sizeof t, "%s (b=%s)", lab[q], sb);
+            fprintf(f, "%s$g%zu using 1:2 with points pt 7 lc %zu title ",
+                    q ? ", " : "", q, q + 1);
+            npr_gp_quote(f, t);
+            if (used >= 2)
+                fprintf(f, ", [%.9g:%.9g] %.9g*x**%.9g with lines lc %zu "
+                        "notitle", lo, hi, c, b, q + 1);
+        }
+    }
+    doc_table_end(d);
+    if (f) {
+        fputs("\n", f);
+        if (npr_gp_end(f, name) == 0)
+            show_plot(rp, name, "log-log, fitted power laws as lines");
+    } else {
+        fprintf(rp->log, "nprbench report: %s\n", err);
+    }
+    free(first);
+    free(lab);
+    for (size_t q = 0; q < ng; q++)
+        free(g[q].idx);
+    free(g);
+}
+
+static void section_scaling(report *rp)
+{
+    int header = 0;
+    section_scaling_axis(rp, 0, &header);
+    section_scaling_axis(rp, 1, &header);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+enum { FT_PER_PLOT = 40 };
+
+static void section_frame_times(report *rp)
+{
+    doc *d = &rp->d;
+    npr_table *ft = &rp->r.frames;
+    int ccell = npr_table_col(ft, "cell"), cms = npr_table_col(ft, "ms");
+    if (!ft->nrows || ccell < 0 || cms < 0)
+        return;
+    /* frames.csv is written cell by cell; gather each cell's times */
+    long maxcell = 0;
+    for (size_t k = 0; k < ft->nrows; k++) {
+        long c = strtol(ft->rows[k][ccell], NULL, 10);
+        maxcell = c > maxcell ? c : maxcell;
+    }
+    size_t *count = calloc((size_t)maxcell + 1, sizeof *count);
+    double **ms = calloc((size_t)maxcell + 1, sizeof *ms);
+    if (!count || !ms)
+        goto done;
+    for (size_t k = 0; k < ft->nrows; k++)
+        count[strtol(ft->rows[k][ccell], NULL, 10)]++;
+    for (long c = 0; c <= maxcell; c++)
+        if (count[c] && !(ms[c] = malloc(count[c] * sizeof **ms)))
+            goto done;
+    memset(count, 0, ((size_t)maxcell + 1) * sizeof *count);
+    for (size_t k = 0; k < ft->nrows; k++) {
+        long c = strtol(ft->rows[k][ccell], NULL, 10);
+        ms[c][count[c]++] = strtod(ft->rows[k][cms], NULL);
+    }
+    doc_h(d, 2, "frametimes", "Frame-time distributions");
+    doc_text(d, "Every timed frame of every cell (frames.csv): the box "
+             "spans the quartiles, the bar inside is the median, whiskers "
+             "reach the 5th and 95th percentiles, crosses mark the slowest "
+             "frame. A cell number on the x axis is runs.csv's cell.");
+    long cells[FT_PER_PLOT];
+    int nplot = 0, part = 0;
+    for (long c = 1; c <= maxcell + 1; c++) {
+        if (c <= maxcell && count[c])
+            cells[nplot++] = c;
+        if (nplot == 0 || (nplot < FT_PER_PLOT && c <= maxcell))
+            continue;
+        char name[64], title[128], err[4400];
+        snprintf(name, sizeof name, "frametimes-%d", ++part);
+        snprintf(title, sizeof title, "frame times, cells %ld to %ld",
+                 cells[0], cells[nplot - 1]);
+        FILE *f = npr_gp_begin(rp->plots, name, title, "cell",
+                               "frame time (ms)", err, sizeof err);
+        if (!f) {
+            fprintf(rp->log, "nprbench report: %s\n", err);
+            break;
+        }
+        double lo = INFINITY, hi = 0;
+        fputs("$q << EOD\n", f);
+        for (int j = 0; j < nplot; j++) {
+            long cc = cells[j];
+            qsort(ms[cc], count[cc], sizeof **ms, cmp_double);
+            double q[7] = {
+                npr_percentile_sorted(ms[cc], count[cc], 5),
+                npr_percentile_sorted(ms[cc], count[cc], 25),
+                npr_percentile_sorted(ms[cc], count[cc], 50),
+                npr_percentile_sorted(ms[cc], count[cc], 75),
+                npr_percentile_sorted(ms[cc], count[cc], 95),
+                ms[cc][count[cc] - 1], ms[cc][0]};
+            lo = q[6] < lo ? q[6] : lo;
+            hi = q[5] > hi ? q[5] : hi;
+            fprintf(f, "%d %ld %.6g %.6g %.6g %.6g %.6g %.6g\n", j, cc, q[0],
+                    q[1], q[2], q[3], q[4], q[5]);
+        }
+        fputs("EOD\n", f);
+        if (lo > 0 && hi / lo > 20)
+            fputs("set logscale y\n", f);
+        fputs("set boxwidth 0.6\nset style fill solid 0.3\nset xtics "
+              "rotate by -90 font ',8'\nset key off\n"
+              "plot $q using 1:4:3:7:6:xtic(2) with candlesticks whiskerbars "
+              "lc 1, $q using 1:5:5:5:5 with candlesticks lc rgb 'black', "
+              "$q using 1:8 with points pt 2 lc rgb '#a00000'\n", f);
+        if (npr_gp_end(f, name) == 0)
+            show_plot(rp, name, title);
+        nplot = 0;
+    }
+done:
+    for (long c = 0; ms && c <= maxcell; c++)
+        free(ms[c]);
+    free(ms);
+    free(count);
+}
+
+enum { SHEET_TILES = 36, SHEET_COLUMNS = 6, SHEET_TILE = 192 };
+
+static void section_sheets(report *rp)
+{
+    run *r = &rp->r;
+    doc *d = &rp->d;
+    size_t *all;
+    size_t nall = select_cells(r, is_ok, &all);
+    const char *models[256];
+    size_t nm = distinct(r, all, nall, NPR_RUNS_COL_model, models, 256);
+    int shown = 0;
+    for (size_t m = 0; m < nm; m++) {
+        size_t *idx = malloc(nall * sizeof *idx), n = 0;
+        if (!idx)
+            break;
+        for (size_t j = 0; j < nall; j++) {
+            char p[4400];
+            capture_path(r, all[j], 0, p, sizeof p);
+            if (strcmp(fld(r, all[j], NPR_RUNS_COL_model), models[m]) == 0 &&
+                file_exists(p))
+                idx[n++] = all[j];
+        }
+        char (*lab)[LABEL_LEN] = calloc(n ? n : 1, sizeof *lab);
+        if (!lab || !n) {
+            free(lab);
+            free(idx);
+            continue;
+        }
+        label_cells(r, idx, n, 0, lab);
+        if (!shown++) {
+            doc_h(d, 2, "sheets", "Contact sheets");
+            doc_text(d, "The first captured frame of every cell that kept it "
+                     "(save=first, the default, or more), one sheet per "
+                     "model, each tile labelled with its cell number and "
+                     "what sets it apart.");
+        }
+        for (size_t start = 0, part = 1; start < n;
+             start += SHEET_TILES, part++) {
+            size_t k = n - start < SHEET_TILES ? n - start : SHEET_TILES;
+            char paths[SHEET_TILES][4400], labels[SHEET_TILES][LABEL_LEN + 16];
+            const char *pp[SHEET_TILES], *ll[SHEET_TILES];
+            for (size_t t = 0; t < k; t++) {
+                capture_path(r, idx[start + t], 0, paths[t], sizeof paths[t]);
+                snprintf(labels[t], sizeof labels[t], "%s: %s",
+                         fld(r, idx[start + t], NPR_RUNS_COL_cell),
+                         lab[start + t]);
+                pp[t] = paths[t];
+                ll[t] = labels[t];
+            }
+            char safe[80], src[200], out[4400], err[4400], alt[200];
+            size_t s = 0;
+            for (const char *c = models[m]; *c && s + 1 < sizeof safe; c++)
+                safe[s++] = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') ||
+                                    (*c >= '0' && *c <= '9') || *c == '-'
+                                ? *c
+                                : '_';
+            safe[s] = '\0';
+            snprintf(src, sizeof src, "sheets/model-%s-%zu.png", safe, part);
+            snprintf(out, sizeof out, "%s/%s", rp->out, src);
+            int cols = k < SHEET_COLUMNS ? (int)k : SHEET_COLUMNS;
+            int sheet = npr_image_sheet(out, pp, ll, (int)k, cols,
+                                        SHEET_TILE, err, sizeof err);
+            if (sheet > 0) /* written, without labels: no font */
+                fprintf(rp->log, "nprbench report: %s\n", err);
+            if (sheet < 0) {
+                fprintf(rp->log, "nprbench report: %s\n", err);
+                doc_text(d, "Contact sheet %s could not be made: %s", src, err);
+                continue;
+            }
+            snprintf(alt, sizeof alt, "%s, sheet %zu: %zu cells", models[m],
+                     part, k);
+            doc_img(d, src, alt);
+        }
+        free(lab);
+        free(idx);
+    }
+    free(all);
+}
+
+/* The columns of the table of all cells: each as runs.csv writes it. */
+static const npr_runs_column cell_cols[] = {
+    NPR_RUNS_COL_cell,          NPR_RUNS_COL_model,
+    NPR_RUNS_COL_shade,         NPR_RUNS_COL_lines,
+    NPR_RUNS_COL_width,         NPR_RUNS_COL_height,
+    NPR_RUNS_COL_fps,           NPR_RUNS_COL_fps_ci_lo,
+    NPR_RUNS_COL_fps_ci_hi,     NPR_RUNS_COL_ft_median_ms,
+    NPR_RUNS_COL_ft_p95_ms,     NPR_RUNS_COL_cpu_ms,
+    NPR_RUNS_COL_gpu_ms,        NPR_RUNS_COL_rmse_ref,
+    NPR_RUNS_COL_psnr_ref,      NPR_RUNS_COL_flicker,
+    NPR_RUNS_COL_shower_door,   NPR_RUNS_COL_line_pop,
+    NPR_RUNS_COL_sil_precision, NPR_RUNS_COL_sil_recall,
+    NPR_RUNS_COL_edges_tested,  NPR_RUNS_COL_nan_pixels,
+    NPR_RUNS_COL_pareto,        NPR_RUNS_COL_status,
+    NPR_RUNS_COL_params,
+};
+#define NCELL_COLS ((int)(sizeof cell_cols / sizeof *cell_cols))
+
+static void section_cells(report *rp)
+{
+    run *r = &rp->r;
+    doc *d = &rp->d;
+    doc_h(d, 2, "cells", "Every cell");
+    doc_text(d, "runs.csv's fields as the run wrote them "
+             "(results/README.md defines each column; the file has more).");
+    const char *cols[NCELL_COLS];
+    for (int c = 0; c < NCELL_COLS; c++)
+        cols[c] = npr_runs_column_names[cell_cols[c]];
+    doc_table(d, "cells", cols, NCELL_COLS);
+    for (size_t i = 0; i < r->t.nrows; i++) {
+        const char *v[NCELL_COLS];
+        for (int c = 0; c < NCELL_COLS; c++)
+            v[c] = fld(r, i, cell_cols[c]);
+        doc_row(d, fld(r, i, NPR_RUNS_COL_cell), v, NCELL_COLS);
+    }
+    doc_table_end(d);
+}
+
+/* ---- the whole ---------------------------------------------------------- */
+
+static int make_dir(const char *path, FILE *log)
+{
+    if (mkdir(path, 0777) == 0 || errno == EEXIST)
+        return 0;
+    fprintf(log, "nprbench report: cannot create %s: %s\n", path,
+            strerror(errno));
+    return -1;
+}
+
+int npr_report_write(const char *run_dir, const char *out_dir, FILE *log)
+{
+    report rp;
+    memset(&rp, 0, sizeof rp);
+    rp.log = log;
+    rp.r.dir = run_dir;
+    char path[4400], err[4600];
+    snprintf(path, sizeof path, "%s/runs.csv", run_dir);
+    if (npr_table_read(path, &rp.r.t, err, sizeof err) != 0) {
+        fprintf(log, "nprbench report: %s\n", err);
+        return -1;
+    }
+    for (int c = 0; c < NPR_RUNS_COLUMN_COUNT; c++)
+        rp.r.col[c] = npr_table_col(&rp.r.t, npr_runs_column_names[c]);
+    snprintf(path, sizeof path, "%s/frames.csv", run_dir);
+    if (npr_table_read(path, &rp.r.frames, err, sizeof err) != 0 &&
+        file_exists(path))
+        fprintf(log, "nprbench report: %s: frame-time plots skipped\n", err);
+    snprintf(path, sizeof path, "%s/env.json", run_dir);
+    rp.r.env = npr_file_slurp(path);
+    snprintf(path, sizeof path, "%s/shards.csv", run_dir);
+    if (file_exists(path) &&
+        npr_table_read(path, &rp.r.shards, err, sizeof err) != 0)
+        fprintf(log, "nprbench report: %s: the shards' frames are not "
+                "looked for\n", err);
+
+    int rc = -1;
+    snprintf(rp.out, sizeof rp.out, "%s", out_dir ? out_dir : run_dir);
+    if (!out_dir)
+        snprintf(rp.out, sizeof rp.out, "%s/report", run_dir);
+    snprintf(rp.plots, sizeof rp.plots, "%s/plots", rp.out);
+    snprintf(rp.sheets, sizeof rp.sheets, "%s/sheets", rp.out);
+    if (make_dir(rp.out, log) || make_dir(rp.plots, log) ||
+        make_dir(rp.sheets, log))
+        goto done;
+    char html_path[4400], md_path[4400];
+    snprintf(html_path, sizeof html_path, "%s/index.html", rp.out);
+    snprintf(md_path, sizeof md_path, "%s/summary.md", rp.out);
+    rp.d.html = fopen(html_path, "w");
+    rp.d.md = fopen(md_path, "w");
+    if (!rp.d.html || !rp.d.md) {
+        fprintf(log, "nprbench report: cannot write %s: %s\n",
+                rp.d.html ? md_path : html_path, strerror(errno));
+        goto done;
+    }
+    fputs(page_head, rp.d.html);
+    rp.gnuplot = npr_gp_available();
+    section_run(&rp);
+    if (!rp.gnuplot) {
+        fprintf(log, "nprbench report: gnuplot was not found on PATH: the "
+                "plots are skipped (their scripts are in %s; Debian package "
+                "gnuplot-nox, which harness/setup.sh installs)\n", rp.plots);
+        doc_warn(&rp.d, "gnuplot was not found on PATH, so the plots were "
+                 "skipped: the tables are complete, and each plot's script "
+                 "is in plots/ (install the Debian package gnuplot-nox, as "
+                 "harness/setup.sh does, and run nprbench report again).");
+    }
+    section_problems(&rp);
+    section_seed(&rp);
+    section_tradeoff(&rp);
+    section_stability(&rp);
+    section_scaling(&rp);
+    section_frame_times(&rp);
+    section_sheets(&rp);
+    section_cells(&rp);
+    fputs("</body></html>\n", rp.d.html);
+    rc = 0;
+done:
+    if (rp.d.html && (ferror(rp.d.html) | fclose(rp.d.html)) && rc == 0) {
+        fprintf(log, "nprbench report: writing %s failed\n", html_path);
+        rc = -1;
+    }
+    if (rp.d.md && (ferror(rp.d.md) | fclose(rp.d.md)) && rc == 0) {
+        fprintf(log, "nprbench report: writing %s failed\n", md_path);
+        rc = -1;
+    }
+    npr_table_free(&rp.r.t);
+    npr_table_free(&rp.r.frames);
+    npr_table_free(&rp.r.shards);
+    free(rp.r.env);
+    return rc;
+}
+
+int npr_report_main(int argc, char **argv)
+{
+    const char *dir = NULL, *out = NULL;
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+            fputs(usage, stdout);
+            return EXIT_OK;
+        } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+            out = argv[++i];
+        } else if (argv[i][0] == '-' || dir) {
+            fprintf(stderr, "nprbench report: unexpected argument '%s'\n%s",
+                    argv[i], usage);
+            return EXIT_USAGE;
+        } else {
+            dir = argv[i];
+        }
+    }
+    if (!dir) {
+        fprintf(stderr, "nprbench report: give a run directory\n%s", usage);
+        return EXIT_USAGE;
+    }
+    char path[4200];
+    snprintf(path, sizeof path, "%s/runs.csv", dir);
+    if (!file_exists(path)) {
+        fprintf(stderr, "nprbench report: %s: no runs.csv there: give a "
+                "directory that `nprbench run` or `nprbench merge` wrote\n",
+                dir);
+        return EXIT_USAGE;
+    }
+    if (npr_report_write(dir, out, stderr) != 0)
+        return EXIT_OUTPUT;
+    if (out)
+        printf("report: %s/index.html\n", out);
+    else
+        printf("report: %s/report/index.html\n", dir);
+    return EXIT_OK;
+}

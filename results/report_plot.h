@@ -1,0 +1,36 @@
+/*
+ * The report's plots as gnuplot scripts: each plots/NAME.gp holds its data
+ * inline (datablocks) and draws NAME.svg and NAME.png, so a reader can
+ * edit one and run `gnuplot NAME.gp` in plots/ again.
+ */
+#ifndef NPR_REPORT_PLOT_H
+#define NPR_REPORT_PLOT_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+/* Opens dir/name.gp and writes its preamble: SVG output to name.svg, the
+ * title and axis labels (gnuplot-quoted here). The caller writes
+ * datablocks and one `plot` command, then calls npr_gp_end. Returns the
+ * file, or NULL with a message in err. */
+FILE *npr_gp_begin(const char *dir, const char *name, const char *title,
+                   const char *xlabel, const char *ylabel, char *err,
+                   size_t errlen);
+
+/* Ends the script: draws the plot again as name.png. Returns 0, or -1 on
+ * a write error. Closes f either way. */
+int npr_gp_end(FILE *f, const char *name);
+
+/* Writes s as a gnuplot string literal (single quotes, doubled). */
+void npr_gp_quote(FILE *f, const char *s);
+
+/* Whether a `gnuplot` executable is on PATH. */
+int npr_gp_available(void);
+
+/* Runs gnuplot on dir/name.gp inside dir, its messages into dir/name.log
+ * (removed when empty). Returns 0 when name.svg and name.png came out, or
+ * -1 with the reason in err. */
+int npr_gp_render(const char *dir, const char *name, char *err,
+                  size_t errlen);
+
+#endif

@@ -1,0 +1,277 @@
+/*
+ * `nprbench report` (results/report.c) on run directories written here
+ * with known numbers.
+ *
+ * Proves: the 2004 table's ratios are this run's fps over its
+ * gooch.vertex cell's, beside 112/88/80/24 over 88; the cost-against-
+ * triangles exponent of ms = 0.01 faces^0.5 comes out 0.500 with r2 1; a
+ * cell both slower and less accurate than another of its model is off the
+ * front; NaN pixels, failed cells and warnings are listed; the table of
+ * all cells holds every row with runs.csv's fields; without gnuplot on
+ * PATH the tables are all written and the page says the plots were
+ * skipped, with gnuplot the SVG and PNG of every plot exist; a directory
+ * without runs.csv is refused with exit status 2.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "csv.h"
+#include "report.h"
+#include "runs_csv.h"
+#include "table.h"
+
+static char tmp[256];
+
+typedef struct cell_row {
+    const char *model, *shade, *lines, *fps, *ft_median_ms, *faces;
+    const char *rmse_ref, *nan_pixels, *status, *error, *warning;
+    const char *extra_spec; /* appended to the spec */
+} cell_row;
+
+static const cell_row rows[] = {
+    /* the 2004 table on the bunny: base 200 fps */
+    {"bunny", "gooch.vertex", "none", "200", "5", "69451", "0.02", "0", "ok",
+     "", "", ""},
+    {"bunny", "none", "silhouette.cached", "254", "3.9", "69451", "", "0",
+     "ok", "", "", ":faces=off"},
+    {"bunny", "cel.texture", "none", "100", "10", "69451", "0.03", "0", "ok",
+     "", "", ":levels=4"},
+    {"bunny", "pencil.bins", "none", "50", "20", "69451", "", "0", "ok", "",
+     "", ":textures=5"},
+    /* the front: gooch.pixel is slower and less accurate than vertex */
+    {"bunny", "gooch.pixel", "none", "150", "6.6", "69451", "0.04", "5",
+     "ok", "", "a warning to read", ""},
+    /* cost against triangles: ms = 0.01 faces^0.5 */
+    {"s1", "cel.pixel", "none", "3162.28", "0.316228", "1000", "", "0", "ok",
+     "", "", ""},
+    {"s2", "cel.pixel", "none", "1000", "1", "10000", "", "0", "ok", "", "",
+     ""},
+    {"s3", "cel.pixel", "none", "316.228", "3.16228", "100000", "", "0", "ok",
+     "", "", ""},
+    {"bunny", "test.crash", "none", "", "", "69451", "", "", "crashed",
+     "signal 11 (Segmentation fault)", "", ""},
+};
+#define NROWS (sizeof rows / sizeof *rows)
+
+static void write_run(const char *dir)
+{
+    mkdir(dir, 0777);
+    char path[512];
+    snprintf(path, sizeof path, "%s/runs.csv", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    assert_int_equal(npr_csv_write_row(f, npr_runs_column_names,
+                                       NPR_RUNS_COLUMN_COUNT), 0);
+    for (size_t k = 0; k < NROWS; k++) {
+        const cell_row *c = &rows[k];
+        const char *v[NPR_RUNS_COLUMN_COUNT];
+        for (int i = 0; i < NPR_RUNS_COLUMN_COUNT; i++)
+            v[i] = "";
+        char cell[16], spec[512];
+        snprintf(cell, sizeof cell, "%zu", k + 1);
+        snprintf(spec, sizeof spec, "model=%s:shade=%s:lines=%s:size=512x512"
+                 ":light=camera%s", c->model, c->shade, c->lines,
+                 c->extra_spec);
+        v[NPR_RUNS_COL_cell] = cell;
+        v[NPR_RUNS_COL_model] = c->model;
+        v[NPR_RUNS_COL_shade] = c->shade;
+        v[NPR_RUNS_COL_lines] = c->lines;
+        v[NPR_RUNS_COL_backend] = "egl-surfaceless";
+        v[NPR_RUNS_COL_width] = "512";
+        v[NPR_RUNS_COL_height] = "512";
+        v[NPR_RUNS_COL_fps] = c->fps;
+        v[NPR_RUNS_COL_ft_median_ms] = c->ft_median_ms;
+        v[NPR_RUNS_COL_faces] = c->faces;
+        v[NPR_RUNS_COL_rmse_ref] = c->rmse_ref;
+        v[NPR_RUNS_COL_nan_pixels] = c->nan_pixels;
+        v[NPR_RUNS_COL_status] = c->status;
+        v[NPR_RUNS_COL_error] = c->error;
+        v[NPR_RUNS_COL_warning] = c->warning;
+        v[NPR_RUNS_COL_spec] = spec;
+        assert_int_equal(npr_csv_write_row(f, v, NPR_RUNS_COLUMN_COUNT), 0);
+    }
+    fclose(f);
+    /* frames.csv: cells 1 and 2, two repetitions of three frames */
+    snprintf(path, sizeof path, "%s/frames.csv", dir);
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("cell,repetition,frame,ms\n", f);
+    for (int c = 1; c <= 2; c++)
+        for (int r = 1; r <= 2; r++)
+            for (int k = 0; k < 3; k++)
+                fprintf(f, "%d,%d,%d,%g\n", c, r, k, 4.0 + c + 0.1 * k);
+    fclose(f);
+}
+
+static char *report_file(const char *dir, const char *name)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/report/%s", dir, name);
+    char *s = npr_file_slurp(path);
+    assert_non_null(s);
+    return s;
+}
+
+static int exists(const char *dir, const char *name)
+{
+    char path[512];
+    struct stat st;
+    snprintf(path, sizeof path, "%s/report/%s", dir, name);
+    return stat(path, &st) == 0 && st.st_size > 0;
+}
+
+static void contains(const char *text, const char *what)
+{
+    if (!strstr(text, what))
+        fail_msg("the report lacks: %s", what);
+}
+
+static void report_holds_the_2004_table_as_ratios(void **state)
+{
+    (void)state;
+    char dir[300];
+    snprintf(dir, sizeof dir, "%s/seed", tmp);
+    write_run(dir);
+    assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
+    char *md = report_file(dir, "summary.md");
+    /* technique, 2004 fps, 2004 ratio, cell, variant, method, fps, ratio */
+    contains(md, "| silhouettes only (faces=off) | 112 | 1.27 | 2 | "
+                 "none+silhouette.cached | 2004 | 254 | 1.27 |");
+    contains(md, "| cool-to-warm (Gooch) | 88 | 1.00 | 1 | gooch.vertex | "
+                 "2004 | 200 | 1.00 |");
+    contains(md, "|  |  |  | 5 | gooch.pixel | later | 150 | 0.75 |");
+    contains(md, "| cartoon, 4 levels | 80 | 0.91 | 3 | cel.texture | 2004 "
+                 "| 100 | 0.50 |");
+    contains(md, "| pencil, 5 textures | 24 | 0.27 | 4 | pencil.bins | 2004 "
+                 "| 50 | 0.25 |");
+    free(md);
+}
+
+static void report_fits_cost_against_triangles(void **state)
+{
+    (void)state;
+    char dir[300];
+    snprintf(dir, sizeof dir, "%s/scaling", tmp);
+    write_run(dir);
+    assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
+    char *md = report_file(dir, "summary.md");
+    /* group, cells, x from, x to, b, r2, b (cpu_ms), r2 (cpu_ms) */
+    contains(md, "| cel.pixel | 3 | 1000 | 100000 | 0.500 | 1.000 |  |  |");
+    free(md);
+}
+
+static void report_marks_the_front_and_lists_problems(void **state)
+{
+    (void)state;
+    char dir[300];
+    snprintf(dir, sizeof dir, "%s/front", tmp);
+    write_run(dir);
+    assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
+    char *md = report_file(dir, "summary.md");
+    contains(md, "| 1 | bunny | gooch.vertex | 200 | 0.02 | yes |");
+    contains(md, "| 5 | bunny | gooch.pixel | 150 | 0.04 |  |");
+    contains(md, "NaN or infinite pixels (nan_pixels, must be 0): 5, in 1 "
+                 "of the 8 cells that counted them.");
+    contains(md, "| 5 | bunny | gooch.pixel | none | 5 |");
+    contains(md, "| 9 | bunny | test.crash | none | crashed | signal 11 "
+                 "(Segmentation fault) |");
+    contains(md, "| 5 | bunny | gooch.pixel | none | a warning to read |");
+    free(md);
+}
+
+static void report_table_holds_every_cell(void **state)
+{
+    (void)state;
+    char dir[300];
+    snprintf(dir, sizeof dir, "%s/cells", tmp);
+    write_run(dir);
+    assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
+    char *html = report_file(dir, "index.html");
+    contains(html, "<table class=\"cells\">");
+    for (size_t k = 0; k < NROWS; k++) {
+        char tr[600];
+        snprintf(tr, sizeof tr, "<tr data-cell=\"%zu\"><td>%zu</td><td>%s"
+                 "</td><td>%s</td><td>%s</td><td>512</td><td>512</td><td>%s"
+                 "</td>", k + 1, k + 1, rows[k].model, rows[k].shade,
+                 rows[k].lines, rows[k].fps);
+        contains(html, tr);
+    }
+    free(html);
+}
+
+static void report_without_gnuplot_keeps_its_tables(void **state)
+{
+    (void)state;
+    char dir[300];
+    snprintf(dir, sizeof dir, "%s/nognuplot", tmp);
+    write_run(dir);
+    char *path = strdup(getenv("PATH") ? getenv("PATH") : "");
+    setenv("PATH", "/nonexistent", 1);
+    int rc = npr_report_write(dir, NULL, stderr);
+    setenv("PATH", path, 1);
+    free(path);
+    assert_int_equal(rc, 0);
+    char *md = report_file(dir, "summary.md");
+    contains(md, "gnuplot was not found on PATH, so the plots were skipped");
+    contains(md, "| cel.pixel | 3 | 1000 | 100000 | 0.500 | 1.000 |");
+    free(md);
+    assert_true(exists(dir, "plots/scaling-triangles.gp"));
+    assert_false(exists(dir, "plots/scaling-triangles.svg"));
+
+    /* with gnuplot (harness/setup.sh installs it): every plot drawn */
+    assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
+    static const char *const plots[] = {"tradeoff-gooch", "tradeoff-cel",
+                                        "scaling-triangles", "frametimes-1"};
+    for (size_t k = 0; k < sizeof plots / sizeof *plots; k++) {
+        char name[128];
+        snprintf(name, sizeof name, "plots/%s.svg", plots[k]);
+        if (!exists(dir, name))
+            fail_msg("%s/report/%s was not drawn", dir, name);
+        snprintf(name, sizeof name, "plots/%s.png", plots[k]);
+        if (!exists(dir, name))
+            fail_msg("%s/report/%s was not drawn", dir, name);
+    }
+    md = report_file(dir, "summary.md");
+    assert_null(strstr(md, "gnuplot was not found"));
+    contains(md, "![log-log, fitted power laws as lines]"
+                 "(plots/scaling-triangles.svg)");
+    free(md);
+}
+
+static void report_refuses_a_directory_without_runs(void **state)
+{
+    (void)state;
+    char dir[300];
+    snprintf(dir, sizeof dir, "%s/empty", tmp);
+    mkdir(dir, 0777);
+    char *argv[] = {dir};
+    assert_int_equal(npr_report_main(1, argv), 2);
+    char *none[] = {NULL};
+    assert_int_equal(npr_report_main(0, none), 2);
+}
+
+int main(void)
+{
+    mkdir(NPR_TEST_TMP, 0777);
+    snprintf(tmp, sizeof tmp, "%s/report-XXXXXX", NPR_TEST_TMP);
+    if (!mkdtemp(tmp))
+        return 1;
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(report_holds_the_2004_table_as_ratios),
+        cmocka_unit_test(report_fits_cost_against_triangles),
+        cmocka_unit_test(report_marks_the_front_and_lists_problems),
+        cmocka_unit_test(report_table_holds_every_cell),
+        cmocka_unit_test(report_without_gnuplot_keeps_its_tables),
+        cmocka_unit_test(report_refuses_a_directory_without_runs),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
