@@ -387,16 +387,29 @@ static void help_and_list_exit_0(void **unused)
     assert_int_equal(CLI("list"), NPR_EXIT_OK);
 }
 
-static void the_default_suite_parses(void **unused)
+/* Every suite in harness/suites parses, into the cell count its opening
+ * comment states. */
+static void every_suite_parses_into_its_stated_cells(void **unused)
 {
-    npr_cell_list cells = {0};
-    char err[1024];
-    assert_int_equal(npr_suite_load(NPR_SOURCE_DIR
-                                    "/harness/suites/default.suite",
-                                    NULL, &cells, err, sizeof err),
-                     0);
-    assert_true(cells.count >= 1);
-    npr_cell_list_free(&cells);
+    (void)unused;
+    static const struct {
+        const char *name;
+        size_t cells;
+    } suites[] = {{"default", 18},   {"seed", 10},    {"tradeoff", 90},
+                  {"stability", 86}, {"scaling", 96}, {"extremes", 164},
+                  {"tone", 160},     {"pencil", 148}, {"lines", 313}};
+    for (size_t k = 0; k < sizeof suites / sizeof *suites; k++) {
+        npr_cell_list cells = {0};
+        char err[1024], path[512];
+        snprintf(path, sizeof path, "%s/harness/suites/%s.suite",
+                 NPR_SOURCE_DIR, suites[k].name);
+        if (npr_suite_load(path, NULL, &cells, err, sizeof err) != 0)
+            fail_msg("%s: %s", path, err);
+        if (cells.count != suites[k].cells)
+            fail_msg("%s: %zu cells, its comment says %zu", path, cells.count,
+                     suites[k].cells);
+        npr_cell_list_free(&cells);
+    }
 }
 
 int main(void)
@@ -417,7 +430,7 @@ int main(void)
         cmocka_unit_test(an_output_directory_that_cannot_be_made_exits_3),
         cmocka_unit_test(bad_command_lines_exit_2_and_run_nothing),
         cmocka_unit_test(help_and_list_exit_0),
-        cmocka_unit_test(the_default_suite_parses),
+        cmocka_unit_test(every_suite_parses_into_its_stated_cells),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
     char cmd[300];
