@@ -411,6 +411,7 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
     const npr_cell *c = npr_cell_of(x);
     int n = (int)c->key[NPR_KEY_CAPTURES].i;
     int stride = (int)c->key[NPR_KEY_CAPTURE_STRIDE].i;
+    int save = (int)c->key[NPR_KEY_SAVE].i;
     int w = npr_cell_width(x), h = npr_cell_height(x);
     size_t pixels = (size_t)w * h;
     char err[1024] = "";
@@ -486,8 +487,8 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
         npr_gpu_mesh_draw(npr_cell_gpu_mesh(x));
         npr_target_read_rgba(&pos_target, b->tone); /* converted to bytes */
 
-        if (save_dir && save_dir[0])
-            save_frame(save_dir, i, b, w, h, (int)c->key[NPR_KEY_SAVE].i == 2);
+        if (save_dir && save_dir[0] && (i == 0 || save != NPR_SAVE_FIRST))
+            save_frame(save_dir, i, b, w, h, save == NPR_SAVE_ALL);
         if (i == 0)
             continue;
         int lines = ls.variant != NULL;

@@ -21,9 +21,10 @@
 
 /* Runs the capture pass of an open cell into res (has_stability, the
  * stability columns, has_ref and the accuracy columns, captures). With
- * save_dir non-empty (save=frames or all) the captured frames are written
- * there as PNG (and depth and position as EXR with save=all). Returns 0,
- * or -1 with res->error. */
+ * save_dir non-empty (any save= but none) captured frames are written
+ * there as capture-NNNN.png: the first only with save=first, every one
+ * with frames and all, and with all depth-NNNN.exr and position-NNNN.exr
+ * too. Returns 0, or -1 with res->error. */
 int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
                      npr_cell_result *res);
 

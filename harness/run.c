@@ -626,7 +626,7 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
             progress(&ps, u->cell, cells->count, c, u->rep,
                      (int)c->key[NPR_KEY_REPEAT].i);
             char save_dir[4300] = "";
-            if (c->key[NPR_KEY_SAVE].i > 0)
+            if (c->key[NPR_KEY_SAVE].i != NPR_SAVE_NONE)
                 snprintf(save_dir, sizeof save_dir, "%s/frames/cell-%03d",
                          o->dir, number);
             double t0 = wall_s();

@@ -22,6 +22,18 @@
 #include "params.h"
 #include "variant.h"
 
+/* Order matches the `save` key's choices; first, the zero value, is the
+ * default. */
+typedef enum npr_save {
+    NPR_SAVE_FIRST,  /* capture-0000.png only: one frame a cell */
+    NPR_SAVE_NONE,
+    NPR_SAVE_FRAMES, /* every capture as PNG */
+    NPR_SAVE_ALL,    /* and each one's depth and position as EXR */
+    NPR_SAVE_COUNT
+} npr_save;
+
+#define NPR_SAVE_CHOICES "first|none|frames|all"
+
 /* X(id, name, type, default, min, max, choices, help) */
 #define NPR_HARNESS_KEYS(X)                                                  \
     X(MODEL, "model", STRING, "bunny", 0, 0, NULL,                           \
@@ -75,8 +87,10 @@
       "frames replayed untimed for the stability and accuracy metrics")      \
     X(CAPTURE_STRIDE, "capture_stride", INT, "1", 1, 10000, NULL,            \
       "path frames between captures")                                        \
-    X(SAVE, "save", ENUM, "none", 0, 0, "none|frames|all",                    \
-      "keep captured frames: PNG (frames), plus depth and position EXR (all)")\
+    X(SAVE, "save", ENUM, "first", 0, 0, NPR_SAVE_CHOICES,                   \
+      "captured frames kept in RUN_DIR/frames/cell-NNN/: capture-0000.png "  \
+      "only (first, for a report's contact sheet), none, every capture as "  \
+      "PNG (frames), or also each one's depth and position as EXR (all)")    \
     X(REF, "ref", ENUM, "off", 0, 0, "off|on",                                \
       "render the family's reference at 4x4 supersampling and compare")      \
     X(CELL_TIMEOUT, "cell_timeout", FLOAT, "120", 1, 86400, NULL,            \

@@ -2,7 +2,8 @@
  * The command line end to end: `nprbench run` writes a runs.csv whose rows
  * parse back under the header's columns with values that agree with each
  * other, a failing cell costs only its own row, an existing run is never
- * overwritten, and bad command lines exit 2 before anything runs.
+ * overwritten, bad command lines exit 2 before anything runs, and save=
+ * keeps the frames it names under the cells' whole-suite numbers.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -16,12 +17,14 @@
 #include <string.h>
 #include <time.h>
 #include <signal.h>
+#include <dirent.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "csv.h"
+#include "image.h"
 #include "runs_csv.h"
 
 static char tmpdir[256];
@@ -354,6 +357,98 @@ static void an_output_directory_that_cannot_be_made_exits_3(void **unused)
                      NPR_EXIT_OUTPUT);
 }
 
+/* Asserts that run/sub holds exactly `names`, sorted and joined by spaces,
+ * or "(no directory)" that it does not exist. */
+static void assert_files(const char *run, const char *sub, const char *names)
+{
+    char dir[700], list[1024] = "";
+    snprintf(dir, sizeof dir, "%s/%s", run, sub);
+    struct dirent **ents;
+    int count = scandir(dir, &ents, NULL, alphasort);
+    if (count < 0)
+        snprintf(list, sizeof list, "(no directory)");
+    size_t used = 0;
+    for (int i = 0; i < count; i++) {
+        if (ents[i]->d_name[0] != '.' && used < sizeof list)
+            used += (size_t)snprintf(list + used, sizeof list - used, "%s%s",
+                                     used ? " " : "", ents[i]->d_name);
+        free(ents[i]);
+    }
+    if (count >= 0)
+        free(ents);
+    assert_string_equal(list, names);
+}
+
+static unsigned char *read_frame(const char *path, int *w, int *h)
+{
+    unsigned char *px = NULL;
+    char err[600];
+    if (npr_image_read_rgba(path, w, h, &px, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    return px;
+}
+
+#define SAVED_CELL "model=sphere:shade=gooch.vertex:frames=2:warmup=0:"    \
+                   "repeat=1:size=32x24:captures=3"
+
+static void save_keeps_the_first_capture_unless_told_otherwise(void **unused)
+{
+    char out[512];
+    path_in(out, sizeof out, "save");
+    assert_int_equal(CLI("run", "-b", SAVED_CELL, "-b", SAVED_CELL ":save=none",
+                         "-b", SAVED_CELL ":save=frames", "-b",
+                         SAVED_CELL ":save=all", "--out", out),
+                     NPR_EXIT_OK);
+    table t;
+    read_table(out, &t);
+    assert_int_equal(t.count, 4);
+    assert_non_null(strstr(col(&t, 0, NPR_RUNS_COL_spec), ":save=first:"));
+    free_table(&t);
+
+    assert_files(out, "frames/cell-001", "capture-0000.png");
+    assert_files(out, "frames/cell-002", "(no directory)");
+    assert_files(out, "frames/cell-003",
+                 "capture-0000.png capture-0001.png capture-0002.png");
+    assert_files(out, "frames/cell-004",
+                 "capture-0000.png capture-0001.png capture-0002.png "
+                 "depth-0000.exr depth-0001.exr depth-0002.exr "
+                 "position-0000.exr position-0001.exr position-0002.exr");
+
+    /* The first capture is the cell's frame (the sphere in the middle, not
+     * the clear colour at the corner), the same whatever save= keeps. */
+    char first[800], again[800];
+    snprintf(first, sizeof first, "%s/frames/cell-001/capture-0000.png", out);
+    snprintf(again, sizeof again, "%s/frames/cell-003/capture-0000.png", out);
+    int w, h, w2, h2;
+    unsigned char *a = read_frame(first, &w, &h);
+    unsigned char *b = read_frame(again, &w2, &h2);
+    assert_int_equal(w, 32);
+    assert_int_equal(h, 24);
+    assert_int_equal(w2, 32);
+    assert_int_equal(h2, 24);
+    assert_memory_not_equal(a + (12 * 32 + 16) * 4, a, 3);
+    assert_memory_equal(a, b, 32 * 24 * 4);
+    free(a);
+    free(b);
+}
+
+static void a_shards_frames_go_under_the_whole_suites_cell_numbers(
+    void **unused)
+{
+    char out[512];
+    path_in(out, sizeof out, "save-shard");
+    assert_int_equal(CLI("run", "-b", SAVED_CELL, "-b", SAVED_CELL, "--shard",
+                         "2/2", "--out", out),
+                     NPR_EXIT_OK);
+    table t;
+    read_table(out, &t);
+    assert_int_equal(t.count, 1);
+    assert_string_equal(col(&t, 0, NPR_RUNS_COL_cell), "2");
+    free_table(&t);
+    assert_files(out, "frames", "cell-002");
+    assert_files(out, "frames/cell-002", "capture-0000.png");
+}
+
 static void bad_command_lines_exit_2_and_run_nothing(void **unused)
 {
     char out[512];
@@ -428,6 +523,9 @@ int main(void)
         cmocka_unit_test(ctrl_c_stops_after_the_current_cell),
         cmocka_unit_test(an_existing_run_is_never_overwritten),
         cmocka_unit_test(an_output_directory_that_cannot_be_made_exits_3),
+        cmocka_unit_test(save_keeps_the_first_capture_unless_told_otherwise),
+        cmocka_unit_test(
+            a_shards_frames_go_under_the_whole_suites_cell_numbers),
         cmocka_unit_test(bad_command_lines_exit_2_and_run_nothing),
         cmocka_unit_test(help_and_list_exit_0),
         cmocka_unit_test(every_suite_parses_into_its_stated_cells),

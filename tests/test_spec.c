@@ -344,7 +344,7 @@ static void cell_spec_text_expands_back_to_the_same_cell(void **state)
               "backend=osmesa:size=640x480:samples=0:frames=300:warmup=30:"
               "repeat=3:camera=tour:projection=perspective:near=0:far=0:speed=0.5:light=camera:seed=7:sync=finish:"
               "opt=cache:lod=1:duration=0:captures=32:capture_stride=1:"
-              "save=none:ref=off:cell_timeout=120:split=8:cool=#ffffff:"
+              "save=first:ref=off:cell_timeout=120:split=8:cool=#ffffff:"
               "warm=#f2c84b" GOOCH_REST);
     npr_cell_params_text(&l.cells[0], params, sizeof params);
     assert_string_equal(params, "cool=#ffffff:warm=#f2c84b" GOOCH_REST);
@@ -377,7 +377,7 @@ static void cell_spec_text_of_a_plain_cell_has_no_params(void **state)
         spec, "model=bunny:shade=none:lines=none:faces=on:backend=egl:"
               "size=512x512:samples=0:frames=300:warmup=30:repeat=3:"
               "camera=orbit:projection=perspective:near=0:far=0:speed=1:light=camera:seed=1:sync=finish:opt=cache:lod=1:"
-              "duration=0:captures=32:capture_stride=1:save=none:ref=off:"
+              "duration=0:captures=32:capture_stride=1:save=first:ref=off:"
               "cell_timeout=120:split=8");
     npr_cell_list_free(&l);
 }
