@@ -27,6 +27,8 @@ packages=(
     parallel  # the shard test runs two shards at once with GNU parallel
     clang libclang-rt-14-dev  # the libFuzzer build in build-fuzz/ (fuzz/)
     fonts-dejavu-core  # the labels of contact sheets (npr_image_sheet)
+    gnuplot-nox  # nprbench report's plots (skipped, and said so, without it)
+    chromium  # the report's browser test (tests/test_report_html.py)
 )
 
 missing=()
