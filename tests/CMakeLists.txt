@@ -93,3 +93,19 @@ if(NOT NPR_SANITIZE AND EXISTS ${NPR_FUZZ_DIR}/CTestTestfile.cmake)
   set_tests_properties(fuzz_smoke PROPERTIES TIMEOUT 600)
 endif()
 npr_test(test_depth)
+
+# The run report's page in headless Chromium (tests/test_report_html.py): a
+# small real run, then its report/index.html's images, console, links and
+# cells table, and `nprbench report` with no gnuplot on PATH. It prints the
+# binary's output, so the sanitizer build's leak check reads it too.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME report_html COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_report_html.py $<TARGET_FILE:nprbench>
+  ${CMAKE_CURRENT_BINARY_DIR}/tmp/report_html)
+set(env "NPR_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache"
+  ${NPR_SANITIZER_ENV})
+set_tests_properties(report_html PROPERTIES TIMEOUT 600 ENVIRONMENT "${env}")
+if(NPR_SANITIZE)
+  set_tests_properties(report_html PROPERTIES FAIL_REGULAR_EXPRESSION
+    "${NPR_OWN_FRAME_RE}")
+endif()
