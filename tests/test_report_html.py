@@ -2,14 +2,14 @@
 """The run report's page in a browser: `nprbench report` (results/report.c).
 
 Proves, on a small real run (three sphere cells, one with lines, two with
-ref=on):
+ref=on, all keeping their captured frames for the contact sheets):
 - `nprbench run` writes report/index.html and report/summary.md, and
   `nprbench report DIR` writes them again with exit status 0;
 - index.html is self-contained: every src/href (and CSS url()) is a
   relative path to a non-empty file inside report/, none points to the
   network, no external stylesheet; the SVG plots it shows reference
-  nothing outside themselves; with gnuplot on PATH it shows at least one
-  plot (plots/);
+  nothing outside themselves; it shows at least one contact sheet
+  (sheets/) and, with gnuplot on PATH, at least one plot (plots/);
 - headless Chromium loads it with no console message at all (Chromium's
   log does not say a message's level, and the page has no script of its
   own, so any message, an uncaught error included, fails), and every
@@ -46,9 +46,9 @@ import urllib.parse
 
 SPECS = [
     'model=sphere:shade=gooch.vertex,cel.texture:frames=20:warmup=2:'
-    'repeat=2:captures=3:size=128x128:ref=on',
+    'repeat=2:captures=3:size=128x128:ref=on:save=frames',
     'model=sphere:shade=gooch.vertex:lines=silhouette.cached:frames=20:'
-    'warmup=2:repeat=2:captures=3:size=128x128',
+    'warmup=2:repeat=2:captures=3:size=128x128:save=frames',
 ]
 NCELLS = 3
 # Columns the cells table must show whatever else it chooses to.
@@ -254,7 +254,7 @@ def check_svg(report_dir, rel):
             fail('%s refers to %r in its CSS' % (rel, u))
 
 
-def check_static(report_dir, page_text, need_plot):
+def check_static(report_dir, page_text, need_plot, need_sheet):
     p = PageRefs()
     p.feed(page_text)
     p.close()
@@ -272,6 +272,10 @@ def check_static(report_dir, page_text, need_plot):
         fail('gnuplot is on PATH but index.html shows no plot: expected an '
              '<img src="plots/..."> among its %d images %r'
              % (len(p.imgs), p.imgs))
+    if need_sheet and not [s for s in p.imgs if s.startswith('sheets/')]:
+        fail('the run kept its captured frames (save=frames) but index.html '
+             'shows no contact sheet: expected an <img src="sheets/..."> '
+             'among its %d images %r' % (len(p.imgs), p.imgs))
     return p.imgs
 
 
@@ -305,7 +309,6 @@ class CellsTable(html.parser.HTMLParser):
             return
         if self.depth != 1:
             return
-        t = self.tables[-1]
         if tag in ('thead', 'tbody', 'tfoot'):
             self.section = tag
         elif tag == 'tr':
@@ -420,8 +423,9 @@ def check_summary(report_dir, cols, rows):
     else:
         fail('summary.md: expected a table whose header row is the cells '
              'table\'s %r; its table header rows are %r'
-             % (cols, [md_cells(l) for l in lines
-                       if l.lstrip().startswith('|') and '---' not in l][:5]))
+             % (cols, [md_cells(l) for l, n in zip(lines, lines[1:])
+                       if l.lstrip().startswith('|') and
+                       re.fullmatch(r'[\s|:-]*---[\s|:-]*', n)]))
         return
     body = []
     for l in lines[i + 2:]:
@@ -465,7 +469,8 @@ IMG_CHECK = '''
 ''' % CHECK_ID
 
 
-def check_page(run_dir, chromium, scratch, header, rows, gnuplot):
+def check_page(run_dir, chromium, scratch, header, rows, gnuplot,
+               sheets=True):
     """Every check of report/index.html and summary.md."""
     report = os.path.join(run_dir, 'report')
     index = os.path.join(report, 'index.html')
@@ -477,7 +482,7 @@ def check_page(run_dir, chromium, scratch, header, rows, gnuplot):
                          sorted(os.listdir(report)) if os.path.isdir(report)
                          else 'nothing: no report/')))
     page = open(index, encoding='utf-8', errors='replace').read()
-    imgs = check_static(report, page, gnuplot)
+    imgs = check_static(report, page, gnuplot, sheets)
 
     dom, console = chromium_dump(chromium, index, scratch)
     if console:
@@ -645,7 +650,7 @@ def main(argv):
             header, rows = read_runs_csv(run_dir)
             no_gp = '--no-gnuplot' in argv[2:]
             check_page(run_dir, find_chromium(), scratch, header, rows,
-                       not no_gp)
+                       not no_gp, sheets=False)
             if no_gp:
                 page_says_gnuplot_missing(run_dir)
             shutil.rmtree(scratch, ignore_errors=True)
