@@ -239,7 +239,8 @@ static void doc_warn(doc *d, const char *text)
 static void doc_table(doc *d, const char *cls, const char *const *cols,
                       int n)
 {
-    fprintf(d->html, "<table class=\"%s\"><thead><tr>", cls);
+    fprintf(d->html, "<div class=\"scroll\"><table class=\"%s\"><thead>"
+            "<tr>", cls);
     for (int c = 0; c < n; c++) {
         fputs("<th>", d->html);
         html_esc(d->html, cols[c]);
@@ -283,7 +284,7 @@ static void doc_row(doc *d, const char *cell, const char *const *v, int n)
 
 static void doc_table_end(doc *d)
 {
-    fputs("</tbody></table>\n", d->html);
+    fputs("</tbody></table></div>\n", d->html);
     fputc('\n', d->md);
 }
 
@@ -306,6 +307,7 @@ static const char page_head[] =
     "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
     "<title>nprbench report</title>\n<style>\n"
     "body{font-family:sans-serif;margin:1.5em;max-width:110em;color:#222}\n"
+    "div.scroll{overflow-x:auto;max-width:100%}\n"
     "table{border-collapse:collapse;margin:.5em 0 1.5em;font-size:.85em}\n"
     "th,td{border:1px solid #ccc;padding:.15em .4em;text-align:left;"
     "vertical-align:top}\n"
@@ -329,6 +331,16 @@ typedef struct report {
     int plots_failed;
     FILE *log;
 } report;
+
+/* A range around one value for an axis whose points all share it
+ * (gnuplot warns of an empty range and picks its own); nothing else. */
+static void gp_range(FILE *f, char axis, double lo, double hi)
+{
+    if (!(lo == hi) || !isfinite(lo))
+        return;
+    double pad = lo != 0 ? 0.1 * fabs(lo) : 0.01;
+    fprintf(f, "set %crange [%.9g:%.9g]\n", axis, lo - pad, hi + pad);
+}
 
 /* Renders plots/name.gp and puts the image on the page, or says why not. */
 static void show_plot(report *rp, const char *name, const char *caption)
@@ -813,6 +825,18 @@ static void section_tradeoff(report *rp)
                 lo = e > 0 && e < lo ? e : lo;
                 hi = e > hi ? e : hi;
             }
+            double elo = INFINITY, ehi = -INFINITY, flo = INFINITY,
+                   fhi = -INFINITY;
+            for (size_t j = 0; j < n; j++) {
+                double e = cell_error(r, idx[j]);
+                double fp = num(r, idx[j], NPR_RUNS_COL_fps);
+                elo = e < elo ? e : elo;
+                ehi = e > ehi ? e : ehi;
+                flo = fp < flo ? fp : flo;
+                fhi = fp > fhi ? fp : fhi;
+            }
+            gp_range(f, 'x', elo, ehi);
+            gp_range(f, 'y', flo, fhi);
             if (lo > 0 && isfinite(lo) && hi / lo > 50) {
                 int zero = 0;
                 for (size_t j = 0; j < n; j++)
@@ -951,6 +975,18 @@ static void section_stability(report *rp)
     if (f) {
         const char *models[64];
         size_t nm = distinct(r, idx, n, NPR_RUNS_COL_model, models, 64);
+        double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY,
+               yhi = -INFINITY;
+        for (size_t j = 0; j < n; j++) {
+            double x = num(r, idx[j], NPR_RUNS_COL_shower_door);
+            double y = num(r, idx[j], NPR_RUNS_COL_flicker);
+            xlo = x < xlo ? x : xlo;
+            xhi = x > xhi ? x : xhi;
+            ylo = y < ylo ? y : ylo;
+            yhi = y > yhi ? y : yhi;
+        }
+        gp_range(f, 'x', xlo, xhi);
+        gp_range(f, 'y', ylo, yhi);
         for (size_t m = 0; m < nm; m++) {
             fprintf(f, "$m%zu << EOD\n", m);
             for (size_t j = 0; j < n; j++) {
@@ -1319,6 +1355,7 @@ static void section_frame_times(report *rp)
         fputs("EOD\n", f);
         if (lo > 0 && hi / lo > 20)
             fputs("set logscale y\n", f);
+        fprintf(f, "set xrange [-0.8:%g]\n", nplot - 0.2);
         fputs("set boxwidth 0.6\nset style fill solid 0.3\nset xtics "
               "rotate by -90 font ',8'\nset key off\n"
               "plot $q using 1:4:3:7:6:xtic(2) with candlesticks whiskerbars "
