@@ -108,6 +108,7 @@ add_library(npr STATIC
   results/stability.c
   results/table.c
   results/report.c
+  results/report_doc.c
   results/report_plot.c
 )
 target_include_directories(npr PUBLIC harness algorithms variants results

@@ -12,12 +12,12 @@
 
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
 #include "image.h"
+#include "report_doc.h"
 #include "report_plot.h"
 #include "runs_csv.h"
 #include "stats.h"
@@ -64,6 +64,11 @@ static double num(const run *r, size_t i, npr_runs_column c)
     char *end;
     double v = strtod(s, &end);
     return *s && !*end ? v : NAN;
+}
+
+static long cell_no(const run *r, size_t i)
+{
+    return strtol(fld(r, i, NPR_RUNS_COL_cell), NULL, 10);
 }
 
 static int is_ok(const run *r, size_t i)
@@ -177,155 +182,11 @@ static void label_cells(const run *r, const size_t *idx, size_t n,
     }
 }
 
-/* ---- the page and the summary, written side by side -------------------- */
-
-typedef struct doc {
-    FILE *html, *md;
-    int in_table;
-} doc;
-
-static void html_esc(FILE *f, const char *s)
-{
-    for (; *s; s++)
-        switch (*s) {
-        case '<': fputs("&lt;", f); break;
-        case '>': fputs("&gt;", f); break;
-        case '&': fputs("&amp;", f); break;
-        case '"': fputs("&quot;", f); break;
-        default: fputc(*s, f);
-        }
-}
-
-/* Markdown table cells: a bar would end the cell, a newline the row. */
-static void md_esc(FILE *f, const char *s)
-{
-    for (; *s; s++) {
-        if (*s == '|')
-            fputc('\\', f);
-        fputc(*s == '\n' ? ' ' : *s, f);
-    }
-}
-
-static void doc_h(doc *d, int level, const char *id, const char *title)
-{
-    fprintf(d->html, "<h%d id=\"%s\">", level, id);
-    html_esc(d->html, title);
-    fprintf(d->html, "</h%d>\n", level);
-    fprintf(d->md, "\n%.*s %s\n\n", level, "####", title);
-}
-
-static void doc_text(doc *d, const char *fmt, ...)
-{
-    char buf[4096];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    fputs("<p>", d->html);
-    html_esc(d->html, buf);
-    fputs("</p>\n", d->html);
-    fprintf(d->md, "%s\n\n", buf);
-}
-
-/* A paragraph that should not be missed. */
-static void doc_warn(doc *d, const char *text)
-{
-    fputs("<p class=\"warn\">", d->html);
-    html_esc(d->html, text);
-    fputs("</p>\n", d->html);
-    fprintf(d->md, "**%s**\n\n", text);
-}
-
-static void doc_table(doc *d, const char *cls, const char *const *cols,
-                      int n)
-{
-    fprintf(d->html, "<div class=\"scroll\"><table class=\"%s\"><thead>"
-            "<tr>", cls);
-    for (int c = 0; c < n; c++) {
-        fputs("<th>", d->html);
-        html_esc(d->html, cols[c]);
-        fputs("</th>", d->html);
-    }
-    fputs("</tr></thead><tbody>\n", d->html);
-    fputs("|", d->md);
-    for (int c = 0; c < n; c++) {
-        fputc(' ', d->md);
-        md_esc(d->md, cols[c]);
-        fputs(" |", d->md);
-    }
-    fputs("\n|", d->md);
-    for (int c = 0; c < n; c++)
-        fputs(" --- |", d->md);
-    fputc('\n', d->md);
-}
-
-/* One row; cell is the runs.csv cell number for data-cell, or NULL. */
-static void doc_row(doc *d, const char *cell, const char *const *v, int n)
-{
-    if (cell) {
-        fputs("<tr data-cell=\"", d->html);
-        html_esc(d->html, cell);
-        fputs("\">", d->html);
-    } else {
-        fputs("<tr>", d->html);
-    }
-    fputs("|", d->md);
-    for (int c = 0; c < n; c++) {
-        fputs("<td>", d->html);
-        html_esc(d->html, v[c]);
-        fputs("</td>", d->html);
-        fputc(' ', d->md);
-        md_esc(d->md, v[c]);
-        fputs(" |", d->md);
-    }
-    fputs("</tr>\n", d->html);
-    fputc('\n', d->md);
-}
-
-static void doc_table_end(doc *d)
-{
-    fputs("</tbody></table></div>\n", d->html);
-    fputc('\n', d->md);
-}
-
-/* An image of the report directory (src relative to it). */
-static void doc_img(doc *d, const char *src, const char *alt)
-{
-    fputs("<figure><a href=\"", d->html);
-    html_esc(d->html, src);
-    fputs("\"><img src=\"", d->html);
-    html_esc(d->html, src);
-    fputs("\" alt=\"", d->html);
-    html_esc(d->html, alt);
-    fputs("\"></a><figcaption>", d->html);
-    html_esc(d->html, alt);
-    fputs("</figcaption></figure>\n", d->html);
-    fprintf(d->md, "![%s](%s)\n\n", alt, src);
-}
-
-static const char page_head[] =
-    "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
-    "<title>nprbench report</title>\n<style>\n"
-    "body{font-family:sans-serif;margin:1.5em;max-width:110em;color:#222}\n"
-    "div.scroll{overflow-x:auto;max-width:100%}\n"
-    "table{border-collapse:collapse;margin:.5em 0 1.5em;font-size:.85em}\n"
-    "th,td{border:1px solid #ccc;padding:.15em .4em;text-align:left;"
-    "vertical-align:top}\n"
-    "th{background:#eee;position:sticky;top:0}\n"
-    "tbody tr:nth-child(even){background:#f8f8f8}\n"
-    "table.cells td:last-child{font-size:.8em;color:#555}\n"
-    "figure{display:inline-block;margin:.5em}\n"
-    "figure img{max-width:100%;border:1px solid #ddd}\n"
-    "figure img[src$=\".svg\"]{width:800px}\n"
-    "figcaption{font-size:.85em;color:#555}\n"
-    "p.warn{color:#a00}\n"
-    "</style></head><body>\n";
-
 /* ---- the report's context ---------------------------------------------- */
 
 typedef struct report {
     run r;
-    doc d;
+    npr_doc d;
     char out[4096], plots[4200], sheets[4200];
     int gnuplot;   /* gnuplot found on PATH */
     int plots_failed;
@@ -352,10 +213,10 @@ static void show_plot(report *rp, const char *name, const char *caption)
     if (npr_gp_render(rp->plots, name, err, sizeof err) != 0) {
         rp->plots_failed++;
         fprintf(rp->log, "nprbench report: %s\n", err);
-        doc_text(&rp->d, "Plot %s could not be drawn: %s", name, err);
+        npr_doc_text(&rp->d, "Plot %s could not be drawn: %s", name, err);
         return;
     }
-    doc_img(&rp->d, src, caption);
+    npr_doc_img(&rp->d, src, caption);
 }
 
 /* The ok cells for which keep(r, i) holds. Returns their count; *idx is
@@ -384,34 +245,34 @@ static void fmt_g(char *out, size_t n, double v, const char *fmt)
 static void section_run(report *rp)
 {
     run *r = &rp->r;
-    doc *d = &rp->d;
+    npr_doc *d = &rp->d;
     static const char *const keys[] = {
         "start_time", "command_line", "shard", "backend", "gl_renderer",
         "gl_version", "cpu_model", "cpu_count", "malloc_tuning",
         "build_type", "compiler", "git_revision", "git_dirty", "hostname",
         "os"};
-    doc_h(d, 1, "top", "nprbench report");
+    npr_doc_h(d, 1, "top", "nprbench report");
     size_t ok = 0, failed = 0;
     for (size_t i = 0; i < r->t.nrows; i++)
         is_ok(r, i) ? ok++ : failed++;
-    doc_text(d, "Run directory %s: %zu cells, %zu ok, %zu failed.", r->dir,
+    npr_doc_text(d, "Run directory %s: %zu cells, %zu ok, %zu failed.", r->dir,
              r->t.nrows, ok, failed);
     if (!r->env) {
-        doc_text(d, "No env.json in the run directory: what the run ran on "
+        npr_doc_text(d, "No env.json in the run directory: what the run ran on "
                  "is not known.");
         return;
     }
     static const char *const cols[] = {"env.json", "value"};
-    doc_table(d, "env", cols, 2);
+    npr_doc_table(d, "env", cols, 2);
     for (size_t k = 0; k < sizeof keys / sizeof *keys; k++) {
         char v[2048];
         npr_json_flat_value(r->env, keys[k], v, sizeof v);
         if (!v[0])
             continue;
         const char *row[] = {keys[k], v};
-        doc_row(d, NULL, row, 2);
+        npr_doc_row(d, NULL, row, 2);
     }
-    doc_table_end(d);
+    npr_doc_table_end(d);
 }
 
 static int exact_line_variant(const char *lines)
@@ -424,18 +285,18 @@ static int exact_line_variant(const char *lines)
 static void section_problems(report *rp)
 {
     run *r = &rp->r;
-    doc *d = &rp->d;
-    doc_h(d, 2, "problems", "Problems");
+    npr_doc *d = &rp->d;
+    npr_doc_h(d, 2, "problems", "Problems");
 
     size_t failed = 0;
     for (size_t i = 0; i < r->t.nrows; i++)
         failed += !is_ok(r, i);
     if (failed) {
-        doc_text(d, "%zu cells did not run to the end (status error, crashed "
+        npr_doc_text(d, "%zu cells did not run to the end (status error, crashed "
                  "or timeout):", failed);
         static const char *const cols[] = {"cell", "model", "shade", "lines",
                                            "status", "error"};
-        doc_table(d, "failed", cols, 6);
+        npr_doc_table(d, "failed", cols, 6);
         for (size_t i = 0; i < r->t.nrows; i++) {
             if (is_ok(r, i))
                 continue;
@@ -443,11 +304,11 @@ static void section_problems(report *rp)
                 fld(r, i, NPR_RUNS_COL_cell), fld(r, i, NPR_RUNS_COL_model),
                 fld(r, i, NPR_RUNS_COL_shade), fld(r, i, NPR_RUNS_COL_lines),
                 fld(r, i, NPR_RUNS_COL_status), fld(r, i, NPR_RUNS_COL_error)};
-            doc_row(d, NULL, v, 6);
+            npr_doc_row(d, NULL, v, 6);
         }
-        doc_table_end(d);
+        npr_doc_table_end(d);
     } else {
-        doc_text(d, "Every cell ran: no errors, crashes or timeouts.");
+        npr_doc_text(d, "Every cell ran: no errors, crashes or timeouts.");
     }
 
     /* NaN pixels: must be 0 */
@@ -462,16 +323,16 @@ static void section_problems(report *rp)
         with_nan += v > 0;
     }
     if (counted)
-        doc_text(d, "NaN or infinite pixels (nan_pixels, must be 0): %.0f, "
+        npr_doc_text(d, "NaN or infinite pixels (nan_pixels, must be 0): %.0f, "
                  "in %zu of the %zu cells that counted them.", nan_total,
                  with_nan, counted);
     else
-        doc_text(d, "No cell counted NaN pixels (no captures, or a run "
+        npr_doc_text(d, "No cell counted NaN pixels (no captures, or a run "
                  "from before the nan_pixels column).");
     if (with_nan) {
         static const char *const cols[] = {"cell", "model", "shade", "lines",
                                            "nan_pixels"};
-        doc_table(d, "nan", cols, 5);
+        npr_doc_table(d, "nan", cols, 5);
         for (size_t i = 0; i < r->t.nrows; i++)
             if (num(r, i, NPR_RUNS_COL_nan_pixels) > 0) {
                 const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
@@ -479,9 +340,9 @@ static void section_problems(report *rp)
                                    fld(r, i, NPR_RUNS_COL_shade),
                                    fld(r, i, NPR_RUNS_COL_lines),
                                    fld(r, i, NPR_RUNS_COL_nan_pixels)};
-                doc_row(d, NULL, v, 5);
+                npr_doc_row(d, NULL, v, 5);
             }
-        doc_table_end(d);
+        npr_doc_table_end(d);
     }
 
     /* exact line variants against the double-precision edge set */
@@ -497,7 +358,7 @@ static void section_problems(report *rp)
         differ += p < 1 || rc < 1;
     }
     if (exact) {
-        doc_text(d, "Exact line variants (perframe, cached, tree) whose "
+        npr_doc_text(d, "Exact line variants (perframe, cached, tree) whose "
                  "silhouette edges differ from the double-precision "
                  "reference (silhouette.exact) in some captured frame: %zu "
                  "of %zu cells. With precision=float these are float/double "
@@ -506,7 +367,7 @@ static void section_problems(report *rp)
             static const char *const cols[] = {"cell", "model", "lines",
                                                "precision", "sil_precision",
                                                "sil_recall"};
-            doc_table(d, "disagree", cols, 6);
+            npr_doc_table(d, "disagree", cols, 6);
             for (size_t i = 0; i < r->t.nrows; i++) {
                 if (!is_ok(r, i) ||
                     !exact_line_variant(fld(r, i, NPR_RUNS_COL_lines)))
@@ -523,9 +384,9 @@ static void section_problems(report *rp)
                                    fld(r, i, NPR_RUNS_COL_lines), prec,
                                    fld(r, i, NPR_RUNS_COL_sil_precision),
                                    fld(r, i, NPR_RUNS_COL_sil_recall)};
-                doc_row(d, NULL, v, 6);
+                npr_doc_row(d, NULL, v, 6);
             }
-            doc_table_end(d);
+            npr_doc_table_end(d);
         }
     }
 
@@ -533,11 +394,11 @@ static void section_problems(report *rp)
     for (size_t i = 0; i < r->t.nrows; i++)
         warned += fld(r, i, NPR_RUNS_COL_warning)[0] != '\0';
     if (warned) {
-        doc_text(d, "%zu cells carry a warning to read their numbers with:",
+        npr_doc_text(d, "%zu cells carry a warning to read their numbers with:",
                  warned);
         static const char *const cols[] = {"cell", "model", "shade", "lines",
                                            "warning"};
-        doc_table(d, "warnings", cols, 5);
+        npr_doc_table(d, "warnings", cols, 5);
         for (size_t i = 0; i < r->t.nrows; i++)
             if (fld(r, i, NPR_RUNS_COL_warning)[0]) {
                 const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
@@ -545,9 +406,9 @@ static void section_problems(report *rp)
                                    fld(r, i, NPR_RUNS_COL_shade),
                                    fld(r, i, NPR_RUNS_COL_lines),
                                    fld(r, i, NPR_RUNS_COL_warning)};
-                doc_row(d, NULL, v, 5);
+                npr_doc_row(d, NULL, v, 5);
             }
-        doc_table_end(d);
+        npr_doc_table_end(d);
     }
 }
 
@@ -600,7 +461,7 @@ static int seed_match(const run *r, size_t i, const seed_row *s)
 static void section_seed(report *rp)
 {
     run *r = &rp->r;
-    doc *d = &rp->d;
+    npr_doc *d = &rp->d;
     /* the base: the 2004 cool-to-warm (gooch.vertex, default parameters
      * aside from the light) on the bunny; the first such cell */
     long base = -1;
@@ -615,8 +476,8 @@ static void section_seed(report *rp)
     if (!any || base < 0)
         return;
     double base_fps = num(r, (size_t)base, NPR_RUNS_COL_fps);
-    doc_h(d, 2, "seed", "The 2004 table, re-run");
-    doc_text(d, "The 2004 program's frame rates on the Stanford bunny "
+    npr_doc_h(d, 2, "seed", "The 2004 table, re-run");
+    npr_doc_text(d, "The 2004 program's frame rates on the Stanford bunny "
              "(Radeon 9700) beside this run's, as ratios to cool-to-warm "
              "shading (the 2004 method, gooch.vertex: cell %s, %s fps here, "
              "%.0f fps then), since absolute fps on different hardware do "
@@ -627,7 +488,7 @@ static void section_seed(report *rp)
     static const char *const cols[] = {
         "technique", "2004 fps", "2004 ratio", "cell", "variant", "method",
         "fps", "ratio"};
-    doc_table(d, "seed", cols, 8);
+    npr_doc_table(d, "seed", cols, 8);
     for (size_t s = 0; s < sizeof seed_rows / sizeof *seed_rows; s++) {
         const seed_row *sr = &seed_rows[s];
         size_t *idx = malloc(r->t.nrows * sizeof *idx), n = 0;
@@ -644,6 +505,15 @@ static void section_seed(report *rp)
                 if ((strcmp(v, sr->variant_2004) == 0) == (pass == 0))
                     idx[n++] = i;
             }
+        /* the later ones in cell order (an interleaved run writes its
+         * rows as cells finish) */
+        for (size_t a = 1; a < n; a++)
+            for (size_t b = a; b > 1 && cell_no(r, idx[b - 1]) >
+                                            cell_no(r, idx[b]); b--) {
+                size_t t = idx[b];
+                idx[b] = idx[b - 1];
+                idx[b - 1] = t;
+            }
         char (*lab)[LABEL_LEN] = calloc(n ? n : 1, sizeof *lab);
         if (lab)
             label_cells(r, idx, n, 0, lab);
@@ -653,7 +523,7 @@ static void section_seed(report *rp)
         if (n == 0) {
             const char *v[] = {sr->technique, f04, q04, "", "not in this run",
                                "", "", ""};
-            doc_row(d, NULL, v, 8);
+            npr_doc_row(d, NULL, v, 8);
         }
         for (size_t j = 0; j < n && lab; j++) {
             size_t i = idx[j];
@@ -668,12 +538,12 @@ static void section_seed(report *rp)
                 fld(r, i, NPR_RUNS_COL_cell), lab[j],
                 strcmp(v, sr->variant_2004) == 0 ? "2004" : "later",
                 fld(r, i, NPR_RUNS_COL_fps), ratio};
-            doc_row(d, NULL, row, 8);
+            npr_doc_row(d, NULL, row, 8);
         }
         free(lab);
         free(idx);
     }
-    doc_table_end(d);
+    npr_doc_table_end(d);
 }
 
 /* The error a cell is judged by in its family: rmse_ref for shading, and
@@ -760,15 +630,15 @@ static size_t distinct(const run *r, const size_t *idx, size_t n,
 static void section_tradeoff(report *rp)
 {
     run *r = &rp->r;
-    doc *d = &rp->d;
+    npr_doc *d = &rp->d;
     size_t *all;
     size_t nall = select_cells(r, has_error, &all);
     if (!nall) {
         free(all);
         return;
     }
-    doc_h(d, 2, "tradeoff", "Speed against accuracy");
-    doc_text(d, "Per family: fps against the error the family is judged by "
+    npr_doc_h(d, 2, "tradeoff", "Speed against accuracy");
+    npr_doc_text(d, "Per family: fps against the error the family is judged by "
              "(rmse_ref against the family's reference for shading; 1 - F1 "
              "of sil_precision and sil_recall against silhouette.exact for "
              "lines). A cell is on the front when no cell of the same "
@@ -809,7 +679,7 @@ static void section_tradeoff(report *rp)
         int lines = has_lines(r, idx[0]);
         char title[128], name[96];
         snprintf(title, sizeof title, "%s family", fams[q]);
-        doc_h(d, 3, fams[q], title);
+        npr_doc_h(d, 3, fams[q], title);
         snprintf(name, sizeof name, "tradeoff-%s", fams[q]);
         char err[4400];
         FILE *f = npr_gp_begin(rp->plots, name, title,
@@ -892,7 +762,7 @@ static void section_tradeoff(report *rp)
         }
         static const char *const cols[] = {"cell", "model", "cell's variant",
                                            "fps", "error", "front"};
-        doc_table(d, "tradeoff", cols, 6);
+        npr_doc_table(d, "tradeoff", cols, 6);
         for (size_t j = 0; j < n; j++) {
             char e[32];
             fmt_g(e, sizeof e, cell_error(r, idx[j]), "%.6g");
@@ -900,9 +770,9 @@ static void section_tradeoff(report *rp)
                                fld(r, idx[j], NPR_RUNS_COL_model), lab[j],
                                fld(r, idx[j], NPR_RUNS_COL_fps), e,
                                on_front(r, idx, n, idx[j]) ? "yes" : ""};
-            doc_row(d, NULL, v, 6);
+            npr_doc_row(d, NULL, v, 6);
         }
-        doc_table_end(d);
+        npr_doc_table_end(d);
         free(lab);
         free(idx);
     }
@@ -944,7 +814,7 @@ enum { STRIP_FRAMES = 6 };
 static void section_stability(report *rp)
 {
     run *r = &rp->r;
-    doc *d = &rp->d;
+    npr_doc *d = &rp->d;
     size_t *idx;
     size_t n = select_cells(r, has_stability, &idx);
     if (!n) {
@@ -957,8 +827,8 @@ static void section_stability(report *rp)
         return;
     }
     label_cells(r, idx, n, 0, lab);
-    doc_h(d, 2, "stability", "Image stability");
-    doc_text(d, "flicker against shower_door (../shared/METRICS.md): a "
+    npr_doc_h(d, 2, "stability", "Image stability");
+    npr_doc_text(d, "flicker against shower_door (../shared/METRICS.md): a "
              "pattern fixed to the screen has shower_door near 1, one fixed "
              "to the surface near 0, one redrawn at random about 0.5. "
              "Marker size grows with gpu_bytes (mesh, render targets and "
@@ -1023,7 +893,7 @@ static void section_stability(report *rp)
                                        "flicker", "flicker_tone",
                                        "static_diff", "shower_door",
                                        "line_pop", "gpu_bytes"};
-    doc_table(d, "stability", cols, 9);
+    npr_doc_table(d, "stability", cols, 9);
     for (size_t j = 0; j < n; j++) {
         size_t i = idx[j];
         const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
@@ -1034,9 +904,9 @@ static void section_stability(report *rp)
                            fld(r, i, NPR_RUNS_COL_shower_door),
                            fld(r, i, NPR_RUNS_COL_line_pop),
                            fld(r, i, NPR_RUNS_COL_gpu_bytes)};
-        doc_row(d, NULL, v, 9);
+        npr_doc_row(d, NULL, v, 9);
     }
-    doc_table_end(d);
+    npr_doc_table_end(d);
 
     /* strips of consecutive frames, for the cells that kept several */
     int strips = 0;
@@ -1058,7 +928,7 @@ static void section_stability(report *rp)
         if (k < 2)
             continue;
         if (!strips++)
-            doc_text(d, "Consecutive captured frames of the cells that kept "
+            npr_doc_text(d, "Consecutive captured frames of the cells that kept "
                      "them (save=frames), so the numbers above can be seen:");
         char out[4400], src[128], alt[LABEL_LEN + 64];
         snprintf(src, sizeof src, "sheets/strip-cell-%s.png",
@@ -1069,14 +939,14 @@ static void section_stability(report *rp)
             fprintf(rp->log, "nprbench report: %s\n", err);
         if (sheet < 0) {
             fprintf(rp->log, "nprbench report: %s\n", err);
-            doc_text(d, "Strip of cell %s could not be made: %s",
+            npr_doc_text(d, "Strip of cell %s could not be made: %s",
                      fld(r, i, NPR_RUNS_COL_cell), err);
             continue;
         }
         snprintf(alt, sizeof alt, "cell %s, %s: %s",
                  fld(r, i, NPR_RUNS_COL_cell), fld(r, i, NPR_RUNS_COL_model),
                  lab[j]);
-        doc_img(d, src, alt);
+        npr_doc_img(d, src, alt);
     }
     free(lab);
     free(idx);
@@ -1169,7 +1039,7 @@ static void fit_column(const run *r, const scale_group *g, int pixels,
 static void section_scaling_axis(report *rp, int pixels, int *header)
 {
     run *r = &rp->r;
-    doc *d = &rp->d;
+    npr_doc *d = &rp->d;
     scale_group *g;
     size_t ng = scale_groups(r, pixels ? "size" : "model", pixels, &g);
     if (!ng) {
@@ -1179,10 +1049,10 @@ static void section_scaling_axis(report *rp, int pixels, int *header)
     const char *axis = pixels ? "pixels" : "triangles";
     char title[128], name[64], err[4400];
     if (!(*header)++)
-        doc_h(d, 2, "scaling", "Cost against size");
+        npr_doc_h(d, 2, "scaling", "Cost against size");
     snprintf(title, sizeof title, "Cost against %s", axis);
-    doc_h(d, 3, pixels ? "scaling-pixels" : "scaling-triangles", title);
-    doc_text(d, "Cells alike but for the %s, each group fitted with a power "
+    npr_doc_h(d, 3, pixels ? "scaling-pixels" : "scaling-triangles", title);
+    npr_doc_text(d, "Cells alike but for the %s, each group fitted with a power "
              "law ms = c * %s^b by least squares on the logs (b = 1: cost "
              "in proportion; b near 0: a fixed cost dominates). ft_median_ms "
              "is the whole frame; cpu_ms the variant's CPU stage alone, "
@@ -1221,7 +1091,7 @@ static void section_scaling_axis(report *rp, int pixels, int *header)
     }
     if (f)
         fputs("plot ", f);
-    doc_table(d, "scaling", cols, 8);
+    npr_doc_table(d, "scaling", cols, 8);
     for (size_t q = 0; q < ng; q++) {
         double b, c, r2, bc, cc, r2c;
         int used, usedc;
@@ -1244,7 +1114,7 @@ static void section_scaling_axis(report *rp, int pixels, int *header)
         fmt_g(sbc, sizeof sbc, usedc >= 2 ? bc : NAN, "%.3f");
         fmt_g(sr2c, sizeof sr2c, usedc >= 2 ? r2c : NAN, "%.3f");
         const char *v[] = {lab[q], cells, slo, shi, sb, sr2, sbc, sr2c};
-        doc_row(d, NULL, v, 8);
+        npr_doc_row(d, NULL, v, 8);
         if (f) {
             char t[LABEL_LEN + 32];
             snprintf(t, sizeof t, "%s (b=%s)", lab[q], sb);
@@ -1256,7 +1126,7 @@ static void section_scaling_axis(report *rp, int pixels, int *header)
                         "notitle", lo, hi, c, b, q + 1);
         }
     }
-    doc_table_end(d);
+    npr_doc_table_end(d);
     if (f) {
         fputs("\n", f);
         if (npr_gp_end(f, name) == 0)
@@ -1288,7 +1158,7 @@ enum { FT_PER_PLOT = 40 };
 
 static void section_frame_times(report *rp)
 {
-    doc *d = &rp->d;
+    npr_doc *d = &rp->d;
     npr_table *ft = &rp->r.frames;
     int ccell = npr_table_col(ft, "cell"), cms = npr_table_col(ft, "ms");
     if (!ft->nrows || ccell < 0 || cms < 0)
@@ -1313,8 +1183,8 @@ static void section_frame_times(report *rp)
         long c = strtol(ft->rows[k][ccell], NULL, 10);
         ms[c][count[c]++] = strtod(ft->rows[k][cms], NULL);
     }
-    doc_h(d, 2, "frametimes", "Frame-time distributions");
-    doc_text(d, "Every timed frame of every cell (frames.csv): the box "
+    npr_doc_h(d, 2, "frametimes", "Frame-time distributions");
+    npr_doc_text(d, "Every timed frame of every cell (frames.csv): the box "
              "spans the quartiles, the bar inside is the median, whiskers "
              "reach the 5th and 95th percentiles, crosses mark the slowest "
              "frame. A cell number on the x axis is runs.csv's cell.");
@@ -1377,7 +1247,7 @@ enum { SHEET_TILES = 36, SHEET_COLUMNS = 6, SHEET_TILE = 192 };
 static void section_sheets(report *rp)
 {
     run *r = &rp->r;
-    doc *d = &rp->d;
+    npr_doc *d = &rp->d;
     size_t *all;
     size_t nall = select_cells(r, is_ok, &all);
     const char *models[256];
@@ -1402,8 +1272,8 @@ static void section_sheets(report *rp)
         }
         label_cells(r, idx, n, 0, lab);
         if (!shown++) {
-            doc_h(d, 2, "sheets", "Contact sheets");
-            doc_text(d, "The first captured frame of every cell that kept it "
+            npr_doc_h(d, 2, "sheets", "Contact sheets");
+            npr_doc_text(d, "The first captured frame of every cell that kept it "
                      "(save=first, the default, or more), one sheet per "
                      "model, each tile labelled with its cell number and "
                      "what sets it apart.");
@@ -1438,12 +1308,12 @@ static void section_sheets(report *rp)
                 fprintf(rp->log, "nprbench report: %s\n", err);
             if (sheet < 0) {
                 fprintf(rp->log, "nprbench report: %s\n", err);
-                doc_text(d, "Contact sheet %s could not be made: %s", src, err);
+                npr_doc_text(d, "Contact sheet %s could not be made: %s", src, err);
                 continue;
             }
             snprintf(alt, sizeof alt, "%s, sheet %zu: %zu cells", models[m],
                      part, k);
-            doc_img(d, src, alt);
+            npr_doc_img(d, src, alt);
         }
         free(lab);
         free(idx);
@@ -1472,21 +1342,21 @@ static const npr_runs_column cell_cols[] = {
 static void section_cells(report *rp)
 {
     run *r = &rp->r;
-    doc *d = &rp->d;
-    doc_h(d, 2, "cells", "Every cell");
-    doc_text(d, "runs.csv's fields as the run wrote them "
+    npr_doc *d = &rp->d;
+    npr_doc_h(d, 2, "cells", "Every cell");
+    npr_doc_text(d, "runs.csv's fields as the run wrote them "
              "(results/README.md defines each column; the file has more).");
     const char *cols[NCELL_COLS];
     for (int c = 0; c < NCELL_COLS; c++)
         cols[c] = npr_runs_column_names[cell_cols[c]];
-    doc_table(d, "cells", cols, NCELL_COLS);
+    npr_doc_table(d, "cells", cols, NCELL_COLS);
     for (size_t i = 0; i < r->t.nrows; i++) {
         const char *v[NCELL_COLS];
         for (int c = 0; c < NCELL_COLS; c++)
             v[c] = fld(r, i, cell_cols[c]);
-        doc_row(d, fld(r, i, NPR_RUNS_COL_cell), v, NCELL_COLS);
+        npr_doc_row(d, fld(r, i, NPR_RUNS_COL_cell), v, NCELL_COLS);
     }
-    doc_table_end(d);
+    npr_doc_table_end(d);
 }
 
 /* ---- the whole ---------------------------------------------------------- */
@@ -1545,14 +1415,14 @@ int npr_report_write(const char *run_dir, const char *out_dir, FILE *log)
                 rp.d.html ? md_path : html_path, strerror(errno));
         goto done;
     }
-    fputs(page_head, rp.d.html);
+    fputs(npr_doc_page_head, rp.d.html);
     rp.gnuplot = npr_gp_available();
     section_run(&rp);
     if (!rp.gnuplot) {
         fprintf(log, "nprbench report: gnuplot was not found on PATH: the "
                 "plots are skipped (their scripts are in %s; Debian package "
                 "gnuplot-nox, which harness/setup.sh installs)\n", rp.plots);
-        doc_warn(&rp.d, "gnuplot was not found on PATH, so the plots were "
+        npr_doc_warn(&rp.d, "gnuplot was not found on PATH, so the plots were "
                  "skipped: the tables are complete, and each plot's script "
                  "is in plots/ (install the Debian package gnuplot-nox, as "
                  "harness/setup.sh does, and run nprbench report again).");
