@@ -129,17 +129,19 @@ static void spec_without(const char *spec, const char *key, char *out,
 
 enum { LABEL_LEN = 160 };
 
-/* The variants of cell i, "shade" or "shade+lines". */
+/* The variants of cell i: "shade", "shade+lines", or "lines" alone. */
 static void variants_of(const run *r, size_t i, char *out, size_t n)
 {
-    if (has_lines(r, i))
+    if (has_lines(r, i) && strcmp(fld(r, i, NPR_RUNS_COL_shade), "none") == 0)
+        snprintf(out, n, "%s", fld(r, i, NPR_RUNS_COL_lines));
+    else if (has_lines(r, i))
         snprintf(out, n, "%s+%s", fld(r, i, NPR_RUNS_COL_shade),
                  fld(r, i, NPR_RUNS_COL_lines));
     else
         snprintf(out, n, "%s", fld(r, i, NPR_RUNS_COL_shade));
 }
 
-/* Short labels for the cells idx[0..n-1]: the variants, then each spec
+/* Short labels for the cells idx[0..n-1]: their variants, then each spec
  * key=value of the cell that some other of these cells with the same
  * variants has otherwise (save and cell_timeout aside, and model unless
  * show_model): "pencil.shader space=object textures=1". */
@@ -1242,7 +1244,7 @@ done:
     free(count);
 }
 
-enum { SHEET_TILES = 36, SHEET_COLUMNS = 6, SHEET_TILE = 192 };
+enum { SHEET_TILES = 35, SHEET_COLUMNS = 5, SHEET_TILE = 224 };
 
 static void section_sheets(report *rp)
 {
@@ -1314,6 +1316,15 @@ static void section_sheets(report *rp)
             snprintf(alt, sizeof alt, "%s, sheet %zu: %zu cells", models[m],
                      part, k);
             npr_doc_img(d, src, alt);
+            /* the tiles' labels in full: a long one is cut short there */
+            static const char *const legend[] = {"cell", "cell's variant"};
+            npr_doc_table(d, "sheet", legend, 2);
+            for (size_t t = 0; t < k; t++) {
+                const char *v[] = {fld(r, idx[start + t], NPR_RUNS_COL_cell),
+                                   lab[start + t]};
+                npr_doc_row(d, NULL, v, 2);
+            }
+            npr_doc_table_end(d);
         }
         free(lab);
         free(idx);

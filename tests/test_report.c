@@ -145,7 +145,7 @@ static void report_holds_the_2004_table_as_ratios(void **state)
     char *md = report_file(dir, "summary.md");
     /* technique, 2004 fps, 2004 ratio, cell, variant, method, fps, ratio */
     contains(md, "| silhouettes only (faces=off) | 112 | 1.27 | 2 | "
-                 "none+silhouette.cached | 2004 | 254 | 1.27 |");
+                 "silhouette.cached | 2004 | 254 | 1.27 |");
     contains(md, "| cool-to-warm (Gooch) | 88 | 1.00 | 1 | gooch.vertex | "
                  "2004 | 200 | 1.00 |");
     contains(md, "|  |  |  | 5 | gooch.pixel | later | 150 | 0.75 |");
