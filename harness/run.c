@@ -265,6 +265,7 @@ static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
         memcpy(cell->gl_version, u->gl_version, sizeof cell->gl_version);
         cell->setup_ms = u->setup_ms;
         cell->gpu_bytes = u->gpu_bytes;
+        cell->tex_bytes = u->tex_bytes;
     }
     if (un->rep >= 0) {
         free(cell->rep_ms[un->rep]);

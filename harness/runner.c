@@ -530,6 +530,8 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
         x->has_cpu_stage |= v && v->cpu;
         if (v && v->gpu_bytes)
             res->gpu_bytes += v->gpu_bytes(x->state[k]);
+        if (v && v->texture_bytes)
+            res->tex_bytes += v->texture_bytes(x->state[k]);
     }
     gl.Finish();
     GLenum glerr = gl.GetError();

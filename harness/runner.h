@@ -46,6 +46,7 @@ typedef struct npr_cell_result {
     double cpu_ms_sum;   /* variants' CPU stages over timed frames */
     long cpu_frames;     /* 0 when no variant of the cell has one */
     size_t gpu_bytes;    /* mesh, targets and the variants' own buffers */
+    size_t tex_bytes;    /* the variants' textures, part of gpu_bytes */
 
     /* Filled by npr_cell_result_finish. */
     double fps;          /* median over repetitions */

@@ -833,12 +833,11 @@ static void section_stability(report *rp)
     npr_doc_text(d, "flicker against shower_door (../shared/METRICS.md): a "
              "pattern fixed to the screen has shower_door near 1, one fixed "
              "to the surface near 0, one redrawn at random about 0.5. "
-             "Marker size grows with gpu_bytes (mesh, render targets and "
-             "the variant's textures: pencil variants differ by their "
-             "stroke textures).");
+             "Marker size grows with tex_bytes, the texture memory of the "
+             "cell's variants (stroke textures, tone ramps, G-buffers).");
     double maxb = 0;
     for (size_t j = 0; j < n; j++) {
-        double b = num(r, idx[j], NPR_RUNS_COL_gpu_bytes);
+        double b = num(r, idx[j], NPR_RUNS_COL_tex_bytes);
         maxb = b > maxb ? b : maxb;
     }
     char err[4400];
@@ -865,7 +864,7 @@ static void section_stability(report *rp)
                 size_t i = idx[j];
                 if (strcmp(fld(r, i, NPR_RUNS_COL_model), models[m]) != 0)
                     continue;
-                double b = num(r, i, NPR_RUNS_COL_gpu_bytes);
+                double b = num(r, i, NPR_RUNS_COL_tex_bytes);
                 double ps = maxb > 0 && !isnan(b) ? 0.6 + 2.4 * sqrt(b / maxb)
                                                   : 1.0;
                 fprintf(f, "%.9g %.9g %.3f \"%s\"\n",
@@ -887,14 +886,14 @@ static void section_stability(report *rp)
         fputs("\n", f);
         if (npr_gp_end(f, "stability") == 0)
             show_plot(rp, "stability", "flicker against shower_door; marker "
-                      "area grows with gpu_bytes; labels are cell numbers");
+                      "area grows with tex_bytes; labels are cell numbers");
     } else {
         fprintf(rp->log, "nprbench report: %s\n", err);
     }
     static const char *const cols[] = {"cell", "model", "cell's variant",
                                        "flicker", "flicker_tone",
                                        "static_diff", "shower_door",
-                                       "line_pop", "gpu_bytes"};
+                                       "line_pop", "tex_bytes"};
     npr_doc_table(d, "stability", cols, 9);
     for (size_t j = 0; j < n; j++) {
         size_t i = idx[j];
@@ -905,7 +904,7 @@ static void section_stability(report *rp)
                            fld(r, i, NPR_RUNS_COL_static_diff),
                            fld(r, i, NPR_RUNS_COL_shower_door),
                            fld(r, i, NPR_RUNS_COL_line_pop),
-                           fld(r, i, NPR_RUNS_COL_gpu_bytes)};
+                           fld(r, i, NPR_RUNS_COL_tex_bytes)};
         npr_doc_row(d, NULL, v, 9);
     }
     npr_doc_table_end(d);

@@ -101,6 +101,7 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
             NUM(NPR_RUNS_COL_cpu_ms, "%.4f",
                 res->cpu_ms_sum / (double)res->cpu_frames);
         NUM(NPR_RUNS_COL_gpu_bytes, "%zu", res->gpu_bytes);
+        NUM(NPR_RUNS_COL_tex_bytes, "%zu", res->tex_bytes);
         if (res->gpu_frames > 0)
             NUM(NPR_RUNS_COL_gpu_ms, "%.4f",
                 res->gpu_ms_sum / (double)res->gpu_frames);

@@ -23,7 +23,8 @@
     X(malloc_tuning) X(fps) X(fps_ci_lo) X(fps_ci_hi) X(rep_fps)             \
     X(ft_mean_ms) X(ft_median_ms)                                            \
     X(ft_p95_ms) X(ft_p99_ms) X(ft_min_ms) X(ft_max_ms) X(ft_sd_ms)          \
-    X(ft_cv) X(ft_outliers) X(cpu_ms) X(gpu_ms) X(gpu_bytes) X(load_ms)      \
+    X(ft_cv) X(ft_outliers) X(cpu_ms) X(gpu_ms) X(gpu_bytes) X(tex_bytes)   \
+    X(load_ms)                                                               \
     X(prep_ms) X(built)                                                      \
     X(setup_ms) X(flicker) X(static_diff) X(shower_door) X(flicker_tone)     \
     X(line_pop) X(rmse_ref) X(psnr_ref) X(maxerr_ref) X(fail_pct_ref)        \

@@ -482,6 +482,47 @@ static void help_and_list_exit_0(void **unused)
     assert_int_equal(CLI("list"), NPR_EXIT_OK);
 }
 
+/* tex_bytes is the textures' part of gpu_bytes: none for gooch.vertex,
+ * the 4-texel tone ramp of cel.texture at levels=4, all of what
+ * pencil.shader adds to the harness's mesh and target, and the RGBA32F
+ * G-buffer of silhouette.image (whose depth renderbuffer, 4 bytes a pixel,
+ * is in gpu_bytes only). */
+static void tex_bytes_are_the_textures_part_of_gpu_bytes(void **unused)
+{
+    (void)unused;
+    char out[512];
+    path_in(out, sizeof out, "tex-bytes");
+    assert_int_equal(
+        CLI("run", "-b",
+            "model=sphere:size=128x128:frames=3:warmup=0:repeat=1:"
+            "captures=0:shade=gooch.vertex,pencil.shader,cel.texture:"
+            "levels=4:texsize=64",
+            "-b",
+            "model=sphere:size=128x128:frames=3:warmup=0:repeat=1:"
+            "captures=0:lines=silhouette.image",
+            "--out", out),
+        NPR_EXIT_OK);
+    table t;
+    read_table(out, &t);
+    assert_int_equal(t.count, 4);
+    long long gpu[4], tex[4];
+    for (int i = 0; i < 4; i++) {
+        gpu[i] = atoll(col(&t, i, NPR_RUNS_COL_gpu_bytes));
+        tex[i] = atoll(col(&t, i, NPR_RUNS_COL_tex_bytes));
+    }
+    assert_string_equal(col(&t, 0, NPR_RUNS_COL_shade), "gooch.vertex");
+    assert_int_equal(tex[0], 0);
+    assert_string_equal(col(&t, 1, NPR_RUNS_COL_shade), "pencil.shader");
+    assert_true(tex[1] > 0);
+    assert_int_equal(tex[1], gpu[1] - gpu[0]);
+    assert_string_equal(col(&t, 2, NPR_RUNS_COL_shade), "cel.texture");
+    assert_int_equal(tex[2], 4 * 4);
+    assert_string_equal(col(&t, 3, NPR_RUNS_COL_lines), "silhouette.image");
+    assert_int_equal(tex[3], 128 * 128 * 16);
+    assert_true(gpu[3] >= tex[3] + 128 * 128 * 4);
+    free_table(&t);
+}
+
 /* Every suite in harness/suites parses, into the cell count its opening
  * comment states. */
 static void every_suite_parses_into_its_stated_cells(void **unused)
@@ -528,6 +569,7 @@ int main(void)
             a_shards_frames_go_under_the_whole_suites_cell_numbers),
         cmocka_unit_test(bad_command_lines_exit_2_and_run_nothing),
         cmocka_unit_test(help_and_list_exit_0),
+        cmocka_unit_test(tex_bytes_are_the_textures_part_of_gpu_bytes),
         cmocka_unit_test(every_suite_parses_into_its_stated_cells),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);

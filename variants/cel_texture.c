@@ -31,6 +31,7 @@ const npr_variant npr_variant_cel_texture = {
     .setup = setup,
     .draw = npr_cel_draw,
     .gpu_bytes = npr_cel_gpu_bytes,
+    .texture_bytes = npr_cel_gpu_bytes, /* all of it is the tone ramp */
     .teardown = npr_cel_teardown,
     .reference = "cel.pixel",
 };

@@ -163,6 +163,11 @@ static void draw(void *p, const npr_frame *f)
     gl.BindVertexArray(0);
 }
 
+static size_t texture_bytes(const void *p)
+{
+    return npr_pencil_gpu_bytes(&((const state *)p)->pencil);
+}
+
 static size_t gpu_bytes(const void *p)
 {
     const state *s = p;
@@ -182,5 +187,6 @@ const npr_variant npr_variant_pencil_bins = {
     .cpu = cpu,
     .draw = draw,
     .gpu_bytes = gpu_bytes,
+    .texture_bytes = texture_bytes,
     .teardown = teardown,
 };

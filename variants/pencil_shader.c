@@ -31,5 +31,6 @@ const npr_variant npr_variant_pencil_shader = {
     .cpu = npr_pencil_cpu,
     .draw = npr_pencil_draw,
     .gpu_bytes = npr_pencil_gpu_bytes,
+    .texture_bytes = npr_pencil_gpu_bytes, /* all of it is strokes */
     .teardown = npr_pencil_destroy,
 };

@@ -34,5 +34,6 @@ const npr_variant npr_variant_pencil_tam = {
     .cpu = npr_pencil_cpu,
     .draw = npr_pencil_draw,
     .gpu_bytes = npr_pencil_gpu_bytes,
+    .texture_bytes = npr_pencil_gpu_bytes, /* all of it is strokes */
     .teardown = npr_pencil_destroy,
 };

@@ -307,6 +307,13 @@ static size_t gpu_bytes(const void *state)
     return (size_t)s->w * (size_t)s->h * (16 + 4);
 }
 
+/* The G-buffer's RGBA32F texture; its depth is a renderbuffer. */
+static size_t texture_bytes(const void *state)
+{
+    const image_state *s = state;
+    return (size_t)s->w * (size_t)s->h * 16;
+}
+
 static void report(const void *state, npr_line_report *out)
 {
     out->silhouettes = NULL;
@@ -327,6 +334,7 @@ const npr_variant npr_variant_silhouette_image = {
     .setup = setup,
     .draw = draw,
     .gpu_bytes = gpu_bytes,
+    .texture_bytes = texture_bytes,
     .report = report,
     .teardown = teardown,
 };

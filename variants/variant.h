@@ -108,6 +108,9 @@ typedef struct npr_variant {
     /* Optional: bytes of GL buffers and textures the variant allocated in
      * setup (beyond the harness's mesh and target), for gpu_bytes. */
     size_t (*gpu_bytes)(const void *state);
+    /* Optional: the part of gpu_bytes that is textures (stroke textures,
+     * a tone ramp, G-buffer attachments), for tex_bytes. NULL: none. */
+    size_t (*texture_bytes)(const void *state);
     /* Line variants: what the last frame found (see npr_line_report). */
     void (*report)(const void *state, npr_line_report *out);
     void (*teardown)(void *state);
