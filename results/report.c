@@ -109,8 +109,7 @@ static void spec_get(const char *spec, const char *key, char *out, size_t n)
 }
 
 /* The spec without its key= token: cells that differ only there. */
-static void spec_without(const char *spec, const char *key, char *out,
-                         size_t n)
+static void spec_without(const char *spec, const char *key, char *out, size_t n)
 {
     size_t k = strlen(key), o = 0;
     out[0] = '\0';
@@ -157,7 +156,8 @@ static void label_cells(const run *r, const size_t *idx, size_t n,
         for (const char *p = s; *p && o < LABEL_LEN - 1;) {
             size_t len = strcspn(p, ":"), klen = strcspn(p, "=");
             char key[64], val[256];
-            snprintf(key, sizeof key, "%.*s", (int)(klen < len ? klen : len), p);
+            snprintf(key, sizeof key, "%.*s", (int)(klen < len ? klen : len),
+                     p);
             snprintf(val, sizeof val, "%.*s",
                      klen < len ? (int)(len - klen - 1) : 0, p + klen + 1);
             int show = strcmp(key, "shade") != 0 && strcmp(key, "lines") != 0 &&
@@ -190,7 +190,7 @@ typedef struct report {
     run r;
     npr_doc d;
     char out[4096], plots[4200], sheets[4200];
-    int gnuplot;   /* gnuplot found on PATH */
+    int gnuplot; /* gnuplot found on PATH */
     int plots_failed;
     FILE *log;
 } report;
@@ -249,19 +249,19 @@ static void section_run(report *rp)
     run *r = &rp->r;
     npr_doc *d = &rp->d;
     static const char *const keys[] = {
-        "start_time", "command_line", "shard", "backend", "gl_renderer",
-        "gl_version", "cpu_model", "cpu_count", "malloc_tuning",
-        "build_type", "compiler", "git_revision", "git_dirty", "hostname",
-        "os"};
+        "start_time",    "command_line", "shard",     "backend",
+        "gl_renderer",   "gl_version",   "cpu_model", "cpu_count",
+        "malloc_tuning", "build_type",   "compiler",  "git_revision",
+        "git_dirty",     "hostname",     "os"};
     npr_doc_h(d, 1, "top", "nprbench report");
     size_t ok = 0, failed = 0;
     for (size_t i = 0; i < r->t.nrows; i++)
         is_ok(r, i) ? ok++ : failed++;
     npr_doc_text(d, "Run directory %s: %zu cells, %zu ok, %zu failed.", r->dir,
-             r->t.nrows, ok, failed);
+                 r->t.nrows, ok, failed);
     if (!r->env) {
         npr_doc_text(d, "No env.json in the run directory: what the run ran on "
-                 "is not known.");
+                        "is not known.");
         return;
     }
     static const char *const cols[] = {"env.json", "value"};
@@ -294,17 +294,19 @@ static void section_problems(report *rp)
     for (size_t i = 0; i < r->t.nrows; i++)
         failed += !is_ok(r, i);
     if (failed) {
-        npr_doc_text(d, "%zu cells did not run to the end (status error, crashed "
-                 "or timeout):", failed);
-        static const char *const cols[] = {"cell", "model", "shade", "lines",
-                                           "status", "error"};
+        npr_doc_text(d,
+                     "%zu cells did not run to the end (status error, crashed "
+                     "or timeout):",
+                     failed);
+        static const char *const cols[] = {"cell",  "model",  "shade",
+                                           "lines", "status", "error"};
         npr_doc_table(d, "failed", cols, 6);
         for (size_t i = 0; i < r->t.nrows; i++) {
             if (is_ok(r, i))
                 continue;
             const char *v[] = {
-                fld(r, i, NPR_RUNS_COL_cell), fld(r, i, NPR_RUNS_COL_model),
-                fld(r, i, NPR_RUNS_COL_shade), fld(r, i, NPR_RUNS_COL_lines),
+                fld(r, i, NPR_RUNS_COL_cell),   fld(r, i, NPR_RUNS_COL_model),
+                fld(r, i, NPR_RUNS_COL_shade),  fld(r, i, NPR_RUNS_COL_lines),
                 fld(r, i, NPR_RUNS_COL_status), fld(r, i, NPR_RUNS_COL_error)};
             npr_doc_row(d, NULL, v, 6);
         }
@@ -325,12 +327,13 @@ static void section_problems(report *rp)
         with_nan += v > 0;
     }
     if (counted)
-        npr_doc_text(d, "NaN or infinite pixels (nan_pixels, must be 0): %.0f, "
-                 "in %zu of the %zu cells that counted them.", nan_total,
-                 with_nan, counted);
+        npr_doc_text(d,
+                     "NaN or infinite pixels (nan_pixels, must be 0): %.0f, "
+                     "in %zu of the %zu cells that counted them.",
+                     nan_total, with_nan, counted);
     else
         npr_doc_text(d, "No cell counted NaN pixels (no captures, or a run "
-                 "from before the nan_pixels column).");
+                        "from before the nan_pixels column).");
     if (with_nan) {
         static const char *const cols[] = {"cell", "model", "shade", "lines",
                                            "nan_pixels"};
@@ -360,15 +363,18 @@ static void section_problems(report *rp)
         differ += p < 1 || rc < 1;
     }
     if (exact) {
-        npr_doc_text(d, "Exact line variants (perframe, cached, tree) whose "
-                 "silhouette edges differ from the double-precision "
-                 "reference (silhouette.exact) in some captured frame: %zu "
-                 "of %zu cells. With precision=float these are float/double "
-                 "disagreements.", differ, exact);
+        npr_doc_text(
+            d,
+            "Exact line variants (perframe, cached, tree) whose "
+            "silhouette edges differ from the double-precision "
+            "reference (silhouette.exact) in some captured frame: %zu "
+            "of %zu cells. With precision=float these are float/double "
+            "disagreements.",
+            differ, exact);
         if (differ) {
-            static const char *const cols[] = {"cell", "model", "lines",
-                                               "precision", "sil_precision",
-                                               "sil_recall"};
+            static const char *const cols[] = {"cell",          "model",
+                                               "lines",         "precision",
+                                               "sil_precision", "sil_recall"};
             npr_doc_table(d, "disagree", cols, 6);
             for (size_t i = 0; i < r->t.nrows; i++) {
                 if (!is_ok(r, i) ||
@@ -383,7 +389,8 @@ static void section_problems(report *rp)
                          sizeof prec);
                 const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
                                    fld(r, i, NPR_RUNS_COL_model),
-                                   fld(r, i, NPR_RUNS_COL_lines), prec,
+                                   fld(r, i, NPR_RUNS_COL_lines),
+                                   prec,
                                    fld(r, i, NPR_RUNS_COL_sil_precision),
                                    fld(r, i, NPR_RUNS_COL_sil_recall)};
                 npr_doc_row(d, NULL, v, 6);
@@ -396,8 +403,8 @@ static void section_problems(report *rp)
     for (size_t i = 0; i < r->t.nrows; i++)
         warned += fld(r, i, NPR_RUNS_COL_warning)[0] != '\0';
     if (warned) {
-        npr_doc_text(d, "%zu cells carry a warning to read their numbers with:",
-                 warned);
+        npr_doc_text(
+            d, "%zu cells carry a warning to read their numbers with:", warned);
         static const char *const cols[] = {"cell", "model", "shade", "lines",
                                            "warning"};
         npr_doc_table(d, "warnings", cols, 5);
@@ -419,14 +426,14 @@ static void section_problems(report *rp)
 typedef struct seed_row {
     const char *technique;
     double fps_2004;
-    const char *family;     /* variant name prefix, of lines= for lines */
+    const char *family; /* variant name prefix, of lines= for lines */
     const char *variant_2004;
-    const char *param;      /* spec key=value the cell must have, or NULL */
+    const char *param; /* spec key=value the cell must have, or NULL */
 } seed_row;
 
 static const seed_row seed_rows[] = {
-    {"silhouettes only (faces=off)", 112, "silhouette.",
-     "silhouette.cached", "faces=off"},
+    {"silhouettes only (faces=off)", 112, "silhouette.", "silhouette.cached",
+     "faces=off"},
     {"cool-to-warm (Gooch)", 88, "gooch.", "gooch.vertex", NULL},
     {"cartoon, 4 levels", 80, "cel.", "cel.texture", "levels=4"},
     {"pencil, 5 textures", 24, "pencil.", "pencil.bins", "textures=5"},
@@ -479,17 +486,19 @@ static void section_seed(report *rp)
         return;
     double base_fps = num(r, (size_t)base, NPR_RUNS_COL_fps);
     npr_doc_h(d, 2, "seed", "The 2004 table, re-run");
-    npr_doc_text(d, "The 2004 program's frame rates on the Stanford bunny "
-             "(Radeon 9700) beside this run's, as ratios to cool-to-warm "
-             "shading (the 2004 method, gooch.vertex: cell %s, %s fps here, "
-             "%.0f fps then), since absolute fps on different hardware do "
-             "not compare. Rows marked 2004 are the 2004 program's own "
-             "variants; the others are later methods of the same technique.",
-             fld(r, (size_t)base, NPR_RUNS_COL_cell),
-             fld(r, (size_t)base, NPR_RUNS_COL_fps), SEED_BASE_2004);
-    static const char *const cols[] = {
-        "technique", "2004 fps", "2004 ratio", "cell", "variant", "method",
-        "fps", "ratio"};
+    npr_doc_text(
+        d,
+        "The 2004 program's frame rates on the Stanford bunny "
+        "(Radeon 9700) beside this run's, as ratios to cool-to-warm "
+        "shading (the 2004 method, gooch.vertex: cell %s, %s fps here, "
+        "%.0f fps then), since absolute fps on different hardware do "
+        "not compare. Rows marked 2004 are the 2004 program's own "
+        "variants; the others are later methods of the same technique.",
+        fld(r, (size_t)base, NPR_RUNS_COL_cell),
+        fld(r, (size_t)base, NPR_RUNS_COL_fps), SEED_BASE_2004);
+    static const char *const cols[] = {"technique", "2004 fps", "2004 ratio",
+                                       "cell",      "variant",  "method",
+                                       "fps",       "ratio"};
     npr_doc_table(d, "seed", cols, 8);
     for (size_t s = 0; s < sizeof seed_rows / sizeof *seed_rows; s++) {
         const seed_row *sr = &seed_rows[s];
@@ -510,21 +519,21 @@ static void section_seed(report *rp)
         /* the later ones in cell order (an interleaved run writes its
          * rows as cells finish) */
         for (size_t a = 1; a < n; a++)
-            for (size_t b = a; b > 1 && cell_no(r, idx[b - 1]) >
-                                            cell_no(r, idx[b]); b--) {
+            for (size_t b = a;
+                 b > 1 && cell_no(r, idx[b - 1]) > cell_no(r, idx[b]); b--) {
                 size_t t = idx[b];
                 idx[b] = idx[b - 1];
                 idx[b - 1] = t;
             }
-        char (*lab)[LABEL_LEN] = calloc(n ? n : 1, sizeof *lab);
+        char(*lab)[LABEL_LEN] = calloc(n ? n : 1, sizeof *lab);
         if (lab)
             label_cells(r, idx, n, 0, lab);
         char f04[32], q04[32];
         snprintf(f04, sizeof f04, "%.0f", sr->fps_2004);
         snprintf(q04, sizeof q04, "%.2f", sr->fps_2004 / SEED_BASE_2004);
         if (n == 0) {
-            const char *v[] = {sr->technique, f04, q04, "", "not in this run",
-                               "", "", ""};
+            const char *v[] = {sr->technique,     f04, q04, "",
+                               "not in this run", "",  "",  ""};
             npr_doc_row(d, NULL, v, 8);
         }
         for (size_t j = 0; j < n && lab; j++) {
@@ -535,11 +544,15 @@ static void section_seed(report *rp)
             char ratio[32];
             fmt_g(ratio, sizeof ratio, num(r, i, NPR_RUNS_COL_fps) / base_fps,
                   "%.2f");
-            const char *row[] = {
-                j ? "" : sr->technique, j ? "" : f04, j ? "" : q04,
-                fld(r, i, NPR_RUNS_COL_cell), lab[j],
-                strcmp(v, sr->variant_2004) == 0 ? "2004" : "later",
-                fld(r, i, NPR_RUNS_COL_fps), ratio};
+            const char *row[] = {j ? "" : sr->technique,
+                                 j ? "" : f04,
+                                 j ? "" : q04,
+                                 fld(r, i, NPR_RUNS_COL_cell),
+                                 lab[j],
+                                 strcmp(v, sr->variant_2004) == 0 ? "2004"
+                                                                  : "later",
+                                 fld(r, i, NPR_RUNS_COL_fps),
+                                 ratio};
             npr_doc_row(d, NULL, row, 8);
         }
         free(lab);
@@ -593,7 +606,8 @@ static int on_front(const run *r, const size_t *idx, size_t n, size_t i)
 
 static int by_fps_desc_ctx_cmp(const run *r, size_t a, size_t b)
 {
-    int m = strcmp(fld(r, a, NPR_RUNS_COL_model), fld(r, b, NPR_RUNS_COL_model));
+    int m =
+        strcmp(fld(r, a, NPR_RUNS_COL_model), fld(r, b, NPR_RUNS_COL_model));
     if (m)
         return m;
     double fa = num(r, a, NPR_RUNS_COL_fps), fb = num(r, b, NPR_RUNS_COL_fps);
@@ -605,8 +619,8 @@ static int by_fps_desc_ctx_cmp(const run *r, size_t a, size_t b)
 static void sort_by_model_fps(const run *r, size_t *idx, size_t n)
 {
     for (size_t a = 1; a < n; a++)
-        for (size_t b = a; b > 0 && by_fps_desc_ctx_cmp(r, idx[b - 1], idx[b]) > 0;
-             b--) {
+        for (size_t b = a;
+             b > 0 && by_fps_desc_ctx_cmp(r, idx[b - 1], idx[b]) > 0; b--) {
             size_t t = idx[b];
             idx[b] = idx[b - 1];
             idx[b - 1] = t;
@@ -640,12 +654,13 @@ static void section_tradeoff(report *rp)
         return;
     }
     npr_doc_h(d, 2, "tradeoff", "Speed against accuracy");
-    npr_doc_text(d, "Per family: fps against the error the family is judged by "
-             "(rmse_ref against the family's reference for shading; 1 - F1 "
-             "of sil_precision and sil_recall against silhouette.exact for "
-             "lines). A cell is on the front when no cell of the same "
-             "model, size and backend is at least as fast and as accurate "
-             "(for shading, runs.csv's pareto column).");
+    npr_doc_text(d,
+                 "Per family: fps against the error the family is judged by "
+                 "(rmse_ref against the family's reference for shading; 1 - F1 "
+                 "of sil_precision and sil_recall against silhouette.exact for "
+                 "lines). A cell is on the front when no cell of the same "
+                 "model, size and backend is at least as fast and as accurate "
+                 "(for shading, runs.csv's pareto column).");
     const char *fams[32];
     char fambuf[32][64];
     size_t nf = 0;
@@ -672,7 +687,7 @@ static void section_tradeoff(report *rp)
                 idx[n++] = all[j];
         }
         sort_by_model_fps(r, idx, n);
-        char (*lab)[LABEL_LEN] = calloc(n, sizeof *lab);
+        char(*lab)[LABEL_LEN] = calloc(n, sizeof *lab);
         if (!lab) {
             free(idx);
             break;
@@ -719,7 +734,8 @@ static void section_tradeoff(report *rp)
             for (size_t m = 0; m < nm; m++) {
                 fprintf(f, "$cells%zu << EOD\n", m);
                 for (size_t j = 0; j < n; j++)
-                    if (strcmp(fld(r, idx[j], NPR_RUNS_COL_model), models[m]) == 0)
+                    if (strcmp(fld(r, idx[j], NPR_RUNS_COL_model), models[m]) ==
+                        0)
                         fprintf(f, "%.9g %.9g \"%s\"\n", cell_error(r, idx[j]),
                                 num(r, idx[j], NPR_RUNS_COL_fps),
                                 fld(r, idx[j], NPR_RUNS_COL_cell));
@@ -727,12 +743,14 @@ static void section_tradeoff(report *rp)
                 /* the front from accurate to fast: sorted by error */
                 size_t *fr = malloc(n * sizeof *fr), nfr = 0;
                 for (size_t j = 0; fr && j < n; j++)
-                    if (strcmp(fld(r, idx[j], NPR_RUNS_COL_model), models[m]) == 0 &&
+                    if (strcmp(fld(r, idx[j], NPR_RUNS_COL_model), models[m]) ==
+                            0 &&
                         on_front(r, idx, n, idx[j]))
                         fr[nfr++] = idx[j];
                 for (size_t a = 1; a < nfr; a++)
                     for (size_t b = a; b > 0 && cell_error(r, fr[b - 1]) >
-                                                    cell_error(r, fr[b]); b--) {
+                                                    cell_error(r, fr[b]);
+                         b--) {
                         size_t t = fr[b];
                         fr[b] = fr[b - 1];
                         fr[b - 1] = t;
@@ -745,32 +763,41 @@ static void section_tradeoff(report *rp)
             }
             fputs("plot ", f);
             for (size_t m = 0; m < nm; m++) {
-                fprintf(f, "%s$cells%zu using 1:2 with points pt 7 ps 1.2 "
-                        "lc %zu title ", m ? ", " : "", m, m + 1);
+                fprintf(f,
+                        "%s$cells%zu using 1:2 with points pt 7 ps 1.2 "
+                        "lc %zu title ",
+                        m ? ", " : "", m, m + 1);
                 npr_gp_quote(f, models[m]);
-                fprintf(f, ", $front%zu using 1:2 with steps dt 2 lc %zu "
-                        "title ", m, m + 1);
+                fprintf(f,
+                        ", $front%zu using 1:2 with steps dt 2 lc %zu "
+                        "title ",
+                        m, m + 1);
                 npr_gp_quote(f, "front");
                 if (n <= 40)
-                    fprintf(f, ", $cells%zu using 1:2:3 with labels offset "
-                            "0.6,0.6 font ',8' notitle", m);
+                    fprintf(f,
+                            ", $cells%zu using 1:2:3 with labels offset "
+                            "0.6,0.6 font ',8' notitle",
+                            m);
             }
             fputs("\n", f);
             if (npr_gp_end(f, name) == 0)
-                show_plot(rp, name, "fps against error, front dashed; "
+                show_plot(rp, name,
+                          "fps against error, front dashed; "
                           "points labelled with their cell number");
         } else {
             fprintf(rp->log, "nprbench report: %s\n", err);
         }
         static const char *const cols[] = {"cell", "model", "cell's variant",
-                                           "fps", "error", "front"};
+                                           "fps",  "error", "front"};
         npr_doc_table(d, "tradeoff", cols, 6);
         for (size_t j = 0; j < n; j++) {
             char e[32];
             fmt_g(e, sizeof e, cell_error(r, idx[j]), "%.6g");
             const char *v[] = {fld(r, idx[j], NPR_RUNS_COL_cell),
-                               fld(r, idx[j], NPR_RUNS_COL_model), lab[j],
-                               fld(r, idx[j], NPR_RUNS_COL_fps), e,
+                               fld(r, idx[j], NPR_RUNS_COL_model),
+                               lab[j],
+                               fld(r, idx[j], NPR_RUNS_COL_fps),
+                               e,
                                on_front(r, idx, n, idx[j]) ? "yes" : ""};
             npr_doc_row(d, NULL, v, 6);
         }
@@ -798,8 +825,7 @@ static int file_exists(const char *path)
 static void capture_path(const run *r, size_t i, int k, char *out, size_t n)
 {
     long cell = strtol(fld(r, i, NPR_RUNS_COL_cell), NULL, 10);
-    snprintf(out, n, "%s/frames/cell-%03ld/capture-%04d.png", r->dir, cell,
-             k);
+    snprintf(out, n, "%s/frames/cell-%03ld/capture-%04d.png", r->dir, cell, k);
     int dir = npr_table_col(&r->shards, "dir");
     for (size_t s = 0; dir >= 0 && !file_exists(out) && s < r->shards.nrows;
          s++) {
@@ -807,8 +833,8 @@ static void capture_path(const run *r, size_t i, int k, char *out, size_t n)
                  r->shards.rows[s][dir], cell, k);
     }
     if (!file_exists(out)) /* the name to report as missing */
-        snprintf(out, n, "%s/frames/cell-%03ld/capture-%04d.png", r->dir,
-                 cell, k);
+        snprintf(out, n, "%s/frames/cell-%03ld/capture-%04d.png", r->dir, cell,
+                 k);
 }
 
 enum { STRIP_FRAMES = 6 };
@@ -823,18 +849,19 @@ static void section_stability(report *rp)
         free(idx);
         return;
     }
-    char (*lab)[LABEL_LEN] = calloc(n, sizeof *lab);
+    char(*lab)[LABEL_LEN] = calloc(n, sizeof *lab);
     if (!lab) {
         free(idx);
         return;
     }
     label_cells(r, idx, n, 0, lab);
     npr_doc_h(d, 2, "stability", "Image stability");
-    npr_doc_text(d, "flicker against shower_door (../shared/METRICS.md): a "
-             "pattern fixed to the screen has shower_door near 1, one fixed "
-             "to the surface near 0, one redrawn at random about 0.5. "
-             "Marker size grows with tex_bytes, the texture memory of the "
-             "cell's variants (stroke textures, tone ramps, G-buffers).");
+    npr_doc_text(
+        d, "flicker against shower_door (../shared/METRICS.md): a "
+           "pattern fixed to the screen has shower_door near 1, one fixed "
+           "to the surface near 0, one redrawn at random about 0.5. "
+           "Marker size grows with tex_bytes, the texture memory of the "
+           "cell's variants (stroke textures, tone ramps, G-buffers).");
     double maxb = 0;
     for (size_t j = 0; j < n; j++) {
         double b = num(r, idx[j], NPR_RUNS_COL_tex_bytes);
@@ -846,8 +873,7 @@ static void section_stability(report *rp)
     if (f) {
         const char *models[64];
         size_t nm = distinct(r, idx, n, NPR_RUNS_COL_model, models, 64);
-        double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY,
-               yhi = -INFINITY;
+        double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
         for (size_t j = 0; j < n; j++) {
             double x = num(r, idx[j], NPR_RUNS_COL_shower_door);
             double y = num(r, idx[j], NPR_RUNS_COL_flicker);
@@ -865,8 +891,8 @@ static void section_stability(report *rp)
                 if (strcmp(fld(r, i, NPR_RUNS_COL_model), models[m]) != 0)
                     continue;
                 double b = num(r, i, NPR_RUNS_COL_tex_bytes);
-                double ps = maxb > 0 && !isnan(b) ? 0.6 + 2.4 * sqrt(b / maxb)
-                                                  : 1.0;
+                double ps =
+                    maxb > 0 && !isnan(b) ? 0.6 + 2.4 * sqrt(b / maxb) : 1.0;
                 fprintf(f, "%.9g %.9g %.3f \"%s\"\n",
                         num(r, i, NPR_RUNS_COL_shower_door),
                         num(r, i, NPR_RUNS_COL_flicker), ps,
@@ -876,29 +902,35 @@ static void section_stability(report *rp)
         }
         fputs("plot ", f);
         for (size_t m = 0; m < nm; m++) {
-            fprintf(f, "%s$m%zu using 1:2:3 with points pt 6 ps variable "
-                    "lc %zu title ", m ? ", " : "", m, m + 1);
+            fprintf(f,
+                    "%s$m%zu using 1:2:3 with points pt 6 ps variable "
+                    "lc %zu title ",
+                    m ? ", " : "", m, m + 1);
             npr_gp_quote(f, models[m]);
             if (n <= 40)
-                fprintf(f, ", $m%zu using 1:2:4 with labels offset 0.8,0.8 "
-                        "font ',8' notitle", m);
+                fprintf(f,
+                        ", $m%zu using 1:2:4 with labels offset 0.8,0.8 "
+                        "font ',8' notitle",
+                        m);
         }
         fputs("\n", f);
         if (npr_gp_end(f, "stability") == 0)
-            show_plot(rp, "stability", "flicker against shower_door; marker "
+            show_plot(rp, "stability",
+                      "flicker against shower_door; marker "
                       "area grows with tex_bytes; labels are cell numbers");
     } else {
         fprintf(rp->log, "nprbench report: %s\n", err);
     }
-    static const char *const cols[] = {"cell", "model", "cell's variant",
-                                       "flicker", "flicker_tone",
-                                       "static_diff", "shower_door",
-                                       "line_pop", "tex_bytes"};
+    static const char *const cols[] = {
+        "cell",        "model",        "cell's variant",
+        "flicker",     "flicker_tone", "static_diff",
+        "shower_door", "line_pop",     "tex_bytes"};
     npr_doc_table(d, "stability", cols, 9);
     for (size_t j = 0; j < n; j++) {
         size_t i = idx[j];
         const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
-                           fld(r, i, NPR_RUNS_COL_model), lab[j],
+                           fld(r, i, NPR_RUNS_COL_model),
+                           lab[j],
                            fld(r, i, NPR_RUNS_COL_flicker),
                            fld(r, i, NPR_RUNS_COL_flicker_tone),
                            fld(r, i, NPR_RUNS_COL_static_diff),
@@ -929,8 +961,9 @@ static void section_stability(report *rp)
         if (k < 2)
             continue;
         if (!strips++)
-            npr_doc_text(d, "Consecutive captured frames of the cells that kept "
-                     "them (save=frames), so the numbers above can be seen:");
+            npr_doc_text(
+                d, "Consecutive captured frames of the cells that kept "
+                   "them (save=frames), so the numbers above can be seen:");
         char out[4400], src[128], alt[LABEL_LEN + 64];
         snprintf(src, sizeof src, "sheets/strip-cell-%s.png",
                  fld(r, i, NPR_RUNS_COL_cell));
@@ -941,7 +974,7 @@ static void section_stability(report *rp)
         if (sheet < 0) {
             fprintf(rp->log, "nprbench report: %s\n", err);
             npr_doc_text(d, "Strip of cell %s could not be made: %s",
-                     fld(r, i, NPR_RUNS_COL_cell), err);
+                         fld(r, i, NPR_RUNS_COL_cell), err);
             continue;
         }
         snprintf(alt, sizeof alt, "cell %s, %s: %s",
@@ -963,9 +996,9 @@ typedef struct scale_group {
 
 static double scale_x(const run *r, size_t i, int pixels)
 {
-    return pixels ? num(r, i, NPR_RUNS_COL_width) *
-                        num(r, i, NPR_RUNS_COL_height)
-                  : num(r, i, NPR_RUNS_COL_faces);
+    return pixels
+               ? num(r, i, NPR_RUNS_COL_width) * num(r, i, NPR_RUNS_COL_height)
+               : num(r, i, NPR_RUNS_COL_faces);
 }
 
 /* Groups ok cells with a frame time by their spec without `key`; keeps the
@@ -1053,16 +1086,18 @@ static void section_scaling_axis(report *rp, int pixels, int *header)
         npr_doc_h(d, 2, "scaling", "Cost against size");
     snprintf(title, sizeof title, "Cost against %s", axis);
     npr_doc_h(d, 3, pixels ? "scaling-pixels" : "scaling-triangles", title);
-    npr_doc_text(d, "Cells alike but for the %s, each group fitted with a power "
-             "law ms = c * %s^b by least squares on the logs (b = 1: cost "
-             "in proportion; b near 0: a fixed cost dominates). ft_median_ms "
-             "is the whole frame; cpu_ms the variant's CPU stage alone, "
-             "where it has one.",
-             pixels ? "render size (size=)" : "model (faces)",
-             pixels ? "pixels" : "faces");
+    npr_doc_text(
+        d,
+        "Cells alike but for the %s, each group fitted with a power "
+        "law ms = c * %s^b by least squares on the logs (b = 1: cost "
+        "in proportion; b near 0: a fixed cost dominates). ft_median_ms "
+        "is the whole frame; cpu_ms the variant's CPU stage alone, "
+        "where it has one.",
+        pixels ? "render size (size=)" : "model (faces)",
+        pixels ? "pixels" : "faces");
     /* one label per group: its first cell's, against the other groups */
     size_t *first = malloc(ng * sizeof *first);
-    char (*lab)[LABEL_LEN] = calloc(ng, sizeof *lab);
+    char(*lab)[LABEL_LEN] = calloc(ng, sizeof *lab);
     if (!first || !lab) {
         free(first);
         free(lab);
@@ -1078,9 +1113,9 @@ static void section_scaling_axis(report *rp, int pixels, int *header)
     FILE *f = npr_gp_begin(rp->plots, name, title,
                            pixels ? "pixels (width x height)" : "triangles",
                            "median frame time (ms)", err, sizeof err);
-    static const char *const cols[] = {"group", "cells", "x from", "x to",
-                                       "b (ft_median_ms)", "r2",
-                                       "b (cpu_ms)", "r2 (cpu_ms)"};
+    static const char *const cols[] = {
+        "group", "cells",      "x from",     "x to", "b (ft_median_ms)",
+        "r2",    "b (cpu_ms)", "r2 (cpu_ms)"};
     if (f)
         fputs("set logscale xy\nset key outside right top font ',8'\n", f);
     for (size_t q = 0; f && q < ng; q++) {
@@ -1123,8 +1158,10 @@ static void section_scaling_axis(report *rp, int pixels, int *header)
                     q ? ", " : "", q, q + 1);
             npr_gp_quote(f, t);
             if (used >= 2)
-                fprintf(f, ", [%.9g:%.9g] %.9g*x**%.9g with lines lc %zu "
-                        "notitle", lo, hi, c, b, q + 1);
+                fprintf(f,
+                        ", [%.9g:%.9g] %.9g*x**%.9g with lines lc %zu "
+                        "notitle",
+                        lo, hi, c, b, q + 1);
         }
     }
     npr_doc_table_end(d);
@@ -1185,10 +1222,11 @@ static void section_frame_times(report *rp)
         ms[c][count[c]++] = strtod(ft->rows[k][cms], NULL);
     }
     npr_doc_h(d, 2, "frametimes", "Frame-time distributions");
-    npr_doc_text(d, "Every timed frame of every cell (frames.csv): the box "
-             "spans the quartiles, the bar inside is the median, whiskers "
-             "reach the 5th and 95th percentiles, crosses mark the slowest "
-             "frame. A cell number on the x axis is runs.csv's cell.");
+    npr_doc_text(d,
+                 "Every timed frame of every cell (frames.csv): the box "
+                 "spans the quartiles, the bar inside is the median, whiskers "
+                 "reach the 5th and 95th percentiles, crosses mark the slowest "
+                 "frame. A cell number on the x axis is runs.csv's cell.");
     long cells[FT_PER_PLOT];
     int nplot = 0, part = 0;
     for (long c = 1; c <= maxcell + 1; c++) {
@@ -1198,8 +1236,8 @@ static void section_frame_times(report *rp)
             continue;
         char name[64], title[128], err[4400];
         snprintf(name, sizeof name, "frametimes-%d", ++part);
-        snprintf(title, sizeof title, "frame times, cells %ld to %ld",
-                 cells[0], cells[nplot - 1]);
+        snprintf(title, sizeof title, "frame times, cells %ld to %ld", cells[0],
+                 cells[nplot - 1]);
         FILE *f = npr_gp_begin(rp->plots, name, title, "cell",
                                "frame time (ms)", err, sizeof err);
         if (!f) {
@@ -1211,13 +1249,13 @@ static void section_frame_times(report *rp)
         for (int j = 0; j < nplot; j++) {
             long cc = cells[j];
             qsort(ms[cc], count[cc], sizeof **ms, cmp_double);
-            double q[7] = {
-                npr_percentile_sorted(ms[cc], count[cc], 5),
-                npr_percentile_sorted(ms[cc], count[cc], 25),
-                npr_percentile_sorted(ms[cc], count[cc], 50),
-                npr_percentile_sorted(ms[cc], count[cc], 75),
-                npr_percentile_sorted(ms[cc], count[cc], 95),
-                ms[cc][count[cc] - 1], ms[cc][0]};
+            double q[7] = {npr_percentile_sorted(ms[cc], count[cc], 5),
+                           npr_percentile_sorted(ms[cc], count[cc], 25),
+                           npr_percentile_sorted(ms[cc], count[cc], 50),
+                           npr_percentile_sorted(ms[cc], count[cc], 75),
+                           npr_percentile_sorted(ms[cc], count[cc], 95),
+                           ms[cc][count[cc] - 1],
+                           ms[cc][0]};
             lo = q[6] < lo ? q[6] : lo;
             hi = q[5] > hi ? q[5] : hi;
             fprintf(f, "%d %ld %.6g %.6g %.6g %.6g %.6g %.6g\n", j, cc, q[0],
@@ -1231,7 +1269,8 @@ static void section_frame_times(report *rp)
               "rotate by -90 font ',8'\nset key off\n"
               "plot $q using 1:4:3:7:6:xtic(2) with candlesticks whiskerbars "
               "lc 1, $q using 1:5:5:5:5 with candlesticks lc rgb 'black', "
-              "$q using 1:8 with points pt 2 lc rgb '#a00000'\n", f);
+              "$q using 1:8 with points pt 2 lc rgb '#a00000'\n",
+              f);
         if (npr_gp_end(f, name) == 0)
             show_plot(rp, name, title);
         nplot = 0;
@@ -1265,7 +1304,7 @@ static void section_sheets(report *rp)
                 file_exists(p))
                 idx[n++] = all[j];
         }
-        char (*lab)[LABEL_LEN] = calloc(n ? n : 1, sizeof *lab);
+        char(*lab)[LABEL_LEN] = calloc(n ? n : 1, sizeof *lab);
         if (!lab || !n) {
             free(lab);
             free(idx);
@@ -1274,10 +1313,11 @@ static void section_sheets(report *rp)
         label_cells(r, idx, n, 0, lab);
         if (!shown++) {
             npr_doc_h(d, 2, "sheets", "Contact sheets");
-            npr_doc_text(d, "The first captured frame of every cell that kept it "
-                     "(save=first, the default, or more), one sheet per "
-                     "model, each tile labelled with its cell number and "
-                     "what sets it apart.");
+            npr_doc_text(d,
+                         "The first captured frame of every cell that kept it "
+                         "(save=first, the default, or more), one sheet per "
+                         "model, each tile labelled with its cell number and "
+                         "what sets it apart.");
         }
         for (size_t start = 0, part = 1; start < n;
              start += SHEET_TILES, part++) {
@@ -1295,7 +1335,8 @@ static void section_sheets(report *rp)
             char safe[80], src[200], out[4400], err[4400], alt[200];
             size_t s = 0;
             for (const char *c = models[m]; *c && s + 1 < sizeof safe; c++)
-                safe[s++] = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') ||
+                safe[s++] = (*c >= 'a' && *c <= 'z') ||
+                                    (*c >= 'A' && *c <= 'Z') ||
                                     (*c >= '0' && *c <= '9') || *c == '-'
                                 ? *c
                                 : '_';
@@ -1303,13 +1344,14 @@ static void section_sheets(report *rp)
             snprintf(src, sizeof src, "sheets/model-%s-%zu.png", safe, part);
             snprintf(out, sizeof out, "%s/%s", rp->out, src);
             int cols = k < SHEET_COLUMNS ? (int)k : SHEET_COLUMNS;
-            int sheet = npr_image_sheet(out, pp, ll, (int)k, cols,
-                                        SHEET_TILE, err, sizeof err);
+            int sheet = npr_image_sheet(out, pp, ll, (int)k, cols, SHEET_TILE,
+                                        err, sizeof err);
             if (sheet > 0) /* written, without labels: no font */
                 fprintf(rp->log, "nprbench report: %s\n", err);
             if (sheet < 0) {
                 fprintf(rp->log, "nprbench report: %s\n", err);
-                npr_doc_text(d, "Contact sheet %s could not be made: %s", src, err);
+                npr_doc_text(d, "Contact sheet %s could not be made: %s", src,
+                             err);
                 continue;
             }
             snprintf(alt, sizeof alt, "%s, sheet %zu: %zu cells", models[m],
@@ -1354,8 +1396,9 @@ static void section_cells(report *rp)
     run *r = &rp->r;
     npr_doc *d = &rp->d;
     npr_doc_h(d, 2, "cells", "Every cell");
-    npr_doc_text(d, "runs.csv's fields as the run wrote them "
-             "(results/README.md defines each column; the file has more).");
+    npr_doc_text(d,
+                 "runs.csv's fields as the run wrote them "
+                 "(results/README.md defines each column; the file has more).");
     const char *cols[NCELL_COLS];
     for (int c = 0; c < NCELL_COLS; c++)
         cols[c] = npr_runs_column_names[cell_cols[c]];
@@ -1403,8 +1446,10 @@ int npr_report_write(const char *run_dir, const char *out_dir, FILE *log)
     snprintf(path, sizeof path, "%s/shards.csv", run_dir);
     if (file_exists(path) &&
         npr_table_read(path, &rp.r.shards, err, sizeof err) != 0)
-        fprintf(log, "nprbench report: %s: the shards' frames are not "
-                "looked for\n", err);
+        fprintf(log,
+                "nprbench report: %s: the shards' frames are not "
+                "looked for\n",
+                err);
 
     int rc = -1;
     snprintf(rp.out, sizeof rp.out, "%s", out_dir ? out_dir : run_dir);
@@ -1429,13 +1474,16 @@ int npr_report_write(const char *run_dir, const char *out_dir, FILE *log)
     rp.gnuplot = npr_gp_available();
     section_run(&rp);
     if (!rp.gnuplot) {
-        fprintf(log, "nprbench report: gnuplot was not found on PATH: the "
+        fprintf(log,
+                "nprbench report: gnuplot was not found on PATH: the "
                 "plots are skipped (their scripts are in %s; Debian package "
-                "gnuplot-nox, which harness/setup.sh installs)\n", rp.plots);
-        npr_doc_warn(&rp.d, "gnuplot was not found on PATH, so the plots were "
-                 "skipped: the tables are complete, and each plot's script "
-                 "is in plots/ (install the Debian package gnuplot-nox, as "
-                 "harness/setup.sh does, and run nprbench report again).");
+                "gnuplot-nox, which harness/setup.sh installs)\n",
+                rp.plots);
+        npr_doc_warn(&rp.d,
+                     "gnuplot was not found on PATH, so the plots were "
+                     "skipped: the tables are complete, and each plot's script "
+                     "is in plots/ (install the Debian package gnuplot-nox, as "
+                     "harness/setup.sh does, and run nprbench report again).");
     }
     section_problems(&rp);
     section_seed(&rp);
@@ -1487,7 +1535,8 @@ int npr_report_main(int argc, char **argv)
     char path[4200];
     snprintf(path, sizeof path, "%s/runs.csv", dir);
     if (!file_exists(path)) {
-        fprintf(stderr, "nprbench report: %s: no runs.csv there: give a "
+        fprintf(stderr,
+                "nprbench report: %s: no runs.csv there: give a "
                 "directory that `nprbench run` or `nprbench merge` wrote\n",
                 dir);
         return EXIT_USAGE;
