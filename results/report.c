@@ -467,6 +467,15 @@ static int seed_match(const run *r, size_t i, const seed_row *s)
     return !s->param || spec_has(spec, s->param);
 }
 
+/* Where cell i goes in technique s's rows: the 2004 variant first. */
+static long seed_order(const run *r, const seed_row *s, size_t i)
+{
+    const char *v = strcmp(s->family, "silhouette.") == 0
+                        ? fld(r, i, NPR_RUNS_COL_lines)
+                        : fld(r, i, NPR_RUNS_COL_shade);
+    return cell_no(r, i) + (strcmp(v, s->variant_2004) == 0 ? 0 : 1L << 40);
+}
+
 static void section_seed(report *rp)
 {
     run *r = &rp->r;
@@ -505,22 +514,16 @@ static void section_seed(report *rp)
         size_t *idx = malloc(r->t.nrows * sizeof *idx), n = 0;
         if (!idx)
             return;
-        /* the 2004 variant first, then the later ones */
-        for (int pass = 0; pass < 2; pass++)
-            for (size_t i = 0; i < r->t.nrows; i++) {
-                if (!seed_match(r, i, sr))
-                    continue;
-                const char *v = strcmp(sr->family, "silhouette.") == 0
-                                    ? fld(r, i, NPR_RUNS_COL_lines)
-                                    : fld(r, i, NPR_RUNS_COL_shade);
-                if ((strcmp(v, sr->variant_2004) == 0) == (pass == 0))
-                    idx[n++] = i;
-            }
-        /* the later ones in cell order (an interleaved run writes its
-         * rows as cells finish) */
+        /* the 2004 variant's cells first, then the later ones, each in
+         * cell order (an interleaved run writes rows as cells finish) */
+        for (size_t i = 0; i < r->t.nrows; i++)
+            if (seed_match(r, i, sr))
+                idx[n++] = i;
         for (size_t a = 1; a < n; a++)
             for (size_t b = a;
-                 b > 1 && cell_no(r, idx[b - 1]) > cell_no(r, idx[b]); b--) {
+                 b > 0 && seed_order(r, sr, idx[b - 1]) >
+                              seed_order(r, sr, idx[b]);
+                 b--) {
                 size_t t = idx[b];
                 idx[b] = idx[b - 1];
                 idx[b - 1] = t;
