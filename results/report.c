@@ -1157,8 +1157,11 @@ static void section_scaling_axis(report *rp, int pixels, int *header)
         if (f) {
             char t[LABEL_LEN + 32];
             snprintf(t, sizeof t, "%s (b=%s)", lab[q], sb);
-            fprintf(f, "%s$g%zu using 1:2 with points pt 7 lc %zu title ",
-                    q ? ", " : "", q, q + 1);
+            /* gnuplot's 8 line colours repeat: the point shape changes
+             * with each round of them */
+            static const int shapes[] = {7, 5, 9, 11, 13};
+            fprintf(f, "%s$g%zu using 1:2 with points pt %d lc %zu title ",
+                    q ? ", " : "", q, shapes[q / 8 % 5], q + 1);
             npr_gp_quote(f, t);
             if (used >= 2)
                 fprintf(f,
