@@ -4,8 +4,9 @@
  *
  * Proves: two shards run at once by GNU parallel, then merged, give the
  * same cells, with the same numbers and specs, as one unsharded run, and
- * their frames; shards keep the whole suite's cell numbers; merge refuses
- * shards of another suite, a missing shard (unless --partial, which then
+ * their frames, and a report whose contact sheets hold every cell's frame
+ * from the shard that ran it; shards keep the whole suite's cell numbers;
+ * merge refuses shards of another suite, a missing shard (unless --partial, which then
  * exits 1), a shard given twice, and an output that exists; --shard
  * refuses values that are not I/N with 1 <= I <= N.
  */
@@ -24,6 +25,7 @@
 
 #include "cli.h"
 #include "csv.h"
+#include "table.h"
 
 static char tmp[256];
 
@@ -42,7 +44,7 @@ static void write_suite(const char *path, const char *extra)
 {
     FILE *f = fopen(path, "w");
     assert_non_null(f);
-    fprintf(f, ":frames=3:warmup=0:repeat=1:captures=0:size=32x32\n"
+    fprintf(f, ":frames=3:warmup=0:repeat=1:captures=1:size=32x32\n"
                "model=sphere,cube,torus:shade=gooch.vertex,cel.pixel\n"
                "model=cube:shade=gooch.vertex:lines=silhouette.cached%s\n",
             extra);
@@ -140,6 +142,21 @@ static void parallel_shards_merge_into_the_unsharded_run(void **unused)
                      lines_of(s1, "frames.csv") +
                          lines_of(s2, "frames.csv") - 1);
     assert_int_equal(lines_of(merged, "shards.csv"), 3);
+    /* The merge's report: its contact sheets find every cell's frame in
+     * the shard that ran it (frames/ stays in the shards' directories). */
+    char path[600];
+    snprintf(path, sizeof path, "%s/report/summary.md", merged);
+    char *md = npr_file_slurp(path);
+    assert_non_null(md);
+    static const char *const sheets[] = {"sphere, sheet 1: 2 cells",
+                                         "cube, sheet 1: 3 cells",
+                                         "torus, sheet 1: 2 cells"};
+    for (size_t k = 0; k < 3; k++)
+        if (!strstr(md, sheets[k]))
+            fail_msg("%s lacks \"%s\"", path, sheets[k]);
+    free(md);
+    snprintf(path, sizeof path, "%s/report/sheets/model-cube-1.png", merged);
+    assert_int_equal(access(path, R_OK), 0);
 }
 
 static void merge_refuses_what_is_not_one_suite(void **unused)
