@@ -154,4 +154,14 @@ void npr_cell_params_text(const npr_cell *c, char *buf, size_t n);
  * -b reproduces the cell. */
 void npr_cell_spec_text(const npr_cell *c, char *buf, size_t n);
 
+/* The value of key= in a spec string as npr_cell_spec_text writes it
+ * (key=value tokens joined by ':'), or "" when the key is absent. */
+void npr_spec_value(const char *spec, const char *key, char *out, size_t n);
+
+/* The spec string without its key= token (unchanged when it has none):
+ * out holds at least strlen(spec) + 1 bytes for the whole result; a token
+ * that does not fit in n is left out. */
+void npr_spec_without(const char *spec, const char *key, char *out,
+                      size_t n);
+
 #endif

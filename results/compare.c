@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "csv.h"
+#include "spec.h"
 #include "stats.h"
 
 const char *const npr_verdict_names[] = {
@@ -31,7 +32,7 @@ static const char usage[] =
     "usage: nprbench compare BASE_DIR NEW_DIR [options]\n"
     "\n"
     "Compares the frame times of two runs cell by cell (cells are matched\n"
-    "by their spec): the relative change in median frame time with its 95%\n"
+    "by their spec, save= and cell_timeout= aside): the relative change in median frame time with its 95%\n"
     "bootstrap interval, a Mann-Whitney U p-value, and a verdict:\n"
     "  within-noise  |change| below the noise threshold\n"
     "  no-change     p >= 0.05\n"
@@ -54,11 +55,27 @@ static const char usage[] =
 typedef struct cell {
     int number; /* runs.csv `cell`, which frames.csv refers to */
     char *spec, *model, *shade, *lines, *error;
+    char *key; /* spec without the keys that change nothing timed */
     int ok;
     double ft_median; /* NAN when absent */
     double *ms;       /* the cell's frame times from frames.csv */
     size_t nms, cap;
 } cell;
+
+/* What cells are matched by: the spec without save= (which frames the
+ * untimed capture pass keeps) and cell_timeout= (how long a cell may
+ * take), so runs that differ only there still compare. malloc'd. */
+static char *match_key(const char *spec)
+{
+    size_t n = strlen(spec) + 1;
+    char *a = malloc(n), *b = malloc(n);
+    if (a && b) {
+        npr_spec_without(spec, "save", a, n);
+        npr_spec_without(a, "cell_timeout", b, n);
+    }
+    free(a);
+    return b;
+}
 
 typedef struct run {
     const char *dir;
@@ -72,6 +89,7 @@ static void run_free(run *r)
     for (size_t i = 0; i < r->n; i++) {
         cell *c = &r->cells[i];
         free(c->spec);
+        free(c->key);
         free(c->model);
         free(c->shade);
         free(c->lines);
@@ -185,7 +203,9 @@ static int read_runs_csv(run *r, char *err)
         c->shade = field(row, n, c_shade);
         c->lines = field(row, n, c_lines);
         c->error = field(row, n, c_error);
-        if (!c->spec || !c->model || !c->shade || !c->lines || !c->error) {
+        c->key = c->spec ? match_key(c->spec) : NULL;
+        if (!c->spec || !c->key || !c->model || !c->shade || !c->lines ||
+            !c->error) {
             snprintf(err, ERR, "out of memory reading %s", path);
             goto done;
         }
@@ -334,7 +354,7 @@ typedef struct result {
 static int cmp_by_spec(const void *a, const void *b)
 {
     const cell *x = *(const cell *const *)a, *y = *(const cell *const *)b;
-    int c = strcmp(x->spec, y->spec);
+    int c = strcmp(x->key, y->key);
     /* Ties by position, so the k-th duplicate pairs with the k-th. */
     return c ? c : (x > y) - (x < y);
 }
@@ -359,7 +379,7 @@ static int match_cells(const run *base, const run *new_, const cell **match,
     qsort(n, new_->n, sizeof *n, cmp_by_spec);
     size_t i = 0, j = 0;
     while (i < base->n && j < new_->n) {
-        int c = strcmp(b[i]->spec, n[j]->spec);
+        int c = strcmp(b[i]->key, n[j]->key);
         if (c == 0) {
             match[n[j] - new_->cells] = b[i];
             paired[b[i] - base->cells] = 1;

@@ -3,7 +3,8 @@
  * cell by cell, and is the difference more than noise? (../shared/
  * METRICS.md, Speed.)
  *
- * Cells are matched by runs.csv's `spec` column (the k-th occurrence of a
+ * Cells are matched by runs.csv's `spec` column without its save= and
+ * cell_timeout= tokens, which change nothing timed (the k-th occurrence of a
  * spec in BASE with the k-th in NEW, should a run hold one twice). For a
  * matched pair with status ok on both sides, from the frame times in each
  * run's frames.csv (`cell,repetition,frame,ms`, read by header name):

@@ -91,41 +91,6 @@ static void family_of(const run *r, size_t i, char *out, size_t n)
     snprintf(out, n, "%.*s", (int)strcspn(v, "."), v);
 }
 
-/* The value of key= in a spec ("" when absent). */
-static void spec_get(const char *spec, const char *key, char *out, size_t n)
-{
-    size_t k = strlen(key);
-    out[0] = '\0';
-    for (const char *p = spec; *p;) {
-        size_t len = strcspn(p, ":");
-        if (len > k && strncmp(p, key, k) == 0 && p[k] == '=') {
-            snprintf(out, n, "%.*s", (int)(len - k - 1), p + k + 1);
-            return;
-        }
-        p += len;
-        if (*p == ':')
-            p++;
-    }
-}
-
-/* The spec without its key= token: cells that differ only there. */
-static void spec_without(const char *spec, const char *key, char *out, size_t n)
-{
-    size_t k = strlen(key), o = 0;
-    out[0] = '\0';
-    for (const char *p = spec; *p;) {
-        size_t len = strcspn(p, ":");
-        if (!(len > k && strncmp(p, key, k) == 0 && p[k] == '=') &&
-            o + len + 2 < n) {
-            o += (size_t)snprintf(out + o, n - o, "%s%.*s", o ? ":" : "",
-                                  (int)len, p);
-        }
-        p += len;
-        if (*p == ':')
-            p++;
-    }
-}
-
 enum { LABEL_LEN = 160 };
 
 /* The variants of cell i: "shade", "shade+lines", or "lines" alone. */
@@ -170,7 +135,7 @@ static void label_cells(const run *r, const size_t *idx, size_t n,
                 variants_of(r, idx[k], vk, sizeof vk);
                 if (k == j || strcmp(vk, vi) != 0)
                     continue;
-                spec_get(fld(r, idx[k], NPR_RUNS_COL_spec), key, other,
+                npr_spec_value(fld(r, idx[k], NPR_RUNS_COL_spec), key, other,
                          sizeof other);
                 differs = strcmp(other, val) != 0;
             }
@@ -385,7 +350,7 @@ static void section_problems(report *rp)
                 if (!(p < 1 || rc < 1))
                     continue;
                 char prec[32];
-                spec_get(fld(r, i, NPR_RUNS_COL_spec), "precision", prec,
+                npr_spec_value(fld(r, i, NPR_RUNS_COL_spec), "precision", prec,
                          sizeof prec);
                 const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
                                    fld(r, i, NPR_RUNS_COL_model),
@@ -445,7 +410,7 @@ static int spec_has(const char *spec, const char *kv)
     char key[64];
     snprintf(key, sizeof key, "%.*s", (int)strcspn(kv, "="), kv);
     char v[128];
-    spec_get(spec, key, v, sizeof v);
+    npr_spec_value(spec, key, v, sizeof v);
     return strcmp(v, kv + strlen(key) + 1) == 0;
 }
 
@@ -1019,7 +984,7 @@ static size_t scale_groups(const run *r, const char *key, int pixels,
             !(scale_x(r, i, pixels) > 0))
             continue;
         char k[8192];
-        spec_without(fld(r, i, NPR_RUNS_COL_spec), key, k, sizeof k);
+        npr_spec_without(fld(r, i, NPR_RUNS_COL_spec), key, k, sizeof k);
         size_t q = 0;
         while (q < ng && strcmp(g[q].key, k) != 0)
             q++;

@@ -459,6 +459,35 @@ static void without_frames_csv_change_comes_from_ft_median(void **state)
     table_free(&t);
 }
 
+/* save= and cell_timeout= change nothing timed: cells that differ only
+ * there are one cell (20% slower: regressed), and a cell that differs in
+ * size= is still another one. */
+static void save_and_cell_timeout_do_not_keep_cells_apart(void **state)
+{
+    (void)state;
+#define SV_BASE "model=sphere:shade=gooch.vertex:save=none:cell_timeout=120"
+#define SV_NEW "model=sphere:shade=gooch.vertex:save=first:cell_timeout=60"
+#define SV_OTHER "model=sphere:shade=gooch.vertex:size=32x32:save=first"
+    const fake_cell base[] = {{1, SV_BASE, "sphere", "ok", "", 10.0}};
+    const fake_cell new_[] = {{1, SV_NEW, "sphere", "ok", "", 12.0},
+                              {2, SV_OTHER, "sphere", "ok", "", 10.0}};
+    make_dir("sv_base");
+    make_dir("sv_new");
+    write_runs("sv_base", base, 1);
+    write_runs("sv_new", new_, 2);
+    char b[128], n[128], out[128];
+    dir_path(b, sizeof b, "sv_base");
+    dir_path(n, sizeof n, "sv_new");
+    snprintf(out, sizeof out, "%s/save.csv", root);
+    assert_int_equal(compare(NULL, 0, b, n, "--out", out, NULL), 0);
+    table t;
+    table_load(&t, out);
+    assert_string_equal(get(&t, SV_NEW, "verdict"), "regressed");
+    assert_true(fabs(num(&t, SV_NEW, "change") - 0.2) < 1e-9);
+    assert_string_equal(get(&t, SV_OTHER, "verdict"), "missing-in-base");
+    table_free(&t);
+}
+
 static void fail_on_regression_exits_1_only_when_a_cell_regressed(
     void **state)
 {
@@ -638,6 +667,7 @@ int main(void)
         cmocka_unit_test(a_large_change_lost_in_spread_is_no_change),
         cmocka_unit_test(cells_in_one_run_only_are_reported_missing),
         cmocka_unit_test(a_failed_cell_is_not_compared_and_says_why),
+        cmocka_unit_test(save_and_cell_timeout_do_not_keep_cells_apart),
         cmocka_unit_test(duplicate_specs_pair_in_order),
         cmocka_unit_test(without_frames_csv_change_comes_from_ft_median),
         cmocka_unit_test(

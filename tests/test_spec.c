@@ -874,9 +874,35 @@ static void suite_text_in_memory_parses_without_a_final_newline(void **state)
     npr_cell_list_free(&l);
 }
 
+/* npr_spec_without leaves out only its key's token (not a longer key that
+ * starts alike) and fits a buffer of strlen + 1; npr_spec_value finds a
+ * value, or "" for a key the spec lacks. */
+static void spec_tokens_are_found_and_left_out_by_key(void **state)
+{
+    (void)state;
+    const char *spec = "a=1:saved=2:save=x:b=";
+    char out[32], v[16];
+    size_t n = strlen(spec) + 1;
+    npr_spec_without(spec, "save", out, n);
+    assert_string_equal(out, "a=1:saved=2:b=");
+    npr_spec_without(spec, "b", out, n);
+    assert_string_equal(out, "a=1:saved=2:save=x");
+    npr_spec_without(spec, "zzz", out, n);
+    assert_string_equal(out, spec);
+    npr_spec_without(spec, "a", out, n);
+    assert_string_equal(out, "saved=2:save=x:b=");
+    npr_spec_value(spec, "save", v, sizeof v);
+    assert_string_equal(v, "x");
+    npr_spec_value(spec, "b", v, sizeof v);
+    assert_string_equal(v, "");
+    npr_spec_value(spec, "sav", v, sizeof v);
+    assert_string_equal(v, "");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(spec_tokens_are_found_and_left_out_by_key),
         cmocka_unit_test(
             plain_spec_gives_one_cell_with_its_values_over_defaults),
         cmocka_unit_test(empty_spec_is_one_cell_of_defaults),
