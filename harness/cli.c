@@ -157,17 +157,64 @@ static void list_models(int counts)
     }
 }
 
+/* What a suite file's opening comment says it is for: its first sentence,
+ * after the "The NAME suite:" that opens it, cut at about 70 characters. */
+static void suite_summary(const char *path, char *out, size_t n)
+{
+    char text[1024] = "", line[256];
+    size_t len = 0;
+    FILE *f = fopen(path, "r");
+    while (f && fgets(line, sizeof line, f) && line[0] == '#' &&
+           len + 2 < sizeof text) {
+        const char *t = line + 1 + (line[1] == ' ');
+        len += (size_t)snprintf(text + len, sizeof text - len, "%s%.*s",
+                                len ? " " : "", (int)strcspn(t, "\n"), t);
+        if (strstr(text, ". ") || (len && text[len - 1] == '.'))
+            break;
+    }
+    if (f)
+        fclose(f);
+    char *start = strstr(text, ": ");
+    start = start && start - text < 40 ? start + 2 : text;
+    size_t end = strcspn(start, ".");
+    if (end > 70) { /* at a word's end */
+        end = 70;
+        while (end > 40 && start[end] != ' ')
+            end--;
+        snprintf(out, n, "%.*s...", (int)end, start);
+    } else {
+        snprintf(out, n, "%.*s", (int)end, start);
+    }
+}
+
+static int by_name(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
 static void list_suites(void)
 {
     printf("suites (%s):\n", SUITES_DIR);
+    char *names[256];
+    size_t count = 0;
     DIR *d = opendir(SUITES_DIR);
-    for (struct dirent *e; d && (e = readdir(d));) {
+    for (struct dirent *e; d && (e = readdir(d)) && count < 256;) {
         size_t n = strlen(e->d_name);
-        if (n > 6 && strcmp(e->d_name + n - 6, ".suite") == 0)
-            printf("  %.*s\n", (int)(n - 6), e->d_name);
+        if (n > 6 && strcmp(e->d_name + n - 6, ".suite") == 0 &&
+            (names[count] = strdup(e->d_name)) != NULL)
+            count++;
     }
     if (d)
         closedir(d);
+    qsort(names, count, sizeof *names, by_name);
+    for (size_t i = 0; i < count; i++) {
+        char path[4400], about[128];
+        snprintf(path, sizeof path, "%s/%s", SUITES_DIR, names[i]);
+        suite_summary(path, about, sizeof about);
+        printf("  %-10.*s %s\n", (int)(strlen(names[i]) - 6), names[i],
+               about);
+        free(names[i]);
+    }
 }
 
 static int cmd_list(int argc, char **argv)
