@@ -222,8 +222,8 @@ static void section_run(report *rp)
     size_t ok = 0, failed = 0;
     for (size_t i = 0; i < r->t.nrows; i++)
         is_ok(r, i) ? ok++ : failed++;
-    npr_doc_text(d, "Run directory %s: %zu cells, %zu ok, %zu failed.", r->dir,
-                 r->t.nrows, ok, failed);
+    npr_doc_text(d, "Run directory %s: %zu cell%s, %zu ok, %zu failed.",
+                 r->dir, r->t.nrows, r->t.nrows == 1 ? "" : "s", ok, failed);
     if (!r->env) {
         npr_doc_text(d, "No env.json in the run directory: what the run ran on "
                         "is not known.");
@@ -260,9 +260,9 @@ static void section_problems(report *rp)
         failed += !is_ok(r, i);
     if (failed) {
         npr_doc_text(d,
-                     "%zu cells did not run to the end (status error, crashed "
-                     "or timeout):",
-                     failed);
+                     "%zu cell%s did not run to the end (status error, "
+                     "crashed or timeout):",
+                     failed, failed == 1 ? "" : "s");
         static const char *const cols[] = {"cell",  "model",  "shade",
                                            "lines", "status", "error"};
         npr_doc_table(d, "failed", cols, 6);
@@ -368,8 +368,8 @@ static void section_problems(report *rp)
     for (size_t i = 0; i < r->t.nrows; i++)
         warned += fld(r, i, NPR_RUNS_COL_warning)[0] != '\0';
     if (warned) {
-        npr_doc_text(
-            d, "%zu cells carry a warning to read their numbers with:", warned);
+        npr_doc_text(d, "%zu cell%s a warning to read the numbers with:",
+                     warned, warned == 1 ? " carries" : "s carry");
         static const char *const cols[] = {"cell", "model", "shade", "lines",
                                            "warning"};
         npr_doc_table(d, "warnings", cols, 5);
