@@ -16,6 +16,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "csv.h"
 #include "image.h"
 #include "report_doc.h"
 #include "report_plot.h"
@@ -47,7 +48,6 @@ typedef struct run {
     const char *dir;
     npr_table t;
     int col[NPR_RUNS_COLUMN_COUNT];
-    npr_table frames; /* empty when there is no frames.csv */
     npr_table shards; /* a merged run's shards.csv, else empty */
     char *env;        /* env.json, or NULL */
 } run;
@@ -112,10 +112,19 @@ static void variants_of(const run *r, size_t i, char *out, size_t n)
 static void label_cells(const run *r, const size_t *idx, size_t n,
                         int show_model, char (*out)[LABEL_LEN])
 {
+    /* each cell's variants once: a cell's labels compare it with the
+     * cells of the same variants */
+    char(*var)[LABEL_LEN] = malloc((n ? n : 1) * sizeof *var);
+    if (!var) {
+        for (size_t j = 0; j < n; j++)
+            variants_of(r, idx[j], out[j], LABEL_LEN);
+        return;
+    }
+    for (size_t j = 0; j < n; j++)
+        variants_of(r, idx[j], var[j], LABEL_LEN);
     for (size_t j = 0; j < n; j++) {
         size_t i = idx[j];
-        char vi[LABEL_LEN];
-        variants_of(r, i, vi, sizeof vi);
+        const char *vi = var[j];
         int o = snprintf(out[j], LABEL_LEN, "%s", vi);
         const char *s = fld(r, i, NPR_RUNS_COL_spec);
         for (const char *p = s; *p && o < LABEL_LEN - 1;) {
@@ -131,12 +140,11 @@ static void label_cells(const run *r, const size_t *idx, size_t n,
                        (show_model || strcmp(key, "model") != 0);
             int differs = 0;
             for (size_t k = 0; show && !differs && k < n; k++) {
-                char vk[LABEL_LEN], other[256];
-                variants_of(r, idx[k], vk, sizeof vk);
-                if (k == j || strcmp(vk, vi) != 0)
+                char other[256];
+                if (k == j || strcmp(var[k], vi) != 0)
                     continue;
                 npr_spec_value(fld(r, idx[k], NPR_RUNS_COL_spec), key, other,
-                         sizeof other);
+                               sizeof other);
                 differs = strcmp(other, val) != 0;
             }
             if (differs)
@@ -147,6 +155,7 @@ static void label_cells(const run *r, const size_t *idx, size_t n,
                 p++;
         }
     }
+    free(var);
 }
 
 /* ---- the report's context ---------------------------------------------- */
@@ -156,7 +165,6 @@ typedef struct report {
     npr_doc d;
     char out[4096], plots[4200], sheets[4200];
     int gnuplot; /* gnuplot found on PATH */
-    int plots_failed;
     FILE *log;
 } report;
 
@@ -170,6 +178,19 @@ static void gp_range(FILE *f, char axis, double lo, double hi)
     fprintf(f, "set %crange [%.9g:%.9g]\n", axis, lo - pad, hi + pad);
 }
 
+/* The least and greatest of v over the cells idx (NaNs aside). */
+static void span(const run *r, const size_t *idx, size_t n,
+                 double (*v)(const run *, size_t), double *lo, double *hi)
+{
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (size_t j = 0; j < n; j++) {
+        double x = v(r, idx[j]);
+        *lo = x < *lo ? x : *lo;
+        *hi = x > *hi ? x : *hi;
+    }
+}
+
 /* Renders plots/name.gp and puts the image on the page, or says why not. */
 static void show_plot(report *rp, const char *name, const char *caption)
 {
@@ -178,7 +199,6 @@ static void show_plot(report *rp, const char *name, const char *caption)
     if (!rp->gnuplot)
         return; /* said once, at the top */
     if (npr_gp_render(rp->plots, name, err, sizeof err) != 0) {
-        rp->plots_failed++;
         fprintf(rp->log, "nprbench report: %s\n", err);
         npr_doc_text(&rp->d, "Plot %s could not be drawn: %s", name, err);
         return;
@@ -187,7 +207,7 @@ static void show_plot(report *rp, const char *name, const char *caption)
 }
 
 /* The ok cells for which keep(r, i) holds. Returns their count; *idx is
- * malloc'd (NULL when none). */
+ * malloc'd, for the caller to free (NULL only when memory ran out). */
 static size_t select_cells(const run *r, int (*keep)(const run *, size_t),
                            size_t **idx)
 {
@@ -222,8 +242,8 @@ static void section_run(report *rp)
     size_t ok = 0, failed = 0;
     for (size_t i = 0; i < r->t.nrows; i++)
         is_ok(r, i) ? ok++ : failed++;
-    npr_doc_text(d, "Run directory %s: %zu cell%s, %zu ok, %zu failed.",
-                 r->dir, r->t.nrows, r->t.nrows == 1 ? "" : "s", ok, failed);
+    npr_doc_text(d, "Run directory %s: %zu cell%s, %zu ok, %zu failed.", r->dir,
+                 r->t.nrows, r->t.nrows == 1 ? "" : "s", ok, failed);
     if (!r->env) {
         npr_doc_text(d, "No env.json in the run directory: what the run ran on "
                         "is not known.");
@@ -351,7 +371,7 @@ static void section_problems(report *rp)
                     continue;
                 char prec[32];
                 npr_spec_value(fld(r, i, NPR_RUNS_COL_spec), "precision", prec,
-                         sizeof prec);
+                               sizeof prec);
                 const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
                                    fld(r, i, NPR_RUNS_COL_model),
                                    fld(r, i, NPR_RUNS_COL_lines),
@@ -368,8 +388,9 @@ static void section_problems(report *rp)
     for (size_t i = 0; i < r->t.nrows; i++)
         warned += fld(r, i, NPR_RUNS_COL_warning)[0] != '\0';
     if (warned) {
-        npr_doc_text(d, "%zu cell%s a warning to read the numbers with:",
-                     warned, warned == 1 ? " carries" : "s carry");
+        npr_doc_text(d,
+                     "%zu cell%s a warning to read the numbers with:", warned,
+                     warned == 1 ? " carries" : "s carry");
         static const char *const cols[] = {"cell", "model", "shade", "lines",
                                            "warning"};
         npr_doc_table(d, "warnings", cols, 5);
@@ -414,39 +435,50 @@ static int spec_has(const char *spec, const char *kv)
     return strcmp(v, kv + strlen(key) + 1) == 0;
 }
 
+static int seed_lines_row(const seed_row *s)
+{
+    return strcmp(s->family, "silhouette.") == 0;
+}
+
+/* The variant of cell i that technique s is about: lines= for the lines
+ * row, shade= for the others. */
+static const char *seed_variant(const run *r, size_t i, const seed_row *s)
+{
+    return fld(r, i,
+               seed_lines_row(s) ? NPR_RUNS_COL_lines : NPR_RUNS_COL_shade);
+}
+
+static int seed_is_2004(const run *r, size_t i, const seed_row *s)
+{
+    return strcmp(seed_variant(r, i, s), s->variant_2004) == 0;
+}
+
 /* Whether cell i is one of technique s's cells: on the bunny, of its
  * family, lines only for the lines row and shading only for the others. */
 static int seed_match(const run *r, size_t i, const seed_row *s)
 {
-    const char *spec = fld(r, i, NPR_RUNS_COL_spec);
     if (!is_ok(r, i) || strcmp(fld(r, i, NPR_RUNS_COL_model), "bunny") != 0)
         return 0;
-    int lines_row = strcmp(s->family, "silhouette.") == 0;
-    const char *v = lines_row ? fld(r, i, NPR_RUNS_COL_lines)
-                              : fld(r, i, NPR_RUNS_COL_shade);
-    if (strncmp(v, s->family, strlen(s->family)) != 0)
+    if (strncmp(seed_variant(r, i, s), s->family, strlen(s->family)) != 0)
         return 0;
-    if (lines_row ? strcmp(fld(r, i, NPR_RUNS_COL_shade), "none") != 0
-                  : has_lines(r, i))
+    if (seed_lines_row(s) ? strcmp(fld(r, i, NPR_RUNS_COL_shade), "none") != 0
+                          : has_lines(r, i))
         return 0;
-    return !s->param || spec_has(spec, s->param);
+    return !s->param || spec_has(fld(r, i, NPR_RUNS_COL_spec), s->param);
 }
 
 /* Where cell i goes in technique s's rows: the 2004 variant first. */
 static long seed_order(const run *r, const seed_row *s, size_t i)
 {
-    const char *v = strcmp(s->family, "silhouette.") == 0
-                        ? fld(r, i, NPR_RUNS_COL_lines)
-                        : fld(r, i, NPR_RUNS_COL_shade);
-    return cell_no(r, i) + (strcmp(v, s->variant_2004) == 0 ? 0 : 1L << 40);
+    return cell_no(r, i) + (seed_is_2004(r, i, s) ? 0 : 1L << 40);
 }
 
 static void section_seed(report *rp)
 {
     run *r = &rp->r;
     npr_doc *d = &rp->d;
-    /* the base: the 2004 cool-to-warm (gooch.vertex, default parameters
-     * aside from the light) on the bunny; the first such cell */
+    /* the base: the first bunny gooch.vertex cell, the 2004 cool-to-warm
+     * (seed_rows[1]) */
     long base = -1;
     int any = 0;
     for (size_t i = 0; i < r->t.nrows; i++) {
@@ -485,9 +517,8 @@ static void section_seed(report *rp)
             if (seed_match(r, i, sr))
                 idx[n++] = i;
         for (size_t a = 1; a < n; a++)
-            for (size_t b = a;
-                 b > 0 && seed_order(r, sr, idx[b - 1]) >
-                              seed_order(r, sr, idx[b]);
+            for (size_t b = a; b > 0 && seed_order(r, sr, idx[b - 1]) >
+                                            seed_order(r, sr, idx[b]);
                  b--) {
                 size_t t = idx[b];
                 idx[b] = idx[b - 1];
@@ -506,9 +537,6 @@ static void section_seed(report *rp)
         }
         for (size_t j = 0; j < n && lab; j++) {
             size_t i = idx[j];
-            const char *v = strcmp(sr->family, "silhouette.") == 0
-                                ? fld(r, i, NPR_RUNS_COL_lines)
-                                : fld(r, i, NPR_RUNS_COL_shade);
             char ratio[32];
             fmt_g(ratio, sizeof ratio, num(r, i, NPR_RUNS_COL_fps) / base_fps,
                   "%.2f");
@@ -517,8 +545,7 @@ static void section_seed(report *rp)
                                  j ? "" : q04,
                                  fld(r, i, NPR_RUNS_COL_cell),
                                  lab[j],
-                                 strcmp(v, sr->variant_2004) == 0 ? "2004"
-                                                                  : "later",
+                                 seed_is_2004(r, i, sr) ? "2004" : "later",
                                  fld(r, i, NPR_RUNS_COL_fps),
                                  ratio};
             npr_doc_row(d, NULL, row, 8);
@@ -540,6 +567,11 @@ static double cell_error(const run *r, size_t i)
     if (isnan(p) || isnan(rc))
         return NAN;
     return p + rc > 0 ? 1.0 - 2.0 * p * rc / (p + rc) : 1.0;
+}
+
+static double fps_of(const run *r, size_t i)
+{
+    return num(r, i, NPR_RUNS_COL_fps);
 }
 
 static int has_error(const run *r, size_t i)
@@ -661,6 +693,14 @@ static void section_tradeoff(report *rp)
             break;
         }
         label_cells(r, idx, n, 0, lab);
+        char *front = malloc(n);
+        if (!front) {
+            free(lab);
+            free(idx);
+            break;
+        }
+        for (size_t j = 0; j < n; j++)
+            front[j] = (char)on_front(r, idx, n, idx[j]);
         int lines = has_lines(r, idx[0]);
         char title[128], name[96];
         snprintf(title, sizeof title, "%s family", fams[q]);
@@ -674,31 +714,13 @@ static void section_tradeoff(report *rp)
         const char *models[64];
         size_t nm = distinct(r, idx, n, NPR_RUNS_COL_model, models, 64);
         if (f) {
-            double lo = INFINITY, hi = 0;
-            for (size_t j = 0; j < n; j++) {
-                double e = cell_error(r, idx[j]);
-                lo = e > 0 && e < lo ? e : lo;
-                hi = e > hi ? e : hi;
-            }
-            double elo = INFINITY, ehi = -INFINITY, flo = INFINITY,
-                   fhi = -INFINITY;
-            for (size_t j = 0; j < n; j++) {
-                double e = cell_error(r, idx[j]);
-                double fp = num(r, idx[j], NPR_RUNS_COL_fps);
-                elo = e < elo ? e : elo;
-                ehi = e > ehi ? e : ehi;
-                flo = fp < flo ? fp : flo;
-                fhi = fp > fhi ? fp : fhi;
-            }
+            double elo, ehi, flo, fhi;
+            span(r, idx, n, cell_error, &elo, &ehi);
+            span(r, idx, n, fps_of, &flo, &fhi);
             gp_range(f, 'x', elo, ehi);
             gp_range(f, 'y', flo, fhi);
-            if (lo > 0 && isfinite(lo) && hi / lo > 50) {
-                int zero = 0;
-                for (size_t j = 0; j < n; j++)
-                    zero |= !(cell_error(r, idx[j]) > 0);
-                if (!zero)
-                    fputs("set logscale x\n", f);
-            }
+            if (elo > 0 && ehi / elo > 50) /* no error of 0, for the log */
+                fputs("set logscale x\n", f);
             for (size_t m = 0; m < nm; m++) {
                 fprintf(f, "$cells%zu << EOD\n", m);
                 for (size_t j = 0; j < n; j++)
@@ -711,9 +733,8 @@ static void section_tradeoff(report *rp)
                 /* the front from accurate to fast: sorted by error */
                 size_t *fr = malloc(n * sizeof *fr), nfr = 0;
                 for (size_t j = 0; fr && j < n; j++)
-                    if (strcmp(fld(r, idx[j], NPR_RUNS_COL_model), models[m]) ==
-                            0 &&
-                        on_front(r, idx, n, idx[j]))
+                    if (front[j] && strcmp(fld(r, idx[j], NPR_RUNS_COL_model),
+                                           models[m]) == 0)
                         fr[nfr++] = idx[j];
                 for (size_t a = 1; a < nfr; a++)
                     for (size_t b = a; b > 0 && cell_error(r, fr[b - 1]) >
@@ -766,20 +787,30 @@ static void section_tradeoff(report *rp)
                                lab[j],
                                fld(r, idx[j], NPR_RUNS_COL_fps),
                                e,
-                               on_front(r, idx, n, idx[j]) ? "yes" : ""};
+                               front[j] ? "yes" : ""};
             npr_doc_row(d, NULL, v, 6);
         }
         npr_doc_table_end(d);
+        free(front);
         free(lab);
         free(idx);
     }
     free(all);
 }
 
+static double shower_door_of(const run *r, size_t i)
+{
+    return num(r, i, NPR_RUNS_COL_shower_door);
+}
+
+static double flicker_of(const run *r, size_t i)
+{
+    return num(r, i, NPR_RUNS_COL_flicker);
+}
+
 static int has_stability(const run *r, size_t i)
 {
-    return !isnan(num(r, i, NPR_RUNS_COL_shower_door)) &&
-           !isnan(num(r, i, NPR_RUNS_COL_flicker));
+    return !isnan(shower_door_of(r, i)) && !isnan(flicker_of(r, i));
 }
 
 static int file_exists(const char *path)
@@ -792,7 +823,7 @@ static int file_exists(const char *path)
  * merged run in the shard's directory that ran it. */
 static void capture_path(const run *r, size_t i, int k, char *out, size_t n)
 {
-    long cell = strtol(fld(r, i, NPR_RUNS_COL_cell), NULL, 10);
+    long cell = cell_no(r, i);
     snprintf(out, n, "%s/frames/cell-%03ld/capture-%04d.png", r->dir, cell, k);
     int dir = npr_table_col(&r->shards, "dir");
     for (size_t s = 0; dir >= 0 && !file_exists(out) && s < r->shards.nrows;
@@ -841,15 +872,9 @@ static void section_stability(report *rp)
     if (f) {
         const char *models[64];
         size_t nm = distinct(r, idx, n, NPR_RUNS_COL_model, models, 64);
-        double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-        for (size_t j = 0; j < n; j++) {
-            double x = num(r, idx[j], NPR_RUNS_COL_shower_door);
-            double y = num(r, idx[j], NPR_RUNS_COL_flicker);
-            xlo = x < xlo ? x : xlo;
-            xhi = x > xhi ? x : xhi;
-            ylo = y < ylo ? y : ylo;
-            yhi = y > yhi ? y : yhi;
-        }
+        double xlo, xhi, ylo, yhi;
+        span(r, idx, n, shower_door_of, &xlo, &xhi);
+        span(r, idx, n, flicker_of, &ylo, &yhi);
         gp_range(f, 'x', xlo, xhi);
         gp_range(f, 'y', ylo, yhi);
         for (size_t m = 0; m < nm; m++) {
@@ -957,9 +982,8 @@ static void section_stability(report *rp)
 /* One cost-against-size group: cells alike but for the model (x: faces)
  * or the size (x: pixels). */
 typedef struct scale_group {
-    size_t *idx;
+    const size_t *idx; /* rows, into the array scale_groups returns */
     size_t n;
-    char key[8192];
 } scale_group;
 
 static double scale_x(const run *r, size_t i, int pixels)
@@ -969,52 +993,71 @@ static double scale_x(const run *r, size_t i, int pixels)
                : num(r, i, NPR_RUNS_COL_faces);
 }
 
-/* Groups ok cells with a frame time by their spec without `key`; keeps the
- * groups with at least 3 distinct x. Returns the count; *out malloc'd. */
-static size_t scale_groups(const run *r, const char *key, int pixels,
-                           scale_group **out)
+typedef struct keyed_row {
+    char *key; /* the row's spec without the key the group varies */
+    size_t i;
+} keyed_row;
+
+static int by_key_then_row(const void *a, const void *b)
 {
-    size_t ng = 0;
-    scale_group *g = calloc(r->t.nrows ? r->t.nrows : 1, sizeof *g);
-    *out = g;
-    if (!g)
-        return 0;
-    for (size_t i = 0; i < r->t.nrows; i++) {
+    const keyed_row *x = a, *y = b;
+    int c = strcmp(x->key, y->key);
+    return c ? c : (x->i > y->i) - (x->i < y->i);
+}
+
+static int by_first_row(const void *a, const void *b)
+{
+    size_t x = ((const scale_group *)a)->idx[0];
+    size_t y = ((const scale_group *)b)->idx[0];
+    return (x > y) - (x < y);
+}
+
+/* Groups ok cells with a frame time by their spec without `key` (sorted,
+ * so a group's rows lie together), and keeps the groups with at least 3
+ * distinct x, in the order of their first rows. Returns the count; *groups
+ * and *rows are malloc'd for the caller to free (the groups point into
+ * *rows). */
+static size_t scale_groups(const run *r, const char *key, int pixels,
+                           scale_group **groups, size_t **rows)
+{
+    size_t nr = r->t.nrows ? r->t.nrows : 1, m = 0, ng = 0;
+    keyed_row *kr = malloc(nr * sizeof *kr);
+    *rows = malloc(nr * sizeof **rows);
+    *groups = malloc(nr * sizeof **groups);
+    for (size_t i = 0; kr && *rows && *groups && i < r->t.nrows; i++) {
         if (!is_ok(r, i) || isnan(num(r, i, NPR_RUNS_COL_ft_median_ms)) ||
             !(scale_x(r, i, pixels) > 0))
             continue;
-        char k[8192];
-        npr_spec_without(fld(r, i, NPR_RUNS_COL_spec), key, k, sizeof k);
-        size_t q = 0;
-        while (q < ng && strcmp(g[q].key, k) != 0)
-            q++;
-        if (q == ng) {
-            g[q].idx = malloc(r->t.nrows * sizeof *g[q].idx);
-            if (!g[q].idx)
-                break;
-            snprintf(g[q].key, sizeof g[q].key, "%s", k);
-            ng++;
-        }
-        g[q].idx[g[q].n++] = i;
+        const char *spec = fld(r, i, NPR_RUNS_COL_spec);
+        size_t len = strlen(spec) + 1;
+        if (!(kr[m].key = malloc(len)))
+            break;
+        npr_spec_without(spec, key, kr[m].key, len);
+        kr[m++].i = i;
     }
-    size_t kept = 0;
-    for (size_t q = 0; q < ng; q++) {
-        double xs[3];
-        size_t nx = 0;
-        for (size_t j = 0; j < g[q].n && nx < 3; j++) {
-            double x = scale_x(r, g[q].idx[j], pixels);
-            size_t t = 0;
-            while (t < nx && xs[t] != x)
-                t++;
-            if (t == nx)
-                xs[nx++] = x;
+    if (kr && *rows && *groups) {
+        qsort(kr, m, sizeof *kr, by_key_then_row);
+        for (size_t a = 0, b; a < m; a = b) {
+            double xs[3];
+            size_t nx = 0;
+            for (b = a; b < m && strcmp(kr[b].key, kr[a].key) == 0; b++) {
+                (*rows)[b] = kr[b].i;
+                double x = scale_x(r, kr[b].i, pixels);
+                size_t t = 0;
+                while (t < nx && xs[t] != x)
+                    t++;
+                if (t == nx && nx < 3)
+                    xs[nx++] = x;
+            }
+            if (nx >= 3)
+                (*groups)[ng++] = (scale_group){*rows + a, b - a};
         }
-        if (nx >= 3)
-            g[kept++] = g[q];
-        else
-            free(g[q].idx);
+        qsort(*groups, ng, sizeof **groups, by_first_row);
     }
-    return kept;
+    for (size_t k = 0; kr && k < m; k++)
+        free(kr[k].key);
+    free(kr);
+    return ng;
 }
 
 static void fit_column(const run *r, const scale_group *g, int pixels,
@@ -1043,9 +1086,11 @@ static void section_scaling_axis(report *rp, int pixels, int *header)
     run *r = &rp->r;
     npr_doc *d = &rp->d;
     scale_group *g;
-    size_t ng = scale_groups(r, pixels ? "size" : "model", pixels, &g);
+    size_t *rows;
+    size_t ng = scale_groups(r, pixels ? "size" : "model", pixels, &g, &rows);
     if (!ng) {
         free(g);
+        free(rows);
         return;
     }
     const char *axis = pixels ? "pixels" : "triangles";
@@ -1069,9 +1114,8 @@ static void section_scaling_axis(report *rp, int pixels, int *header)
     if (!first || !lab) {
         free(first);
         free(lab);
-        for (size_t q = 0; q < ng; q++)
-            free(g[q].idx);
         free(g);
+        free(rows);
         return;
     }
     for (size_t q = 0; q < ng; q++)
@@ -1145,9 +1189,8 @@ static void section_scaling_axis(report *rp, int pixels, int *header)
     }
     free(first);
     free(lab);
-    for (size_t q = 0; q < ng; q++)
-        free(g[q].idx);
     free(g);
+    free(rows);
 }
 
 static void section_scaling(report *rp)
@@ -1165,33 +1208,86 @@ static int cmp_double(const void *a, const void *b)
 
 enum { FT_PER_PLOT = 40 };
 
+typedef struct frame_times {
+    double *ms;
+    size_t n, cap;
+} frame_times;
+
+/* The timed frames of cells 1..maxcell from run_dir/frames.csv, read a row
+ * at a time (a large suite's file holds millions), into a calloc'd array
+ * indexed by cell number; rows of other cells are skipped. NULL when there
+ * is no frames.csv, or (said on log) it cannot be read. */
+static frame_times *read_frame_times(const char *run_dir, long maxcell,
+                                     FILE *log)
+{
+    char path[4400];
+    snprintf(path, sizeof path, "%s/frames.csv", run_dir);
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    frame_times *ft = calloc((size_t)maxcell + 1, sizeof *ft);
+    char **h = NULL, **row = NULL;
+    int nh = npr_csv_read_row(f, &h), n = 0, ccell = -1, cms = -1;
+    for (int c = 0; c < nh; c++) {
+        ccell = strcmp(h[c], "cell") == 0 ? c : ccell;
+        cms = strcmp(h[c], "ms") == 0 ? c : cms;
+    }
+    const char *why = ccell < 0 || cms < 0 ? "no cell and ms columns" : NULL;
+    for (size_t line = 2; ft && !why && (n = npr_csv_read_row(f, &row)) != 0;
+         line++) {
+        if (n < 0 || n != nh) {
+            why = "a malformed row";
+            break;
+        }
+        long c = strtol(row[ccell], NULL, 10);
+        if (c >= 1 && c <= maxcell) {
+            frame_times *t = &ft[c];
+            if (t->n == t->cap) {
+                size_t cap = t->cap ? 2 * t->cap : 256;
+                double *g = realloc(t->ms, cap * sizeof *g);
+                if (!g) {
+                    why = "out of memory";
+                    break;
+                }
+                t->ms = g;
+                t->cap = cap;
+            }
+            t->ms[t->n++] = strtod(row[cms], NULL);
+        }
+        npr_csv_free_row(row, n);
+        row = NULL;
+    }
+    if (row)
+        npr_csv_free_row(row, n);
+    if (h && nh > 0)
+        npr_csv_free_row(h, nh);
+    fclose(f);
+    if (why || !ft) {
+        fprintf(log, "nprbench report: %s: %s: frame-time plots skipped\n",
+                path, why ? why : "out of memory");
+        for (long c = 0; ft && c <= maxcell; c++)
+            free(ft[c].ms);
+        free(ft);
+        return NULL;
+    }
+    return ft;
+}
+
 static void section_frame_times(report *rp)
 {
+    run *r = &rp->r;
     npr_doc *d = &rp->d;
-    npr_table *ft = &rp->r.frames;
-    int ccell = npr_table_col(ft, "cell"), cms = npr_table_col(ft, "ms");
-    if (!ft->nrows || ccell < 0 || cms < 0)
-        return;
-    /* frames.csv is written cell by cell; gather each cell's times */
     long maxcell = 0;
-    for (size_t k = 0; k < ft->nrows; k++) {
-        long c = strtol(ft->rows[k][ccell], NULL, 10);
-        maxcell = c > maxcell ? c : maxcell;
-    }
-    size_t *count = calloc((size_t)maxcell + 1, sizeof *count);
-    double **ms = calloc((size_t)maxcell + 1, sizeof *ms);
-    if (!count || !ms)
+    for (size_t i = 0; i < r->t.nrows; i++)
+        maxcell = cell_no(r, i) > maxcell ? cell_no(r, i) : maxcell;
+    frame_times *ft = read_frame_times(r->dir, maxcell, rp->log);
+    if (!ft)
+        return;
+    int any = 0;
+    for (long c = 1; c <= maxcell && !any; c++)
+        any = ft[c].n > 0;
+    if (!any)
         goto done;
-    for (size_t k = 0; k < ft->nrows; k++)
-        count[strtol(ft->rows[k][ccell], NULL, 10)]++;
-    for (long c = 0; c <= maxcell; c++)
-        if (count[c] && !(ms[c] = malloc(count[c] * sizeof **ms)))
-            goto done;
-    memset(count, 0, ((size_t)maxcell + 1) * sizeof *count);
-    for (size_t k = 0; k < ft->nrows; k++) {
-        long c = strtol(ft->rows[k][ccell], NULL, 10);
-        ms[c][count[c]++] = strtod(ft->rows[k][cms], NULL);
-    }
     npr_doc_h(d, 2, "frametimes", "Frame-time distributions");
     npr_doc_text(d,
                  "Every timed frame of every cell (frames.csv): the box "
@@ -1201,7 +1297,7 @@ static void section_frame_times(report *rp)
     long cells[FT_PER_PLOT];
     int nplot = 0, part = 0;
     for (long c = 1; c <= maxcell + 1; c++) {
-        if (c <= maxcell && count[c])
+        if (c <= maxcell && ft[c].n)
             cells[nplot++] = c;
         if (nplot == 0 || (nplot < FT_PER_PLOT && c <= maxcell))
             continue;
@@ -1219,14 +1315,16 @@ static void section_frame_times(report *rp)
         fputs("$q << EOD\n", f);
         for (int j = 0; j < nplot; j++) {
             long cc = cells[j];
-            qsort(ms[cc], count[cc], sizeof **ms, cmp_double);
-            double q[7] = {npr_percentile_sorted(ms[cc], count[cc], 5),
-                           npr_percentile_sorted(ms[cc], count[cc], 25),
-                           npr_percentile_sorted(ms[cc], count[cc], 50),
-                           npr_percentile_sorted(ms[cc], count[cc], 75),
-                           npr_percentile_sorted(ms[cc], count[cc], 95),
-                           ms[cc][count[cc] - 1],
-                           ms[cc][0]};
+            double *ms = ft[cc].ms;
+            size_t count = ft[cc].n;
+            qsort(ms, count, sizeof *ms, cmp_double);
+            double q[7] = {npr_percentile_sorted(ms, count, 5),
+                           npr_percentile_sorted(ms, count, 25),
+                           npr_percentile_sorted(ms, count, 50),
+                           npr_percentile_sorted(ms, count, 75),
+                           npr_percentile_sorted(ms, count, 95),
+                           ms[count - 1],
+                           ms[0]};
             lo = q[6] < lo ? q[6] : lo;
             hi = q[5] > hi ? q[5] : hi;
             fprintf(f, "%d %ld %.6g %.6g %.6g %.6g %.6g %.6g\n", j, cc, q[0],
@@ -1247,34 +1345,36 @@ static void section_frame_times(report *rp)
         nplot = 0;
     }
 done:
-    for (long c = 0; ms && c <= maxcell; c++)
-        free(ms[c]);
-    free(ms);
-    free(count);
+    for (long c = 0; c <= maxcell; c++)
+        free(ft[c].ms);
+    free(ft);
 }
 
 enum { SHEET_TILES = 35, SHEET_COLUMNS = 5, SHEET_TILE = 224 };
+
+static int has_first_capture(const run *r, size_t i)
+{
+    char p[4400];
+    capture_path(r, i, 0, p, sizeof p);
+    return file_exists(p);
+}
 
 static void section_sheets(report *rp)
 {
     run *r = &rp->r;
     npr_doc *d = &rp->d;
     size_t *all;
-    size_t nall = select_cells(r, is_ok, &all);
+    size_t nall = select_cells(r, has_first_capture, &all);
     const char *models[256];
     size_t nm = distinct(r, all, nall, NPR_RUNS_COL_model, models, 256);
     int shown = 0;
     for (size_t m = 0; m < nm; m++) {
-        size_t *idx = malloc(nall * sizeof *idx), n = 0;
+        size_t *idx = malloc((nall ? nall : 1) * sizeof *idx), n = 0;
         if (!idx)
             break;
-        for (size_t j = 0; j < nall; j++) {
-            char p[4400];
-            capture_path(r, all[j], 0, p, sizeof p);
-            if (strcmp(fld(r, all[j], NPR_RUNS_COL_model), models[m]) == 0 &&
-                file_exists(p))
+        for (size_t j = 0; j < nall; j++)
+            if (strcmp(fld(r, all[j], NPR_RUNS_COL_model), models[m]) == 0)
                 idx[n++] = all[j];
-        }
         char(*lab)[LABEL_LEN] = calloc(n ? n : 1, sizeof *lab);
         if (!lab || !n) {
             free(lab);
@@ -1408,10 +1508,6 @@ int npr_report_write(const char *run_dir, const char *out_dir, FILE *log)
     }
     for (int c = 0; c < NPR_RUNS_COLUMN_COUNT; c++)
         rp.r.col[c] = npr_table_col(&rp.r.t, npr_runs_column_names[c]);
-    snprintf(path, sizeof path, "%s/frames.csv", run_dir);
-    if (npr_table_read(path, &rp.r.frames, err, sizeof err) != 0 &&
-        file_exists(path))
-        fprintf(log, "nprbench report: %s: frame-time plots skipped\n", err);
     snprintf(path, sizeof path, "%s/env.json", run_dir);
     rp.r.env = npr_file_slurp(path);
     snprintf(path, sizeof path, "%s/shards.csv", run_dir);
@@ -1423,8 +1519,9 @@ int npr_report_write(const char *run_dir, const char *out_dir, FILE *log)
                 err);
 
     int rc = -1;
-    snprintf(rp.out, sizeof rp.out, "%s", out_dir ? out_dir : run_dir);
-    if (!out_dir)
+    if (out_dir)
+        snprintf(rp.out, sizeof rp.out, "%s", out_dir);
+    else
         snprintf(rp.out, sizeof rp.out, "%s/report", run_dir);
     snprintf(rp.plots, sizeof rp.plots, "%s/plots", rp.out);
     snprintf(rp.sheets, sizeof rp.sheets, "%s/sheets", rp.out);
@@ -1476,7 +1573,6 @@ done:
         rc = -1;
     }
     npr_table_free(&rp.r.t);
-    npr_table_free(&rp.r.frames);
     npr_table_free(&rp.r.shards);
     free(rp.r.env);
     return rc;
