@@ -26,8 +26,8 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "csv.h"
 #include "runs_csv.h"
+#include "runs_test.h"
 
 static char tmpdir[256];
 
@@ -252,34 +252,6 @@ static const char *unreadable_file(char *buf, size_t n)
     return NULL;
 }
 
-typedef struct rows {
-    char **row[128];
-    int fields[128];
-    int count;
-} rows;
-
-static void read_rows(const char *dir, rows *t)
-{
-    char path[600];
-    snprintf(path, sizeof path, "%s/runs.csv", dir);
-    FILE *f = fopen(path, "r");
-    assert_non_null(f);
-    char **header;
-    int n = npr_csv_read_row(f, &header);
-    assert_int_equal(n, NPR_RUNS_COLUMN_COUNT);
-    npr_csv_free_row(header, n);
-    memset(t, 0, sizeof *t);
-    while (t->count < 128 && (n = npr_csv_read_row(f, &t->row[t->count])) > 0)
-        t->fields[t->count++] = n;
-    fclose(f);
-}
-
-static const char *col(const rows *t, int i, npr_runs_column c)
-{
-    assert_int_equal(t->fields[i], NPR_RUNS_COLUMN_COUNT);
-    return t->row[i][c];
-}
-
 static void bad_model_files_fail_their_rows_and_every_other_row_runs(
     void **unused)
 {
@@ -313,15 +285,17 @@ static void bad_model_files_fail_their_rows_and_every_other_row_runs(
 
     const char *argv[] = {"nprbench", "run", suite, "--out", out, NULL};
     assert_int_equal(run_binary(argv, err), NPR_EXIT_CELLS);
-    rows t;
-    read_rows(out, &t);
-    assert_int_equal(t.count, 2 * n);
+    npr_table t;
+    runs_test_read(out, &t);
+    assert_int_equal(t.nrows, 2 * n);
     for (int i = 0; i < n; i++) {
-        const char *status = col(&t, 2 * i, NPR_RUNS_COL_status);
-        const char *error = col(&t, 2 * i, NPR_RUNS_COL_error);
+        const char *status = runs_test_col(&t, 2 * i, NPR_RUNS_COL_status);
+        const char *error = runs_test_col(&t, 2 * i, NPR_RUNS_COL_error);
         print_message("%-22s %s %s\n", strrchr(paths[i], '/') + 1, status,
-                      error[0] ? error : col(&t, 2 * i, NPR_RUNS_COL_faces));
-        assert_string_equal(col(&t, 2 * i, NPR_RUNS_COL_model), paths[i]);
+                      error[0] ? error
+                               : runs_test_col(&t, 2 * i, NPR_RUNS_COL_faces));
+        assert_string_equal(runs_test_col(&t, 2 * i, NPR_RUNS_COL_model),
+                            paths[i]);
         if (problem[i]) {
             assert_string_equal(status, "error");
             assert_contains(paths[i], error, paths[i]);
@@ -329,13 +303,15 @@ static void bad_model_files_fail_their_rows_and_every_other_row_runs(
         } else {
             /* The 1,000-gon loads: assimp fans it into 998 triangles. */
             assert_string_equal(status, "ok");
-            assert_string_equal(col(&t, 2 * i, NPR_RUNS_COL_faces), "998");
+            assert_string_equal(runs_test_col(&t, 2 * i, NPR_RUNS_COL_faces),
+                                "998");
         }
-        assert_string_equal(col(&t, 2 * i + 1, NPR_RUNS_COL_status), "ok");
-        assert_string_equal(col(&t, 2 * i + 1, NPR_RUNS_COL_model), "cube");
+        assert_string_equal(runs_test_col(&t, 2 * i + 1, NPR_RUNS_COL_status),
+                            "ok");
+        assert_string_equal(runs_test_col(&t, 2 * i + 1, NPR_RUNS_COL_model),
+                            "cube");
     }
-    for (int i = 0; i < t.count; i++)
-        npr_csv_free_row(t.row[i], t.fields[i]);
+    npr_table_free(&t);
 }
 
 /* ---- suites, specs and the command line ----------------------------- */

@@ -23,9 +23,9 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "csv.h"
 #include "image.h"
 #include "runs_csv.h"
+#include "runs_test.h"
 
 static char tmpdir[256];
 
@@ -45,45 +45,6 @@ static void path_in(char *out, size_t n, const char *name)
     snprintf(out, n, "%s/%s", tmpdir, name);
 }
 
-typedef struct table {
-    char **header;
-    int columns;
-    char **rows[16];
-    int fields[16];
-    int count;
-} table;
-
-static void read_table(const char *dir, table *t)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/runs.csv", dir);
-    FILE *f = fopen(path, "r");
-    assert_non_null(f);
-    memset(t, 0, sizeof *t);
-    t->columns = npr_csv_read_row(f, &t->header);
-    assert_int_equal(t->columns, NPR_RUNS_COLUMN_COUNT);
-    for (int i = 0; i < NPR_RUNS_COLUMN_COUNT; i++)
-        assert_string_equal(t->header[i], npr_runs_column_names[i]);
-    int n;
-    while (t->count < 16 && (n = npr_csv_read_row(f, &t->rows[t->count])) > 0)
-        t->fields[t->count++] = n;
-    fclose(f);
-}
-
-static void free_table(table *t)
-{
-    npr_csv_free_row(t->header, t->columns);
-    for (int i = 0; i < t->count; i++)
-        npr_csv_free_row(t->rows[i], t->fields[i]);
-}
-
-static const char *col(const table *t, int row, npr_runs_column c)
-{
-    assert_true(row < t->count);
-    assert_int_equal(t->fields[row], NPR_RUNS_COLUMN_COUNT);
-    return t->rows[row][c];
-}
-
 static void run_writes_a_row_per_cell_that_parses_back(void **unused)
 {
     char out[512];
@@ -96,39 +57,42 @@ static void run_writes_a_row_per_cell_that_parses_back(void **unused)
                          "repeat=1:size=128x96:backend=osmesa",
                          "--out", out),
                      NPR_EXIT_OK);
-    table t;
-    read_table(out, &t);
-    assert_int_equal(t.count, 2);
-    assert_string_equal(col(&t, 0, NPR_RUNS_COL_status), "ok");
-    assert_string_equal(col(&t, 0, NPR_RUNS_COL_model), "bunny");
-    assert_string_equal(col(&t, 0, NPR_RUNS_COL_shade), "gooch.vertex");
-    assert_string_equal(col(&t, 0, NPR_RUNS_COL_lines), "none");
-    assert_string_equal(col(&t, 0, NPR_RUNS_COL_params),
+    npr_table t;
+    runs_test_read(out, &t);
+    assert_int_equal(t.nrows, 2);
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_status), "ok");
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_model), "bunny");
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_shade),
+                        "gooch.vertex");
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_lines), "none");
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_params),
                         "cool=#3045b5:warm=#f2c84b:formula=simple:"
                         "kd=#ffffff:b=0.4:y=0.4:alpha=0.2:beta=0.6");
-    assert_string_equal(col(&t, 0, NPR_RUNS_COL_width), "128");
-    assert_string_equal(col(&t, 0, NPR_RUNS_COL_faces), "69666");
-    assert_string_equal(col(&t, 0, NPR_RUNS_COL_cull), "1");
-    assert_string_equal(col(&t, 0, NPR_RUNS_COL_built), "cache_order,normals");
-    assert_true(strncmp(col(&t, 0, NPR_RUNS_COL_backend), "egl-", 4) == 0);
-    assert_true(strlen(col(&t, 0, NPR_RUNS_COL_gl_renderer)) > 0);
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_width), "128");
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_faces), "69666");
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_cull), "1");
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_built),
+                        "cache_order,normals");
+    assert_true(
+        strncmp(runs_test_col(&t, 0, NPR_RUNS_COL_backend), "egl-", 4) == 0);
+    assert_true(strlen(runs_test_col(&t, 0, NPR_RUNS_COL_gl_renderer)) > 0);
 
     /* With one repetition, fps is frames over the summed frame times, so it
      * must equal 1000 / mean frame time. */
-    double fps = atof(col(&t, 0, NPR_RUNS_COL_fps));
-    double mean = atof(col(&t, 0, NPR_RUNS_COL_ft_mean_ms));
+    double fps = atof(runs_test_col(&t, 0, NPR_RUNS_COL_fps));
+    double mean = atof(runs_test_col(&t, 0, NPR_RUNS_COL_ft_mean_ms));
     assert_true(fps > 1.0 && fps < 100000.0);
     assert_true(fabs(fps - 1000.0 / mean) / fps < 1e-3);
-    double med = atof(col(&t, 0, NPR_RUNS_COL_ft_median_ms));
-    double p95 = atof(col(&t, 0, NPR_RUNS_COL_ft_p95_ms));
-    double lo = atof(col(&t, 0, NPR_RUNS_COL_ft_min_ms));
-    double hi = atof(col(&t, 0, NPR_RUNS_COL_ft_max_ms));
+    double med = atof(runs_test_col(&t, 0, NPR_RUNS_COL_ft_median_ms));
+    double p95 = atof(runs_test_col(&t, 0, NPR_RUNS_COL_ft_p95_ms));
+    double lo = atof(runs_test_col(&t, 0, NPR_RUNS_COL_ft_min_ms));
+    double hi = atof(runs_test_col(&t, 0, NPR_RUNS_COL_ft_max_ms));
     assert_true(lo <= med && med <= p95 && p95 <= hi);
 
-    assert_string_equal(col(&t, 1, NPR_RUNS_COL_status), "ok");
-    assert_string_equal(col(&t, 1, NPR_RUNS_COL_backend), "osmesa");
-    assert_string_equal(col(&t, 1, NPR_RUNS_COL_height), "96");
-    free_table(&t);
+    assert_string_equal(runs_test_col(&t, 1, NPR_RUNS_COL_status), "ok");
+    assert_string_equal(runs_test_col(&t, 1, NPR_RUNS_COL_backend), "osmesa");
+    assert_string_equal(runs_test_col(&t, 1, NPR_RUNS_COL_height), "96");
+    npr_table_free(&t);
 }
 
 static void a_rows_spec_reruns_as_the_same_cell(void **unused)
@@ -141,19 +105,19 @@ static void a_rows_spec_reruns_as_the_same_cell(void **unused)
                          "repeat=1:size=64x64:cool=#102030:speed=2.5",
                          "--out", first),
                      NPR_EXIT_OK);
-    table a, b;
-    read_table(first, &a);
+    npr_table a, b;
+    runs_test_read(first, &a);
     char spec[4096];
-    snprintf(spec, sizeof spec, "%s", col(&a, 0, NPR_RUNS_COL_spec));
+    snprintf(spec, sizeof spec, "%s", runs_test_col(&a, 0, NPR_RUNS_COL_spec));
     assert_non_null(strstr(spec, "cool=#102030"));
     assert_non_null(strstr(spec, "speed=2.5"));
     assert_int_equal(CLI("run", "-b", spec, "--out", second), NPR_EXIT_OK);
-    read_table(second, &b);
-    assert_string_equal(col(&b, 0, NPR_RUNS_COL_spec), spec);
-    assert_string_equal(col(&b, 0, NPR_RUNS_COL_params),
-                        col(&a, 0, NPR_RUNS_COL_params));
-    free_table(&a);
-    free_table(&b);
+    runs_test_read(second, &b);
+    assert_string_equal(runs_test_col(&b, 0, NPR_RUNS_COL_spec), spec);
+    assert_string_equal(runs_test_col(&b, 0, NPR_RUNS_COL_params),
+                        runs_test_col(&a, 0, NPR_RUNS_COL_params));
+    npr_table_free(&a);
+    npr_table_free(&b);
 }
 
 static void a_failing_cell_costs_only_its_own_row(void **unused)
@@ -166,15 +130,15 @@ static void a_failing_cell_costs_only_its_own_row(void **unused)
                          "size=64x64",
                          "--out", out),
                      NPR_EXIT_CELLS);
-    table t;
-    read_table(out, &t);
-    assert_int_equal(t.count, 2);
-    assert_string_equal(col(&t, 0, NPR_RUNS_COL_status), "error");
-    assert_non_null(strstr(col(&t, 0, NPR_RUNS_COL_error),
+    npr_table t;
+    runs_test_read(out, &t);
+    assert_int_equal(t.nrows, 2);
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_status), "error");
+    assert_non_null(strstr(runs_test_col(&t, 0, NPR_RUNS_COL_error),
                            "/nonexistent/mesh.obj"));
-    assert_string_equal(col(&t, 0, NPR_RUNS_COL_fps), "");
-    assert_string_equal(col(&t, 1, NPR_RUNS_COL_status), "ok");
-    free_table(&t);
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_fps), "");
+    assert_string_equal(runs_test_col(&t, 1, NPR_RUNS_COL_status), "ok");
+    npr_table_free(&t);
 }
 
 static void bad_model_files_fail_their_cells_and_the_suite_runs_on(
@@ -204,19 +168,21 @@ static void bad_model_files_fail_their_cells_and_the_suite_runs_on(
         fprintf(f, "model=%s\nmodel=cube\n", bad[i]);
     fclose(f);
     assert_int_equal(CLI("run", suite, "--out", out), NPR_EXIT_CELLS);
-    table t;
-    read_table(out, &t);
-    assert_int_equal(t.count, 2 * (int)(sizeof bad / sizeof bad[0]));
-    for (int i = 0; i < t.count; i++) {
+    npr_table t;
+    runs_test_read(out, &t);
+    assert_int_equal(t.nrows, 2 * (int)(sizeof bad / sizeof bad[0]));
+    for (size_t i = 0; i < t.nrows; i++) {
         if (i % 2 == 0) {
-            assert_string_equal(col(&t, i, NPR_RUNS_COL_status), "error");
-            assert_non_null(strstr(col(&t, i, NPR_RUNS_COL_error),
+            assert_string_equal(runs_test_col(&t, i, NPR_RUNS_COL_status),
+                                "error");
+            assert_non_null(strstr(runs_test_col(&t, i, NPR_RUNS_COL_error),
                                    bad[i / 2]));
         } else {
-            assert_string_equal(col(&t, i, NPR_RUNS_COL_status), "ok");
+            assert_string_equal(runs_test_col(&t, i, NPR_RUNS_COL_status),
+                                "ok");
         }
     }
-    free_table(&t);
+    npr_table_free(&t);
 }
 
 static void crashing_and_hanging_cells_leave_every_other_row(void **unused)
@@ -236,18 +202,22 @@ static void crashing_and_hanging_cells_leave_every_other_row(void **unused)
           f);
     fclose(f);
     assert_int_equal(CLI("run", suite, "--out", out), NPR_EXIT_CELLS);
-    table t;
-    read_table(out, &t);
-    assert_int_equal(t.count, 6);
+    npr_table t;
+    runs_test_read(out, &t);
+    assert_int_equal(t.nrows, 6);
     static const char *const status[] = {"ok", "crashed", "ok", "crashed",
                                          "timeout", "ok"};
     for (int i = 0; i < 6; i++)
-        assert_string_equal(col(&t, i, NPR_RUNS_COL_status), status[i]);
-    assert_non_null(strstr(col(&t, 1, NPR_RUNS_COL_error), "signal 11"));
-    assert_non_null(strstr(col(&t, 3, NPR_RUNS_COL_error), "signal 6"));
-    assert_non_null(strstr(col(&t, 4, NPR_RUNS_COL_error), "cell_timeout=2"));
-    assert_true(atof(col(&t, 5, NPR_RUNS_COL_fps)) > 0.0);
-    free_table(&t);
+        assert_string_equal(runs_test_col(&t, i, NPR_RUNS_COL_status),
+                            status[i]);
+    assert_non_null(
+        strstr(runs_test_col(&t, 1, NPR_RUNS_COL_error), "signal 11"));
+    assert_non_null(
+        strstr(runs_test_col(&t, 3, NPR_RUNS_COL_error), "signal 6"));
+    assert_non_null(
+        strstr(runs_test_col(&t, 4, NPR_RUNS_COL_error), "cell_timeout=2"));
+    assert_true(atof(runs_test_col(&t, 5, NPR_RUNS_COL_fps)) > 0.0);
+    npr_table_free(&t);
 }
 
 /* Lines of a file, or -1 when it cannot be read. */
@@ -297,12 +267,12 @@ static void ctrl_c_stops_after_the_current_cell(void **unused)
                            out, 1, SIGINT);
     assert_true(WIFEXITED(st));
     assert_int_equal(WEXITSTATUS(st), NPR_EXIT_CELLS);
-    table t;
-    read_table(out, &t);
-    assert_true(t.count >= 1 && t.count < 6);
-    for (int i = 0; i < t.count; i++)
-        assert_string_equal(col(&t, i, NPR_RUNS_COL_status), "ok");
-    free_table(&t);
+    npr_table t;
+    runs_test_read(out, &t);
+    assert_true(t.nrows >= 1 && t.nrows < 6);
+    for (size_t i = 0; i < t.nrows; i++)
+        assert_string_equal(runs_test_col(&t, i, NPR_RUNS_COL_status), "ok");
+    npr_table_free(&t);
 }
 
 static void kill_9_mid_run_leaves_csvs_that_parse(void **unused)
@@ -314,12 +284,12 @@ static void kill_9_mid_run_leaves_csvs_that_parse(void **unused)
                            "repeat=2:size=64x64:captures=2",
                            out, 2, SIGKILL);
     assert_true(WIFSIGNALED(st));
-    table t;
-    read_table(out, &t); /* asserts the header and every row's width */
-    assert_true(t.count >= 2 && t.count < 8);
-    for (int i = 0; i < t.count; i++)
-        assert_string_equal(col(&t, i, NPR_RUNS_COL_status), "ok");
-    free_table(&t);
+    npr_table t;
+    runs_test_read(out, &t); /* asserts the header and every row's width */
+    assert_true(t.nrows >= 2 && t.nrows < 8);
+    for (size_t i = 0; i < t.nrows; i++)
+        assert_string_equal(runs_test_col(&t, i, NPR_RUNS_COL_status), "ok");
+    npr_table_free(&t);
 }
 
 static void an_existing_run_is_never_overwritten(void **unused)
@@ -399,11 +369,12 @@ static void save_keeps_the_first_capture_unless_told_otherwise(void **unused)
                          "-b", SAVED_CELL ":save=frames", "-b",
                          SAVED_CELL ":save=all", "--out", out),
                      NPR_EXIT_OK);
-    table t;
-    read_table(out, &t);
-    assert_int_equal(t.count, 4);
-    assert_non_null(strstr(col(&t, 0, NPR_RUNS_COL_spec), ":save=first:"));
-    free_table(&t);
+    npr_table t;
+    runs_test_read(out, &t);
+    assert_int_equal(t.nrows, 4);
+    assert_non_null(
+        strstr(runs_test_col(&t, 0, NPR_RUNS_COL_spec), ":save=first:"));
+    npr_table_free(&t);
 
     assert_files(out, "frames/cell-001", "capture-0000.png");
     assert_files(out, "frames/cell-002", "(no directory)");
@@ -440,11 +411,11 @@ static void a_shards_frames_go_under_the_whole_suites_cell_numbers(
     assert_int_equal(CLI("run", "-b", SAVED_CELL, "-b", SAVED_CELL, "--shard",
                          "2/2", "--out", out),
                      NPR_EXIT_OK);
-    table t;
-    read_table(out, &t);
-    assert_int_equal(t.count, 1);
-    assert_string_equal(col(&t, 0, NPR_RUNS_COL_cell), "2");
-    free_table(&t);
+    npr_table t;
+    runs_test_read(out, &t);
+    assert_int_equal(t.nrows, 1);
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_cell), "2");
+    npr_table_free(&t);
     assert_files(out, "frames", "cell-002");
     assert_files(out, "frames/cell-002", "capture-0000.png");
 }
@@ -502,25 +473,29 @@ static void tex_bytes_are_the_textures_part_of_gpu_bytes(void **unused)
             "captures=0:lines=silhouette.image",
             "--out", out),
         NPR_EXIT_OK);
-    table t;
-    read_table(out, &t);
-    assert_int_equal(t.count, 4);
+    npr_table t;
+    runs_test_read(out, &t);
+    assert_int_equal(t.nrows, 4);
     long long gpu[4], tex[4];
     for (int i = 0; i < 4; i++) {
-        gpu[i] = atoll(col(&t, i, NPR_RUNS_COL_gpu_bytes));
-        tex[i] = atoll(col(&t, i, NPR_RUNS_COL_tex_bytes));
+        gpu[i] = atoll(runs_test_col(&t, i, NPR_RUNS_COL_gpu_bytes));
+        tex[i] = atoll(runs_test_col(&t, i, NPR_RUNS_COL_tex_bytes));
     }
-    assert_string_equal(col(&t, 0, NPR_RUNS_COL_shade), "gooch.vertex");
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_shade),
+                        "gooch.vertex");
     assert_int_equal(tex[0], 0);
-    assert_string_equal(col(&t, 1, NPR_RUNS_COL_shade), "pencil.shader");
+    assert_string_equal(runs_test_col(&t, 1, NPR_RUNS_COL_shade),
+                        "pencil.shader");
     assert_true(tex[1] > 0);
     assert_int_equal(tex[1], gpu[1] - gpu[0]);
-    assert_string_equal(col(&t, 2, NPR_RUNS_COL_shade), "cel.texture");
+    assert_string_equal(runs_test_col(&t, 2, NPR_RUNS_COL_shade),
+                        "cel.texture");
     assert_int_equal(tex[2], 4 * 4);
-    assert_string_equal(col(&t, 3, NPR_RUNS_COL_lines), "silhouette.image");
+    assert_string_equal(runs_test_col(&t, 3, NPR_RUNS_COL_lines),
+                        "silhouette.image");
     assert_int_equal(tex[3], 128 * 128 * 16);
     assert_true(gpu[3] >= tex[3] + 128 * 128 * 4);
-    free_table(&t);
+    npr_table_free(&t);
 }
 
 /* Every suite in harness/suites parses, into the cell count its opening

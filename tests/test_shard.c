@@ -6,9 +6,9 @@
  * same cells, with the same numbers and specs, as one unsharded run, and
  * their frames, and a report whose contact sheets hold every cell's frame
  * from the shard that ran it; shards keep the whole suite's cell numbers;
- * merge refuses shards of another suite, a missing shard (unless --partial, which then
- * exits 1), a shard given twice, and an output that exists; --shard
- * refuses values that are not I/N with 1 <= I <= N.
+ * merge refuses shards of another suite, a missing shard (unless
+ * --partial, which then exits 1), a shard given twice, and an output that
+ * exists; --shard refuses values that are not I/N with 1 <= I <= N.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -24,7 +24,7 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "csv.h"
+#include "runs_test.h"
 #include "table.h"
 
 static char tmp[256];
@@ -48,40 +48,6 @@ static void write_suite(const char *path, const char *extra)
                "model=sphere,cube,torus:shade=gooch.vertex,cel.pixel\n"
                "model=cube:shade=gooch.vertex:lines=silhouette.cached%s\n",
             extra);
-    fclose(f);
-}
-
-typedef struct rows {
-    char cell[16][16], spec[16][4096];
-    int n;
-} rows;
-
-/* The cell and spec columns of dir/runs.csv. */
-static void read_rows(const char *dir, rows *r)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/runs.csv", dir);
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    char **h;
-    int nh = npr_csv_read_row(f, &h), spec_col = -1;
-    assert_true(nh > 0);
-    for (int i = 0; i < nh; i++)
-        if (strcmp(h[i], "spec") == 0)
-            spec_col = i;
-    assert_true(spec_col >= 0);
-    r->n = 0;
-    for (char **row; r->n < 16;) {
-        int n = npr_csv_read_row(f, &row);
-        if (n == 0)
-            break;
-        assert_int_equal(n, nh);
-        snprintf(r->cell[r->n], sizeof r->cell[0], "%s", row[0]);
-        snprintf(r->spec[r->n], sizeof r->spec[0], "%s", row[spec_col]);
-        r->n++;
-        npr_csv_free_row(row, n);
-    }
-    npr_csv_free_row(h, nh);
     fclose(f);
 }
 
@@ -120,23 +86,30 @@ static void parallel_shards_merge_into_the_unsharded_run(void **unused)
                  "Debian package parallel): %s", cmd);
     assert_int_equal(WEXITSTATUS(st), 0);
 
-    rows a, b, m;
-    read_rows(s1, &a);
-    read_rows(s2, &b);
-    assert_int_equal(a.n, 4);
-    assert_int_equal(b.n, 3);
-    assert_string_equal(a.cell[1], "3"); /* shard 1 holds 1, 3, 5, 7 */
-    assert_string_equal(b.cell[0], "2");
+    npr_table a, b, m;
+    runs_test_read(s1, &a);
+    runs_test_read(s2, &b);
+    assert_int_equal(a.nrows, 4);
+    assert_int_equal(b.nrows, 3);
+    /* shard 1 holds 1, 3, 5, 7 */
+    assert_string_equal(runs_test_col(&a, 1, NPR_RUNS_COL_cell), "3");
+    assert_string_equal(runs_test_col(&b, 0, NPR_RUNS_COL_cell), "2");
 
     assert_int_equal(CLI("merge", s2, s1, "--out", merged), 0);
-    rows w;
-    read_rows(whole, &w);
-    read_rows(merged, &m);
-    assert_int_equal(m.n, w.n);
-    for (int i = 0; i < w.n; i++) {
-        assert_string_equal(m.cell[i], w.cell[i]);
-        assert_string_equal(m.spec[i], w.spec[i]);
+    npr_table w;
+    runs_test_read(whole, &w);
+    runs_test_read(merged, &m);
+    assert_int_equal(m.nrows, w.nrows);
+    for (size_t i = 0; i < w.nrows; i++) {
+        assert_string_equal(runs_test_col(&m, i, NPR_RUNS_COL_cell),
+                            runs_test_col(&w, i, NPR_RUNS_COL_cell));
+        assert_string_equal(runs_test_col(&m, i, NPR_RUNS_COL_spec),
+                            runs_test_col(&w, i, NPR_RUNS_COL_spec));
     }
+    npr_table_free(&a);
+    npr_table_free(&b);
+    npr_table_free(&w);
+    npr_table_free(&m);
     /* Every frame of both shards, one header. */
     assert_int_equal(lines_of(merged, "frames.csv"),
                      lines_of(s1, "frames.csv") +
@@ -179,9 +152,10 @@ static void merge_refuses_what_is_not_one_suite(void **unused)
     assert_int_not_equal(stat(out, &sb), 0); /* nothing written */
     /* --partial merges what there is, and says cells are missing. */
     assert_int_equal(CLI("merge", s1, "--partial", "--out", out), 1);
-    rows m;
-    read_rows(out, &m);
-    assert_int_equal(m.n, 4);
+    npr_table m;
+    runs_test_read(out, &m);
+    assert_int_equal(m.nrows, 4);
+    npr_table_free(&m);
     /* An output that exists is never written into. */
     assert_int_equal(CLI("merge", s1, s2, "--out", out), 3);
     (void)suite;
