@@ -64,67 +64,51 @@ static int by_cell(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Reads dir/runs.csv's rows onto *rows (growing it), checking its header
- * against *header (set from the first file). Returns 0, or -1 with a
- * message. */
+/* Reads dir/runs.csv's rows onto *rows (growing it; the rows' fields are
+ * theirs now), checking its header against *header (taken from the first
+ * file). Returns 0, or -1 with a message. */
 static int read_runs(const char *dir, char ***header, int *nheader,
                      row **rows, size_t *nrows, size_t *cap)
 {
-    char path[4200];
+    char path[4200], err[4400];
     snprintf(path, sizeof path, "%s/runs.csv", dir);
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        fprintf(stderr, "nprbench merge: %s: %s\n", path, strerror(errno));
+    npr_table t;
+    if (npr_table_read(path, &t, err, sizeof err) != 0) {
+        fprintf(stderr, "nprbench merge: %s\n", err);
         return -1;
     }
-    char **h;
-    int nh = npr_csv_read_row(f, &h);
     int rc = -1;
-    if (nh <= 0) {
-        fprintf(stderr, "nprbench merge: %s: no header row\n", path);
-        goto done;
-    }
     if (!*header) {
-        *header = h;
-        *nheader = nh;
+        *header = t.header;
+        *nheader = t.ncols;
+        t.header = NULL;
     } else {
-        int same = nh == *nheader;
-        for (int i = 0; same && i < nh; i++)
-            same = strcmp(h[i], (*header)[i]) == 0;
-        npr_csv_free_row(h, nh);
+        int same = t.ncols == *nheader;
+        for (int i = 0; same && i < t.ncols; i++)
+            same = strcmp(t.header[i], (*header)[i]) == 0;
         if (!same) {
             fprintf(stderr, "nprbench merge: %s: its columns differ from "
                     "the first shard's: not the same build\n", path);
             goto done;
         }
     }
-    for (;;) {
-        char **fields;
-        int n = npr_csv_read_row(f, &fields);
-        if (n == 0)
-            break;
-        if (n < 0 || n != *nheader) {
-            if (n > 0)
-                npr_csv_free_row(fields, n);
-            fprintf(stderr, "nprbench merge: %s: a malformed row\n", path);
+    if (*nrows + t.nrows > *cap) {
+        size_t c = 2 * *cap > *nrows + t.nrows ? 2 * *cap : *nrows + t.nrows;
+        row *g = realloc(*rows, c * sizeof *g);
+        if (!g) {
+            fprintf(stderr, "nprbench merge: out of memory\n");
             goto done;
         }
-        if (*nrows == *cap) {
-            size_t c = *cap ? 2 * *cap : 256;
-            row *g = realloc(*rows, c * sizeof *g);
-            if (!g) {
-                npr_csv_free_row(fields, n);
-                fprintf(stderr, "nprbench merge: out of memory\n");
-                goto done;
-            }
-            *rows = g;
-            *cap = c;
-        }
-        (*rows)[(*nrows)++] = (row){fields, n, strtol(fields[0], NULL, 10)};
+        *rows = g;
+        *cap = c;
     }
+    for (size_t r = 0; r < t.nrows; r++)
+        (*rows)[(*nrows)++] =
+            (row){t.rows[r], t.ncols, strtol(t.rows[r][0], NULL, 10)};
+    t.nrows = 0; /* the rows are *rows' now */
     rc = 0;
 done:
-    fclose(f);
+    npr_table_free(&t);
     return rc;
 }
 
