@@ -6,7 +6,9 @@
  * (shard by shard), env.json (the first shard's, with shard null), and
  * shards.csv naming where each shard ran; then the report of the whole
  * (report.h), whose contact sheets find the frames in the shards'
- * directories.
+ * directories. shards.csv names each shard's directory relative to the
+ * merged one, so the report finds them from any working directory and
+ * after the whole tree of runs is moved or copied.
  *
  * The shards must be of one suite and one build: their env.json files
  * agree on suite_digest (every cell's full spec), cells_total,
@@ -15,9 +17,13 @@
  * renderer and start time, and a reader comparing fps across shards must
  * look there first.
  */
+/* realpath() is an XSI extension. */
+#define _XOPEN_SOURCE 700
+
 #include "merge.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -51,6 +57,39 @@ typedef struct shard {
     char *env;
     int index, count;
 } shard;
+
+/* The path of directory `to` relative to directory `from`, both existing:
+ * "../shard-1" for siblings, "." for the same directory. Falls back to
+ * `to` as given when either cannot be resolved. */
+static void relative_dir(const char *from, const char *to, char *out,
+                         size_t n)
+{
+    char a[PATH_MAX], b[PATH_MAX];
+    if (!realpath(from, a) || !realpath(to, b)) {
+        snprintf(out, n, "%s", to);
+        return;
+    }
+    /* Both are absolute, with no "." or ".." and no trailing '/'. Their
+     * common part ends at a component boundary of both. */
+    size_t common = 0;
+    while (a[common] && a[common] == b[common])
+        common++;
+    if (!((a[common] == '\0' || a[common] == '/') &&
+          (b[common] == '\0' || b[common] == '/')))
+        while (common > 0 && a[common] != '/')
+            common--;
+    size_t len = 0;
+    out[0] = '\0';
+    for (const char *c = a + common; *c; c++) /* a ".." per component */
+        if (*c == '/' && c[1] && len + 4 < n)
+            len += (size_t)snprintf(out + len, n - len, "%s..",
+                                    len ? "/" : "");
+    const char *rest = b + common + (b[common] == '/');
+    if (*rest)
+        snprintf(out + len, n - len, "%s%s", len ? "/" : "", rest);
+    if (!out[0])
+        snprintf(out, n, ".");
+}
 
 typedef struct row {
     char **f;
@@ -282,12 +321,13 @@ int npr_merge_main(int argc, char **argv)
                                        "gl_renderer", "start_time"};
     bad = !f || npr_csv_write_row(f, cols, 5) != 0;
     for (int s = 0; !bad && s < nshards; s++) {
-        char v[4][512], idx[32];
+        char v[4][512], idx[32], rel[PATH_MAX];
         snprintf(idx, sizeof idx, "%d/%d", sh[s].index, sh[s].count);
+        relative_dir(out, sh[s].dir, rel, sizeof rel);
         npr_json_flat_value(sh[s].env, "hostname", v[1], sizeof v[1]);
         npr_json_flat_value(sh[s].env, "gl_renderer", v[2], sizeof v[2]);
         npr_json_flat_value(sh[s].env, "start_time", v[3], sizeof v[3]);
-        const char *fields[] = {idx, sh[s].dir, v[1], v[2], v[3]};
+        const char *fields[] = {idx, rel, v[1], v[2], v[3]};
         bad = npr_csv_write_row(f, fields, 5) != 0;
     }
     if (!f || fclose(f) != 0 || bad) {

@@ -820,7 +820,9 @@ static int file_exists(const char *path)
 }
 
 /* Where capture k of cell i was saved: in the run directory, or for a
- * merged run in the shard's directory that ran it. */
+ * merged run in the shard's directory that ran it. shards.csv names that
+ * directory relative to the merged one; merges before that named it as
+ * given on their command line, which is tried last. */
 static void capture_path(const run *r, size_t i, int k, char *out, size_t n)
 {
     long cell = cell_no(r, i);
@@ -828,8 +830,13 @@ static void capture_path(const run *r, size_t i, int k, char *out, size_t n)
     int dir = npr_table_col(&r->shards, "dir");
     for (size_t s = 0; dir >= 0 && !file_exists(out) && s < r->shards.nrows;
          s++) {
-        snprintf(out, n, "%s/frames/cell-%03ld/capture-%04d.png",
-                 r->shards.rows[s][dir], cell, k);
+        const char *d = r->shards.rows[s][dir];
+        if (d[0] != '/')
+            snprintf(out, n, "%s/%s/frames/cell-%03ld/capture-%04d.png",
+                     r->dir, d, cell, k);
+        if (d[0] == '/' || !file_exists(out))
+            snprintf(out, n, "%s/frames/cell-%03ld/capture-%04d.png", d, cell,
+                     k);
     }
     if (!file_exists(out)) /* the name to report as missing */
         snprintf(out, n, "%s/frames/cell-%03ld/capture-%04d.png", r->dir, cell,

@@ -5,7 +5,8 @@
  * Proves: two shards run at once by GNU parallel, then merged, give the
  * same cells, with the same numbers and specs, as one unsharded run, and
  * their frames, and a report whose contact sheets hold every cell's frame
- * from the shard that ran it; shards keep the whole suite's cell numbers;
+ * from the shard that ran it, also after the tree of runs is moved (shards.csv
+ * names the shards relative to the merged run); shards keep the whole suite's cell numbers;
  * merge refuses shards of another suite, a missing shard (unless
  * --partial, which then exits 1), a shard given twice, and an output that
  * exists; --shard refuses values that are not I/N with 1 <= I <= N.
@@ -132,6 +133,55 @@ static void parallel_shards_merge_into_the_unsharded_run(void **unused)
     assert_int_equal(access(path, R_OK), 0);
 }
 
+/* The report of a merged run finds the shards' frames through shards.csv,
+ * which names them relative to the merged directory: the same sheets come
+ * out after the tree of runs is moved, and from another working
+ * directory. */
+static void merged_report_survives_a_moved_tree(void **unused)
+{
+    char suite[512], parent[512], moved[512], s1[512], s2[512], merged[600];
+    path_in(suite, sizeof suite, "seven.suite");
+    path_in(parent, sizeof parent, "tree");
+    path_in(moved, sizeof moved, "tree-moved");
+    assert_int_equal(mkdir(parent, 0777), 0);
+    snprintf(s1, sizeof s1, "%s/s1", parent);
+    snprintf(s2, sizeof s2, "%s/s2", parent);
+    assert_int_equal(CLI("run", suite, "--shard", "1/2", "--out", s1), 0);
+    assert_int_equal(CLI("run", suite, "--shard", "2/2", "--out", s2), 0);
+    snprintf(merged, sizeof merged, "%s/merged", parent);
+    assert_int_equal(CLI("merge", s1, s2, "--out", merged), 0);
+
+    npr_table sh;
+    char path[700], err[256];
+    snprintf(path, sizeof path, "%s/shards.csv", merged);
+    assert_int_equal(npr_table_read(path, &sh, err, sizeof err), 0);
+    int dir = npr_table_col(&sh, "dir");
+    assert_true(dir >= 0);
+    assert_int_equal(sh.nrows, 2);
+    assert_string_equal(sh.rows[0][dir], "../s1");
+    assert_string_equal(sh.rows[1][dir], "../s2");
+    npr_table_free(&sh);
+
+    assert_int_equal(rename(parent, moved), 0);
+    snprintf(merged, sizeof merged, "%s/merged", moved);
+    char cwd[512];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    assert_int_equal(chdir("/"), 0);
+    int rc = CLI("report", merged);
+    assert_int_equal(chdir(cwd), 0);
+    assert_int_equal(rc, 0);
+    snprintf(path, sizeof path, "%s/report/summary.md", merged);
+    char *md = npr_file_slurp(path);
+    assert_non_null(md);
+    static const char *const sheets[] = {"sphere, sheet 1: 2 cells",
+                                         "cube, sheet 1: 3 cells",
+                                         "torus, sheet 1: 2 cells"};
+    for (size_t k = 0; k < 3; k++)
+        if (!strstr(md, sheets[k]))
+            fail_msg("%s lacks \"%s\" after the move", path, sheets[k]);
+    free(md);
+}
+
 static void merge_refuses_what_is_not_one_suite(void **unused)
 {
     char suite[512], other[512], s1[512], s2[512], o1[512], out[512];
@@ -185,6 +235,7 @@ int main(void)
     }
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(parallel_shards_merge_into_the_unsharded_run),
+        cmocka_unit_test(merged_report_survives_a_moved_tree),
         cmocka_unit_test(merge_refuses_what_is_not_one_suite),
         cmocka_unit_test(bad_shard_values_exit_2),
     };
