@@ -228,8 +228,8 @@ static int count_nan_pixels(npr_cell_ctx *x, int n, int stride, long *out)
 /* Scoring a line cell: sil_precision and sil_recall against
  * silhouette.exact, on its edge set for variants that report theirs and on
  * its line pixels with a 1-pixel tolerance for those that do not
- * (../shared/METRICS.md); edges_tested; and each frame's line mask, for
- * line_pop. */
+ * (../shared/METRICS.md), and each frame's line mask, for line_pop.
+ * (edges_tested is measured on the timed frames, harness/runner.c.) */
 typedef struct line_score {
     const npr_variant *variant;
     void *state;
@@ -241,8 +241,8 @@ typedef struct line_score {
     uint32_t *creases;
     uint32_t crease_count;
     unsigned char *rgba, *ref_mask;
-    double precision, recall, tested;
-    int frames, tested_frames;
+    double precision, recall;
+    int frames;
 } line_score;
 
 static int line_score_open(line_score *ls, npr_cell_ctx *x, char *err,
@@ -340,10 +340,6 @@ static void line_score_frame(line_score *ls, npr_cell_ctx *x,
     npr_line_report r = {.tested = -1.0};
     if (ls->variant->report)
         ls->variant->report(ls->state, &r);
-    if (r.tested >= 0.0) {
-        ls->tested += r.tested;
-        ls->tested_frames++;
-    }
     line_mask(x, ls->variant, ls->state, f, ls->rgba, mask);
     double precision, recall;
     if (r.silhouettes) {
@@ -532,10 +528,6 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
         res->has_sil = 1;
         res->sil_precision = ls.precision / ls.frames;
         res->sil_recall = ls.recall / ls.frames;
-    }
-    if (ls.tested_frames > 0) {
-        res->has_tested = 1;
-        res->edges_tested = ls.tested / ls.tested_frames;
     }
     if (ref.frames > 0) {
         res->has_ref = 1;

@@ -275,18 +275,18 @@ static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
         cell->gpu_frames += u->gpu_frames;
         cell->cpu_ms_sum += u->cpu_ms_sum;
         cell->cpu_frames += u->cpu_frames;
+        cell->tested_sum += u->tested_sum;
+        cell->tested_frames += u->tested_frames;
         return;
     }
     cell->has_stability = u->has_stability;
     cell->has_line_pop = u->has_line_pop;
     cell->has_ref = u->has_ref;
     cell->has_sil = u->has_sil;
-    cell->has_tested = u->has_tested;
     cell->has_nan = u->has_nan;
     cell->nan_pixels = u->nan_pixels;
     cell->sil_precision = u->sil_precision;
     cell->sil_recall = u->sil_recall;
-    cell->edges_tested = u->edges_tested;
     cell->flicker = u->flicker;
     cell->static_diff = u->static_diff;
     cell->shower_door = u->shower_door;

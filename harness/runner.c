@@ -789,6 +789,19 @@ static double timed_frame(npr_cell_ctx *x, int index, npr_cell_result *res)
         res->cpu_ms_sum += cpu_ms;
         res->cpu_frames++;
     }
+    /* edges_tested over the frames cpu_ms is timed on. (The capture pass
+     * replays only a few frames from a fresh start, where a search that
+     * carries state, like silhouette.randomized, tests every edge on the
+     * first.) */
+    const npr_variant *lines = x->cell->variant[NPR_KIND_LINES];
+    if (lines && lines->report) {
+        npr_line_report r = {.tested = -1.0};
+        lines->report(x->state[NPR_KIND_LINES], &r);
+        if (r.tested >= 0.0) {
+            res->tested_sum += r.tested;
+            res->tested_frames++;
+        }
+    }
     return ms;
 }
 

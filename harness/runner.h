@@ -45,6 +45,8 @@ typedef struct npr_cell_result {
     long gpu_frames;
     double cpu_ms_sum;   /* variants' CPU stages over timed frames */
     long cpu_frames;     /* 0 when no variant of the cell has one */
+    double tested_sum;   /* line variant's fraction of edges examined, */
+    long tested_frames;  /* over timed frames; 0 frames: none examined */
     size_t gpu_bytes;    /* mesh, targets and the variants' own buffers */
     size_t tex_bytes;    /* the variants' textures, part of gpu_bytes */
 
@@ -56,12 +58,11 @@ typedef struct npr_cell_result {
     npr_ft_stats ft;     /* over all timed frames */
 
     /* Filled by the capture pass; has_* say whether they are. */
-    int has_stability, has_line_pop, has_ref, has_sil, has_tested, has_nan;
+    int has_stability, has_line_pop, has_ref, has_sil, has_nan;
     long nan_pixels;     /* non-finite pixels over all captures, float
                             target */
     double flicker, static_diff, shower_door, flicker_tone, line_pop;
     double sil_precision, sil_recall; /* against silhouette.exact */
-    double edges_tested;              /* fraction, mean over captures */
     double rmse_ref, psnr_ref, maxerr_ref, fail_pct_ref;
     int captures;        /* frames captured */
 } npr_cell_result;

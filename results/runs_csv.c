@@ -117,8 +117,9 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
             NUM(NPR_RUNS_COL_sil_precision, "%.6f", res->sil_precision);
             NUM(NPR_RUNS_COL_sil_recall, "%.6f", res->sil_recall);
         }
-        if (res->has_tested)
-            NUM(NPR_RUNS_COL_edges_tested, "%.6f", res->edges_tested);
+        if (res->tested_frames > 0)
+            NUM(NPR_RUNS_COL_edges_tested, "%.6f",
+                res->tested_sum / (double)res->tested_frames);
         if (res->has_nan)
             NUM(NPR_RUNS_COL_nan_pixels, "%ld", res->nan_pixels);
         if (res->has_ref) {

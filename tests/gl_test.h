@@ -35,10 +35,11 @@ static inline npr_cell_list gl_test_expand(const char *spec)
     return l;
 }
 
-/* Runs the capture pass of the first cell of `spec` in this process, or
- * the test fails with the cell's error. */
-static inline void gl_test_capture(npr_runner *r, const char *spec,
-                                   npr_cell_result *res)
+/* Runs the first cell of `spec` in this process, one timed repetition
+ * first when `timed`, then its capture pass, or the test fails with the
+ * cell's error. */
+static inline void gl_test_cell(npr_runner *r, const char *spec,
+                                npr_cell_result *res, int timed)
 {
     npr_cell_list l = gl_test_expand(spec);
     memset(res, 0, sizeof *res);
@@ -46,11 +47,28 @@ static inline void gl_test_capture(npr_runner *r, const char *spec,
     npr_cell_ctx *x = npr_cell_open(r, &l.cells[0], res);
     if (!x)
         fail_msg("%s: %s", spec, res->error);
+    if (timed && npr_cell_run_rep(x, 0, res) != 0)
+        fail_msg("%s: %s", spec, res->error);
     if (npr_cell_capture(x, "", res) != 0)
         fail_msg("%s: %s", spec, res->error);
     npr_cell_close(x);
     npr_cell_list_free(&l);
     npr_cell_result_free(res);
+}
+
+/* The capture pass alone. */
+static inline void gl_test_capture(npr_runner *r, const char *spec,
+                                   npr_cell_result *res)
+{
+    gl_test_cell(r, spec, res, 0);
+}
+
+/* gl_test_capture after one timed repetition (the spec's frames=), for
+ * what is measured on timed frames (cpu_ms, edges_tested). */
+static inline void gl_test_time_and_capture(npr_runner *r, const char *spec,
+                                            npr_cell_result *res)
+{
+    gl_test_cell(r, spec, res, 1);
 }
 
 /* Opens cell c, draws path frame `frame`, reads it back (width * height *

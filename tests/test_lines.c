@@ -8,8 +8,10 @@
  * faces=on hides nothing); lines are width= pixels wide; the capture pass
  * scores perframe, cached and exact against the exact edge set with
  * precision and recall 1 (on flipped faces too, with a warning in the
- * row), fills edges_tested and line_pop, and leaves the columns of a cell
- * without lines empty.
+ * row) and fills line_pop; edges_tested is the mean over the timed frames
+ * (1 for brute force; for silhouette.randomized 1 on a one-frame run, the
+ * same with captures as without); a cell without lines leaves the line
+ * columns empty.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -177,19 +179,20 @@ static void capture_scores_cpu_line_variants_against_exact(void **state)
         for (int tour = 0; tour < 2; tour++) {
             char spec[512];
             snprintf(spec, sizeof spec, "model=bunny:size=128x128:"
-                     "shade=gooch.vertex:lines=%s:captures=6:camera=%s",
-                     lines[i], tour ? "tour" : "orbit");
+                     "shade=gooch.vertex:lines=%s:captures=6:camera=%s:"
+                     "frames=4:warmup=0", lines[i], tour ? "tour" : "orbit");
             npr_cell_result res;
-            gl_test_capture(*state, spec, &res);
-            printf("%-60s precision %.6f recall %.6f tested %.3f pop %.4f\n",
-                   spec, res.sil_precision, res.sil_recall, res.edges_tested,
-                   res.line_pop);
-            assert_true(res.has_sil && res.has_tested && res.has_line_pop);
+            gl_test_time_and_capture(*state, spec, &res);
+            printf("%-60s precision %.6f recall %.6f pop %.4f\n", spec,
+                   res.sil_precision, res.sil_recall, res.line_pop);
+            assert_true(res.has_sil && res.has_line_pop);
             /* The bunny has no grazing edge along these paths: the float
              * tests agree with the double reference edge for edge. */
             assert_true(res.sil_precision == 1.0);
             assert_true(res.sil_recall == 1.0);
-            assert_true(res.edges_tested == 1.0);
+            /* Brute force: every edge, every timed frame. */
+            assert_int_equal(res.tested_frames, 4);
+            assert_true(res.tested_sum == 4.0);
             assert_true(res.line_pop >= 0.0 && res.line_pop < 0.5);
         }
 }
@@ -210,14 +213,47 @@ static void flipped_faces_give_exact_silhouettes_and_a_warning(void **st)
     }
 }
 
+/* edges_tested is the mean over the timed frames, the frames cpu_ms is
+ * measured on, whether or not the cell captures. silhouette.randomized
+ * starts fresh at the path's start and tests every edge there, then
+ * carries its silhouettes over: 1 for a one-frame run, far less over
+ * many. (Before, the column came from the capture pass, whose few frames
+ * include that fresh start: on the bunny at 512x512 it read 0.23 over 8
+ * captures, against 0.16 over 300 timed frames.) */
+static void edges_tested_is_measured_on_the_timed_frames(void **state)
+{
+    static const char base[] = "model=bunny:size=64x64:shade=none:"
+                               "lines=silhouette.randomized:warmup=3:";
+    char spec[256];
+    npr_cell_result one, many, captured;
+    snprintf(spec, sizeof spec, "%sframes=1:captures=0", base);
+    gl_test_time_and_capture(*state, spec, &one);
+    assert_int_equal(one.tested_frames, 1);
+    assert_true(one.tested_sum == 1.0);
+    snprintf(spec, sizeof spec, "%sframes=40:captures=0", base);
+    gl_test_time_and_capture(*state, spec, &many);
+    snprintf(spec, sizeof spec, "%sframes=40:captures=8", base);
+    gl_test_time_and_capture(*state, spec, &captured);
+    double mean = many.tested_sum / (double)many.tested_frames;
+    printf("randomized on the bunny: edges_tested %.4f over 40 frames\n",
+           mean);
+    assert_int_equal(many.tested_frames, 40);
+    assert_true(mean > 1.0 / 40.0 && mean < 0.5);
+    /* The capture pass changes nothing of it: the same seed, the same
+     * frames. */
+    assert_int_equal(captured.tested_frames, 40);
+    assert_true(captured.tested_sum == many.tested_sum);
+}
+
 static void cells_without_lines_leave_line_columns_empty(void **state)
 {
     npr_cell_result res;
-    gl_test_capture(*state,
-                    "model=sphere:size=64x64:shade=gooch.vertex:captures=3",
-                    &res);
+    gl_test_time_and_capture(*state,
+                             "model=sphere:size=64x64:shade=gooch.vertex:"
+                             "captures=3:frames=2:warmup=0",
+                             &res);
     assert_false(res.has_sil);
-    assert_false(res.has_tested);
+    assert_int_equal(res.tested_frames, 0);
     assert_false(res.has_line_pop);
 }
 
@@ -229,6 +265,7 @@ int main(void)
         cmocka_unit_test(surface_hides_lines_behind_it),
         cmocka_unit_test(capture_scores_cpu_line_variants_against_exact),
         cmocka_unit_test(flipped_faces_give_exact_silhouettes_and_a_warning),
+        cmocka_unit_test(edges_tested_is_measured_on_the_timed_frames),
         cmocka_unit_test(cells_without_lines_leave_line_columns_empty),
     };
     return cmocka_run_group_tests(tests, gl_test_group_setup,
