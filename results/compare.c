@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "csv.h"
+#include "table.h"
 #include "spec.h"
 #include "stats.h"
 
@@ -32,13 +33,17 @@ static const char usage[] =
     "usage: nprbench compare BASE_DIR NEW_DIR [options]\n"
     "\n"
     "Compares the frame times of two runs cell by cell (cells are matched\n"
-    "by their spec, save= and cell_timeout= aside): the relative change in median frame time with its 95%\n"
-    "bootstrap interval, a Mann-Whitney U p-value, and a verdict:\n"
+    "by their spec, save= and cell_timeout= aside): the relative change in\n"
+    "median frame time with its 95% bootstrap interval, a Mann-Whitney U\n"
+    "p-value, and a verdict:\n"
     "  within-noise  |change| below the noise threshold\n"
     "  no-change     p >= 0.05\n"
     "  improved      faster, regressed: slower\n"
     "checked in that order. Without frames.csv the change comes from\n"
     "runs.csv's ft_median_ms and the verdict from the noise threshold alone.\n"
+    "On stderr it says where the runs' env.json differ (build, machine, GL,\n"
+    "llvmpipe's threads) and when most cells moved the same way, which is\n"
+    "more often the machine than the variants.\n"
     "\n"
     "options:\n"
     "  --noise PCT            noise threshold in percent (default 2)\n"
@@ -554,6 +559,71 @@ static void print_table(const result *rs, size_t n)
     printf("\n");
 }
 
+/* ---- what explains a change besides the variants ---------------------- */
+
+/* Says on stderr which of what the runs' env.json record about the build,
+ * the machine and the GL differs: any of these changes speed for every
+ * cell, and should be read before the verdicts. */
+static void say_env_differences(const char *base_dir, const char *new_dir)
+{
+    static const char *const keys[] = {
+        "backend",     "gl_renderer",    "gl_version",     "cpu_model",
+        "cpu_count",   "LP_NUM_THREADS", "GALLIUM_DRIVER", "malloc_tuning",
+        "build_type",  "compiler",       "git_revision",   "hostname",
+        "os"};
+    const char *dirs[2] = {base_dir, new_dir};
+    char *env[2];
+    for (int k = 0; k < 2; k++) {
+        char path[4200];
+        snprintf(path, sizeof path, "%s/env.json", dirs[k]);
+        env[k] = npr_file_slurp(path);
+        if (!env[k])
+            fprintf(stderr, "nprbench compare: %s has no env.json: whether "
+                    "the build or the machine changed is not known\n",
+                    dirs[k]);
+    }
+    for (size_t i = 0; env[0] && env[1] && i < sizeof keys / sizeof *keys;
+         i++) {
+        char a[512], b[512];
+        npr_json_flat_value(env[0], keys[i], a, sizeof a);
+        npr_json_flat_value(env[1], keys[i], b, sizeof b);
+        if (strcmp(a, b) != 0)
+            fprintf(stderr, "nprbench compare: env.json: %s is %s in BASE "
+                    "but %s in NEW\n", keys[i], a[0] ? a : "null",
+                    b[0] ? b : "null");
+    }
+    free(env[0]);
+    free(env[1]);
+}
+
+/* When at least 3 in 4 of the compared cells (and 4 or more) moved beyond
+ * the noise threshold in one direction, says so on stderr with their
+ * median change: a change every cell shares is more often the machine's
+ * speed, or something every frame pays, than the variants. */
+static void say_common_shift(const result *rs, size_t n, double noise)
+{
+    double *change = malloc((n + 1) * sizeof *change);
+    size_t m = 0, up = 0, down = 0;
+    for (size_t i = 0; change && i < n; i++) {
+        if (!rs[i].base || !rs[i].new_ || isnan(rs[i].change))
+            continue;
+        change[m++] = rs[i].change;
+        up += rs[i].change >= noise;
+        down += rs[i].change <= -noise;
+    }
+    size_t same = up > down ? up : down;
+    if (change && m >= 4 && 4 * same >= 3 * m)
+        fprintf(stderr, "nprbench compare: %zu of %zu compared cells are %s "
+                "by the noise threshold or more (median change %+.1f%%). A "
+                "change every cell shares is more often the machine's speed "
+                "than the variants: see the env.json lines, if any, and "
+                "compare variants inside one run with --interleave (README, "
+                "Run-to-run drift)\n", same, m,
+                up > down ? "slower" : "faster",
+                100.0 * npr_median(change, m));
+    free(change);
+}
+
 /* ---- the command ------------------------------------------------------- */
 
 static int parse_noise(const char *s, double *out)
@@ -658,6 +728,8 @@ int npr_compare_main(int argc, char **argv)
            base.has_frames ? "" : " (no frames.csv)", dirs[1],
            new_.has_frames ? "" : " (no frames.csv)", 100.0 * noise);
     print_table(rs, n);
+    say_env_differences(dirs[0], dirs[1]);
+    say_common_shift(rs, n, noise);
     FILE *f = fopen(out, "w");
     if (!f || write_csv(f, rs, n) != 0) {
         fprintf(stderr, "nprbench compare: cannot write %s: %s\n", out,

@@ -5,7 +5,9 @@
  * 20% speed-up an improvement, a large but noisy change no-change; cells
  * are matched by spec whatever their order, cells in one run only are
  * reported missing, runs without frames.csv fall back to ft_median_ms;
- * the exit status follows --fail-on-regression and bad input. Also
+ * the exit status follows --fail-on-regression and bad input; stderr says
+ * where the runs' env.json differ and when every cell moved the same way,
+ * and not when cells moved both ways. Also
  * env.json, the other file that describes a run: it parses as JSON,
  * whatever bytes the command line holds.
  */
@@ -514,6 +516,71 @@ static void fail_on_regression_exits_1_only_when_a_cell_regressed(
     assert_int_equal(compare(NULL, 0, b, n, "--out", out, NULL), 0);
 }
 
+static void write_env(const char *dir, const char *revision,
+                      const char *lp_threads)
+{
+    char p[256];
+    path_in(p, sizeof p, dir, "env.json");
+    FILE *f = fopen(p, "w");
+    assert_non_null(f);
+    fprintf(f, "{\n  \"backend\": \"egl-surfaceless\",\n"
+               "  \"gl_renderer\": \"llvmpipe (LLVM 15.0.6, 256 bits)\",\n"
+               "  \"environment\": {\"LP_NUM_THREADS\": %s, "
+               "\"GALLIUM_DRIVER\": null},\n"
+               "  \"git_revision\": \"%s\",\n  \"hostname\": \"vm\"\n}\n",
+            lp_threads, revision);
+    fclose(f);
+}
+
+/* Every cell 10% slower, and env.json differing in the build and in
+ * llvmpipe's threads: compare says both on stderr, and says nothing of a
+ * shared shift when cells moved both ways (base against new). */
+static void a_shift_every_cell_shares_and_env_differences_are_said(
+    void **state)
+{
+    static const char *const specs[] = {SAME, SLOWER, FASTER, NOISY, DUPE};
+    fake_cell base[5], new_[5];
+    make_dir("shift_base");
+    make_dir("shift_new");
+    FILE *fb = open_frames("shift_base", 0), *fn = open_frames("shift_new", 0);
+    for (int i = 0; i < 5; i++) {
+        base[i] = (fake_cell){i + 1, specs[i], "m", "ok", "", 10.0};
+        new_[i] = (fake_cell){i + 1, specs[i], "m", "ok", "", 11.0};
+        put_cell_frames(fb, 0, i + 1, 1.0, 40 + (uint64_t)i);
+        /* the same frames, each 10% longer */
+        put_cell_frames(fn, 0, i + 1, 1.1, 40 + (uint64_t)i);
+    }
+    fclose(fb);
+    fclose(fn);
+    write_runs("shift_base", base, 5);
+    write_runs("shift_new", new_, 5);
+    write_env("shift_base", "aaaa", "null");
+    write_env("shift_new", "bbbb", "\"0\"");
+
+    char b[128], n[128], out[160], err[2048];
+    dir_path(b, sizeof b, "shift_base");
+    dir_path(n, sizeof n, "shift_new");
+    snprintf(out, sizeof out, "%s/compare.csv", n);
+    assert_int_equal(compare(err, sizeof err, b, n, NULL), 0);
+    assert_non_null(strstr(err, "git_revision is aaaa in BASE but bbbb in "
+                                "NEW"));
+    assert_non_null(strstr(err, "LP_NUM_THREADS is null in BASE but 0 in "
+                                "NEW"));
+    assert_null(strstr(err, "hostname")); /* the same in both */
+    assert_non_null(strstr(err, "5 of 5 compared cells are slower by the "
+                                "noise threshold or more (median change "
+                                "+10.0%)"));
+
+    /* Mixed changes (base/new: 3 slower, 1 faster, 2 alike): no shift,
+     * and runs without env.json are said to be so. */
+    dir_path(b, sizeof b, "base");
+    dir_path(n, sizeof n, "new");
+    snprintf(out, sizeof out, "%s/compare-mixed.csv", n);
+    assert_int_equal(compare(err, sizeof err, b, n, "--out", out, NULL), 0);
+    assert_null(strstr(err, "compared cells are"));
+    assert_non_null(strstr(err, "has no env.json"));
+}
+
 static void a_missing_dir_or_bad_argument_exits_2(void **state)
 {
     char b[128], missing[128], err[2048];
@@ -672,6 +739,8 @@ int main(void)
         cmocka_unit_test(without_frames_csv_change_comes_from_ft_median),
         cmocka_unit_test(
             fail_on_regression_exits_1_only_when_a_cell_regressed),
+        cmocka_unit_test(
+            a_shift_every_cell_shares_and_env_differences_are_said),
         cmocka_unit_test(a_missing_dir_or_bad_argument_exits_2),
         cmocka_unit_test(a_malformed_frames_csv_exits_2_naming_the_row),
         cmocka_unit_test(verdict_precedence_is_noise_then_p_then_sign),

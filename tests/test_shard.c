@@ -5,9 +5,9 @@
  * Proves: two shards run at once by GNU parallel, then merged, give the
  * same cells, with the same numbers and specs, as one unsharded run, and
  * their frames, and a report whose contact sheets hold every cell's frame
- * from the shard that ran it, also after the tree of runs is moved (shards.csv
- * names the shards relative to the merged run); shards keep the whole suite's cell numbers;
- * merge refuses shards of another suite, a missing shard (unless
+ * from the shard that ran it, also after the tree of runs is moved
+ * (shards.csv names the shards relative to the merged run); shards keep
+ * the whole suite's cell numbers; merge refuses shards of another suite, a missing shard (unless
  * --partial, which then exits 1), a shard given twice, and an output that
  * exists; --shard refuses values that are not I/N with 1 <= I <= N.
  */
