@@ -536,6 +536,7 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
         res->maxerr_ref = ref.maxerr / ref.frames;
         res->fail_pct_ref = ref.fail_pct / ref.frames;
     }
+    npr_cell_note_bytes(x, res);
     rc = 0;
 done:
     reference_close(&ref);

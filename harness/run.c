@@ -264,9 +264,12 @@ static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
         memcpy(cell->gl_renderer, u->gl_renderer, sizeof cell->gl_renderer);
         memcpy(cell->gl_version, u->gl_version, sizeof cell->gl_version);
         cell->setup_ms = u->setup_ms;
-        cell->gpu_bytes = u->gpu_bytes;
-        cell->tex_bytes = u->tex_bytes;
     }
+    /* The most any unit's process held (buffers grow with the frames). */
+    if (u->gpu_bytes > cell->gpu_bytes)
+        cell->gpu_bytes = u->gpu_bytes;
+    if (u->tex_bytes > cell->tex_bytes)
+        cell->tex_bytes = u->tex_bytes;
     if (un->rep >= 0) {
         free(cell->rep_ms[un->rep]);
         cell->rep_ms[un->rep] = ms;

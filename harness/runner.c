@@ -524,15 +524,9 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
             return NULL;
         }
     }
-    res->gpu_bytes = x->gpu.bytes + target_bytes(&x->target);
-    for (int k = 0; k < NPR_KIND_COUNT; k++) {
-        const npr_variant *v = c->variant[k];
-        x->has_cpu_stage |= v && v->cpu;
-        if (v && v->gpu_bytes)
-            res->gpu_bytes += v->gpu_bytes(x->state[k]);
-        if (v && v->texture_bytes)
-            res->tex_bytes += v->texture_bytes(x->state[k]);
-    }
+    for (int k = 0; k < NPR_KIND_COUNT; k++)
+        x->has_cpu_stage |= c->variant[k] && c->variant[k]->cpu;
+    npr_cell_note_bytes(x, res);
     gl.Finish();
     GLenum glerr = gl.GetError();
     if (glerr != GL_NO_ERROR) {
@@ -805,6 +799,22 @@ static double timed_frame(npr_cell_ctx *x, int index, npr_cell_result *res)
     return ms;
 }
 
+void npr_cell_note_bytes(const npr_cell_ctx *x, npr_cell_result *res)
+{
+    size_t gpu = x->gpu.bytes + target_bytes(&x->target), tex = 0;
+    for (int k = 0; k < NPR_KIND_COUNT; k++) {
+        const npr_variant *v = x->cell->variant[k];
+        if (v && v->gpu_bytes)
+            gpu += v->gpu_bytes(x->state[k]);
+        if (v && v->texture_bytes)
+            tex += v->texture_bytes(x->state[k]);
+    }
+    if (gpu > res->gpu_bytes)
+        res->gpu_bytes = gpu;
+    if (tex > res->tex_bytes)
+        res->tex_bytes = tex;
+}
+
 int npr_cell_run_rep(npr_cell_ctx *x, int rep, npr_cell_result *res)
 {
     const npr_cell *c = x->cell;
@@ -853,6 +863,7 @@ int npr_cell_run_rep(npr_cell_ctx *x, int rep, npr_cell_result *res)
     res->rep_ms[rep] = ms;
     res->rep_frames[rep] = (int)n;
     res->rep_fps[rep] = total > 0.0 ? (double)n / (total / 1e3) : 0.0;
+    npr_cell_note_bytes(x, res);
     return 0;
 }
 

@@ -47,7 +47,8 @@ typedef struct npr_cell_result {
     long cpu_frames;     /* 0 when no variant of the cell has one */
     double tested_sum;   /* line variant's fraction of edges examined, */
     long tested_frames;  /* over timed frames; 0 frames: none examined */
-    size_t gpu_bytes;    /* mesh, targets and the variants' own buffers */
+    size_t gpu_bytes;    /* mesh, targets and the variants' own buffers,
+                            the most the cell held */
     size_t tex_bytes;    /* the variants' textures, part of gpu_bytes */
 
     /* Filled by npr_cell_result_finish. */
@@ -106,6 +107,13 @@ int npr_cell_result_init(npr_cell_result *res, const npr_cell *c);
  * them in res->rep_ms[rep]. Returns 0 or -1 (memory, GL error; res->error
  * set). */
 int npr_cell_run_rep(npr_cell_ctx *x, int rep, npr_cell_result *res);
+
+/* Raises res->gpu_bytes and res->tex_bytes to what the open cell holds
+ * now. Variants' buffers grow with what frames draw (the line index
+ * buffer, the lines' edge lists, pencil.bins's band buffers), so this runs
+ * after setup, after each repetition and after the capture pass, and the
+ * row reports the most the cell held. */
+void npr_cell_note_bytes(const npr_cell_ctx *x, npr_cell_result *res);
 
 /* Computes fps, its interval and the frame-time statistics from every
  * repetition in res, and sets ok and status. Returns 0 or -1 (a repetition

@@ -10,7 +10,8 @@
  * precision and recall 1 (on flipped faces too, with a warning in the
  * row) and fills line_pop; edges_tested is the mean over the timed frames
  * (1 for brute force; for silhouette.randomized 1 on a one-frame run, the
- * same with captures as without); a cell without lines leaves the line
+ * same with captures as without); gpu_bytes counts the line buffers at
+ * the most the frames grew them to; a cell without lines leaves the line
  * columns empty.
  */
 #include <setjmp.h>
@@ -245,6 +246,32 @@ static void edges_tested_is_measured_on_the_timed_frames(void **state)
     assert_true(captured.tested_sum == many.tested_sum);
 }
 
+/* gpu_bytes is the most the cell held, not what setup allocated: the
+ * line quads' index buffer starts at 1024 quads and doubles when a frame
+ * draws more. With crease=0 every one of the sphere's 24,192 edges is a
+ * crease, drawn every frame: the buffer grows to 32,768 quads of 6 4-byte
+ * indices, and the frame's list of silhouettes (none are left to test)
+ * gets its first buffer, of 1024 4-byte edge numbers. */
+static void gpu_bytes_counts_buffers_that_grow_with_the_frames(void **st)
+{
+    npr_cell_list l = gl_test_expand("model=sphere:size=64x64:"
+                                     "shade=gooch.vertex:lines=silhouette."
+                                     "cached:crease=0:frames=2:warmup=0");
+    npr_cell_result res;
+    memset(&res, 0, sizeof res);
+    assert_int_equal(npr_cell_result_init(&res, &l.cells[0]), 0);
+    npr_cell_ctx *x = npr_cell_open(*st, &l.cells[0], &res);
+    assert_non_null(x);
+    assert_int_equal(npr_cell_adjacency(x)->edge_count, 24192);
+    size_t at_setup = res.gpu_bytes;
+    assert_int_equal(npr_cell_run_rep(x, 0, &res), 0);
+    assert_int_equal(res.gpu_bytes - at_setup,
+                     (32768 - 1024) * 6 * 4 + 1024 * 4);
+    npr_cell_close(x);
+    npr_cell_result_free(&res);
+    npr_cell_list_free(&l);
+}
+
 static void cells_without_lines_leave_line_columns_empty(void **state)
 {
     npr_cell_result res;
@@ -266,6 +293,7 @@ int main(void)
         cmocka_unit_test(capture_scores_cpu_line_variants_against_exact),
         cmocka_unit_test(flipped_faces_give_exact_silhouettes_and_a_warning),
         cmocka_unit_test(edges_tested_is_measured_on_the_timed_frames),
+        cmocka_unit_test(gpu_bytes_counts_buffers_that_grow_with_the_frames),
         cmocka_unit_test(cells_without_lines_leave_line_columns_empty),
     };
     return cmocka_run_group_tests(tests, gl_test_group_setup,
