@@ -6,27 +6,16 @@
 #include <unistd.h>
 
 #include "csv.h"
-#include "runs_csv.h"
+#include "table.h"
 
-typedef struct row {
-    char **f;
-    int n;
-} row;
-
-static int column(char **header, int n, const char *name)
+/* The group a cell is compared within: family (up to the dot of the shade
+ * variant), model, backend, size. cols: shade, model, backend, width,
+ * height. */
+static int same_group(char *const *a, char *const *b, const int *cols)
 {
-    for (int i = 0; i < n; i++)
-        if (strcmp(header[i], name) == 0)
-            return i;
-    return -1;
-}
-
-/* The group a cell is compared within: family, model, backend, size. */
-static int same_group(const row *a, const row *b, const int *cols)
-{
-    for (int k = 0; k < 4; k++) {
-        const char *x = a->f[cols[k]], *y = b->f[cols[k]];
-        if (k == 0) { /* family: up to the dot of the shade variant */
+    for (int k = 0; k < 5; k++) {
+        const char *x = a[cols[k]], *y = b[cols[k]];
+        if (k == 0) {
             size_t lx = strcspn(x, "."), ly = strcspn(y, ".");
             if (lx != ly || strncmp(x, y, lx) != 0)
                 return 0;
@@ -39,81 +28,45 @@ static int same_group(const row *a, const row *b, const int *cols)
 
 int npr_pareto_fill(const char *path)
 {
-    FILE *f = fopen(path, "r");
-    if (!f)
+    npr_table t;
+    char err[4400];
+    if (npr_table_read(path, &t, err, sizeof err) != 0)
         return -1;
-    char **header;
-    int nh = npr_csv_read_row(f, &header);
-    row *rows = NULL;
-    size_t count = 0, cap = 0;
-    int bad = nh <= 0;
-    /* Read every row. */
-    for (;;) {
-        if (bad)
-            break;
-        char **fields;
-        int n = npr_csv_read_row(f, &fields);
-        if (n == 0)
-            break;
-        if (n != nh) {
-            if (n > 0)
-                npr_csv_free_row(fields, n);
-            bad = 1;
-            break;
-        }
-        if (count == cap) {
-            cap = cap ? 2 * cap : 64;
-            row *r = realloc(rows, cap * sizeof *r);
-            if (!r) {
-                npr_csv_free_row(fields, n);
-                bad = 1;
-                break;
-            }
-            rows = r;
-        }
-        rows[count].f = fields;
-        rows[count].n = n;
-        count++;
-    }
-    fclose(f);
-    int cols[4] = {nh > 0 ? column(header, nh, "shade") : -1,
-                   nh > 0 ? column(header, nh, "model") : -1,
-                   nh > 0 ? column(header, nh, "backend") : -1,
-                   nh > 0 ? column(header, nh, "width") : -1};
-    int c_fps = nh > 0 ? column(header, nh, "fps") : -1;
-    int c_rmse = nh > 0 ? column(header, nh, "rmse_ref") : -1;
-    int c_height = nh > 0 ? column(header, nh, "height") : -1;
-    int c_pareto = nh > 0 ? column(header, nh, "pareto") : -1;
-    for (int k = 0; k < 4; k++)
-        bad |= cols[k] < 0;
-    bad |= c_fps < 0 || c_rmse < 0 || c_pareto < 0 || c_height < 0;
+    static const char *const names[] = {"shade", "model", "backend", "width",
+                                        "height"};
+    int cols[5], bad = 0;
+    for (int k = 0; k < 5; k++)
+        bad |= (cols[k] = npr_table_col(&t, names[k])) < 0;
+    int c_fps = npr_table_col(&t, "fps");
+    int c_rmse = npr_table_col(&t, "rmse_ref");
+    int c_pareto = npr_table_col(&t, "pareto");
+    bad |= c_fps < 0 || c_rmse < 0 || c_pareto < 0;
 
     char tmp[4200];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     FILE *out = bad ? NULL : fopen(tmp, "w");
-    if (out && npr_csv_write_row(out, (const char *const *)header, nh) != 0)
+    if (out && npr_csv_write_row(out, (const char *const *)t.header,
+                                 t.ncols) != 0)
         bad = 1;
-    for (size_t i = 0; out && !bad && i < count; i++) {
-        row *a = &rows[i];
+    for (size_t i = 0; out && !bad && i < t.nrows; i++) {
+        char **a = t.rows[i];
         const char *mark = "";
-        if (a->f[c_fps][0] && a->f[c_rmse][0]) {
-            double fa = atof(a->f[c_fps]), ea = atof(a->f[c_rmse]);
+        if (a[c_fps][0] && a[c_rmse][0]) {
+            double fa = atof(a[c_fps]), ea = atof(a[c_rmse]);
             int dominated = 0;
-            for (size_t j = 0; j < count && !dominated; j++) {
-                row *b = &rows[j];
-                if (j == i || !b->f[c_fps][0] || !b->f[c_rmse][0] ||
-                    !same_group(a, b, cols) ||
-                    strcmp(a->f[c_height], b->f[c_height]) != 0)
+            for (size_t j = 0; j < t.nrows && !dominated; j++) {
+                char **b = t.rows[j];
+                if (j == i || !b[c_fps][0] || !b[c_rmse][0] ||
+                    !same_group(a, b, cols))
                     continue;
-                double fb = atof(b->f[c_fps]), eb = atof(b->f[c_rmse]);
-                dominated = fb > fa && eb < ea;
+                dominated = atof(b[c_fps]) > fa && atof(b[c_rmse]) < ea;
             }
             mark = dominated ? "0" : "1";
         }
-        free(a->f[c_pareto]);
-        a->f[c_pareto] = strdup(mark);
-        if (!a->f[c_pareto] ||
-            npr_csv_write_row(out, (const char *const *)a->f, a->n) != 0)
+        free(a[c_pareto]);
+        a[c_pareto] = strdup(mark);
+        if (!a[c_pareto] ||
+            npr_csv_write_row(out, (const char *const *)a, t.ncols) != 0)
             bad = 1;
     }
     if (out && fclose(out) != 0)
@@ -122,10 +75,6 @@ int npr_pareto_fill(const char *path)
         bad = 1;
     if (bad && out)
         unlink(tmp);
-    for (size_t i = 0; i < count; i++)
-        npr_csv_free_row(rows[i].f, rows[i].n);
-    free(rows);
-    if (nh > 0)
-        npr_csv_free_row(header, nh);
+    npr_table_free(&t);
     return bad ? -1 : 0;
 }
