@@ -65,6 +65,23 @@ static long lines_of(const char *dir, const char *file)
     return n;
 }
 
+/* The report of the seven-cell suite's run in dir has a contact sheet
+ * holding every cell of each model: every captured frame was found. */
+static void expect_every_cell_on_a_sheet(const char *dir)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/report/summary.md", dir);
+    char *md = npr_file_slurp(path);
+    assert_non_null(md);
+    static const char *const sheets[] = {"sphere, sheet 1: 2 cells",
+                                         "cube, sheet 1: 3 cells",
+                                         "torus, sheet 1: 2 cells"};
+    for (size_t k = 0; k < 3; k++)
+        if (!strstr(md, sheets[k]))
+            fail_msg("%s lacks \"%s\"", path, sheets[k]);
+    free(md);
+}
+
 static void parallel_shards_merge_into_the_unsharded_run(void **unused)
 {
     char suite[512], whole[512], merged[512], s1[512], s2[512], cmd[4096];
@@ -118,17 +135,8 @@ static void parallel_shards_merge_into_the_unsharded_run(void **unused)
     assert_int_equal(lines_of(merged, "shards.csv"), 3);
     /* The merge's report: its contact sheets find every cell's frame in
      * the shard that ran it (frames/ stays in the shards' directories). */
+    expect_every_cell_on_a_sheet(merged);
     char path[600];
-    snprintf(path, sizeof path, "%s/report/summary.md", merged);
-    char *md = npr_file_slurp(path);
-    assert_non_null(md);
-    static const char *const sheets[] = {"sphere, sheet 1: 2 cells",
-                                         "cube, sheet 1: 3 cells",
-                                         "torus, sheet 1: 2 cells"};
-    for (size_t k = 0; k < 3; k++)
-        if (!strstr(md, sheets[k]))
-            fail_msg("%s lacks \"%s\"", path, sheets[k]);
-    free(md);
     snprintf(path, sizeof path, "%s/report/sheets/model-cube-1.png", merged);
     assert_int_equal(access(path, R_OK), 0);
 }
@@ -170,16 +178,7 @@ static void merged_report_survives_a_moved_tree(void **unused)
     int rc = CLI("report", merged);
     assert_int_equal(chdir(cwd), 0);
     assert_int_equal(rc, 0);
-    snprintf(path, sizeof path, "%s/report/summary.md", merged);
-    char *md = npr_file_slurp(path);
-    assert_non_null(md);
-    static const char *const sheets[] = {"sphere, sheet 1: 2 cells",
-                                         "cube, sheet 1: 3 cells",
-                                         "torus, sheet 1: 2 cells"};
-    for (size_t k = 0; k < 3; k++)
-        if (!strstr(md, sheets[k]))
-            fail_msg("%s lacks \"%s\" after the move", path, sheets[k]);
-    free(md);
+    expect_every_cell_on_a_sheet(merged);
 }
 
 static void merge_refuses_what_is_not_one_suite(void **unused)
