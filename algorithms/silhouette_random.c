@@ -15,15 +15,31 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* What testing an edge and walking on from it read, in one place: the
+ * view vector's end (v0's position), both face normals with n1 negated on
+ * a FLIPPED edge, the two vertices, and the generation that last tested
+ * it. npr_sil_test_f reads the same values from five arrays (class,
+ * vertex, faces, two normals), each reached at random in a search, so a
+ * test there costs five cache misses and here one or two. Negating n1
+ * beforehand gives exactly the test's sign flip: negation commutes with
+ * rounding, so d . (-n1) is -(d . n1) bit for bit. 48 bytes an edge. */
+typedef struct edge_rec {
+    float p[3], n0[3], n1[3];
+    uint32_t v0, v1;
+    uint32_t gen;
+} edge_rec;
+
 struct npr_sil_random {
     const npr_sil_mesh *s;
     uint32_t *testable;   /* the TESTED and FLIPPED edges, in edge order */
     uint32_t n_testable;
-    uint32_t *vstart;     /* vertex v's testable edges: vedges[vstart[v] ..
-                             vstart[v + 1] - 1] */
+    struct vert {         /* together, as a walk reads them together */
+        uint32_t start;   /* vertex v's testable edges: vedges[vert[v].
+                             start .. vert[v + 1].start - 1] */
+        uint32_t gen;     /* the generation that last tested around it */
+    } *vert;
     uint32_t *vedges;
-    uint32_t *edge_gen;   /* the frame generation that last tested it */
-    uint32_t *vert_gen;   /* the generation that last tested around it */
+    edge_rec *rec;        /* per edge; filled for the testable ones */
     uint32_t *prev;       /* last frame's silhouette edges */
     uint32_t n_prev;
     uint32_t gen;
@@ -71,13 +87,11 @@ npr_sil_random *npr_sil_random_create(const npr_sil_mesh *s, double factor,
     r->s = s;
     r->seed = seed;
     r->testable = malloc(((size_t)s->tested + 1) * sizeof *r->testable);
-    r->vstart = calloc((size_t)nv + 1, sizeof *r->vstart);
+    r->vert = calloc((size_t)nv + 1, sizeof *r->vert);
     r->vedges = malloc((2 * (size_t)s->tested + 1) * sizeof *r->vedges);
-    r->edge_gen = calloc((size_t)ne + 1, sizeof *r->edge_gen);
-    r->vert_gen = calloc((size_t)nv + 1, sizeof *r->vert_gen);
+    r->rec = calloc((size_t)ne + 1, sizeof *r->rec);
     r->prev = malloc(((size_t)s->tested + 1) * sizeof *r->prev);
-    if (!r->testable || !r->vstart || !r->vedges || !r->edge_gen ||
-        !r->vert_gen || !r->prev) {
+    if (!r->testable || !r->vert || !r->vedges || !r->rec || !r->prev) {
         npr_sil_random_destroy(r);
         return NULL;
     }
@@ -90,11 +104,17 @@ npr_sil_random *npr_sil_random_create(const npr_sil_mesh *s, double factor,
         if (c != NPR_EDGE_TESTED && c != NPR_EDGE_FLIPPED)
             continue;
         r->testable[r->n_testable++] = e;
-        r->vstart[a->edges[e].v0 + 1]++;
-        r->vstart[a->edges[e].v1 + 1]++;
+        r->vert[a->edges[e].v0 + 1].start++;
+        r->vert[a->edges[e].v1 + 1].start++;
+        edge_rec *q = &r->rec[e];
         const float *n0 = &s->normals[3 * s->faces[2 * e]];
         float n1[3];
         second_normal(s, e, n1);
+        memcpy(q->p, &s->mesh->positions[3 * a->edges[e].v0], sizeof q->p);
+        memcpy(q->n0, n0, sizeof q->n0);
+        memcpy(q->n1, n1, sizeof q->n1);
+        q->v0 = a->edges[e].v0;
+        q->v1 = a->edges[e].v1;
         double d2 = 0.0;
         for (int k = 0; k < 3; k++)
             d2 += ((double)n0[k] - n1[k]) * ((double)n0[k] - n1[k]);
@@ -102,15 +122,16 @@ npr_sil_random *npr_sil_random_create(const npr_sil_mesh *s, double factor,
     }
     assert(r->n_testable == s->tested);
     for (uint32_t v = 0; v < nv; v++)
-        r->vstart[v + 1] += r->vstart[v];
+        r->vert[v + 1].start += r->vert[v].start;
     for (uint32_t i = 0; i < r->n_testable; i++) {
         uint32_t e = r->testable[i];
-        /* vert_gen serves as the fill cursor here; zeroed below. */
+        /* gen serves as the fill cursor here; zeroed below. */
         uint32_t v0 = a->edges[e].v0, v1 = a->edges[e].v1;
-        r->vedges[r->vstart[v0] + r->vert_gen[v0]++] = e;
-        r->vedges[r->vstart[v1] + r->vert_gen[v1]++] = e;
+        r->vedges[r->vert[v0].start + r->vert[v0].gen++] = e;
+        r->vedges[r->vert[v1].start + r->vert[v1].gen++] = e;
     }
-    memset(r->vert_gen, 0, ((size_t)nv + 1) * sizeof *r->vert_gen);
+    for (uint32_t v = 0; v <= nv; v++)
+        r->vert[v].gen = 0;
     r->mean_turn = r->n_testable ? turn / r->n_testable : 0.0;
     double want = ceil(factor * sqrt((double)r->n_testable));
     r->samples = r->n_testable == 0           ? 0
@@ -127,10 +148,9 @@ void npr_sil_random_destroy(npr_sil_random *r)
     if (!r)
         return;
     free(r->testable);
-    free(r->vstart);
+    free(r->vert);
     free(r->vedges);
-    free(r->edge_gen);
-    free(r->vert_gen);
+    free(r->rec);
     free(r->prev);
     free(r);
 }
@@ -182,30 +202,41 @@ typedef struct search {
  * square on. */
 static float grazing2(const search *q, uint32_t e)
 {
-    const npr_sil_mesh *s = q->r->s;
-    const float *p = &s->mesh->positions[3 * s->adj->edges[e].v0];
-    float d[3], n1[3];
+    const edge_rec *r = &q->r->rec[e];
+    float d[3];
     for (int k = 0; k < 3; k++)
-        d[k] = q->ortho ? q->eye[k] : q->eye[k] - p[k];
-    const float *n0 = &s->normals[3 * s->faces[2 * e]];
-    second_normal(s, e, n1);
-    float a0 = d[0] * n0[0] + d[1] * n0[1] + d[2] * n0[2];
-    float a1 = d[0] * n1[0] + d[1] * n1[1] + d[2] * n1[2];
+        d[k] = q->ortho ? q->eye[k] : q->eye[k] - r->p[k];
+    float a0 = d[0] * r->n0[0] + d[1] * r->n0[1] + d[2] * r->n0[2];
+    float a1 = d[0] * r->n1[0] + d[1] * r->n1[1] + d[2] * r->n1[2];
     float dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     float m = a0 * a0 < a1 * a1 ? a0 * a0 : a1 * a1;
     return dd > 0.0f ? m / dd : 0.0f;
+}
+
+static int sign_f(float x) { return (x > 0.0f) - (x < 0.0f); }
+
+/* npr_sil_test_f on the edge's record: the same operations on the same
+ * values, so the same answer. */
+static int is_silhouette(const search *q, const edge_rec *r)
+{
+    float d[3];
+    for (int k = 0; k < 3; k++)
+        d[k] = q->ortho ? q->eye[k] : q->eye[k] - r->p[k];
+    int s0 = sign_f(d[0] * r->n0[0] + d[1] * r->n0[1] + d[2] * r->n0[2]);
+    int s1 = sign_f(d[0] * r->n1[0] + d[1] * r->n1[1] + d[2] * r->n1[2]);
+    return s0 * s1 <= 0;
 }
 
 /* Tests edge e, once per frame: a silhouette joins out, a near-grazing
  * non-silhouette the band. Returns 1 for a newly found silhouette. */
 static int test_edge(search *q, uint32_t e)
 {
-    npr_sil_random *r = q->r;
-    if (r->edge_gen[e] == q->gen)
+    edge_rec *rec = &q->r->rec[e];
+    if (rec->gen == q->gen)
         return 0;
-    r->edge_gen[e] = q->gen;
+    rec->gen = q->gen;
     q->n_tested++;
-    if (npr_sil_test_f(r->s, e, q->eye, q->ortho)) {
+    if (is_silhouette(q, rec)) {
         q->out[q->n_out++] = e;
         return 1;
     }
@@ -221,11 +252,11 @@ static int test_edge(search *q, uint32_t e)
 static uint32_t test_around(search *q, uint32_t v)
 {
     npr_sil_random *r = q->r;
-    if (r->vert_gen[v] == q->gen)
+    if (r->vert[v].gen == q->gen)
         return 0;
-    r->vert_gen[v] = q->gen;
+    r->vert[v].gen = q->gen;
     uint32_t found = 0;
-    for (uint32_t i = r->vstart[v]; i < r->vstart[v + 1]; i++)
+    for (uint32_t i = r->vert[v].start; i < r->vert[v + 1].start; i++)
         found += (uint32_t)test_edge(q, r->vedges[i]);
     return found;
 }
@@ -235,13 +266,13 @@ static uint32_t test_around(search *q, uint32_t v)
  * walk follows each chain until it closes or ends. */
 static void walk(search *q, uint32_t *sil_done, uint32_t *band_done)
 {
-    const npr_adjacency *a = q->r->s->adj;
+    const edge_rec *rec = q->r->rec;
     while (*sil_done < q->n_out || *band_done < q->n_band) {
         uint32_t e = *sil_done < q->n_out
                          ? q->out[(*sil_done)++]
                          : q->band_end[-(ptrdiff_t)++(*band_done)];
-        test_around(q, a->edges[e].v0);
-        test_around(q, a->edges[e].v1);
+        test_around(q, rec[e].v0);
+        test_around(q, rec[e].v1);
     }
 }
 
@@ -253,14 +284,13 @@ static void walk(search *q, uint32_t *sil_done, uint32_t *band_done)
 static void descend(search *q, uint32_t e, int steps)
 {
     npr_sil_random *r = q->r;
-    const npr_adjacency *a = r->s->adj;
-    uint32_t v = a->edges[e].v0;
+    uint32_t v = r->rec[e].v0;
     float here = grazing2(q, e);
     for (; steps > 0; steps--) {
-        if (r->vert_gen[v] == q->gen || test_around(q, v) > 0)
+        if (r->vert[v].gen == q->gen || test_around(q, v) > 0)
             return;
         uint32_t best = UINT32_MAX;
-        for (uint32_t i = r->vstart[v]; i < r->vstart[v + 1]; i++) {
+        for (uint32_t i = r->vert[v].start; i < r->vert[v + 1].start; i++) {
             float g = grazing2(q, r->vedges[i]);
             if (g < here) {
                 here = g;
@@ -269,7 +299,7 @@ static void descend(search *q, uint32_t e, int steps)
         }
         if (best == UINT32_MAX)
             return;
-        v = a->edges[best].v0 == v ? a->edges[best].v1 : a->edges[best].v0;
+        v = r->rec[best].v0 == v ? r->rec[best].v1 : r->rec[best].v0;
     }
 }
 
@@ -279,10 +309,10 @@ uint32_t npr_sil_random_find(npr_sil_random *r, const float eye[3], int ortho,
     assert(r && eye && out);
     const npr_adjacency *a = r->s->adj;
     if (++r->gen == 0) { /* 2^32 frames: start the stamps over */
-        memset(r->edge_gen, 0, ((size_t)a->edge_count + 1) *
-                                   sizeof *r->edge_gen);
-        memset(r->vert_gen, 0, ((size_t)r->s->mesh->vertex_count + 1) *
-                                   sizeof *r->vert_gen);
+        for (size_t e = 0; e <= a->edge_count; e++)
+            r->rec[e].gen = 0;
+        for (size_t v = 0; v <= r->s->mesh->vertex_count; v++)
+            r->vert[v].gen = 0;
         r->gen = 1;
     }
     int all = r->n_prev == 0 || r->n_testable < r->min_edges;
@@ -335,7 +365,6 @@ size_t npr_sil_random_bytes(const npr_sil_random *r)
     size_t nv = r->s->mesh->vertex_count, ne = r->s->adj->edge_count;
     size_t nt = r->n_testable;
     return sizeof *r + (nt + 1) * sizeof *r->testable +
-           (nv + 1) * sizeof *r->vstart + (2 * nt + 1) * sizeof *r->vedges +
-           (ne + 1) * sizeof *r->edge_gen + (nv + 1) * sizeof *r->vert_gen +
-           (nt + 1) * sizeof *r->prev;
+           (nv + 1) * sizeof *r->vert + (2 * nt + 1) * sizeof *r->vedges +
+           (ne + 1) * sizeof *r->rec + (nt + 1) * sizeof *r->prev;
 }

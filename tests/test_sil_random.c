@@ -287,10 +287,11 @@ static void bunny_tests_a_small_fraction_after_the_first_frame(void **state)
     if (!(sum / 359 < 0.2 && most < 0.25))
         fail_msg("bunny: mean tested fraction %.4f (want < 0.2), most "
                  "%.4f (want < 0.25)", sum / 359, most);
-    /* Its own arrays: a few words per edge and vertex. */
+    /* Its own arrays: a 48-byte record and a few words per edge, a few
+     * words per vertex. */
     size_t bytes = npr_sil_random_bytes(r);
-    assert_true(bytes > 4 * (size_t)m.adj.edge_count);
-    assert_true(bytes < 40 * (size_t)m.adj.edge_count);
+    assert_true(bytes > 48 * (size_t)m.adj.edge_count);
+    assert_true(bytes < 80 * (size_t)m.adj.edge_count);
     npr_sil_random_destroy(r);
     model_free(&m);
 }
