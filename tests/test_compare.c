@@ -326,14 +326,22 @@ static double num(const table *t, const char *spec, const char *col)
     return strtod(s, NULL);
 }
 
+/* compare on root's run directories base and new, written to root's
+ * `file`, read back into t; compare must exit 0. */
+static void compare_into(table *t, const char *base, const char *new_,
+                         const char *file)
+{
+    char b[128], n[128], out[160];
+    dir_path(b, sizeof b, base);
+    dir_path(n, sizeof n, new_);
+    snprintf(out, sizeof out, "%s/%s", root, file);
+    assert_int_equal(compare(NULL, 0, b, n, "--out", out, NULL), 0);
+    table_load(t, out);
+}
+
 static void compare_base_new(table *t)
 {
-    char b[128], n[128], out[128];
-    dir_path(b, sizeof b, "base");
-    dir_path(n, sizeof n, "new");
-    snprintf(out, sizeof out, "%s/compare.csv", n);
-    assert_int_equal(compare(NULL, 0, b, n, NULL), 0);
-    table_load(t, out);
+    compare_into(t, "base", "new", "new/compare.csv");
 }
 
 /* ---- the verdicts ----------------------------------------------------- */
@@ -435,13 +443,8 @@ static void duplicate_specs_pair_in_order(void **state)
 
 static void without_frames_csv_change_comes_from_ft_median(void **state)
 {
-    char b[128], n[128], out[128];
-    dir_path(b, sizeof b, "fb_base");
-    dir_path(n, sizeof n, "fb_new");
-    snprintf(out, sizeof out, "%s/fallback.csv", root);
-    assert_int_equal(compare(NULL, 0, b, n, "--out", out, NULL), 0);
     table t;
-    table_load(&t, out);
+    compare_into(&t, "fb_base", "fb_new", "fallback.csv");
     assert_string_equal(get(&t, SLOWER, "verdict"), "regressed");
     assert_true(fabs(num(&t, SLOWER, "change") - 0.2) < 1e-9);
     assert_string_equal(get(&t, SLOWER, "p_value"), "");
@@ -453,6 +456,10 @@ static void without_frames_csv_change_comes_from_ft_median(void **state)
     table_free(&t);
 
     /* a wider threshold takes the 20% in too */
+    char b[128], n[128], out[128];
+    dir_path(b, sizeof b, "fb_base");
+    dir_path(n, sizeof n, "fb_new");
+    snprintf(out, sizeof out, "%s/fallback.csv", root);
     assert_int_equal(compare(NULL, 0, b, n, "--out", out, "--noise", "25",
                              "--fail-on-regression", NULL),
                      0);
@@ -477,13 +484,8 @@ static void save_and_cell_timeout_do_not_keep_cells_apart(void **state)
     make_dir("sv_new");
     write_runs("sv_base", base, 1);
     write_runs("sv_new", new_, 2);
-    char b[128], n[128], out[128];
-    dir_path(b, sizeof b, "sv_base");
-    dir_path(n, sizeof n, "sv_new");
-    snprintf(out, sizeof out, "%s/save.csv", root);
-    assert_int_equal(compare(NULL, 0, b, n, "--out", out, NULL), 0);
     table t;
-    table_load(&t, out);
+    compare_into(&t, "sv_base", "sv_new", "save.csv");
     assert_string_equal(get(&t, SV_NEW, "verdict"), "regressed");
     assert_true(fabs(num(&t, SV_NEW, "change") - 0.2) < 1e-9);
     assert_string_equal(get(&t, SV_OTHER, "verdict"), "missing-in-base");
