@@ -105,6 +105,8 @@ add_library(npr STATIC
   results/image_oiio.cpp
   results/merge.c
   results/stats.c
+  results/spec_text.c
+  results/labels.c
   results/stability.c
   results/table.c
   results/report.c

@@ -34,7 +34,8 @@ void npr_param_describe(const npr_param_def *d, char *buf, size_t n)
 {
     switch (d->type) {
     case NPR_PARAM_INT:
-        snprintf(buf, n, "an integer in %.0f..%.0f", d->min, d->max);
+        snprintf(buf, n, "an integer in %.0f..%.0f%s%s", d->min, d->max,
+                 d->choices ? ", or " : "", d->choices ? d->choices : "");
         break;
     case NPR_PARAM_FLOAT:
         snprintf(buf, n, "a number in %g..%g", d->min, d->max);
@@ -170,6 +171,12 @@ int npr_param_parse(const npr_param_def *d, const char *text, npr_value *out,
 
     switch (d->type) {
     case NPR_PARAM_INT:
+        /* An INT's choices are words it takes besides numbers (repeat=auto):
+         * the k-th word is the value min - 1 - k. */
+        if (d->choices && parse_enum(d->choices, text, &out->i) == 0) {
+            out->i = (long)d->min - 1 - out->i;
+            break;
+        }
         bad = parse_long(text, &out->i) || out->i < d->min || out->i > d->max;
         if (!bad) /* canonical: "+010" is written back as "10" */
             snprintf(out->text, sizeof out->text, "%ld", out->i);

@@ -288,6 +288,14 @@ static int check_harness_values(const parsed *p, const char *origin,
                 snprintf(err, errlen, "%s: %s", origin, msg);
                 return -1;
             }
+            if (k == NPR_KEY_RATIO_BASE && strcmp(tmp.text, "auto") != 0 &&
+                !npr_variant_find(NPR_KIND_SHADE, tmp.text) &&
+                !npr_variant_find(NPR_KIND_LINES, tmp.text)) {
+                snprintf(err, errlen, "%s: ratio_base=%s: no such variant "
+                         "(auto, or a shade= or lines= variant: `nprbench "
+                         "list variants`)", origin, tmp.text);
+                return -1;
+            }
         }
     }
     return 0;
@@ -620,6 +628,12 @@ int npr_suite_load(const char *path, const char *base, npr_cell_list *out,
     return rc;
 }
 
+int npr_cell_max_reps(const npr_cell *c)
+{
+    long r = c->key[NPR_KEY_REPEAT].i;
+    return (int)(r == NPR_REPEAT_AUTO ? c->key[NPR_KEY_REPEAT_MAX].i : r);
+}
+
 void npr_cell_list_free(npr_cell_list *l)
 {
     free(l->cells);
@@ -653,43 +667,5 @@ void npr_cell_spec_text(const npr_cell *c, char *buf, size_t n)
         npr_cell_params_text(c, params, sizeof params);
         if (params[0])
             snprintf(buf + used, n - used, ":%s", params);
-    }
-}
-
-static int token_is(const char *p, size_t len, const char *key, size_t k)
-{
-    return len > k && strncmp(p, key, k) == 0 && p[k] == '=';
-}
-
-void npr_spec_value(const char *spec, const char *key, char *out, size_t n)
-{
-    size_t k = strlen(key);
-    out[0] = '\0';
-    for (const char *p = spec; *p;) {
-        size_t len = strcspn(p, ":");
-        if (token_is(p, len, key, k)) {
-            snprintf(out, n, "%.*s", (int)(len - k - 1), p + k + 1);
-            return;
-        }
-        p += len;
-        if (*p == ':')
-            p++;
-    }
-}
-
-void npr_spec_without(const char *spec, const char *key, char *out,
-                      size_t n)
-{
-    size_t k = strlen(key), o = 0;
-    out[0] = '\0';
-    for (const char *p = spec; *p;) {
-        size_t len = strcspn(p, ":"), sep = o ? 1 : 0;
-        if (!token_is(p, len, key, k) && o + sep + len < n) {
-            snprintf(out + o, n - o, "%s%.*s", sep ? ":" : "", (int)len, p);
-            o += sep + len;
-        }
-        p += len;
-        if (*p == ':')
-            p++;
     }
 }

@@ -20,6 +20,7 @@
 
 #include "camera.h"
 #include "params.h"
+#include "spec_text.h"
 #include "variant.h"
 
 /* Order matches the `save` key's choices; first, the zero value, is the
@@ -55,7 +56,18 @@ typedef enum npr_save {
       "timed frames per repetition")                                         \
     X(WARMUP, "warmup", INT, "30", 0, 1000000, NULL,                         \
       "untimed frames before each repetition")                               \
-    X(REPEAT, "repeat", INT, "3", 1, 1000, NULL, "repetitions of the cell") \
+    X(REPEAT, "repeat", INT, "3", 1, 1000, "auto",                           \
+      "repetitions of the cell; auto: until the 95% interval of its median "  \
+      "frame time is within target= of it (at least 6, at most repeat_max=)") \
+    X(TARGET, "target", FLOAT, "3", 0.1, 100, NULL,                          \
+      "repeat=auto's goal: the interval's half-width, in percent of the "    \
+      "median")                                                              \
+    X(REPEAT_MAX, "repeat_max", INT, "30", 6, 1000, NULL,                    \
+      "repeat=auto's cap on repetitions")                                    \
+    X(RATIO_BASE, "ratio_base", STRING, "auto", 0, 0, NULL,                  \
+      "the variant this cell's speed ratio is taken against, in a cell of "  \
+      "the same model and size (auto: the family's 2004 variant, "           \
+      "gooch.vertex, cel.texture, pencil.bins or silhouette.cached)")        \
     X(CAMERA, "camera", ENUM, "orbit", 0, 0, NPR_CAMERA_CHOICES,             \
       "camera path")                                                         \
     X(PROJECTION, "projection", ENUM, "perspective", 0, 0,                   \
@@ -111,6 +123,12 @@ extern const npr_param_def npr_harness_params[];
 
 enum { NPR_MAX_PARAMS = 16, NPR_MAX_CELLS = 20000 };
 
+/* repeat=auto's value of key[NPR_KEY_REPEAT].i, and the fewest
+ * repetitions it runs: the smallest sample with a distribution-free 95%
+ * interval of a median. */
+enum { NPR_REPEAT_AUTO = 0, NPR_REPEAT_AUTO_MIN = 6 };
+
+
 /* One cell: a suite line after sweep expansion. */
 typedef struct npr_cell {
     char origin[300];           /* "file.suite:12" or "-b #1" */
@@ -126,6 +144,10 @@ typedef struct npr_cell_list {
 } npr_cell_list;
 
 void npr_cell_list_free(npr_cell_list *l);
+
+/* The most repetitions the cell can run: repeat=, or repeat_max= for
+ * repeat=auto. */
+int npr_cell_max_reps(const npr_cell *c);
 
 /* Parses one spec (no comment, no leading ':') and appends its cells to out,
  * with `defaults` (a spec, may be NULL or empty) under it. origin names the
@@ -153,15 +175,5 @@ void npr_cell_params_text(const npr_cell *c, char *buf, size_t n);
 /* The cell's full spec: every harness key, then the params. Running it with
  * -b reproduces the cell. */
 void npr_cell_spec_text(const npr_cell *c, char *buf, size_t n);
-
-/* The value of key= in a spec string as npr_cell_spec_text writes it
- * (key=value tokens joined by ':'), or "" when the key is absent. */
-void npr_spec_value(const char *spec, const char *key, char *out, size_t n);
-
-/* The spec string without its key= token (unchanged when it has none):
- * out holds at least strlen(spec) + 1 bytes for the whole result; a token
- * that does not fit in n is left out. */
-void npr_spec_without(const char *spec, const char *key, char *out,
-                      size_t n);
 
 #endif

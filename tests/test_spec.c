@@ -342,7 +342,8 @@ static void cell_spec_text_expands_back_to_the_same_cell(void **state)
     assert_string_equal(
         spec, "model=sphere:shade=gooch.vertex:lines=none:faces=on:"
               "backend=osmesa:size=640x480:samples=0:frames=300:warmup=30:"
-              "repeat=3:camera=tour:projection=perspective:near=0:far=0:speed=0.5:light=camera:seed=7:sync=finish:"
+              "repeat=3:target=3:repeat_max=30:ratio_base=auto:"
+              "camera=tour:projection=perspective:near=0:far=0:speed=0.5:light=camera:seed=7:sync=finish:"
               "opt=cache:lod=1:duration=0:captures=32:capture_stride=1:"
               "save=first:ref=off:cell_timeout=120:split=8:cool=#ffffff:"
               "warm=#f2c84b" GOOCH_REST);
@@ -376,7 +377,7 @@ static void cell_spec_text_of_a_plain_cell_has_no_params(void **state)
     assert_string_equal(
         spec, "model=bunny:shade=none:lines=none:faces=on:backend=egl:"
               "size=512x512:samples=0:frames=300:warmup=30:repeat=3:"
-              "camera=orbit:projection=perspective:near=0:far=0:speed=1:light=camera:seed=1:sync=finish:opt=cache:lod=1:"
+              "target=3:repeat_max=30:ratio_base=auto:camera=orbit:projection=perspective:near=0:far=0:speed=1:light=camera:seed=1:sync=finish:opt=cache:lod=1:"
               "duration=0:captures=32:capture_stride=1:save=first:ref=off:"
               "cell_timeout=120:split=8");
     npr_cell_list_free(&l);
@@ -874,6 +875,71 @@ static void suite_text_in_memory_parses_without_a_final_newline(void **state)
     npr_cell_list_free(&l);
 }
 
+/* npr_spec_with replaces a token where it stands (not a longer key that
+ * starts alike), appends a missing one, and says when it does not fit. */
+static void spec_with_substitutes_or_appends_a_token(void **state)
+{
+    (void)state;
+    char out[64];
+    assert_int_equal(npr_spec_with("a=1:repeat=3:repeat_max=30", "repeat", "1",
+                                   out, sizeof out), 0);
+    assert_string_equal(out, "a=1:repeat=1:repeat_max=30");
+    assert_int_equal(npr_spec_with("a=1", "captures", "0", out, sizeof out),
+                     0);
+    assert_string_equal(out, "a=1:captures=0");
+    assert_int_equal(npr_spec_with("", "a", "1", out, sizeof out), 0);
+    assert_string_equal(out, "a=1");
+    assert_int_equal(npr_spec_with("a=1:b=2", "b", "2222222", out, 10), -1);
+}
+
+/* repeat=auto decodes to NPR_REPEAT_AUTO, and a cell can then run up to
+ * repeat_max= repetitions; other words are refused, naming what is
+ * allowed. */
+static void repeat_auto_is_a_word_of_repeat(void **state)
+{
+    (void)state;
+    npr_cell_list l;
+    expand_ok("repeat=auto:repeat_max=12:target=2.5", NULL, &l, 1);
+    assert_int_equal(l.cells[0].key[NPR_KEY_REPEAT].i, NPR_REPEAT_AUTO);
+    assert_string_equal(l.cells[0].key[NPR_KEY_REPEAT].text, "auto");
+    assert_int_equal(npr_cell_max_reps(&l.cells[0]), 12);
+    assert_true(l.cells[0].key[NPR_KEY_TARGET].f == 2.5);
+    npr_cell_list_free(&l);
+    expand_ok("repeat=7", NULL, &l, 1);
+    assert_int_equal(npr_cell_max_reps(&l.cells[0]), 7);
+    npr_cell_list_free(&l);
+    char err[512];
+    npr_cell_list bad = {0};
+    assert_int_equal(npr_spec_expand("repeat=often", NULL, "t", &bad, err,
+                                     sizeof err),
+                     -1);
+    assert_contains(err, "1..1000, or auto");
+    assert_int_equal(npr_spec_expand("repeat=0", NULL, "t", &bad, err,
+                                     sizeof err),
+                     -1);
+    npr_cell_list_free(&bad);
+}
+
+/* ratio_base= names a variant of either kind, or auto; anything else is
+ * refused before a cell runs. */
+static void ratio_base_must_name_a_variant(void **state)
+{
+    (void)state;
+    npr_cell_list l;
+    expand_ok("shade=gooch.pixel:ratio_base=gooch.vertex", NULL, &l, 1);
+    npr_cell_list_free(&l);
+    expand_ok("lines=silhouette.tree:ratio_base=silhouette.exact", NULL, &l,
+              1);
+    npr_cell_list_free(&l);
+    char err[512];
+    npr_cell_list bad = {0};
+    assert_int_equal(npr_spec_expand("shade=cel.pixel:ratio_base=cel.txture",
+                                     NULL, "t", &bad, err, sizeof err),
+                     -1);
+    assert_contains(err, "ratio_base=cel.txture");
+    npr_cell_list_free(&bad);
+}
+
 /* npr_spec_without leaves out only its key's token (not a longer key that
  * starts alike) and fits a buffer of strlen + 1; npr_spec_value finds a
  * value, or "" for a key the spec lacks. */
@@ -954,6 +1020,9 @@ int main(void)
         cmocka_unit_test(suite_default_key_no_variant_declares_is_an_error),
         cmocka_unit_test(suite_line_of_a_megabyte_is_an_error),
         cmocka_unit_test(suite_with_a_nul_byte_is_an_error),
+        cmocka_unit_test(spec_with_substitutes_or_appends_a_token),
+        cmocka_unit_test(repeat_auto_is_a_word_of_repeat),
+        cmocka_unit_test(ratio_base_must_name_a_variant),
         cmocka_unit_test(suite_with_non_utf8_bytes_is_an_error),
         cmocka_unit_test(suite_text_in_memory_parses_without_a_final_newline),
     };

@@ -1,0 +1,72 @@
+#include "spec_text.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static int token_is(const char *p, size_t len, const char *key, size_t k)
+{
+    return len > k && strncmp(p, key, k) == 0 && p[k] == '=';
+}
+
+void npr_spec_value(const char *spec, const char *key, char *out, size_t n)
+{
+    size_t k = strlen(key);
+    out[0] = '\0';
+    for (const char *p = spec; *p;) {
+        size_t len = strcspn(p, ":");
+        if (token_is(p, len, key, k)) {
+            snprintf(out, n, "%.*s", (int)(len - k - 1), p + k + 1);
+            return;
+        }
+        p += len;
+        if (*p == ':')
+            p++;
+    }
+}
+
+void npr_spec_without(const char *spec, const char *key, char *out,
+                      size_t n)
+{
+    size_t k = strlen(key), o = 0;
+    out[0] = '\0';
+    for (const char *p = spec; *p;) {
+        size_t len = strcspn(p, ":"), sep = o ? 1 : 0;
+        if (!token_is(p, len, key, k) && o + sep + len < n) {
+            snprintf(out + o, n - o, "%s%.*s", sep ? ":" : "", (int)len, p);
+            o += sep + len;
+        }
+        p += len;
+        if (*p == ':')
+            p++;
+    }
+}
+
+int npr_spec_with(const char *spec, const char *key, const char *value,
+                  char *out, size_t n)
+{
+    size_t k = strlen(key), o = 0;
+    int done = 0;
+    out[0] = '\0';
+    for (const char *p = spec; *p;) {
+        size_t len = strcspn(p, ":");
+        int w;
+        if (token_is(p, len, key, k)) {
+            w = snprintf(out + o, n - o, "%s%s=%s", o ? ":" : "", key, value);
+            done = 1;
+        } else {
+            w = snprintf(out + o, n - o, "%s%.*s", o ? ":" : "", (int)len, p);
+        }
+        if (w < 0 || (size_t)w >= n - o)
+            return -1;
+        o += (size_t)w;
+        p += len;
+        if (*p == ':')
+            p++;
+    }
+    if (!done) {
+        int w = snprintf(out + o, n - o, "%s%s=%s", o ? ":" : "", key, value);
+        if (w < 0 || (size_t)w >= n - o)
+            return -1;
+    }
+    return 0;
+}
