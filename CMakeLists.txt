@@ -49,6 +49,7 @@ endif()
 
 # Everything but main() is one library, so the tests drive the same code.
 add_library(npr STATIC
+  harness/ab.c
   harness/backend.c
   harness/backend_egl.c
   harness/backend_osmesa.c
@@ -107,6 +108,7 @@ add_library(npr STATIC
   results/stats.c
   results/spec_text.c
   results/labels.c
+  results/ratios.c
   results/stability.c
   results/table.c
   results/report.c

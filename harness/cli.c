@@ -9,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "ab.h"
 #include "backend.h"
 #include "compare.h"
 #include "env.h"
@@ -32,6 +33,9 @@ static const char usage_main[] =
     "  run -b SPEC ...    run specs given on the command line\n"
     "  list [TOPIC]       keys, variants and parameters, models, suites\n"
     "  compare BASE NEW   compare two run directories cell by cell\n"
+    "  ab A B SUITE|-b SPEC\n"
+    "                     time two builds in alternating pairs of\n"
+    "                     repetitions, cell by cell\n"
     "  merge DIR... --out DIR\n"
     "                     join the run directories of a suite's shards\n"
     "  report RUN_DIR     write RUN_DIR/report/: a page with plots and\n"
@@ -44,8 +48,15 @@ static const char usage_run[] =
     "       nprbench run [options] -b SPEC [-b SPEC ...]\n"
     "\n"
     "Runs every cell of the suites or specs, each in its own process, writes\n"
-    "runs.csv, frames.csv and env.json into the run directory and prints a\n"
-    "table of cells and fps. Ctrl-C stops after the current cell.\n"
+    "runs.csv, reps.csv, frames.csv and env.json into the run directory and\n"
+    "prints a table of cells, fps and each cell's speed ratio to its base.\n"
+    "\n"
+    "Cells run in rounds: each round runs one repetition of every cell, in\n"
+    "a fresh seeded order, so that the machine's drift from minute to minute\n"
+    "lands on every cell alike and a cell's repetitions pair with its base\n"
+    "cell's round by round. Ctrl-C stops at the end of the current round\n"
+    "(with --sequential, after the current cell); cells with 2 or more\n"
+    "repetitions by then get their rows, marked interrupted.\n"
     "\n"
     "A spec is key=value pairs joined by ':', e.g.\n"
     "  model=bunny:shade=gooch.vertex:frames=300\n"
@@ -59,10 +70,12 @@ static const char usage_run[] =
     "  --out DIR            write the run into DIR (created; must not hold a\n"
     "                       run already). Default: results/runs/NAME-UTCTIME\n"
     "  --no-malloc-tuning   leave glibc's allocator as it is (see README)\n"
-    "  --interleave         run the repetitions of all cells in a shuffled\n"
-    "                       order, so a slow phase of the machine does not\n"
-    "                       land on one cell\n"
-    "  --interleave-seed N  the shuffle's seed (implies --interleave; 1)\n"
+    "  --sequential         run each cell's repetitions one after another,\n"
+    "                       cell by cell, instead of in rounds (ratios are\n"
+    "                       then unpaired, and drift lands on single cells)\n"
+    "  --interleave-seed N  the seed of the rounds' orders (default 1; in\n"
+    "                       env.json as schedule_seed)\n"
+    "  --interleave         rounds, the default (kept for old scripts)\n"
     "  --in-process         run cells in this process, not each in its own\n"
     "                       child (faster start, but a crash ends the run)\n"
     "  --shard I/N          run only shard I of N (1 <= I <= N): the cells\n"
@@ -332,7 +345,7 @@ static int make_run_dir(const char *out_opt, const char *label, char *dir,
 static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
 {
     const char *out = NULL, *backend = NULL;
-    int tuning_on = 1, nspecs = 0, nsuites = 0, interleave = 0;
+    int tuning_on = 1, nspecs = 0, nsuites = 0, interleave = 1;
     int in_process = 0, shard_i = 0, shard_n = 0;
     unsigned interleave_seed = 1;
     int *numbers = NULL;
@@ -372,6 +385,8 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
             tuning_on = 0;
         } else if (strcmp(a, "--interleave") == 0) {
             interleave = 1;
+        } else if (strcmp(a, "--sequential") == 0) {
+            interleave = 0;
         } else if (strcmp(a, "--interleave-seed") == 0) {
             char *end;
             if (!has_next) {
@@ -385,7 +400,6 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
                         "integer in 0..4294967295\n", argv[i]);
                 goto done;
             }
-            interleave = 1;
             interleave_seed = (unsigned)v;
         } else if (strcmp(a, "--in-process") == 0) {
             in_process = 1;
@@ -522,6 +536,8 @@ int npr_cli_main(int argc, char **argv)
         return cmd_run(argc - 2, argv + 2, argc, argv);
     if (strcmp(cmd, "compare") == 0)
         return npr_compare_main(argc - 2, argv + 2);
+    if (strcmp(cmd, "ab") == 0)
+        return npr_ab_main(argc - 2, argv + 2);
     if (strcmp(cmd, "merge") == 0)
         return npr_merge_main(argc - 2, argv + 2);
     if (strcmp(cmd, "report") == 0)

@@ -5,6 +5,7 @@
 #endif
 
 #include <errno.h>
+#include <math.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdint.h>
@@ -23,7 +24,10 @@
 #include "pareto.h"
 #include "runner.h"
 #include "report.h"
+#include "labels.h"
+#include "ratios.h"
 #include "runs_csv.h"
+#include "stats.h"
 
 static double wall_s(void)
 {
@@ -32,79 +36,94 @@ static double wall_s(void)
     return ts.tv_sec + ts.tv_nsec / 1e9;
 }
 
-/* ---- progress and the closing table ---------------------------------- */
-
-typedef struct progress_state {
-    int tty;
-    size_t done_units, units;
-    double t0;
-} progress_state;
-
-/* One progress line: rewritten on a terminal, plain lines otherwise. The
- * estimate assumes the units left cost what the ones done did. */
-static void progress(progress_state *p, size_t index, size_t count,
-                     const npr_cell *c, int rep, int reps)
-{
-    const npr_variant *s = c->variant[NPR_KIND_SHADE];
-    const npr_variant *l = c->variant[NPR_KIND_LINES];
-    double elapsed = wall_s() - p->t0;
-    char eta[32] = "?", what[48];
-    if (p->done_units > 0)
-        snprintf(eta, sizeof eta, "%.0fs",
-                 elapsed / p->done_units * (double)(p->units - p->done_units));
-    if (rep >= 0)
-        snprintf(what, sizeof what, "repetition %d/%d", rep + 1, reps);
-    else
-        snprintf(what, sizeof what, "capture pass");
-    fprintf(stderr, "%s[cell %zu/%zu, %s] model=%s shade=%s lines=%s "
-            "backend=%s size=%s  elapsed %.0fs, about %s left%s",
-            p->tty ? "\r\033[K" : "", index + 1, count, what,
-            c->key[NPR_KEY_MODEL].text, s ? s->name : "none",
-            l ? l->name : "none", c->key[NPR_KEY_BACKEND].text,
-            c->key[NPR_KEY_SIZE].text, elapsed, eta, p->tty ? "" : "\n");
-    fflush(stderr);
-}
-
-typedef struct summary {
-    char model[48], shade[24], lines[24], backend[20], size[16];
-    char status[16], error[120];
-    double fps, median_ms;
-    char rmse[16], shower_door[16], recall[16]; /* "" when not measured */
-    int number;          /* the cell's number in the whole suite */
-} summary;
-
-/* The closing table: the accuracy of shading cells is rmse_ref, that of
- * line cells sil_recall. */
-static void print_table(const summary *rows, size_t n)
-{
-    printf("%-4s %-12s %-13s %-21s %-16s %-9s %8s %9s %8s %6s %7s  %s\n",
-           "cell", "model", "shade", "lines", "backend", "size", "fps",
-           "median_ms", "rmse_ref", "recall", "shower", "status");
-    for (size_t i = 0; i < n; i++) {
-        const summary *r = &rows[i];
-        if (!r->status[0])
-            continue; /* not run: interrupted */
-        if (strcmp(r->status, "ok") == 0)
-            printf("%-4zu %-12s %-13s %-21s %-16s %-9s %8.1f %9.3f %8s %6s "
-                   "%7s  ok\n", (size_t)r->number, r->model, r->shade, r->lines,
-                   r->backend, r->size, r->fps, r->median_ms, r->rmse,
-                   r->recall, r->shower_door);
-        else
-            printf("%-4zu %-12s %-13s %-21s %-16s %-9s %8s %9s %8s %6s %7s  "
-                   "%s: %s\n", (size_t)r->number, r->model, r->shade, r->lines,
-                   r->backend, r->size, "-", "-", "", "", "", r->status,
-                   r->error);
-    }
-}
-
-/* ---- the schedule ---------------------------------------------------- */
+/* ---- the run's state --------------------------------------------------- */
 
 enum { CAPTURE_UNIT = -1 };
 
+/* One unit of work: repetition `rep` of a cell, or its capture pass. */
 typedef struct unit {
     size_t cell;
-    int rep; /* a repetition, or CAPTURE_UNIT */
+    int rep; /* a repetition (0-based), or CAPTURE_UNIT */
 } unit;
+
+/* Where a cell stands. Its repetitions' rounds and start times go into
+ * reps.csv with its row. */
+typedef struct cell_state {
+    int started;  /* prepared (model loaded, derived data built) */
+    int reps;     /* repetitions done */
+    int done;     /* wants no more repetitions */
+    int failed;   /* a unit failed: the row says why */
+    int written;  /* its row is out */
+    int capped;   /* repeat=auto stopped at repeat_max */
+    double spent; /* seconds its units took, against cell_timeout */
+    int *round;   /* per repetition: 1-based round, 0 with --sequential */
+    double *start_s; /* per repetition: seconds since the run started */
+} cell_state;
+
+typedef struct run_ctx {
+    const npr_cell_list *cells;
+    const npr_run_opts *o;
+    npr_runner *r;
+    npr_cell_result *res;
+    cell_state *st;
+    char **row_spec;     /* each written cell's full spec, for labels */
+    FILE *csv, *frames, *reps;
+    npr_env_info env;
+    char gl_strings[4][256];
+    int tty;
+    double t0;
+    size_t units_done, units;
+    int failed, write_failed;
+    size_t cells_done;
+} run_ctx;
+
+static int cell_number(const run_ctx *x, size_t i)
+{
+    /* Shards number their cells as the whole suite does. */
+    return x->o->numbers ? x->o->numbers[i] : (int)i + 1;
+}
+
+/* ---- progress ----------------------------------------------------------- */
+
+/* One progress line: rewritten on a terminal, plain lines otherwise. The
+ * estimate assumes the units left cost what the ones done did. */
+static void progress(run_ctx *x, size_t i, int round, int rep)
+{
+    const npr_cell *c = &x->cells->cells[i];
+    const npr_variant *s = c->variant[NPR_KIND_SHADE];
+    const npr_variant *l = c->variant[NPR_KIND_LINES];
+    double elapsed = wall_s() - x->t0;
+    char eta[32] = "?", what[64], where[32] = "";
+    if (x->units_done > 0 && x->units > x->units_done)
+        snprintf(eta, sizeof eta, "%.0fs",
+                 elapsed / x->units_done * (double)(x->units - x->units_done));
+    if (rep < 0)
+        snprintf(what, sizeof what, "capture pass");
+    else if (c->key[NPR_KEY_REPEAT].i == NPR_REPEAT_AUTO)
+        snprintf(what, sizeof what, "repetition %d, auto to at most %d",
+                 rep + 1, npr_cell_max_reps(c));
+    else
+        snprintf(what, sizeof what, "repetition %d/%d", rep + 1,
+                 npr_cell_max_reps(c));
+    if (round > 0)
+        snprintf(where, sizeof where, "round %d, ", round);
+    fprintf(stderr, "%s[%scell %zu/%zu, %s] model=%s shade=%s lines=%s "
+            "backend=%s size=%s  elapsed %.0fs, about %s left%s",
+            x->tty ? "\r\033[K" : "", where, i + 1, x->cells->count, what,
+            c->key[NPR_KEY_MODEL].text, s ? s->name : "none",
+            l ? l->name : "none", c->key[NPR_KEY_BACKEND].text,
+            c->key[NPR_KEY_SIZE].text, elapsed, eta, x->tty ? "" : "\n");
+    fflush(stderr);
+}
+
+/* Units a cell is expected to take: repeat= (repeat=auto: its minimum)
+ * and the capture pass. */
+static size_t expected_units(const npr_cell *c)
+{
+    long rep = c->key[NPR_KEY_REPEAT].i;
+    return (size_t)(rep == NPR_REPEAT_AUTO ? NPR_REPEAT_AUTO_MIN : rep) +
+           (c->key[NPR_KEY_CAPTURES].i > 0);
+}
 
 static uint64_t splitmix64(uint64_t *s)
 {
@@ -112,52 +131,6 @@ static uint64_t splitmix64(uint64_t *s)
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
     return z ^ (z >> 31);
-}
-
-/* Each cell's repetitions, then its capture pass; with interleave, the
- * repetitions of all cells shuffled (seeded) and each capture pass placed
- * right after its cell's last repetition. Returns the unit count, or 0 on
- * OOM. */
-static size_t make_schedule(const npr_cell_list *cells, int interleave,
-                            unsigned seed, unit **out)
-{
-    size_t n = 0;
-    for (size_t i = 0; i < cells->count; i++)
-        n += (size_t)cells->cells[i].key[NPR_KEY_REPEAT].i +
-             (cells->cells[i].key[NPR_KEY_CAPTURES].i > 0);
-    unit *reps = malloc((n + 1) * sizeof *reps);
-    unit *u = malloc((n + 1) * sizeof *u);
-    if (!reps || !u) {
-        free(reps);
-        free(u);
-        return 0;
-    }
-    size_t nr = 0, k = 0;
-    for (size_t i = 0; i < cells->count; i++)
-        for (int r = 0; r < cells->cells[i].key[NPR_KEY_REPEAT].i; r++)
-            reps[nr++] = (unit){i, r};
-    if (interleave) {
-        uint64_t s = seed;
-        for (size_t i = nr; i > 1; i--) { /* Fisher-Yates */
-            size_t j = (size_t)(splitmix64(&s) % i);
-            unit t = reps[i - 1];
-            reps[i - 1] = reps[j];
-            reps[j] = t;
-        }
-    }
-    /* A cell's capture pass goes after its last repetition. */
-    for (size_t i = 0; i < nr; i++) {
-        u[k++] = reps[i];
-        size_t c = reps[i].cell;
-        int last = 1;
-        for (size_t j = i + 1; j < nr && last; j++)
-            last = reps[j].cell != c;
-        if (last && cells->cells[c].key[NPR_KEY_CAPTURES].i > 0)
-            u[k++] = (unit){c, CAPTURE_UNIT};
-    }
-    free(reps);
-    *out = u;
-    return k;
 }
 
 /* ---- one unit in a child --------------------------------------------- */
@@ -515,19 +488,189 @@ static int run_unit_in_process(npr_runner *r, const npr_cell *c,
 
 static int write_frames(FILE *f, int index, const npr_cell_result *res)
 {
-    char cell[16], rep[16], frame[16], ms[32];
-    const char *v[4] = {cell, rep, frame, ms};
-    snprintf(cell, sizeof cell, "%d", index);
     for (int r = 0; r < res->repeats; r++)
-        for (int i = 0; i < res->rep_frames[r]; i++) {
-            snprintf(rep, sizeof rep, "%d", r + 1);
-            snprintf(frame, sizeof frame, "%d", i);
-            snprintf(ms, sizeof ms, "%.6f", res->rep_ms[r][i]);
+        for (int i = 0; i < res->rep_frames[r]; i++)
             /* Plain numbers: no quoting needed; one flush a cell. */
-            fprintf(f, "%s,%s,%s,%s\n", v[0], v[1], v[2], v[3]);
-        }
+            fprintf(f, "%d,%d,%d,%.6f\n", index, r + 1, i, res->rep_ms[r][i]);
     return fflush(f) == 0 && !ferror(f) ? 0 : -1;
 }
+
+/* reps.csv: one row per repetition, with its round and start time, its
+ * median frame time and fps (what every statistic about speed takes as
+ * its unit). */
+static int write_reps(FILE *f, int index, const npr_cell_result *res,
+                      const cell_state *st)
+{
+    for (int r = 0; r < res->repeats; r++) {
+        int n = res->rep_frames[r];
+        double *s = malloc(((size_t)n + 1) * sizeof *s);
+        if (!s)
+            return -1;
+        memcpy(s, res->rep_ms[r], (size_t)n * sizeof *s);
+        double median = n > 0 ? npr_median(s, (size_t)n) : 0.0;
+        free(s);
+        char round[16] = "";
+        if (st->round[r] > 0)
+            snprintf(round, sizeof round, "%d", st->round[r]);
+        fprintf(f, "%d,%d,%s,%.3f,%d,%.6f,%.3f\n", index, r + 1, round,
+                st->start_s[r], n, median, res->rep_fps[r]);
+    }
+    return fflush(f) == 0 && !ferror(f) ? 0 : -1;
+}
+
+typedef struct summary {
+    char status[16], error[120];
+    double fps, fps_lo, fps_hi, median_ms; /* fps_lo NaN: no interval */
+    char rmse[16], shower_door[16], recall[16]; /* "" when not measured */
+    int number;          /* the cell's number in the whole suite */
+} summary;
+
+static summary *summaries; /* one per cell, for the closing table */
+
+/* Writes cell i's row (and its frames and repetitions), then frees its
+ * result. */
+static void write_cell(run_ctx *x, size_t i)
+{
+    const npr_cell *c = &x->cells->cells[i];
+    npr_cell_result *cr = &x->res[i];
+    cell_state *st = &x->st[i];
+    int number = cell_number(x, i);
+    if (!cr->ok) {
+        x->failed++;
+        fprintf(stderr, "%snprbench: cell %d (%s): %s: %s\n",
+                x->tty ? "\n" : "", number, c->origin, cr->status, cr->error);
+    }
+    if (npr_runs_csv_row(x->csv, number, c, cr, x->o->malloc_tuning) != 0 ||
+        (cr->ok && (write_frames(x->frames, number, cr) != 0 ||
+                    write_reps(x->reps, number, cr, st) != 0)))
+        x->write_failed = 1;
+    if (cr->ok && !x->env.gl_renderer) {
+        snprintf(x->gl_strings[0], sizeof x->gl_strings[0], "%s", cr->backend);
+        snprintf(x->gl_strings[1], sizeof x->gl_strings[1], "%s",
+                 cr->gl_vendor);
+        snprintf(x->gl_strings[2], sizeof x->gl_strings[2], "%s",
+                 cr->gl_renderer);
+        snprintf(x->gl_strings[3], sizeof x->gl_strings[3], "%s",
+                 cr->gl_version);
+        x->env.backend = x->gl_strings[0];
+        x->env.gl_vendor = x->gl_strings[1];
+        x->env.gl_renderer = x->gl_strings[2];
+        x->env.gl_version = x->gl_strings[3];
+    }
+    summary *s = &summaries[i];
+    s->number = number;
+    snprintf(s->status, sizeof s->status, "%s", cr->status);
+    snprintf(s->error, sizeof s->error, "%s", cr->error);
+    s->fps = cr->fps;
+    s->fps_lo = cr->ok ? cr->fps_ci_lo : NAN;
+    s->fps_hi = cr->ok ? cr->fps_ci_hi : NAN;
+    s->median_ms = cr->ft.median;
+    if (cr->ok && cr->has_ref)
+        snprintf(s->rmse, sizeof s->rmse, "%.4f", cr->rmse_ref);
+    if (cr->ok && cr->has_sil)
+        snprintf(s->recall, sizeof s->recall, "%.4f", cr->sil_recall);
+    if (cr->ok && cr->has_stability)
+        snprintf(s->shower_door, sizeof s->shower_door, "%.3f",
+                 cr->shower_door);
+    char spec[8192];
+    npr_cell_spec_text(c, spec, sizeof spec);
+    x->row_spec[i] = strdup(spec);
+    npr_cell_result_free(cr);
+    st->written = 1;
+    x->cells_done++;
+}
+
+/* ---- the closing table ------------------------------------------------ */
+
+/* A ratio as the table shows it, "0.58 [0.55, 0.61]", into out; returns
+ * what it says: "within noise" when the interval includes 1, "faster" or
+ * "slower" when it excludes it, "no interval" when the cell has too few
+ * repetitions or rounds for one, "" for the base itself or no ratio. */
+static const char *ratio_text(const npr_ratio *q, char *out, size_t n)
+{
+    out[0] = '\0';
+    if (!q || !q->has_ratio)
+        return "";
+    if (q->base_cell == q->cell) {
+        snprintf(out, n, "1 (base)");
+        return "";
+    }
+    if (!q->has_ci) {
+        snprintf(out, n, "%.2f", q->ratio);
+        return "no interval";
+    }
+    snprintf(out, n, "%.2f [%.2f, %.2f]", q->ratio, q->lo, q->hi);
+    return npr_ratio_within_noise(q) ? "within noise"
+           : q->lo > 1.0             ? "faster"
+                                     : "slower";
+}
+
+/* The cells as run, each labelled by what sets it apart (npr_label_cells),
+ * with fps and its interval, the ratio to its base cell with that
+ * interval (results/ratios.h, paired by round), and the accuracy: rmse_ref
+ * of shading cells, sil_recall of line cells, shower_door where a capture
+ * pass measured it. */
+static void print_table(const run_ctx *x)
+{
+    size_t n = 0, count = x->cells->count;
+    const char **specs = malloc((count + 1) * sizeof *specs);
+    size_t *at = malloc((count + 1) * sizeof *at);
+    char(*lab)[NPR_LABEL_LEN] = malloc((count + 1) * sizeof *lab);
+    npr_ratio *ratios = NULL;
+    size_t nratios = 0;
+    char err[512];
+    if (!specs || !at || !lab)
+        goto done;
+    for (size_t i = 0; i < count; i++)
+        if (x->row_spec[i]) {
+            specs[n] = x->row_spec[i];
+            at[n++] = i;
+        }
+    npr_label_cells(specs, n, 0, lab);
+    if (npr_ratios_compute(x->o->dir, &ratios, &nratios, err, sizeof err) !=
+        0)
+        fprintf(stderr, "nprbench: no ratios to base cells: %s\n", err);
+    printf("%-4s %-12s %-44s %8s %-16s %-4s %-18s %-12s %8s %6s %6s  %s\n",
+           "cell", "model", "cell's variants and settings", "fps",
+           "fps 95%", "base", "speed ratio [95%]", "", "rmse_ref", "recall",
+           "shower", "status");
+    for (size_t j = 0; j < n; j++) {
+        const summary *r = &summaries[at[j]];
+        const npr_cell *c = &x->cells->cells[at[j]];
+        if (!r->status[0] || !r->number)
+            continue;
+        if (!(strcmp(r->status, "ok") == 0 ||
+              strcmp(r->status, "interrupted") == 0)) {
+            printf("%-4d %-12.12s %-44.44s %8s %-16s %-4s %-18s %-12s %8s %6s "
+                   "%6s  %s: %s\n", r->number, c->key[NPR_KEY_MODEL].text,
+                   lab[j], "-", "", "", "", "", "", "", "", r->status,
+                   r->error);
+            continue;
+        }
+        char ci[40] = "(too few reps)", ratio[48] = "";
+        const npr_ratio *q = NULL;
+        for (size_t k = 0; k < nratios && !q; k++)
+            if (ratios[k].cell == r->number)
+                q = &ratios[k];
+        const char *says = ratio_text(q, ratio, sizeof ratio);
+        if (!isnan(r->fps_lo))
+            snprintf(ci, sizeof ci, "[%.1f, %.1f]", r->fps_lo, r->fps_hi);
+        char base[16] = "";
+        if (q && q->base_cell > 0 && q->base_cell != r->number)
+            snprintf(base, sizeof base, "%ld", q->base_cell);
+        printf("%-4d %-12.12s %-44.44s %8.1f %-16s %-4s %-18s %-12s %8s %6s "
+               "%6s  %s\n", r->number, c->key[NPR_KEY_MODEL].text, lab[j],
+               r->fps, ci, base, ratio, says, r->rmse, r->recall,
+               r->shower_door, r->status);
+    }
+done:
+    free(ratios);
+    free(specs);
+    free(at);
+    free(lab);
+}
+
+/* ---- running the units -------------------------------------------------- */
 
 static volatile sig_atomic_t interrupted;
 
@@ -537,203 +680,349 @@ static void on_sigint(int sig)
     interrupted = 1;
 }
 
-int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
+/* Prepares cell i before its first unit: result arrays, the model (read
+ * once in a child first, when it is a file the runner does not hold) and
+ * the derived data. A failure fails the cell. */
+static void start_cell(run_ctx *x, size_t i)
 {
-    char runs_path[4200], frames_path[4200], env_path[4200];
-    snprintf(runs_path, sizeof runs_path, "%s/runs.csv", o->dir);
-    snprintf(frames_path, sizeof frames_path, "%s/frames.csv", o->dir);
-    snprintf(env_path, sizeof env_path, "%s/env.json", o->dir);
-    FILE *csv = fopen(runs_path, "w");
-    FILE *frames = fopen(frames_path, "w");
+    const npr_cell *c = &x->cells->cells[i];
+    npr_cell_result *cr = &x->res[i];
+    cell_state *st = &x->st[i];
+    int max = npr_cell_max_reps(c);
+    st->started = 1;
+    snprintf(cr->status, sizeof cr->status, "running");
+    st->round = calloc((size_t)max, sizeof *st->round);
+    st->start_s = calloc((size_t)max, sizeof *st->start_s);
+    if (!st->round || !st->start_s) {
+        snprintf(cr->error, sizeof cr->error, "out of memory");
+        st->failed = 1;
+    } else if (npr_cell_result_init(cr, c) != 0 ||
+               (!x->o->in_process &&
+                !npr_runner_has_model(x->r, c->key[NPR_KEY_MODEL].text) &&
+                probe_model_isolated(c, c->key[NPR_KEY_CELL_TIMEOUT].f, cr) !=
+                    0) ||
+               npr_cell_prepare(x->r, c, cr) != 0) {
+        st->failed = 1;
+    }
+    if (st->failed) {
+        snprintf(cr->status, sizeof cr->status, "error");
+        st->done = 1;
+    }
+}
+
+/* Runs one unit of cell i in a child (or in process), within what is left
+ * of the cell's cell_timeout. Returns 0, or -1 with the cell failed. */
+static int run_one(run_ctx *x, size_t i, int rep, int round)
+{
+    const npr_cell *c = &x->cells->cells[i];
+    npr_cell_result *cr = &x->res[i];
+    cell_state *st = &x->st[i];
+    unit u = {i, rep};
+    progress(x, i, round, rep);
+    char save_dir[4300] = "";
+    if (c->key[NPR_KEY_SAVE].i != NPR_SAVE_NONE)
+        snprintf(save_dir, sizeof save_dir, "%s/frames/cell-%03d", x->o->dir,
+                 cell_number(x, i));
+    double t0 = wall_s();
+    double left = c->key[NPR_KEY_CELL_TIMEOUT].f - st->spent;
+    int rc = x->o->in_process
+                 ? run_unit_in_process(x->r, c, &u, save_dir, cr)
+                 : run_unit_isolated(x->r, c, &u, save_dir,
+                                     left > 0 ? left : 0.001, cr);
+    st->spent += wall_s() - t0;
+    x->units_done++;
+    if (rc != 0) {
+        if (strcmp(cr->status, "running") == 0)
+            snprintf(cr->status, sizeof cr->status, "error");
+        st->failed = st->done = 1;
+        return -1;
+    }
+    if (rep >= 0) {
+        st->round[rep] = round;
+        st->start_s[rep] = t0 - x->t0;
+        st->reps = rep + 1;
+    }
+    return 0;
+}
+
+/* Whether cell i has all the repetitions it wants: repeat= of them, or for
+ * repeat=auto, when npr_auto_done says the median's interval is narrow
+ * enough (or repeat_max is reached). */
+static void update_done(run_ctx *x, size_t i)
+{
+    const npr_cell *c = &x->cells->cells[i];
+    cell_state *st = &x->st[i];
+    if (st->done)
+        return;
+    if (c->key[NPR_KEY_REPEAT].i != NPR_REPEAT_AUTO) {
+        st->done = st->reps >= c->key[NPR_KEY_REPEAT].i;
+        return;
+    }
+    double *med = malloc(((size_t)st->reps + 1) * sizeof *med);
+    npr_cell_result *cr = &x->res[i];
+    for (int r = 0; med && r < st->reps; r++) {
+        int n = cr->rep_frames[r];
+        double *s = malloc(((size_t)n + 1) * sizeof *s);
+        if (!s) {
+            free(med);
+            med = NULL;
+            break;
+        }
+        memcpy(s, cr->rep_ms[r], (size_t)n * sizeof *s);
+        med[r] = npr_median(s, (size_t)n);
+        free(s);
+    }
+    int rc = med ? npr_auto_done(med, (size_t)st->reps,
+                                 c->key[NPR_KEY_TARGET].f / 100.0,
+                                 NPR_REPEAT_AUTO_MIN, (size_t)npr_cell_max_reps(c),
+                                 &st->capped)
+                 : -1;
+    free(med);
+    if (rc < 0) {
+        snprintf(cr->error, sizeof cr->error, "out of memory");
+        snprintf(cr->status, sizeof cr->status, "error");
+        st->failed = 1;
+    }
+    st->done = rc != 0;
+    if (!st->done && st->reps >= NPR_REPEAT_AUTO_MIN)
+        x->units++; /* one more repetition than the estimate had */
+}
+
+/* Cell i wants nothing more: its capture pass (unless it failed or the run
+ * was interrupted), its statistics, and its row. */
+static void finish_cell(run_ctx *x, size_t i, int cut_short)
+{
+    const npr_cell *c = &x->cells->cells[i];
+    npr_cell_result *cr = &x->res[i];
+    cell_state *st = &x->st[i];
+    if (!st->failed && !cut_short && c->key[NPR_KEY_CAPTURES].i > 0)
+        run_one(x, i, CAPTURE_UNIT, 0);
+    if (!st->failed) {
+        cr->repeats = st->reps;
+        cr->auto_capped = c->key[NPR_KEY_REPEAT].i == NPR_REPEAT_AUTO
+                              ? st->capped
+                              : -1;
+        if (npr_cell_result_finish(c, cr) != 0)
+            snprintf(cr->status, sizeof cr->status, "error");
+        else if (cut_short)
+            snprintf(cr->status, sizeof cr->status, "interrupted");
+    }
+    write_cell(x, i);
+}
+
+/* --sequential: each cell's repetitions, then its capture pass and row,
+ * before the next cell; Ctrl-C stops before the next cell. */
+static void run_sequential(run_ctx *x)
+{
+    for (size_t i = 0; i < x->cells->count && !interrupted; i++) {
+        start_cell(x, i);
+        while (!x->st[i].done) {
+            run_one(x, i, x->st[i].reps, 0);
+            update_done(x, i);
+        }
+        finish_cell(x, i, 0);
+    }
+}
+
+/* Rounds: each round runs one repetition of every cell that wants one, in
+ * a fresh order shuffled from the run's seed; a cell's capture pass and
+ * row follow the round in which it got its last repetition. Ctrl-C stops
+ * at the end of the round: cells with 2 or more repetitions by then get
+ * their rows, marked interrupted. */
+static void run_rounds(run_ctx *x)
+{
+    size_t n = x->cells->count;
+    size_t *order = malloc((n + 1) * sizeof *order);
+    uint64_t seed = x->o->interleave_seed;
+    if (!order) {
+        fprintf(stderr, "nprbench: out of memory\n");
+        x->write_failed = 1;
+        return;
+    }
+    for (int round = 1;; round++) {
+        size_t m = 0;
+        for (size_t i = 0; i < n; i++)
+            if (!x->st[i].done)
+                order[m++] = i;
+        if (m == 0)
+            break;
+        for (size_t k = m; k > 1; k--) { /* Fisher-Yates */
+            size_t j = (size_t)(splitmix64(&seed) % k);
+            size_t t = order[k - 1];
+            order[k - 1] = order[j];
+            order[j] = t;
+        }
+        for (size_t k = 0; k < m; k++) {
+            size_t i = order[k];
+            if (!x->st[i].started)
+                start_cell(x, i);
+            if (x->st[i].failed || run_one(x, i, x->st[i].reps, round) != 0) {
+                x->units_done += expected_units(&x->cells->cells[i]);
+                finish_cell(x, i, 0); /* its row says why */
+            }
+        }
+        /* rows in cell order, whatever order the round ran in */
+        for (size_t i = 0; i < n; i++) {
+            if (x->st[i].written || !x->st[i].started)
+                continue;
+            update_done(x, i);
+            if (x->st[i].done)
+                finish_cell(x, i, 0);
+        }
+        if (interrupted)
+            break;
+    }
+    for (size_t i = 0; interrupted && i < n; i++)
+        if (!x->st[i].written && x->st[i].reps >= 2)
+            finish_cell(x, i, 1);
+    free(order);
+}
+
+/* Opens runs.csv, frames.csv and reps.csv with their headers. */
+static int open_outputs(run_ctx *x)
+{
+    char path[4200];
+    const char *dir = x->o->dir;
+    snprintf(path, sizeof path, "%s/runs.csv", dir);
+    x->csv = fopen(path, "w");
+    snprintf(path, sizeof path, "%s/frames.csv", dir);
+    x->frames = fopen(path, "w");
+    snprintf(path, sizeof path, "%s/reps.csv", dir);
+    x->reps = fopen(path, "w");
     /* Big buffers: each row reaches the file in one write at its flush, so
      * even kill -9 leaves whole rows. */
-    if (csv)
-        setvbuf(csv, NULL, _IOFBF, 1 << 16);
-    if (frames)
-        setvbuf(frames, NULL, _IOFBF, 1 << 20);
-    if (!csv || !frames || npr_runs_csv_header(csv) != 0 ||
-        fprintf(frames, "cell,repetition,frame,ms\n") < 0) {
-        fprintf(stderr, "nprbench: cannot write into %s: %s\n", o->dir,
+    if (x->csv)
+        setvbuf(x->csv, NULL, _IOFBF, 1 << 16);
+    if (x->frames)
+        setvbuf(x->frames, NULL, _IOFBF, 1 << 20);
+    if (!x->csv || !x->frames || !x->reps ||
+        npr_runs_csv_header(x->csv) != 0 ||
+        fprintf(x->frames, "cell,repetition,frame,ms\n") < 0 ||
+        fprintf(x->reps, "cell,repetition,round,start_s,frames,median_ms,"
+                "fps\n") < 0 ||
+        fflush(x->frames) != 0 || fflush(x->reps) != 0) {
+        fprintf(stderr, "nprbench: cannot write into %s: %s\n", dir,
                 strerror(errno));
-        if (csv)
-            fclose(csv);
-        if (frames)
-            fclose(frames);
+        return -1;
+    }
+    return 0;
+}
+
+static int close_outputs(run_ctx *x)
+{
+    int bad = 0;
+    FILE *f[3] = {x->csv, x->frames, x->reps};
+    for (int k = 0; k < 3; k++)
+        if (f[k] && fclose(f[k]) != 0)
+            bad = 1;
+    x->csv = x->frames = x->reps = NULL;
+    return bad ? -1 : 0;
+}
+
+static void free_ctx(run_ctx *x)
+{
+    for (size_t i = 0; i < x->cells->count; i++) {
+        if (x->res)
+            npr_cell_result_free(&x->res[i]);
+        if (x->st) {
+            free(x->st[i].round);
+            free(x->st[i].start_s);
+        }
+        if (x->row_spec)
+            free(x->row_spec[i]);
+    }
+    npr_runner_destroy(x->r);
+    free(x->res);
+    free(x->st);
+    free(x->row_spec);
+    free(summaries);
+    summaries = NULL;
+}
+
+int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
+{
+    run_ctx x = {.cells = cells, .o = o, .tty = isatty(STDERR_FILENO)};
+    char runs_path[4200], env_path[4200];
+    snprintf(runs_path, sizeof runs_path, "%s/runs.csv", o->dir);
+    snprintf(env_path, sizeof env_path, "%s/env.json", o->dir);
+    if (open_outputs(&x) != 0) {
+        close_outputs(&x);
         return 3;
     }
-    fflush(frames);
     /* env.json now, so that even an interrupted run has it, and again at
      * the end with the GL strings of the first cell that ran. */
-    char start[NPR_ENV_TIME_LEN], gl_strings[4][256] = {{0}};
+    char start[NPR_ENV_TIME_LEN];
     npr_env_format_time(time(NULL), start);
-    npr_env_info env = {.argc = o->argc, .argv = o->argv,
-                        .malloc_tuning = o->malloc_tuning,
-                        .start_time = start, .shard = o->shard,
-                        .cells_total = o->cells_total,
-                        .suite_digest = o->suite_digest};
-    npr_env_write(env_path, &env);
+    x.env = (npr_env_info){.argc = o->argc, .argv = o->argv,
+                           .malloc_tuning = o->malloc_tuning,
+                           .start_time = start, .shard = o->shard,
+                           .cells_total = o->cells_total,
+                           .suite_digest = o->suite_digest,
+                           .schedule = o->interleave ? "rounds" : "sequential",
+                           .schedule_seed = o->interleave_seed};
+    npr_env_write(env_path, &x.env);
 
-    npr_runner *r = npr_runner_create();
-    summary *rows = calloc(cells->count + 1, sizeof *rows);
-    npr_cell_result *res = calloc(cells->count + 1, sizeof *res);
-    int *units_left = calloc(cells->count + 1, sizeof *units_left);
-    double *spent = calloc(cells->count + 1, sizeof *spent);
-    unit *sched = NULL;
-    size_t nunits = make_schedule(cells, o->interleave, o->interleave_seed,
-                                  &sched);
-    if (!r || !rows || !res || !units_left || !spent ||
-        (nunits == 0 && cells->count > 0)) {
+    size_t n = cells->count;
+    x.r = npr_runner_create();
+    x.res = calloc(n + 1, sizeof *x.res);
+    x.st = calloc(n + 1, sizeof *x.st);
+    x.row_spec = calloc(n + 1, sizeof *x.row_spec);
+    summaries = calloc(n + 1, sizeof *summaries);
+    if (!x.r || !x.res || !x.st || !x.row_spec || !summaries) {
         fprintf(stderr, "nprbench: out of memory\n");
-        fclose(csv);
-        fclose(frames);
-        npr_runner_destroy(r);
-        free(rows);
-        free(res);
-        free(units_left);
-        free(spent);
-        free(sched);
+        close_outputs(&x);
+        free_ctx(&x);
         return 3;
     }
-    for (size_t u = 0; u < nunits; u++)
-        units_left[sched[u].cell]++;
+    for (size_t i = 0; i < n; i++)
+        x.units += expected_units(&cells->cells[i]);
 
     struct sigaction sa = {0}, old_sa;
     sa.sa_handler = on_sigint;
     sigaction(SIGINT, &sa, &old_sa);
     interrupted = 0;
-
-    progress_state ps = {.tty = isatty(STDERR_FILENO), .units = nunits,
-                         .t0 = wall_s()};
-    int failed = 0, write_failed = 0;
-    size_t cells_done = 0;
-    for (size_t k = 0; k < nunits; k++) {
-        const unit *u = &sched[k];
-        const npr_cell *c = &cells->cells[u->cell];
-        npr_cell_result *cr = &res[u->cell];
-        /* Shards number their cells as the whole suite does. */
-        int number = o->numbers ? o->numbers[u->cell] : (int)u->cell + 1;
-        int first = cr->repeats == 0 && !cr->status[0];
-        if (first) {
-            if (interrupted)
-                break; /* stop between cells, never inside one */
-            snprintf(cr->status, sizeof cr->status, "running");
-            if (npr_cell_result_init(cr, c) != 0 ||
-                (!o->in_process &&
-                 !npr_runner_has_model(r, c->key[NPR_KEY_MODEL].text) &&
-                 probe_model_isolated(c, c->key[NPR_KEY_CELL_TIMEOUT].f,
-                                      cr) != 0) ||
-                npr_cell_prepare(r, c, cr) != 0)
-                snprintf(cr->status, sizeof cr->status, "error");
-        }
-        int failed_already = strcmp(cr->status, "running") != 0;
-        if (!failed_already) {
-            progress(&ps, u->cell, cells->count, c, u->rep,
-                     (int)c->key[NPR_KEY_REPEAT].i);
-            char save_dir[4300] = "";
-            if (c->key[NPR_KEY_SAVE].i != NPR_SAVE_NONE)
-                snprintf(save_dir, sizeof save_dir, "%s/frames/cell-%03d",
-                         o->dir, number);
-            double t0 = wall_s();
-            double left = c->key[NPR_KEY_CELL_TIMEOUT].f - spent[u->cell];
-            int rc = o->in_process
-                         ? run_unit_in_process(r, c, u, save_dir, cr)
-                         : run_unit_isolated(r, c, u, save_dir,
-                                             left > 0 ? left : 0.001, cr);
-            spent[u->cell] += wall_s() - t0;
-            if (rc != 0 && strcmp(cr->status, "running") == 0)
-                snprintf(cr->status, sizeof cr->status, "error");
-        }
-        ps.done_units++;
-        if (--units_left[u->cell] > 0)
-            continue; /* a failed cell's remaining units are skipped */
-
-        /* The cell is complete: its row goes out now. */
-        if (strcmp(cr->status, "running") == 0 &&
-            npr_cell_result_finish(c, cr) != 0)
-            snprintf(cr->status, sizeof cr->status, "error");
-        if (!cr->ok) {
-            failed++;
-            fprintf(stderr, "%snprbench: cell %zu (%s): %s: %s\n",
-                    ps.tty ? "\n" : "", (size_t)number, c->origin, cr->status,
-                    cr->error);
-        }
-        if (npr_runs_csv_row(csv, number, c, cr, o->malloc_tuning) !=
-                0 ||
-            (cr->ok && write_frames(frames, number, cr) != 0))
-            write_failed = 1;
-        if (cr->ok && !env.gl_renderer) {
-            snprintf(gl_strings[0], sizeof gl_strings[0], "%s", cr->backend);
-            snprintf(gl_strings[1], sizeof gl_strings[1], "%s", cr->gl_vendor);
-            snprintf(gl_strings[2], sizeof gl_strings[2], "%s",
-                     cr->gl_renderer);
-            snprintf(gl_strings[3], sizeof gl_strings[3], "%s",
-                     cr->gl_version);
-            env.backend = gl_strings[0];
-            env.gl_vendor = gl_strings[1];
-            env.gl_renderer = gl_strings[2];
-            env.gl_version = gl_strings[3];
-        }
-        summary *s = &rows[u->cell];
-        s->number = number;
-        const npr_variant *sv = c->variant[NPR_KIND_SHADE];
-        const npr_variant *lv = c->variant[NPR_KIND_LINES];
-        snprintf(s->model, sizeof s->model, "%s", c->key[NPR_KEY_MODEL].text);
-        snprintf(s->shade, sizeof s->shade, "%s", sv ? sv->name : "none");
-        snprintf(s->lines, sizeof s->lines, "%s", lv ? lv->name : "none");
-        snprintf(s->backend, sizeof s->backend, "%s",
-                 cr->backend[0] ? cr->backend : c->key[NPR_KEY_BACKEND].text);
-        snprintf(s->size, sizeof s->size, "%s", c->key[NPR_KEY_SIZE].text);
-        snprintf(s->status, sizeof s->status, "%s", cr->status);
-        snprintf(s->error, sizeof s->error, "%s", cr->error);
-        s->fps = cr->fps;
-        s->median_ms = cr->ft.median;
-        if (cr->ok && cr->has_ref)
-            snprintf(s->rmse, sizeof s->rmse, "%.4f", cr->rmse_ref);
-        if (cr->ok && cr->has_sil)
-            snprintf(s->recall, sizeof s->recall, "%.4f", cr->sil_recall);
-        if (cr->ok && cr->has_stability)
-            snprintf(s->shower_door, sizeof s->shower_door, "%.3f",
-                     cr->shower_door);
-        npr_cell_result_free(cr);
-        cells_done++;
-    }
+    x.t0 = wall_s();
+    if (o->interleave)
+        run_rounds(&x);
+    else
+        run_sequential(&x);
     sigaction(SIGINT, &old_sa, NULL);
-    if (ps.tty)
+    if (x.tty)
         fprintf(stderr, "\r\033[K");
-    fprintf(stderr, "%zu of %zu cells in %.1fs\n", cells_done, cells->count,
-            wall_s() - ps.t0);
-    npr_runner_destroy(r);
-    if (fclose(csv) != 0 || fclose(frames) != 0)
-        write_failed = 1;
-    if (!write_failed && npr_pareto_fill(runs_path) != 0)
+    fprintf(stderr, "%zu of %zu cells in %.1fs\n", x.cells_done, n,
+            wall_s() - x.t0);
+    if (close_outputs(&x) != 0)
+        x.write_failed = 1;
+    if (!x.write_failed && npr_pareto_fill(runs_path) != 0)
         fprintf(stderr, "nprbench: could not fill the pareto column of %s\n",
                 runs_path);
-    npr_env_write(env_path, &env);
-    print_table(rows, cells->count);
+    npr_env_write(env_path, &x.env);
+    print_table(&x);
     printf("\nresults: %s\n", runs_path);
     /* the report reads back what was written; it failing loses nothing */
-    if (!write_failed && npr_report_write(o->dir, NULL, stderr) == 0)
+    if (!x.write_failed && npr_report_write(o->dir, NULL, stderr) == 0)
         printf("report: %s/report/index.html\n", o->dir);
-    for (size_t i = 0; i < cells->count; i++)
-        npr_cell_result_free(&res[i]);
-    free(rows);
-    free(res);
-    free(units_left);
-    free(spent);
-    free(sched);
+    int failed = x.failed, write_failed = x.write_failed;
+    size_t done = x.cells_done;
+    free_ctx(&x);
     if (write_failed) {
         fprintf(stderr, "nprbench: writing into %s failed: %s\n", o->dir,
                 strerror(errno));
         return 3;
     }
-    if (interrupted && cells_done < cells->count) {
+    if (interrupted && done < n) {
         fprintf(stderr, "nprbench: interrupted: %zu of %zu cells not run; "
-                "the rows of those that ran are in %s\n",
-                cells->count - cells_done, cells->count, runs_path);
+                "the rows of those that ran are in %s\n", n - done, n,
+                runs_path);
+        return 1;
+    }
+    if (interrupted) {
+        fprintf(stderr, "nprbench: interrupted: rows marked interrupted "
+                "have fewer repetitions than asked for\n");
         return 1;
     }
     if (failed)
         fprintf(stderr, "nprbench: %d of %zu cells failed; their rows in "
-                "runs.csv say why\n", failed, cells->count);
+                "runs.csv say why\n", failed, n);
     return failed ? 1 : 0;
 }

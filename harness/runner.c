@@ -739,8 +739,9 @@ void npr_cell_close(npr_cell_ctx *x)
 
 int npr_cell_result_init(npr_cell_result *res, const npr_cell *c)
 {
-    int n = (int)c->key[NPR_KEY_REPEAT].i;
+    int n = npr_cell_max_reps(c);
     res->repeats = n;
+    res->auto_capped = -1;
     res->rep_ms = calloc((size_t)n, sizeof *res->rep_ms);
     res->rep_frames = calloc((size_t)n, sizeof *res->rep_frames);
     res->rep_fps = calloc((size_t)n, sizeof *res->rep_fps);
@@ -895,10 +896,16 @@ int npr_cell_result_finish(const npr_cell *c, npr_cell_result *res)
     res->frame_count = n;
     memcpy(fps, res->rep_fps, (size_t)res->repeats * sizeof *fps);
     res->fps = npr_median(fps, (size_t)res->repeats);
-    npr_bootstrap_median_ci(res->rep_fps, (size_t)res->repeats, 2000,
-                            (unsigned)c->key[NPR_KEY_SEED].i, 0.95,
-                            &res->fps_ci_lo, &res->fps_ci_hi);
     free(fps);
+    /* The repetition is the unit: the order-statistic interval of the
+     * repetitions' fps, none below npr_median_min_n of them. */
+    npr_shift m;
+    if (npr_median_ci(res->rep_fps, (size_t)res->repeats, NPR_LEVEL, &m) != 0) {
+        snprintf(res->error, sizeof res->error, "out of memory for statistics");
+        return -1;
+    }
+    res->fps_ci_lo = m.has_ci ? m.lo : NAN;
+    res->fps_ci_hi = m.has_ci ? m.hi : NAN;
     if (npr_ft_stats_compute(res->frame_ms, n, &res->ft) != 0) {
         snprintf(res->error, sizeof res->error, "out of memory for statistics");
         return -1;

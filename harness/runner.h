@@ -37,7 +37,11 @@ typedef struct npr_cell_result {
     double setup_ms;     /* uploads, framebuffer, variants' setup */
 
     /* Repetitions: filled one by one (in any order with --interleave). */
-    int repeats;         /* asked for */
+    int repeats;         /* asked for (repeat=auto: repeat_max); after
+                            npr_cell_result_finish, those that ran */
+    int auto_capped;     /* repeat=auto: 1 when it stopped at repeat_max,
+                            0 when the interval was narrow enough; -1
+                            for a fixed repeat= */
     double **rep_ms;     /* rep_ms[r]: rep_frames[r] frame times, or NULL */
     int *rep_frames;
     double *rep_fps;     /* frames / sum of frame times, per repetition */

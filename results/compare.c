@@ -1,6 +1,5 @@
 #include "compare.h"
 
-#include <assert.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -8,9 +7,10 @@
 #include <string.h>
 
 #include "csv.h"
-#include "table.h"
-#include "spec.h"
+#include "labels.h"
+#include "spec_text.h"
 #include "stats.h"
+#include "table.h"
 
 const char *const npr_verdict_names[] = {
 #define NPR_VERDICT_NAME(id, name) name,
@@ -18,44 +18,147 @@ const char *const npr_verdict_names[] = {
 #undef NPR_VERDICT_NAME
 };
 
-npr_verdict npr_compare_verdict(double change, double p, double noise)
+npr_verdict npr_compare_verdict(double lo, double hi, double p, double noise)
 {
-    if (fabs(change) < noise)
-        return NPR_VERDICT_WITHIN_NOISE;
-    if (p >= NPR_COMPARE_ALPHA)
+    if (isnan(lo) || isnan(hi))
         return NPR_VERDICT_NO_CHANGE;
-    return change > 0.0   ? NPR_VERDICT_REGRESSED
-           : change < 0.0 ? NPR_VERDICT_IMPROVED
-                          : NPR_VERDICT_NO_CHANGE;
+    /* No test made (ft_median_ms alone): the threshold decides. */
+    int rejects = isnan(p) || p < NPR_COMPARE_ALPHA;
+    if (rejects && lo > noise)
+        return NPR_VERDICT_REGRESSED;
+    if (rejects && hi < -noise)
+        return NPR_VERDICT_IMPROVED;
+    if (lo >= -noise && hi <= noise)
+        return NPR_VERDICT_WITHIN_NOISE;
+    return NPR_VERDICT_NO_CHANGE;
+}
+
+void npr_compare_judge(npr_compare_row *row, const npr_shift *s, double sd,
+                       int paired, double noise)
+{
+    row->change = row->raw_change = isnan(s->est) ? NAN : exp(s->est) - 1.0;
+    row->lo = row->hi = row->p = NAN;
+    row->reps_needed = 0;
+    row->note[0] = '\0';
+    size_t least = paired ? npr_paired_min_n(NPR_LEVEL)
+                          : npr_unpaired_min_n(NPR_LEVEL);
+    double gap = fabs(fabs(s->est) - noise);
+    size_t need = npr_reps_needed(sd, gap, NPR_LEVEL, paired);
+    const char *unit = paired ? "pairs" : "a side";
+    if (!s->has_ci) {
+        row->verdict = NPR_VERDICT_NO_CHANGE;
+        row->reps_needed = need > least ? need : least;
+        int o;
+        if (paired)
+            o = snprintf(row->note, sizeof row->note,
+                         "too few pairs for a 95%% interval: %zu, needs %zu",
+                         s->n, least);
+        else
+            o = snprintf(row->note, sizeof row->note,
+                         "too few repetitions for a 95%% interval: %zu and "
+                         "%zu, needs %zu a side",
+                         s->m, s->n, least);
+        if (need > least && o > 0 && (size_t)o < sizeof row->note)
+            snprintf(row->note + o, sizeof row->note - (size_t)o,
+                     "; about %zu %s to tell against the %g%% noise "
+                     "threshold",
+                     need, unit, 100.0 * noise);
+        return;
+    }
+    row->lo = exp(s->lo) - 1.0;
+    row->hi = exp(s->hi) - 1.0;
+    row->p = s->p;
+    row->verdict = npr_compare_verdict(row->lo, row->hi, row->p, noise);
+    if (row->verdict != NPR_VERDICT_NO_CHANGE)
+        return;
+    if (need == 0) {
+        snprintf(row->note, sizeof row->note,
+                 "cannot tell: the change lies on the %g%% noise threshold, "
+                 "which no number of repetitions tells apart",
+                 100.0 * noise);
+        return;
+    }
+    /* The repetitions at hand were shown not to be enough, whatever the
+     * normal approximation behind npr_reps_needed says for small n. */
+    size_t have = paired ? s->n : s->m < s->n ? s->m : s->n;
+    if (need <= have)
+        need = have + 1;
+    row->reps_needed = need;
+    if (paired)
+        snprintf(row->note, sizeof row->note,
+                 "cannot tell against the %g%% noise threshold from %zu "
+                 "pairs: about %zu pairs would tell",
+                 100.0 * noise, s->n, need);
+    else
+        snprintf(row->note, sizeof row->note,
+                 "cannot tell against the %g%% noise threshold from %zu and "
+                 "%zu repetitions: about %zu a side would tell",
+                 100.0 * noise, s->m, s->n, need);
 }
 
 static const char usage[] =
     "usage: nprbench compare BASE_DIR NEW_DIR [options]\n"
     "\n"
-    "Compares the frame times of two runs cell by cell (cells are matched\n"
-    "by their spec, save= and cell_timeout= aside): the relative change in\n"
-    "median frame time with its 95% bootstrap interval, a Mann-Whitney U\n"
-    "p-value, and a verdict:\n"
-    "  within-noise  |change| below the noise threshold\n"
-    "  no-change     p >= 0.05\n"
-    "  improved      faster, regressed: slower\n"
-    "checked in that order. Without frames.csv the change comes from\n"
-    "runs.csv's ft_median_ms and the verdict from the noise threshold alone.\n"
+    "Compares two runs cell by cell. Cells are matched by their spec with\n"
+    "save=, cell_timeout=, ratio_base=, target= and repeat_max= left out\n"
+    "(none changes what is timed). The repetition is the statistical unit, not\n"
+    "the frame: frames of one repetition share one process and one minute\n"
+    "of the machine's speed. So each repetition is summarised by its median\n"
+    "frame time (frames.csv), on a log scale, and per cell:\n"
+    "  change    exp(s) - 1, s the Hodges-Lehmann shift of NEW's log\n"
+    "            repetition medians against BASE's (the median of all\n"
+    "            differences new - base); +10% is 10% slower\n"
+    "  interval  95%, from the order statistics of those differences that\n"
+    "            the exact Mann-Whitney distribution gives; none when a side\n"
+    "            has fewer than 4 repetitions (3 against 3 cannot reach\n"
+    "            p < 0.05)\n"
+    "  p         the two-sided Mann-Whitney U test of the same values\n"
+    "  verdict   regressed / improved: p < 0.05 and the whole interval\n"
+    "            beyond the noise threshold on that side; within-noise:\n"
+    "            the whole interval inside [-noise, +noise]; no-change\n"
+    "            otherwise (cannot tell): the note then says about how many\n"
+    "            repetitions a side would tell, from the pooled spread of\n"
+    "            both sides' log repetition medians and the estimate's\n"
+    "            distance from the threshold\n"
+    "base and new ms are the medians of the repetition medians. Without\n"
+    "frames.csv the change comes from runs.csv's ft_median_ms, with no\n"
+    "interval, and the verdict from the noise threshold alone.\n"
+    "\n"
     "On stderr it says where the runs' env.json differ (build, machine, GL,\n"
-    "llvmpipe's threads) and when most cells moved the same way, which is\n"
-    "more often the machine than the variants.\n"
+    "llvmpipe's threads) and when most cells moved the same way: a shift\n"
+    "the cells share is more often the machine than the variants.\n"
+    "\n"
+    "--normalize takes each cell's change relative to that shared shift:\n"
+    "the median of the log shifts of the cells with an interval (stated\n"
+    "with its distribution-free 95% interval). Each cell's standard error\n"
+    "is its interval's width / (2 x 1.96) on the log scale, and since the\n"
+    "machine does not shift every cell equally a between-cell variance\n"
+    "tau^2 (DerSimonian-Laird) is added: the interval is (s - shared) +-\n"
+    "1.96 sqrt(se^2 + tau^2), p from the normal approximation, then the\n"
+    "same verdicts. Never done unless asked.\n"
     "\n"
     "options:\n"
     "  --noise PCT            noise threshold in percent (default 2)\n"
+    "  --normalize            changes relative to the shift cells share\n"
     "  --fail-on-regression   exit 1 when any cell regressed\n"
     "  --out FILE             write the table there (default\n"
     "                         NEW_DIR/compare.csv)\n"
     "  -h, --help             this text\n"
     "\n"
+    "compare.csv: spec, model, shade, lines, base_median_ms, new_median_ms,\n"
+    "change, change_ci_lo, change_ci_hi, p_value, verdict, note, base_reps,\n"
+    "new_reps, reps_needed, normalized (1: change is relative to the shared\n"
+    "shift), raw_change (the cell's own change). Fractions, not percent.\n"
+    "\n"
     "exit status: 0 done, 1 a cell regressed (with --fail-on-regression),\n"
     "2 bad arguments or an unreadable run, 3 compare.csv not written.\n";
 
 /* ---- reading a run ----------------------------------------------------- */
+
+typedef struct frame {
+    int rep;
+    double ms;
+} frame;
 
 typedef struct cell {
     int number; /* runs.csv `cell`, which frames.csv refers to */
@@ -63,23 +166,40 @@ typedef struct cell {
     char *key; /* spec without the keys that change nothing timed */
     int ok;
     double ft_median; /* NAN when absent */
-    double *ms;       /* the cell's frame times from frames.csv */
-    size_t nms, cap;
+    frame *fr;        /* the cell's frames from frames.csv */
+    size_t nfr, cap;
+    double *rep_ms; /* each repetition's median frame time */
+    size_t nreps;
 } cell;
 
-/* What cells are matched by: the spec without save= (which frames the
- * untimed capture pass keeps) and cell_timeout= (how long a cell may
- * take), so runs that differ only there still compare. malloc'd. */
+/* What cells are matched by: the spec without the keys that change
+ * nothing timed: save= (which frames the untimed capture pass keeps),
+ * cell_timeout= (how long a cell may take), ratio_base= (which cell a
+ * speed ratio is taken against), target= and repeat_max= (when
+ * repeat=auto stops). Runs that differ only there still compare, and so
+ * do runs from before ratio_base=, target= and repeat_max= existed.
+ * malloc'd. */
 static char *match_key(const char *spec)
 {
+    static const char *const untimed[] = {"save", "cell_timeout",
+                                          "ratio_base", "target",
+                                          "repeat_max"};
     size_t n = strlen(spec) + 1;
     char *a = malloc(n), *b = malloc(n);
-    if (a && b) {
-        npr_spec_without(spec, "save", a, n);
-        npr_spec_without(a, "cell_timeout", b, n);
+    if (!a || !b) {
+        free(a);
+        free(b);
+        return NULL;
     }
-    free(a);
-    return b;
+    snprintf(a, n, "%s", spec);
+    for (size_t i = 0; i < sizeof untimed / sizeof *untimed; i++) {
+        npr_spec_without(a, untimed[i], b, n);
+        char *t = a;
+        a = b;
+        b = t;
+    }
+    free(b);
+    return a;
 }
 
 typedef struct run {
@@ -99,7 +219,8 @@ static void run_free(run *r)
         free(c->shade);
         free(c->lines);
         free(c->error);
-        free(c->ms);
+        free(c->fr);
+        free(c->rep_ms);
     }
     free(r->cells);
     memset(r, 0, sizeof *r);
@@ -241,17 +362,17 @@ static int cmp_cell_ref(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static int push_ms(cell *c, double ms)
+static int push_frame(cell *c, int rep, double ms)
 {
-    if (c->nms == c->cap) {
+    if (c->nfr == c->cap) {
         size_t cap = c->cap ? 2 * c->cap : 256;
-        double *v = realloc(c->ms, cap * sizeof *v);
+        frame *v = realloc(c->fr, cap * sizeof *v);
         if (!v)
             return -1;
-        c->ms = v;
+        c->fr = v;
         c->cap = cap;
     }
-    c->ms[c->nms++] = ms;
+    c->fr[c->nfr++] = (frame){rep, ms};
     return 0;
 }
 
@@ -284,9 +405,11 @@ static int read_frames_csv(run *r, char *err)
         goto done;
     }
     int c_cell = column(h, nh, "cell"), c_ms = column(h, nh, "ms");
-    if (nh > 0 && (c_cell < 0 || c_ms < 0)) {
-        snprintf(err, ERR, "%s: no '%s' column in the header", path,
-                 c_cell < 0 ? "cell" : "ms");
+    int c_rep = column(h, nh, "repetition");
+    if (nh > 0 && (c_cell < 0 || c_ms < 0 || c_rep < 0)) {
+        snprintf(err, ERR, "%s: no '%s' column in the header (compare needs "
+                 "cell, repetition and ms)", path,
+                 c_cell < 0 ? "cell" : c_ms < 0 ? "ms" : "repetition");
         goto done;
     }
     cell_ref *last = NULL;
@@ -302,12 +425,19 @@ static int read_frames_csv(run *r, char *err)
             continue;
         }
         cell_ref key;
+        int rep;
         double ms;
         const char *num = c_cell < n ? row[c_cell] : "";
         const char *val = c_ms < n ? row[c_ms] : "";
+        const char *rp = c_rep < n ? row[c_rep] : "";
         if (parse_int(num, &key.number) != 0) {
             snprintf(err, ERR, "%s: row %d: cell '%s' is not a number", path,
                      line, num);
+            goto done;
+        }
+        if (parse_int(rp, &rep) != 0) {
+            snprintf(err, ERR, "%s: row %d: repetition '%s' is not a "
+                     "number", path, line, rp);
             goto done;
         }
         if (parse_double(val, &ms) != 0 || ms <= 0.0) {
@@ -318,7 +448,7 @@ static int read_frames_csv(run *r, char *err)
         /* Rows come grouped by cell: look up only when the cell changes. */
         if (!last || last->number != key.number)
             last = bsearch(&key, refs, r->n, sizeof *refs, cmp_cell_ref);
-        if (last && push_ms(last->c, ms) != 0) {
+        if (last && push_frame(last->c, rep, ms) != 0) {
             snprintf(err, ERR, "out of memory reading %s", path);
             goto done;
         }
@@ -336,24 +466,67 @@ done:
     return rc;
 }
 
+static int cmp_frame(const void *a, const void *b)
+{
+    const frame *x = a, *y = b;
+    if (x->rep != y->rep)
+        return (x->rep > y->rep) - (x->rep < y->rep);
+    return (x->ms > y->ms) - (x->ms < y->ms);
+}
+
+/* Each repetition of c summarised by its median frame time: the one
+ * number per repetition every comparison takes. The frames are freed. */
+static int summarise_reps(cell *c)
+{
+    if (c->nfr == 0)
+        return 0;
+    qsort(c->fr, c->nfr, sizeof *c->fr, cmp_frame);
+    double *v = malloc(c->nfr * sizeof *v);
+    c->rep_ms = malloc(c->nfr * sizeof *c->rep_ms);
+    if (!v || !c->rep_ms) {
+        free(v);
+        return -1;
+    }
+    for (size_t i = 0; i < c->nfr;) {
+        size_t j = i;
+        while (j < c->nfr && c->fr[j].rep == c->fr[i].rep) {
+            v[j - i] = c->fr[j].ms;
+            j++;
+        }
+        c->rep_ms[c->nreps++] = npr_median(v, j - i);
+        i = j;
+    }
+    free(v);
+    free(c->fr);
+    c->fr = NULL;
+    c->nfr = c->cap = 0;
+    return 0;
+}
+
 static int run_load(run *r, const char *dir, char *err)
 {
     memset(r, 0, sizeof *r);
     r->dir = dir;
-    if (read_runs_csv(r, err) != 0 || read_frames_csv(r, err) != 0) {
-        run_free(r);
-        return -1;
-    }
+    if (read_runs_csv(r, err) != 0 || read_frames_csv(r, err) != 0)
+        goto fail;
+    for (size_t i = 0; i < r->n; i++)
+        if (summarise_reps(&r->cells[i]) != 0) {
+            snprintf(err, ERR, "out of memory reading %s", dir);
+            goto fail;
+        }
     return 0;
+fail:
+    run_free(r);
+    return -1;
 }
 
 /* ---- matching and comparing ------------------------------------------- */
 
 typedef struct result {
     const cell *base, *new_;
-    double base_ms, new_ms, change, lo, hi, p; /* NAN: does not apply */
-    npr_verdict verdict;
-    char note[256];
+    npr_compare_row row;
+    npr_shift s; /* the log shift, when s.has_ci: what --normalize uses */
+    double sd;   /* pooled sd of the log repetition medians */
 } result;
 
 static int cmp_by_spec(const void *a, const void *b)
@@ -401,78 +574,202 @@ static int match_cells(const run *base, const run *new_, const cell **match,
     return 0;
 }
 
-static double median_of(const double *v, size_t n, double *scratch)
+/* The median of a cell's repetition medians, or its ft_median_ms. */
+static double cell_ms(const cell *c, double *scratch)
 {
-    memcpy(scratch, v, n * sizeof *v);
-    return npr_median(scratch, n);
+    if (c->nreps == 0)
+        return c->ft_median;
+    memcpy(scratch, c->rep_ms, c->nreps * sizeof *scratch);
+    return npr_median(scratch, c->nreps);
 }
 
-/* Fills in r for the pair r->base, r->new_. Returns -1 on memory. */
+static double sum_sq_dev(const double *v, size_t n)
+{
+    double mean = 0.0, ss = 0.0;
+    for (size_t i = 0; i < n; i++)
+        mean += v[i];
+    mean /= (double)n;
+    for (size_t i = 0; i < n; i++)
+        ss += (v[i] - mean) * (v[i] - mean);
+    return ss;
+}
+
+/* A label from NEW, or from BASE where NEW lacks the column. */
+#define LABEL(r, field)                                                      \
+    ((r)->new_ && ((r)->new_->field[0] || !(r)->base) ? (r)->new_->field     \
+                                                      : (r)->base->field)
+
+/* Fills in r->row for the pair r->base, r->new_. Returns -1 on memory. */
 static int compare_pair(result *r, double noise)
 {
     const cell *b = r->base, *n = r->new_;
-    r->base_ms = r->new_ms = r->change = r->lo = r->hi = r->p = NAN;
-    r->note[0] = '\0';
+    npr_compare_row *w = &r->row;
+    *w = (npr_compare_row){
+        .spec = LABEL(r, spec), .model = LABEL(r, model),
+        .shade = LABEL(r, shade), .lines = LABEL(r, lines),
+        .base_ms = NAN, .new_ms = NAN, .change = NAN, .lo = NAN, .hi = NAN,
+        .p = NAN, .raw_change = NAN};
+    r->s.has_ci = 0;
+    r->sd = NAN;
+    size_t most = (b ? b->nreps : 0) + (n ? n->nreps : 0) + 1;
+    double *scratch = malloc(most * sizeof *scratch);
+    if (!scratch)
+        return -1;
     if (!b || !n) {
         const cell *c = b ? b : n;
-        r->verdict = b ? NPR_VERDICT_MISSING_IN_NEW
+        w->verdict = b ? NPR_VERDICT_MISSING_IN_NEW
                        : NPR_VERDICT_MISSING_IN_BASE;
-        if (c->ok && c->nms > 0) {
-            double *s = malloc(c->nms * sizeof *s);
-            if (!s)
-                return -1;
-            *(b ? &r->base_ms : &r->new_ms) = median_of(c->ms, c->nms, s);
-            free(s);
-        } else if (c->ok) {
-            *(b ? &r->base_ms : &r->new_ms) = c->ft_median;
+        if (c->ok) {
+            *(b ? &w->base_ms : &w->new_ms) = cell_ms(c, scratch);
+            *(b ? &w->base_reps : &w->new_reps) = c->nreps;
         } else {
-            snprintf(r->note, sizeof r->note, "error in %s%s%s",
+            snprintf(w->note, sizeof w->note, "error in %s%s%s",
                      b ? "base" : "new", c->error[0] ? ": " : "", c->error);
         }
+        free(scratch);
         return 0;
     }
-    r->verdict = NPR_VERDICT_NOT_COMPARED;
+    w->verdict = NPR_VERDICT_NOT_COMPARED;
     if (!b->ok || !n->ok) {
         const cell *bad = !b->ok ? b : n;
-        snprintf(r->note, sizeof r->note, "error in %s%s%s",
+        snprintf(w->note, sizeof w->note, "error in %s%s%s",
                  !b->ok && !n->ok ? "both" : !b->ok ? "base" : "new",
                  bad->error[0] ? ": " : "", bad->error);
+        free(scratch);
         return 0;
     }
-    if (b->nms > 0 && n->nms > 0) {
-        size_t most = b->nms > n->nms ? b->nms : n->nms;
-        double *s = malloc(most * sizeof *s), u;
-        if (!s)
+    if (b->nreps > 0 && n->nreps > 0) {
+        w->base_ms = cell_ms(b, scratch);
+        w->new_ms = cell_ms(n, scratch);
+        size_t m = b->nreps, k = n->nreps;
+        double *lb = scratch, *ln = scratch + m;
+        npr_log_values(b->rep_ms, m, lb);
+        npr_log_values(n->rep_ms, k, ln);
+        npr_shift s;
+        if (npr_shift_unpaired(lb, m, ln, k, NPR_LEVEL, &s) != 0) {
+            free(scratch);
             return -1;
-        r->base_ms = median_of(b->ms, b->nms, s);
-        r->new_ms = median_of(n->ms, n->nms, s);
-        free(s);
-        r->change = r->new_ms / r->base_ms - 1.0;
-        if (npr_bootstrap_ratio_ci(b->ms, b->nms, n->ms, n->nms,
-                                   NPR_BOOTSTRAP_RESAMPLES, 1u, 0.95, &r->lo,
-                                   &r->hi) != 0 ||
-            npr_mann_whitney_u(n->ms, n->nms, b->ms, b->nms, &u, &r->p) != 0)
-            return -1;
-        r->verdict = npr_compare_verdict(r->change, r->p, noise);
+        }
+        if (m + k > 2)
+            r->sd = sqrt((sum_sq_dev(lb, m) + sum_sq_dev(ln, k)) /
+                         (double)(m + k - 2));
+        /* Below the minimum on either side, no interval: 3 against 10
+         * could reach one, but it would rest on 3 repetitions of a side. */
+        size_t least = npr_unpaired_min_n(NPR_LEVEL);
+        if (m < least || k < least) {
+            s.has_ci = 0;
+            s.lo = s.hi = s.p = NAN;
+        }
+        npr_compare_judge(w, &s, r->sd, 0, noise);
+        w->base_reps = m;
+        w->new_reps = k;
+        r->s = s;
+        free(scratch);
         return 0;
     }
-    r->base_ms = b->ft_median;
-    r->new_ms = n->ft_median;
-    if (!(r->base_ms > 0.0) || !(r->new_ms > 0.0)) {
-        snprintf(r->note, sizeof r->note,
+    free(scratch);
+    /* One side without frames: both from ft_median_ms, so that the two
+     * medians are taken the same way. */
+    w->base_ms = b->ft_median;
+    w->new_ms = n->ft_median;
+    w->base_reps = b->nreps;
+    w->new_reps = n->nreps;
+    if (!(w->base_ms > 0.0) || !(w->new_ms > 0.0)) {
+        snprintf(w->note, sizeof w->note,
                  "no frame times and no ft_median_ms in %s",
-                 !(r->base_ms > 0.0) ? "base" : "new");
+                 !(w->base_ms > 0.0) ? "base" : "new");
         return 0;
     }
-    r->change = r->new_ms / r->base_ms - 1.0;
-    r->verdict = npr_compare_verdict(r->change, NAN, noise);
-    const char *side = b->nms == 0 && n->nms == 0 ? "either run"
-                       : b->nms == 0              ? "base"
-                                                  : "new";
-    snprintf(r->note, sizeof r->note,
+    w->change = w->raw_change = w->new_ms / w->base_ms - 1.0;
+    w->verdict = npr_compare_verdict(w->change, w->change, NAN, noise);
+    const char *side = b->nreps == 0 && n->nreps == 0 ? "either run"
+                       : b->nreps == 0                ? "base"
+                                                      : "new";
+    snprintf(w->note, sizeof w->note,
              "no frame times in %s: change from ft_median_ms, no interval "
              "or p-value, verdict from the noise threshold alone",
              side);
+    return 0;
+}
+
+/* ---- --normalize ------------------------------------------------------- */
+
+/* An interval of zero width (every difference tied) would give its cell
+ * infinite weight in tau^2; it counts as +-0.0001% instead. */
+#define SE_FLOOR 1e-6
+
+typedef struct shared_shift {
+    size_t k;       /* cells it is taken over (0: not normalised) */
+    npr_shift ci;   /* median of their log shifts, with its interval */
+    double tau;     /* between-cell standard deviation, log scale */
+} shared_shift;
+
+/* Takes every cell with an interval relative to the median of their log
+ * shifts (compare.h says how). Returns -1 on memory. */
+static int normalize(result *rs, size_t n, double noise, shared_shift *out)
+{
+    memset(out, 0, sizeof *out);
+    double *y = malloc((n + 1) * sizeof *y), *se = malloc((n + 1) * sizeof *se);
+    if (!y || !se) {
+        free(y);
+        free(se);
+        return -1;
+    }
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (!rs[i].s.has_ci)
+            continue;
+        y[k] = rs[i].s.est;
+        se[k] = (rs[i].s.hi - rs[i].s.lo) / (2.0 * NPR_COMPARE_Z);
+        if (!(se[k] > SE_FLOOR))
+            se[k] = SE_FLOOR;
+        k++;
+    }
+    if (k < 2) {
+        free(y);
+        free(se);
+        return 0;
+    }
+    if (npr_median_ci(y, k, NPR_LEVEL, &out->ci) != 0) {
+        free(y);
+        free(se);
+        return -1;
+    }
+    double shared = out->ci.est;
+    double tau2 = npr_dl_tau2(y, se, k, shared);
+    out->k = k;
+    out->tau = sqrt(tau2);
+    for (size_t i = 0, j = 0; i < n; i++) {
+        result *r = &rs[i];
+        if (!r->s.has_ci)
+            continue;
+        double d = r->s.est - shared, sd = sqrt(se[j] * se[j] + tau2);
+        j++;
+        npr_shift t = r->s;
+        t.est = d;
+        t.lo = d - NPR_COMPARE_Z * sd;
+        t.hi = d + NPR_COMPARE_Z * sd;
+        t.level = NPR_LEVEL;
+        t.p = erfc(fabs(d) / sd / sqrt(2.0));
+        double raw = r->row.raw_change;
+        npr_compare_judge(&r->row, &t, r->sd, 0, noise);
+        r->row.raw_change = raw;
+        r->row.normalized = 1;
+        /* tau does not shrink with repetitions: past the gap, more of
+         * them cannot tell. */
+        if (r->row.verdict == NPR_VERDICT_NO_CHANGE &&
+            NPR_COMPARE_Z * out->tau >= fabs(fabs(d) - noise)) {
+            r->row.reps_needed = 0;
+            snprintf(r->row.note, sizeof r->row.note,
+                     "cannot tell: the cells' spread around the shared shift "
+                     "(tau %.1f%%) is wider than the change's distance from "
+                     "the %g%% noise threshold; more repetitions will not "
+                     "tell",
+                     100.0 * out->tau, 100.0 * noise);
+        }
+    }
+    free(y);
+    free(se);
     return 0;
 }
 
@@ -486,49 +783,69 @@ static void fmt(char *out, size_t n, const char *format, double v)
         snprintf(out, n, format, v);
 }
 
-/* A label from NEW, or from BASE where NEW lacks the column. */
-#define LABEL(r, field)                                                      \
-    ((r)->new_ && ((r)->new_->field[0] || !(r)->base) ? (r)->new_->field     \
-                                                      : (r)->base->field)
+static void fmt_count(char *out, size_t n, size_t v)
+{
+    if (v == 0)
+        out[0] = '\0';
+    else
+        snprintf(out, n, "%zu", v);
+}
 
-static int write_csv(FILE *f, const result *rs, size_t n)
+int npr_compare_write_csv(FILE *f, const npr_compare_row *rows, size_t n)
 {
     static const char *const header[] = {
-        "spec",         "model",         "shade",  "lines",
-        "base_median_ms", "new_median_ms", "change", "change_ci_lo",
-        "change_ci_hi", "p_value",       "verdict", "note"};
+        "spec",           "model",         "shade",        "lines",
+        "base_median_ms", "new_median_ms", "change",       "change_ci_lo",
+        "change_ci_hi",   "p_value",       "verdict",      "note",
+        "base_reps",      "new_reps",      "reps_needed",  "normalized",
+        "raw_change"};
     enum { NCOL = sizeof header / sizeof header[0] };
     if (npr_csv_write_row(f, header, NCOL) != 0)
         return -1;
     for (size_t i = 0; i < n; i++) {
-        const result *r = &rs[i];
-        char num[6][32];
+        const npr_compare_row *r = &rows[i];
+        char num[10][32];
         fmt(num[0], 32, "%.4f", r->base_ms);
         fmt(num[1], 32, "%.4f", r->new_ms);
         fmt(num[2], 32, "%.6f", r->change);
         fmt(num[3], 32, "%.6f", r->lo);
         fmt(num[4], 32, "%.6f", r->hi);
         fmt(num[5], 32, "%.6g", r->p);
+        fmt_count(num[6], 32, r->base_reps);
+        fmt_count(num[7], 32, r->new_reps);
+        fmt_count(num[8], 32, r->reps_needed);
+        fmt(num[9], 32, "%.6f", r->raw_change);
         const char *v[NCOL] = {
-            LABEL(r, spec), LABEL(r, model), LABEL(r, shade), LABEL(r, lines),
-            num[0],         num[1],          num[2],          num[3],
-            num[4],         num[5],          npr_verdict_names[r->verdict],
-            r->note};
+            r->spec,  r->model,  r->shade,  r->lines,
+            num[0],   num[1],    num[2],    num[3],
+            num[4],   num[5],    npr_verdict_names[r->verdict],
+            r->note,  num[6],    num[7],    num[8],
+            r->normalized ? "1" : "0",      num[9]};
         if (npr_csv_write_row(f, v, NCOL) != 0)
             return -1;
     }
     return 0;
 }
 
-static void print_table(const result *rs, size_t n)
+void npr_compare_print_table(FILE *f, const npr_compare_row *rows, size_t n,
+                             const char *base_name, const char *new_name)
 {
-    printf("%-15s %8s  %-18s %7s %9s %9s  %s\n", "verdict", "change",
-           "95% interval", "p", "base ms", "new ms", "spec");
+    const char **specs = malloc((n ? n : 1) * sizeof *specs);
+    char(*label)[NPR_LABEL_LEN] = malloc((n ? n : 1) * sizeof *label);
+    if (specs && label) {
+        for (size_t i = 0; i < n; i++)
+            specs[i] = rows[i].spec;
+        npr_label_cells(specs, n, 1, label);
+    }
+    char bh[32], nh[32];
+    snprintf(bh, sizeof bh, "%s ms", base_name);
+    snprintf(nh, sizeof nh, "%s ms", new_name);
+    fprintf(f, "%-15s %8s  %-18s %7s %9s %9s %7s  %s\n", "verdict", "change",
+            "95% interval", "p", bh, nh, "reps", "cell");
     for (size_t i = 0; i < n; i++) {
-        const result *r = &rs[i];
-        const cell *c = r->new_ ? r->new_ : r->base;
+        const npr_compare_row *r = &rows[i];
         char change[16] = "-", ci[40] = "-", p[16] = "-", bms[16] = "-",
-             nms[16] = "-";
+             nms[16] = "-", reps[24] = "-";
         if (!isnan(r->change))
             snprintf(change, sizeof change, "%+.1f%%", 100.0 * r->change);
         if (!isnan(r->lo))
@@ -540,23 +857,30 @@ static void print_table(const result *rs, size_t n)
             snprintf(bms, sizeof bms, "%.3f", r->base_ms);
         if (!isnan(r->new_ms))
             snprintf(nms, sizeof nms, "%.3f", r->new_ms);
-        printf("%-15s %8s  %-18s %7s %9s %9s  %s%s%s%s\n",
-               npr_verdict_names[r->verdict], change, ci, p, bms, nms,
-               c->spec, r->note[0] ? "  (" : "", r->note,
-               r->note[0] ? ")" : "");
+        if (r->base_reps || r->new_reps)
+            snprintf(reps, sizeof reps, "%zu/%zu", r->base_reps,
+                     r->new_reps);
+        /* Without memory for labels, the spec itself still names it. */
+        const char *name = specs && label ? label[i] : r->spec;
+        fprintf(f, "%-15s %8s  %-18s %7s %9s %9s %7s  %s%s%s%s\n",
+                npr_verdict_names[r->verdict], change, ci, p, bms, nms, reps,
+                name, r->note[0] ? "  (" : "", r->note,
+                r->note[0] ? ")" : "");
     }
+    free(specs);
+    free(label);
     size_t count[NPR_VERDICT_COUNT] = {0};
     for (size_t i = 0; i < n; i++)
-        count[rs[i].verdict]++;
-    printf("%zu cell%s:", n, n == 1 ? "" : "s");
+        count[rows[i].verdict]++;
+    fprintf(f, "%zu cell%s:", n, n == 1 ? "" : "s");
     const char *sep = " ";
     for (int v = 0; v < NPR_VERDICT_COUNT; v++) {
         if (count[v]) {
-            printf("%s%zu %s", sep, count[v], npr_verdict_names[v]);
+            fprintf(f, "%s%zu %s", sep, count[v], npr_verdict_names[v]);
             sep = ", ";
         }
     }
-    printf("\n");
+    fprintf(f, "\n");
 }
 
 /* ---- what explains a change besides the variants ---------------------- */
@@ -598,30 +922,66 @@ static void say_env_differences(const char *base_dir, const char *new_dir)
 
 /* When at least 3 in 4 of the compared cells (and 4 or more) moved beyond
  * the noise threshold in one direction, says so on stderr with their
- * median change: a change every cell shares is more often the machine's
- * speed, or something every frame pays, than the variants. */
-static void say_common_shift(const result *rs, size_t n, double noise)
+ * median change (each cell's own, before any --normalize): a change every
+ * cell shares is more often the machine's speed, or something every frame
+ * pays, than the variants. */
+static void say_common_shift(const result *rs, size_t n, double noise,
+                             int normalized)
 {
     double *change = malloc((n + 1) * sizeof *change);
     size_t m = 0, up = 0, down = 0;
     for (size_t i = 0; change && i < n; i++) {
-        if (!rs[i].base || !rs[i].new_ || isnan(rs[i].change))
+        double c = rs[i].row.raw_change;
+        if (!rs[i].base || !rs[i].new_ || isnan(c))
             continue;
-        change[m++] = rs[i].change;
-        up += rs[i].change >= noise;
-        down += rs[i].change <= -noise;
+        change[m++] = c;
+        up += c >= noise;
+        down += c <= -noise;
     }
     size_t same = up > down ? up : down;
     if (change && m >= 4 && 4 * same >= 3 * m)
         fprintf(stderr, "nprbench compare: %zu of %zu compared cells are %s "
-                "by the noise threshold or more (median change %+.1f%%). A "
-                "change every cell shares is more often the machine's speed "
-                "than the variants: see the env.json lines, if any, and "
-                "compare variants inside one run with --interleave (README, "
-                "Run-to-run drift)\n", same, m,
+                "by the noise threshold or more: a shift the cells share "
+                "(median change %+.1f%%). A change every cell shares is more "
+                "often the machine's speed than the variants: see the "
+                "env.json lines, if any; %s, or time two builds in "
+                "alternation with `nprbench ab`\n", same, m,
                 up > down ? "slower" : "faster",
-                100.0 * npr_median(change, m));
+                100.0 * npr_median(change, m),
+                normalized ? "--normalize has taken each cell relative to it"
+                           : "--normalize takes each cell relative to it");
     free(change);
+}
+
+/* --normalize's shared shift on stdout (before the table) and stderr. */
+static void say_shared_shift(const shared_shift *sh, size_t compared)
+{
+    if (sh->k == 0) {
+        fprintf(stderr, "nprbench compare: --normalize: %zu cell%s with a "
+                "95%% interval, at least 2 are needed for a shared shift: "
+                "changes are each cell's own\n", compared,
+                compared == 1 ? "" : "s");
+        printf("normalize: not done (fewer than 2 cells with an interval)\n");
+        return;
+    }
+    char ci[96];
+    if (sh->ci.has_ci)
+        snprintf(ci, sizeof ci, "95%% interval %+.1f%% .. %+.1f%%",
+                 100.0 * (exp(sh->ci.lo) - 1.0),
+                 100.0 * (exp(sh->ci.hi) - 1.0));
+    else
+        snprintf(ci, sizeof ci, "no interval: a median needs %zu cells "
+                 "for one", npr_median_min_n(NPR_LEVEL));
+    double shared = 100.0 * (exp(sh->ci.est) - 1.0);
+    printf("normalized: changes are relative to the shift the cells share, "
+           "%+.1f%% (the median over %zu cells; %s); tau %.1f%%\n", shared,
+           sh->k, ci, 100.0 * sh->tau);
+    fprintf(stderr, "nprbench compare: --normalize: the cells share a shift "
+            "of %+.1f%% (the median over %zu cells with an interval; %s); "
+            "each cell's change is taken relative to it. The machine does "
+            "not shift every cell equally: tau = %.1f%% (their spread around "
+            "it) widens every interval\n", shared, sh->k, ci,
+            100.0 * sh->tau);
 }
 
 /* ---- the command ------------------------------------------------------- */
@@ -645,7 +1005,7 @@ int npr_compare_main(int argc, char **argv)
 {
     const char *dirs[2] = {NULL, NULL}, *out = NULL;
     double noise = NPR_COMPARE_NOISE;
-    int fail_on_regression = 0, ndirs = 0;
+    int fail_on_regression = 0, ndirs = 0, want_normalize = 0;
 
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
@@ -668,6 +1028,8 @@ int npr_compare_main(int argc, char **argv)
             }
         } else if (strcmp(a, "--fail-on-regression") == 0) {
             fail_on_regression = 1;
+        } else if (strcmp(a, "--normalize") == 0) {
+            want_normalize = 1;
         } else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr, "nprbench compare: unknown option %s\n%s", a,
                     usage);
@@ -692,6 +1054,7 @@ int npr_compare_main(int argc, char **argv)
     const cell **match = NULL;
     char *paired = NULL;
     result *rs = NULL;
+    npr_compare_row *rows = NULL;
     if (run_load(&base, dirs[0], err) != 0) {
         fprintf(stderr, "nprbench compare: %s\n", err);
         return rc;
@@ -704,7 +1067,9 @@ int npr_compare_main(int argc, char **argv)
     match = calloc(new_.n + 1, sizeof *match);
     paired = calloc(base.n + 1, 1);
     rs = calloc(new_.n + base.n + 1, sizeof *rs);
-    if (!match || !paired || !rs || match_cells(&base, &new_, match, paired))
+    rows = calloc(new_.n + base.n + 1, sizeof *rows);
+    if (!match || !paired || !rs || !rows ||
+        match_cells(&base, &new_, match, paired))
         goto oom;
 
     size_t n = 0;
@@ -713,11 +1078,19 @@ int npr_compare_main(int argc, char **argv)
     for (size_t i = 0; i < base.n; i++)
         if (!paired[i])
             rs[n++] = (result){.base = &base.cells[i]};
-    int regressed = 0;
+    size_t compared = 0;
     for (size_t i = 0; i < n; i++) {
         if (compare_pair(&rs[i], noise) != 0)
             goto oom;
-        regressed |= rs[i].verdict == NPR_VERDICT_REGRESSED;
+        compared += rs[i].s.has_ci;
+    }
+    shared_shift sh = {0};
+    if (want_normalize && normalize(rs, n, noise, &sh) != 0)
+        goto oom;
+    int regressed = 0;
+    for (size_t i = 0; i < n; i++) {
+        rows[i] = rs[i].row;
+        regressed |= rows[i].verdict == NPR_VERDICT_REGRESSED;
     }
 
     if (!out) {
@@ -727,11 +1100,13 @@ int npr_compare_main(int argc, char **argv)
     printf("base %s%s, new %s%s, noise %g%%\n", dirs[0],
            base.has_frames ? "" : " (no frames.csv)", dirs[1],
            new_.has_frames ? "" : " (no frames.csv)", 100.0 * noise);
-    print_table(rs, n);
+    if (want_normalize)
+        say_shared_shift(&sh, compared);
+    npr_compare_print_table(stdout, rows, n, "base", "new");
     say_env_differences(dirs[0], dirs[1]);
-    say_common_shift(rs, n, noise);
+    say_common_shift(rs, n, noise, sh.k > 0);
     FILE *f = fopen(out, "w");
-    if (!f || write_csv(f, rs, n) != 0) {
+    if (!f || npr_compare_write_csv(f, rows, n) != 0) {
         fprintf(stderr, "nprbench compare: cannot write %s: %s\n", out,
                 strerror(errno));
         if (f)
@@ -755,6 +1130,7 @@ done:
     free(match);
     free(paired);
     free(rs);
+    free(rows);
     run_free(&base);
     run_free(&new_);
     return rc;

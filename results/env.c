@@ -232,6 +232,12 @@ int npr_env_write(const char *path, const npr_env_info *info)
     else
         fputs("null", f);
     json_field(f, "suite_digest", info->suite_digest);
+    json_field(f, "schedule", info->schedule);
+    json_key(f, "schedule_seed", 0);
+    if (info->schedule)
+        fprintf(f, "%lu", info->schedule_seed);
+    else
+        fputs("null", f);
     fputs("\n}\n", f);
 
     int err = ferror(f) ? EIO : 0;

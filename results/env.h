@@ -25,6 +25,10 @@
  *   suite_digest     16 hex digits: FNV-1a over every cell's full spec,
  *                    before sharding; shards of one suite share it, and
  *                    `nprbench merge` joins only those
+ *   schedule         "rounds" (each round one repetition of every cell, in
+ *                    a seeded order) or "sequential" (--sequential); null
+ *                    when not a run
+ *   schedule_seed    the seed of the rounds' orders (--interleave-seed)
  *
  * Strings are escaped per RFC 8259; bytes that are not valid UTF-8 are
  * written as U+FFFD, so the file always parses.
@@ -48,6 +52,8 @@ typedef struct npr_env_info {
     const char *shard;         /* "i/N", or NULL */
     long cells_total;          /* < 0: not written */
     const char *suite_digest;  /* NULL: not written */
+    const char *schedule;      /* "rounds", "sequential", or NULL */
+    unsigned long schedule_seed;
 } npr_env_info;
 
 /* Room for "YYYY-MM-DDTHH:MM:SSZ" and its NUL. */

@@ -3,8 +3,11 @@
  * (`nprbench run SUITE --shard I/N`) into one run directory, as if the
  * suite had run on one machine: runs.csv with every row in cell order and
  * the pareto column filled over all of them, frames.csv with every frame
- * (shard by shard), env.json (the first shard's, with shard null), and
- * shards.csv naming where each shard ran; then the report of the whole
+ * (shard by shard), reps.csv with every repetition and a shard column
+ * (so ratios pair two cells' rounds only when one shard ran both: rounds
+ * of different shards ran at different times, often on other machines),
+ * env.json (the first shard's, with shard null), and shards.csv naming
+ * where each shard ran; then the report of the whole
  * (report.h), whose contact sheets find the frames in the shards'
  * directories. shards.csv names each shard's directory relative to the
  * merged one, so the report finds them from any working directory and
@@ -41,7 +44,8 @@ static const char usage[] =
     "\n"
     "Joins the run directories of the shards of one suite (nprbench run\n"
     "SUITE --shard I/N) into one run directory: runs.csv in cell order with\n"
-    "pareto over all rows, frames.csv, env.json and shards.csv.\n"
+    "pareto over all rows, frames.csv, reps.csv (with a shard column),\n"
+    "env.json and shards.csv.\n"
     "The shards must come from one suite and one build (env.json's\n"
     "suite_digest, cells_total, git_revision, build_type, compiler).\n"
     "\n"
@@ -169,6 +173,84 @@ static int append_frames(const char *dir, FILE *out, int first)
     }
     fclose(f);
     return ferror(out) ? -1 : 0;
+}
+
+/* Writes out/reps.csv: every shard's repetitions, shard by shard, with a
+ * last column `shard` (the shard's 1-based index), the columns of the
+ * first shard's file (a column another shard lacks is left empty there).
+ * Shards without reps.csv (older runs) are named on stderr, and without
+ * any none is written. Returns 0 or -1 (said on stderr). */
+static int merge_reps(const shard *sh, int nshards, const char *out)
+{
+    char path[4200], err[4400];
+    FILE *f = NULL;
+    int rc = -1, ncols = 0, *map = NULL;
+    char **names = NULL; /* the output's columns but shard */
+    snprintf(path, sizeof path, "%s/reps.csv", out);
+    for (int s = 0; s < nshards; s++) {
+        char in[4200];
+        snprintf(in, sizeof in, "%s/reps.csv", sh[s].dir);
+        struct stat st;
+        if (stat(in, &st) != 0) {
+            fprintf(stderr, "nprbench merge: %s has no reps.csv (made by an "
+                    "older nprbench): its cells' ratios have no interval\n",
+                    sh[s].dir);
+            continue;
+        }
+        npr_table t;
+        if (npr_table_read(in, &t, err, sizeof err) != 0) {
+            fprintf(stderr, "nprbench merge: %s\n", err);
+            goto done;
+        }
+        int bad = 0;
+        if (!f) {
+            /* the first shard's columns, less any shard column of its own */
+            f = fopen(path, "wb");
+            names = calloc((size_t)t.ncols + 1, sizeof *names);
+            map = malloc(((size_t)t.ncols + 1) * sizeof *map);
+            bad = !f || !names || !map;
+            for (int c = 0; !bad && c < t.ncols; c++)
+                if (strcmp(t.header[c], "shard") != 0 &&
+                    !(names[ncols++] = strdup(t.header[c])))
+                    bad = 1;
+            if (!bad) {
+                names[ncols] = "shard";
+                bad = npr_csv_write_row(f, (const char *const *)names,
+                                        ncols + 1) != 0;
+                names[ncols] = NULL;
+            }
+        }
+        /* where each output column is in this shard's file */
+        for (int o = 0; !bad && o < ncols; o++)
+            map[o] = npr_table_col(&t, names[o]);
+        char idx[16];
+        snprintf(idx, sizeof idx, "%d", sh[s].index);
+        const char **v = malloc(((size_t)ncols + 1) * sizeof *v);
+        bad = bad || !v;
+        for (size_t r = 0; !bad && r < t.nrows; r++) {
+            for (int o = 0; o < ncols; o++)
+                v[o] = npr_table_get(&t, r, map[o]);
+            v[ncols] = idx;
+            bad = npr_csv_write_row(f, v, ncols + 1) != 0;
+        }
+        free(v);
+        npr_table_free(&t);
+        if (bad) {
+            fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+            goto done;
+        }
+    }
+    rc = 0;
+done:
+    if (f && fclose(f) != 0 && rc == 0) {
+        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+        rc = -1;
+    }
+    for (int c = 0; names && c < ncols; c++)
+        free(names[c]);
+    free(names);
+    free(map);
+    return rc;
 }
 
 int npr_merge_main(int argc, char **argv)
@@ -315,6 +397,8 @@ int npr_merge_main(int argc, char **argv)
         fprintf(stderr, "nprbench merge: cannot write %s\n", path);
         goto done;
     }
+    if (merge_reps(sh, nshards, out) != 0)
+        goto done;
     snprintf(path, sizeof path, "%s/shards.csv", out);
     f = fopen(path, "wb");
     static const char *const cols[] = {"shard", "dir", "hostname",

@@ -3,10 +3,12 @@
  * summary (see report.h for what goes where).
  *
  * Every number shown is a runs.csv or frames.csv field as the run wrote
- * it, or is computed here from them and says how: ratios to a named cell,
- * the Pareto front over (fps, error), power-law exponents fitted by least
- * squares on the logs (npr_fit_power), frame-time quantiles. Nothing is
- * rounded away in the table of all cells.
+ * it, or is computed from them and says how: speed ratios to a base cell
+ * with their intervals, from reps.csv's repetitions (ratios.h, which also
+ * writes them to the run's ratios.csv), the Pareto front over (fps,
+ * error), power-law exponents fitted by least squares on the logs
+ * (npr_fit_power), frame-time quantiles. Nothing is rounded away in the
+ * table of all cells.
  */
 #include "report.h"
 
@@ -18,6 +20,8 @@
 
 #include "csv.h"
 #include "image.h"
+#include "labels.h"
+#include "ratios.h"
 #include "report_doc.h"
 #include "report_plot.h"
 #include "runs_csv.h"
@@ -31,7 +35,8 @@ static const char usage[] =
     "\n"
     "Writes RUN_DIR/report/: index.html (one self-contained page),\n"
     "summary.md (its tables), plots/ (gnuplot scripts with their SVG and\n"
-    "PNG) and sheets/ (contact sheets of the captured frames). Every\n"
+    "PNG) and sheets/ (contact sheets of the captured frames), and\n"
+    "RUN_DIR/ratios.csv (each cell's speed ratio to its base). Every\n"
     "`nprbench run` writes its report when it ends; this command writes it\n"
     "again, e.g. after `nprbench merge` or for a run made before.\n"
     "results/README.md tells how to read it.\n"
@@ -91,71 +96,23 @@ static void family_of(const run *r, size_t i, char *out, size_t n)
     snprintf(out, n, "%.*s", (int)strcspn(v, "."), v);
 }
 
-enum { LABEL_LEN = 160 };
+enum { LABEL_LEN = NPR_LABEL_LEN };
 
-/* The variants of cell i: "shade", "shade+lines", or "lines" alone. */
-static void variants_of(const run *r, size_t i, char *out, size_t n)
-{
-    if (has_lines(r, i) && strcmp(fld(r, i, NPR_RUNS_COL_shade), "none") == 0)
-        snprintf(out, n, "%s", fld(r, i, NPR_RUNS_COL_lines));
-    else if (has_lines(r, i))
-        snprintf(out, n, "%s+%s", fld(r, i, NPR_RUNS_COL_shade),
-                 fld(r, i, NPR_RUNS_COL_lines));
-    else
-        snprintf(out, n, "%s", fld(r, i, NPR_RUNS_COL_shade));
-}
-
-/* Short labels for the cells idx[0..n-1]: their variants, then each spec
- * key=value of the cell that some other of these cells with the same
- * variants has otherwise (save and cell_timeout aside, and model unless
- * show_model): "pencil.shader space=object textures=1". */
+/* Short labels for the cells idx[0..n-1] (npr_label_cells on their
+ * specs): "pencil.shader space=object textures=1". */
 static void label_cells(const run *r, const size_t *idx, size_t n,
                         int show_model, char (*out)[LABEL_LEN])
 {
-    /* each cell's variants once: a cell's labels compare it with the
-     * cells of the same variants */
-    char(*var)[LABEL_LEN] = malloc((n ? n : 1) * sizeof *var);
-    if (!var) {
+    const char **specs = malloc((n ? n : 1) * sizeof *specs);
+    if (!specs) {
         for (size_t j = 0; j < n; j++)
-            variants_of(r, idx[j], out[j], LABEL_LEN);
+            snprintf(out[j], LABEL_LEN, "%s", fld(r, idx[j], NPR_RUNS_COL_shade));
         return;
     }
     for (size_t j = 0; j < n; j++)
-        variants_of(r, idx[j], var[j], LABEL_LEN);
-    for (size_t j = 0; j < n; j++) {
-        size_t i = idx[j];
-        const char *vi = var[j];
-        int o = snprintf(out[j], LABEL_LEN, "%s", vi);
-        const char *s = fld(r, i, NPR_RUNS_COL_spec);
-        for (const char *p = s; *p && o < LABEL_LEN - 1;) {
-            size_t len = strcspn(p, ":"), klen = strcspn(p, "=");
-            char key[64], val[256];
-            snprintf(key, sizeof key, "%.*s", (int)(klen < len ? klen : len),
-                     p);
-            snprintf(val, sizeof val, "%.*s",
-                     klen < len ? (int)(len - klen - 1) : 0, p + klen + 1);
-            int show = strcmp(key, "shade") != 0 && strcmp(key, "lines") != 0 &&
-                       strcmp(key, "save") != 0 &&
-                       strcmp(key, "cell_timeout") != 0 &&
-                       (show_model || strcmp(key, "model") != 0);
-            int differs = 0;
-            for (size_t k = 0; show && !differs && k < n; k++) {
-                char other[256];
-                if (k == j || strcmp(var[k], vi) != 0)
-                    continue;
-                npr_spec_value(fld(r, idx[k], NPR_RUNS_COL_spec), key, other,
-                               sizeof other);
-                differs = strcmp(other, val) != 0;
-            }
-            if (differs)
-                o += snprintf(out[j] + o, LABEL_LEN - (size_t)o, " %.*s",
-                              (int)len, p);
-            p += len;
-            if (*p == ':')
-                p++;
-        }
-    }
-    free(var);
+        specs[j] = fld(r, idx[j], NPR_RUNS_COL_spec);
+    npr_label_cells(specs, n, show_model, out);
+    free(specs);
 }
 
 /* ---- the report's context ---------------------------------------------- */
@@ -166,6 +123,11 @@ typedef struct report {
     char out[4096], plots[4200], sheets[4200];
     int gnuplot; /* gnuplot found on PATH */
     FILE *log;
+    npr_ratio_run *rr;  /* runs.csv and reps.csv for ratios; NULL when
+                           they could not be read (rr_err says why) */
+    npr_ratio *ratio;   /* each runs.csv row's ratio to its base, or NULL */
+    char rr_err[600];
+    int explained;      /* the page has said how a ratio is computed */
 } report;
 
 /* A range around one value for an axis whose points all share it
@@ -225,6 +187,91 @@ static void fmt_g(char *out, size_t n, double v, const char *fmt)
         snprintf(out, n, "%s", "");
     else
         snprintf(out, n, fmt, v);
+}
+
+/* ---- speed ratios ------------------------------------------------------ */
+
+/* A ratio for when none could be computed: the reason in its note. */
+static void ratio_missing(const report *rp, long cell, npr_ratio *q)
+{
+    memset(q, 0, sizeof *q);
+    q->cell = cell;
+    q->ratio = q->lo = q->hi = q->p = NAN;
+    snprintf(q->note, sizeof q->note, "no ratios: %s", rp->rr_err);
+}
+
+/* Row i's ratio to its base cell. */
+static npr_ratio row_ratio(const report *rp, size_t i)
+{
+    npr_ratio q;
+    if (rp->ratio)
+        return rp->ratio[i];
+    ratio_missing(rp, cell_no(&rp->r, i), &q);
+    return q;
+}
+
+/* The ratio as the tables show it: "0.95 [0.91, 0.99]" with its 95%
+ * interval, the ratio alone without one, "" without a ratio; and what
+ * goes beside it: "within noise" where the interval includes 1, and why
+ * there is no interval (or why the repetitions were not paired). */
+static void ratio_text(const npr_ratio *q, char *fig, size_t nf, char *why,
+                       size_t nw)
+{
+    if (!q->has_ratio)
+        fig[0] = '\0';
+    else if (q->has_ci)
+        snprintf(fig, nf, "%.2f [%.2f, %.2f]", q->ratio, q->lo, q->hi);
+    else
+        snprintf(fig, nf, "%.2f", q->ratio);
+    if (npr_ratio_within_noise(q))
+        snprintf(why, nw, "within noise%s%s%s", q->note[0] ? " (" : "",
+                 q->note, q->note[0] ? ")" : "");
+    else
+        snprintf(why, nw, "%s", q->note);
+}
+
+/* Once on the page, before the first table of ratios: how they are
+ * computed, and what is missing when the run has no reps.csv. */
+static void explain_ratios(report *rp)
+{
+    npr_doc *d = &rp->d;
+    if (rp->explained++)
+        return;
+    if (!rp->rr) {
+        char w[800];
+        snprintf(w, sizeof w,
+                 "The speed ratios could not be computed: %s. The tables "
+                 "show none.",
+                 rp->rr_err);
+        npr_doc_warn(d, w);
+        return;
+    }
+    if (!npr_ratio_run_has_reps(rp->rr))
+        npr_doc_text(d,
+                     "This run has no reps.csv (it was made before nprbench "
+                     "wrote one), so each ratio below is runs.csv's fps over "
+                     "the base cell's, without an interval: whether two "
+                     "cells differ beyond the noise cannot be told.");
+    npr_doc_text(
+        d,
+        "How a speed ratio is computed: the ratio of cell C to base cell B "
+        "is fps(C) / fps(B), above 1 when C is faster. The unit is the "
+        "repetition, never the frame (frames of one repetition share a "
+        "process and a minute of the machine, so they are not independent): "
+        "each repetition is its median frame time m, from reps.csv. When "
+        "both cells ran in interleave rounds (and, in a merged run, in the "
+        "same shard), the rounds are paired: d_r = log m_C,r - log m_B,r, so "
+        "a round in which the machine is slow slows both cells and drops "
+        "out of d_r; the ratio is exp(-median of the Walsh averages (d_a + "
+        "d_b) / 2), and its 95%% interval comes from the exact distribution "
+        "of Wilcoxon's signed-rank statistic (it needs 6 rounds). Otherwise "
+        "(a --sequential run, or cells of different shards) the two cells' "
+        "repetitions are two samples: the Hodges-Lehmann shift of log m "
+        "with its Mann-Whitney interval (4 repetitions a side always "
+        "suffice, 3 against 3 never do). "
+        "Where the interval includes 1 the table says within noise: at 95%% "
+        "the run cannot tell the two speeds apart. The run's ratios.csv "
+        "holds every cell's ratio to its base.");
 }
 
 /* ---- sections ---------------------------------------------------------- */
@@ -490,7 +537,7 @@ static void section_seed(report *rp)
     }
     if (!any || base < 0)
         return;
-    double base_fps = num(r, (size_t)base, NPR_RUNS_COL_fps);
+    long base_cell = cell_no(r, (size_t)base);
     npr_doc_h(d, 2, "seed", "The 2004 table, re-run");
     npr_doc_text(
         d,
@@ -499,13 +546,15 @@ static void section_seed(report *rp)
         "shading (the 2004 method, gooch.vertex: cell %s, %s fps here, "
         "%.0f fps then), since absolute fps on different hardware do "
         "not compare. Rows marked 2004 are the 2004 program's own "
-        "variants; the others are later methods of the same technique.",
+        "variants; the others are later methods of the same technique. "
+        "This run's ratio is shown with its 95%% interval in brackets.",
         fld(r, (size_t)base, NPR_RUNS_COL_cell),
         fld(r, (size_t)base, NPR_RUNS_COL_fps), SEED_BASE_2004);
-    static const char *const cols[] = {"technique", "2004 fps", "2004 ratio",
-                                       "cell",      "variant",  "method",
-                                       "fps",       "ratio"};
-    npr_doc_table(d, "seed", cols, 8);
+    explain_ratios(rp);
+    static const char *const cols[] = {
+        "technique", "2004 fps", "2004 ratio", "cell", "variant",
+        "method",    "fps",      "ratio",      "note"};
+    npr_doc_table(d, "seed", cols, 9);
     for (size_t s = 0; s < sizeof seed_rows / sizeof *seed_rows; s++) {
         const seed_row *sr = &seed_rows[s];
         size_t *idx = malloc(r->t.nrows * sizeof *idx), n = 0;
@@ -531,15 +580,20 @@ static void section_seed(report *rp)
         snprintf(f04, sizeof f04, "%.0f", sr->fps_2004);
         snprintf(q04, sizeof q04, "%.2f", sr->fps_2004 / SEED_BASE_2004);
         if (n == 0) {
-            const char *v[] = {sr->technique,     f04, q04, "",
-                               "not in this run", "",  "",  ""};
-            npr_doc_row(d, NULL, v, 8);
+            const char *v[] = {sr->technique, f04, q04, "",
+                               "not in this run", "", "", "", ""};
+            npr_doc_row(d, NULL, v, 9);
         }
         for (size_t j = 0; j < n && lab; j++) {
             size_t i = idx[j];
-            char ratio[32];
-            fmt_g(ratio, sizeof ratio, num(r, i, NPR_RUNS_COL_fps) / base_fps,
-                  "%.2f");
+            npr_ratio q;
+            if (!rp->rr)
+                ratio_missing(rp, cell_no(r, i), &q);
+            else if (npr_ratio_between(rp->rr, cell_no(r, i), base_cell,
+                                       &q) != 0)
+                snprintf(q.note, sizeof q.note, "out of memory");
+            char ratio[96], note[NPR_RATIO_NOTE_LEN + 16];
+            ratio_text(&q, ratio, sizeof ratio, note, sizeof note);
             const char *row[] = {j ? "" : sr->technique,
                                  j ? "" : f04,
                                  j ? "" : q04,
@@ -547,8 +601,9 @@ static void section_seed(report *rp)
                                  lab[j],
                                  seed_is_2004(r, i, sr) ? "2004" : "later",
                                  fld(r, i, NPR_RUNS_COL_fps),
-                                 ratio};
-            npr_doc_row(d, NULL, row, 8);
+                                 ratio,
+                                 note};
+            npr_doc_row(d, NULL, row, 9);
         }
         free(lab);
         free(idx);
@@ -567,11 +622,6 @@ static double cell_error(const run *r, size_t i)
     if (isnan(p) || isnan(rc))
         return NAN;
     return p + rc > 0 ? 1.0 - 2.0 * p * rc / (p + rc) : 1.0;
-}
-
-static double fps_of(const run *r, size_t i)
-{
-    return num(r, i, NPR_RUNS_COL_fps);
 }
 
 static int has_error(const run *r, size_t i)
@@ -643,6 +693,249 @@ static size_t distinct(const run *r, const size_t *idx, size_t n,
     return k;
 }
 
+/* A point's label on a family's plot: the cell's label without the
+ * family's name before its variants ("pixel levels=8" in the cel plot),
+ * cut short. */
+static void plot_label(const char *lab, const char *fam, char *out, size_t n)
+{
+    enum { MAX = 28 };
+    size_t k = strlen(fam), o = 0;
+    for (const char *p = lab; *p && o + 1 < n;) {
+        int start = p == lab || p[-1] == ' ' || p[-1] == '+';
+        if (start && strncmp(p, fam, k) == 0 && p[k] == '.') {
+            p += k + 1;
+            continue;
+        }
+        out[o++] = *p++;
+    }
+    out[o] = '\0';
+    if (o > MAX && n > MAX)
+        snprintf(out + MAX - 2, n - (MAX - 2), "..");
+}
+
+/* Sorts cells idx[0..n-1] by error (insertion: fronts are short). */
+static void sort_by_error(const run *r, size_t *idx, size_t n)
+{
+    for (size_t a = 1; a < n; a++)
+        for (size_t b = a; b > 0 && cell_error(r, idx[b - 1]) >
+                                        cell_error(r, idx[b]);
+             b--) {
+            size_t t = idx[b];
+            idx[b] = idx[b - 1];
+            idx[b - 1] = t;
+        }
+}
+
+/* Where a point's label may go on a plot, in fractions of the plot area
+ * (0..1 across and up), and the sizes that estimate: the terminals draw
+ * 800x500 with the key outside, a plot area of about 620x410 pixels, and
+ * a label at font size 8 takes about 5 pixels a character and 12 in
+ * height; offsets are in characters of the default font (7x14). */
+typedef struct label_box {
+    double u0, u1, v0, v1;
+} label_box;
+
+#define LABEL_CHAR_U (5.0 / 620)
+#define LABEL_H_V (12.0 / 410)
+#define OFFSET_U (7.0 / 620)
+#define OFFSET_V (14.0 / 410)
+
+/* Places a label of len characters beside the point at (u, v): the
+ * first of right-above, right-below, left-above, left-below that stays in
+ * the plot area and overlaps no label placed before (placed[0..*n-1]).
+ * Returns the position's index (0-3, onto placed), or -1 when none is
+ * free: the label is then left out rather than drawn over another. */
+static int place_label(double u, double v, size_t len, label_box *placed,
+                       size_t *n)
+{
+    static const double dx[] = {0.7, 0.7, -0.7, -0.7};
+    static const double dy[] = {0.5, -0.6, 0.5, -0.6};
+    double w = (double)len * LABEL_CHAR_U;
+    for (int k = 0; k < 4; k++) {
+        label_box b;
+        double at = u + dx[k] * OFFSET_U, vc = v + dy[k] * OFFSET_V;
+        b.u0 = dx[k] > 0 ? at : at - w;
+        b.u1 = dx[k] > 0 ? at + w : at;
+        b.v0 = vc - LABEL_H_V / 2;
+        b.v1 = vc + LABEL_H_V / 2;
+        int ok = b.u0 >= 0 && b.u1 <= 1 && b.v0 >= 0 && b.v1 <= 1;
+        for (size_t j = 0; ok && j < *n; j++)
+            ok = b.u1 <= placed[j].u0 || b.u0 >= placed[j].u1 ||
+                 b.v1 <= placed[j].v0 || b.v0 >= placed[j].v1;
+        if (ok) {
+            placed[(*n)++] = b;
+            return k;
+        }
+    }
+    return -1;
+}
+
+/* One family's plot: each cell's ratio to its base (log y, the 95%
+ * interval as an error bar) against its error, one colour a model, the
+ * front dashed, points labelled where a label fits. lab: the cells'
+ * labels; front: which are on it. */
+static void tradeoff_plot(report *rp, const char *fam, const size_t *idx,
+                          size_t n, char (*lab)[LABEL_LEN],
+                          const char *front)
+{
+    run *r = &rp->r;
+    size_t plotted = 0;
+    double elo = INFINITY, ehi = -INFINITY, ylo = INFINITY, yhi = 0;
+    for (size_t j = 0; j < n; j++) {
+        npr_ratio q = row_ratio(rp, idx[j]);
+        if (!q.has_ratio || !(q.ratio > 0))
+            continue;
+        plotted++;
+        double e = cell_error(r, idx[j]);
+        elo = e < elo ? e : elo;
+        ehi = e > ehi ? e : ehi;
+        double lo = q.has_ci ? q.lo : q.ratio, hi = q.has_ci ? q.hi : q.ratio;
+        ylo = lo < ylo ? lo : ylo;
+        yhi = hi > yhi ? hi : yhi;
+    }
+    if (!plotted) {
+        npr_doc_text(&rp->d, "No cell of the %s family has a ratio to a base "
+                             "cell (see the table), so there is no plot.",
+                     fam);
+        return;
+    }
+    int lines = has_lines(r, idx[0]);
+    char title[128], name[96], err[4400];
+    snprintf(title, sizeof title, "%s family", fam);
+    snprintf(name, sizeof name, "tradeoff-%s", fam);
+    FILE *f = npr_gp_begin(rp->plots, name, title,
+                           lines ? "error: 1 - F1 of silhouette edges"
+                                 : "error: rmse_ref",
+                           "speed: ratio to the base cell (log scale)", err,
+                           sizeof err);
+    if (!f) {
+        fprintf(rp->log, "nprbench report: %s\n", err);
+        return;
+    }
+    const char *models[64];
+    size_t nm = distinct(r, idx, n, NPR_RUNS_COL_model, models, 64);
+    /* the x range set here, not by gnuplot's rounding to tics, so labels
+     * can be placed; room at the sides keeps points and their labels off
+     * the border */
+    int logx = elo > 0 && ehi / elo > 50; /* no error of 0, for the log */
+    double x0 = logx ? log(elo) : elo, x1 = logx ? log(ehi) : ehi;
+    double w = x1 - x0;
+    if (!(w > 0)) {
+        /* one error for all (lines that all match the reference: 0) */
+        double pad = x0 != 0 ? 0.1 * fabs(x0) : 0.01;
+        x0 -= x0 != 0 ? pad : 0.2 * pad; /* no error is below 0 */
+        x1 += pad;
+    } else {
+        x0 -= 0.06 * w;
+        x1 += 0.12 * w;
+    }
+    if (logx)
+        fputs("set logscale x\n", f);
+    fprintf(f, "set xrange [%.9g:%.9g]\nset xtics font ',9'\n",
+            logx ? exp(x0) : x0, logx ? exp(x1) : x1);
+    /* errors that differ only in their 4th digit (the same method at two
+     * settings) need more digits than gnuplot's tic labels show */
+    double big = fabs(x0) > fabs(x1) ? fabs(x0) : fabs(x1);
+    if (!logx && big > 0 && x1 > x0) {
+        int digits = (int)ceil(log10(big / (x1 - x0))) + 2;
+        if (digits > 4)
+            fprintf(f, "set format x '%%.%dg'\n", digits < 9 ? digits : 9);
+    }
+    double alo, ahi;
+    npr_gp_ratio_axis(f, ylo, yhi, &alo, &ahi);
+    /* labels: the front's first, then the rest, each where it covers no
+     * other label and no point (the points go in first, as boxes of 8
+     * pixels) */
+    label_box *placed = malloc(2 * plotted * sizeof *placed);
+    size_t nplaced = 0, unlabelled = 0;
+    for (size_t j = 0; placed && j < n; j++) {
+        npr_ratio q = row_ratio(rp, idx[j]);
+        if (!q.has_ratio || !(q.ratio > 0))
+            continue;
+        double e = cell_error(r, idx[j]);
+        double u = ((logx ? log(e) : e) - x0) / (x1 - x0);
+        double v = (log(q.ratio) - log(alo)) / (log(ahi) - log(alo));
+        placed[nplaced++] = (label_box){u - 4.0 / 620, u + 4.0 / 620,
+                                        v - 4.0 / 410, v + 4.0 / 410};
+    }
+    for (int pass = 0; pass < 2; pass++)
+        for (size_t j = 0; j < n; j++) {
+            npr_ratio q = row_ratio(rp, idx[j]);
+            if (!q.has_ratio || !(q.ratio > 0) || (front[j] != 0) != !pass)
+                continue;
+            double e = cell_error(r, idx[j]);
+            double u = ((logx ? log(e) : e) - x0) / (x1 - x0);
+            double v = (log(q.ratio) - log(alo)) / (log(ahi) - log(alo));
+            char pl[LABEL_LEN];
+            plot_label(lab[j], fam, pl, sizeof pl);
+            int k = placed ? place_label(u, v, strlen(pl), placed, &nplaced)
+                           : -1;
+            if (k < 0) {
+                unlabelled++;
+                continue;
+            }
+            size_t m = 0;
+            while (m + 1 < nm &&
+                   strcmp(fld(r, idx[j], NPR_RUNS_COL_model), models[m]) != 0)
+                m++;
+            fputs("set label ", f);
+            npr_gp_quote(f, pl);
+            fprintf(f,
+                    " at first %.9g, first %.9g %s offset %.1f,%.1f font "
+                    "',8' tc lt %zu noenhanced front\n",
+                    e, q.ratio, k < 2 ? "left" : "right", k < 2 ? 0.7 : -0.7,
+                    k % 2 ? -0.6 : 0.5, m + 1);
+        }
+    free(placed);
+    for (size_t m = 0; m < nm; m++) {
+        fprintf(f, "$cells%zu << EOD\n", m);
+        for (size_t j = 0; j < n; j++) {
+            npr_ratio q = row_ratio(rp, idx[j]);
+            if (strcmp(fld(r, idx[j], NPR_RUNS_COL_model), models[m]) != 0 ||
+                !q.has_ratio || !(q.ratio > 0))
+                continue;
+            fprintf(f, "%.9g %.9g %.9g %.9g\n", cell_error(r, idx[j]),
+                    q.ratio, q.has_ci ? q.lo : q.ratio,
+                    q.has_ci ? q.hi : q.ratio);
+        }
+        fprintf(f, "EOD\n$front%zu << EOD\n", m);
+        /* the front from accurate to fast: sorted by error */
+        size_t *fr = malloc(n * sizeof *fr), nfr = 0;
+        for (size_t j = 0; fr && j < n; j++)
+            if (front[j] && row_ratio(rp, idx[j]).has_ratio &&
+                strcmp(fld(r, idx[j], NPR_RUNS_COL_model), models[m]) == 0)
+                fr[nfr++] = idx[j];
+        if (fr)
+            sort_by_error(r, fr, nfr);
+        for (size_t j = 0; j < nfr; j++)
+            fprintf(f, "%.9g %.9g\n", cell_error(r, fr[j]),
+                    row_ratio(rp, fr[j]).ratio);
+        free(fr);
+        fputs("EOD\n", f);
+    }
+    fputs("plot ", f);
+    for (size_t m = 0; m < nm; m++) {
+        fprintf(f,
+                "%s$cells%zu using 1:2:3:4 with yerrorbars pt 7 ps 1.0 "
+                "lc %zu title ",
+                m ? ", " : "", m, m + 1);
+        npr_gp_quote(f, models[m]);
+        fprintf(f, ", $front%zu using 1:2 with steps dt 2 lc %zu title ", m,
+                m + 1);
+        npr_gp_quote(f, m ? "" : "front");
+    }
+    fputs("\n", f);
+    char caption[300];
+    snprintf(caption, sizeof caption,
+             "speed as the ratio to the base cell against error; bars: 95%% "
+             "intervals; front dashed; points labelled by variant and "
+             "setting%s",
+             unlabelled ? " where the label fits (the table has every cell)"
+                        : "");
+    if (npr_gp_end(f, name) == 0)
+        show_plot(rp, name, caption);
+}
+
 static void section_tradeoff(report *rp)
 {
     run *r = &rp->r;
@@ -655,12 +948,20 @@ static void section_tradeoff(report *rp)
     }
     npr_doc_h(d, 2, "tradeoff", "Speed against accuracy");
     npr_doc_text(d,
-                 "Per family: fps against the error the family is judged by "
-                 "(rmse_ref against the family's reference for shading; 1 - F1 "
-                 "of sil_precision and sil_recall against silhouette.exact for "
-                 "lines). A cell is on the front when no cell of the same "
-                 "model, size and backend is at least as fast and as accurate "
+                 "Per family: speed, as each cell's ratio to its base cell "
+                 "(the spec's ratio_base=, by default the family's 2004 variant: "
+                 "gooch.vertex, cel.texture, pencil.bins, silhouette.cached, "
+                 "in a cell of the same model, size, backend and samples), "
+                 "against the error the family is judged by (rmse_ref "
+                 "against the family's reference for shading; 1 - F1 of "
+                 "sil_precision and sil_recall against silhouette.exact for "
+                 "lines). Speed is on a log scale, so a cell twice as fast "
+                 "as its base stands as far above 1 as one twice as slow "
+                 "stands below; the bars are the ratios' 95%% intervals. A "
+                 "cell is on the front when no cell of the same model, size "
+                 "and backend is at least as fast (fps) and as accurate "
                  "(for shading, runs.csv's pareto column).");
+    explain_ratios(rp);
     const char *fams[32];
     char fambuf[32][64];
     size_t nf = 0;
@@ -701,94 +1002,35 @@ static void section_tradeoff(report *rp)
         }
         for (size_t j = 0; j < n; j++)
             front[j] = (char)on_front(r, idx, n, idx[j]);
-        int lines = has_lines(r, idx[0]);
-        char title[128], name[96];
+        char title[128];
         snprintf(title, sizeof title, "%s family", fams[q]);
         npr_doc_h(d, 3, fams[q], title);
-        snprintf(name, sizeof name, "tradeoff-%s", fams[q]);
-        char err[4400];
-        FILE *f = npr_gp_begin(rp->plots, name, title,
-                               lines ? "error: 1 - F1 of silhouette edges"
-                                     : "error: rmse_ref",
-                               "fps", err, sizeof err);
-        const char *models[64];
-        size_t nm = distinct(r, idx, n, NPR_RUNS_COL_model, models, 64);
-        if (f) {
-            double elo, ehi, flo, fhi;
-            span(r, idx, n, cell_error, &elo, &ehi);
-            span(r, idx, n, fps_of, &flo, &fhi);
-            gp_range(f, 'x', elo, ehi);
-            gp_range(f, 'y', flo, fhi);
-            if (elo > 0 && ehi / elo > 50) /* no error of 0, for the log */
-                fputs("set logscale x\n", f);
-            for (size_t m = 0; m < nm; m++) {
-                fprintf(f, "$cells%zu << EOD\n", m);
-                for (size_t j = 0; j < n; j++)
-                    if (strcmp(fld(r, idx[j], NPR_RUNS_COL_model), models[m]) ==
-                        0)
-                        fprintf(f, "%.9g %.9g \"%s\"\n", cell_error(r, idx[j]),
-                                num(r, idx[j], NPR_RUNS_COL_fps),
-                                fld(r, idx[j], NPR_RUNS_COL_cell));
-                fprintf(f, "EOD\n$front%zu << EOD\n", m);
-                /* the front from accurate to fast: sorted by error */
-                size_t *fr = malloc(n * sizeof *fr), nfr = 0;
-                for (size_t j = 0; fr && j < n; j++)
-                    if (front[j] && strcmp(fld(r, idx[j], NPR_RUNS_COL_model),
-                                           models[m]) == 0)
-                        fr[nfr++] = idx[j];
-                for (size_t a = 1; a < nfr; a++)
-                    for (size_t b = a; b > 0 && cell_error(r, fr[b - 1]) >
-                                                    cell_error(r, fr[b]);
-                         b--) {
-                        size_t t = fr[b];
-                        fr[b] = fr[b - 1];
-                        fr[b - 1] = t;
-                    }
-                for (size_t j = 0; j < nfr; j++)
-                    fprintf(f, "%.9g %.9g\n", cell_error(r, fr[j]),
-                            num(r, fr[j], NPR_RUNS_COL_fps));
-                free(fr);
-                fputs("EOD\n", f);
-            }
-            fputs("plot ", f);
-            for (size_t m = 0; m < nm; m++) {
-                fprintf(f,
-                        "%s$cells%zu using 1:2 with points pt 7 ps 1.2 "
-                        "lc %zu title ",
-                        m ? ", " : "", m, m + 1);
-                npr_gp_quote(f, models[m]);
-                fprintf(f,
-                        ", $front%zu using 1:2 with steps dt 2 lc %zu "
-                        "title ",
-                        m, m + 1);
-                npr_gp_quote(f, "front");
-                if (n <= 40)
-                    fprintf(f,
-                            ", $cells%zu using 1:2:3 with labels offset "
-                            "0.6,0.6 font ',8' notitle",
-                            m);
-            }
-            fputs("\n", f);
-            if (npr_gp_end(f, name) == 0)
-                show_plot(rp, name,
-                          "fps against error, front dashed; "
-                          "points labelled with their cell number");
-        } else {
-            fprintf(rp->log, "nprbench report: %s\n", err);
-        }
-        static const char *const cols[] = {"cell", "model", "cell's variant",
-                                           "fps",  "error", "front"};
-        npr_doc_table(d, "tradeoff", cols, 6);
+        tradeoff_plot(rp, fams[q], idx, n, lab, front);
+        static const char *const cols[] = {
+            "cell",          "model", "cell's variant", "fps",
+            "ratio to base", "base",  "note",           "error",
+            "front"};
+        npr_doc_table(d, "tradeoff", cols, 9);
         for (size_t j = 0; j < n; j++) {
-            char e[32];
+            char e[32], ratio[96], note[NPR_RATIO_NOTE_LEN + 16], base[64];
+            npr_ratio rq = row_ratio(rp, idx[j]);
             fmt_g(e, sizeof e, cell_error(r, idx[j]), "%.6g");
+            ratio_text(&rq, ratio, sizeof ratio, note, sizeof note);
+            if (rq.base_cell)
+                snprintf(base, sizeof base, "%ld %s", rq.base_cell,
+                         rq.base_variant);
+            else
+                base[0] = '\0';
             const char *v[] = {fld(r, idx[j], NPR_RUNS_COL_cell),
                                fld(r, idx[j], NPR_RUNS_COL_model),
                                lab[j],
                                fld(r, idx[j], NPR_RUNS_COL_fps),
+                               ratio,
+                               base,
+                               note,
                                e,
                                front[j] ? "yes" : ""};
-            npr_doc_row(d, NULL, v, 6);
+            npr_doc_row(d, NULL, v, 9);
         }
         npr_doc_table_end(d);
         free(front);
@@ -863,7 +1105,8 @@ static void section_stability(report *rp)
     label_cells(r, idx, n, 0, lab);
     npr_doc_h(d, 2, "stability", "Image stability");
     npr_doc_text(
-        d, "flicker against shower_door (../shared/METRICS.md): a "
+        d, "flicker against shower_door (results/README.md defines "
+           "them): a "
            "pattern fixed to the screen has shower_door near 1, one fixed "
            "to the surface near 0, one redrawn at random about 0.5. "
            "Marker size grows with tex_bytes, the texture memory of the "
@@ -1525,6 +1768,27 @@ int npr_report_write(const char *run_dir, const char *out_dir, FILE *log)
                 "looked for\n",
                 err);
 
+    /* every cell's ratio to its base, for the tables and ratios.csv */
+    if (npr_ratio_run_read(run_dir, &rp.rr, rp.rr_err, sizeof rp.rr_err) !=
+        0) {
+        fprintf(log, "nprbench report: %s: no speed ratios\n", rp.rr_err);
+    } else {
+        rp.ratio = calloc(rp.r.t.nrows ? rp.r.t.nrows : 1, sizeof *rp.ratio);
+        for (size_t i = 0; rp.ratio && i < rp.r.t.nrows; i++)
+            if (npr_ratio_of(rp.rr, cell_no(&rp.r, i), &rp.ratio[i]) != 0) {
+                free(rp.ratio);
+                rp.ratio = NULL;
+            }
+        if (!rp.ratio) {
+            snprintf(rp.rr_err, sizeof rp.rr_err, "out of memory");
+            npr_ratio_run_free(rp.rr);
+            rp.rr = NULL;
+        } else if (npr_ratios_write(run_dir, rp.ratio, rp.r.t.nrows, err,
+                                    sizeof err) != 0) {
+            fprintf(log, "nprbench report: %s\n", err);
+        }
+    }
+
     int rc = -1;
     if (out_dir)
         snprintf(rp.out, sizeof rp.out, "%s", out_dir);
@@ -1582,6 +1846,8 @@ done:
     npr_table_free(&rp.r.t);
     npr_table_free(&rp.r.shards);
     free(rp.r.env);
+    npr_ratio_run_free(rp.rr);
+    free(rp.ratio);
     return rc;
 }
 

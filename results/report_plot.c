@@ -1,6 +1,7 @@
 #include "report_plot.h"
 
 #include <errno.h>
+#include <math.h>
 #include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
@@ -42,6 +43,62 @@ int npr_gp_end(FILE *f, const char *name)
             "set output '%s.png'\nreplot\nunset output\n", name);
     int bad = ferror(f);
     return fclose(f) != 0 || bad ? -1 : 0;
+}
+
+void npr_gp_ratio_axis(FILE *f, double lo, double hi, double *axis_lo,
+                       double *axis_hi)
+{
+    fputs("set logscale y\n", f);
+    *axis_lo = lo;
+    *axis_hi = hi;
+    if (!(lo > 0) || !isfinite(lo) || !isfinite(hi))
+        return;
+    lo = lo < 1 ? lo : 1;
+    hi = hi > 1 ? hi : 1;
+    lo /= 1.08;
+    hi *= 1.08;
+    *axis_lo = lo;
+    *axis_hi = hi;
+    fprintf(f, "set yrange [%.9g:%.9g]\n", lo, hi);
+    /* the first set of round ratios that gives 3 to 10 tics in the
+     * range, from fine to coarse (a range of ratios seldom holds two
+     * powers of 10, gnuplot's own tics on a log axis) */
+    static const double finest[] = {0.9, 0.95, 1, 1.05, 1.1};
+    static const double fine[] = {
+        0.001, 0.002, 0.005, 0.01, 0.02, 0.03, 0.05, 0.1, 0.2, 0.3, 0.4,
+        0.5,   0.6,   0.7,   0.8,  0.9,  1,    1.1,  1.2, 1.3, 1.5, 1.7,
+        2,     2.5,   3,     4,    5,    7,    10,   20,  30,  50,  100,
+        200,   500,   1000};
+    static const double coarse[] = {0.001, 0.01, 0.1, 0.2, 0.5, 1, 2,
+                                    5,     10,   100, 1000};
+    static const double decades[] = {0.001, 0.01, 0.1, 1, 10, 100, 1000};
+    const double *sets[] = {finest, fine, coarse, decades};
+    const size_t sizes[] = {
+        sizeof finest / sizeof *finest, sizeof fine / sizeof *fine,
+        sizeof coarse / sizeof *coarse, sizeof decades / sizeof *decades};
+    int pick = 3;
+    for (int s = 1; s < 4; s++) {
+        size_t k = 0;
+        for (size_t i = 0; i < sizes[s]; i++)
+            k += sets[s][i] >= lo && sets[s][i] <= hi;
+        if (k < 3 && s == 1) {
+            pick = 0;
+            break;
+        }
+        if (k <= 10) {
+            pick = s;
+            break;
+        }
+    }
+    fputs("set ytics (", f);
+    for (size_t i = 0, first = 1; i < sizes[pick]; i++)
+        if (sets[pick][i] >= lo && sets[pick][i] <= hi) {
+            fprintf(f, "%s%g", first ? "" : ", ", sets[pick][i]);
+            first = 0;
+        }
+    fputs(")\nunset mytics\n", f);
+    fputs("set arrow from graph 0, first 1 to graph 1, first 1 nohead "
+          "dt 3 lc rgb '#777777' back\n", f);
 }
 
 void npr_gp_quote(FILE *f, const char *s)

@@ -21,6 +21,15 @@ FILE *npr_gp_begin(const char *dir, const char *name, const char *title,
  * a write error. Closes f either way. */
 int npr_gp_end(FILE *f, const char *name);
 
+/* A log y axis for speed ratios whose points and error bars span lo..hi
+ * (> 0): a range a little beyond them and 1, tics at round ratios (0.5,
+ * 0.8, 1, 1.2, 2 ...) rather than only at powers of 10, which a range of
+ * ratios rarely holds two of, and a dotted line at 1, the base's speed.
+ * The range set goes to *axis_lo, *axis_hi (lo, hi when they are not
+ * positive and finite, and gnuplot picks the range). */
+void npr_gp_ratio_axis(FILE *f, double lo, double hi, double *axis_lo,
+                       double *axis_hi);
+
 /* Writes s as a gnuplot string literal (single quotes, doubled). */
 void npr_gp_quote(FILE *f, const char *s);
 

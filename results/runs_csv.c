@@ -1,5 +1,6 @@
 #include "runs_csv.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -94,9 +95,14 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
             used += (size_t)snprintf(rep_fps + used, sizeof rep_fps - used,
                                      "%s%.3f", i ? ";" : "", res->rep_fps[i]);
         v[NPR_RUNS_COL_rep_fps] = rep_fps;
+        NUM(NPR_RUNS_COL_reps, "%d", res->repeats);
+        if (res->auto_capped >= 0)
+            NUM(NPR_RUNS_COL_reps_capped, "%d", res->auto_capped);
         NUM(NPR_RUNS_COL_fps, "%.3f", res->fps);
-        NUM(NPR_RUNS_COL_fps_ci_lo, "%.3f", res->fps_ci_lo);
-        NUM(NPR_RUNS_COL_fps_ci_hi, "%.3f", res->fps_ci_hi);
+        if (!isnan(res->fps_ci_lo)) { /* none below 6 repetitions */
+            NUM(NPR_RUNS_COL_fps_ci_lo, "%.3f", res->fps_ci_lo);
+            NUM(NPR_RUNS_COL_fps_ci_hi, "%.3f", res->fps_ci_hi);
+        }
         if (res->cpu_frames > 0)
             NUM(NPR_RUNS_COL_cpu_ms, "%.4f",
                 res->cpu_ms_sum / (double)res->cpu_frames);

@@ -14,7 +14,8 @@
     X(cell) X(origin) X(set) X(model) X(shade) X(lines) X(params)            \
     X(backend) X(gl_vendor) X(gl_renderer) X(gl_version) X(width)            \
     X(height) X(samples) X(camera) X(speed) X(light) X(seed) X(sync)         \
-    X(opt) X(lod) X(split) X(frames) X(warmup) X(repeat) X(vertices)         \
+    X(opt) X(lod) X(split) X(frames) X(warmup) X(repeat) X(reps)         \
+    X(reps_capped) X(vertices)         \
     X(faces) X(edges) X(border_edges) X(nonmanifold_edges)                   \
     X(degenerate_faces) X(components) X(closed) X(oriented) X(model_scale)   \
     X(model_source)                                                          \

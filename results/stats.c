@@ -63,160 +63,6 @@ int npr_ft_stats_compute(const double *ms, size_t n, npr_ft_stats *out)
     return 0;
 }
 
-/* ---- bootstrap ---------------------------------------------------------
- *
- * C's rand() is neither seedable per call (one hidden global state) nor
- * the same sequence across C libraries, so the intervals would differ
- * between machines and between runs of the same data. splitmix64 (Steele,
- * Lea & Flood, OOPSLA 2014) is a few lines, passes BigCrush, and makes an
- * interval a function of its arguments alone. */
-
-typedef struct rng {
-    uint64_t s;
-} rng;
-
-static uint64_t rng_next(rng *r)
-{
-    uint64_t z = (r->s += 0x9e3779b97f4a7c15u);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-    return z ^ (z >> 31);
-}
-
-/* Uniform in [0, n), unbiased. Below 2^32, Lemire's multiply-and-reject
- * (ACM TOMACS 2019), which almost never divides: the draws dominate a
- * bootstrap's time. */
-static size_t rng_below(rng *r, size_t n)
-{
-    uint64_t x;
-    if ((uint64_t)n <= UINT32_MAX) {
-        uint32_t n32 = (uint32_t)n;
-        uint64_t m = (rng_next(r) >> 32) * n32;
-        if ((uint32_t)m < n32) {
-            uint32_t floor_ = (uint32_t)(0u - n32) % n32;
-            while ((uint32_t)m < floor_)
-                m = (rng_next(r) >> 32) * n32;
-        }
-        return (size_t)(m >> 32);
-    }
-    uint64_t m = (uint64_t)n, floor_ = (0 - m) % m;
-    do
-        x = rng_next(r);
-    while (x < floor_);
-    return (size_t)(x % m);
-}
-
-/* A resample of n values is fully described by how often each sorted
- * value was drawn, so its median comes from a scan of those counts:
- * O(n) per resample instead of a sort. */
-typedef struct resampler {
-    double *sorted;
-    size_t *count;
-    size_t n;
-} resampler;
-
-static int resampler_init(resampler *rs, const double *v, size_t n)
-{
-    rs->n = n;
-    rs->sorted = malloc(n * sizeof *rs->sorted);
-    rs->count = malloc(n * sizeof *rs->count);
-    if (!rs->sorted || !rs->count) {
-        free(rs->sorted);
-        free(rs->count);
-        return -1;
-    }
-    memcpy(rs->sorted, v, n * sizeof *v);
-    qsort(rs->sorted, n, sizeof *rs->sorted, cmp_double);
-    return 0;
-}
-
-static void resampler_free(resampler *rs)
-{
-    free(rs->sorted);
-    free(rs->count);
-}
-
-/* Median of one resample: the order statistics at ranks floor and ceil of
- * (n - 1) / 2, interpolated as npr_percentile_sorted does. */
-static double resampler_median(resampler *rs, rng *r)
-{
-    size_t n = rs->n;
-    memset(rs->count, 0, n * sizeof *rs->count);
-    for (size_t i = 0; i < n; i++)
-        rs->count[rng_below(r, n)]++;
-    size_t k0 = (n - 1) / 2, k1 = n / 2, seen = 0, i = 0;
-    while (seen + rs->count[i] <= k0)
-        seen += rs->count[i++];
-    double lo = rs->sorted[i];
-    while (seen + rs->count[i] <= k1)
-        seen += rs->count[i++];
-    return 0.5 * (lo + rs->sorted[i]);
-}
-
-static void percentile_interval(double *stat, int resamples, double level,
-                                double *lo, double *hi)
-{
-    qsort(stat, (size_t)resamples, sizeof *stat, cmp_double);
-    *lo = npr_percentile_sorted(stat, (size_t)resamples,
-                                50.0 * (1.0 - level));
-    *hi = npr_percentile_sorted(stat, (size_t)resamples,
-                                50.0 * (1.0 + level));
-}
-
-int npr_bootstrap_median_ci(const double *v, size_t n, int resamples,
-                            unsigned seed, double level, double *lo,
-                            double *hi)
-{
-    assert(v && n > 0 && resamples > 0 && level > 0.0 && level < 1.0);
-    if (n == 1) {
-        *lo = *hi = v[0];
-        return 0;
-    }
-    resampler rs;
-    double *stat = malloc((size_t)resamples * sizeof *stat);
-    if (!stat || resampler_init(&rs, v, n) != 0) {
-        free(stat);
-        return -1;
-    }
-    rng r = {seed};
-    for (int i = 0; i < resamples; i++)
-        stat[i] = resampler_median(&rs, &r);
-    percentile_interval(stat, resamples, level, lo, hi);
-    resampler_free(&rs);
-    free(stat);
-    return 0;
-}
-
-int npr_bootstrap_ratio_ci(const double *base, size_t nb, const double *new_,
-                           size_t nn, int resamples, unsigned seed,
-                           double level, double *lo, double *hi)
-{
-    assert(base && new_ && nb > 0 && nn > 0 && resamples > 0);
-    assert(level > 0.0 && level < 1.0);
-    resampler rb, rn;
-    double *stat = malloc((size_t)resamples * sizeof *stat);
-    if (!stat || resampler_init(&rb, base, nb) != 0) {
-        free(stat);
-        return -1;
-    }
-    if (resampler_init(&rn, new_, nn) != 0) {
-        resampler_free(&rb);
-        free(stat);
-        return -1;
-    }
-    assert(rb.sorted[0] > 0.0);
-    rng r = {seed};
-    for (int i = 0; i < resamples; i++) {
-        double mb = resampler_median(&rb, &r);
-        stat[i] = resampler_median(&rn, &r) / mb - 1.0;
-    }
-    percentile_interval(stat, resamples, level, lo, hi);
-    resampler_free(&rn);
-    resampler_free(&rb);
-    free(stat);
-    return 0;
-}
-
 /* ---- Mann-Whitney U ---------------------------------------------------- */
 
 typedef struct ranked {
@@ -323,6 +169,387 @@ int npr_mann_whitney_u(const double *a, size_t na, const double *b,
     *u = ua;
     *p = var <= 0.0 || d <= 0.0 ? 1.0 : fmin(1.0, erfc(d / sqrt(2.0 * var)));
     return 0;
+}
+
+/* ---- rank procedures over repetitions ---------------------------------- */
+
+/* z with P(Z > z) = (1 - level) / 2 for a standard normal Z, by bisection
+ * on erfc: the few levels asked for do not justify a rational
+ * approximation's constants. */
+static double z_of_level(double level)
+{
+    double alpha = 1.0 - level, lo = 0.0, hi = 40.0;
+    for (int i = 0; i < 200; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (0.5 * erfc(mid / sqrt(2.0)) > alpha / 2.0)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* P(B <= j) for B ~ Binomial(n, 1/2). */
+static double binom_half_cdf(size_t n, size_t j)
+{
+    double sum = 0.0;
+    for (size_t i = 0; i <= j && i <= n; i++)
+        sum += exp(lgamma((double)n + 1) - lgamma((double)i + 1) -
+                   lgamma((double)(n - i) + 1) - (double)n * log(2.0));
+    return fmin(1.0, sum);
+}
+
+/* The order-statistic index k (1-based) of a two-sided interval
+ * [s_(k), s_(N+1-k)] whose null distribution has cdf(j) = P(S <= j): the
+ * largest k with 2 cdf(k - 1) <= 1 - level, or 0 when even k = 1 is too
+ * wide a bet (too small a sample). *achieved = 1 - 2 cdf(k - 1). */
+typedef double (*cdf_fn)(const void *ctx, size_t j);
+
+static size_t interval_k(cdf_fn cdf, const void *ctx, size_t count,
+                         double level, double *achieved)
+{
+    double alpha = 1.0 - level;
+    size_t k = 0;
+    /* cdf grows with j: walk up while the tail stays within alpha / 2 */
+    while (k + 1 <= (count + 1) / 2 && 2.0 * cdf(ctx, k) <= alpha * (1 + 1e-12))
+        k++;
+    *achieved = k ? 1.0 - 2.0 * cdf(ctx, k - 1) : NAN;
+    return k;
+}
+
+typedef struct binom_ctx {
+    size_t n;
+} binom_ctx;
+
+static double binom_cdf_fn(const void *ctx, size_t j)
+{
+    return binom_half_cdf(((const binom_ctx *)ctx)->n, j);
+}
+
+/* A null distribution as a table of P(S <= j), j = 0..max, or its normal
+ * approximation (mean, sd, continuity correction 1/2) when the table is
+ * not exact in a double. */
+typedef struct dist {
+    double *cdf; /* NULL: normal */
+    size_t max;
+    double mean, sd;
+} dist;
+
+static double dist_cdf(const void *ctx, size_t j)
+{
+    const dist *d = ctx;
+    if (d->cdf)
+        return d->cdf[j < d->max ? j : d->max];
+    return 0.5 * erfc(-(((double)j + 0.5 - d->mean) / d->sd) / sqrt(2.0));
+}
+
+/* Counts to a cdf table, in place. */
+static void counts_to_cdf(double *c, size_t max)
+{
+    double total = 0.0, run = 0.0;
+    for (size_t u = 0; u <= max; u++)
+        total += c[u];
+    for (size_t u = 0; u <= max; u++) {
+        run += c[u];
+        c[u] = run / total;
+    }
+}
+
+/* Mann-Whitney U for sizes m and n: exact (the Gaussian binomial's
+ * coefficients, as mwu_exact_cdf builds them) or normal. -1 on memory. */
+static int mw_dist(size_t m, size_t n, dist *d)
+{
+    d->max = m * n;
+    d->mean = (double)m * (double)n / 2.0;
+    d->sd = sqrt((double)m * (double)n * (double)(m + n + 1) / 12.0);
+    d->cdf = NULL;
+    if (!exact_is_exact(m, n))
+        return 0;
+    size_t a = m < n ? m : n, b = m < n ? n : m, deg = a * b + a;
+    int64_t *c = calloc(deg + 1, sizeof *c);
+    double *t = malloc((a * b + 1) * sizeof *t);
+    if (!c || !t) {
+        free(c);
+        free(t);
+        return -1;
+    }
+    c[0] = 1;
+    for (size_t i = 1; i <= a; i++) {
+        for (size_t j = deg; j >= b + i; j--)
+            c[j] -= c[j - (b + i)];
+        for (size_t j = i; j <= deg; j++)
+            c[j] += c[j - i];
+    }
+    for (size_t u = 0; u <= a * b; u++)
+        t[u] = (double)c[u];
+    free(c);
+    counts_to_cdf(t, a * b);
+    d->cdf = t;
+    return 0;
+}
+
+/* Wilcoxon's signed-rank statistic T+ for n untied, non-zero differences:
+ * exact while 2^n counts exactly in a double (n <= 52), else normal. */
+static int sr_dist(size_t n, dist *d)
+{
+    d->max = n * (n + 1) / 2;
+    d->mean = (double)n * (double)(n + 1) / 4.0;
+    d->sd = sqrt((double)n * (double)(n + 1) * (double)(2 * n + 1) / 24.0);
+    d->cdf = NULL;
+    if (n > 52)
+        return 0;
+    double *c = calloc(d->max + 1, sizeof *c);
+    if (!c)
+        return -1;
+    c[0] = 1.0;
+    for (size_t i = 1; i <= n; i++)
+        for (size_t s = d->max; s >= i; s--)
+            c[s] += c[s - i];
+    counts_to_cdf(c, d->max);
+    d->cdf = c;
+    return 0;
+}
+
+size_t npr_median_min_n(double level)
+{
+    size_t n = 1;
+    while (2.0 * binom_half_cdf(n, 0) > 1.0 - level)
+        n++;
+    return n;
+}
+
+size_t npr_paired_min_n(double level)
+{
+    /* P(T+ <= 0) = 2^-n, the same bound as the median's */
+    return npr_median_min_n(level);
+}
+
+size_t npr_unpaired_min_n(double level)
+{
+    /* P(U <= 0) = 1 / C(2n, n) */
+    size_t n = 1;
+    for (;;) {
+        double c = 1.0;
+        for (size_t i = 1; i <= n; i++)
+            c = c * (double)(n + i) / (double)i;
+        if (2.0 / c <= 1.0 - level)
+            return n;
+        n++;
+    }
+}
+
+static void shift_empty(npr_shift *out, size_t m, size_t n)
+{
+    *out = (npr_shift){.n = n, .m = m, .est = NAN, .lo = NAN, .hi = NAN,
+                       .level = NAN, .p = NAN};
+}
+
+int npr_median_ci(const double *v, size_t n, double level, npr_shift *out)
+{
+    assert(level > 0.0 && level < 1.0);
+    npr_shift s;
+    shift_empty(&s, 0, n);
+    if (n == 0) {
+        *out = s;
+        return 0;
+    }
+    double *t = malloc(n * sizeof *t);
+    if (!t)
+        return -1;
+    memcpy(t, v, n * sizeof *t);
+    qsort(t, n, sizeof *t, cmp_double);
+    s.est = npr_percentile_sorted(t, n, 50.0);
+    binom_ctx ctx = {n};
+    size_t k = interval_k(binom_cdf_fn, &ctx, n, level, &s.level);
+    if (k > 0) {
+        s.has_ci = 1;
+        s.lo = t[k - 1];
+        s.hi = t[n - k];
+    }
+    free(t);
+    *out = s;
+    return 0;
+}
+
+/* Fills est, lo, hi of s from `count` sorted values (differences or Walsh
+ * averages) and the statistic's null distribution d. */
+static void invert(npr_shift *s, const double *sorted, size_t count,
+                   const dist *d, double level)
+{
+    s->est = npr_percentile_sorted(sorted, count, 50.0);
+    size_t k = interval_k(dist_cdf, d, count, level, &s->level);
+    if (k > 0) {
+        s->has_ci = 1;
+        s->lo = sorted[k - 1];
+        s->hi = sorted[count - k];
+    }
+}
+
+int npr_shift_unpaired(const double *x, size_t m, const double *y, size_t n,
+                       double level, npr_shift *out)
+{
+    assert(level > 0.0 && level < 1.0);
+    npr_shift s;
+    shift_empty(&s, m, n);
+    if (m == 0 || n == 0) {
+        *out = s;
+        return 0;
+    }
+    size_t count = m * n;
+    double *diff = malloc(count * sizeof *diff), u;
+    dist d;
+    if (!diff || mw_dist(m, n, &d) != 0) {
+        free(diff);
+        return -1;
+    }
+    for (size_t i = 0; i < m; i++)
+        for (size_t j = 0; j < n; j++)
+            diff[i * n + j] = y[j] - x[i];
+    qsort(diff, count, sizeof *diff, cmp_double);
+    invert(&s, diff, count, &d, level);
+    free(diff);
+    free(d.cdf);
+    if (npr_mann_whitney_u(y, n, x, m, &u, &s.p) != 0)
+        return -1;
+    *out = s;
+    return 0;
+}
+
+typedef struct absrank {
+    double a;
+    int positive;
+} absrank;
+
+static int cmp_absrank(const void *x, const void *y)
+{
+    return cmp_double(&((const absrank *)x)->a, &((const absrank *)y)->a);
+}
+
+double npr_signed_rank_p(const double *d, size_t n)
+{
+    absrank *r = malloc((n ? n : 1) * sizeof *r);
+    if (!r)
+        return NAN;
+    size_t nz = 0;
+    for (size_t i = 0; i < n; i++)
+        if (d[i] != 0.0)
+            r[nz++] = (absrank){fabs(d[i]), d[i] > 0.0};
+    if (nz == 0) {
+        free(r);
+        return 1.0;
+    }
+    qsort(r, nz, sizeof *r, cmp_absrank);
+    double tplus = 0.0, ties = 0.0;
+    for (size_t i = 0; i < nz;) {
+        size_t j = i + 1;
+        while (j < nz && r[j].a == r[i].a)
+            j++;
+        double t = (double)(j - i), rank = 0.5 * (double)(i + 1 + j);
+        for (size_t k = i; k < j; k++)
+            tplus += r[k].positive ? rank : 0.0;
+        ties += t * t * t - t;
+        i = j;
+    }
+    free(r);
+    dist dd;
+    if (sr_dist(nz, &dd) != 0)
+        return NAN;
+    double p;
+    if (ties == 0.0 && dd.cdf) {
+        size_t t = (size_t)tplus, lower = t < dd.max - t ? t : dd.max - t;
+        p = fmin(1.0, 2.0 * dd.cdf[lower]);
+    } else {
+        double var = dd.sd * dd.sd - ties / 48.0;
+        double z = fabs(tplus - dd.mean) - 0.5;
+        p = var <= 0.0 || z <= 0.0 ? 1.0
+                                   : fmin(1.0, erfc(z / sqrt(2.0 * var)));
+    }
+    free(dd.cdf);
+    return p;
+}
+
+int npr_shift_paired(const double *d, size_t n, double level,
+                     npr_shift *out)
+{
+    assert(level > 0.0 && level < 1.0);
+    npr_shift s;
+    shift_empty(&s, 0, n);
+    if (n == 0) {
+        *out = s;
+        return 0;
+    }
+    size_t count = n * (n + 1) / 2, k = 0;
+    double *w = malloc(count * sizeof *w);
+    dist dd;
+    if (!w || sr_dist(n, &dd) != 0) {
+        free(w);
+        return -1;
+    }
+    for (size_t a = 0; a < n; a++)
+        for (size_t b = a; b < n; b++)
+            w[k++] = 0.5 * (d[a] + d[b]);
+    qsort(w, count, sizeof *w, cmp_double);
+    invert(&s, w, count, &dd, level);
+    free(w);
+    free(dd.cdf);
+    s.p = npr_signed_rank_p(d, n);
+    if (isnan(s.p))
+        return -1;
+    *out = s;
+    return 0;
+}
+
+void npr_log_values(const double *v, size_t n, double *out)
+{
+    for (size_t i = 0; i < n; i++)
+        out[i] = log(v[i]);
+}
+
+double npr_dl_tau2(const double *y, const double *se, size_t k,
+                   double centre)
+{
+    if (k < 2)
+        return 0.0;
+    double q = 0.0, s1 = 0.0, s2 = 0.0;
+    for (size_t i = 0; i < k; i++) {
+        double w = 1.0 / (se[i] * se[i]);
+        q += w * (y[i] - centre) * (y[i] - centre);
+        s1 += w;
+        s2 += w * w;
+    }
+    double denom = s1 - s2 / s1;
+    double t = denom > 0.0 ? (q - (double)(k - 1)) / denom : 0.0;
+    return t > 0.0 ? t : 0.0;
+}
+
+size_t npr_reps_needed(double sd, double gap, double level, int paired)
+{
+    size_t least = paired ? npr_paired_min_n(level) : npr_unpaired_min_n(level);
+    if (!(gap > 0.0) || !isfinite(sd))
+        return 0;
+    double z = z_of_level(level), are = 3.0 / acos(-1.0);
+    double n = (paired ? 1.0 : 2.0) * (z * sd / gap) * (z * sd / gap) / are;
+    if (n > 1e9)
+        n = 1e9;
+    size_t need = (size_t)ceil(n);
+    return need > least ? need : least;
+}
+
+int npr_auto_done(const double *v, size_t n, double target, size_t min_n,
+                  size_t max_n, int *capped)
+{
+    *capped = 0;
+    if (n >= max_n) {
+        *capped = 1;
+        return 1;
+    }
+    if (n < min_n)
+        return 0;
+    npr_shift s;
+    if (npr_median_ci(v, n, NPR_LEVEL, &s) != 0)
+        return -1;
+    return s.has_ci && s.est > 0.0 &&
+           0.5 * (s.hi - s.lo) <= target * s.est;
 }
 
 int npr_fit_power(const double *x, const double *y, int n, double *slope,

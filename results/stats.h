@@ -1,11 +1,12 @@
 /*
- * Frame-time statistics as ../shared/METRICS.md defines them: percentiles
- * by linear interpolation between order statistics, standard deviation
- * with n-1, Tukey outliers outside Q1 - 1.5 IQR .. Q3 + 1.5 IQR; the
- * percentile bootstrap of a median (Efron & Tibshirani, An Introduction to
- * the Bootstrap, 1993, ch. 13) and the Mann-Whitney U test (Mann & Whitney,
- * Ann. Math. Statist. 18, 1947) that fps intervals and `nprbench compare`
- * use.
+ * Frame-time statistics (results/README.md defines the columns):
+ * percentiles by linear interpolation between order statistics, standard
+ * deviation with n-1, Tukey outliers outside Q1 - 1.5 IQR .. Q3 + 1.5 IQR;
+ * and the rank procedures over repetitions that fps intervals, ratios,
+ * `nprbench compare` and `nprbench ab` use: the Mann-Whitney U test (Mann
+ * & Whitney, Ann. Math. Statist. 18, 1947), Wilcoxon's signed-rank test
+ * (Biometrics Bulletin 1, 1945) and the Hodges-Lehmann estimators
+ * (Ann. Math. Statist. 34, 1963).
  *
  * All functions are pure: they read their inputs, allocate only scratch
  * memory they free before returning, and keep no state between calls. No
@@ -33,33 +34,111 @@ double npr_median(double *v, size_t n);
  * when memory for the sorted copy is short. */
 int npr_ft_stats_compute(const double *ms, size_t n, npr_ft_stats *out);
 
-/* Resamples for the bootstrap intervals the harness reports: enough that
- * the 2.5% and 97.5% points move by well under the interval's width from
- * one seed to another. */
-#define NPR_BOOTSTRAP_RESAMPLES 2000
+/* ---- speed comparisons over repetitions --------------------------------
+ *
+ * The statistical unit is the repetition, never the frame: frames of one
+ * repetition share one process, one llvmpipe thread mode and one minute of
+ * the machine's memory speed, so they are not independent draws of a
+ * cell's speed. Each repetition is summarised by one number (its median
+ * frame time, on a log scale where ratios are wanted) and every interval
+ * and test below takes those numbers as its sample.
+ *
+ * Interval and test come from one rank procedure, so "the interval
+ * excludes 0" and "the test rejects at 1 - level" agree (up to ties):
+ *  - one sample: the median with the distribution-free interval between
+ *    order statistics, k from the Binomial(n, 1/2) distribution;
+ *  - unpaired (two runs): the Hodges-Lehmann shift, the median of the m n
+ *    differences y_j - x_i, with the interval between order statistics of
+ *    those differences, k from the exact Mann-Whitney distribution, and
+ *    the Mann-Whitney U test;
+ *  - paired (repetitions of one interleave round, A/B pairs): the median of
+ *    the Walsh averages (d_a + d_b) / 2, a <= b, with k from the exact
+ *    Wilcoxon signed-rank distribution, and the signed-rank test.
+ * (Hollander, Wolfe & Chicken, Nonparametric Statistical Methods, 3rd ed.,
+ * 2014, sections 3.2, 3.3, 4.3 and 4.4.) Exact distributions are used while
+ * they count exactly in a double; beyond, the normal approximation, where
+ * the samples are large enough for it.
+ *
+ * Too few repetitions give no interval at all rather than a misleading
+ * one: at level 0.95 a median needs n >= 6, an unpaired comparison m = n
+ * = 4 (3 against 3 cannot give p < 0.05), a paired one 6 pairs. */
 
-/* Percentile-bootstrap interval of the median of v[0..n-1] (n > 0): draws
- * `resamples` (> 0) samples of n values with replacement, takes the median
- * of each (linear interpolation, as npr_median), and sets *lo and *hi to
- * the (1 - level) / 2 and (1 + level) / 2 percentiles of those medians
- * (level in (0, 1), 0.95 for a 95% interval). The draws come from a
- * splitmix64 generator started at `seed`, so the same arguments give the
- * same interval on every machine. n == 1 gives lo = hi = v[0]. v is not
- * modified. Returns 0, or -1 when scratch memory is short (*lo, *hi then
- * untouched). */
-int npr_bootstrap_median_ci(const double *v, size_t n, int resamples,
-                            unsigned seed, double level, double *lo,
-                            double *hi);
+#define NPR_LEVEL 0.95 /* every interval about speed the harness reports */
 
-/* Percentile-bootstrap interval of the relative change of medians,
- * median(new) / median(base) - 1: each of the `resamples` rounds resamples
- * base (nb > 0 values) and new (nn > 0) independently, with replacement.
- * Every base value must be > 0 (frame times are), so no resampled median
- * of base is 0. Otherwise as npr_bootstrap_median_ci. Returns 0 or -1 (out
- * of memory). */
-int npr_bootstrap_ratio_ci(const double *base, size_t nb, const double *new_,
-                           size_t nn, int resamples, unsigned seed,
-                           double level, double *lo, double *hi);
+/* The smallest sample that has a two-sided interval at `level` (0 < level
+ * < 1): for a median, for a paired shift (pairs), and for an unpaired one
+ * with both sides of that size. */
+size_t npr_median_min_n(double level);
+size_t npr_paired_min_n(double level);
+size_t npr_unpaired_min_n(double level);
+
+/* A location or shift estimate with its interval and test. */
+typedef struct npr_shift {
+    size_t n, m;   /* sample sizes (m: the first sample of an unpaired
+                      comparison; 0 otherwise) */
+    double est;    /* the estimate (NaN when n == 0) */
+    int has_ci;    /* 1 when the sample is large enough for an interval */
+    double lo, hi; /* the interval (NaN without one) */
+    double level;  /* its coverage under the procedure's assumptions, >=
+                      the level asked for (NaN without one) */
+    double p;      /* two-sided p-value of the test of "no shift" (NaN for
+                      one sample, or when n == 0) */
+} npr_shift;
+
+/* Median of v[0..n-1] and its distribution-free interval [v_(k),
+ * v_(n+1-k)] at `level`, k the largest with 2 P(B <= k - 1) <= 1 - level,
+ * B ~ Binomial(n, 1/2). v is not modified. Returns 0, or -1 when memory is
+ * short (out untouched). */
+int npr_median_ci(const double *v, size_t n, double level, npr_shift *out);
+
+/* The shift of y against x (y - x: positive when y is larger):
+ * Hodges-Lehmann estimate, its interval inverted from the Mann-Whitney
+ * test, and that test's two-sided p-value. Inputs are not modified.
+ * Returns 0, or -1 when memory is short (out untouched). */
+int npr_shift_unpaired(const double *x, size_t m, const double *y, size_t n,
+                       double level, npr_shift *out);
+
+/* The shift of paired differences d[0..n-1] (each y_r - x_r): the median
+ * of their Walsh averages, its interval inverted from the signed-rank
+ * test, and that test's two-sided p-value (zero differences dropped from
+ * the test, as Wilcoxon's; average ranks for tied |d|, then the normal
+ * approximation). d is not modified. Returns 0 or -1 (memory). */
+int npr_shift_paired(const double *d, size_t n, double level,
+                     npr_shift *out);
+
+/* Two-sided p-value of the Wilcoxon signed-rank test of d[0..n-1] against
+ * a centre of 0 (see npr_shift_paired). 1 when every d is 0. Returns the
+ * p-value, or NaN when memory is short. */
+double npr_signed_rank_p(const double *d, size_t n);
+
+/* The log of each of n positive values, into out (the repetitions' median
+ * frame times as a comparison takes them). */
+void npr_log_values(const double *v, size_t n, double *out);
+
+/* The between-cell variance of a random-effects model (DerSimonian & Laird,
+ * Controlled Clinical Trials 7, 1986): k estimates y[i] with within-cell
+ * standard errors se[i] > 0, around the common value `centre`:
+ * tau^2 = max(0, (Q - (k - 1)) / (S1 - S2 / S1)), Q = sum w (y - centre)^2,
+ * w = 1 / se^2, S1 = sum w, S2 = sum w^2. 0 when k < 2. */
+double npr_dl_tau2(const double *y, const double *se, size_t k,
+                   double centre);
+
+/* How many repetitions a side (or pairs, paired != 0) a comparison needs
+ * before an interval at `level` around a shift is narrower than `gap`
+ * either side, given sd, the standard deviation of one repetition's value
+ * (for paired, of one pair's difference). Rank procedures lose about 5% of
+ * the t procedures' efficiency on normal data (asymptotic relative
+ * efficiency 3/pi), which is allowed for. At least the procedure's minimum
+ * sample; 0 when gap <= 0 or sd is not finite (never). */
+size_t npr_reps_needed(double sd, double gap, double level, int paired);
+
+/* repeat=auto's stopping rule, after n repetitions whose values (median
+ * frame times) are v[0..n-1]: stop when n >= max_n (then *capped = 1), or
+ * when n >= min_n and the interval of the median (npr_median_ci at
+ * NPR_LEVEL) has a half-width of at most `target` (a fraction, 0.03 for
+ * +-3%) of the median. Returns 1 to stop, 0 to go on, -1 on memory. */
+int npr_auto_done(const double *v, size_t n, double target, size_t min_n,
+                  size_t max_n, int *capped);
 
 /* Two-sided Mann-Whitney U test of a[0..na-1] against b[0..nb-1] (na, nb
  * > 0). *u is U of a: the number of pairs (a_i, b_j) with a_i > b_j, ties

@@ -60,9 +60,11 @@ npr_test(test_pencil_bins)
 npr_test(test_pencil_tex)
 npr_test(test_pencil)
 npr_test(test_report)
+npr_test(test_ratios)
 npr_test(test_extremes)
 npr_test(test_shard)
 npr_test(test_bad_input)
+npr_test(test_ab)
 
 # test_cli also runs the real binary, to kill it mid-run.
 target_compile_definitions(test_cli PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")
@@ -74,6 +76,9 @@ add_dependencies(test_shard nprbench)
 target_compile_definitions(test_bad_input PRIVATE
   NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_bad_input nprbench)
+# test_ab times the binary against itself.
+target_compile_definitions(test_ab PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")
+add_dependencies(test_ab nprbench)
 
 # Not a test: the bare GL loop that the harness's own cost is measured
 # against (README, benchmarking notes).

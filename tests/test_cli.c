@@ -23,6 +23,8 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "csv.h"
+#include "table.h"
 #include "image.h"
 #include "runs_csv.h"
 #include "runs_test.h"
@@ -233,23 +235,40 @@ static int count_lines(const char *path)
     return n;
 }
 
-/* Starts the real binary on `spec` into out, waits for `rows` rows in its
- * runs.csv, then sends it sig and returns its wait status. */
-static int interrupt_run(const char *spec, const char *out, int rows, int sig)
+/* Whether the file at path holds the text s. */
+static int file_has(const char *path, const char *s)
 {
-    char csv[600];
+    char *text = npr_file_slurp(path);
+    int has = text && strstr(text, s) != NULL;
+    free(text);
+    return has;
+}
+
+/* Starts the real binary on `spec` into out (with `flag`, e.g.
+ * --sequential, unless NULL), waits for `rows` rows in its runs.csv or,
+ * when progress is not NULL, for that text in its stderr, then sends it
+ * sig and returns its wait status. */
+static int interrupt_run_when(const char *spec, const char *flag,
+                              const char *out, int rows, const char *progress,
+                              int sig)
+{
+    char csv[600], log[600];
     snprintf(csv, sizeof csv, "%s/runs.csv", out);
+    snprintf(log, sizeof log, "%s.stderr", out);
+    unlink(log);
     pid_t pid = fork();
     assert_true(pid >= 0);
     if (pid == 0) {
         freopen("/dev/null", "w", stdout);
-        freopen("/dev/null", "w", stderr);
+        freopen(log, "w", stderr);
         execl(NPR_BINARY, "nprbench", "run", "-b", spec, "--out", out,
-              (char *)NULL);
+              flag ? flag : "--interleave", (char *)NULL);
         _exit(127);
     }
     struct timespec tick = {0, 50 * 1000 * 1000};
-    for (int i = 0; i < 600 && count_lines(csv) < rows + 1; i++)
+    for (int i = 0; i < 600 && (progress ? !file_has(log, progress)
+                                         : count_lines(csv) < rows + 1);
+         i++)
         nanosleep(&tick, NULL);
     kill(pid, sig);
     int st;
@@ -257,7 +276,13 @@ static int interrupt_run(const char *spec, const char *out, int rows, int sig)
     return st;
 }
 
-static void ctrl_c_stops_after_the_current_cell(void **unused)
+static int interrupt_run(const char *spec, const char *out, int rows, int sig)
+{
+    return interrupt_run_when(spec, "--sequential", out, rows, NULL, sig);
+}
+
+static void ctrl_c_stops_a_sequential_run_after_the_current_cell(
+    void **unused)
 {
     char out[512];
     path_in(out, sizeof out, "interrupted");
@@ -273,6 +298,49 @@ static void ctrl_c_stops_after_the_current_cell(void **unused)
     for (size_t i = 0; i < t.nrows; i++)
         assert_string_equal(runs_test_col(&t, i, NPR_RUNS_COL_status), "ok");
     npr_table_free(&t);
+}
+
+/* Rounds (the default): Ctrl-C during round 3 stops at the end of that
+ * round; every cell has 3 repetitions by then and gets its row, marked
+ * interrupted, with reps.csv's rounds 1..3 and no capture pass. */
+static void ctrl_c_stops_rounds_at_the_end_of_the_round(void **unused)
+{
+    char out[512], reps[600];
+    path_in(out, sizeof out, "interrupted-rounds");
+    int st = interrupt_run_when("model=cube,sphere,cube:shade=gooch.vertex:"
+                                "frames=60:warmup=0:repeat=8:size=64x64:"
+                                "captures=2",
+                                NULL, out, 0, "round 3, ", SIGINT);
+    assert_true(WIFEXITED(st));
+    assert_int_equal(WEXITSTATUS(st), NPR_EXIT_CELLS);
+    npr_table t;
+    runs_test_read(out, &t);
+    assert_int_equal(t.nrows, 3);
+    for (size_t i = 0; i < t.nrows; i++) {
+        assert_string_equal(runs_test_col(&t, i, NPR_RUNS_COL_status),
+                            "interrupted");
+        assert_string_equal(runs_test_col(&t, i, NPR_RUNS_COL_reps), "3");
+        assert_string_equal(runs_test_col(&t, i, NPR_RUNS_COL_repeat), "8");
+        assert_true(atof(runs_test_col(&t, i, NPR_RUNS_COL_fps)) > 0.0);
+        assert_string_equal(runs_test_col(&t, i, NPR_RUNS_COL_shower_door),
+                            "");
+    }
+    npr_table_free(&t);
+    snprintf(reps, sizeof reps, "%s/reps.csv", out);
+    npr_table r;
+    char err[256];
+    assert_int_equal(npr_table_read(reps, &r, err, sizeof err), 0);
+    assert_int_equal(r.nrows, 9);
+    int c_round = npr_table_col(&r, "round"), seen[4] = {0};
+    assert_true(c_round >= 0);
+    for (size_t i = 0; i < r.nrows; i++) {
+        int round = atoi(npr_table_get(&r, i, c_round));
+        assert_true(round >= 1 && round <= 3);
+        seen[round]++;
+    }
+    assert_int_equal(seen[1], 3);
+    assert_int_equal(seen[3], 3);
+    npr_table_free(&r);
 }
 
 static void kill_9_mid_run_leaves_csvs_that_parse(void **unused)
@@ -536,7 +604,8 @@ int main(void)
             bad_model_files_fail_their_cells_and_the_suite_runs_on),
         cmocka_unit_test(crashing_and_hanging_cells_leave_every_other_row),
         cmocka_unit_test(kill_9_mid_run_leaves_csvs_that_parse),
-        cmocka_unit_test(ctrl_c_stops_after_the_current_cell),
+        cmocka_unit_test(ctrl_c_stops_a_sequential_run_after_the_current_cell),
+        cmocka_unit_test(ctrl_c_stops_rounds_at_the_end_of_the_round),
         cmocka_unit_test(an_existing_run_is_never_overwritten),
         cmocka_unit_test(an_output_directory_that_cannot_be_made_exits_3),
         cmocka_unit_test(save_keeps_the_first_capture_unless_told_otherwise),

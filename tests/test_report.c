@@ -3,7 +3,13 @@
  * with known numbers.
  *
  * Proves: the 2004 table's ratios are this run's fps over its
- * gooch.vertex cell's, beside 112/88/80/24 over 88; the cost-against-
+ * gooch.vertex cell's, beside 112/88/80/24 over 88, without intervals
+ * and saying so when the run has no reps.csv; with reps.csv the 2004
+ * table and the trade-off tables show the ratios to the base cell that
+ * results/ratios.c computes from the repetitions, with their intervals,
+ * "within noise" where one includes 1 and why one is missing, the
+ * trade-off plots draw them on a log axis with error bars, and the run's
+ * ratios.csv is written; the cost-against-
  * triangles exponent of ms = 0.01 faces^0.5 comes out 0.500 with r2 1; a
  * cell both slower and less accurate than another of its model is off the
  * front; NaN pixels, failed cells and warnings are listed; the table of
@@ -25,6 +31,7 @@
 #include <unistd.h>
 
 #include "csv.h"
+#include "ratios.h"
 #include "report.h"
 #include "runs_csv.h"
 #include "table.h"
@@ -144,16 +151,138 @@ static void report_holds_the_2004_table_as_ratios(void **state)
     assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
     char *md = report_file(dir, "summary.md");
     /* technique, 2004 fps, 2004 ratio, cell, variant, method, fps, ratio */
+    /* ..., ratio, note: no reps.csv, so no interval */
     contains(md, "| silhouettes only (faces=off) | 112 | 1.27 | 2 | "
-                 "silhouette.cached | 2004 | 254 | 1.27 |");
+                 "silhouette.cached faces=off | 2004 | 254 | 1.27 | no "
+                 "reps.csv: runs.csv's fps ratio, no interval |");
     contains(md, "| cool-to-warm (Gooch) | 88 | 1.00 | 1 | gooch.vertex | "
-                 "2004 | 200 | 1.00 |");
-    contains(md, "|  |  |  | 5 | gooch.pixel | later | 150 | 0.75 |");
+                 "2004 | 200 | 1.00 | the base cell |");
+    contains(md, "|  |  |  | 5 | gooch.pixel | later | 150 | 0.75 | no "
+                 "reps.csv");
     contains(md, "| cartoon, 4 levels | 80 | 0.91 | 3 | cel.texture | 2004 "
-                 "| 100 | 0.50 |");
+                 "| 100 | 0.50 | no reps.csv");
     contains(md, "| pencil, 5 textures | 24 | 0.27 | 4 | pencil.bins | 2004 "
-                 "| 50 | 0.25 |");
+                 "| 50 | 0.25 | no reps.csv");
+    contains(md, "This run has no reps.csv");
     free(md);
+}
+
+/* The machine's speed in round r: 30% slower by round 8. */
+static double drift(int r)
+{
+    return 1.0 + 0.3 * (r - 1) / 7.0;
+}
+
+/* Noise that differs between the cells of a round. */
+static double wobble(int r, int cell)
+{
+    static const double w[] = {1.01, 0.99, 1.02, 0.985, 1.0, 1.015, 0.995,
+                               1.005};
+    return w[(r + 3 * cell) % 8];
+}
+
+/* reps.csv for the 2004 cells: 8 rounds at runs.csv's median frame time
+ * with the drift, but cell 5 as fast as cell 1, and cell 4 in 4 rounds. */
+static void write_reps(const char *dir)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/reps.csv", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("cell,repetition,round,start_s,frames,median_ms,fps\n", f);
+    static const double ms[] = {5, 3.9, 10, 20, 5};
+    for (int r = 1; r <= 8; r++)
+        for (int c = 1; c <= 5; c++) {
+            if (c == 4 && r > 4)
+                continue;
+            double m = ms[c - 1] * drift(r) * (c == 1 ? 1.0 : wobble(r, c));
+            fprintf(f, "%d,%d,%d,%d,40,%.9g,%.9g\n", c, r, r, 5 * r + c, m,
+                    1000.0 / m);
+        }
+    fclose(f);
+}
+
+/* The ratio of cell to base as results/ratios.c computes it for dir,
+ * formatted as the report's tables show it. */
+static npr_ratio ratio_of(const char *dir, long cell, long base, char *fig,
+                          size_t n)
+{
+    npr_ratio_run *run;
+    char err[600];
+    if (npr_ratio_run_read(dir, &run, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    npr_ratio q;
+    assert_int_equal(npr_ratio_between(run, cell, base, &q), 0);
+    npr_ratio_run_free(run);
+    assert_true(q.has_ratio);
+    if (q.has_ci)
+        snprintf(fig, n, "%.2f [%.2f, %.2f]", q.ratio, q.lo, q.hi);
+    else
+        snprintf(fig, n, "%.2f", q.ratio);
+    return q;
+}
+
+static void report_shows_ratios_with_intervals(void **state)
+{
+    (void)state;
+    char dir[300];
+    snprintf(dir, sizeof dir, "%s/reps", tmp);
+    write_run(dir);
+    write_reps(dir);
+    assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
+    char *md = report_file(dir, "summary.md");
+    char fig[96], want[512];
+    /* cell 5 runs as fast as the base in reps.csv, whatever runs.csv's
+     * fps say: its interval holds 1 */
+    npr_ratio q = ratio_of(dir, 5, 1, fig, sizeof fig);
+    assert_true(q.has_ci && npr_ratio_within_noise(&q));
+    snprintf(want, sizeof want, "|  |  |  | 5 | gooch.pixel | later | 150 | "
+             "%s | within noise |", fig);
+    contains(md, want);
+    snprintf(want, sizeof want, "| 5 | bunny | gooch.pixel | 150 | %s | 1 "
+             "gooch.vertex | within noise | 0.04 |  |", fig);
+    contains(md, want);
+    /* cel.texture: half the base's speed, an interval without 1 */
+    q = ratio_of(dir, 3, 1, fig, sizeof fig);
+    assert_true(q.has_ci && !npr_ratio_within_noise(&q));
+    snprintf(want, sizeof want, "| cartoon, 4 levels | 80 | 0.91 | 3 | "
+             "cel.texture | 2004 | 100 | %s |  |", fig);
+    contains(md, want);
+    /* pencil.bins: 4 rounds, no interval, and why */
+    q = ratio_of(dir, 4, 1, fig, sizeof fig);
+    assert_false(q.has_ci);
+    snprintf(want, sizeof want, "| 4 | pencil.bins | 2004 | 50 | %s | 4 "
+             "rounds in common; a 95%% interval needs 6 |", fig);
+    contains(md, want);
+    assert_null(strstr(md, "no reps.csv"));
+    contains(md, "exact distribution of Wilcoxon's signed-rank statistic");
+    free(md);
+
+    /* the trade-off plot: ratios on a log axis with their intervals,
+     * points labelled by variant */
+    char *gp = report_file(dir, "plots/tradeoff-gooch.gp");
+    contains(gp, "set logscale y\n");
+    contains(gp, "using 1:2:3:4 with yerrorbars");
+    q = ratio_of(dir, 5, 1, fig, sizeof fig);
+    snprintf(want, sizeof want, "0.04 %.9g %.9g %.9g\n", q.ratio, q.lo,
+             q.hi);
+    contains(gp, want);
+    snprintf(want, sizeof want, "set label 'pixel' at first 0.04, first "
+             "%.9g", q.ratio);
+    contains(gp, want);
+    free(gp);
+
+    /* ratios.csv, in the run directory */
+    char path[512], err[600];
+    snprintf(path, sizeof path, "%s/ratios.csv", dir);
+    npr_table t;
+    assert_int_equal(npr_table_read(path, &t, err, sizeof err), 0);
+    assert_int_equal(t.nrows, NROWS);
+    int noise = npr_table_col(&t, "within_noise");
+    int pairing = npr_table_col(&t, "pairing");
+    assert_string_equal(t.rows[4][noise], "1");
+    assert_string_equal(t.rows[4][pairing], "rounds");
+    npr_table_free(&t);
 }
 
 static void report_fits_cost_against_triangles(void **state)
@@ -177,8 +306,12 @@ static void report_marks_the_front_and_lists_problems(void **state)
     write_run(dir);
     assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
     char *md = report_file(dir, "summary.md");
-    contains(md, "| 1 | bunny | gooch.vertex | 200 | 0.02 | yes |");
-    contains(md, "| 5 | bunny | gooch.pixel | 150 | 0.04 |  |");
+    /* cell, model, variant, fps, ratio, base, note, error, front */
+    contains(md, "| 1 | bunny | gooch.vertex | 200 | 1.00 | 1 gooch.vertex "
+                 "| the base cell | 0.02 | yes |");
+    contains(md, "| 5 | bunny | gooch.pixel | 150 | 0.75 | 1 gooch.vertex "
+                 "| no reps.csv: runs.csv's fps ratio, no interval | 0.04 "
+                 "|  |");
     contains(md, "NaN or infinite pixels (nan_pixels, must be 0): 5, in 1 "
                  "of the 8 cells that counted them.");
     contains(md, "| 5 | bunny | gooch.pixel | none | 5 |");
@@ -267,6 +400,7 @@ int main(void)
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(report_holds_the_2004_table_as_ratios),
+        cmocka_unit_test(report_shows_ratios_with_intervals),
         cmocka_unit_test(report_fits_cost_against_triangles),
         cmocka_unit_test(report_marks_the_front_and_lists_problems),
         cmocka_unit_test(report_table_holds_every_cell),

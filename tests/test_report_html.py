@@ -19,7 +19,11 @@ ref=on, all keeping their captured frames for the contact sheets):
   columns its <th>s name; summary.md's table of cells holds the same;
 - with no gnuplot on PATH, `nprbench report` still exits 0 and writes the
   page and the table (and nothing on it is broken), and both its stderr
-  and the page say gnuplot was not found and the plots were skipped.
+  and the page say gnuplot was not found and the plots were skipped;
+- the report writes the run's ratios.csv, one row per runs.csv row in its
+  order, and the page says how a ratio and its interval are computed; for
+  a copy of the run without reps.csv (an older run) `nprbench report`
+  still exits 0, and the page says reps.csv is missing.
 
 usage:
   test_report_html.py NPRBENCH SCRATCH_DIR   the test (CTest: report_html)
@@ -582,6 +586,36 @@ def path_without_gnuplot(scratch):
     return d
 
 
+def check_ratios(run_dir, rows, reps):
+    """ratios.csv beside runs.csv, and what the page says of ratios."""
+    path = os.path.join(run_dir, 'ratios.csv')
+    try:
+        with open(path, newline='', encoding='utf-8') as f:
+            got = list(csv.DictReader(f))
+    except OSError as e:
+        fail('the report did not write %s: %s' % (path, e))
+        return
+    cells = [r.get('cell') for r in got]
+    want = [r['cell'] for r in rows]
+    if cells != want:
+        fail('%s: expected one row per runs.csv row in its order, cells %r; '
+             'found %r' % (path, want, cells))
+    p = PageText()
+    p.feed(open(os.path.join(run_dir, 'report', 'index.html'),
+                encoding='utf-8', errors='replace').read())
+    text = re.sub(r'\s+', ' ', ' '.join(p.parts))
+    if 'signed-rank' not in text or '95%' not in text:
+        fail('index.html: expected it to say how a ratio and its 95% '
+             'interval are computed (the signed-rank interval over rounds)')
+    missing = 'no reps.csv' in text
+    if reps and missing:
+        fail('index.html says the run has no reps.csv, but %s is there'
+             % os.path.join(run_dir, 'reps.csv'))
+    if not reps and not missing:
+        fail('index.html of a run without reps.csv: expected it to say '
+             '"no reps.csv"')
+
+
 # --- the test ---------------------------------------------------------------
 
 def main_test(nprbench, scratch):
@@ -637,6 +671,21 @@ def main_test(nprbench, scratch):
              'said:\n%s' % show(err or '(nothing)'))
     check_page(run_dir, chromium, scratch, header, rows, False)
     page_says_gnuplot_missing(run_dir)
+
+    # Ratios: ratios.csv and the page's account of them; then a copy of
+    # the run as an older nprbench left it, without reps.csv.
+    print('--- ratios, with and without reps.csv', flush=True)
+    if not os.path.isfile(os.path.join(run_dir, 'reps.csv')):
+        fail('nprbench run wrote no reps.csv in %s' % run_dir)
+    check_ratios(run_dir, rows, True)
+    old = os.path.join(scratch, 'run-without-reps')
+    shutil.copytree(run_dir, old, ignore=shutil.ignore_patterns(
+        'report', 'reps.csv', 'ratios.csv'))
+    rc, out, err = run_cmd([nprbench, 'report', old], 120)
+    if rc != 0:
+        fatal('nprbench report on a run without reps.csv: expected exit '
+              'status 0, found %d' % rc)
+    check_ratios(old, rows, False)
     print('took %.1f s' % (time.monotonic() - t0))
 
 

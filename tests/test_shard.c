@@ -4,7 +4,9 @@
  *
  * Proves: two shards run at once by GNU parallel, then merged, give the
  * same cells, with the same numbers and specs, as one unsharded run, and
- * their frames, and a report whose contact sheets hold every cell's frame
+ * their frames, their repetitions (reps.csv, each row with the shard that
+ * ran it), speed ratios that pair rounds within one run but never across
+ * shards, and a report whose contact sheets hold every cell's frame
  * from the shard that ran it, also after the tree of runs is moved
  * (shards.csv names the shards relative to the merged run); shards keep
  * the whole suite's cell numbers; merge refuses shards of another suite, a missing shard (unless
@@ -46,7 +48,7 @@ static void write_suite(const char *path, const char *extra)
     FILE *f = fopen(path, "w");
     assert_non_null(f);
     fprintf(f, ":frames=3:warmup=0:repeat=1:captures=1:size=32x32\n"
-               "model=sphere,cube,torus:shade=gooch.vertex,cel.pixel\n"
+               "model=sphere,cube,torus:shade=gooch.vertex,gooch.pixel\n"
                "model=cube:shade=gooch.vertex:lines=silhouette.cached%s\n",
             extra);
     fclose(f);
@@ -63,6 +65,77 @@ static long lines_of(const char *dir, const char *file)
         n++;
     fclose(f);
     return n;
+}
+
+/* The shard (1 or 2) whose runs.csv, a or b, holds cell; 0 if neither. */
+static int shard_of(const npr_table *a, const npr_table *b, long cell)
+{
+    for (int s = 0; s < 2; s++) {
+        const npr_table *t = s ? b : a;
+        for (size_t i = 0; i < t->nrows; i++)
+            if (strtol(runs_test_col(t, i, NPR_RUNS_COL_cell), NULL, 10) ==
+                cell)
+                return s + 1;
+    }
+    return 0;
+}
+
+/* dir's ratios.csv: each cell's base cell (0: none but itself) and
+ * pairing, indexed by cell - 1. */
+static void read_pairings(const char *dir, long *bases, char pairing[][16],
+                          size_t n)
+{
+    char path[600], err[800];
+    snprintf(path, sizeof path, "%s/ratios.csv", dir);
+    npr_table t;
+    if (npr_table_read(path, &t, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    int cell = npr_table_col(&t, "cell"), base = npr_table_col(&t, "base_cell");
+    int p = npr_table_col(&t, "pairing");
+    assert_true(cell >= 0 && base >= 0 && p >= 0);
+    for (size_t i = 0; i < n; i++) {
+        pairing[i][0] = '\0';
+        bases[i] = 0;
+    }
+    for (size_t r = 0; r < t.nrows; r++) {
+        long c = strtol(t.rows[r][cell], NULL, 10);
+        assert_true(c >= 1 && (size_t)c <= n);
+        if (strcmp(t.rows[r][base], t.rows[r][cell]) == 0)
+            continue;
+        bases[c - 1] = strtol(t.rows[r][base], NULL, 10);
+        snprintf(pairing[c - 1], 16, "%s", t.rows[r][p]);
+    }
+    npr_table_free(&t);
+}
+
+/* The merged reps.csv: every shard's rows, each with the shard that ran
+ * its cell (the shards' runs.csv a and b say which). */
+static void expect_reps_by_shard(const char *merged, const npr_table *a,
+                                 const npr_table *b)
+{
+    char path[600], err[800];
+    snprintf(path, sizeof path, "%s/reps.csv", merged);
+    npr_table t;
+    if (npr_table_read(path, &t, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    int cell = npr_table_col(&t, "cell"), shard = npr_table_col(&t, "shard");
+    assert_true(cell >= 0);
+    assert_int_equal(shard, t.ncols - 1);
+    for (size_t r = 0; r < t.nrows; r++) {
+        const char *want = NULL;
+        for (size_t i = 0; !want && i < a->nrows; i++)
+            if (strcmp(runs_test_col(a, i, NPR_RUNS_COL_cell),
+                       t.rows[r][cell]) == 0)
+                want = "1";
+        for (size_t i = 0; !want && i < b->nrows; i++)
+            if (strcmp(runs_test_col(b, i, NPR_RUNS_COL_cell),
+                       t.rows[r][cell]) == 0)
+                want = "2";
+        if (!want)
+            fail_msg("%s: cell %s ran in no shard", path, t.rows[r][cell]);
+        assert_string_equal(t.rows[r][shard], want);
+    }
+    npr_table_free(&t);
 }
 
 /* The report of the seven-cell suite's run in dir has a contact sheet
@@ -114,6 +187,27 @@ static void parallel_shards_merge_into_the_unsharded_run(void **unused)
     assert_string_equal(runs_test_col(&b, 0, NPR_RUNS_COL_cell), "2");
 
     assert_int_equal(CLI("merge", s2, s1, "--out", merged), 0);
+    /* Every repetition of both shards, one header, with its shard. */
+    assert_int_equal(lines_of(merged, "reps.csv"),
+                     lines_of(s1, "reps.csv") + lines_of(s2, "reps.csv") - 1);
+    expect_reps_by_shard(merged, &a, &b);
+    /* gooch.pixel's ratio to gooch.vertex: rounds paired in the whole run,
+     * not across the shards that split them */
+    char pw[7][16], pm[7][16];
+    long bw[7], bm[7];
+    read_pairings(whole, bw, pw, 7);
+    read_pairings(merged, bm, pm, 7);
+    int crossed = 0;
+    for (long c = 1; c <= 7; c++) {
+        assert_int_equal(bm[c - 1], bw[c - 1]);
+        if (!bw[c - 1])
+            continue;
+        assert_string_equal(pw[c - 1], "rounds");
+        int same = shard_of(&a, &b, c) == shard_of(&a, &b, bm[c - 1]);
+        assert_string_equal(pm[c - 1], same ? "rounds" : "unpaired");
+        crossed += !same;
+    }
+    assert_true(crossed > 0);
     npr_table w;
     runs_test_read(whole, &w);
     runs_test_read(merged, &m);

@@ -23,6 +23,8 @@ extern const npr_variant npr_variant_test_random;
 extern const npr_variant npr_variant_test_nan;
 extern const npr_variant npr_variant_test_crash;
 extern const npr_variant npr_variant_test_triangle;
+extern const npr_variant npr_variant_test_busy;
+extern const npr_variant npr_variant_test_spin;
 
 const npr_variant *const npr_variants[] = {
     &npr_variant_gooch_vertex,
@@ -46,6 +48,8 @@ const npr_variant *const npr_variants[] = {
     &npr_variant_test_nan,
     &npr_variant_test_crash,
     &npr_variant_test_triangle,
+    &npr_variant_test_busy,
+    &npr_variant_test_spin,
     NULL,
 };
 

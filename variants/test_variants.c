@@ -1,13 +1,15 @@
 /*
  * Test-only variants (names test.*): patterns with known stability answers,
  * a variant that crashes or hangs on purpose, and the trivial triangle that
- * measures the harness's own cost. They exist so that the harness can be
+ * measures the harness's own cost, and a frame of a set CPU cost for the
+ * harness's statistics. They exist so that the harness can be
  * checked against cases whose answers are known; no research result uses
  * them.
  */
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "gl.h"
@@ -256,6 +258,98 @@ const npr_variant npr_variant_test_triangle = {
     .summary = "test only: one triangle, to measure the harness's own cost",
     .cite = "test only",
     .setup = triangle_setup,
+    .draw = triangle_draw,
+    .teardown = triangle_teardown,
+};
+
+/* ---- a frame of a set cost: busy CPU, then the triangle --------------- */
+
+/* A statistics benchmark inside one run needs cells whose true costs are
+ * known in ratio. Rasterising under llvmpipe switches between thread modes
+ * from one process to the next; a frame that is almost all single-thread
+ * CPU spin makes those modes matter little, so ms=5.5 costs about 10% more
+ * than ms=5. The variant reads the clock itself, which real variants never
+ * do: the spin has to end at a set time, not after a set count of loop
+ * iterations whose speed is what is being measured. */
+static const npr_param_def busy_params[] = {
+    {"ms", NPR_PARAM_FLOAT, "5", 0, 1000, NULL,
+     "milliseconds of CPU busy-waiting per frame, before the triangle"},
+    {NULL, 0, NULL, 0, 0, NULL, NULL},
+};
+
+extern const npr_variant npr_variant_test_busy;
+
+typedef struct busy {
+    triangle tri; /* first, so the triangle's draw and teardown take it */
+    double ms;
+} busy;
+
+static double busy_now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static int busy_setup(const npr_scene *scene, void **out, char *err,
+                      size_t errlen)
+{
+    busy *s = calloc(1, sizeof *s);
+    void *tri;
+    if (!s) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    if (triangle_setup(scene, &tri, err, errlen) != 0) {
+        free(s);
+        return -1;
+    }
+    /* triangle_setup allocates its own state: move it into ours so one
+     * pointer serves the triangle's draw and teardown */
+    s->tri = *(triangle *)tri;
+    free(tri);
+    s->ms = npr_variant_param(&npr_variant_test_busy, scene->params,
+                              "ms")->f;
+    *out = s;
+    return 0;
+}
+
+/* The CPU stage, so the spin shows in cpu_ms as the frame's CPU work. */
+static void busy_cpu(void *p, const npr_frame *f)
+{
+    (void)f;
+    const busy *s = p;
+    double end = busy_now_ms() + s->ms;
+    while (busy_now_ms() < end)
+        ;
+}
+
+const npr_variant npr_variant_test_busy = {
+    .name = "test.busy",
+    .kind = NPR_KIND_SHADE,
+    .summary = "test only: ms= of CPU busy-waiting, then one triangle "
+               "(known cost ratios)",
+    .cite = "test only",
+    .params = busy_params,
+    .setup = busy_setup,
+    .cpu = busy_cpu,
+    .draw = triangle_draw,
+    .teardown = triangle_teardown,
+};
+
+/* test.busy under another name: the base cell of a run whose cells all
+ * spin (ratio_base=test.spin), since a cell of the base variant is its own
+ * base. npr_variant_param looks parameters up by name in this table, which
+ * is test.busy's. */
+const npr_variant npr_variant_test_spin = {
+    .name = "test.spin",
+    .kind = NPR_KIND_SHADE,
+    .summary = "test only: test.busy under another name, as the base cell "
+               "of a run of test.busy cells",
+    .cite = "test only",
+    .params = busy_params,
+    .setup = busy_setup,
+    .cpu = busy_cpu,
     .draw = triangle_draw,
     .teardown = triangle_teardown,
 };

@@ -1,0 +1,782 @@
+#include "ab.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "compare.h"
+#include "csv.h"
+#include "labels.h"
+#include "params.h"
+#include "spec_text.h"
+#include "stats.h"
+#include "table.h"
+
+#define SUITES_DIR NPR_SOURCE_DIR "/harness/suites"
+
+enum { SPEC_MAX = 8192, AB_PAIRS_DEFAULT = 10, AB_PAIRS_MAX = 1000 };
+
+static const char usage[] =
+    "usage: nprbench ab BINARY_A BINARY_B [options] SUITE...\n"
+    "       nprbench ab BINARY_A BINARY_B [options] -b SPEC [-b SPEC ...]\n"
+    "\n"
+    "Did my change make this variant faster? Times two builds of nprbench\n"
+    "(A: before, B: after) in alternation on the cells of the suites or\n"
+    "specs, so that the machine's drift lands on both alike and cancels.\n"
+    "\n"
+    "Each repetition is its own process: BINARY run -b CELL_SPEC --out\n"
+    "DIR/runs/<a|b>-cell-NNN-rep-RR (its output in log.txt there), where\n"
+    "CELL_SPEC is the cell's full spec with repeat=1 and captures=0 put in\n"
+    "place of its own, and ratio_base=, target= and repeat_max= left out\n"
+    "where they hold their defaults (auto, 3, 30), so that a build from before\n"
+    "those keys existed accepts it. The time of a repetition is its median\n"
+    "frame time (runs.csv's ft_median_ms).\n"
+    "\n"
+    "Order: --pairs N rounds; in round r the cells go in a shuffled order\n"
+    "(--seed), and each cell runs A then B in even rounds, B then A in odd\n"
+    "ones (A B, B A, A B, ...), so that a trend inside a pair cancels too.\n"
+    "\n"
+    "Per cell, each pair gives d = log(ms_B) - log(ms_A); the change is\n"
+    "exp(est) - 1, est the median of the Walsh averages (d_i + d_j) / 2,\n"
+    "with the 95% interval inverted from the exact Wilcoxon signed-rank\n"
+    "distribution and the signed-rank test's p. Fewer than 6 pairs give no\n"
+    "interval. The verdict is compare's: regressed / improved only when\n"
+    "p < 0.05 and the whole interval lies beyond the noise threshold on\n"
+    "that side; within-noise when it lies inside [-noise, +noise];\n"
+    "no-change otherwise (cannot tell: the note says about how many pairs\n"
+    "would tell, from the spread of d).\n"
+    "\n"
+    "options:\n"
+    "  --out DIR      write everything there (required; must not exist or\n"
+    "                 be empty)\n"
+    "  -b, --bench SPEC\n"
+    "                 a spec to time (repeatable), instead of or besides\n"
+    "                 suites (a file, or a name in harness/suites/)\n"
+    "  --pairs N      pairs of repetitions per cell (default 10; at least 6\n"
+    "                 for an interval)\n"
+    "  --seed S       seed of the rounds' cell orders (default 1)\n"
+    "  --noise PCT    noise threshold in percent (default 2)\n"
+    "  -h, --help     this text\n"
+    "\n"
+    "DIR holds compare.csv (compare's columns; base is A, new is B, reps\n"
+    "are pairs), ab.csv (every repetition: cell, pair, binary, order within\n"
+    "the pair, ms, status, error, run_dir), ab.json (each binary's path,\n"
+    "git revision, git_dirty and build type) and runs/. Progress goes to\n"
+    "stderr, the table to stdout.\n"
+    "\n"
+    "exit status: 0 every cell ran; 1 a cell failed (stderr names it; its\n"
+    "row is not-compared); 2 bad arguments, suite or spec; 3 the output\n"
+    "could not be written.\n";
+
+/* ---- CELL_SPEC ---------------------------------------------------------- */
+
+/* Whether cell c holds its default for the harness key called name, the
+ * values compared as parsed, so that target=3.0 counts as the default 3.
+ * 0 when this build has no such key. */
+static int holds_default(const npr_cell *c, const char *name)
+{
+    for (int k = 0; k < NPR_KEY_COUNT; k++) {
+        const npr_param_def *d = &npr_harness_params[k];
+        if (strcmp(d->name, name) != 0)
+            continue;
+        npr_value def;
+        char err[256];
+        if (npr_param_parse(d, d->def, &def, err, sizeof err) != 0)
+            return 0;
+        switch (d->type) {
+        case NPR_PARAM_INT:
+        case NPR_PARAM_ENUM:
+            return c->key[k].i == def.i;
+        case NPR_PARAM_FLOAT:
+            return c->key[k].f == def.f;
+        default:
+            return strcmp(c->key[k].text, def.text) == 0;
+        }
+    }
+    return 0;
+}
+
+int npr_ab_cell_spec(const npr_cell *c, char *out, size_t n)
+{
+    char *a = malloc(SPEC_MAX), *b = malloc(SPEC_MAX);
+    int rc = -1;
+    if (!a || !b)
+        goto done;
+    npr_cell_spec_text(c, a, SPEC_MAX);
+    /* Substituted, not appended: the parser rejects a key given twice. */
+    if (npr_spec_with(a, "repeat", "1", b, SPEC_MAX) != 0 ||
+        npr_spec_with(b, "captures", "0", a, SPEC_MAX) != 0)
+        goto done;
+    /* The keys newer builds added, by name: left out at their
+     * defaults. */
+    static const char *const newer[] = {"ratio_base", "target",
+                                        "repeat_max"};
+    for (size_t i = 0; i < sizeof newer / sizeof *newer; i++) {
+        if (!holds_default(c, newer[i]))
+            continue;
+        npr_spec_without(a, newer[i], b, SPEC_MAX);
+        char *t = a;
+        a = b;
+        b = t;
+    }
+    if (strlen(a) + 1 > n)
+        goto done;
+    memcpy(out, a, strlen(a) + 1);
+    rc = 0;
+done:
+    free(a);
+    free(b);
+    return rc;
+}
+
+/* ---- one repetition ------------------------------------------------------ */
+
+typedef struct binary {
+    const char *path;
+    char name;                   /* 'a' or 'b' */
+    int have_env;                /* env.json read */
+    char revision[128], dirty[16], build_type[64];
+} binary;
+
+typedef struct rep_result {
+    int ok;
+    double ms;
+    char error[512];
+} rep_result;
+
+static int mkdir_p(const char *path)
+{
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s", path);
+    for (char *p = tmp + 1; *p; p++)
+        if (*p == '/') {
+            *p = '\0';
+            if (mkdir(tmp, 0777) != 0 && errno != EEXIST)
+                return -1;
+            *p = '/';
+        }
+    return mkdir(tmp, 0777) != 0 && errno != EEXIST ? -1 : 0;
+}
+
+/* Runs `BINARY run -b spec --out dir` (no shell), its stdout and stderr
+ * into dir/log.txt, and reads back its runs.csv row. */
+static void run_rep(binary *bin, const char *spec, const char *dir,
+                    rep_result *res)
+{
+    char log[4200];
+    memset(res, 0, sizeof *res);
+    res->ms = NAN;
+    snprintf(log, sizeof log, "%s/log.txt", dir);
+    if (mkdir_p(dir) != 0) {
+        snprintf(res->error, sizeof res->error, "cannot create %s: %s", dir,
+                 strerror(errno));
+        return;
+    }
+    fflush(stdout);
+    fflush(stderr);
+    pid_t pid = fork();
+    if (pid < 0) {
+        snprintf(res->error, sizeof res->error, "cannot start %s: %s",
+                 bin->path, strerror(errno));
+        return;
+    }
+    if (pid == 0) {
+        int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+        int in = open("/dev/null", O_RDONLY);
+        if (fd >= 0) {
+            dup2(fd, 1);
+            dup2(fd, 2);
+            close(fd);
+        }
+        if (in >= 0) {
+            dup2(in, 0);
+            close(in);
+        }
+        char *argv[] = {(char *)bin->path, "run", "-b", (char *)spec,
+                        "--out", (char *)dir, NULL};
+        execvp(bin->path, argv);
+        dprintf(2, "nprbench ab: cannot execute %s: %s\n", bin->path,
+                strerror(errno));
+        _exit(127);
+    }
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
+        ;
+    char path[4200], err[4400];
+    snprintf(path, sizeof path, "%s/runs.csv", dir);
+    npr_table t;
+    if (npr_table_read(path, &t, err, sizeof err) != 0 || t.nrows < 1) {
+        if (WIFEXITED(st))
+            snprintf(res->error, sizeof res->error, "%s exited with status "
+                     "%d and left no runs.csv row (see %s)", bin->path,
+                     WEXITSTATUS(st), log);
+        else
+            snprintf(res->error, sizeof res->error, "%s was killed by "
+                     "signal %d and left no runs.csv row (see %s)",
+                     bin->path, WIFSIGNALED(st) ? WTERMSIG(st) : 0, log);
+        if (t.header)
+            npr_table_free(&t);
+        return;
+    }
+    const char *status = npr_table_get(&t, 0, npr_table_col(&t, "status"));
+    const char *ms = npr_table_get(&t, 0, npr_table_col(&t, "ft_median_ms"));
+    const char *error = npr_table_get(&t, 0, npr_table_col(&t, "error"));
+    char *end;
+    double v = strtod(ms, &end);
+    if (strcmp(status, "ok") != 0) {
+        snprintf(res->error, sizeof res->error, "status %s%s%s (see %s)",
+                 status[0] ? status : "missing", error[0] ? ": " : "", error,
+                 log);
+    } else if (end == ms || *end || !(v > 0.0) || !isfinite(v)) {
+        snprintf(res->error, sizeof res->error, "ft_median_ms '%s' in %s is "
+                 "not a positive number", ms, path);
+    } else {
+        res->ok = 1;
+        res->ms = v;
+    }
+    npr_table_free(&t);
+    if (res->ok && !bin->have_env) {
+        snprintf(path, sizeof path, "%s/env.json", dir);
+        char *env = npr_file_slurp(path);
+        if (env) {
+            npr_json_flat_value(env, "git_revision", bin->revision,
+                                sizeof bin->revision);
+            npr_json_flat_value(env, "git_dirty", bin->dirty,
+                                sizeof bin->dirty);
+            npr_json_flat_value(env, "build_type", bin->build_type,
+                                sizeof bin->build_type);
+            bin->have_env = 1;
+            free(env);
+        }
+    }
+}
+
+/* ---- the command ---------------------------------------------------------- */
+
+typedef struct ab_cell {
+    char *spec; /* CELL_SPEC */
+    char model[256], shade[128], lines[128];
+    double *ms[2]; /* [binary][pair] */
+    int failed;
+    char why[600];
+} ab_cell;
+
+/* A suite argument: an existing path, or a name in harness/suites/ (as
+ * `nprbench run` takes it). */
+static void suite_path(const char *arg, char *out, size_t n)
+{
+    struct stat st;
+    if (stat(arg, &st) == 0 || strchr(arg, '/'))
+        snprintf(out, n, "%s", arg);
+    else
+        snprintf(out, n, "%s/%s.suite", SUITES_DIR, arg);
+}
+
+/* 0: dir does not exist or is an empty directory; 1: it holds something;
+ * -1: it is not a directory. */
+static int dir_state(const char *dir)
+{
+    struct stat st;
+    if (stat(dir, &st) != 0)
+        return 0;
+    if (!S_ISDIR(st.st_mode))
+        return -1;
+    DIR *d = opendir(dir);
+    if (!d)
+        return 1;
+    int any = 0;
+    for (struct dirent *e; !any && (e = readdir(d));)
+        any = strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
+    closedir(d);
+    return any;
+}
+
+static uint64_t splitmix(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9e3779b97f4a7c15u);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
+    return z ^ (z >> 31);
+}
+
+/* Fisher-Yates over 0..n-1 (modulo bias is below 2^-40 for any suite). */
+static void shuffle(size_t *order, size_t n, uint64_t *state)
+{
+    for (size_t i = 0; i < n; i++)
+        order[i] = i;
+    for (size_t i = n; i > 1; i--) {
+        size_t j = (size_t)(splitmix(state) % i), t = order[i - 1];
+        order[i - 1] = order[j];
+        order[j] = t;
+    }
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void fmt_duration(double s, char *out, size_t n)
+{
+    if (s < 60.0)
+        snprintf(out, n, "%.0f s", s);
+    else if (s < 3600.0)
+        snprintf(out, n, "%.0f min %.0f s", floor(s / 60.0),
+                 fmod(s, 60.0));
+    else
+        snprintf(out, n, "%.0f h %.0f min", floor(s / 3600.0),
+                 fmod(s, 3600.0) / 60.0);
+}
+
+static void json_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        if (*p == '"' || *p == '\\')
+            fprintf(f, "\\%c", *p);
+        else if (*p < 0x20)
+            fprintf(f, "\\u%04x", *p);
+        else
+            fputc(*p, f);
+    }
+    fputc('"', f);
+}
+
+static int write_ab_json(const char *path, const binary *bins, int pairs,
+                         unsigned long seed, double noise, size_t ncells)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return -1;
+    fprintf(f, "{\n");
+    for (int k = 0; k < 2; k++) {
+        const binary *b = &bins[k];
+        fprintf(f, "  \"%c\": {\"binary\": ", b->name);
+        json_string(f, b->path);
+        fprintf(f, ", \"git_revision\": ");
+        if (b->revision[0])
+            json_string(f, b->revision);
+        else
+            fputs("null", f);
+        fprintf(f, ", \"git_dirty\": %s, \"build_type\": ",
+                strcmp(b->dirty, "true") == 0    ? "true"
+                : strcmp(b->dirty, "false") == 0 ? "false"
+                                                 : "null");
+        if (b->build_type[0])
+            json_string(f, b->build_type);
+        else
+            fputs("null", f);
+        fprintf(f, "},\n");
+    }
+    fprintf(f, "  \"pairs\": %d,\n  \"seed\": %lu,\n  \"noise\": %g,\n"
+               "  \"cells\": %zu\n}\n", pairs, seed, noise, ncells);
+    return fclose(f) == 0 ? 0 : -1;
+}
+
+static int parse_count(const char *s, long lo, long hi, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (end == s || *end || errno || v < lo || v > hi)
+        return -1;
+    *out = v;
+    return 0;
+}
+
+static int parse_noise(const char *s, double *out)
+{
+    char buf[64], *end;
+    snprintf(buf, sizeof buf, "%s", s);
+    size_t len = strlen(buf);
+    if (len > 0 && buf[len - 1] == '%')
+        buf[len - 1] = '\0';
+    errno = 0;
+    double v = strtod(buf, &end);
+    if (end == buf || *end || errno || !isfinite(v) || v < 0.0)
+        return -1;
+    *out = v / 100.0;
+    return 0;
+}
+
+static double sd_of(const double *v, size_t n)
+{
+    if (n < 2)
+        return NAN;
+    double mean = 0.0, ss = 0.0;
+    for (size_t i = 0; i < n; i++)
+        mean += v[i];
+    mean /= (double)n;
+    for (size_t i = 0; i < n; i++)
+        ss += (v[i] - mean) * (v[i] - mean);
+    return sqrt(ss / (double)(n - 1));
+}
+
+/* The per-cell rows of compare.csv from the pairs. Returns -1 on memory. */
+static int judge_cells(ab_cell *cells, size_t n, int pairs, double noise,
+                       npr_compare_row *rows)
+{
+    double *d = malloc((size_t)pairs * sizeof *d);
+    double *s = malloc((size_t)pairs * sizeof *s);
+    if (!d || !s) {
+        free(d);
+        free(s);
+        return -1;
+    }
+    for (size_t i = 0; i < n; i++) {
+        ab_cell *c = &cells[i];
+        npr_compare_row *r = &rows[i];
+        *r = (npr_compare_row){.spec = c->spec, .model = c->model,
+                               .shade = c->shade, .lines = c->lines,
+                               .base_ms = NAN, .new_ms = NAN, .change = NAN,
+                               .lo = NAN, .hi = NAN, .p = NAN,
+                               .raw_change = NAN};
+        if (c->failed) {
+            r->verdict = NPR_VERDICT_NOT_COMPARED;
+            snprintf(r->note, sizeof r->note, "%s", c->why);
+            continue;
+        }
+        memcpy(s, c->ms[0], (size_t)pairs * sizeof *s);
+        r->base_ms = npr_median(s, (size_t)pairs);
+        memcpy(s, c->ms[1], (size_t)pairs * sizeof *s);
+        r->new_ms = npr_median(s, (size_t)pairs);
+        for (int p = 0; p < pairs; p++)
+            d[p] = log(c->ms[1][p]) - log(c->ms[0][p]);
+        npr_shift sh;
+        if (npr_shift_paired(d, (size_t)pairs, NPR_LEVEL, &sh) != 0) {
+            free(d);
+            free(s);
+            return -1;
+        }
+        npr_compare_judge(r, &sh, sd_of(d, (size_t)pairs), 1, noise);
+        r->base_reps = r->new_reps = (size_t)pairs;
+    }
+    free(d);
+    free(s);
+    return 0;
+}
+
+int npr_ab_main(int argc, char **argv)
+{
+    const char *bin_path[2] = {NULL, NULL}, *out = NULL;
+    const char **specs = calloc((size_t)argc + 1, sizeof *specs);
+    const char **suites = calloc((size_t)argc + 1, sizeof *suites);
+    int nspecs = 0, nsuites = 0, nbins = 0, rc = NPR_EXIT_USAGE;
+    long pairs = AB_PAIRS_DEFAULT, seed = 1;
+    double noise = NPR_COMPARE_NOISE;
+    npr_cell_list list = {0};
+    ab_cell *cells = NULL;
+    npr_compare_row *rows = NULL;
+    size_t *order = NULL, ncells = 0;
+    char(*label)[NPR_LABEL_LEN] = NULL;
+    FILE *csv = NULL;
+    char err[2048], path[4300];
+
+    if (!specs || !suites) {
+        fprintf(stderr, "nprbench ab: out of memory\n");
+        goto done;
+    }
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        int has_next = i + 1 < argc;
+        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+            fputs(usage, stdout);
+            rc = NPR_EXIT_OK;
+            goto done;
+        } else if (strcmp(a, "-b") == 0 || strcmp(a, "--bench") == 0 ||
+                   strcmp(a, "--out") == 0 || strcmp(a, "--pairs") == 0 ||
+                   strcmp(a, "--seed") == 0 || strcmp(a, "--noise") == 0) {
+            if (!has_next) {
+                fprintf(stderr, "nprbench ab: %s needs an argument\n%s", a,
+                        usage);
+                goto done;
+            }
+            const char *v = argv[++i];
+            if (strcmp(a, "--out") == 0) {
+                out = v;
+            } else if (strcmp(a, "--pairs") == 0) {
+                if (parse_count(v, 1, AB_PAIRS_MAX, &pairs) != 0) {
+                    fprintf(stderr, "nprbench ab: --pairs %s: not an integer "
+                            "in 1..%d (6 or more for an interval)\n", v,
+                            AB_PAIRS_MAX);
+                    goto done;
+                }
+            } else if (strcmp(a, "--seed") == 0) {
+                if (parse_count(v, 0, 2147483647L, &seed) != 0) {
+                    fprintf(stderr, "nprbench ab: --seed %s: not an integer "
+                            "in 0..2147483647\n", v);
+                    goto done;
+                }
+            } else if (strcmp(a, "--noise") == 0) {
+                if (parse_noise(v, &noise) != 0) {
+                    fprintf(stderr, "nprbench ab: --noise %s: not a "
+                            "percentage >= 0 (e.g. 2 for 2%%)\n", v);
+                    goto done;
+                }
+            } else {
+                specs[nspecs++] = v;
+            }
+        } else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "nprbench ab: unknown option %s\n%s", a, usage);
+            goto done;
+        } else if (nbins < 2) {
+            bin_path[nbins++] = a;
+        } else {
+            suites[nsuites++] = a;
+        }
+    }
+    if (nbins < 2) {
+        fprintf(stderr, "nprbench ab: name BINARY_A and BINARY_B (two "
+                "nprbench builds)\n%s", usage);
+        goto done;
+    }
+    if (nspecs == 0 && nsuites == 0) {
+        fprintf(stderr, "nprbench ab: name a suite or give -b SPEC\n%s",
+                usage);
+        goto done;
+    }
+    if (!out) {
+        fprintf(stderr, "nprbench ab: --out DIR is required: ab writes a "
+                "run directory per repetition\n");
+        goto done;
+    }
+    for (int k = 0; k < 2; k++)
+        /* A bare name is looked up on PATH by execvp. */
+        if (strchr(bin_path[k], '/') && access(bin_path[k], X_OK) != 0) {
+            fprintf(stderr, "nprbench ab: BINARY_%c %s: %s: give the path "
+                    "of an nprbench build\n", 'A' + k, bin_path[k],
+                    strerror(errno));
+            goto done;
+        }
+    for (int i = 0; i < nsuites; i++) {
+        char sp[4096];
+        suite_path(suites[i], sp, sizeof sp);
+        if (npr_suite_load(sp, "", &list, err, sizeof err) != 0) {
+            fprintf(stderr, "nprbench ab: %s\n", err);
+            goto done;
+        }
+    }
+    for (int i = 0; i < nspecs; i++) {
+        char origin[32];
+        snprintf(origin, sizeof origin, "-b #%d", i + 1);
+        if (npr_spec_expand(specs[i], "", origin, &list, err, sizeof err) !=
+            0) {
+            fprintf(stderr, "nprbench ab: %s\n", err);
+            goto done;
+        }
+    }
+    ncells = list.count;
+    if (ncells == 0) {
+        fprintf(stderr, "nprbench ab: the suites hold no cells\n");
+        goto done;
+    }
+    cells = calloc(ncells, sizeof *cells);
+    rows = calloc(ncells, sizeof *rows);
+    order = calloc(ncells, sizeof *order);
+    label = calloc(ncells, sizeof *label);
+    const char **cspecs = calloc(ncells, sizeof *cspecs);
+    if (!cells || !rows || !order || !label || !cspecs) {
+        free(cspecs);
+        fprintf(stderr, "nprbench ab: out of memory\n");
+        goto done;
+    }
+    for (size_t i = 0; i < ncells; i++) {
+        ab_cell *c = &cells[i];
+        c->spec = malloc(SPEC_MAX);
+        c->ms[0] = calloc((size_t)pairs, sizeof *c->ms[0]);
+        c->ms[1] = calloc((size_t)pairs, sizeof *c->ms[1]);
+        if (!c->spec || !c->ms[0] || !c->ms[1]) {
+            free(cspecs);
+            fprintf(stderr, "nprbench ab: out of memory\n");
+            goto done;
+        }
+        if (npr_ab_cell_spec(&list.cells[i], c->spec, SPEC_MAX) != 0) {
+            free(cspecs);
+            fprintf(stderr, "nprbench ab: %s: the cell's spec is longer "
+                    "than %d bytes\n", list.cells[i].origin, SPEC_MAX);
+            goto done;
+        }
+        npr_spec_value(c->spec, "model", c->model, sizeof c->model);
+        npr_spec_value(c->spec, "shade", c->shade, sizeof c->shade);
+        npr_spec_value(c->spec, "lines", c->lines, sizeof c->lines);
+        cspecs[i] = c->spec;
+    }
+    npr_label_cells(cspecs, ncells, 1, label);
+    free(cspecs);
+
+    /* The output directory: new, or empty, never another run's. */
+    int state = dir_state(out);
+    if (state != 0) {
+        fprintf(stderr, "nprbench ab: --out %s %s; choose a new directory\n",
+                out, state < 0 ? "is not a directory" : "is not empty");
+        rc = NPR_EXIT_OUTPUT;
+        goto done;
+    }
+    snprintf(path, sizeof path, "%s/runs", out);
+    if (mkdir_p(path) != 0) {
+        fprintf(stderr, "nprbench ab: cannot create %s: %s\n", path,
+                strerror(errno));
+        rc = NPR_EXIT_OUTPUT;
+        goto done;
+    }
+    snprintf(path, sizeof path, "%s/ab.csv", out);
+    csv = fopen(path, "w");
+    static const char *const ab_header[] = {"cell",  "pair",   "binary",
+                                            "order", "ms",     "status",
+                                            "error", "run_dir"};
+    if (!csv || npr_csv_write_row(csv, ab_header, 8) != 0) {
+        fprintf(stderr, "nprbench ab: cannot write %s: %s\n", path,
+                strerror(errno));
+        rc = NPR_EXIT_OUTPUT;
+        goto done;
+    }
+
+    binary bins[2] = {{.path = bin_path[0], .name = 'a'},
+                      {.path = bin_path[1], .name = 'b'}};
+    if ((size_t)pairs < npr_paired_min_n(NPR_LEVEL))
+        fprintf(stderr, "nprbench ab: --pairs %ld: fewer than %zu pairs give "
+                "no 95%% interval, so no cell can get a verdict\n", pairs,
+                npr_paired_min_n(NPR_LEVEL));
+    fprintf(stderr, "nprbench ab: %zu cell%s x %ld pairs = %zu runs, A %s, "
+            "B %s\n", ncells, ncells == 1 ? "" : "s", pairs,
+            ncells * (size_t)pairs * 2, bin_path[0], bin_path[1]);
+
+    uint64_t rng = (uint64_t)seed;
+    double start = now_s();
+    size_t done_runs = 0, total_runs = ncells * (size_t)pairs * 2;
+    for (long r = 0; r < pairs; r++) {
+        shuffle(order, ncells, &rng);
+        for (size_t k = 0; k < ncells; k++) {
+            size_t i = order[k];
+            ab_cell *c = &cells[i];
+            if (c->failed)
+                continue;
+            /* A B in even rounds, B A in odd: a trend inside the pair
+             * falls on each binary as often first as second. */
+            int first = (int)(r % 2);
+            for (int o = 0; o < 2 && !c->failed; o++) {
+                int which = o == 0 ? first : 1 - first;
+                binary *bin = &bins[which];
+                char dir[4300], cellno[16], pairno[16], order_s[4], ms[32];
+                snprintf(dir, sizeof dir, "%s/runs/%c-cell-%03zu-rep-%02ld",
+                         out, bin->name, i + 1, r + 1);
+                rep_result res;
+                run_rep(bin, c->spec, dir, &res);
+                done_runs++;
+                snprintf(cellno, sizeof cellno, "%zu", i + 1);
+                snprintf(pairno, sizeof pairno, "%ld", r + 1);
+                snprintf(order_s, sizeof order_s, "%d", o + 1);
+                if (res.ok)
+                    snprintf(ms, sizeof ms, "%.6f", res.ms);
+                else
+                    ms[0] = '\0';
+                const char *v[8] = {cellno,  pairno, which ? "b" : "a",
+                                    order_s, ms,     res.ok ? "ok" : "error",
+                                    res.error, dir};
+                if (npr_csv_write_row(csv, v, 8) != 0) {
+                    fprintf(stderr, "nprbench ab: cannot write %s/ab.csv: "
+                            "%s\n", out, strerror(errno));
+                    rc = NPR_EXIT_OUTPUT;
+                    goto done;
+                }
+                if (res.ok) {
+                    c->ms[which][r] = res.ms;
+                } else {
+                    c->failed = 1;
+                    snprintf(c->why, sizeof c->why, "%c failed in pair %ld: "
+                             "%s", bin->name, r + 1, res.error);
+                    fprintf(stderr, "nprbench ab: cell %zu (%s): %s; its "
+                            "other pairs are skipped\n", i + 1, label[i],
+                            c->why);
+                    /* what it would have run is not waited for */
+                    total_runs -= 2 * (size_t)(pairs - r) - (size_t)(o + 1);
+                }
+            }
+            double el = now_s() - start, left = done_runs
+                                                    ? el / (double)done_runs *
+                                                          (double)(total_runs -
+                                                                   done_runs)
+                                                    : 0.0;
+            char els[32], lefts[32];
+            fmt_duration(el, els, sizeof els);
+            fmt_duration(left, lefts, sizeof lefts);
+            fprintf(stderr, "nprbench ab: pair %ld/%ld, cell %zu/%zu (%s), "
+                    "%s: %s elapsed, about %s left\n", r + 1, pairs, k + 1,
+                    ncells, label[i], first ? "B A" : "A B", els, lefts);
+        }
+    }
+    fclose(csv);
+    csv = NULL;
+
+    if (judge_cells(cells, ncells, (int)pairs, noise, rows) != 0) {
+        fprintf(stderr, "nprbench ab: out of memory\n");
+        goto done;
+    }
+    snprintf(path, sizeof path, "%s/ab.json", out);
+    if (write_ab_json(path, bins, (int)pairs, (unsigned long)seed, noise,
+                      ncells) != 0) {
+        fprintf(stderr, "nprbench ab: cannot write %s: %s\n", path,
+                strerror(errno));
+        rc = NPR_EXIT_OUTPUT;
+        goto done;
+    }
+    snprintf(path, sizeof path, "%s/compare.csv", out);
+    FILE *f = fopen(path, "w");
+    if (!f || npr_compare_write_csv(f, rows, ncells) != 0 || fclose(f) != 0) {
+        fprintf(stderr, "nprbench ab: cannot write %s: %s\n", path,
+                strerror(errno));
+        rc = NPR_EXIT_OUTPUT;
+        goto done;
+    }
+
+    for (int k = 0; k < 2; k++)
+        printf("%c: %s (%s%s, %s)\n", 'A' + k, bins[k].path,
+               bins[k].revision[0] ? bins[k].revision : "revision unknown",
+               strcmp(bins[k].dirty, "true") == 0 ? ", dirty" : "",
+               bins[k].build_type[0] ? bins[k].build_type
+                                     : "build type unknown");
+    if (bins[0].revision[0] && strcmp(bins[0].revision, bins[1].revision) == 0 &&
+        strcmp(bins[0].dirty, "false") == 0 &&
+        strcmp(bins[1].dirty, "false") == 0)
+        fprintf(stderr, "nprbench ab: A and B are builds of the same clean "
+                "revision: any change below is the machine's\n");
+    printf("%ld pairs a cell, alternating A B / B A, noise %g%%\n", pairs,
+           100.0 * noise);
+    npr_compare_print_table(stdout, rows, ncells, "A", "B");
+    printf("wrote %s/compare.csv, %s/ab.csv, %s/ab.json\n", out, out, out);
+    rc = NPR_EXIT_OK;
+    for (size_t i = 0; i < ncells; i++)
+        if (cells[i].failed) {
+            fprintf(stderr, "nprbench ab: cell %zu (%s) failed: %s\n", i + 1,
+                    label[i], cells[i].why);
+            rc = NPR_EXIT_CELLS;
+        }
+done:
+    if (csv)
+        fclose(csv);
+    for (size_t i = 0; cells && i < ncells; i++) {
+        free(cells[i].spec);
+        free(cells[i].ms[0]);
+        free(cells[i].ms[1]);
+    }
+    free(cells);
+    free(rows);
+    free(order);
+    free(label);
+    npr_cell_list_free(&list);
+    free(specs);
+    free(suites);
+    return rc;
+}

@@ -1,0 +1,43 @@
+/*
+ * `nprbench ab BINARY_A BINARY_B SUITE... | -b SPEC...`: did a change make
+ * a variant faster, on a machine whose speed drifts?
+ *
+ * Two builds are timed in alternation, one repetition per process: in
+ * round r (0-based) the cells go in a seeded shuffled order, and each cell
+ * runs A then B in even rounds, B then A in odd ones (A B, B A, A B, ...),
+ * so that a slow minute of the machine lands on both builds alike and a
+ * drift within a pair cancels over the rounds. Each pair gives one
+ * difference d_r = log(ms_B) - log(ms_A) of the two repetitions' median
+ * frame times; per cell, npr_shift_paired of the d_r (the median of their
+ * Walsh averages, the signed-rank interval and test) gives change =
+ * exp(est) - 1 with its 95% interval and p, judged by compare's verdict
+ * rule (npr_compare_verdict). Fewer than 6 pairs give no interval.
+ *
+ * Output (--out DIR, which must not exist or be empty): DIR/compare.csv
+ * in compare's columns (base = A, new = B, base_reps = new_reps = pairs),
+ * DIR/ab.csv with every repetition, DIR/ab.json naming both binaries'
+ * paths, git revisions and build types, and DIR/runs/<a|b>-cell-NNN-rep-RR/
+ * with each repetition's own run directory and log.txt.
+ */
+#ifndef NPR_AB_H
+#define NPR_AB_H
+
+#include <stddef.h>
+
+#include "spec.h"
+
+/* The spec each binary is given for one repetition of cell c (CELL_SPEC):
+ * c's full spec (npr_cell_spec_text) with repeat=1 and captures=0 put in
+ * place of its repeat= and captures= (the parser rejects a key given
+ * twice), and without ratio_base=, target= and repeat_max= where they hold
+ * their defaults (auto, 3, 30), so that a build from before those keys
+ * existed accepts it. Returns 0, or -1 when it does not fit in n bytes. */
+int npr_ab_cell_spec(const npr_cell *c, char *out, size_t n);
+
+/* `nprbench ab`: argv[0..argc-1] are the arguments after the word `ab`.
+ * Returns 0 when every cell ran, 1 when a cell failed (stderr names it),
+ * 2 for bad arguments, 3 when the output could not be written (cli.h's
+ * NPR_EXIT_ numbers). argv is only read. */
+int npr_ab_main(int argc, char **argv);
+
+#endif

@@ -1,0 +1,586 @@
+/*
+ * Speed ratios of a run's cells to their base cells (ratios.h says what
+ * they are and how the base is chosen).
+ */
+#include "ratios.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "csv.h"
+#include "spec_text.h"
+#include "stats.h"
+#include "table.h"
+
+/* One cell's repetitions as reps.csv gives them. */
+typedef struct rep_set {
+    double *logm; /* log of each repetition's median_ms */
+    long *round;  /* its round; 0 when the field is empty */
+    size_t n, cap;
+    int all_rounds;  /* every repetition has a round number */
+    char shard[16];  /* reps.csv's shard field (merged runs), or "" */
+} rep_set;
+
+enum {
+    C_CELL, C_MODEL, C_WIDTH, C_HEIGHT, C_BACKEND, C_SAMPLES, C_SHADE,
+    C_LINES, C_SPEC, C_STATUS, C_FPS, C_COUNT
+};
+static const char *const col_names[C_COUNT] = {
+    "cell",  "model", "width", "height", "backend", "samples",
+    "shade", "lines", "spec",  "status", "fps"};
+
+struct npr_ratio_run {
+    npr_table t;
+    int col[C_COUNT];
+    long maxcell;
+    size_t *row_of; /* cell number -> runs.csv row + 1; 0: no row */
+    int has_reps;
+    rep_set *reps;  /* indexed by cell number, maxcell + 1 of them */
+};
+
+static const char *fld(const npr_ratio_run *run, size_t i, int c)
+{
+    return npr_table_get(&run->t, i, run->col[c]);
+}
+
+static long cell_at(const npr_ratio_run *run, size_t i)
+{
+    return strtol(fld(run, i, C_CELL), NULL, 10);
+}
+
+static int row_is_ok(const npr_ratio_run *run, size_t i)
+{
+    return strcmp(fld(run, i, C_STATUS), "ok") == 0;
+}
+
+static int row_has_lines(const npr_ratio_run *run, size_t i)
+{
+    const char *l = fld(run, i, C_LINES);
+    return *l && strcmp(l, "none") != 0;
+}
+
+/* The row of cell number c, or -1. */
+static long row_of(const npr_ratio_run *run, long c)
+{
+    if (c < 1 || c > run->maxcell || !run->row_of[c])
+        return -1;
+    return (long)run->row_of[c] - 1;
+}
+
+static double parse_num(const char *s)
+{
+    char *end;
+    double v = strtod(s, &end);
+    return *s && !*end ? v : NAN;
+}
+
+static int rep_push(rep_set *s, double logm, long round)
+{
+    if (s->n == s->cap) {
+        size_t cap = s->cap ? 2 * s->cap : 8;
+        double *l = realloc(s->logm, cap * sizeof *l);
+        if (!l)
+            return -1;
+        s->logm = l;
+        long *r = realloc(s->round, cap * sizeof *r);
+        if (!r)
+            return -1;
+        s->round = r;
+        s->cap = cap;
+    }
+    s->logm[s->n] = logm;
+    s->round[s->n] = round;
+    s->n++;
+    return 0;
+}
+
+/* reps.csv of run_dir into run->reps, when the file is there. */
+static int read_reps(npr_ratio_run *run, const char *run_dir, char *err,
+                     size_t errlen)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/reps.csv", run_dir);
+    FILE *probe = fopen(path, "rb");
+    if (!probe)
+        return 0; /* a run from before reps.csv */
+    fclose(probe);
+    npr_table t;
+    if (npr_table_read(path, &t, err, errlen) != 0)
+        return -1;
+    int ccell = npr_table_col(&t, "cell"), cround = npr_table_col(&t, "round");
+    int cms = npr_table_col(&t, "median_ms");
+    int cshard = npr_table_col(&t, "shard");
+    if (ccell < 0 || cround < 0 || cms < 0) {
+        snprintf(err, errlen, "%s: no cell, round and median_ms columns",
+                 path);
+        npr_table_free(&t);
+        return -1;
+    }
+    run->has_reps = 1;
+    for (long c = 0; c <= run->maxcell; c++)
+        run->reps[c].all_rounds = 1;
+    for (size_t r = 0; r < t.nrows; r++) {
+        long c = strtol(t.rows[r][ccell], NULL, 10);
+        double ms = parse_num(t.rows[r][cms]);
+        if (c < 1 || c > run->maxcell || !(ms > 0) || !isfinite(ms))
+            continue; /* no cell of runs.csv, or a repetition without time */
+        rep_set *s = &run->reps[c];
+        const char *rs = t.rows[r][cround];
+        long round = *rs ? strtol(rs, NULL, 10) : 0;
+        if (round < 1) {
+            round = 0;
+            s->all_rounds = 0;
+        }
+        if (cshard >= 0)
+            snprintf(s->shard, sizeof s->shard, "%s", t.rows[r][cshard]);
+        if (rep_push(s, log(ms), round) != 0) {
+            snprintf(err, errlen, "%s: out of memory", path);
+            npr_table_free(&t);
+            return -1;
+        }
+    }
+    npr_table_free(&t);
+    return 0;
+}
+
+void npr_ratio_run_free(npr_ratio_run *run)
+{
+    if (!run)
+        return;
+    for (long c = 0; run->reps && c <= run->maxcell; c++) {
+        free(run->reps[c].logm);
+        free(run->reps[c].round);
+    }
+    free(run->reps);
+    free(run->row_of);
+    npr_table_free(&run->t);
+    free(run);
+}
+
+int npr_ratio_run_read(const char *run_dir, npr_ratio_run **out, char *err,
+                       size_t errlen)
+{
+    *out = NULL;
+    npr_ratio_run *run = calloc(1, sizeof *run);
+    if (!run) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    char path[4200];
+    snprintf(path, sizeof path, "%s/runs.csv", run_dir);
+    if (npr_table_read(path, &run->t, err, errlen) != 0) {
+        free(run);
+        return -1;
+    }
+    for (int c = 0; c < C_COUNT; c++)
+        run->col[c] = npr_table_col(&run->t, col_names[c]);
+    for (size_t i = 0; i < run->t.nrows; i++)
+        run->maxcell = cell_at(run, i) > run->maxcell ? cell_at(run, i)
+                                                      : run->maxcell;
+    run->row_of = calloc((size_t)run->maxcell + 1, sizeof *run->row_of);
+    run->reps = calloc((size_t)run->maxcell + 1, sizeof *run->reps);
+    if (!run->row_of || !run->reps) {
+        snprintf(err, errlen, "out of memory");
+        npr_ratio_run_free(run);
+        return -1;
+    }
+    for (size_t i = 0; i < run->t.nrows; i++) {
+        long c = cell_at(run, i);
+        if (c >= 1 && !run->row_of[c]) /* a cell's first row counts */
+            run->row_of[c] = i + 1;
+    }
+    if (read_reps(run, run_dir, err, errlen) != 0) {
+        npr_ratio_run_free(run);
+        return -1;
+    }
+    *out = run;
+    return 0;
+}
+
+int npr_ratio_run_has_reps(const npr_ratio_run *run)
+{
+    return run->has_reps;
+}
+
+int npr_ratio_within_noise(const npr_ratio *r)
+{
+    return r->has_ci && r->lo <= 1.0 && r->hi >= 1.0;
+}
+
+const char *npr_pairing_name(npr_pairing p)
+{
+    return p == NPR_PAIRING_ROUNDS     ? "rounds"
+           : p == NPR_PAIRING_UNPAIRED ? "unpaired"
+                                       : "";
+}
+
+/* ---- the base cell ----------------------------------------------------- */
+
+/* The 2004 variant of a family (the name up to the dot), or NULL. */
+static const char *family_default(const char *variant)
+{
+    static const char *const defaults[] = {"gooch.vertex", "cel.texture",
+                                           "pencil.bins", "silhouette.cached"};
+    size_t k = strcspn(variant, ".");
+    for (size_t d = 0; d < sizeof defaults / sizeof *defaults; d++)
+        if (strncmp(defaults[d], variant, k) == 0 && defaults[d][k] == '.')
+            return defaults[d];
+    return NULL;
+}
+
+/* The variant row i's base is looked for as: ratio_base=, or for auto
+ * (and runs made before the key existed) the family's 2004 variant. ""
+ * when none. */
+static void base_variant_of(const npr_ratio_run *run, size_t i, char *out,
+                            size_t n)
+{
+    char b[128];
+    npr_spec_value(fld(run, i, C_SPEC), "ratio_base", b, sizeof b);
+    if (b[0] && strcmp(b, "auto") != 0) {
+        snprintf(out, n, "%s", b);
+        return;
+    }
+    const char *v = row_has_lines(run, i) ? fld(run, i, C_LINES)
+                                          : fld(run, i, C_SHADE);
+    const char *d = family_default(v);
+    snprintf(out, n, "%s", d ? d : "");
+}
+
+/* How many of spec a's key=value tokens spec b holds too. */
+static int shared_tokens(const char *a, const char *b)
+{
+    int count = 0;
+    for (const char *p = a; *p;) {
+        size_t len = strcspn(p, ":");
+        for (const char *q = b; *q;) {
+            size_t l = strcspn(q, ":");
+            if (l == len && strncmp(p, q, len) == 0) {
+                count++;
+                break;
+            }
+            q += l;
+            if (*q == ':')
+                q++;
+        }
+        p += len;
+        if (*p == ':')
+            p++;
+    }
+    return count;
+}
+
+static int same_field(const npr_ratio_run *run, size_t i, size_t j, int c)
+{
+    return strcmp(fld(run, i, c), fld(run, j, c)) == 0;
+}
+
+static int same_spec_value(const npr_ratio_run *run, size_t i, size_t j,
+                           const char *key)
+{
+    char a[128], b[128];
+    npr_spec_value(fld(run, i, C_SPEC), key, a, sizeof a);
+    npr_spec_value(fld(run, j, C_SPEC), key, b, sizeof b);
+    return strcmp(a, b) == 0;
+}
+
+/* Whether row j can be the base of row i, whose base variant is v. */
+static int base_candidate(const npr_ratio_run *run, size_t i, size_t j,
+                          const char *v)
+{
+    if (!row_is_ok(run, j) || !same_field(run, i, j, C_MODEL) ||
+        !same_field(run, i, j, C_WIDTH) || !same_field(run, i, j, C_HEIGHT) ||
+        !same_field(run, i, j, C_BACKEND) || !same_field(run, i, j, C_SAMPLES))
+        return 0;
+    if (row_has_lines(run, i))
+        return row_has_lines(run, j) && strcmp(fld(run, j, C_LINES), v) == 0 &&
+               same_field(run, i, j, C_SHADE) &&
+               same_spec_value(run, i, j, "faces");
+    return !row_has_lines(run, j) && strcmp(fld(run, j, C_SHADE), v) == 0;
+}
+
+long npr_ratio_base_of(const npr_ratio_run *run, long cell, char *variant,
+                       size_t n)
+{
+    char v[64];
+    v[0] = '\0';
+    long i = row_of(run, cell), best = 0;
+    if (i >= 0 && row_is_ok(run, (size_t)i))
+        base_variant_of(run, (size_t)i, v, sizeof v);
+    if (variant)
+        snprintf(variant, n, "%s", v);
+    if (!v[0])
+        return 0;
+    int best_score = -1;
+    const char *spec = fld(run, (size_t)i, C_SPEC);
+    for (size_t j = 0; j < run->t.nrows; j++) {
+        if (!base_candidate(run, (size_t)i, j, v))
+            continue;
+        int score = shared_tokens(fld(run, j, C_SPEC), spec);
+        long c = cell_at(run, j);
+        if (score > best_score || (score == best_score && c < best)) {
+            best_score = score;
+            best = c;
+        }
+    }
+    return best;
+}
+
+/* ---- ratios ------------------------------------------------------------ */
+
+static void ratio_empty(npr_ratio *out, long cell, long base)
+{
+    memset(out, 0, sizeof *out);
+    out->cell = cell;
+    out->base_cell = base;
+    out->ratio = out->lo = out->hi = out->p = NAN;
+}
+
+/* runs.csv's fps of the cell over the base's: the ratio without reps. */
+static void fps_ratio(const npr_ratio_run *run, size_t i, size_t b,
+                      npr_ratio *out, const char *why)
+{
+    double f = parse_num(fld(run, i, C_FPS));
+    double fb = parse_num(fld(run, b, C_FPS));
+    if (f > 0 && fb > 0) {
+        out->has_ratio = 1;
+        out->ratio = f / fb;
+        snprintf(out->note, sizeof out->note,
+                 "%s: runs.csv's fps ratio, no interval", why);
+    } else {
+        snprintf(out->note, sizeof out->note, "%s, and no fps in runs.csv",
+                 why);
+    }
+}
+
+/* Sets the ratio from a shift of log median frame time. */
+static void from_shift(npr_ratio *out, const npr_shift *s)
+{
+    out->has_ratio = !isnan(s->est);
+    out->ratio = exp(-s->est);
+    out->p = s->p;
+    if (s->has_ci) {
+        /* a larger frame time is a smaller fps: the ends swap */
+        out->has_ci = 1;
+        out->lo = exp(-s->hi);
+        out->hi = exp(-s->lo);
+    }
+}
+
+static int paired_ratio(const rep_set *a, const rep_set *b, npr_ratio *out)
+{
+    double *d = malloc((a->n ? a->n : 1) * sizeof *d);
+    if (!d)
+        return -1;
+    size_t k = 0;
+    for (size_t x = 0; x < a->n; x++) {
+        int dup = 0; /* a round counts once, with its first repetition */
+        for (size_t y = 0; y < x && !dup; y++)
+            dup = a->round[y] == a->round[x];
+        for (size_t y = 0; !dup && y < b->n; y++)
+            if (b->round[y] == a->round[x]) {
+                d[k++] = a->logm[x] - b->logm[y];
+                break;
+            }
+    }
+    if (k == 0) {
+        free(d);
+        return 1; /* no round in common */
+    }
+    npr_shift s;
+    int rc = npr_shift_paired(d, k, NPR_LEVEL, &s);
+    free(d);
+    if (rc != 0)
+        return -1;
+    out->pairing = NPR_PAIRING_ROUNDS;
+    out->n = k;
+    from_shift(out, &s);
+    size_t need = npr_paired_min_n(NPR_LEVEL);
+    if (!s.has_ci)
+        snprintf(out->note, sizeof out->note,
+                 "%zu round%s in common; a 95%% interval needs %zu", k,
+                 k == 1 ? "" : "s", need);
+    return 0;
+}
+
+static int unpaired_ratio(const rep_set *a, const rep_set *b, npr_ratio *out,
+                          const char *why)
+{
+    npr_shift s;
+    if (npr_shift_unpaired(b->logm, b->n, a->logm, a->n, NPR_LEVEL, &s) != 0)
+        return -1;
+    out->pairing = NPR_PAIRING_UNPAIRED;
+    out->n = a->n < b->n ? a->n : b->n;
+    from_shift(out, &s);
+    size_t need = npr_unpaired_min_n(NPR_LEVEL);
+    if (!s.has_ci)
+        snprintf(out->note, sizeof out->note,
+                 "unpaired (%s): %zu and %zu repetitions; a 95%% interval "
+                 "needs %zu a side",
+                 why, a->n, b->n, need);
+    else
+        snprintf(out->note, sizeof out->note, "unpaired: %s", why);
+    return 0;
+}
+
+int npr_ratio_between(const npr_ratio_run *run, long cell, long base,
+                      npr_ratio *out)
+{
+    ratio_empty(out, cell, base);
+    long i = row_of(run, cell), b = row_of(run, base);
+    if (i < 0 || b < 0) {
+        snprintf(out->note, sizeof out->note, "cell %ld is not in runs.csv",
+                 i < 0 ? cell : base);
+        return 0;
+    }
+    if (!row_is_ok(run, (size_t)i) || !row_is_ok(run, (size_t)b)) {
+        long c = !row_is_ok(run, (size_t)i) ? i : b;
+        snprintf(out->note, sizeof out->note, "cell %ld did not run (%s)",
+                 cell_at(run, (size_t)c), fld(run, (size_t)c, C_STATUS));
+        return 0;
+    }
+    if (cell == base) {
+        out->has_ratio = 1;
+        out->ratio = 1.0; /* exactly: the same repetitions */
+        snprintf(out->note, sizeof out->note, "the base cell");
+        return 0;
+    }
+    if (!run->has_reps) {
+        fps_ratio(run, (size_t)i, (size_t)b, out, "no reps.csv");
+        return 0;
+    }
+    const rep_set *rc = &run->reps[cell], *rb = &run->reps[base];
+    if (rc->n == 0 || rb->n == 0) {
+        char why[64];
+        snprintf(why, sizeof why, "no repetitions of cell %ld in reps.csv",
+                 rc->n == 0 ? cell : base);
+        fps_ratio(run, (size_t)i, (size_t)b, out, why);
+        return 0;
+    }
+    const char *why = NULL;
+    char buf[64];
+    if (!rc->all_rounds || !rb->all_rounds) {
+        why = "a --sequential run, no rounds";
+    } else if (strcmp(rc->shard, rb->shard) != 0) {
+        snprintf(buf, sizeof buf, "shards %s and %s", rc->shard, rb->shard);
+        why = buf;
+    } else {
+        int p = paired_ratio(rc, rb, out);
+        if (p <= 0)
+            return p;
+        why = "no round in common";
+    }
+    return unpaired_ratio(rc, rb, out, why);
+}
+
+int npr_ratio_of(const npr_ratio_run *run, long cell, npr_ratio *out)
+{
+    char v[64];
+    long base = npr_ratio_base_of(run, cell, v, sizeof v);
+    if (base == 0) {
+        ratio_empty(out, cell, 0);
+        long i = row_of(run, cell);
+        snprintf(out->base_variant, sizeof out->base_variant, "%s", v);
+        if (i < 0)
+            snprintf(out->note, sizeof out->note, "not in runs.csv");
+        else if (!row_is_ok(run, (size_t)i))
+            snprintf(out->note, sizeof out->note, "did not run (%s)",
+                     fld(run, (size_t)i, C_STATUS));
+        else if (!v[0])
+            snprintf(out->note, sizeof out->note,
+                     "no base: its family has no 2004 variant (set ratio_base=)");
+        else if (row_has_lines(run, (size_t)i))
+            snprintf(out->note, sizeof out->note,
+                     "no base: no ok %s cell of this model, size, backend, "
+                     "samples, shade= and faces=", v);
+        else
+            snprintf(out->note, sizeof out->note,
+                     "no base: no ok %s cell of this model, size, backend "
+                     "and samples", v);
+        return 0;
+    }
+    if (npr_ratio_between(run, cell, base, out) != 0)
+        return -1;
+    snprintf(out->base_variant, sizeof out->base_variant, "%s", v);
+    return 0;
+}
+
+int npr_ratios_compute(const char *run_dir, npr_ratio **out, size_t *n,
+                       char *err, size_t errlen)
+{
+    *out = NULL;
+    *n = 0;
+    npr_ratio_run *run;
+    if (npr_ratio_run_read(run_dir, &run, err, errlen) != 0)
+        return -1;
+    npr_ratio *r = calloc(run->t.nrows ? run->t.nrows : 1, sizeof *r);
+    int rc = r ? 0 : -1;
+    for (size_t i = 0; r && i < run->t.nrows && rc == 0; i++)
+        rc = npr_ratio_of(run, cell_at(run, i), &r[i]);
+    if (rc != 0) {
+        snprintf(err, errlen, "out of memory");
+        free(r);
+    } else {
+        *out = r;
+        *n = run->t.nrows;
+    }
+    npr_ratio_run_free(run);
+    return rc;
+}
+
+static void fmt_num(char *out, size_t n, double v, const char *fmt)
+{
+    if (isnan(v))
+        out[0] = '\0';
+    else
+        snprintf(out, n, fmt, v);
+}
+
+int npr_ratios_write(const char *run_dir, const npr_ratio *r, size_t n,
+                     char *err, size_t errlen)
+{
+    char path[4200], tmp[4300];
+    snprintf(path, sizeof path, "%s/ratios.csv", run_dir);
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *f = fopen(tmp, "wb");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
+        return -1;
+    }
+    static const char *const cols[] = {
+        "cell",  "base_cell",   "base_variant", "pairing",      "n",
+        "ratio", "ratio_ci_lo", "ratio_ci_hi",  "within_noise", "note"};
+    int bad = npr_csv_write_row(f, cols, 10) != 0;
+    for (size_t k = 0; !bad && k < n; k++) {
+        const npr_ratio *q = &r[k];
+        char cell[24], base[24], cnt[24], ratio[32], lo[32], hi[32];
+        snprintf(cell, sizeof cell, "%ld", q->cell);
+        fmt_num(base, sizeof base, q->base_cell ? (double)q->base_cell : NAN,
+                "%.0f");
+        fmt_num(cnt, sizeof cnt, q->pairing ? (double)q->n : NAN, "%.0f");
+        fmt_num(ratio, sizeof ratio, q->has_ratio ? q->ratio : NAN, "%.4f");
+        fmt_num(lo, sizeof lo, q->has_ci ? q->lo : NAN, "%.4f");
+        fmt_num(hi, sizeof hi, q->has_ci ? q->hi : NAN, "%.4f");
+        const char *v[] = {cell,
+                           base,
+                           q->base_variant,
+                           npr_pairing_name(q->pairing),
+                           cnt,
+                           ratio,
+                           lo,
+                           hi,
+                           q->has_ci ? (npr_ratio_within_noise(q) ? "1" : "0")
+                                     : "",
+                           q->note};
+        bad = npr_csv_write_row(f, v, 10) != 0;
+    }
+    bad |= ferror(f);
+    if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
+        snprintf(err, errlen, "cannot write %s: %s", path, strerror(errno));
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}

@@ -1,0 +1,373 @@
+/*
+ * `nprbench ab`: the spec each binary gets holds repeat= and captures=
+ * once each, set to 1 and 0, and leaves out base=, target= and
+ * repeat_max= at their defaults (and only then); the real binary timed
+ * against itself on one tiny cell writes compare.csv in compare's columns
+ * with an interval that holds its estimate, and ab.csv with every
+ * repetition in the A B, B A order; too few pairs give no interval and
+ * say so; a failing cell is not compared and exits 1; bad command lines
+ * exit 2 and an occupied --out 3, before anything runs.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "ab.h"
+#include "cli.h"
+#include "compare.h"
+#include "spec.h"
+#include "stats.h"
+#include "table.h"
+
+#define TINY "model=cube:shade=test.triangle:size=64x64:frames=20:warmup=2"
+
+static char tmpdir[256];
+
+static int cli(int argc, const char **argv)
+{
+    /* npr_cli_main takes argv as main() does; it never writes to it. */
+    return npr_cli_main(argc, (char **)argv);
+}
+
+#define CLI(...)                                                             \
+    cli((int)(sizeof((const char *[]){"nprbench", __VA_ARGS__}) /           \
+              sizeof(const char *)),                                         \
+        (const char *[]){"nprbench", __VA_ARGS__})
+
+static void path_in(char *out, size_t n, const char *name)
+{
+    snprintf(out, n, "%s/%s", tmpdir, name);
+}
+
+/* How many ':'-separated tokens of spec start with key=. */
+static int count_key(const char *spec, const char *key)
+{
+    size_t k = strlen(key);
+    int count = 0;
+    for (const char *p = spec; *p;) {
+        size_t len = strcspn(p, ":");
+        count += len > k && strncmp(p, key, k) == 0 && p[k] == '=';
+        p += len;
+        if (*p == ':')
+            p++;
+    }
+    return count;
+}
+
+/* The name this build gives the key of a cell's ratio base (base=, or
+ * ratio_base= where it was renamed). */
+static const char *base_key(void)
+{
+    for (const npr_param_def *d = npr_harness_params; d->name; d++)
+        if (strcmp(d->name, "ratio_base") == 0)
+            return d->name;
+    return "base";
+}
+
+/* CELL_SPEC of the one cell spec expands to. */
+static void cell_spec_of(const char *spec, char *out, size_t n)
+{
+    npr_cell_list l = {0};
+    char err[1024];
+    if (npr_spec_expand(spec, NULL, "test", &l, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_int_equal(l.count, 1);
+    assert_int_equal(npr_ab_cell_spec(&l.cells[0], out, n), 0);
+    npr_cell_list_free(&l);
+}
+
+static void cell_spec_sets_repeat_and_captures_once(void **unused)
+{
+    char s[8192], v[64];
+    cell_spec_of(TINY ":repeat=5:captures=7", s, sizeof s);
+    assert_int_equal(count_key(s, "repeat"), 1);
+    assert_int_equal(count_key(s, "captures"), 1);
+    npr_spec_value(s, "repeat", v, sizeof v);
+    assert_string_equal(v, "1");
+    npr_spec_value(s, "captures", v, sizeof v);
+    assert_string_equal(v, "0");
+    /* defaults of the newer keys are left out */
+    assert_int_equal(count_key(s, base_key()), 0);
+    assert_int_equal(count_key(s, "target"), 0);
+    assert_int_equal(count_key(s, "repeat_max"), 0);
+    /* what the cell is stays: its model and frames */
+    npr_spec_value(s, "model", v, sizeof v);
+    assert_string_equal(v, "cube");
+    npr_spec_value(s, "frames", v, sizeof v);
+    assert_string_equal(v, "20");
+
+    /* and it parses back as one cell (no key given twice) */
+    npr_cell_list l = {0};
+    char err[1024];
+    assert_int_equal(npr_spec_expand(s, NULL, "again", &l, err, sizeof err),
+                     0);
+    assert_int_equal(l.count, 1);
+    npr_cell_list_free(&l);
+
+    /* repeat=auto too becomes one repetition; a target= of 3.0 is the
+     * default written otherwise */
+    cell_spec_of(TINY ":repeat=auto:target=3.0", s, sizeof s);
+    assert_int_equal(count_key(s, "repeat"), 1);
+    npr_spec_value(s, "repeat", v, sizeof v);
+    assert_string_equal(v, "1");
+    assert_int_equal(count_key(s, "target"), 0);
+}
+
+static void cell_spec_keeps_newer_keys_that_are_not_defaults(void **unused)
+{
+    char s[8192], v[64], spec[256];
+    snprintf(spec, sizeof spec, TINY ":target=5:repeat_max=12:%s=gooch.pixel",
+             base_key());
+    cell_spec_of(spec, s, sizeof s);
+    assert_int_equal(count_key(s, "target"), 1);
+    assert_int_equal(count_key(s, "repeat_max"), 1);
+    assert_int_equal(count_key(s, base_key()), 1);
+    npr_spec_value(s, "target", v, sizeof v);
+    assert_string_equal(v, "5");
+    npr_spec_value(s, base_key(), v, sizeof v);
+    assert_string_equal(v, "gooch.pixel");
+}
+
+static void read_table(const char *dir, const char *file, npr_table *t)
+{
+    char p[700], err[1024];
+    snprintf(p, sizeof p, "%s/%s", dir, file);
+    if (npr_table_read(p, t, err, sizeof err) != 0)
+        fail_msg("%s", err);
+}
+
+static double field_num(const npr_table *t, size_t r, const char *col)
+{
+    int c = npr_table_col(t, col);
+    assert_true(c >= 0);
+    const char *s = npr_table_get(t, r, c);
+    if (!s[0])
+        fail_msg("%s is empty", col);
+    return strtod(s, NULL);
+}
+
+/* compare.csv's header as compare writes it. */
+static void compare_header(npr_table *t)
+{
+    char p[600], err[1024];
+    path_in(p, sizeof p, "header.csv");
+    FILE *f = fopen(p, "w");
+    assert_non_null(f);
+    assert_int_equal(npr_compare_write_csv(f, NULL, 0), 0);
+    fclose(f);
+    if (npr_table_read(p, t, err, sizeof err) != 0)
+        fail_msg("%s", err);
+}
+
+static void the_binary_against_itself_in_alternating_pairs(void **unused)
+{
+    enum { PAIRS = 6 };
+    char out[512];
+    path_in(out, sizeof out, "self");
+    assert_int_equal(CLI("ab", NPR_BINARY, NPR_BINARY, "-b", TINY, "--pairs",
+                         "6", "--out", out),
+                     NPR_EXIT_OK);
+
+    npr_table cmp, hdr, ab;
+    read_table(out, "compare.csv", &cmp);
+    compare_header(&hdr);
+    assert_int_equal(cmp.ncols, hdr.ncols);
+    for (int i = 0; i < hdr.ncols; i++)
+        assert_string_equal(cmp.header[i], hdr.header[i]);
+    assert_int_equal(cmp.nrows, 1);
+    double change = field_num(&cmp, 0, "change");
+    double lo = field_num(&cmp, 0, "change_ci_lo");
+    double hi = field_num(&cmp, 0, "change_ci_hi");
+    double p = field_num(&cmp, 0, "p_value");
+    assert_true(lo <= change && change <= hi);
+    assert_true(p >= 0.0 && p <= 1.0);
+    assert_true(field_num(&cmp, 0, "base_reps") == PAIRS);
+    assert_true(field_num(&cmp, 0, "new_reps") == PAIRS);
+    assert_true(field_num(&cmp, 0, "base_median_ms") > 0.0);
+    const char *verdict =
+        npr_table_get(&cmp, 0, npr_table_col(&cmp, "verdict"));
+    int known = 0;
+    for (int v = 0; v < NPR_VERDICT_COUNT; v++)
+        known |= strcmp(verdict, npr_verdict_names[v]) == 0;
+    assert_true(known);
+    assert_string_not_equal(verdict, "not-compared");
+    /* the spec each binary ran */
+    const char *spec = npr_table_get(&cmp, 0, npr_table_col(&cmp, "spec"));
+    assert_int_equal(count_key(spec, "repeat"), 1);
+    assert_int_equal(count_key(spec, "captures"), 1);
+    assert_string_equal(npr_table_get(&cmp, 0, npr_table_col(&cmp, "model")),
+                        "cube");
+
+    /* every repetition, A B in the first pair, B A in the second, ... */
+    read_table(out, "ab.csv", &ab);
+    assert_int_equal(ab.nrows, 2 * PAIRS);
+    int c_pair = npr_table_col(&ab, "pair"), c_bin = npr_table_col(&ab,
+                                                                   "binary");
+    int c_order = npr_table_col(&ab, "order"), c_st = npr_table_col(&ab,
+                                                                    "status");
+    int c_dir = npr_table_col(&ab, "run_dir");
+    assert_true(c_pair >= 0 && c_bin >= 0 && c_order >= 0 && c_st >= 0 &&
+                c_dir >= 0);
+    for (size_t r = 0; r < ab.nrows; r++) {
+        int pair = (int)(r / 2), second = (int)(r % 2);
+        const char *want = (pair % 2 == 0) != (second == 1) ? "a" : "b";
+        assert_int_equal(atoi(npr_table_get(&ab, r, c_pair)), pair + 1);
+        assert_int_equal(atoi(npr_table_get(&ab, r, c_order)), second + 1);
+        assert_string_equal(npr_table_get(&ab, r, c_bin), want);
+        assert_string_equal(npr_table_get(&ab, r, c_st), "ok");
+        assert_true(field_num(&ab, r, "ms") > 0.0);
+        /* each repetition is a run directory of its own, with its log */
+        char p2[1200];
+        snprintf(p2, sizeof p2, "%s/runs.csv", npr_table_get(&ab, r, c_dir));
+        assert_int_equal(access(p2, R_OK), 0);
+        snprintf(p2, sizeof p2, "%s/log.txt", npr_table_get(&ab, r, c_dir));
+        assert_int_equal(access(p2, R_OK), 0);
+    }
+
+    /* both binaries named, with what their env.json says */
+    char jp[600];
+    snprintf(jp, sizeof jp, "%s/ab.json", out);
+    char *json = npr_file_slurp(jp);
+    assert_non_null(json);
+    char v[512];
+    npr_json_flat_value(json, "binary", v, sizeof v);
+    assert_string_equal(v, NPR_BINARY);
+    assert_non_null(strstr(json, "\"git_revision\""));
+    assert_non_null(strstr(json, "\"build_type\": \"" NPR_BUILD_TYPE "\""));
+    free(json);
+
+    npr_table_free(&cmp);
+    npr_table_free(&hdr);
+    npr_table_free(&ab);
+}
+
+static void too_few_pairs_give_no_interval_and_say_so(void **unused)
+{
+    char out[512];
+    path_in(out, sizeof out, "two");
+    assert_int_equal(CLI("ab", NPR_BINARY, NPR_BINARY, "-b", TINY, "--pairs",
+                         "2", "--out", out),
+                     NPR_EXIT_OK);
+    npr_table cmp;
+    read_table(out, "compare.csv", &cmp);
+    assert_int_equal(cmp.nrows, 1);
+    assert_string_equal(
+        npr_table_get(&cmp, 0, npr_table_col(&cmp, "change_ci_lo")), "");
+    assert_string_equal(npr_table_get(&cmp, 0, npr_table_col(&cmp, "verdict")),
+                        "no-change");
+    char want[128];
+    snprintf(want, sizeof want, "too few pairs for a 95%% interval: 2, "
+             "needs %zu", npr_paired_min_n(NPR_LEVEL));
+    assert_non_null(
+        strstr(npr_table_get(&cmp, 0, npr_table_col(&cmp, "note")), want));
+    npr_table_free(&cmp);
+}
+
+/* A cell whose repetition fails is not compared, its row says which
+ * binary failed in which pair, its other pairs are skipped, the others
+ * still run, and the exit status is 1. */
+static void a_failing_cell_is_not_compared_and_exits_1(void **unused)
+{
+    char out[512];
+    path_in(out, sizeof out, "fail");
+    assert_int_equal(CLI("ab", NPR_BINARY, NPR_BINARY, "-b", TINY, "-b",
+                         "model=/nonexistent/mesh.obj:shade=test.triangle:"
+                         "size=64x64:frames=5:warmup=0",
+                         "--pairs", "2", "--out", out),
+                     NPR_EXIT_CELLS);
+    npr_table cmp, ab;
+    read_table(out, "compare.csv", &cmp);
+    assert_int_equal(cmp.nrows, 2);
+    int c_v = npr_table_col(&cmp, "verdict"), c_n = npr_table_col(&cmp,
+                                                                  "note");
+    assert_string_equal(npr_table_get(&cmp, 0, c_v), "no-change");
+    assert_string_equal(npr_table_get(&cmp, 1, c_v), "not-compared");
+    assert_non_null(strstr(npr_table_get(&cmp, 1, c_n), "failed in pair 1"));
+    assert_non_null(strstr(npr_table_get(&cmp, 1, c_n), "/nonexistent"));
+    read_table(out, "ab.csv", &ab);
+    /* 2 pairs of the good cell, one repetition of the failing one */
+    assert_int_equal(ab.nrows, 5);
+    npr_table_free(&cmp);
+    npr_table_free(&ab);
+}
+
+static void bad_command_lines_and_occupied_output_run_nothing(void **unused)
+{
+    char out[512], busy[512], p[600];
+    path_in(out, sizeof out, "never");
+    assert_int_equal(CLI("ab", "--help"), NPR_EXIT_OK);
+    assert_int_equal(CLI("ab", NPR_BINARY, NPR_BINARY, "-b", TINY),
+                     NPR_EXIT_USAGE); /* no --out */
+    assert_int_equal(CLI("ab", NPR_BINARY, "-b", TINY, "--out", out),
+                     NPR_EXIT_USAGE); /* one binary */
+    assert_int_equal(CLI("ab", NPR_BINARY, NPR_BINARY, "--out", out),
+                     NPR_EXIT_USAGE); /* no cells */
+    assert_int_equal(CLI("ab", "/no/such/nprbench", NPR_BINARY, "-b", TINY,
+                         "--out", out),
+                     NPR_EXIT_USAGE);
+    assert_int_equal(CLI("ab", NPR_BINARY, NPR_BINARY, "-b", TINY, "--pairs",
+                         "0", "--out", out),
+                     NPR_EXIT_USAGE);
+    assert_int_equal(CLI("ab", NPR_BINARY, NPR_BINARY, "-b", TINY, "--seed",
+                         "x", "--out", out),
+                     NPR_EXIT_USAGE);
+    assert_int_equal(CLI("ab", NPR_BINARY, NPR_BINARY, "-b",
+                         "model=cube:shade=no.such.variant", "--out", out),
+                     NPR_EXIT_USAGE);
+    assert_int_equal(CLI("ab", NPR_BINARY, NPR_BINARY, "-b", TINY, "--bogus",
+                         "--out", out),
+                     NPR_EXIT_USAGE);
+    struct stat st;
+    assert_int_not_equal(stat(out, &st), 0); /* nothing was created */
+
+    path_in(busy, sizeof busy, "busy");
+    assert_int_equal(mkdir(busy, 0777), 0);
+    snprintf(p, sizeof p, "%s/something", busy);
+    FILE *f = fopen(p, "w");
+    assert_non_null(f);
+    fclose(f);
+    assert_int_equal(CLI("ab", NPR_BINARY, NPR_BINARY, "-b", TINY, "--out",
+                         busy),
+                     NPR_EXIT_OUTPUT);
+    snprintf(p, sizeof p, "%s/ab.csv", busy);
+    assert_int_not_equal(access(p, F_OK), 0);
+}
+
+static int setup(void **unused)
+{
+    snprintf(tmpdir, sizeof tmpdir, "%s/ab-XXXXXX", NPR_TEST_TMP);
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s'", NPR_TEST_TMP);
+    if (system(cmd) != 0 || !mkdtemp(tmpdir))
+        return -1;
+    return 0;
+}
+
+static int teardown(void **unused)
+{
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(cell_spec_sets_repeat_and_captures_once),
+        cmocka_unit_test(cell_spec_keeps_newer_keys_that_are_not_defaults),
+        cmocka_unit_test(the_binary_against_itself_in_alternating_pairs),
+        cmocka_unit_test(too_few_pairs_give_no_interval_and_say_so),
+        cmocka_unit_test(a_failing_cell_is_not_compared_and_exits_1),
+        cmocka_unit_test(bad_command_lines_and_occupied_output_run_nothing),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
