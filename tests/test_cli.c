@@ -27,6 +27,7 @@
 #include "table.h"
 #include "image.h"
 #include "runs_csv.h"
+#include "spec.h"
 #include "runs_test.h"
 
 static char tmpdir[256];
@@ -343,6 +344,40 @@ static void ctrl_c_stops_rounds_at_the_end_of_the_round(void **unused)
     npr_table_free(&r);
 }
 
+/* repeat=auto runs at least 6 repetitions and stops at repeat_max= when
+ * the target cannot be met (target=0.1%: a spread no machine gives over
+ * 6 repetitions of 3 frames), or at 6 when any spread will do
+ * (target=100%); the rows say how many it took and whether it hit the
+ * cap, and reps.csv holds every one of them. */
+static void repeat_auto_stops_at_its_target_or_its_cap(void **unused)
+{
+    char out[512], reps[600];
+    path_in(out, sizeof out, "repeat-auto");
+    assert_int_equal(CLI("run", "-b",
+                         "model=cube:shade=test.triangle:size=16x16:frames=3:"
+                         "warmup=0:repeat=auto:captures=0:"
+                         "target=0.1,100:repeat_max=8",
+                         "--out", out),
+                     NPR_EXIT_OK);
+    npr_table t;
+    runs_test_read(out, &t);
+    assert_int_equal(t.nrows, 2);
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_repeat), "auto");
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_reps), "8");
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_reps_capped), "1");
+    assert_string_equal(runs_test_col(&t, 1, NPR_RUNS_COL_reps), "6");
+    assert_string_equal(runs_test_col(&t, 1, NPR_RUNS_COL_reps_capped), "0");
+    /* 6 or more repetitions: the fps interval is there */
+    assert_true(atof(runs_test_col(&t, 1, NPR_RUNS_COL_fps_ci_lo)) > 0.0);
+    npr_table_free(&t);
+    snprintf(reps, sizeof reps, "%s/reps.csv", out);
+    npr_table r;
+    char err[256];
+    assert_int_equal(npr_table_read(reps, &r, err, sizeof err), 0);
+    assert_int_equal(r.nrows, 14);
+    npr_table_free(&r);
+}
+
 static void kill_9_mid_run_leaves_csvs_that_parse(void **unused)
 {
     char out[512];
@@ -606,6 +641,7 @@ int main(void)
         cmocka_unit_test(kill_9_mid_run_leaves_csvs_that_parse),
         cmocka_unit_test(ctrl_c_stops_a_sequential_run_after_the_current_cell),
         cmocka_unit_test(ctrl_c_stops_rounds_at_the_end_of_the_round),
+        cmocka_unit_test(repeat_auto_stops_at_its_target_or_its_cap),
         cmocka_unit_test(an_existing_run_is_never_overwritten),
         cmocka_unit_test(an_output_directory_that_cannot_be_made_exits_3),
         cmocka_unit_test(save_keeps_the_first_capture_unless_told_otherwise),
