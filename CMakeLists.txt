@@ -47,43 +47,105 @@ if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   list(APPEND NPR_WARNINGS -Wno-format-truncation)
 endif()
 
-# Everything but main() is one library, so the tests drive the same code.
-add_library(npr STATIC
-  harness/ab.c
-  harness/backend.c
-  harness/backend_egl.c
-  harness/backend_osmesa.c
-  harness/camera.c
-  harness/capture.c
-  harness/cli.c
-  harness/gl.c
-  harness/malloc_tuning.c
-  harness/mesh.c
-  harness/mesh_cache.c
-  harness/mesh_edges.c
-  harness/mesh_gl.c
-  harness/model.c
-  harness/params.c
-  harness/run.c
-  harness/runner.c
-  harness/shapes.c
-  harness/spec.c
+# The library in four layers, one folder each, from the bottom up. Each
+# links only layers below it and has only its own folder as include
+# directory (it sees those below through their links), so that an
+# #include of a header from a layer above, or from one it does not link,
+# fails to build. These links are the one statement of what may include
+# what: the `layering` test (tests/check_layering.py) reads them here.
+#   npr_algorithms  algorithms/: plain C on mesh data, the GL dispatch table
+#   npr_results     results/: metrics, statistics, the runs.csv schema,
+#                   tables, reports
+#   npr_variants    variants/: the variant interface, what a variant draws
+#                   with (GPU mesh, typed parameters), the variants
+#   npr_harness     harness/: backends, models, camera paths, the runner,
+#                   capture, the command line
+# `npr` is all four, so that the binary, the tests and fuzz/ drive the
+# same code.
+if(NPR_FUZZ)
+  # UB aborts rather than printing and going on, so libFuzzer sees it.
+  set(NPR_FUZZ_COMPILE -fsanitize=fuzzer-no-link,address,undefined
+      -fno-sanitize-recover=undefined)
+endif()
+function(npr_layer_options target)
+  target_compile_options(${target} PRIVATE
+    $<$<COMPILE_LANGUAGE:C>:${NPR_WARNINGS}>)
+  if(NPR_FUZZ)
+    target_compile_options(${target} PRIVATE ${NPR_FUZZ_COMPILE})
+  endif()
+endfunction()
+
+add_library(npr_algorithms STATIC
   algorithms/cel.c
+  algorithms/gl.c
   algorithms/gooch.c
   algorithms/lines.c
+  algorithms/mesh.c
+  algorithms/mesh_edges.c
+  algorithms/pencil_anchor.c
   algorithms/pencil_bins.c
   algorithms/pencil_tex.c
+  algorithms/saito_takahashi.c
   algorithms/silhouette.c
+  algorithms/silhouette_codes.c
   algorithms/silhouette_gpu.c
   algorithms/silhouette_random.c
   algorithms/silhouette_tree.c
   algorithms/surface.c
+)
+target_include_directories(npr_algorithms PUBLIC algorithms
+  ${GLCOREARB_INCLUDE_DIR})
+target_compile_definitions(npr_algorithms PUBLIC
+  _POSIX_C_SOURCE=200809L
+  NPR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  NPR_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  NPR_COMPILER="${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION}")
+target_link_libraries(npr_algorithms PUBLIC PkgConfig::CGLM
+  meshoptimizer::meshoptimizer ${MATH_LIBRARY})
+npr_layer_options(npr_algorithms)
+
+add_library(npr_results STATIC
+  results/compare.c
+  results/compare_run.c
+  results/csv.c
+  results/env.c
+  results/labels.c
+  results/merge.c
+  results/pareto.c
+  results/ratios.c
+  results/report.c
+  results/report_cells.c
+  results/report_doc.c
+  results/report_frame_times.c
+  results/report_plot.c
+  results/report_problems.c
+  results/report_run.c
+  results/report_scaling.c
+  results/report_seed.c
+  results/report_sheets.c
+  results/report_stability.c
+  results/report_tradeoff.c
+  results/runs_csv.c
+  results/sil_score.c
+  results/spec_text.c
+  results/stability.c
+  results/stats.c
+  results/table.c
+  results/image_oiio.cpp
+)
+target_include_directories(npr_results PUBLIC results)
+target_link_libraries(npr_results PUBLIC npr_algorithms PkgConfig::OIIO)
+npr_layer_options(npr_results)
+
+add_library(npr_variants STATIC
   variants/cel_common.c
   variants/cel_pixel.c
   variants/cel_texture.c
   variants/gooch_common.c
   variants/gooch_pixel.c
   variants/gooch_vertex.c
+  variants/mesh_gl.c
+  variants/params.c
   variants/pencil_bins.c
   variants/pencil_common.c
   variants/pencil_shader.c
@@ -98,47 +160,43 @@ add_library(npr STATIC
   variants/silhouette_randomized.c
   variants/silhouette_tree.c
   variants/test_variants.c
-  results/compare.c
-  results/csv.c
-  results/env.c
-  results/pareto.c
-  results/runs_csv.c
-  results/image_oiio.cpp
-  results/merge.c
-  results/stats.c
-  results/spec_text.c
-  results/labels.c
-  results/ratios.c
-  results/stability.c
-  results/table.c
-  results/report.c
-  results/report_doc.c
-  results/report_plot.c
 )
-target_include_directories(npr PUBLIC harness algorithms variants results
-  ${GLCOREARB_INCLUDE_DIR})
-target_compile_options(npr PRIVATE $<$<COMPILE_LANGUAGE:C>:${NPR_WARNINGS}>)
-if(NPR_FUZZ)
-  # UB aborts rather than printing and going on, so libFuzzer sees it.
-  set(NPR_FUZZ_COMPILE -fsanitize=fuzzer-no-link,address,undefined
-      -fno-sanitize-recover=undefined)
-  target_compile_options(npr PRIVATE ${NPR_FUZZ_COMPILE})
-endif()
-target_compile_definitions(npr PUBLIC
-  _POSIX_C_SOURCE=200809L
-  NPR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  NPR_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
-  NPR_COMPILER="${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION}")
-target_link_libraries(npr PUBLIC PkgConfig::EGL PkgConfig::CGLM
-  PkgConfig::ASSIMP meshoptimizer::meshoptimizer PkgConfig::OIIO
-  ${MATH_LIBRARY})
+target_include_directories(npr_variants PUBLIC variants)
+target_link_libraries(npr_variants PUBLIC npr_algorithms)
+npr_layer_options(npr_variants)
+
+add_library(npr_harness STATIC
+  harness/ab.c
+  harness/backend.c
+  harness/backend_egl.c
+  harness/backend_osmesa.c
+  harness/camera.c
+  harness/capture.c
+  harness/cli.c
+  harness/malloc_tuning.c
+  harness/mesh_cache.c
+  harness/model.c
+  harness/run.c
+  harness/runner.c
+  harness/runs_row.c
+  harness/shapes.c
+  harness/spec.c
+)
+target_include_directories(npr_harness PUBLIC harness)
+target_link_libraries(npr_harness PUBLIC npr_variants npr_results
+  npr_algorithms PkgConfig::EGL PkgConfig::ASSIMP)
 if(OSMESA_FOUND)
-  target_link_libraries(npr PUBLIC PkgConfig::OSMESA)
-  target_compile_definitions(npr PUBLIC NPR_HAVE_OSMESA=1)
+  target_link_libraries(npr_harness PUBLIC PkgConfig::OSMESA)
+  target_compile_definitions(npr_harness PUBLIC NPR_HAVE_OSMESA=1)
 else()
   message(WARNING "libOSMesa not found: the osmesa backend will report "
                   "that it was not built (install libosmesa6-dev)")
 endif()
+npr_layer_options(npr_harness)
+
+add_library(npr INTERFACE)
+target_link_libraries(npr INTERFACE npr_harness npr_variants npr_results
+  npr_algorithms)
 
 enable_testing()
 if(NPR_FUZZ)

@@ -4,12 +4,14 @@
  */
 #include "cel.h"
 
-#include <assert.h>
 #include <math.h>
+
+#include "check.h"
 
 int npr_cel_level_of_tone(double t, int levels)
 {
-    assert(levels >= 1 && levels <= NPR_CEL_MAX_LEVELS);
+    NPR_CHECK(levels >= 1 && levels <= NPR_CEL_MAX_LEVELS, "cel levels %d",
+              levels);
     if (isnan(t))
         t = 0.5;
     t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
@@ -33,7 +35,8 @@ int npr_cel_level(double n_dot_l, int levels)
 void npr_cel_palette(const float shadow[3], const float base[3], int levels,
                      float out[][3])
 {
-    assert(levels >= 1 && levels <= NPR_CEL_MAX_LEVELS);
+    NPR_CHECK(levels >= 1 && levels <= NPR_CEL_MAX_LEVELS, "cel levels %d",
+              levels);
     for (int k = 0; k < levels; k++) {
         double s = (k + 0.5) / levels;
         for (int c = 0; c < 3; c++)

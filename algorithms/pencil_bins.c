@@ -4,12 +4,12 @@
  */
 #include "pencil_bins.h"
 
-#include <assert.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cel.h"
+#include "check.h"
 
 double npr_bins_boundary(int k, int levels)
 {
@@ -27,7 +27,8 @@ int npr_bins_band(float t, int levels)
 
 int npr_bins_init(npr_bins *b, const npr_mesh *m, int levels)
 {
-    assert(levels >= 1 && levels <= NPR_BINS_MAX_LEVELS);
+    NPR_CHECK(levels >= 1 && levels <= NPR_BINS_MAX_LEVELS,
+              "pencil bins levels %d", levels);
     memset(b, 0, sizeof *b);
     b->levels = levels;
     b->vertex_count = m->vertex_count;
@@ -219,7 +220,9 @@ static int split_face(npr_bins *b, const npr_mesh *m, const uint32_t *v,
 
 int npr_bins_build(npr_bins *b, const npr_mesh *m)
 {
-    assert(m->normals && m->vertex_count == b->vertex_count);
+    NPR_CHECK(m->normals && m->vertex_count == b->vertex_count,
+              "bins built for %u vertices, mesh has %u%s", b->vertex_count,
+              m->vertex_count, m->normals ? "" : " and no normals");
     const int L = b->levels;
     const float *restrict t = b->tone;
     /* The band of each vertex once, then each face from its corners'. */

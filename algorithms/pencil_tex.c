@@ -22,6 +22,8 @@
 #include <stdint.h>
 #include <stdlib.h>
 
+#include "check.h"
+
 /* One stroke at full pressure leaves 1 - INK of the paper's luminance: the
  * tone floor of npr_tam_target, so one stroke reads as the darkest tone. */
 #define INK 0.85
@@ -98,11 +100,15 @@ static unsigned char to_byte(double lum)
     return (unsigned char)(255.0 * lum + 0.5);
 }
 
-static void assert_params(const npr_pencil_tex_params *p)
+/* size bounds the column on the stack and the mip chain, levels the
+ * callers' per-level arrays: checked in every build. */
+static void check_params(const npr_pencil_tex_params *p)
 {
-    assert(p);
-    assert(p->size >= NPR_PENCIL_MIN_SIZE && p->size <= NPR_PENCIL_MAX_SIZE);
-    assert(p->levels >= 1 && p->levels <= NPR_PENCIL_MAX_LEVELS);
+    NPR_CHECK(p, "no pencil texture parameters");
+    NPR_CHECK(p->size >= NPR_PENCIL_MIN_SIZE && p->size <= NPR_PENCIL_MAX_SIZE,
+              "pencil texture size %d", p->size);
+    NPR_CHECK(p->levels >= 1 && p->levels <= NPR_PENCIL_MAX_LEVELS,
+              "pencil levels %d", p->levels);
     assert(p->strokes >= p->levels);
     assert(p->jitter >= 0.0f && p->jitter <= 1.0f);
     assert(p->width > 0.0f && isfinite(p->width));
@@ -110,9 +116,10 @@ static void assert_params(const npr_pencil_tex_params *p)
 
 int npr_pencil_stroke_count(const npr_pencil_tex_params *p, int k)
 {
-    assert(p && p->levels >= 1 && p->levels <= NPR_PENCIL_MAX_LEVELS);
+    NPR_CHECK(p && p->levels >= 1 && p->levels <= NPR_PENCIL_MAX_LEVELS,
+              "pencil levels %d", p ? p->levels : 0);
     assert(p->strokes >= p->levels);
-    assert(k >= 0 && k < p->levels);
+    NPR_CHECK(k >= 0 && k < p->levels, "band %d of %d", k, p->levels);
     /* round(strokes * (L - k) / L) in integers. Neighbouring bands'
      * numerators differ by 2 * strokes >= 2L, so the counts fall by at least
      * one a band, and the last is round(strokes / L) >= 1. */
@@ -154,10 +161,11 @@ static line_shape line_shape_for(const npr_pencil_tex_params *p, int level,
 void npr_pencil_texture(const npr_pencil_tex_params *p, int level,
                         int variant, unsigned char *out)
 {
-    assert_params(p);
-    assert(level >= 0 && level < p->levels);
+    check_params(p);
+    NPR_CHECK(level >= 0 && level < p->levels, "level %d of %d", level,
+              p->levels);
     assert(variant >= 0);
-    assert(out);
+    NPR_CHECK(out, "no output texture");
     const int size = p->size, n = npr_pencil_stroke_count(p, level);
     const double h = (double)size / n, amp = 0.5 * p->jitter * h;
     const double w = p->width, reach = 0.5 * w + 0.5;
@@ -207,7 +215,8 @@ void npr_pencil_texture(const npr_pencil_tex_params *p, int level,
 
 int npr_tam_mip_count(int size)
 {
-    assert(size >= NPR_PENCIL_MIN_SIZE && size <= NPR_PENCIL_MAX_SIZE);
+    NPR_CHECK(size >= NPR_PENCIL_MIN_SIZE && size <= NPR_PENCIL_MAX_SIZE,
+              "tonal art map size %d", size);
     int m = 0;
     while ((size >> m) >= NPR_PENCIL_MIN_SIZE)
         m++;
@@ -216,8 +225,9 @@ int npr_tam_mip_count(int size)
 
 double npr_tam_target(int k, int levels)
 {
-    assert(levels >= 1 && levels <= NPR_PENCIL_MAX_LEVELS);
-    assert(k >= 0 && k < levels);
+    NPR_CHECK(levels >= 1 && levels <= NPR_PENCIL_MAX_LEVELS,
+              "tonal art map levels %d", levels);
+    NPR_CHECK(k >= 0 && k < levels, "band %d of %d", k, levels);
     return (1.0 - INK) + INK * (k + 0.5) / levels;
 }
 
@@ -350,9 +360,9 @@ static void tam_fill_level(float *const *chain, int size, int m,
 int npr_tam_build(const npr_pencil_tex_params *p, int variant,
                   unsigned char *const *out)
 {
-    assert_params(p);
+    check_params(p);
     assert(variant >= 0);
-    assert(out);
+    NPR_CHECK(out, "no output textures");
     const int size = p->size, levels = p->levels;
     const int mips = npr_tam_mip_count(size);
     float *chain[16]; /* 4096 has 10 levels */
@@ -384,7 +394,7 @@ int npr_tam_build(const npr_pencil_tex_params *p, int variant,
         for (int m = 0; m < mips; m++) {
             size_t n = (size_t)(size >> m) * (size >> m);
             unsigned char *dst = out[(size_t)k * mips + m];
-            assert(dst);
+            NPR_CHECK(dst, "no texture for band %d, mip %d", k, m);
             for (size_t i = 0; i < n; i++)
                 dst[i] = to_byte(chain[m][i]);
         }
@@ -395,7 +405,7 @@ int npr_tam_build(const npr_pencil_tex_params *p, int variant,
 
 double npr_pencil_mean(const unsigned char *texels, size_t n)
 {
-    assert(texels || n == 0);
+    NPR_CHECK(texels || n == 0, "no texels to average (%zu)", n);
     if (n == 0)
         return 1.0; /* no texels, no ink */
     uint64_t sum = 0;

@@ -31,7 +31,9 @@ enum { NPR_PENCIL_MAX_LEVELS = 16, NPR_PENCIL_MIN_SIZE = 8,
        NPR_PENCIL_MAX_SIZE = 4096 };
 
 /* Suggested defaults (those of the pencil variant): size 256, strokes 48,
- * jitter 0.3, width 1.5. Every field is a precondition, asserted. */
+ * jitter 0.3, width 1.5. Every field is a precondition: size and levels,
+ * which bound arrays, are checked in every build (NPR_CHECK, check.h),
+ * the others asserted. */
 typedef struct npr_pencil_tex_params {
     int size;       /* texels a side, NPR_PENCIL_MIN_SIZE..MAX_SIZE; need
                        not be a power of two */

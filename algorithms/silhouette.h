@@ -101,12 +101,7 @@ int npr_sil_test_f(const npr_sil_mesh *s, uint32_t edge, const float eye[3],
 uint32_t npr_sil_exact(const npr_sil_mesh *s, const npr_sil_view *v,
                        uint32_t *out);
 
-/* Precision and recall of `found` (n_found edge indices, any order, no
- * duplicates) against `truth` (n_truth edge indices in increasing order,
- * as from npr_sil_exact). Precision is 1 when nothing was found (no false
- * positives), recall 1 when there was nothing to find. */
-void npr_sil_score(const uint32_t *found, uint32_t n_found,
-                   const uint32_t *truth, uint32_t n_truth,
-                   double *precision, double *recall);
+/* How a line variant's edge set is scored against this one: npr_sil_score
+ * (results/sil_score.h), a metric. */
 
 #endif

@@ -15,6 +15,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "check.h"
+
 /* What testing an edge and walking on from it read, in one place: the
  * view vector's end (v0's position), both face normals with n1 negated on
  * a FLIPPED edge, the two vertices, and the generation that last tested
@@ -77,7 +79,8 @@ static void second_normal(const npr_sil_mesh *s, uint32_t e, float n1[3])
 npr_sil_random *npr_sil_random_create(const npr_sil_mesh *s, double factor,
                                       unsigned seed)
 {
-    assert(s && s->mesh && s->adj);
+    NPR_CHECK(s && s->mesh && s->adj, "npr_sil_random_create needs the mesh "
+              "and its adjacency");
     assert(factor >= 0.0);
     const npr_adjacency *a = s->adj;
     uint32_t nv = s->mesh->vertex_count, ne = a->edge_count;
@@ -103,6 +106,9 @@ npr_sil_random *npr_sil_random_create(const npr_sil_mesh *s, double factor,
         uint8_t c = s->cls[e];
         if (c != NPR_EDGE_TESTED && c != NPR_EDGE_FLIPPED)
             continue;
+        /* testable and prev hold s->tested, vedges twice that. */
+        NPR_CHECK(r->n_testable < s->tested, "more testable edges than the "
+                  "%u the classification counted", (unsigned)s->tested);
         r->testable[r->n_testable++] = e;
         r->vert[a->edges[e].v0 + 1].start++;
         r->vert[a->edges[e].v1 + 1].start++;
@@ -157,25 +163,27 @@ void npr_sil_random_destroy(npr_sil_random *r)
 
 void npr_sil_random_reset(npr_sil_random *r)
 {
-    assert(r);
+    NPR_CHECK(r, "no search state");
     r->n_prev = 0;
 }
 
 void npr_sil_random_set_band(npr_sil_random *r, double band)
 {
-    assert(r && band >= 0.0);
+    NPR_CHECK(r, "no search state");
+    assert(band >= 0.0);
     r->band2 = (float)(band * r->mean_turn * band * r->mean_turn);
 }
 
 void npr_sil_random_set_descent(npr_sil_random *r, int steps)
 {
-    assert(r && steps >= 0);
+    NPR_CHECK(r, "no search state");
+    assert(steps >= 0);
     r->descent = steps;
 }
 
 void npr_sil_random_set_min_edges(npr_sil_random *r, uint32_t min_edges)
 {
-    assert(r);
+    NPR_CHECK(r, "no search state");
     r->min_edges = min_edges;
 }
 
@@ -306,7 +314,8 @@ static void descend(search *q, uint32_t e, int steps)
 uint32_t npr_sil_random_find(npr_sil_random *r, const float eye[3], int ortho,
                              int frame, uint32_t *out, uint32_t *tested)
 {
-    assert(r && eye && out);
+    NPR_CHECK(r && eye && out, "npr_sil_random_find needs its state, the eye "
+              "and room for the edges");
     const npr_adjacency *a = r->s->adj;
     if (++r->gen == 0) { /* 2^32 frames: start the stamps over */
         for (size_t e = 0; e <= a->edge_count; e++)
@@ -361,7 +370,7 @@ uint32_t npr_sil_random_find(npr_sil_random *r, const float eye[3], int ortho,
 
 size_t npr_sil_random_bytes(const npr_sil_random *r)
 {
-    assert(r);
+    NPR_CHECK(r, "no search state");
     size_t nv = r->s->mesh->vertex_count, ne = r->s->adj->edge_count;
     size_t nt = r->n_testable;
     return sizeof *r + (nt + 1) * sizeof *r->testable +

@@ -64,6 +64,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "check.h"
+
 /* A leaf is one run of at most LEAF_EDGES consecutive edges (edge order
  * is memory order). 4 keeps most leaves to one vertex's forward edges:
  * on bumpy-1m that tests 0.75% of the edges a frame where 8 tests 1.2%,
@@ -374,7 +376,8 @@ static void select_mid(run *it, uint32_t lo, uint32_t hi, uint32_t mid,
 /* Two consecutive nodes, from the array sized for them in advance. */
 static uint32_t new_pair(builder *b)
 {
-    assert(b->cap - b->count >= 2);
+    NPR_CHECK(b->cap - b->count >= 2, "node array full (%u of %u)",
+              (unsigned)b->count, (unsigned)b->cap);
     b->count += 2;
     return b->count - 2;
 }
@@ -384,7 +387,7 @@ static uint32_t new_pair(builder *b)
 static void build(builder *b, uint32_t self, uint32_t lo, uint32_t hi,
                  int depth, agg *g)
 {
-    assert(depth < MAX_DEPTH);
+    NPR_CHECK(depth < MAX_DEPTH, "tree deeper than %d", MAX_DEPTH);
     node nd;
     int cullable = 1;
     memset(g, 0, sizeof *g);
@@ -473,7 +476,9 @@ static void store_pairs(const node *nodes, uint32_t count, pair *out)
 
 npr_sil_tree *npr_sil_tree_create(const npr_sil_mesh *s)
 {
-    assert(s && s->mesh && s->adj && s->cls && s->faces && s->normals_d);
+    NPR_CHECK(s && s->mesh && s->adj && s->cls && s->faces && s->normals_d,
+              "npr_sil_tree_create needs the mesh's edge classes, faces "
+              "and double normals");
     npr_sil_tree *t = calloc(1, sizeof *t);
     builder b = {.s = s};
     b.pairs = malloc((9 * (size_t)s->adj->edge_count + 1) * sizeof *b.pairs);
@@ -663,7 +668,7 @@ static void visit_pair(const npr_sil_tree *t, const npr_sil_view *v,
         if (skipped & (1u << c))
             continue;
         if (pr->count[c] == INNER) {
-            assert(*sp < STACK_CAP);
+            NPR_CHECK(*sp < STACK_CAP, "traversal stack full (%d)", STACK_CAP);
             stack[(*sp)++] = pr->link[c];
         } else {
             for (uint32_t j = 0; j < pr->count[c]; j++)

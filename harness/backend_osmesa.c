@@ -1,10 +1,11 @@
 /*
  * OSMesa backend: OSMesaCreateContextAttribs with a 3.3 core profile.
  *
- * OSMesa needs a client buffer to be made current, and copies the whole
- * frame into it at every glFinish (../shared/PERFORMANCE.md). The harness
- * renders into its own FBO, so the client buffer is kept tiny: that copy
- * then costs nothing measurable.
+ * OSMesa needs a client buffer to be made current, and at every glFinish
+ * it copies the whole frame into that buffer and flips it, so a loop that
+ * draws to the client buffer times that copy in every frame. The harness
+ * renders into its own FBO and reads back outside the timed region, so the
+ * client buffer is kept tiny: the copy then costs nothing measurable.
  *
  * Built only when CMake found libOSMesa (NPR_HAVE_OSMESA); otherwise the
  * backend says so when asked for.

@@ -9,7 +9,8 @@
 
 #include "gl.h"
 #include "image.h"
-#include "silhouette.h"
+#include "mesh.h"
+#include "sil_score.h"
 #include "stability.h"
 
 /* The harness's own surface pass: object-space position (mode 0, into a
@@ -225,17 +226,19 @@ static int count_nan_pixels(npr_cell_ctx *x, int n, int stride, long *out)
     return 0;
 }
 
-/* Scoring a line cell: sil_precision and sil_recall against
- * silhouette.exact, on its edge set for variants that report theirs and on
- * its line pixels with a 1-pixel tolerance for those that do not
- * (../shared/METRICS.md), and each frame's line mask, for line_pop.
+/* Scoring a line cell: sil_precision and sil_recall against the
+ * variant's reference (silhouette.exact, which is its own), set up on the
+ * cell's scene and run through the variant interface like any variant:
+ * on its edge set (its report after its cpu stage for the frame) for
+ * variants that report theirs, and on its line pixels with a 1-pixel
+ * tolerance for those that do not (results/README.md, sil_precision),
+ * and each frame's line mask, for line_pop.
  * (edges_tested is measured on the timed frames, harness/runner.c.) */
 typedef struct line_score {
     const npr_variant *variant;
     void *state;
-    npr_sil_mesh sm;
-    uint32_t *truth;         /* the exact silhouettes of the frame */
-    const npr_variant *ref;  /* pixel scoring: the reference, drawn */
+    int edges;               /* 1: scored on edge sets, 0: on pixels */
+    const npr_variant *ref;  /* the reference, on the cell's scene */
     void *ref_state;
     npr_value ref_params[NPR_MAX_PARAMS];
     uint32_t *creases;
@@ -263,19 +266,19 @@ static int line_score_open(line_score *ls, npr_cell_ctx *x, char *err,
         return -1;
     }
     ls->rgba = malloc((size_t)w * h * 4);
-    ls->truth = malloc(((size_t)a->edge_count + 1) * sizeof *ls->truth);
-    if (!ls->rgba || !ls->truth ||
-        npr_sil_mesh_build(m, a, fn, &ls->sm) != 0) {
+    if (!ls->rgba) {
         snprintf(err, errlen, "out of memory for line scoring");
         return -1;
     }
     npr_line_report r = {.tested = -1.0};
     if (ls->variant->report)
         ls->variant->report(ls->state, &r);
-    if (r.silhouettes || !ls->variant->reference)
+    if (!ls->variant->reference)
         return 0;
-    /* Pixel scoring: the reference drawn with the variant's shared
-     * parameters into its own line mask. */
+    /* The reference, with the variant's shared parameters: its edge set
+     * scores a variant that reports one, its line mask one that does
+     * not. */
+    ls->edges = r.silhouettes != NULL;
     ls->ref = npr_variant_find(NPR_KIND_LINES, ls->variant->reference);
     if (!ls->ref) {
         snprintf(err, errlen, "%s names reference %s, which is not "
@@ -295,8 +298,8 @@ static int line_score_open(line_score *ls, npr_cell_ctx *x, char *err,
             return -1;
         }
     }
-    ls->ref_mask = malloc((size_t)w * h);
-    if (!ls->ref_mask) {
+    ls->ref_mask = ls->edges ? NULL : malloc((size_t)w * h);
+    if (!ls->edges && !ls->ref_mask) {
         snprintf(err, errlen, "out of memory for line scoring");
         return -1;
     }
@@ -312,7 +315,17 @@ static int line_score_open(line_score *ls, npr_cell_ctx *x, char *err,
         .height = h,
         .seed = (unsigned)c->key[NPR_KEY_SEED].i,
     };
-    return ls->ref->setup(&scene, &ls->ref_state, err, errlen);
+    if (ls->ref->setup(&scene, &ls->ref_state, err, errlen) != 0)
+        return -1;
+    npr_line_report t = {.tested = -1.0};
+    if (ls->edges && ls->ref->report)
+        ls->ref->report(ls->ref_state, &t);
+    if (ls->edges && !t.silhouettes) {
+        snprintf(err, errlen, "%s reports edges, but its reference %s "
+                 "does not", ls->variant->name, ls->ref->name);
+        return -1;
+    }
+    return 0;
 }
 
 /* Draws one line variant's lines alone, hidden as in the cell, over a
@@ -341,22 +354,23 @@ static void line_score_frame(line_score *ls, npr_cell_ctx *x,
     if (ls->variant->report)
         ls->variant->report(ls->state, &r);
     line_mask(x, ls->variant, ls->state, f, ls->rgba, mask);
+    if (!ls->ref_state)
+        return;
+    if (ls->ref->cpu)
+        ls->ref->cpu(ls->ref_state, f);
     double precision, recall;
-    if (r.silhouettes) {
-        npr_sil_view v;
-        npr_sil_view_set(&v, f->eye, f->ortho);
-        uint32_t n = npr_sil_exact(&ls->sm, &v, ls->truth);
-        npr_sil_score(r.silhouettes, r.count, ls->truth, n, &precision,
-                      &recall);
-    } else if (ls->ref_state) {
-        if (ls->ref->cpu)
-            ls->ref->cpu(ls->ref_state, f);
+    if (ls->edges) {
+        /* The reference's edges come in increasing order, as
+         * npr_sil_score needs them (silhouette.exact's: edge order). */
+        npr_line_report t = {.tested = -1.0};
+        ls->ref->report(ls->ref_state, &t);
+        npr_sil_score(r.silhouettes, r.count, t.silhouettes, t.count,
+                      &precision, &recall);
+    } else {
         line_mask(x, ls->ref, ls->ref_state, f, ls->rgba, ls->ref_mask);
         int w = npr_cell_width(x), h = npr_cell_height(x);
         precision = npr_mask_near_fraction(mask, ls->ref_mask, w, h, 1);
         recall = npr_mask_near_fraction(ls->ref_mask, mask, w, h, 1);
-    } else {
-        return;
     }
     ls->precision += precision;
     ls->recall += recall;
@@ -367,8 +381,6 @@ static void line_score_close(line_score *ls)
 {
     if (ls->ref_state)
         ls->ref->teardown(ls->ref_state);
-    npr_sil_mesh_free(&ls->sm);
-    free(ls->truth);
     free(ls->creases);
     free(ls->rgba);
     free(ls->ref_mask);

@@ -27,6 +27,7 @@
 #include "labels.h"
 #include "ratios.h"
 #include "runs_csv.h"
+#include "runs_row.h"
 #include "stats.h"
 
 static double wall_s(void)

@@ -80,8 +80,10 @@ static const char depth_fs[] =
     "out vec4 frag_color;\n"
     "void main() { frag_color = vec4(0.0); }\n";
 
-/* Timer queries on a software rasterizer do not track its work
- * (../shared/PERFORMANCE.md), so gpu_ms is left empty there. */
+/* Timer queries on a software rasterizer do not track its work: on
+ * llvmpipe, GL_TIME_ELAPSED does not follow fragment cost (a fragment loop
+ * made 30 times heavier moved it about 2x), so gpu_ms is left empty there
+ * and frames are timed on the CPU clock up to the frame's sync. */
 static int is_software(const char *renderer)
 {
     return strstr(renderer, "llvmpipe") || strstr(renderer, "softpipe") ||

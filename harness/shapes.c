@@ -19,6 +19,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "check.h"
+
 static const double pi = 3.14159265358979323846;
 
 /* Empties m and gives it room for nv vertices and nf faces; on failure m
@@ -83,7 +85,8 @@ static void set_face(npr_mesh *m, uint32_t f, uint32_t a, uint32_t b,
 
 int npr_shape_uv_sphere(npr_mesh *m, int rings, int segments)
 {
-    assert(rings >= 2 && segments >= 3);
+    NPR_CHECK(rings >= 2 && segments >= 3, "UV sphere of %d rings, %d "
+              "segments", rings, segments);
     return npr_mesh_sphere(m, rings, segments);
 }
 
@@ -142,7 +145,7 @@ static uint32_t midpoint(midpoint_cache *c, npr_mesh *m, uint32_t *nv,
 
 int npr_shape_icosphere(npr_mesh *m, int level)
 {
-    assert(level >= 0);
+    NPR_CHECK(level >= 0, "icosphere level %d", level); /* sizes the arrays */
     memset(m, 0, sizeof *m);
     if (level > 13) /* 20 * 4^14 faces would not fit 32-bit counts */
         return -1;
@@ -430,7 +433,9 @@ static int geodesic_sphere(npr_mesh *m, uint32_t n)
 
 int npr_shape_bumpy(npr_mesh *m, long faces)
 {
-    assert(faces >= 80 && faces <= 2000000000L);
+    /* Beyond 2e9 faces the 32-bit counts that size the arrays overflow. */
+    NPR_CHECK(faces >= 80 && faces <= 2000000000L, "bumpy surface of %ld "
+              "faces", faces);
     /* 20 n^2 nearest `faces` in ratio: n0 or n0 + 1, split at their
      * geometric mean 20 n0 (n0 + 1). */
     uint32_t n = (uint32_t)floor(sqrt((double)faces / 20.0));
@@ -462,7 +467,8 @@ static uint32_t face_with_edge(const npr_mesh *m, uint32_t p, uint32_t q)
             if (m->indices[3 * f + k] == p &&
                 m->indices[3 * f + (k + 1) % 3] == q)
                 return f;
-    assert(!"no face runs p -> q");
+    /* The caller indexes the faces with the result. */
+    NPR_CHECK(0, "no face runs %u -> %u", (unsigned)p, (unsigned)q);
     return NPR_NO_FACE;
 }
 

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "check.h"
 #include "model.h"
 
 const npr_param_def npr_harness_params[] = {
@@ -200,6 +201,12 @@ static int emit(expansion *x)
             abort(); /* a default that does not parse is a programmer error */
     for (int kind = 0; kind < NPR_KIND_COUNT; kind++) {
         const npr_variant *v = x->variant[kind];
+        /* c->params[kind] holds NPR_MAX_PARAMS values, one per entry of
+         * the variant's table (tests/test_registry.c checks every table). */
+        NPR_CHECK(!v || npr_param_count(v->params) <= NPR_MAX_PARAMS,
+                  "variant %s declares %d parameters, more than "
+                  "NPR_MAX_PARAMS (%d) in harness/spec.h", v->name,
+                  npr_param_count(v->params), (int)NPR_MAX_PARAMS);
         c->variant[kind] = v;
         snprintf(c->key[kind == NPR_KIND_SHADE ? NPR_KEY_SHADE : NPR_KEY_LINES]
                      .text,

@@ -59,7 +59,7 @@ typedef enum npr_save {
     X(REPEAT, "repeat", INT, "3", 1, 1000, "auto",                           \
       "repetitions of the cell; auto: until the 95% interval of its median "  \
       "frame time is within target= of it (at least 6, at most repeat_max=)") \
-    X(TARGET, "target", FLOAT, "3", 0.1, 100, NULL,                          \
+    X(TARGET, "target", FLOAT, "3", 0.1, 1000, NULL,                         \
       "repeat=auto's goal: the interval's half-width, in percent of the "    \
       "median")                                                              \
     X(REPEAT_MAX, "repeat_max", INT, "30", 6, 1000, NULL,                    \

@@ -1,12 +1,13 @@
 #include "env.h"
 
-#include <assert.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/utsname.h>
 #include <unistd.h>
+
+#include "check.h"
 
 void npr_env_format_time(time_t t, char out[NPR_ENV_TIME_LEN])
 {
@@ -166,7 +167,7 @@ void npr_env_digest_format(unsigned long long h, char out[17])
 
 int npr_env_write(const char *path, const npr_env_info *info)
 {
-    assert(path);
+    NPR_CHECK(path, "no path for env.json");
     static const npr_env_info none;
     if (!info)
         info = &none;

@@ -1,5 +1,6 @@
 // The C face of OpenImageIO for nprbench (see image.h).
 #include "image.h"
+#include "check.h"
 
 #include <cassert>
 #include <cstdio>
@@ -118,7 +119,8 @@ extern "C" int npr_image_read_rgba(const char *path, int *w, int *h,
                                    unsigned char **rgba, char *err,
                                    size_t errlen)
 {
-    assert(path && w && h && rgba);
+    NPR_CHECK(path && w && h && rgba, "npr_image_read_rgba needs a path and "
+              "room for the size and pixels");
     *rgba = nullptr;
     try {
         ImageBuf img;
@@ -160,7 +162,9 @@ extern "C" int npr_image_sheet_label_height(int tile_w)
 extern "C" void npr_image_sheet_size(int n, int columns, int tile_w,
                                      int *width, int *height)
 {
-    assert(n >= 0 && columns >= 1 && tile_w >= NPR_SHEET_MIN_TILE);
+    NPR_CHECK(n >= 0 && columns >= 1, "sheet of %d tiles in %d columns", n,
+              columns);
+    assert(tile_w >= NPR_SHEET_MIN_TILE);
     int cols = n < columns ? n : columns;
     int rows = (n + columns - 1) / columns;
     *width = NPR_SHEET_GAP + cols * (tile_w + NPR_SHEET_GAP);
@@ -172,7 +176,8 @@ extern "C" void npr_image_sheet_size(int n, int columns, int tile_w,
 extern "C" void npr_image_sheet_tile(int k, int columns, int tile_w, int *x,
                                      int *y)
 {
-    assert(k >= 0 && columns >= 1 && tile_w >= NPR_SHEET_MIN_TILE);
+    NPR_CHECK(k >= 0 && columns >= 1, "tile %d in %d columns", k, columns);
+    assert(tile_w >= NPR_SHEET_MIN_TILE);
     *x = NPR_SHEET_GAP + (k % columns) * (tile_w + NPR_SHEET_GAP);
     *y = NPR_SHEET_GAP + (k / columns) * (tile_w +
                                           npr_image_sheet_label_height(tile_w) +
@@ -391,8 +396,9 @@ extern "C" int npr_image_sheet(const char *out_path, const char *const *paths,
                                const char *const *labels, int n, int columns,
                                int tile_w, char *err, size_t errlen)
 {
-    assert(out_path && n >= 0 && (paths || n == 0) && columns >= 1 &&
-           tile_w >= NPR_SHEET_MIN_TILE);
+    NPR_CHECK(out_path && n >= 0 && (paths || n == 0) && columns >= 1,
+              "sheet of %d tiles in %d columns", n, columns);
+    assert(tile_w >= NPR_SHEET_MIN_TILE);
     try {
         return write_sheet(out_path, paths, labels, n, columns, tile_w, err,
                            errlen);

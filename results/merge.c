@@ -253,6 +253,156 @@ done:
     return rc;
 }
 
+/* One suite, one build, each shard once, and all of them unless partial:
+ * reads each shard's env.json into sh[s].env and its place in the suite,
+ * and first[k] the first shard's value of the k-th key that must agree.
+ * Returns 0, or -1 said on stderr. */
+static int check_shards(shard *sh, int nshards, int partial,
+                        char first[5][256])
+{
+    static const char *const same[] = {"suite_digest", "cells_total",
+                                       "git_revision", "build_type",
+                                       "compiler"};
+    for (int s = 0; s < nshards; s++) {
+        char path[4200], v[256];
+        snprintf(path, sizeof path, "%s/env.json", sh[s].dir);
+        sh[s].env = npr_file_slurp(path);
+        if (!sh[s].env) {
+            fprintf(stderr, "nprbench merge: %s: %s (not a run directory?)\n",
+                    path, strerror(errno));
+            return -1;
+        }
+        for (int k = 0; k < 5; k++) {
+            npr_json_flat_value(sh[s].env, same[k], v, sizeof v);
+            if (k < 2 && !v[0]) {
+                fprintf(stderr, "nprbench merge: %s has no %s: made by an "
+                        "older nprbench, it cannot be matched\n", path,
+                        same[k]);
+                return -1;
+            }
+            if (s == 0) {
+                snprintf(first[k], sizeof first[k], "%s", v);
+            } else if (strcmp(v, first[k]) != 0) {
+                fprintf(stderr, "nprbench merge: %s: %s is %s, but %s/env.json "
+                        "says %s: not shards of one suite and build\n", path,
+                        same[k], v[0] ? v : "null", sh[0].dir, first[k]);
+                return -1;
+            }
+        }
+        npr_json_flat_value(sh[s].env, "shard", v, sizeof v);
+        if (sscanf(v, "%d/%d", &sh[s].index, &sh[s].count) != 2) {
+            sh[s].index = 1; /* an unsharded run: the one shard of one */
+            sh[s].count = 1;
+        }
+        if (sh[s].count != sh[0].count) {
+            fprintf(stderr, "nprbench merge: %s is shard %d/%d but %s is "
+                    "of %d shards\n", sh[s].dir, sh[s].index, sh[s].count,
+                    sh[0].dir, sh[0].count);
+            return -1;
+        }
+        for (int t = 0; t < s; t++)
+            if (sh[t].index == sh[s].index) {
+                fprintf(stderr, "nprbench merge: %s and %s are both shard "
+                        "%d/%d\n", sh[t].dir, sh[s].dir, sh[s].index,
+                        sh[s].count);
+                return -1;
+            }
+    }
+    if (nshards < sh[0].count && !partial) {
+        fprintf(stderr, "nprbench merge: %d of %d shards given; name them "
+                "all, or --partial to merge what there is\n", nshards,
+                sh[0].count);
+        return -1;
+    }
+    return 0;
+}
+
+/* runs.csv of the merged run: the header and rows, with pareto filled
+ * over all of them; *ok_rows: how many rows are ok. Returns 0, or -1 said
+ * on stderr. */
+static int write_runs(const char *out, char **header, int nheader,
+                      const row *rows, size_t nrows, long *ok_rows)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/runs.csv", out);
+    FILE *f = fopen(path, "wb");
+    int bad = !f || npr_csv_write_row(f, (const char *const *)header,
+                                      nheader) != 0;
+    int status_col = -1;
+    for (int i = 0; i < nheader; i++)
+        if (strcmp(header[i], "status") == 0)
+            status_col = i;
+    long ok = 0;
+    for (size_t i = 0; !bad && i < nrows; i++) {
+        bad = npr_csv_write_row(f, (const char *const *)rows[i].f,
+                                rows[i].n) != 0;
+        ok += status_col >= 0 && strcmp(rows[i].f[status_col], "ok") == 0;
+    }
+    if (f && fclose(f) != 0)
+        bad = 1;
+    if (bad || npr_pareto_fill(path) != 0) {
+        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+        return -1;
+    }
+    *ok_rows = ok;
+    return 0;
+}
+
+/* shards.csv: where each shard ran, its directory relative to out.
+ * Returns 0, or -1 said on stderr. */
+static int write_shards_csv(const shard *sh, int nshards, const char *out)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/shards.csv", out);
+    FILE *f = fopen(path, "wb");
+    static const char *const cols[] = {"shard", "dir", "hostname",
+                                       "gl_renderer", "start_time"};
+    int bad = !f || npr_csv_write_row(f, cols, 5) != 0;
+    for (int s = 0; !bad && s < nshards; s++) {
+        char v[4][512], idx[32], rel[PATH_MAX];
+        snprintf(idx, sizeof idx, "%d/%d", sh[s].index, sh[s].count);
+        relative_dir(out, sh[s].dir, rel, sizeof rel);
+        npr_json_flat_value(sh[s].env, "hostname", v[1], sizeof v[1]);
+        npr_json_flat_value(sh[s].env, "gl_renderer", v[2], sizeof v[2]);
+        npr_json_flat_value(sh[s].env, "start_time", v[3], sizeof v[3]);
+        const char *fields[] = {idx, rel, v[1], v[2], v[3]};
+        bad = npr_csv_write_row(f, fields, 5) != 0;
+    }
+    if (!f || fclose(f) != 0 || bad) {
+        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+        return -1;
+    }
+    return 0;
+}
+
+/* env.json: the first shard's, as the whole is of its suite and build;
+ * the machines of all of them are in shards.csv. Returns 0, or -1 said on
+ * stderr. */
+static int write_env(const shard *sh, const char *out)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/env.json", out);
+    FILE *f = fopen(path, "wb");
+    int bad = !f;
+    if (f) {
+        char *shard_at = strstr(sh[0].env, "\"shard\": ");
+        if (shard_at) {
+            const char *after = shard_at + strlen("\"shard\": ");
+            after += strcspn(after, ",\n}");
+            fprintf(f, "%.*s\"shard\": null%s", (int)(shard_at - sh[0].env),
+                    sh[0].env, after);
+        } else {
+            fputs(sh[0].env, f);
+        }
+        bad = fclose(f) != 0;
+    }
+    if (bad) {
+        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+        return -1;
+    }
+    return 0;
+}
+
 int npr_merge_main(int argc, char **argv)
 {
     const char *out = NULL;
@@ -294,63 +444,9 @@ int npr_merge_main(int argc, char **argv)
         goto done;
     }
 
-    /* One suite, one build, each shard once. */
-    static const char *const same[] = {"suite_digest", "cells_total",
-                                       "git_revision", "build_type",
-                                       "compiler"};
     char first[5][256];
-    for (int s = 0; s < nshards; s++) {
-        char path[4200], v[256];
-        snprintf(path, sizeof path, "%s/env.json", sh[s].dir);
-        sh[s].env = npr_file_slurp(path);
-        if (!sh[s].env) {
-            fprintf(stderr, "nprbench merge: %s: %s (not a run directory?)\n",
-                    path, strerror(errno));
-            goto done;
-        }
-        for (int k = 0; k < 5; k++) {
-            npr_json_flat_value(sh[s].env, same[k], v, sizeof v);
-            if (k < 2 && !v[0]) {
-                fprintf(stderr, "nprbench merge: %s has no %s: made by an "
-                        "older nprbench, it cannot be matched\n", path,
-                        same[k]);
-                goto done;
-            }
-            if (s == 0) {
-                snprintf(first[k], sizeof first[k], "%s", v);
-            } else if (strcmp(v, first[k]) != 0) {
-                fprintf(stderr, "nprbench merge: %s: %s is %s, but %s/env.json "
-                        "says %s: not shards of one suite and build\n", path,
-                        same[k], v[0] ? v : "null", sh[0].dir, first[k]);
-                goto done;
-            }
-        }
-        npr_json_flat_value(sh[s].env, "shard", v, sizeof v);
-        if (sscanf(v, "%d/%d", &sh[s].index, &sh[s].count) != 2) {
-            sh[s].index = 1; /* an unsharded run: the one shard of one */
-            sh[s].count = 1;
-        }
-        if (sh[s].count != sh[0].count) {
-            fprintf(stderr, "nprbench merge: %s is shard %d/%d but %s is "
-                    "of %d shards\n", sh[s].dir, sh[s].index, sh[s].count,
-                    sh[0].dir, sh[0].count);
-            goto done;
-        }
-        for (int t = 0; t < s; t++)
-            if (sh[t].index == sh[s].index) {
-                fprintf(stderr, "nprbench merge: %s and %s are both shard "
-                        "%d/%d\n", sh[t].dir, sh[s].dir, sh[s].index,
-                        sh[s].count);
-                goto done;
-            }
-    }
-    if (nshards < sh[0].count && !partial) {
-        fprintf(stderr, "nprbench merge: %d of %d shards given; name them "
-                "all, or --partial to merge what there is\n", nshards,
-                sh[0].count);
+    if (check_shards(sh, nshards, partial, first) != 0)
         goto done;
-    }
-
     for (int s = 0; s < nshards; s++)
         if (read_runs(sh[s].dir, &header, &nheader, &rows, &nrows, &cap) != 0)
             goto done;
@@ -368,29 +464,13 @@ int npr_merge_main(int argc, char **argv)
                 strerror(errno));
         goto done;
     }
-    char path[4200];
-    snprintf(path, sizeof path, "%s/runs.csv", out);
-    FILE *f = fopen(path, "wb");
-    int bad = !f || npr_csv_write_row(f, (const char *const *)header,
-                                      nheader) != 0;
-    int status_col = -1;
-    for (int i = 0; i < nheader; i++)
-        if (strcmp(header[i], "status") == 0)
-            status_col = i;
     long ok = 0;
-    for (size_t i = 0; !bad && i < nrows; i++) {
-        bad = npr_csv_write_row(f, (const char *const *)rows[i].f,
-                                rows[i].n) != 0;
-        ok += status_col >= 0 && strcmp(rows[i].f[status_col], "ok") == 0;
-    }
-    if (f && fclose(f) != 0)
-        bad = 1;
-    if (bad || npr_pareto_fill(path) != 0) {
-        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+    if (write_runs(out, header, nheader, rows, nrows, &ok) != 0)
         goto done;
-    }
+    char path[4200];
     snprintf(path, sizeof path, "%s/frames.csv", out);
-    f = fopen(path, "wb");
+    FILE *f = fopen(path, "wb");
+    int bad = 0;
     for (int s = 0; !bad && f && s < nshards; s++)
         bad = append_frames(sh[s].dir, f, s == 0) != 0;
     if (!f || fclose(f) != 0 || bad) {
@@ -399,46 +479,8 @@ int npr_merge_main(int argc, char **argv)
     }
     if (merge_reps(sh, nshards, out) != 0)
         goto done;
-    snprintf(path, sizeof path, "%s/shards.csv", out);
-    f = fopen(path, "wb");
-    static const char *const cols[] = {"shard", "dir", "hostname",
-                                       "gl_renderer", "start_time"};
-    bad = !f || npr_csv_write_row(f, cols, 5) != 0;
-    for (int s = 0; !bad && s < nshards; s++) {
-        char v[4][512], idx[32], rel[PATH_MAX];
-        snprintf(idx, sizeof idx, "%d/%d", sh[s].index, sh[s].count);
-        relative_dir(out, sh[s].dir, rel, sizeof rel);
-        npr_json_flat_value(sh[s].env, "hostname", v[1], sizeof v[1]);
-        npr_json_flat_value(sh[s].env, "gl_renderer", v[2], sizeof v[2]);
-        npr_json_flat_value(sh[s].env, "start_time", v[3], sizeof v[3]);
-        const char *fields[] = {idx, rel, v[1], v[2], v[3]};
-        bad = npr_csv_write_row(f, fields, 5) != 0;
-    }
-    if (!f || fclose(f) != 0 || bad) {
-        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+    if (write_shards_csv(sh, nshards, out) != 0 || write_env(sh, out) != 0)
         goto done;
-    }
-    /* env.json: the first shard's, as the whole is of its suite and build;
-     * the machines of all of them are in shards.csv. */
-    snprintf(path, sizeof path, "%s/env.json", out);
-    f = fopen(path, "wb");
-    bad = !f;
-    if (f) {
-        char *shard_at = strstr(sh[0].env, "\"shard\": ");
-        if (shard_at) {
-            const char *after = shard_at + strlen("\"shard\": ");
-            after += strcspn(after, ",\n}");
-            fprintf(f, "%.*s\"shard\": null%s", (int)(shard_at - sh[0].env),
-                    sh[0].env, after);
-        } else {
-            fputs(sh[0].env, f);
-        }
-        bad = fclose(f) != 0;
-    }
-    if (bad) {
-        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
-        goto done;
-    }
     long total = strtol(first[1], NULL, 10);
     printf("merged %d shard%s of %ld cells: %zu rows, %ld ok, %ld failed, "
            "%ld missing\nresults: %s/runs.csv\n", nshards,

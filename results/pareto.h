@@ -1,7 +1,7 @@
 /*
  * The `pareto` column: 1 where no other cell of the same family, model,
  * backend and size is both faster (higher fps) and more accurate (lower
- * rmse_ref), as ../shared/METRICS.md defines it. A family is a variant
+ * rmse_ref); results/README.md documents the column. A family is a variant
  * name's part before the dot (gooch.vertex: gooch). Cells without fps or
  * rmse_ref get an empty pareto.
  */

@@ -1,15 +1,14 @@
 /*
- * runs.csv: one row per cell. Every column is documented in
- * results/README.md; the names follow ../shared/METRICS.md.
+ * runs.csv: one row per cell. Every column is defined in
+ * results/README.md.
  */
 #ifndef NPR_RUNS_CSV_H
 #define NPR_RUNS_CSV_H
 
 #include <stdio.h>
 
-#include "runner.h"
-#include "spec.h"
-
+/* The schema only: the columns, their names and the header. A cell's row
+ * is filled by the harness, which knows cells (harness/runs_row.h). */
 #define NPR_RUNS_COLUMNS(X)                                                  \
     X(cell) X(origin) X(set) X(model) X(shade) X(lines) X(params)            \
     X(backend) X(gl_vendor) X(gl_renderer) X(gl_version) X(width)            \
@@ -43,10 +42,5 @@ extern const char *const npr_runs_column_names[];
 
 /* Writes the header row. Returns 0 or -1 (I/O). */
 int npr_runs_csv_header(FILE *f);
-
-/* Writes the row of cell number `index` (1-based). malloc_tuning describes
- * the allocator tuning in force. Returns 0 or -1 (I/O). */
-int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
-                     const npr_cell_result *res, const char *malloc_tuning);
 
 #endif

@@ -3,11 +3,11 @@
  * "Learning Blind Video Temporal Consistency", ECCV 2018, computed with
  * the exact geometric flow instead of an estimated optical flow and an L1
  * norm on luminance, plus the static difference, the shower-door ratio and
- * line pop, all as ../shared/METRICS.md ("Image stability") defines them.
+ * line pop, all as results/stability.h defines them.
  *
  * The flow of pixel p of frame b is its object-space position X pushed
  * through frame a's view_proj: no depth, no optical flow, no guesswork.
- * Where METRICS.md is silent this file decides, and says so:
+ * Where that definition is silent this file decides, and says so:
  *
  *  - Window coordinates follow GL with the default viewport and depth
  *    range: wx = (ndc.x * 0.5 + 0.5) * width, depth = ndc.z * 0.5 + 0.5.
@@ -42,9 +42,10 @@
  */
 #include "stability.h"
 
-#include <assert.h>
 #include <math.h>
 #include <stdbool.h>
+
+#include "check.h"
 
 /* Sub-pixel precision of q: 8 bits, as GPU samplers commonly have. */
 #define SUBPIXEL 256.0
@@ -150,12 +151,16 @@ static double line_pop_one_way(const npr_capture *from, const npr_capture *to)
 int npr_stability_pair(const npr_capture *a, const npr_capture *b,
                        double depth_tolerance, npr_pair_errors *out)
 {
-    assert(a && b && out);
+    NPR_CHECK(a && b && out, "npr_stability_pair needs two captures and a "
+              "result");
     if (a->width != b->width || a->height != b->height)
         return -1;
     const int width = b->width, height = b->height;
-    assert((long)width * height <= 0 ||
-           (a->rgba && a->depth && a->position && b->rgba && b->position));
+    NPR_CHECK((long)width * height <= 0 ||
+                  (a->rgba && a->depth && a->position && b->rgba &&
+                   b->position),
+              "a %dx%d capture without its colour, depth or position", width,
+              height);
 
     double warp = 0.0, stat = 0.0;
     long mask = 0, both = 0;
@@ -200,7 +205,7 @@ int npr_stability_pair(const npr_capture *a, const npr_capture *b,
 
 void npr_stability_add(npr_stability_sum *s, const npr_pair_errors *e)
 {
-    assert(s && e);
+    NPR_CHECK(s && e, "no sums or no pair errors");
     s->warp += e->e_warp;
     s->stat += e->e_static;
     s->pairs++;
@@ -212,7 +217,7 @@ void npr_stability_add(npr_stability_sum *s, const npr_pair_errors *e)
 
 void npr_stability_finish(const npr_stability_sum *s, npr_stability *out)
 {
-    assert(s && out);
+    NPR_CHECK(s && out, "no sums or no result");
     out->pairs = s->pairs;
     out->flicker = s->pairs > 0 ? s->warp / s->pairs : 0.0;
     out->static_diff = s->pairs > 0 ? s->stat / s->pairs : 0.0;

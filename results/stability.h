@@ -1,9 +1,38 @@
 /*
- * Image-stability metrics from a capture pass, exactly as
- * ../shared/METRICS.md defines them: the warping error of Lai et al.,
- * "Learning Blind Video Temporal Consistency", ECCV 2018, with the exact
- * geometric flow (each pixel's object-space position reprojected into the
- * previous frame) instead of an estimated optical flow, and an L1 norm.
+ * Image-stability metrics from a capture pass: the warping error of Lai et
+ * al., "Learning Blind Video Temporal Consistency", ECCV 2018, with the
+ * exact geometric flow (each pixel's object-space position reprojected
+ * into the previous frame) instead of an estimated optical flow, and an L1
+ * norm; the static difference; the shower-door ratio; line pop.
+ *
+ * Definitions. Y is luminance in [0,1] of the stored 8-bit values,
+ * (0.2126 R + 0.7152 G + 0.0722 B) / 255. For consecutive captures a = t
+ * and b = t + 1:
+ *  - S = the pixels covered by the surface in both a and b.
+ *  - For a surface pixel p of b, X is its object-space point and q the
+ *    reprojection of X with frame a's matrices. p is in the mask M when q
+ *    lies inside the image, a surface is visible at q, and the depth of X
+ *    under a matches a's depth buffer at q within a tolerance (occlusion
+ *    and disocclusion leave the mask).
+ *  - E_warp(a,b) = mean over p in M of |Y_b(p) - Y_a(q)|, Y_a sampled
+ *    bilinearly; E_static(a,b) = mean over p in S of |Y_b(p) - Y_a(p)|.
+ * The columns, each averaged over all pairs:
+ *  - flicker = E_warp: how much the look of a surface point changes from
+ *    frame to frame (0 for a stylisation that sticks to the surface under
+ *    a light that moves with the model);
+ *  - static_diff = E_static: how much the image changes at fixed screen
+ *    positions;
+ *  - shower_door = flicker / (flicker + static_diff), 0 when both are 0:
+ *    near 1 the pattern stays on the screen while the surface slides under
+ *    it, near 0 it travels with the surface, near 0.5 it is unrelated from
+ *    frame to frame;
+ *  - flicker_tone = E_warp of the plain diffuse tone image under the same
+ *    light along the same path: the floor set by resampling and lighting;
+ *  - line_pop (line cells) = the fraction of line pixels of b with no line
+ *    pixel of a within 1 pixel of their reprojected position, averaged
+ *    with the same fraction from a to b.
+ * results/stability.c states what these leave open (rounding of q, which
+ * pixel "at q" is, how line pixels reproject).
  *
  * GL-free: the harness renders and reads back the buffers; these functions
  * only compute.

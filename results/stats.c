@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "check.h"
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -14,7 +16,9 @@ static int cmp_double(const void *a, const void *b)
 
 double npr_percentile_sorted(const double *s, size_t n, double p)
 {
-    assert(n > 0 && p >= 0.0 && p <= 100.0);
+    /* Outside these the rank falls outside s[0..n-1]. */
+    NPR_CHECK(n > 0 && p >= 0.0 && p <= 100.0, "percentile %g of %zu values",
+              p, n);
     double rank = p / 100.0 * (double)(n - 1);
     size_t lo = (size_t)floor(rank);
     size_t hi = lo + 1 < n ? lo + 1 : lo;
@@ -29,7 +33,7 @@ double npr_median(double *v, size_t n)
 
 int npr_ft_stats_compute(const double *ms, size_t n, npr_ft_stats *out)
 {
-    assert(n > 0);
+    NPR_CHECK(n > 0 && ms && out, "frame-time statistics of %zu frames", n);
     double *s = malloc(n * sizeof *s);
     if (!s)
         return -1;
@@ -127,7 +131,8 @@ static int exact_is_exact(size_t na, size_t nb)
 int npr_mann_whitney_u(const double *a, size_t na, const double *b,
                        size_t nb, double *u, double *p)
 {
-    assert(a && b && na > 0 && nb > 0 && u && p);
+    NPR_CHECK(a && b && na > 0 && nb > 0 && u && p,
+              "Mann-Whitney U of %zu against %zu values", na, nb);
     size_t n = na + nb;
     ranked *r = malloc(n * sizeof *r);
     if (!r)

@@ -64,6 +64,7 @@ npr_test(test_ratios)
 npr_test(test_extremes)
 npr_test(test_shard)
 npr_test(test_bad_input)
+npr_test(test_registry)
 npr_test(test_ab)
 
 # test_cli also runs the real binary, to kill it mid-run.
@@ -114,3 +115,15 @@ if(NPR_SANITIZE)
   set_tests_properties(report_html PROPERTIES FAIL_REGULAR_EXPRESSION
     "${NPR_OWN_FRAME_RE}")
 endif()
+
+# The library's layers (tests/check_layering.py): the folders include each
+# other only as their targets in CMakeLists.txt link each other, with no
+# loop; and the checker itself fails a fake tree that includes upwards.
+add_test(NAME layering COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${CMAKE_SOURCE_DIR})
+add_test(NAME layering_self_test COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py --self-test)
+# No source file over 900 lines and no function over 150, outside tests/
+# and fuzz/ (tests/check_length.py; no exceptions).
+add_test(NAME length COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/check_length.py ${CMAKE_SOURCE_DIR})

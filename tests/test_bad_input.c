@@ -4,9 +4,14 @@
  * input and the problem, the right exit status and no death by signal.
  * Model files run as one suite, each bad line followed by a good
  * model=cube line: the bad rows say error, every good row is ok and no
- * row is lost. Suite, spec and command-line cases exit 2 (3 for an output
- * directory that cannot be made) and write nothing.
+ * row is lost. A model file without read permission fails its row with
+ * "Permission denied"; as root (CI), whom modes do not stop, the binary
+ * runs for that case as nobody (65534), so it is tested there too. Suite,
+ * spec and command-line cases exit 2 (3 for an output directory that
+ * cannot be made) and write nothing.
  */
+/* setgroups(), to drop root's supplementary groups with its uid. */
+#define _DEFAULT_SOURCE
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -15,6 +20,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <grp.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -46,10 +52,20 @@ static void write_bytes(const char *path, const void *p, size_t n)
     assert_int_equal(fclose(f), 0);
 }
 
+/* nobody and nogroup (Debian's uid and gid 65534). */
+enum { NOBODY = 65534 };
+
+/* Exit statuses of run_binary_as's child when it cannot set the case up
+ * (nprbench itself exits 0 to 3). */
+enum { CHILD_NO_DROP = 121, CHILD_CAN_READ = 122, CHILD_NO_BINARY = 123 };
+
 /* Runs the binary with argv (NULL-terminated, argv[0] included), stderr
  * into err_path; fails on a death by signal or after 120 s. Returns the
- * exit status. */
-static int run_binary(const char *const *argv, const char *err_path)
+ * exit status. With `as_nobody`, the child first drops to nobody (groups,
+ * gid, then uid, checked irreversible), and with `unreadable`, checks that
+ * it cannot open that file, before it runs the binary. */
+static int run_binary_as(const char *const *argv, const char *err_path,
+                         int as_nobody, const char *unreadable)
 {
     pid_t pid = fork();
     assert_true(pid >= 0);
@@ -58,6 +74,21 @@ static int run_binary(const char *const *argv, const char *err_path)
         int null = open("/dev/null", O_WRONLY);
         if (fd < 0 || null < 0)
             _exit(127);
+        if (as_nobody) {
+            if (setgroups(0, NULL) != 0 || setgid(NOBODY) != 0 ||
+                setuid(NOBODY) != 0 || geteuid() != NOBODY ||
+                getegid() != NOBODY || setuid(0) == 0)
+                _exit(CHILD_NO_DROP);
+            /* The mesh cache of the tests' environment belongs to root. */
+            setenv("NPR_CACHE_DIR", "off", 1);
+        }
+        if (unreadable) {
+            int probe = open(unreadable, O_RDONLY);
+            if (probe >= 0 || errno != EACCES)
+                _exit(CHILD_CAN_READ);
+        }
+        if (access(NPR_BINARY, X_OK) != 0)
+            _exit(CHILD_NO_BINARY);
         dup2(null, 1);
         dup2(fd, 2);
         execv(NPR_BINARY, (char *const *)argv);
@@ -80,8 +111,23 @@ static int run_binary(const char *const *argv, const char *err_path)
     if (WIFSIGNALED(st))
         fail_msg("the binary died of signal %d", WTERMSIG(st));
     assert_true(WIFEXITED(st));
+    int rc = WEXITSTATUS(st);
+    if (rc == CHILD_NO_DROP)
+        fail_msg("could not drop to uid and gid %d for good", NOBODY);
+    if (rc == CHILD_CAN_READ)
+        fail_msg("%s can be opened: the unreadable case would test nothing",
+                 unreadable);
+    if (rc == CHILD_NO_BINARY)
+        fail_msg("%s cannot run %s%s", as_nobody ? "nobody" : "this user",
+                 NPR_BINARY, as_nobody ? " (a directory above it is not "
+                 "searchable by others?)" : "");
     assert_int_not_equal(WEXITSTATUS(st), 127);
     return WEXITSTATUS(st);
+}
+
+static int run_binary(const char *const *argv, const char *err_path)
+{
+    return run_binary_as(argv, err_path, 0, NULL);
 }
 
 static char *read_text(const char *path)
@@ -225,38 +271,11 @@ static const model_case model_cases[] = {
 };
 enum { MODEL_CASES = sizeof model_cases / sizeof model_cases[0] };
 
-/* A file this process cannot read: a mode-000 file, or, as root (whom
- * modes do not stop), a write-only sysfs attribute; NULL when neither. */
-static const char *unreadable_file(char *buf, size_t n)
-{
-    if (geteuid() != 0) {
-        path_in(buf, n, "no-permission.obj");
-        write_bytes(buf, TET_OBJ, sizeof TET_OBJ - 1);
-        assert_int_equal(chmod(buf, 0), 0);
-        return buf;
-    }
-    static const char *const sysfs[] = {"/sys/bus/cpu/drivers_probe",
-                                        "/sys/bus/pci/drivers_probe",
-                                        "/sys/bus/acpi/drivers_probe", NULL};
-    for (int i = 0; sysfs[i]; i++) {
-        struct stat st;
-        int fd = open(sysfs[i], O_RDONLY);
-        if (fd >= 0)
-            close(fd);
-        else if (errno == EACCES && stat(sysfs[i], &st) == 0 &&
-                 S_ISREG(st.st_mode)) {
-            snprintf(buf, n, "%s", sysfs[i]);
-            return buf;
-        }
-    }
-    return NULL;
-}
-
 static void bad_model_files_fail_their_rows_and_every_other_row_runs(
     void **unused)
 {
-    char paths[MODEL_CASES + 1][512], suite[512], out[512], err[512];
-    const char *problem[MODEL_CASES + 1];
+    char paths[MODEL_CASES][512], suite[512], out[512], err[512];
+    const char *problem[MODEL_CASES];
     int n = 0;
     for (; n < MODEL_CASES; n++) {
         const model_case *m = &model_cases[n];
@@ -267,12 +286,6 @@ static void bad_model_files_fail_their_rows_and_every_other_row_runs(
             write_bytes(paths[n], m->text, strlen(m->text));
         problem[n] = m->problem;
     }
-    if (unreadable_file(paths[n], sizeof paths[n]))
-        problem[n++] = "Permission denied";
-    else
-        print_message("skipped: no read permission (running as root and "
-                      "no write-only sysfs attribute refuses reading)\n");
-
     path_in(suite, sizeof suite, "models.suite");
     path_in(out, sizeof out, "models");
     path_in(err, sizeof err, "models.err");
@@ -311,6 +324,50 @@ static void bad_model_files_fail_their_rows_and_every_other_row_runs(
         assert_string_equal(runs_test_col(&t, 2 * i + 1, NPR_RUNS_COL_model),
                             "cube");
     }
+    npr_table_free(&t);
+}
+
+/* A mode-000 model file, then a good line. As root the binary runs as
+ * nobody: the case directory is nobody's (the run is written there) and
+ * the temp directory searchable by others, so that only the file's own
+ * mode refuses it; the child checks that it cannot open the file before
+ * it runs the binary. */
+static void unreadable_model_file_fails_its_row_as_any_user(void **unused)
+{
+    const int root = geteuid() == 0;
+    char dir[512], file[600], suite[600], out[600], err[600];
+    path_in(dir, sizeof dir, "unreadable");
+    assert_int_equal(mkdir(dir, 0755), 0);
+    if (root) {
+        assert_int_equal(chmod(tmpdir, 0711), 0); /* mkdtemp's is 0700 */
+        assert_int_equal(chown(dir, NOBODY, NOBODY), 0);
+    }
+    snprintf(file, sizeof file, "%s/no-permission.obj", dir);
+    snprintf(suite, sizeof suite, "%s/unreadable.suite", dir);
+    snprintf(out, sizeof out, "%s/run", dir);
+    snprintf(err, sizeof err, "%s/run.err", dir);
+    write_bytes(file, TET_OBJ, sizeof TET_OBJ - 1);
+    assert_int_equal(chmod(file, 0), 0);
+    FILE *f = fopen(suite, "w");
+    assert_non_null(f);
+    fprintf(f, ":shade=gooch.vertex:" TINY "\nmodel=%s\nmodel=cube\n", file);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(chmod(suite, 0644), 0);
+
+    const char *argv[] = {"nprbench", "run", suite, "--out", out, NULL};
+    assert_int_equal(run_binary_as(argv, err, root, file), NPR_EXIT_CELLS);
+    npr_table t;
+    runs_test_read(out, &t);
+    assert_int_equal(t.nrows, 2);
+    const char *error = runs_test_col(&t, 0, NPR_RUNS_COL_error);
+    print_message("%s (as %s): %s\n", strrchr(file, '/') + 1,
+                  root ? "nobody" : "this user", error);
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_model), file);
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_status), "error");
+    assert_contains(file, error, file);
+    assert_contains(file, error, "Permission denied");
+    assert_string_equal(runs_test_col(&t, 1, NPR_RUNS_COL_status), "ok");
+    assert_string_equal(runs_test_col(&t, 1, NPR_RUNS_COL_model), "cube");
     npr_table_free(&t);
 }
 
@@ -435,6 +492,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(
             bad_model_files_fail_their_rows_and_every_other_row_runs),
+        cmocka_unit_test(unreadable_model_file_fails_its_row_as_any_user),
         cmocka_unit_test(bad_suites_specs_and_command_lines_exit_and_say_why),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);

@@ -347,7 +347,8 @@ static void ctrl_c_stops_rounds_at_the_end_of_the_round(void **unused)
 /* repeat=auto runs at least 6 repetitions and stops at repeat_max= when
  * the target cannot be met (target=0.1%: a spread no machine gives over
  * 6 repetitions of 3 frames), or at 6 when any spread will do
- * (target=100%); the rows say how many it took and whether it hit the
+ * (target=1000%: the interval within 10 times the median); the rows say
+ * how many it took and whether it hit the
  * cap, and reps.csv holds every one of them. */
 static void repeat_auto_stops_at_its_target_or_its_cap(void **unused)
 {
@@ -356,7 +357,7 @@ static void repeat_auto_stops_at_its_target_or_its_cap(void **unused)
     assert_int_equal(CLI("run", "-b",
                          "model=cube:shade=test.triangle:size=16x16:frames=3:"
                          "warmup=0:repeat=auto:captures=0:"
-                         "target=0.1,100:repeat_max=8",
+                         "target=0.1,1000:repeat_max=8",
                          "--out", out),
                      NPR_EXIT_OK);
     npr_table t;

@@ -122,7 +122,13 @@ static void pencil_levels_and_textures_work_at_their_ends(void **state)
                      "texsize=64:shade=%s:%s", variants[v], ends[e]);
             npr_cell_result r;
             gl_test_capture(*state, spec, &r);
-            assert_int_equal(r.nan_pixels, 0);
+            /* The count ran, over both captures, before its 0 means
+             * anything. */
+            if (!r.has_nan || r.captures != 2)
+                fail_msg("%s: NaN count %s over %d captures", spec,
+                         r.has_nan ? "ran" : "did not run", r.captures);
+            if (r.nan_pixels != 0)
+                fail_msg("%s: %ld NaN pixels", spec, r.nan_pixels);
             assert_true(r.has_stability);
         }
 }

@@ -7,9 +7,12 @@
  * heightfield, the cube) makes every edge of those faces a silhouette in
  * both precisions, and the two agree on every edge of the mesh; over
  * random views of a sphere, a bumpy sphere and the bunny the float test
- * disagrees with the double on fewer than RANDOM_BOUND of the tested
- * edges; at eyes rounded into a face's plane and 1 ulp either side it
- * disagrees often (the rates are printed); and silhouette.cached and
+ * never disagrees with the double; at eyes rounded into a face's plane
+ * and 1 ulp either side it disagrees on at least GRAZING_FLOOR of the
+ * grazed faces' edges, at each of the three, on every mesh (the rates are
+ * printed and asserted). The bunny is glmark2-data's
+ * (/usr/share/glmark2/models/bunny.obj, which harness/setup.sh installs):
+ * without it the tests fail, naming the file. And silhouette.cached and
  * silhouette.perframe with precision=double find npr_sil_exact's edge set
  * on every one of those views, where with precision=float they do not.
  * The last needs a GL context (the variants' setup uploads line buffers);
@@ -32,10 +35,10 @@
 #include "shapes.h"
 #include "silhouette.h"
 
-/* The largest float-versus-double disagreement allowed over random views,
- * as a fraction of the tested edges. Measured: none in 31 million edge
- * tests (250 views of each mesh). */
-#define RANDOM_BOUND 1e-6
+/* The least fraction of the grazed faces' edges on which float and double
+ * must disagree, at each kind of grazing eye on each mesh. Measured: 0.29
+ * to 0.32 in the plane, 0.15 to 0.20 an ulp either side. */
+#define GRAZING_FLOOR 0.05
 
 typedef struct edged {
     npr_mesh m;
@@ -105,26 +108,28 @@ static double uniform(uint64_t *state)
 }
 
 /* The test's meshes: a UV sphere, a bumpy sphere of ~10k faces and the
- * bunny (NULL name when it cannot be loaded). Returns 0 when `which` is
- * past the last or unavailable. */
+ * bunny. Fails the test when one cannot be made or loaded. */
 enum { MESH_COUNT = 3 };
-static int mesh_make(int which, npr_mesh *m, const char **name)
+#define BUNNY_FILE "/usr/share/glmark2/models/bunny.obj"
+static void mesh_make(int which, npr_mesh *m, const char **name)
 {
     char err[512];
     switch (which) {
     case 0:
         *name = "uv-sphere";
-        return npr_shape_uv_sphere(m, 32, 64) == 0;
+        assert_int_equal(npr_shape_uv_sphere(m, 32, 64), 0);
+        break;
     case 1:
         *name = "bumpy-10k";
-        return npr_shape_bumpy(m, 10000) == 0;
+        assert_int_equal(npr_shape_bumpy(m, 10000), 0);
+        break;
     default:
         *name = "bunny";
-        if (npr_model_load("bunny", m, err, sizeof err) != 0) {
-            print_message("bunny not measured: %s\n", err);
-            return 0;
-        }
-        return 1;
+        if (npr_model_load("bunny", m, err, sizeof err) != 0)
+            fail_msg("the bunny, " BUNNY_FILE " (Debian's glmark2-data, "
+                     "which harness/setup.sh installs), did not load: %s",
+                     err);
+        break;
     }
 }
 
@@ -184,8 +189,7 @@ static void float_and_double_disagree_only_at_grazing_eyes(void **state)
     for (int which = 0; which < MESH_COUNT; which++) {
         edged e = {0};
         const char *name;
-        if (!mesh_make(which, &e.m, &name))
-            continue;
+        mesh_make(which, &e.m, &name);
         edged_build(&e);
         /* Random views, perspective and orthographic. */
         uint64_t rng = 9;
@@ -228,10 +232,22 @@ static void float_and_double_disagree_only_at_grazing_eyes(void **state)
                           "(%u views)\n",
                           name, what[which_eye], own / own_tried,
                           all / ((double)nf * e.s.tested), nf);
+            /* The grazed faces' edges are some of the mesh's. */
+            assert_true(own_tried > 0.0);
+            assert_true(own <= all);
+            if (own / own_tried < GRAZING_FLOOR)
+                fail_msg("%s, %s: float and double disagree on %.4f of the "
+                         "grazed faces' edges, less than %.2f", name,
+                         what[which_eye], own / own_tried, GRAZING_FLOOR);
         }
         print_message("%-9s random views: %.2e of tested edges disagree "
                       "(%.0f edge tests)\n", name, random_rate, tried);
-        assert_true(random_rate < RANDOM_BOUND);
+        /* Away from grazing the precisions agree on every edge (measured:
+         * none in 31 million edge tests over the three meshes). */
+        assert_true(tried > 0.0);
+        if (wrong != 0.0)
+            fail_msg("%s: %.0f float/double disagreements over %.0f edge "
+                     "tests at random views", name, wrong, tried);
         free(eyes);
         free(faces);
         edged_free(&e);
@@ -371,8 +387,7 @@ static void precision_double_finds_the_exact_edges_at_grazing_eyes(void **st)
     for (int which = 0; which < MESH_COUNT; which++) {
         edged e = {0};
         const char *name;
-        if (!mesh_make(which, &e.m, &name))
-            continue;
+        mesh_make(which, &e.m, &name);
         edged_build(&e);
         uint32_t stride = e.m.face_count / 300 + 1;
         size_t room = (size_t)e.m.face_count / stride + 1;

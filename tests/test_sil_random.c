@@ -27,6 +27,7 @@
 #include "camera.h"
 #include "mesh.h"
 #include "model.h"
+#include "sil_score.h"
 #include "silhouette.h"
 #include "silhouette_random.h"
 

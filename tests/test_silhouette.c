@@ -27,6 +27,7 @@
 #include "camera.h"
 #include "mesh.h"
 #include "shapes.h"
+#include "sil_score.h"
 #include "silhouette.h"
 
 /* A mesh with everything the silhouette code needs. */

@@ -1,5 +1,5 @@
 /*
- * Image-stability metrics (shared/METRICS.md, "Image stability") against
+ * Image-stability metrics (results/stability.h defines them) against
  * constructed captures whose answers are known. A tiny CPU ray-caster
  * renders a unit sphere at the origin, seen by a fixed perspective camera
  * while the model turns about y: frame t's object-space position is
@@ -202,7 +202,7 @@ static void luminance_weights_are_rec709(void **state)
                 1e-12);
 }
 
-/* METRICS.md's first known answer: nothing moves, nothing changes, so
+/* The first known answer: nothing moves, nothing changes, so
  * both errors are exactly 0 (q lands on p's own centre and samples that
  * pixel alone) and the ratio takes its 0-when-both-are-0 value. Every
  * surface pixel is in both M and S. */

@@ -1,5 +1,5 @@
 /*
- * Frame-time statistics against hand-computed answers (shared/METRICS.md):
+ * Frame-time statistics against hand-computed answers (results/README.md, runs.csv):
  * percentiles by linear interpolation at rank p/100 * (n - 1), the median
  * of an even count, mean, standard deviation with n - 1, coefficient of
  * variation, min/max, Tukey outliers outside Q1 - 1.5 IQR .. Q3 + 1.5 IQR,

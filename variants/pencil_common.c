@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "pencil_anchor.h"
+
 const npr_param_def npr_pencil_params[] = {
     {"levels", NPR_PARAM_INT, "4", 1, NPR_PENCIL_MAX_LEVELS, NULL,
      "tone bands; band k of L holds t = (1+n.l)/2 in [k/L, (k+1)/L), band "
@@ -199,11 +201,6 @@ static int make_textures(npr_pencil *p, const npr_pencil_tex_params *tp,
     return 0;
 }
 
-/* Sample points of the anchored fit: up to 1024 vertices, evenly spread
- * through the vertex order (which meshoptimizer keeps spatially coherent,
- * so they spread over the surface too). */
-enum { ANCHOR_SAMPLES = 1024, ANCHOR_MIN_SAMPLES = 8 };
-
 int npr_pencil_setup(const npr_variant *v, npr_pencil_kind kind,
                      const npr_scene *scene, npr_pencil *p, char *err,
                      size_t errlen)
@@ -268,17 +265,13 @@ int npr_pencil_setup(const npr_variant *v, npr_pencil_kind kind,
                      "its normals", v->name);
             return -1;
         }
-        uint32_t n = p->mesh->vertex_count < ANCHOR_SAMPLES
-                         ? p->mesh->vertex_count
-                         : ANCHOR_SAMPLES;
+        uint32_t n = npr_anchor_sample_count(p->mesh->vertex_count);
         p->samples = malloc(((size_t)n + 1) * sizeof *p->samples);
         if (!p->samples) {
             snprintf(err, errlen, "%s: out of memory", v->name);
             return -1;
         }
-        for (uint32_t i = 0; i < n; i++)
-            p->samples[i] = (uint32_t)((uint64_t)i *
-                                       p->mesh->vertex_count / n);
+        npr_anchor_samples(p->mesh->vertex_count, n, p->samples);
         p->sample_count = n;
     }
 
@@ -358,100 +351,6 @@ static void choose(npr_pencil *p, int frame)
     p->last_frame = frame;
 }
 
-/* Window position of object point x under mvp, or 0 when it is behind
- * the eye or off the image. */
-static int project(const float m[16], const float *x, int w, int h,
-                   double out[2])
-{
-    double c[4];
-    for (int r = 0; r < 4; r++)
-        c[r] = (double)m[r] * x[0] + (double)m[4 + r] * x[1] +
-               (double)m[8 + r] * x[2] + m[12 + r];
-    if (!(c[3] > 0.0))
-        return 0;
-    double nx = c[0] / c[3], ny = c[1] / c[3];
-    if (fabs(nx) > 1.0 || fabs(ny) > 1.0)
-        return 0;
-    out[0] = (0.5 * nx + 0.5) * w;
-    out[1] = (0.5 * ny + 0.5) * h;
-    return 1;
-}
-
-/* How squarely the surface at x faces the eye: the cosine of the angle
- * between its normal and the direction to the eye (> 0: front facing). */
-static double facing(const float *x, const float *n, const float eye[3],
-                     int ortho)
-{
-    double d = 0.0, len = 0.0;
-    for (int a = 0; a < 3; a++) {
-        double v = ortho ? eye[a] : (double)eye[a] - x[a];
-        d += (double)n[a] * v;
-        len += v * v;
-    }
-    return len > 0.0 ? d / sqrt(len) : 0.0;
-}
-
-/* The least-squares similarity w = a z + b over the samples seen, front
- * facing and on the image, in both the last frame and this one (complex
- * numbers as pairs: the closed form of the 2-D Procrustes fit). Each
- * sample is weighted by how squarely it faces the eye, which is about the
- * screen area its part of the surface covers: so the fit minimises the
- * sliding over pixels, which is what flicker averages over, and points
- * near the silhouette, which an orbit hardly moves on the screen, count
- * as little as the few pixels they cover. Returns 0 when fewer than
- * ANCHOR_MIN_SAMPLES are seen. */
-static int fit(const npr_pencil *p, const npr_frame *f, double a[2],
-               double b[2])
-{
-    const npr_mesh *m = p->mesh;
-    double sw = 0.0, sz[2] = {0, 0}, sv[2] = {0, 0};
-    double zz = 0.0, vz[2] = {0, 0};
-    uint32_t n = 0;
-    /* Sums about the first point seen keep the one pass well
-     * conditioned. */
-    double z0[2] = {0, 0}, v0[2] = {0, 0};
-    for (uint32_t i = 0; i < p->sample_count; i++) {
-        const float *x = m->positions + 3 * (size_t)p->samples[i];
-        const float *nr = m->normals + 3 * (size_t)p->samples[i];
-        double z[2], v[2];
-        double c = facing(x, nr, f->eye, f->ortho);
-        if (!(c > 0.0) || !(facing(x, nr, p->prev_eye, p->prev_ortho) > 0.0) ||
-            !project(p->prev_mvp, x, p->prev_width, p->prev_height, z) ||
-            !project((const float *)f->mvp, x, f->width, f->height, v))
-            continue;
-        if (n == 0) {
-            z0[0] = z[0], z0[1] = z[1];
-            v0[0] = v[0], v0[1] = v[1];
-        }
-        z[0] -= z0[0], z[1] -= z0[1];
-        v[0] -= v0[0], v[1] -= v0[1];
-        sw += c;
-        sz[0] += c * z[0], sz[1] += c * z[1];
-        sv[0] += c * v[0], sv[1] += c * v[1];
-        zz += c * (z[0] * z[0] + z[1] * z[1]);
-        /* v * conj(z) */
-        vz[0] += c * (v[0] * z[0] + v[1] * z[1]);
-        vz[1] += c * (v[1] * z[0] - v[0] * z[1]);
-        n++;
-    }
-    if (n < ANCHOR_MIN_SAMPLES)
-        return 0;
-    double mz[2] = {sz[0] / sw, sz[1] / sw}, mv[2] = {sv[0] / sw, sv[1] / sw};
-    double var = zz - sw * (mz[0] * mz[0] + mz[1] * mz[1]);
-    double cov[2] = {vz[0] - sw * (mv[0] * mz[0] + mv[1] * mz[1]),
-                     vz[1] - sw * (mv[1] * mz[0] - mv[0] * mz[1])};
-    if (!(var > 0.0))
-        return 0;
-    a[0] = cov[0] / var;
-    a[1] = cov[1] / var;
-    /* b = mean(v) - a mean(z), back in window coordinates. */
-    double cz[2] = {mz[0] + z0[0], mz[1] + z0[1]};
-    double cv[2] = {mv[0] + v0[0], mv[1] + v0[1]};
-    b[0] = cv[0] - (a[0] * cz[0] - a[1] * cz[1]);
-    b[1] = cv[1] - (a[0] * cz[1] + a[1] * cz[0]);
-    return 1;
-}
-
 static void anchor(npr_pencil *p, const npr_frame *f)
 {
     if (f->index == p->anchor_frame)
@@ -460,15 +359,15 @@ static void anchor(npr_pencil *p, const npr_frame *f)
         p->anchor_a[0] = 1.0, p->anchor_a[1] = 0.0;
         p->anchor_b[0] = 0.0, p->anchor_b[1] = 0.0;
     } else {
+        const npr_anchor_view prev = {p->prev_mvp, p->prev_eye,
+                                      p->prev_ortho, p->prev_width,
+                                      p->prev_height};
+        const npr_anchor_view cur = {(const float *)f->mvp, f->eye, f->ortho,
+                                     f->width, f->height};
         double a[2], b[2];
-        if (fit(p, f, a, b)) {
-            double A[2] = {p->anchor_a[0], p->anchor_a[1]};
-            double B[2] = {p->anchor_b[0], p->anchor_b[1]};
-            p->anchor_a[0] = a[0] * A[0] - a[1] * A[1];
-            p->anchor_a[1] = a[0] * A[1] + a[1] * A[0];
-            p->anchor_b[0] = a[0] * B[0] - a[1] * B[1] + b[0];
-            p->anchor_b[1] = a[0] * B[1] + a[1] * B[0] + b[1];
-        }
+        if (npr_anchor_fit(p->mesh, p->samples, p->sample_count, &prev,
+                           &cur, a, b))
+            npr_anchor_compose(p->anchor_a, p->anchor_b, a, b);
     }
     memcpy(p->prev_mvp, f->mvp, sizeof p->prev_mvp);
     memcpy(p->prev_eye, f->eye, sizeof p->prev_eye);

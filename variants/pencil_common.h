@@ -23,9 +23,10 @@
  *             similarity (rotation, uniform scale, translation) that best
  *             fits, by least squares, how sample points of the surface
  *             moved on the screen since the last frame; the frame-to-frame
- *             fits are composed. The fit restarts (the identity: the
- *             screen pattern) at frame 0 and after any jump back along
- *             the path; a forward jump fits across it in one step.
+ *             fits are composed (algorithms/pencil_anchor.h). The fit
+ *             restarts (the identity: the screen pattern) at frame 0 and
+ *             after any jump back along the path; a forward jump fits
+ *             across it in one step.
  */
 #ifndef NPR_PENCIL_COMMON_H
 #define NPR_PENCIL_COMMON_H

@@ -1,6 +1,6 @@
-#include <assert.h>
 #include <string.h>
 
+#include "check.h"
 #include "variant.h"
 
 extern const npr_variant npr_variant_gooch_vertex;
@@ -65,7 +65,10 @@ const npr_variant *npr_variant_find(npr_variant_kind kind, const char *name)
 const npr_value *npr_variant_param(const npr_variant *v,
                                    const npr_value *params, const char *name)
 {
+    NPR_CHECK(v && params && name, "npr_variant_param(%s, %s)",
+              v ? v->name : "NULL", name ? name : "NULL");
     int i = npr_param_find(v->params, name);
-    assert(i >= 0 && "variant reads a parameter it does not declare");
+    NPR_CHECK(i >= 0, "variant %s reads parameter \"%s\", which its table "
+              "does not declare", v->name, name);
     return &params[i];
 }

@@ -1,9 +1,10 @@
 /*
  * silhouette.exact: the line family's reference. Every edge is tested by
  * brute force in double precision (npr_sil_exact); borders and creases
- * are found once. The capture pass scores every other line variant
- * against its edge set (object-space variants) or its line pixels
- * (silhouette.gpu, silhouette.image).
+ * are found once. The capture pass sets it up beside every line variant
+ * (its own reference included) and scores that variant against its edge
+ * set (object-space variants) or its line pixels (silhouette.gpu,
+ * silhouette.image).
  */
 #include "silhouette_common.h"
 
@@ -39,6 +40,7 @@ const npr_variant npr_variant_silhouette_exact = {
     .params = npr_sil_params,
     .needs = NPR_SIL_NEEDS | NPR_NEED_CREASES,
     .crease_param = "crease",
+    .reference = "silhouette.exact", /* its own, as gooch.pixel's */
     .setup = setup,
     .cpu = cpu,
 };

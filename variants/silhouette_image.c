@@ -2,28 +2,8 @@
  * silhouette.image: lines found in image space, after Saito and Takahashi
  * 1990 ("Comprehensible rendering of 3-D shapes", SIGGRAPH 90): the
  * surface is rendered into a G-buffer of depth and normal, and a pixel is
- * a line where either is discontinuous. No edge is examined, so the cost
- * beyond the G-buffer pass is one full-screen pass, whatever the mesh.
- *
- * The G-buffer (RGBA32F, the frame's size) holds the visible face's unit
- * normal, from the derivatives of the view-space position, so that it is
- * the face's own and not the smoothed vertex normal, and a depth value q
- * that is affine in screen space on every plane: 1 / z under perspective
- * (z the view-space depth), z under ortho. A depth discontinuity is then
- * a second difference of q, the discrete second derivative Saito and
- * Takahashi threshold, that is large relative to q:
- *
- *     |q(p - d) + q(p + d) - 2 q(p)| > depth_threshold * max of the three
- *
- * for d one pixel along x or y. On a plane, however steep, it is zero
- * (where a second difference of z itself is not under perspective); at a
- * step from depth z to z (1 + t) it is about t / (1 + t). The background
- * has q = 0 (infinitely far) under perspective and 1e4 under ortho. A
- * normal discontinuity is an angle above `normal_threshold` degrees between
- * the normal at p and at one of its four neighbours (the background has
- * none). A step between two pixels marks both, so lines are 2 pixels wide
- * at least; a pixel within width / 2 - 1 pixels of a marked one is drawn,
- * so that lines are `width` wide as the edge variants' quads are.
+ * a line where either is discontinuous (the filter, its thresholds and
+ * its GLSL: algorithms/saito_takahashi.h).
  *
  * The lines are composited without a depth test: the G-buffer holds only
  * what is visible, so image-space lines are visible by construction. The
@@ -33,8 +13,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <math.h>
 
+#include "saito_takahashi.h"
 #include "silhouette_common.h"
 
 extern const npr_variant npr_variant_silhouette_image;
@@ -49,85 +29,6 @@ static const npr_param_def image_params[] = {
      "pixels' face normals above which they are lines (like crease)"},
     {NULL, 0, NULL, 0, 0, NULL, NULL},
 };
-
-/* q of the background under ortho: far beyond any depth of a model inside
- * the unit sphere, and finite, so that differences stay defined. */
-#define ORTHO_BACKGROUND 1.0e4f
-
-static const char gbuffer_vs[] =
-    "in vec3 a_position;\n"
-    "uniform mat4 u_mvp;\n"
-    "uniform mat4 u_view;\n"
-    "out vec3 v_view;\n"
-    "void main() {\n"
-    "    v_view = (u_view * vec4(a_position, 1.0)).xyz;\n"
-    "    gl_Position = u_mvp * vec4(a_position, 1.0);\n"
-    "}\n";
-
-/* The derivatives of a linear varying are exact within a triangle, so the
- * normal is the face's plane; it faces the viewer whatever the winding. */
-static const char gbuffer_fs[] =
-    "in vec3 v_view;\n"
-    "uniform int u_ortho;\n"
-    "out vec4 frag_color;\n"
-    "void main() {\n"
-    "    vec3 c = cross(dFdx(v_view), dFdy(v_view));\n"
-    "    float len = length(c);\n"
-    "    float z = -v_view.z;\n"
-    "    frag_color = vec4(len > 0.0 ? c / len : vec3(0.0),\n"
-    "                      u_ortho != 0 ? z : 1.0 / z);\n"
-    "}\n";
-
-/* One triangle over the whole viewport, from gl_VertexID alone. */
-static const char composite_vs[] =
-    "void main() {\n"
-    "    vec2 p = vec2(gl_VertexID == 1 ? 3.0 : -1.0,\n"
-    "                  gl_VertexID == 2 ? 3.0 : -1.0);\n"
-    "    gl_Position = vec4(p, 0.0, 1.0);\n"
-    "}\n";
-
-static const char composite_fs[] =
-    "uniform sampler2D u_gbuffer;\n"
-    "uniform float u_depth_threshold;\n"
-    "uniform float u_cos_normal;\n"
-    "uniform float u_reach;\n"
-    "uniform vec3 u_color;\n"
-    "out vec4 frag_color;\n"
-    "ivec2 last;\n"
-    "vec4 at(ivec2 p) {\n"
-    "    return texelFetch(u_gbuffer, clamp(p, ivec2(0), last), 0);\n"
-    "}\n"
-    "bool depth_step(float a, float c, float b) {\n"
-    "    return abs(a + b - 2.0 * c) >\n"
-    "           u_depth_threshold * max(max(a, b), c);\n"
-    "}\n"
-    /* Zero normals (background, or a face seen exactly edge-on) take part
-     * in no normal test. */
-    "bool normal_step(vec3 a, vec3 b) {\n"
-    "    return dot(a, a) > 0.0 && dot(b, b) > 0.0 &&\n"
-    "           dot(a, b) < u_cos_normal;\n"
-    "}\n"
-    "bool marked(ivec2 p) {\n"
-    "    vec4 c = at(p);\n"
-    "    vec4 l = at(p - ivec2(1, 0)), r = at(p + ivec2(1, 0));\n"
-    "    vec4 d = at(p - ivec2(0, 1)), u = at(p + ivec2(0, 1));\n"
-    "    return depth_step(l.w, c.w, r.w) || depth_step(d.w, c.w, u.w) ||\n"
-    "           normal_step(c.xyz, l.xyz) || normal_step(c.xyz, r.xyz) ||\n"
-    "           normal_step(c.xyz, d.xyz) || normal_step(c.xyz, u.xyz);\n"
-    "}\n"
-    "void main() {\n"
-    "    last = textureSize(u_gbuffer, 0) - 1;\n"
-    "    ivec2 p = ivec2(gl_FragCoord.xy);\n"
-    "    int n = int(u_reach);\n"
-    "    for (int dy = -n; dy <= n; dy++)\n"
-    "        for (int dx = -n; dx <= n; dx++)\n"
-    "            if (float(dx * dx + dy * dy) <= u_reach * u_reach &&\n"
-    "                marked(p + ivec2(dx, dy))) {\n"
-    "                frag_color = vec4(u_color, 1.0);\n"
-    "                return;\n"
-    "            }\n"
-    "    discard;\n"
-    "}\n";
 
 typedef struct image_state {
     const npr_gpu_mesh *gpu;
@@ -220,14 +121,15 @@ static int setup(const npr_scene *scene, void **state, char *err,
         (float)npr_variant_param(v, scene->params, "depth_threshold")->f;
     double normal = npr_variant_param(v, scene->params,
                                       "normal_threshold")->f;
-    s->cos_normal = (float)cos(normal * 3.14159265358979323846 / 180.0);
+    s->cos_normal = npr_st_cos_normal(normal);
     s->gbuffer_prog = npr_gl_program("silhouette.image G-buffer",
-                                     gbuffer_vs, gbuffer_fs, attribs, err,
-                                     errlen);
+                                     npr_st_gbuffer_vs, npr_st_gbuffer_fs,
+                                     attribs, err, errlen);
     if (s->gbuffer_prog)
         s->composite_prog = npr_gl_program("silhouette.image composite",
-                                           composite_vs, composite_fs, NULL,
-                                           err, errlen);
+                                           npr_st_composite_vs,
+                                           npr_st_composite_fs, NULL, err,
+                                           errlen);
     if (!s->composite_prog) {
         teardown(s);
         return -1;
@@ -268,7 +170,7 @@ static void draw(void *state, const npr_frame *f)
     gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, s->fbo);
     gl.Viewport(0, 0, s->w, s->h);
     const GLfloat background[4] = {0.0f, 0.0f, 0.0f,
-                                   f->ortho ? ORTHO_BACKGROUND : 0.0f};
+                                   f->ortho ? NPR_ST_ORTHO_BACKGROUND : 0.0f};
     const GLfloat far_depth = 1.0f;
     gl.ClearBufferfv(GL_COLOR, 0, background);
     gl.ClearBufferfv(GL_DEPTH, 0, &far_depth);
@@ -288,8 +190,7 @@ static void draw(void *state, const npr_frame *f)
     gl.Uniform1i(s->c_u_gbuffer, 0);
     gl.Uniform1f(s->c_u_depth_threshold, s->depth_threshold);
     gl.Uniform1f(s->c_u_cos_normal, s->cos_normal);
-    float reach = 0.5f * s->width - 1.0f;
-    gl.Uniform1f(s->c_u_reach, reach > 0.0f ? reach : 0.0f);
+    gl.Uniform1f(s->c_u_reach, npr_st_reach(s->width));
     gl.Uniform3fv(s->c_u_color, 1, s->color);
     gl.ActiveTexture(GL_TEXTURE0);
     gl.BindTexture(GL_TEXTURE_2D, s->gbuffer_tex);

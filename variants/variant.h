@@ -122,7 +122,9 @@ extern const npr_variant *const npr_variants[];
 /* The variant of that kind and name, or NULL. */
 const npr_variant *npr_variant_find(npr_variant_kind kind, const char *name);
 
-/* A parameter's value by name; asserts that the variant declares it. */
+/* A parameter's value by name. A name the variant does not declare (a
+ * misspelling) aborts with the variant's and the parameter's names, in
+ * every build (NPR_CHECK). */
 const npr_value *npr_variant_param(const npr_variant *v,
                                    const npr_value *params, const char *name);
 

@@ -1,13 +1,15 @@
 #include "mesh_gl.h"
 
-#include <assert.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "check.h"
+
 int npr_gpu_mesh_create(npr_gpu_mesh *g, const npr_mesh *m, int parts)
 {
-    assert(m->normals && parts >= 1);
+    NPR_CHECK(m->normals && parts >= 1, "GPU mesh needs normals%s and at "
+              "least one part (%d)", m->normals ? "" : " (none)", parts);
     memset(g, 0, sizeof *g);
     size_t nv = m->vertex_count, ni = (size_t)m->face_count * 3;
     int small = nv <= 65536;

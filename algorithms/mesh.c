@@ -10,6 +10,8 @@
 #include <cglm/cglm.h>
 #include <meshoptimizer.h>
 
+#include "check.h"
+
 void npr_mesh_free(npr_mesh *m)
 {
     free(m->positions);
@@ -304,7 +306,10 @@ int npr_mesh_simplify(npr_mesh *m, double ratio, double *error)
 
 int npr_mesh_sphere(npr_mesh *m, int rings, int segments)
 {
-    assert(rings >= 2 && segments >= 3);
+    /* The counts below assume these: with one ring the pole fans would
+     * write faces that were never allocated. */
+    NPR_CHECK(rings >= 2 && segments >= 3, "sphere of %d rings, %d segments",
+              rings, segments);
     memset(m, 0, sizeof *m);
     uint32_t nv = (uint32_t)((rings - 1) * segments + 2);
     uint32_t nf = (uint32_t)(2 * segments * (rings - 1));

@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# Checks that a restructuring changed no behaviour: runs the nine named
+# suites, cut down to frames=2, warmup=0 and repeat=1 (captures do not
+# depend on them), with two builds, and compares them cell by cell.
+#
+#   harness/same-rows.sh BASE_BINARY NEW_BINARY OUT_DIR [SUITE...]
+#
+# Every runs.csv column must be equal except those derived from a clock
+# (the fps, frame-time and *_ms columns, pareto which is derived from fps,
+# reps-level timing) and model_source (file or cache, which depends on the
+# cache's state: each side gets a fresh NPR_CACHE_DIR anyway). Every saved
+# frame (frames/cell-NNN/*) must be byte for byte the same. Prints one line
+# a suite and exits 0 when all are the same, 1 otherwise.
+#
+# A base binary from an earlier revision: `git worktree add /tmp/base REV
+# && cmake -S /tmp/base -B /tmp/base/build -DCMAKE_BUILD_TYPE=Release &&
+# cmake --build /tmp/base/build -j2`, then /tmp/base/build/nprbench.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+[ $# -ge 3 ] || { sed -n 2,18p "$0" >&2; exit 2; }
+base_bin=$(realpath "$1")
+new_bin=$(realpath "$2")
+out=$3
+shift 3
+suites=("$@")
+[ ${#suites[@]} -gt 0 ] ||
+    suites=(default seed tradeoff stability scaling extremes tone lines pencil)
+mkdir -p "$out"
+status=0
+for s in "${suites[@]}"; do
+    cut=$out/$s.suite
+    sed -E 's/frames=[0-9]+/frames=2/g; s/warmup=[0-9]+/warmup=0/g;
+            s/repeat=[0-9a-z]+/repeat=1/g' "harness/suites/$s.suite" >"$cut"
+    for side in base new; do
+        bin=$base_bin
+        [ $side = new ] && bin=$new_bin
+        rm -rf "$out/$s-$side" "$out/$s-$side.cache"
+        NPR_CACHE_DIR=$out/$s-$side.cache "$bin" run "$cut" \
+            --out "$out/$s-$side" >"$out/$s-$side.log" 2>&1 || true
+    done
+    printf "%s: " "$s"
+    if python3 - "$out/$s-base" "$out/$s-new" <<'EOF'; then
+import csv, filecmp, os, sys
+base, new = sys.argv[1], sys.argv[2]
+clock = {'fps', 'fps_ci_lo', 'fps_ci_hi', 'rep_fps', 'cpu_ms', 'gpu_ms',
+         'load_ms', 'prep_ms', 'setup_ms', 'pareto', 'model_source'}
+def rows(d):
+    with open(os.path.join(d, 'runs.csv'), newline='') as f:
+        return {r['cell']: r for r in csv.DictReader(f)}
+a, b = rows(base), rows(new)
+bad = []
+if set(a) != set(b):
+    bad.append('cells differ: %s' % sorted(set(a) ^ set(b))[:10])
+for cell in sorted(set(a) & set(b), key=int):
+    for col in a[cell]:
+        if col in clock or col.startswith('ft_'):
+            continue
+        if a[cell][col] != b[cell].get(col):
+            bad.append('cell %s %s: %r != %r' % (cell, col, a[cell][col][:80],
+                                                 str(b[cell].get(col))[:80]))
+frames = 0
+for root, _, files in os.walk(os.path.join(base, 'frames')):
+    for name in files:
+        p = os.path.join(root, name)
+        q = os.path.join(new, os.path.relpath(p, base))
+        frames += 1
+        if not os.path.exists(q) or not filecmp.cmp(p, q, shallow=False):
+            bad.append('frame %s differs' % os.path.relpath(p, base))
+for root, _, files in os.walk(os.path.join(new, 'frames')):
+    for name in files:
+        q = os.path.join(root, name)
+        if not os.path.exists(os.path.join(base, os.path.relpath(q, new))):
+            bad.append('frame %s only in new' % os.path.relpath(q, new))
+print('%d cells, %d saved frames compared' % (len(a), frames), end='')
+if bad:
+    print(': %d differences, first: %s' % (len(bad), '; '.join(bad[:5])))
+    sys.exit(1)
+print(': the same')
+EOF
+        echo "same: $s" >>"$out/summary.txt"
+    else
+        echo "DIFFERENT: $s" >>"$out/summary.txt"
+        status=1
+    fi
+done
+exit $status

@@ -1,0 +1,153 @@
+/*
+ * The report's section of problems (report_int.h): failed cells, NaN
+ * pixels, exact line variants that disagree with the double-precision
+ * reference, and the cells' warnings.
+ */
+#include "report_int.h"
+
+#include "spec_text.h"
+
+static int exact_line_variant(const char *lines)
+{
+    return strcmp(lines, "silhouette.perframe") == 0 ||
+           strcmp(lines, "silhouette.cached") == 0 ||
+           strcmp(lines, "silhouette.tree") == 0;
+}
+
+void section_problems(report *rp, const report_section *sec)
+{
+    run *r = &rp->r;
+    npr_doc *d = &rp->d;
+    npr_doc_h(d, 2, sec->id, sec->title);
+
+    size_t failed = 0;
+    for (size_t i = 0; i < r->t.nrows; i++)
+        failed += !is_ok(r, i);
+    if (failed) {
+        npr_doc_text(d,
+                     "%zu cell%s did not run to the end (status error, "
+                     "crashed or timeout):",
+                     failed, failed == 1 ? "" : "s");
+        static const char *const cols[] = {"cell",  "model",  "shade",
+                                           "lines", "status", "error"};
+        npr_doc_table(d, "failed", cols, 6);
+        for (size_t i = 0; i < r->t.nrows; i++) {
+            if (is_ok(r, i))
+                continue;
+            const char *v[] = {
+                fld(r, i, NPR_RUNS_COL_cell),   fld(r, i, NPR_RUNS_COL_model),
+                fld(r, i, NPR_RUNS_COL_shade),  fld(r, i, NPR_RUNS_COL_lines),
+                fld(r, i, NPR_RUNS_COL_status), fld(r, i, NPR_RUNS_COL_error)};
+            npr_doc_row(d, NULL, v, 6);
+        }
+        npr_doc_table_end(d);
+    } else {
+        npr_doc_text(d, "Every cell ran: no errors, crashes or timeouts.");
+    }
+
+    /* NaN pixels: must be 0 */
+    double nan_total = 0;
+    size_t counted = 0, with_nan = 0;
+    for (size_t i = 0; i < r->t.nrows; i++) {
+        double v = num(r, i, NPR_RUNS_COL_nan_pixels);
+        if (isnan(v))
+            continue;
+        counted++;
+        nan_total += v;
+        with_nan += v > 0;
+    }
+    if (counted)
+        npr_doc_text(d,
+                     "NaN or infinite pixels (nan_pixels, must be 0): %.0f, "
+                     "in %zu of the %zu cells that counted them.",
+                     nan_total, with_nan, counted);
+    else
+        npr_doc_text(d, "No cell counted NaN pixels (no captures, or a run "
+                        "from before the nan_pixels column).");
+    if (with_nan) {
+        static const char *const cols[] = {"cell", "model", "shade", "lines",
+                                           "nan_pixels"};
+        npr_doc_table(d, "nan", cols, 5);
+        for (size_t i = 0; i < r->t.nrows; i++)
+            if (num(r, i, NPR_RUNS_COL_nan_pixels) > 0) {
+                const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
+                                   fld(r, i, NPR_RUNS_COL_model),
+                                   fld(r, i, NPR_RUNS_COL_shade),
+                                   fld(r, i, NPR_RUNS_COL_lines),
+                                   fld(r, i, NPR_RUNS_COL_nan_pixels)};
+                npr_doc_row(d, NULL, v, 5);
+            }
+        npr_doc_table_end(d);
+    }
+
+    /* exact line variants against the double-precision edge set */
+    size_t exact = 0, differ = 0;
+    for (size_t i = 0; i < r->t.nrows; i++) {
+        if (!is_ok(r, i) || !exact_line_variant(fld(r, i, NPR_RUNS_COL_lines)))
+            continue;
+        double p = num(r, i, NPR_RUNS_COL_sil_precision);
+        double rc = num(r, i, NPR_RUNS_COL_sil_recall);
+        if (isnan(p) || isnan(rc))
+            continue;
+        exact++;
+        differ += p < 1 || rc < 1;
+    }
+    if (exact) {
+        npr_doc_text(
+            d,
+            "Exact line variants (perframe, cached, tree) whose "
+            "silhouette edges differ from the double-precision "
+            "reference (silhouette.exact) in some captured frame: %zu "
+            "of %zu cells. With precision=float these are float/double "
+            "disagreements.",
+            differ, exact);
+        if (differ) {
+            static const char *const cols[] = {"cell",          "model",
+                                               "lines",         "precision",
+                                               "sil_precision", "sil_recall"};
+            npr_doc_table(d, "disagree", cols, 6);
+            for (size_t i = 0; i < r->t.nrows; i++) {
+                if (!is_ok(r, i) ||
+                    !exact_line_variant(fld(r, i, NPR_RUNS_COL_lines)))
+                    continue;
+                double p = num(r, i, NPR_RUNS_COL_sil_precision);
+                double rc = num(r, i, NPR_RUNS_COL_sil_recall);
+                if (!(p < 1 || rc < 1))
+                    continue;
+                char prec[32];
+                npr_spec_value(fld(r, i, NPR_RUNS_COL_spec), "precision", prec,
+                               sizeof prec);
+                const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
+                                   fld(r, i, NPR_RUNS_COL_model),
+                                   fld(r, i, NPR_RUNS_COL_lines),
+                                   prec,
+                                   fld(r, i, NPR_RUNS_COL_sil_precision),
+                                   fld(r, i, NPR_RUNS_COL_sil_recall)};
+                npr_doc_row(d, NULL, v, 6);
+            }
+            npr_doc_table_end(d);
+        }
+    }
+
+    size_t warned = 0;
+    for (size_t i = 0; i < r->t.nrows; i++)
+        warned += fld(r, i, NPR_RUNS_COL_warning)[0] != '\0';
+    if (warned) {
+        npr_doc_text(d,
+                     "%zu cell%s a warning to read the numbers with:", warned,
+                     warned == 1 ? " carries" : "s carry");
+        static const char *const cols[] = {"cell", "model", "shade", "lines",
+                                           "warning"};
+        npr_doc_table(d, "warnings", cols, 5);
+        for (size_t i = 0; i < r->t.nrows; i++)
+            if (fld(r, i, NPR_RUNS_COL_warning)[0]) {
+                const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
+                                   fld(r, i, NPR_RUNS_COL_model),
+                                   fld(r, i, NPR_RUNS_COL_shade),
+                                   fld(r, i, NPR_RUNS_COL_lines),
+                                   fld(r, i, NPR_RUNS_COL_warning)};
+                npr_doc_row(d, NULL, v, 5);
+            }
+        npr_doc_table_end(d);
+    }
+}

@@ -1,0 +1,194 @@
+/*
+ * The registry's contract (variants/registry.c, variants/variant.h), GL-free.
+ *
+ * Proves, for every registered variant: its table fits the NPR_MAX_PARAMS
+ * values a cell keeps per kind (harness/spec.h); its name is unique (per
+ * registry, whatever the kind) and it has a summary, setup, draw and
+ * teardown; its `reference`, when it names one, is a variant of the same
+ * kind; with NPR_NEED_CREASES, its crease_param names a FLOAT parameter of
+ * its own table; parameter names are unique within the table and none is
+ * also a harness key; every default parses with npr_param_parse; and
+ * npr_variant_param returns the entry of each declared name.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <string.h>
+
+#include "params.h"
+#include "spec.h"
+#include "variant.h"
+
+static int variant_count(void)
+{
+    int n = 0;
+    while (npr_variants[n])
+        n++;
+    return n;
+}
+
+static void registry_is_not_empty(void **state)
+{
+    (void)state;
+    /* 14 NPR variants and the test ones: a truncated list would pass the
+     * other tests vacuously. */
+    assert_true(variant_count() >= 14);
+    assert_non_null(npr_variant_find(NPR_KIND_SHADE, "gooch.vertex"));
+    assert_non_null(npr_variant_find(NPR_KIND_LINES, "silhouette.exact"));
+}
+
+static void every_table_fits_max_params(void **state)
+{
+    (void)state;
+    for (int v = 0; npr_variants[v]; v++) {
+        const npr_variant *var = npr_variants[v];
+        int n = npr_param_count(var->params);
+        if (n > NPR_MAX_PARAMS)
+            fail_msg("%s declares %d parameters, NPR_MAX_PARAMS is %d",
+                     var->name, n, (int)NPR_MAX_PARAMS);
+    }
+}
+
+static void names_are_unique_and_hooks_present(void **state)
+{
+    (void)state;
+    for (int v = 0; npr_variants[v]; v++) {
+        const npr_variant *var = npr_variants[v];
+        assert_non_null(var->name);
+        if (!var->summary || !var->setup || !var->draw || !var->teardown)
+            fail_msg("%s lacks a summary, setup, draw or teardown",
+                     var->name);
+        if (var->kind != NPR_KIND_SHADE && var->kind != NPR_KIND_LINES)
+            fail_msg("%s has kind %d", var->name, (int)var->kind);
+        for (int w = 0; w < v; w++)
+            if (strcmp(npr_variants[w]->name, var->name) == 0)
+                fail_msg("variant name %s registered twice", var->name);
+        /* npr_variant_find gives this very entry back. */
+        assert_ptr_equal(npr_variant_find(var->kind, var->name), var);
+    }
+}
+
+static void references_resolve_within_the_kind(void **state)
+{
+    (void)state;
+    int with_reference = 0;
+    for (int v = 0; npr_variants[v]; v++) {
+        const npr_variant *var = npr_variants[v];
+        if (!var->reference)
+            continue;
+        with_reference++;
+        if (!npr_variant_find(var->kind, var->reference))
+            fail_msg("%s: reference %s is no variant of its kind", var->name,
+                     var->reference);
+    }
+    /* gooch, cel and silhouette variants name theirs. */
+    assert_true(with_reference >= 10);
+}
+
+static void crease_params_name_float_parameters(void **state)
+{
+    (void)state;
+    int with_creases = 0;
+    for (int v = 0; npr_variants[v]; v++) {
+        const npr_variant *var = npr_variants[v];
+        if (!(var->needs & NPR_NEED_CREASES))
+            continue;
+        with_creases++;
+        if (!var->crease_param)
+            fail_msg("%s needs creases and names no crease_param", var->name);
+        int i = npr_param_find(var->params, var->crease_param);
+        if (i < 0)
+            fail_msg("%s: crease_param %s is not in its table", var->name,
+                     var->crease_param);
+        if (var->params[i].type != NPR_PARAM_FLOAT)
+            fail_msg("%s: crease_param %s is not a FLOAT parameter",
+                     var->name, var->crease_param);
+    }
+    assert_true(with_creases >= 1);
+}
+
+static void parameter_names_are_unique_and_not_harness_keys(void **state)
+{
+    (void)state;
+    for (int v = 0; npr_variants[v]; v++) {
+        const npr_variant *var = npr_variants[v];
+        for (int i = 0; var->params && var->params[i].name; i++) {
+            const char *name = var->params[i].name;
+            for (int j = 0; j < i; j++)
+                if (strcmp(var->params[j].name, name) == 0)
+                    fail_msg("%s declares %s twice", var->name, name);
+            if (npr_param_find(npr_harness_params, name) >= 0)
+                fail_msg("%s declares %s, which is a harness key", var->name,
+                         name);
+        }
+    }
+}
+
+static void every_default_parses(void **state)
+{
+    (void)state;
+    int checked = 0;
+    for (int v = 0; npr_variants[v]; v++) {
+        const npr_variant *var = npr_variants[v];
+        for (int i = 0; var->params && var->params[i].name; i++) {
+            const npr_param_def *d = &var->params[i];
+            char err[512] = "";
+            npr_value out;
+            if (!d->def)
+                fail_msg("%s: %s has no default", var->name, d->name);
+            if (npr_param_parse(d, d->def, &out, err, sizeof err) != 0)
+                fail_msg("%s: default %s=%s does not parse: %s", var->name,
+                         d->name, d->def, err);
+            checked++;
+        }
+    }
+    assert_true(checked > 0);
+}
+
+static void variant_param_returns_each_declared_entry(void **state)
+{
+    (void)state;
+    int checked = 0;
+    for (int v = 0; npr_variants[v]; v++) {
+        const npr_variant *var = npr_variants[v];
+        npr_value values[NPR_MAX_PARAMS];
+        memset(values, 0, sizeof values);
+        int n = npr_param_count(var->params);
+        assert_true(n <= NPR_MAX_PARAMS);
+        /* Each value tagged with its index, so that a wrong entry shows. */
+        for (int i = 0; i < n; i++)
+            snprintf(values[i].text, sizeof values[i].text, "entry %d", i);
+        for (int i = 0; i < n; i++) {
+            const npr_value *got =
+                npr_variant_param(var, values, var->params[i].name);
+            if (got != &values[i])
+                fail_msg("%s: npr_variant_param(%s) gave entry %d, not %d",
+                         var->name, var->params[i].name, (int)(got - values),
+                         i);
+            char want[32];
+            snprintf(want, sizeof want, "entry %d", i);
+            assert_string_equal(got->text, want);
+            checked++;
+        }
+    }
+    assert_true(checked > 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(registry_is_not_empty),
+        cmocka_unit_test(every_table_fits_max_params),
+        cmocka_unit_test(names_are_unique_and_hooks_present),
+        cmocka_unit_test(references_resolve_within_the_kind),
+        cmocka_unit_test(crease_params_name_float_parameters),
+        cmocka_unit_test(parameter_names_are_unique_and_not_harness_keys),
+        cmocka_unit_test(every_default_parses),
+        cmocka_unit_test(variant_param_returns_each_declared_entry),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
