@@ -126,6 +126,8 @@ add_library(npr_results STATIC
   results/report_stability.c
   results/report_tradeoff.c
   results/runs_csv.c
+  results/runs_metrics.c
+  results/run_dir.c
   results/sil_score.c
   results/spec_text.c
   results/stability.c
@@ -137,30 +139,10 @@ target_include_directories(npr_results PUBLIC results)
 target_link_libraries(npr_results PUBLIC npr_algorithms PkgConfig::OIIO)
 npr_layer_options(npr_results)
 
-add_library(npr_variants STATIC
-  variants/cel_common.c
-  variants/cel_pixel.c
-  variants/cel_texture.c
-  variants/gooch_common.c
-  variants/gooch_pixel.c
-  variants/gooch_vertex.c
-  variants/mesh_gl.c
-  variants/params.c
-  variants/pencil_bins.c
-  variants/pencil_common.c
-  variants/pencil_shader.c
-  variants/pencil_tam.c
-  variants/registry.c
-  variants/silhouette_cached.c
-  variants/silhouette_common.c
-  variants/silhouette_exact.c
-  variants/silhouette_gpu.c
-  variants/silhouette_image.c
-  variants/silhouette_perframe.c
-  variants/silhouette_randomized.c
-  variants/silhouette_tree.c
-  variants/test_variants.c
-)
+# Every file in variants/ (a new variant is its file there and its line in
+# variants/variant_list.h); CONFIGURE_DEPENDS re-globs at build time.
+file(GLOB NPR_VARIANT_SOURCES CONFIGURE_DEPENDS variants/*.c)
+add_library(npr_variants STATIC ${NPR_VARIANT_SOURCES})
 target_include_directories(npr_variants PUBLIC variants)
 target_link_libraries(npr_variants PUBLIC npr_algorithms)
 npr_layer_options(npr_variants)
@@ -173,9 +155,11 @@ add_library(npr_harness STATIC
   harness/camera.c
   harness/capture.c
   harness/cli.c
+  harness/isolate.c
   harness/malloc_tuning.c
   harness/mesh_cache.c
   harness/model.c
+  harness/model_cache.c
   harness/run.c
   harness/runner.c
   harness/runs_row.c

@@ -468,199 +468,217 @@ static int judge_cells(ab_cell *cells, size_t n, int pairs, double noise,
     return 0;
 }
 
-int npr_ab_main(int argc, char **argv)
-{
-    const char *bin_path[2] = {NULL, NULL}, *out = NULL;
-    const char **specs = calloc((size_t)argc + 1, sizeof *specs);
-    const char **suites = calloc((size_t)argc + 1, sizeof *suites);
-    int nspecs = 0, nsuites = 0, nbins = 0, rc = NPR_EXIT_USAGE;
-    long pairs = AB_PAIRS_DEFAULT, seed = 1;
-    double noise = NPR_COMPARE_NOISE;
-    npr_cell_list list = {0};
-    ab_cell *cells = NULL;
-    npr_compare_row *rows = NULL;
-    size_t *order = NULL, ncells = 0;
-    char(*label)[NPR_LABEL_LEN] = NULL;
-    FILE *csv = NULL;
-    char err[2048], path[4300];
+/* npr_ab_main's state, from the command line to the verdicts. */
+typedef struct ab_main {
+    const char *bin_path[2], *out;
+    const char **specs, **suites;
+    int nspecs, nsuites, nbins;
+    long pairs, seed;
+    double noise;
+    npr_cell_list list;
+    ab_cell *cells;
+    npr_compare_row *rows;
+    size_t *order, ncells;
+    char (*label)[NPR_LABEL_LEN];
+    FILE *csv;
+    binary bins[2];
+} ab_main;
 
-    if (!specs || !suites) {
-        fprintf(stderr, "nprbench ab: out of memory\n");
-        goto done;
-    }
+/* Parses the command line into m. Returns 0, 1 after --help, or -1 after
+ * a message. */
+static int ab_parse(int argc, char **argv, ab_main *m)
+{
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
         int has_next = i + 1 < argc;
         if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
             fputs(usage, stdout);
-            rc = NPR_EXIT_OK;
-            goto done;
+            return 1;
         } else if (strcmp(a, "-b") == 0 || strcmp(a, "--bench") == 0 ||
                    strcmp(a, "--out") == 0 || strcmp(a, "--pairs") == 0 ||
                    strcmp(a, "--seed") == 0 || strcmp(a, "--noise") == 0) {
             if (!has_next) {
                 fprintf(stderr, "nprbench ab: %s needs an argument\n%s", a,
                         usage);
-                goto done;
+                return -1;
             }
             const char *v = argv[++i];
             if (strcmp(a, "--out") == 0) {
-                out = v;
+                m->out = v;
             } else if (strcmp(a, "--pairs") == 0) {
-                if (parse_count(v, 1, AB_PAIRS_MAX, &pairs) != 0) {
+                if (parse_count(v, 1, AB_PAIRS_MAX, &m->pairs) != 0) {
                     fprintf(stderr, "nprbench ab: --pairs %s: not an integer "
                             "in 1..%d (6 or more for an interval)\n", v,
                             AB_PAIRS_MAX);
-                    goto done;
+                    return -1;
                 }
             } else if (strcmp(a, "--seed") == 0) {
-                if (parse_count(v, 0, 2147483647L, &seed) != 0) {
+                if (parse_count(v, 0, 2147483647L, &m->seed) != 0) {
                     fprintf(stderr, "nprbench ab: --seed %s: not an integer "
                             "in 0..2147483647\n", v);
-                    goto done;
+                    return -1;
                 }
             } else if (strcmp(a, "--noise") == 0) {
-                if (parse_noise(v, &noise) != 0) {
+                if (parse_noise(v, &m->noise) != 0) {
                     fprintf(stderr, "nprbench ab: --noise %s: not a "
                             "percentage >= 0 (e.g. 2 for 2%%)\n", v);
-                    goto done;
+                    return -1;
                 }
             } else {
-                specs[nspecs++] = v;
+                m->specs[m->nspecs++] = v;
             }
         } else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr, "nprbench ab: unknown option %s\n%s", a, usage);
-            goto done;
-        } else if (nbins < 2) {
-            bin_path[nbins++] = a;
+            return -1;
+        } else if (m->nbins < 2) {
+            m->bin_path[m->nbins++] = a;
         } else {
-            suites[nsuites++] = a;
+            m->suites[m->nsuites++] = a;
         }
     }
-    if (nbins < 2) {
+    if (m->nbins < 2) {
         fprintf(stderr, "nprbench ab: name BINARY_A and BINARY_B (two "
                 "nprbench builds)\n%s", usage);
-        goto done;
+        return -1;
     }
-    if (nspecs == 0 && nsuites == 0) {
+    if (m->nspecs == 0 && m->nsuites == 0) {
         fprintf(stderr, "nprbench ab: name a suite or give -b SPEC\n%s",
                 usage);
-        goto done;
+        return -1;
     }
-    if (!out) {
+    if (!m->out) {
         fprintf(stderr, "nprbench ab: --out DIR is required: ab writes a "
                 "run directory per repetition\n");
-        goto done;
+        return -1;
     }
     for (int k = 0; k < 2; k++)
         /* A bare name is looked up on PATH by execvp. */
-        if (strchr(bin_path[k], '/') && access(bin_path[k], X_OK) != 0) {
+        if (strchr(m->bin_path[k], '/') && access(m->bin_path[k], X_OK) != 0) {
             fprintf(stderr, "nprbench ab: BINARY_%c %s: %s: give the path "
-                    "of an nprbench build\n", 'A' + k, bin_path[k],
+                    "of an nprbench build\n", 'A' + k, m->bin_path[k],
                     strerror(errno));
-            goto done;
+            return -1;
         }
-    for (int i = 0; i < nsuites; i++) {
+    return 0;
+}
+
+/* The plan: the cells of the suites and specs, their specs and labels,
+ * room for their times. Returns 0, or -1 after a message. */
+static int ab_plan(ab_main *m)
+{
+    char err[2048];
+    for (int i = 0; i < m->nsuites; i++) {
         char sp[4096];
-        suite_path(suites[i], sp, sizeof sp);
-        if (npr_suite_load(sp, "", &list, err, sizeof err) != 0) {
+        suite_path(m->suites[i], sp, sizeof sp);
+        if (npr_suite_load(sp, "", &m->list, err, sizeof err) != 0) {
             fprintf(stderr, "nprbench ab: %s\n", err);
-            goto done;
+            return -1;
         }
     }
-    for (int i = 0; i < nspecs; i++) {
+    for (int i = 0; i < m->nspecs; i++) {
         char origin[32];
         snprintf(origin, sizeof origin, "-b #%d", i + 1);
-        if (npr_spec_expand(specs[i], "", origin, &list, err, sizeof err) !=
-            0) {
+        if (npr_spec_expand(m->specs[i], "", origin, &m->list, err,
+                            sizeof err) != 0) {
             fprintf(stderr, "nprbench ab: %s\n", err);
-            goto done;
+            return -1;
         }
     }
-    ncells = list.count;
-    if (ncells == 0) {
+    m->ncells = m->list.count;
+    if (m->ncells == 0) {
         fprintf(stderr, "nprbench ab: the suites hold no cells\n");
-        goto done;
+        return -1;
     }
-    cells = calloc(ncells, sizeof *cells);
-    rows = calloc(ncells, sizeof *rows);
-    order = calloc(ncells, sizeof *order);
-    label = calloc(ncells, sizeof *label);
-    const char **cspecs = calloc(ncells, sizeof *cspecs);
-    if (!cells || !rows || !order || !label || !cspecs) {
+    m->cells = calloc(m->ncells, sizeof *m->cells);
+    m->rows = calloc(m->ncells, sizeof *m->rows);
+    m->order = calloc(m->ncells, sizeof *m->order);
+    m->label = calloc(m->ncells, sizeof *m->label);
+    const char **cspecs = calloc(m->ncells, sizeof *cspecs);
+    if (!m->cells || !m->rows || !m->order || !m->label || !cspecs) {
         free(cspecs);
         fprintf(stderr, "nprbench ab: out of memory\n");
-        goto done;
+        return -1;
     }
-    for (size_t i = 0; i < ncells; i++) {
-        ab_cell *c = &cells[i];
+    for (size_t i = 0; i < m->ncells; i++) {
+        ab_cell *c = &m->cells[i];
         c->spec = malloc(SPEC_MAX);
-        c->ms[0] = calloc((size_t)pairs, sizeof *c->ms[0]);
-        c->ms[1] = calloc((size_t)pairs, sizeof *c->ms[1]);
+        c->ms[0] = calloc((size_t)m->pairs, sizeof *c->ms[0]);
+        c->ms[1] = calloc((size_t)m->pairs, sizeof *c->ms[1]);
         if (!c->spec || !c->ms[0] || !c->ms[1]) {
             free(cspecs);
             fprintf(stderr, "nprbench ab: out of memory\n");
-            goto done;
+            return -1;
         }
-        if (npr_ab_cell_spec(&list.cells[i], c->spec, SPEC_MAX) != 0) {
+        if (npr_ab_cell_spec(&m->list.cells[i], c->spec, SPEC_MAX) != 0) {
             free(cspecs);
             fprintf(stderr, "nprbench ab: %s: the cell's spec is longer "
-                    "than %d bytes\n", list.cells[i].origin, SPEC_MAX);
-            goto done;
+                    "than %d bytes\n", m->list.cells[i].origin, SPEC_MAX);
+            return -1;
         }
         npr_spec_value(c->spec, "model", c->model, sizeof c->model);
         npr_spec_value(c->spec, "shade", c->shade, sizeof c->shade);
         npr_spec_value(c->spec, "lines", c->lines, sizeof c->lines);
         cspecs[i] = c->spec;
     }
-    npr_label_cells(cspecs, ncells, 1, label);
+    npr_label_cells(cspecs, m->ncells, 1, m->label);
     free(cspecs);
 
+    return 0;
+}
+
+/* Makes the output directory and starts ab.csv. Returns 0 or
+ * NPR_EXIT_OUTPUT after a message. */
+static int ab_open_out(ab_main *m)
+{
+    char path[4300];
     /* The output directory: new, or empty, never another run's. */
-    int state = dir_state(out);
+    int state = dir_state(m->out);
     if (state != 0) {
         fprintf(stderr, "nprbench ab: --out %s %s; choose a new directory\n",
-                out, state < 0 ? "is not a directory" : "is not empty");
-        rc = NPR_EXIT_OUTPUT;
-        goto done;
+                m->out, state < 0 ? "is not a directory" : "is not empty");
+        return NPR_EXIT_OUTPUT;
     }
-    snprintf(path, sizeof path, "%s/runs", out);
+    snprintf(path, sizeof path, "%s/runs", m->out);
     if (mkdir_p(path) != 0) {
         fprintf(stderr, "nprbench ab: cannot create %s: %s\n", path,
                 strerror(errno));
-        rc = NPR_EXIT_OUTPUT;
-        goto done;
+        return NPR_EXIT_OUTPUT;
     }
-    snprintf(path, sizeof path, "%s/ab.csv", out);
-    csv = fopen(path, "w");
+    snprintf(path, sizeof path, "%s/ab.csv", m->out);
+    m->csv = fopen(path, "w");
     static const char *const ab_header[] = {"cell",  "pair",   "binary",
                                             "order", "ms",     "status",
                                             "error", "run_dir"};
-    if (!csv || npr_csv_write_row(csv, ab_header, 8) != 0) {
+    if (!m->csv || npr_csv_write_row(m->csv, ab_header, 8) != 0) {
         fprintf(stderr, "nprbench ab: cannot write %s: %s\n", path,
                 strerror(errno));
-        rc = NPR_EXIT_OUTPUT;
-        goto done;
+        return NPR_EXIT_OUTPUT;
     }
+    return 0;
+}
 
-    binary bins[2] = {{.path = bin_path[0], .name = 'a'},
-                      {.path = bin_path[1], .name = 'b'}};
-    if ((size_t)pairs < npr_paired_min_n(NPR_LEVEL))
+/* Runs the pairs: each round in a new random cell order, A B and B A
+ * alternating. Returns 0 or NPR_EXIT_OUTPUT after a message. */
+static int ab_run_pairs(ab_main *m)
+{
+    m->bins[0] = (binary){.path = m->bin_path[0], .name = 'a'};
+    m->bins[1] = (binary){.path = m->bin_path[1], .name = 'b'};
+    if ((size_t)m->pairs < npr_paired_min_n(NPR_LEVEL))
         fprintf(stderr, "nprbench ab: --pairs %ld: fewer than %zu pairs give "
-                "no 95%% interval, so no cell can get a verdict\n", pairs,
+                "no 95%% interval, so no cell can get a verdict\n", m->pairs,
                 npr_paired_min_n(NPR_LEVEL));
     fprintf(stderr, "nprbench ab: %zu cell%s x %ld pairs = %zu runs, A %s, "
-            "B %s\n", ncells, ncells == 1 ? "" : "s", pairs,
-            ncells * (size_t)pairs * 2, bin_path[0], bin_path[1]);
+            "B %s\n", m->ncells, m->ncells == 1 ? "" : "s", m->pairs,
+            m->ncells * (size_t)m->pairs * 2, m->bin_path[0], m->bin_path[1]);
 
-    uint64_t rng = (uint64_t)seed;
+    uint64_t rng = (uint64_t)m->seed;
     double start = now_s();
-    size_t done_runs = 0, total_runs = ncells * (size_t)pairs * 2;
-    for (long r = 0; r < pairs; r++) {
-        shuffle(order, ncells, &rng);
-        for (size_t k = 0; k < ncells; k++) {
-            size_t i = order[k];
-            ab_cell *c = &cells[i];
+    size_t done_runs = 0, total_runs = m->ncells * (size_t)m->pairs * 2;
+    for (long r = 0; r < m->pairs; r++) {
+        shuffle(m->order, m->ncells, &rng);
+        for (size_t k = 0; k < m->ncells; k++) {
+            size_t i = m->order[k];
+            ab_cell *c = &m->cells[i];
             if (c->failed)
                 continue;
             /* A B in even rounds, B A in odd: a trend inside the pair
@@ -668,10 +686,10 @@ int npr_ab_main(int argc, char **argv)
             int first = (int)(r % 2);
             for (int o = 0; o < 2 && !c->failed; o++) {
                 int which = o == 0 ? first : 1 - first;
-                binary *bin = &bins[which];
+                binary *bin = &m->bins[which];
                 char dir[4300], cellno[16], pairno[16], order_s[4], ms[32];
                 snprintf(dir, sizeof dir, "%s/runs/%c-cell-%03zu-rep-%02ld",
-                         out, bin->name, i + 1, r + 1);
+                         m->out, bin->name, i + 1, r + 1);
                 rep_result res;
                 run_rep(bin, c->spec, dir, &res);
                 done_runs++;
@@ -685,11 +703,10 @@ int npr_ab_main(int argc, char **argv)
                 const char *v[8] = {cellno,  pairno, which ? "b" : "a",
                                     order_s, ms,     res.ok ? "ok" : "error",
                                     res.error, dir};
-                if (npr_csv_write_row(csv, v, 8) != 0) {
+                if (npr_csv_write_row(m->csv, v, 8) != 0) {
                     fprintf(stderr, "nprbench ab: cannot write %s/ab.csv: "
-                            "%s\n", out, strerror(errno));
-                    rc = NPR_EXIT_OUTPUT;
-                    goto done;
+                            "%s\n", m->out, strerror(errno));
+                    return NPR_EXIT_OUTPUT;
                 }
                 if (res.ok) {
                     c->ms[which][r] = res.ms;
@@ -698,10 +715,10 @@ int npr_ab_main(int argc, char **argv)
                     snprintf(c->why, sizeof c->why, "%c failed in pair %ld: "
                              "%s", bin->name, r + 1, res.error);
                     fprintf(stderr, "nprbench ab: cell %zu (%s): %s; its "
-                            "other pairs are skipped\n", i + 1, label[i],
+                            "other pairs are skipped\n", i + 1, m->label[i],
                             c->why);
                     /* what it would have run is not waited for */
-                    total_runs -= 2 * (size_t)(pairs - r) - (size_t)(o + 1);
+                    total_runs -= 2 * (size_t)(m->pairs - r) - (size_t)(o + 1);
                 }
             }
             double el = now_s() - start, left = done_runs
@@ -713,34 +730,46 @@ int npr_ab_main(int argc, char **argv)
             fmt_duration(el, els, sizeof els);
             fmt_duration(left, lefts, sizeof lefts);
             fprintf(stderr, "nprbench ab: pair %ld/%ld, cell %zu/%zu (%s), "
-                    "%s: %s elapsed, about %s left\n", r + 1, pairs, k + 1,
-                    ncells, label[i], first ? "B A" : "A B", els, lefts);
+                    "%s: %s elapsed, about %s left\n", r + 1, m->pairs, k + 1,
+                    m->ncells, m->label[i], first ? "B A" : "A B", els, lefts);
         }
     }
-    fclose(csv);
-    csv = NULL;
+    return 0;
+}
 
-    if (judge_cells(cells, ncells, (int)pairs, noise, rows) != 0) {
+/* Judges the cells and writes ab.json and compare.csv. Returns 0, or an
+ * exit status after a message. */
+static int ab_judge_write(ab_main *m)
+{
+    char path[4300];
+    if (judge_cells(m->cells, m->ncells, (int)m->pairs, m->noise, m->rows) !=
+        0) {
         fprintf(stderr, "nprbench ab: out of memory\n");
-        goto done;
+        return NPR_EXIT_USAGE;
     }
-    snprintf(path, sizeof path, "%s/ab.json", out);
-    if (write_ab_json(path, bins, (int)pairs, (unsigned long)seed, noise,
-                      ncells) != 0) {
+    snprintf(path, sizeof path, "%s/ab.json", m->out);
+    if (write_ab_json(path, m->bins, (int)m->pairs, (unsigned long)m->seed,
+                      m->noise, m->ncells) != 0) {
         fprintf(stderr, "nprbench ab: cannot write %s: %s\n", path,
                 strerror(errno));
-        rc = NPR_EXIT_OUTPUT;
-        goto done;
+        return NPR_EXIT_OUTPUT;
     }
-    snprintf(path, sizeof path, "%s/compare.csv", out);
+    snprintf(path, sizeof path, "%s/compare.csv", m->out);
     FILE *f = fopen(path, "w");
-    if (!f || npr_compare_write_csv(f, rows, ncells) != 0 || fclose(f) != 0) {
+    if (!f || npr_compare_write_csv(f, m->rows, m->ncells) != 0 ||
+        fclose(f) != 0) {
         fprintf(stderr, "nprbench ab: cannot write %s: %s\n", path,
                 strerror(errno));
-        rc = NPR_EXIT_OUTPUT;
-        goto done;
+        return NPR_EXIT_OUTPUT;
     }
+    return 0;
+}
 
+/* Prints the binaries and the table. Returns NPR_EXIT_OK or, when a cell
+ * failed, NPR_EXIT_CELLS. */
+static int ab_print(const ab_main *m)
+{
+    const binary *bins = m->bins;
     for (int k = 0; k < 2; k++)
         printf("%c: %s (%s%s, %s)\n", 'A' + k, bins[k].path,
                bins[k].revision[0] ? bins[k].revision : "revision unknown",
@@ -752,31 +781,66 @@ int npr_ab_main(int argc, char **argv)
         strcmp(bins[1].dirty, "false") == 0)
         fprintf(stderr, "nprbench ab: A and B are builds of the same clean "
                 "revision: any change below is the machine's\n");
-    printf("%ld pairs a cell, alternating A B / B A, noise %g%%\n", pairs,
-           100.0 * noise);
-    npr_compare_print_table(stdout, rows, ncells, "A", "B");
-    printf("wrote %s/compare.csv, %s/ab.csv, %s/ab.json\n", out, out, out);
-    rc = NPR_EXIT_OK;
-    for (size_t i = 0; i < ncells; i++)
-        if (cells[i].failed) {
+    printf("%ld pairs a cell, alternating A B / B A, noise %g%%\n", m->pairs,
+           100.0 * m->noise);
+    npr_compare_print_table(stdout, m->rows, m->ncells, "A", "B");
+    printf("wrote %s/compare.csv, %s/ab.csv, %s/ab.json\n", m->out, m->out,
+           m->out);
+    int rc = NPR_EXIT_OK;
+    for (size_t i = 0; i < m->ncells; i++)
+        if (m->cells[i].failed) {
             fprintf(stderr, "nprbench ab: cell %zu (%s) failed: %s\n", i + 1,
-                    label[i], cells[i].why);
+                    m->label[i], m->cells[i].why);
             rc = NPR_EXIT_CELLS;
         }
-done:
-    if (csv)
-        fclose(csv);
-    for (size_t i = 0; cells && i < ncells; i++) {
-        free(cells[i].spec);
-        free(cells[i].ms[0]);
-        free(cells[i].ms[1]);
+    return rc;
+}
+
+int npr_ab_main(int argc, char **argv)
+{
+    ab_main m = {.pairs = AB_PAIRS_DEFAULT, .seed = 1,
+                 .noise = NPR_COMPARE_NOISE};
+    int rc = NPR_EXIT_USAGE, step;
+    m.specs = calloc((size_t)argc + 1, sizeof *m.specs);
+    m.suites = calloc((size_t)argc + 1, sizeof *m.suites);
+
+    if (!m.specs || !m.suites) {
+        fprintf(stderr, "nprbench ab: out of memory\n");
+        goto done;
     }
-    free(cells);
-    free(rows);
-    free(order);
-    free(label);
-    npr_cell_list_free(&list);
-    free(specs);
-    free(suites);
+    step = ab_parse(argc, argv, &m);
+    if (step != 0) {
+        rc = step > 0 ? NPR_EXIT_OK : NPR_EXIT_USAGE;
+        goto done;
+    }
+    if (ab_plan(&m) != 0)
+        goto done;
+    if ((step = ab_open_out(&m)) != 0 || (step = ab_run_pairs(&m)) != 0) {
+        rc = step;
+        goto done;
+    }
+    fclose(m.csv);
+    m.csv = NULL;
+
+    if ((step = ab_judge_write(&m)) != 0) {
+        rc = step;
+        goto done;
+    }
+    rc = ab_print(&m);
+done:
+    if (m.csv)
+        fclose(m.csv);
+    for (size_t i = 0; m.cells && i < m.ncells; i++) {
+        free(m.cells[i].spec);
+        free(m.cells[i].ms[0]);
+        free(m.cells[i].ms[1]);
+    }
+    free(m.cells);
+    free(m.rows);
+    free(m.order);
+    free(m.label);
+    npr_cell_list_free(&m.list);
+    free(m.specs);
+    free(m.suites);
     return rc;
 }

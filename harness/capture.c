@@ -130,6 +130,7 @@ static int reference_open(reference *ref, npr_cell_ctx *x, char *err,
                           err, errlen) != 0)
         return -1;
     npr_scene scene = {
+        .variant = ref->variant,
         .mesh = NULL, /* references draw the GPU mesh only */
         .gpu = npr_cell_gpu_mesh(x),
         .params = ref->params,
@@ -304,6 +305,7 @@ static int line_score_open(line_score *ls, npr_cell_ctx *x, char *err,
         return -1;
     }
     npr_scene scene = {
+        .variant = ls->ref,
         .mesh = m,
         .gpu = npr_cell_gpu_mesh(x),
         .face_normals = fn,

@@ -31,7 +31,8 @@ static const char usage_main[] =
     "commands:\n"
     "  run SUITE...       run suites (a file, or a name in harness/suites/)\n"
     "  run -b SPEC ...    run specs given on the command line\n"
-    "  list [TOPIC]       keys, variants and parameters, models, suites\n"
+    "  list [--all] [TOPIC]\n"
+    "                     keys, variants and parameters, models, suites\n"
     "  compare BASE NEW   compare two run directories cell by cell\n"
     "  ab A B SUITE|-b SPEC\n"
     "                     time two builds in alternating pairs of\n"
@@ -89,13 +90,16 @@ static const char usage_run[] =
     "3 the output could not be written.\n";
 
 static const char usage_list[] =
-    "usage: nprbench list [keys|variants|models|suites]\n"
+    "usage: nprbench list [--all] [keys|variants|models|suites]\n"
     "\n"
     "With no argument: the harness keys, every variant with its parameters\n"
     "(type, range, default), the model sets with their models, and the\n"
     "suites. `list models` also loads every built-in model and prints its\n"
     "counts (vertices, faces, edges, border, non-manifold and degenerate,\n"
-    "components, closed, oriented).\n";
+    "components, closed, oriented).\n"
+    "\n"
+    "  --all   also the test.* variants, which exist for the harness's own\n"
+    "          tests (hidden otherwise; specs may still name them)\n";
 
 static void list_keys(void)
 {
@@ -110,7 +114,8 @@ static void list_keys(void)
            "set");
 }
 
-static void list_variants(void)
+/* Variants named test.* are the harness's own (variants/test_variants.c). */
+static void list_variants(int all)
 {
     char allowed[256];
     static const char *const kind_names[] = {"shading (shade=)",
@@ -120,7 +125,8 @@ static void list_variants(void)
         int any = 0;
         for (int i = 0; npr_variants[i]; i++) {
             const npr_variant *v = npr_variants[i];
-            if ((int)v->kind != kind)
+            if ((int)v->kind != kind ||
+                (!all && strncmp(v->name, "test.", 5) == 0))
                 continue;
             any = 1;
             printf("  %s: %s [%s]\n", v->name, v->summary, v->cite);
@@ -232,6 +238,14 @@ static void list_suites(void)
 
 static int cmd_list(int argc, char **argv)
 {
+    /* --all before or after the topic */
+    int all = argc && strcmp(argv[0], "--all") == 0;
+    argc -= all;
+    argv += all;
+    if (!all && argc == 2 && strcmp(argv[1], "--all") == 0) {
+        all = 1;
+        argc = 1;
+    }
     if (argc > 1) {
         fprintf(stderr, "nprbench list: one topic at most\n%s", usage_list);
         return NPR_EXIT_USAGE;
@@ -244,7 +258,7 @@ static int cmd_list(int argc, char **argv)
     if (!what) {
         list_keys();
         printf("\n");
-        list_variants();
+        list_variants(all);
         printf("\n");
         list_models(0);
         printf("\n");
@@ -252,7 +266,7 @@ static int cmd_list(int argc, char **argv)
     } else if (strcmp(what, "keys") == 0) {
         list_keys();
     } else if (strcmp(what, "variants") == 0) {
-        list_variants();
+        list_variants(all);
     } else if (strcmp(what, "models") == 0) {
         list_models(1);
     } else if (strcmp(what, "suites") == 0) {
@@ -342,12 +356,130 @@ static int make_run_dir(const char *out_opt, const char *label, char *dir,
     return -1;
 }
 
+/* `nprbench run`'s options. */
+typedef struct run_args {
+    const char *out, *backend;
+    int tuning_on, nspecs, nsuites, interleave;
+    int in_process, shard_i, shard_n;
+    unsigned interleave_seed;
+    const char **specs, **suites; /* argc entries each */
+} run_args;
+
+/* Parses run's command line into ra (its specs and suites hold argc
+ * entries). Returns 0, 1 after --help, or -1 after a message. */
+static int parse_run_args(int argc, char **argv, run_args *ra)
+{
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        int has_next = i + 1 < argc;
+        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+            fputs(usage_run, stdout);
+            return 1;
+        } else if (strcmp(a, "-b") == 0 || strcmp(a, "--bench") == 0 ||
+                   strcmp(a, "--out") == 0 || strcmp(a, "--backend") == 0) {
+            if (!has_next) {
+                fprintf(stderr, "nprbench run: %s needs an argument\n%s", a,
+                        usage_run);
+                return -1;
+            }
+            const char *v = argv[++i];
+            if (a[1] == 'b' || strcmp(a, "--bench") == 0)
+                ra->specs[ra->nspecs++] = v;
+            else if (strcmp(a, "--out") == 0)
+                ra->out = v;
+            else
+                ra->backend = v;
+        } else if (strcmp(a, "--no-malloc-tuning") == 0) {
+            ra->tuning_on = 0;
+        } else if (strcmp(a, "--interleave") == 0) {
+            ra->interleave = 1;
+        } else if (strcmp(a, "--sequential") == 0) {
+            ra->interleave = 0;
+        } else if (strcmp(a, "--interleave-seed") == 0) {
+            char *end;
+            if (!has_next) {
+                fprintf(stderr, "nprbench run: %s needs an argument\n%s", a,
+                        usage_run);
+                return -1;
+            }
+            unsigned long v = strtoul(argv[++i], &end, 10);
+            if (*end || end == argv[i] || v > 4294967295ul) {
+                fprintf(stderr, "nprbench run: --interleave-seed %s: not an "
+                        "integer in 0..4294967295\n", argv[i]);
+                return -1;
+            }
+            ra->interleave_seed = (unsigned)v;
+        } else if (strcmp(a, "--in-process") == 0) {
+            ra->in_process = 1;
+        } else if (strcmp(a, "--shard") == 0) {
+            char *end;
+            if (!has_next) {
+                fprintf(stderr, "nprbench run: %s needs an argument\n%s", a,
+                        usage_run);
+                return -1;
+            }
+            const char *v = argv[++i];
+            long si = strtol(v, &end, 10), sn = 0;
+            if (*end == '/')
+                sn = strtol(end + 1, &end, 10);
+            if (*end || si < 1 || sn < si || sn > NPR_MAX_CELLS) {
+                fprintf(stderr, "nprbench run: --shard %s: give I/N with "
+                        "1 <= I <= N <= %d, e.g. --shard 2/4\n", v,
+                        NPR_MAX_CELLS);
+                return -1;
+            }
+            ra->shard_i = (int)si;
+            ra->shard_n = (int)sn;
+        } else if (a[0] == '-') {
+            fprintf(stderr, "nprbench run: unknown option %s\n%s", a,
+                    usage_run);
+            return -1;
+        } else {
+            ra->suites[ra->nsuites++] = a;
+        }
+    }
+    if (ra->nspecs == 0 && ra->nsuites == 0) {
+        fprintf(stderr, "nprbench run: name a suite or give -b SPEC\n%s",
+                usage_run);
+        return -1;
+    }
+    if (ra->backend &&
+        npr_backend_kind_parse(ra->backend) == NPR_BACKEND_COUNT) {
+        fprintf(stderr, "nprbench run: --backend %s: no such backend (one of "
+                "egl, egl-device, egl-surfaceless, osmesa)\n", ra->backend);
+        return -1;
+    }
+    return 0;
+}
+
+/* The whole suite's identity for env.json into digest, then this shard's
+ * cells (shard_i of shard_n; all when shard_n is 0) with their numbers in
+ * it: numbers holds cells->count + 1, spec is 8192 bytes of scratch. */
+static void shard_cells(npr_cell_list *cells, int shard_i, int shard_n,
+                        int *numbers, char *spec, char digest[17],
+                        char shard[32])
+{
+    unsigned long long h = NPR_ENV_DIGEST_INIT;
+    for (size_t k = 0; k < cells->count; k++) {
+        npr_cell_spec_text(&cells->cells[k], spec, 8192);
+        h = npr_env_digest_add(h, spec);
+    }
+    npr_env_digest_format(h, digest);
+    size_t kept = 0;
+    for (size_t k = 0; k < cells->count; k++)
+        if (!shard_n || (int)(k % (size_t)shard_n) == shard_i - 1) {
+            if (kept != k)
+                cells->cells[kept] = cells->cells[k];
+            numbers[kept++] = (int)k + 1;
+        }
+    cells->count = kept;
+    if (shard_n)
+        snprintf(shard, 32, "%d/%d", shard_i, shard_n);
+}
+
 static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
 {
-    const char *out = NULL, *backend = NULL;
-    int tuning_on = 1, nspecs = 0, nsuites = 0, interleave = 1;
-    int in_process = 0, shard_i = 0, shard_n = 0;
-    unsigned interleave_seed = 1;
+    run_args ra = {.tuning_on = 1, .interleave = 1, .interleave_seed = 1};
     int *numbers = NULL;
     char *spec = NULL; /* a cell's full spec, for the digest */
     const char **specs = calloc((size_t)argc, sizeof *specs);
@@ -360,92 +492,19 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
         fprintf(stderr, "nprbench: out of memory\n");
         goto done;
     }
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        int has_next = i + 1 < argc;
-        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
-            fputs(usage_run, stdout);
-            rc = NPR_EXIT_OK;
-            goto done;
-        } else if (strcmp(a, "-b") == 0 || strcmp(a, "--bench") == 0 ||
-                   strcmp(a, "--out") == 0 || strcmp(a, "--backend") == 0) {
-            if (!has_next) {
-                fprintf(stderr, "nprbench run: %s needs an argument\n%s", a,
-                        usage_run);
-                goto done;
-            }
-            const char *v = argv[++i];
-            if (a[1] == 'b' || strcmp(a, "--bench") == 0)
-                specs[nspecs++] = v;
-            else if (strcmp(a, "--out") == 0)
-                out = v;
-            else
-                backend = v;
-        } else if (strcmp(a, "--no-malloc-tuning") == 0) {
-            tuning_on = 0;
-        } else if (strcmp(a, "--interleave") == 0) {
-            interleave = 1;
-        } else if (strcmp(a, "--sequential") == 0) {
-            interleave = 0;
-        } else if (strcmp(a, "--interleave-seed") == 0) {
-            char *end;
-            if (!has_next) {
-                fprintf(stderr, "nprbench run: %s needs an argument\n%s", a,
-                        usage_run);
-                goto done;
-            }
-            unsigned long v = strtoul(argv[++i], &end, 10);
-            if (*end || end == argv[i] || v > 4294967295ul) {
-                fprintf(stderr, "nprbench run: --interleave-seed %s: not an "
-                        "integer in 0..4294967295\n", argv[i]);
-                goto done;
-            }
-            interleave_seed = (unsigned)v;
-        } else if (strcmp(a, "--in-process") == 0) {
-            in_process = 1;
-        } else if (strcmp(a, "--shard") == 0) {
-            char *end;
-            if (!has_next) {
-                fprintf(stderr, "nprbench run: %s needs an argument\n%s", a,
-                        usage_run);
-                goto done;
-            }
-            const char *v = argv[++i];
-            long si = strtol(v, &end, 10), sn = 0;
-            if (*end == '/')
-                sn = strtol(end + 1, &end, 10);
-            if (*end || si < 1 || sn < si || sn > NPR_MAX_CELLS) {
-                fprintf(stderr, "nprbench run: --shard %s: give I/N with "
-                        "1 <= I <= N <= %d, e.g. --shard 2/4\n", v,
-                        NPR_MAX_CELLS);
-                goto done;
-            }
-            shard_i = (int)si;
-            shard_n = (int)sn;
-        } else if (a[0] == '-') {
-            fprintf(stderr, "nprbench run: unknown option %s\n%s", a,
-                    usage_run);
-            goto done;
-        } else {
-            suites[nsuites++] = a;
-        }
-    }
-    if (nspecs == 0 && nsuites == 0) {
-        fprintf(stderr, "nprbench run: name a suite or give -b SPEC\n%s",
-                usage_run);
-        goto done;
-    }
-    if (backend && npr_backend_kind_parse(backend) == NPR_BACKEND_COUNT) {
-        fprintf(stderr, "nprbench run: --backend %s: no such backend (one of "
-                "egl, egl-device, egl-surfaceless, osmesa)\n", backend);
+    ra.specs = specs;
+    ra.suites = suites;
+    int parsed = parse_run_args(argc, argv, &ra);
+    if (parsed != 0) {
+        rc = parsed > 0 ? NPR_EXIT_OK : NPR_EXIT_USAGE;
         goto done;
     }
     char base[64] = "";
-    if (backend)
-        snprintf(base, sizeof base, "backend=%s", backend);
+    if (ra.backend)
+        snprintf(base, sizeof base, "backend=%s", ra.backend);
 
     char label[256] = "";
-    for (int i = 0; i < nsuites; i++) {
+    for (int i = 0; i < ra.nsuites; i++) {
         char path[4096], name[128];
         suite_path(suites[i], path, sizeof path);
         if (npr_suite_load(path, base, &cells, err, sizeof err) != 0) {
@@ -457,7 +516,7 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
         snprintf(label + used, sizeof label - used, "%s%s", used ? "+" : "",
                  name);
     }
-    for (int i = 0; i < nspecs; i++) {
+    for (int i = 0; i < ra.nspecs; i++) {
         char origin[32];
         snprintf(origin, sizeof origin, "-b #%d", i + 1);
         if (npr_spec_expand(specs[i], base, origin, &cells, err,
@@ -466,7 +525,7 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
             goto done;
         }
     }
-    if (nsuites == 0)
+    if (ra.nsuites == 0)
         snprintf(label, sizeof label, "bench");
 
     /* The whole suite's identity for env.json, then this shard's cells
@@ -479,36 +538,21 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
         fprintf(stderr, "nprbench: out of memory\n");
         goto done;
     }
-    unsigned long long h = NPR_ENV_DIGEST_INIT;
-    for (size_t k = 0; k < cells.count; k++) {
-        npr_cell_spec_text(&cells.cells[k], spec, 8192);
-        h = npr_env_digest_add(h, spec);
-    }
-    npr_env_digest_format(h, digest);
-    size_t kept = 0;
-    for (size_t k = 0; k < cells.count; k++)
-        if (!shard_n || (int)(k % (size_t)shard_n) == shard_i - 1) {
-            if (kept != k)
-                cells.cells[kept] = cells.cells[k];
-            numbers[kept++] = (int)k + 1;
-        }
-    cells.count = kept;
-    if (shard_n)
-        snprintf(shard, sizeof shard, "%d/%d", shard_i, shard_n);
+    shard_cells(&cells, ra.shard_i, ra.shard_n, numbers, spec, digest, shard);
 
     char tuning[256], dir[4096];
     /* Before any GL context exists: llvmpipe's allocations follow. */
-    npr_malloc_tune(tuning_on, tuning, sizeof tuning);
-    if (make_run_dir(out, label, dir, sizeof dir) != 0) {
+    npr_malloc_tune(ra.tuning_on, tuning, sizeof tuning);
+    if (make_run_dir(ra.out, label, dir, sizeof dir) != 0) {
         rc = NPR_EXIT_OUTPUT;
         goto done;
     }
     npr_run_opts opts = {.dir = dir, .malloc_tuning = tuning,
-                         .interleave = interleave,
-                         .interleave_seed = interleave_seed,
-                         .in_process = in_process, .argc = full_argc,
+                         .interleave = ra.interleave,
+                         .interleave_seed = ra.interleave_seed,
+                         .in_process = ra.in_process, .argc = full_argc,
                          .argv = full_argv, .numbers = numbers,
-                         .shard = shard_n ? shard : NULL,
+                         .shard = ra.shard_n ? shard : NULL,
                          .cells_total = total, .suite_digest = digest};
     rc = npr_run_cells(&cells, &opts);
 done:

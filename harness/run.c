@@ -1,25 +1,20 @@
 #include "run.h"
 
-#ifdef NPR_SANITIZE
-#include <sanitizer/lsan_interface.h>
-#endif
-
 #include <errno.h>
 #include <math.h>
-#include <poll.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "capture.h"
 #include "csv.h"
 #include "env.h"
+#include "exit_codes.h"
+#include "isolate.h"
 #include "model.h"
 #include "pareto.h"
 #include "runner.h"
@@ -27,6 +22,7 @@
 #include "labels.h"
 #include "ratios.h"
 #include "runs_csv.h"
+#include "runs_metrics.h"
 #include "runs_row.h"
 #include "stats.h"
 
@@ -134,56 +130,6 @@ static uint64_t splitmix64(uint64_t *s)
     return z ^ (z >> 31);
 }
 
-/* ---- one unit in a child --------------------------------------------- */
-
-/* What a child sends back: the result's plain fields, then for a
- * repetition its frame times. */
-typedef struct reply {
-    npr_cell_result res; /* pointers are meaningless here */
-    int frames;
-} reply;
-
-static int write_all(int fd, const void *p, size_t n)
-{
-    const char *c = p;
-    while (n > 0) {
-        ssize_t w = write(fd, c, n);
-        if (w < 0 && errno == EINTR)
-            continue;
-        if (w <= 0)
-            return -1;
-        c += w;
-        n -= (size_t)w;
-    }
-    return 0;
-}
-
-/* Reads n bytes before `deadline` (wall_s). Returns 0, -1 on EOF or
- * error, -2 on timeout. */
-static int read_all(int fd, void *p, size_t n, double deadline)
-{
-    char *c = p;
-    while (n > 0) {
-        double left = deadline - wall_s();
-        if (left <= 0)
-            return -2;
-        struct pollfd pfd = {fd, POLLIN, 0};
-        int rc = poll(&pfd, 1, (int)(left * 1000) + 1);
-        if (rc < 0 && errno == EINTR)
-            continue;
-        if (rc == 0)
-            return -2;
-        ssize_t r = read(fd, c, n);
-        if (r < 0 && errno == EINTR)
-            continue;
-        if (r <= 0)
-            return -1;
-        c += r;
-        n -= (size_t)r;
-    }
-    return 0;
-}
-
 /* Does one unit in this process: opens the cell, runs the repetition or
  * the capture pass, closes it. Fills `out` (its own result) and, for a
  * repetition, *ms with the frame times (malloc'd). Returns 0 or -1. */
@@ -232,28 +178,47 @@ static void merge(npr_cell_result *cell, const npr_cell_result *u,
 static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
                          const unit *un, double *ms, int frames)
 {
-    if (!cell->backend[0]) {
+    int first = !cell->backend[0];
+    if (first) {
         memcpy(cell->backend, u->backend, sizeof cell->backend);
         memcpy(cell->gl_vendor, u->gl_vendor, sizeof cell->gl_vendor);
         memcpy(cell->gl_renderer, u->gl_renderer, sizeof cell->gl_renderer);
         memcpy(cell->gl_version, u->gl_version, sizeof cell->gl_version);
-        cell->setup_ms = u->setup_ms;
     }
-    /* The most any unit's process held (buffers grow with the frames). */
-    if (u->gpu_bytes > cell->gpu_bytes)
-        cell->gpu_bytes = u->gpu_bytes;
-    if (u->tex_bytes > cell->tex_bytes)
-        cell->tex_bytes = u->tex_bytes;
+    /* The metrics by their merge rule (results/runs_metrics.h): FINISH
+     * and PREPARE are the parent's; FIRST from the first unit; MAX the
+     * most any unit's process held (buffers grow with the frames); MEAN's
+     * sum and count add over repetitions; CAPTURE from the capture unit. */
+#define ONE_FIELD(a) a
+#define MEAN_FIELDS(sum, count) sum, count
+#define MERGE_MEAN_(sum, count) cell->sum += u->sum, cell->count += u->count
+#define MERGE_MEAN_OF(...) MERGE_MEAN_(__VA_ARGS__)
+#define MERGE_FINISH(f) (void)0
+#define MERGE_PREPARE(f) (void)0
+#define MERGE_FIRST(f) (void)(first ? cell->ONE_FIELD f = u->ONE_FIELD f : 0)
+#define MERGE_MAX(f)                                                         \
+    (void)(u->ONE_FIELD f > cell->ONE_FIELD f ? cell->ONE_FIELD f =          \
+                                                     u->ONE_FIELD f : 0)
+#define MERGE_MEAN(f) (void)(un->rep >= 0 ? (MERGE_MEAN_OF(MEAN_FIELDS f), 0) : 0)
+#define MERGE_CAPTURE(f)                                                     \
+    (void)(un->rep < 0 ? cell->ONE_FIELD f = u->ONE_FIELD f : 0)
+#define MERGE_METRIC(col, type, fmt, when, merge, fields) MERGE_##merge(fields);
+    NPR_RUNS_METRICS(MERGE_METRIC)
+#undef MERGE_METRIC
+#undef MERGE_CAPTURE
+#undef MERGE_MEAN
+#undef MERGE_MAX
+#undef MERGE_FIRST
+#undef MERGE_PREPARE
+#undef MERGE_FINISH
+#undef MERGE_MEAN_OF
+#undef MERGE_MEAN_
+#undef MEAN_FIELDS
+#undef ONE_FIELD
     if (un->rep >= 0) {
         free(cell->rep_ms[un->rep]);
         cell->rep_ms[un->rep] = ms;
         cell->rep_frames[un->rep] = frames;
-        cell->gpu_ms_sum += u->gpu_ms_sum;
-        cell->gpu_frames += u->gpu_frames;
-        cell->cpu_ms_sum += u->cpu_ms_sum;
-        cell->cpu_frames += u->cpu_frames;
-        cell->tested_sum += u->tested_sum;
-        cell->tested_frames += u->tested_frames;
         return;
     }
     cell->has_stability = u->has_stability;
@@ -261,59 +226,21 @@ static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
     cell->has_ref = u->has_ref;
     cell->has_sil = u->has_sil;
     cell->has_nan = u->has_nan;
-    cell->nan_pixels = u->nan_pixels;
-    cell->sil_precision = u->sil_precision;
-    cell->sil_recall = u->sil_recall;
-    cell->flicker = u->flicker;
-    cell->static_diff = u->static_diff;
-    cell->shower_door = u->shower_door;
-    cell->flicker_tone = u->flicker_tone;
-    cell->line_pop = u->line_pop;
-    cell->rmse_ref = u->rmse_ref;
-    cell->psnr_ref = u->psnr_ref;
-    cell->maxerr_ref = u->maxerr_ref;
-    cell->fail_pct_ref = u->fail_pct_ref;
     cell->captures = u->captures;
 }
 
-static const char *signal_name(int sig)
-{
-    const char *s = strsignal(sig);
-    return s ? s : "unknown signal";
-}
+typedef struct unit_call {
+    npr_runner *r;
+    const npr_cell *c;
+    const unit *u;
+    const char *save_dir;
+} unit_call;
 
-/* Forks a child with a pipe to the parent: fds[1] is the child's end,
- * fds[0] the parent's (each closes the other). In the child, Ctrl-C is
- * the parent's to act on, a fault kills it whatever handlers the parent
- * installed, and it leaves no core file. Returns the pid (0 in the child),
- * or -1 with cell's error set. */
-static pid_t fork_child(int fds[2], npr_cell_result *cell)
+static int call_unit(void *arg, npr_cell_result *out, double **ms,
+                     int *frames)
 {
-    if (pipe(fds) != 0) {
-        snprintf(cell->error, sizeof cell->error, "pipe: %s", strerror(errno));
-        return -1;
-    }
-    fflush(NULL);
-    pid_t pid = fork();
-    if (pid < 0) {
-        snprintf(cell->error, sizeof cell->error, "fork: %s", strerror(errno));
-        close(fds[0]);
-        close(fds[1]);
-        return -1;
-    }
-    if (pid == 0) {
-        signal(SIGINT, SIG_IGN);
-        static const int faults[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL,
-                                     SIGABRT};
-        for (size_t i = 0; i < sizeof faults / sizeof faults[0]; i++)
-            signal(faults[i], SIG_DFL);
-        struct rlimit no_core = {0, 0};
-        setrlimit(RLIMIT_CORE, &no_core);
-        close(fds[0]);
-    } else {
-        close(fds[1]);
-    }
-    return pid;
+    const unit_call *k = arg;
+    return do_unit(k->r, k->c, k->u, k->save_dir, out, ms, frames);
 }
 
 /* Runs a unit in a child process with `seconds` to finish. On success the
@@ -322,150 +249,14 @@ static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
                              const char *save_dir, double seconds,
                              npr_cell_result *cell)
 {
-    int fds[2];
-    pid_t pid = fork_child(fds, cell);
-    if (pid < 0)
+    unit_call k = {r, c, u, save_dir};
+    npr_cell_result res;
+    double *ms;
+    int frames;
+    if (npr_isolate_unit(call_unit, &k, seconds, cell, &res, &ms, &frames) !=
+        0)
         return -1;
-    if (pid == 0) {
-        reply rp;
-        double *ms;
-        int rc = do_unit(r, c, u, save_dir, &rp.res, &ms, &rp.frames);
-        rp.res.ok = rc == 0;
-        if (write_all(fds[1], &rp, sizeof rp) != 0 ||
-            (rp.frames && write_all(fds[1], ms, (size_t)rp.frames *
-                                                     sizeof(double)) != 0))
-            _exit(1);
-#ifdef NPR_SANITIZE
-        /* _exit skips LeakSanitizer's check at exit: what the cell left
-         * allocated is checked here instead (the runner's models are still
-         * reachable, so only the cell's own leaks show). */
-        free(ms);
-        __lsan_do_recoverable_leak_check();
-#endif
-        _exit(0);
-    }
-    double deadline = wall_s() + seconds;
-    reply rp;
-    int rc = read_all(fds[0], &rp, sizeof rp, deadline);
-    double *ms = NULL;
-    if (rc == 0 && rp.frames > 0) {
-        ms = malloc((size_t)rp.frames * sizeof *ms);
-        rc = ms ? read_all(fds[0], ms, (size_t)rp.frames * sizeof *ms,
-                           deadline)
-                : -1;
-    }
-    if (rc == -2)
-        kill(pid, SIGKILL);
-    close(fds[0]);
-    int wstatus = 0;
-    while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR)
-        ;
-    if (rc == -2) {
-        free(ms);
-        snprintf(cell->status, sizeof cell->status, "timeout");
-        snprintf(cell->error, sizeof cell->error, "no result within "
-                 "cell_timeout=%gs; the cell's process was killed", seconds);
-        return -1;
-    }
-    if (rc != 0) {
-        free(ms);
-        snprintf(cell->status, sizeof cell->status, "crashed");
-        if (WIFSIGNALED(wstatus))
-            snprintf(cell->error, sizeof cell->error, "the cell's process "
-                     "died of signal %d (%s)", WTERMSIG(wstatus),
-                     signal_name(WTERMSIG(wstatus)));
-        else
-            snprintf(cell->error, sizeof cell->error, "the cell's process "
-                     "exited with status %d without a result",
-                     WEXITSTATUS(wstatus));
-        return -1;
-    }
-    if (!rp.res.ok) {
-        free(ms);
-        snprintf(cell->error, sizeof cell->error, "%s", rp.res.error);
-        if (rp.res.backend[0])
-            memcpy(cell->backend, rp.res.backend, sizeof cell->backend);
-        return -1;
-    }
-    merge(cell, &rp.res, u, ms, rp.frames);
-    return 0;
-}
-
-/* Reads a model file once in a child process before the parent loads it
- * (only while the runner does not hold it already).
- * The parent loads each model for all the children of its cells, so a
- * file that makes assimp abort (an ai_assert on a PLY cut short in its
- * vertex list) or loop would otherwise end or hang the whole run. A load
- * that succeeds fills the mesh cache, so the parent's own load that
- * follows reads the cache. Generated models are not probed. Returns 0, or
- * -1 with cell's error set. */
-static int probe_model_isolated(const npr_cell *c, double seconds,
-                                npr_cell_result *cell)
-{
-    const char *name = c->key[NPR_KEY_MODEL].text;
-    const npr_model_info *info = npr_model_find(name);
-    if (info && info->generate)
-        return 0;
-    int fds[2];
-    pid_t pid = fork_child(fds, cell);
-    if (pid < 0)
-        return -1;
-    if (pid == 0) {
-        npr_mesh m;
-        char err[sizeof cell->error];
-        if (npr_model_load(name, &m, err, sizeof err) == 0)
-            _exit(0);
-        write_all(fds[1], err, strlen(err));
-        _exit(1);
-    }
-    double deadline = wall_s() + seconds;
-    char msg[sizeof cell->error];
-    size_t got = 0;
-    int timed_out = 0;
-    for (;;) {
-        double left = deadline - wall_s();
-        struct pollfd pfd = {fds[0], POLLIN, 0};
-        int rc = left > 0 ? poll(&pfd, 1, (int)(left * 1000) + 1) : 0;
-        if (rc < 0 && errno == EINTR)
-            continue;
-        if (rc == 0) {
-            timed_out = 1;
-            break;
-        }
-        ssize_t r = read(fds[0], msg + got, sizeof msg - 1 - got);
-        if (r < 0 && errno == EINTR)
-            continue;
-        if (r <= 0)
-            break;
-        got += (size_t)r;
-        if (got == sizeof msg - 1)
-            break;
-    }
-    msg[got] = '\0';
-    close(fds[0]);
-    if (timed_out)
-        kill(pid, SIGKILL);
-    int wstatus = 0;
-    while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR)
-        ;
-    if (timed_out) {
-        snprintf(cell->error, sizeof cell->error, "%s: reading the model "
-                 "took longer than cell_timeout=%gs; its process was killed",
-                 name, seconds);
-        return -1;
-    }
-    if (WIFSIGNALED(wstatus)) {
-        snprintf(cell->error, sizeof cell->error, "%s: reading the model "
-                 "killed its process with signal %d (%s): the file is "
-                 "broken in a way the importer does not report", name,
-                 WTERMSIG(wstatus), signal_name(WTERMSIG(wstatus)));
-        return -1;
-    }
-    if (WEXITSTATUS(wstatus) != 0) {
-        snprintf(cell->error, sizeof cell->error, "%s",
-                 got ? msg : "the model's process failed without a message");
-        return -1;
-    }
+    merge(cell, &res, u, ms, frames);
     return 0;
 }
 
@@ -520,7 +311,8 @@ static int write_reps(FILE *f, int index, const npr_cell_result *res,
 }
 
 typedef struct summary {
-    char status[16], error[120];
+    npr_cell_status status;
+    char error[120];
     double fps, fps_lo, fps_hi, median_ms; /* fps_lo NaN: no interval */
     char rmse[16], shower_door[16], recall[16]; /* "" when not measured */
     int number;          /* the cell's number in the whole suite */
@@ -539,7 +331,8 @@ static void write_cell(run_ctx *x, size_t i)
     if (!cr->ok) {
         x->failed++;
         fprintf(stderr, "%snprbench: cell %d (%s): %s: %s\n",
-                x->tty ? "\n" : "", number, c->origin, cr->status, cr->error);
+                x->tty ? "\n" : "", number, c->origin,
+                npr_cell_status_name(cr->status), cr->error);
     }
     if (npr_runs_csv_row(x->csv, number, c, cr, x->o->malloc_tuning) != 0 ||
         (cr->ok && (write_frames(x->frames, number, cr) != 0 ||
@@ -560,7 +353,7 @@ static void write_cell(run_ctx *x, size_t i)
     }
     summary *s = &summaries[i];
     s->number = number;
-    snprintf(s->status, sizeof s->status, "%s", cr->status);
+    s->status = cr->status;
     snprintf(s->error, sizeof s->error, "%s", cr->error);
     s->fps = cr->fps;
     s->fps_lo = cr->ok ? cr->fps_ci_lo : NAN;
@@ -638,13 +431,14 @@ static void print_table(const run_ctx *x)
     for (size_t j = 0; j < n; j++) {
         const summary *r = &summaries[at[j]];
         const npr_cell *c = &x->cells->cells[at[j]];
-        if (!r->status[0] || !r->number)
+        if (r->status == NPR_CELL_NONE || !r->number)
             continue;
-        if (!(strcmp(r->status, "ok") == 0 ||
-              strcmp(r->status, "interrupted") == 0)) {
+        if (!(r->status == NPR_CELL_OK ||
+              r->status == NPR_CELL_INTERRUPTED)) {
             printf("%-4d %-12.12s %-44.44s %8s %-16s %-4s %-18s %-12s %8s %6s "
                    "%6s  %s: %s\n", r->number, c->key[NPR_KEY_MODEL].text,
-                   lab[j], "-", "", "", "", "", "", "", "", r->status,
+                   lab[j], "-", "", "", "", "", "", "", "",
+                   npr_cell_status_name(r->status),
                    r->error);
             continue;
         }
@@ -662,7 +456,7 @@ static void print_table(const run_ctx *x)
         printf("%-4d %-12.12s %-44.44s %8.1f %-16s %-4s %-18s %-12s %8s %6s "
                "%6s  %s\n", r->number, c->key[NPR_KEY_MODEL].text, lab[j],
                r->fps, ci, base, ratio, says, r->rmse, r->recall,
-               r->shower_door, r->status);
+               r->shower_door, npr_cell_status_name(r->status));
     }
 done:
     free(ratios);
@@ -691,7 +485,7 @@ static void start_cell(run_ctx *x, size_t i)
     cell_state *st = &x->st[i];
     int max = npr_cell_max_reps(c);
     st->started = 1;
-    snprintf(cr->status, sizeof cr->status, "running");
+    cr->status = NPR_CELL_RUNNING;
     st->round = calloc((size_t)max, sizeof *st->round);
     st->start_s = calloc((size_t)max, sizeof *st->start_s);
     if (!st->round || !st->start_s) {
@@ -700,13 +494,13 @@ static void start_cell(run_ctx *x, size_t i)
     } else if (npr_cell_result_init(cr, c) != 0 ||
                (!x->o->in_process &&
                 !npr_runner_has_model(x->r, c->key[NPR_KEY_MODEL].text) &&
-                probe_model_isolated(c, c->key[NPR_KEY_CELL_TIMEOUT].f, cr) !=
-                    0) ||
+                npr_isolate_probe_model(c, c->key[NPR_KEY_CELL_TIMEOUT].f,
+                                        cr) != 0) ||
                npr_cell_prepare(x->r, c, cr) != 0) {
         st->failed = 1;
     }
     if (st->failed) {
-        snprintf(cr->status, sizeof cr->status, "error");
+        cr->status = NPR_CELL_ERROR;
         st->done = 1;
     }
 }
@@ -733,8 +527,8 @@ static int run_one(run_ctx *x, size_t i, int rep, int round)
     st->spent += wall_s() - t0;
     x->units_done++;
     if (rc != 0) {
-        if (strcmp(cr->status, "running") == 0)
-            snprintf(cr->status, sizeof cr->status, "error");
+        if (cr->status == NPR_CELL_RUNNING)
+            cr->status = NPR_CELL_ERROR;
         st->failed = st->done = 1;
         return -1;
     }
@@ -781,7 +575,7 @@ static void update_done(run_ctx *x, size_t i)
     free(med);
     if (rc < 0) {
         snprintf(cr->error, sizeof cr->error, "out of memory");
-        snprintf(cr->status, sizeof cr->status, "error");
+        cr->status = NPR_CELL_ERROR;
         st->failed = 1;
     }
     st->done = rc != 0;
@@ -804,9 +598,9 @@ static void finish_cell(run_ctx *x, size_t i, int cut_short)
                               ? st->capped
                               : -1;
         if (npr_cell_result_finish(c, cr) != 0)
-            snprintf(cr->status, sizeof cr->status, "error");
+            cr->status = NPR_CELL_ERROR;
         else if (cut_short)
-            snprintf(cr->status, sizeof cr->status, "interrupted");
+            cr->status = NPR_CELL_INTERRUPTED;
     }
     write_cell(x, i);
 }
@@ -948,7 +742,7 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
     snprintf(env_path, sizeof env_path, "%s/env.json", o->dir);
     if (open_outputs(&x) != 0) {
         close_outputs(&x);
-        return 3;
+        return NPR_EXIT_OUTPUT;
     }
     /* env.json now, so that even an interrupted run has it, and again at
      * the end with the GL strings of the first cell that ran. */
@@ -973,7 +767,7 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
         fprintf(stderr, "nprbench: out of memory\n");
         close_outputs(&x);
         free_ctx(&x);
-        return 3;
+        return NPR_EXIT_OUTPUT;
     }
     for (size_t i = 0; i < n; i++)
         x.units += expected_units(&cells->cells[i]);
@@ -1009,21 +803,21 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
     if (write_failed) {
         fprintf(stderr, "nprbench: writing into %s failed: %s\n", o->dir,
                 strerror(errno));
-        return 3;
+        return NPR_EXIT_OUTPUT;
     }
     if (interrupted && done < n) {
         fprintf(stderr, "nprbench: interrupted: %zu of %zu cells not run; "
                 "the rows of those that ran are in %s\n", n - done, n,
                 runs_path);
-        return 1;
+        return NPR_EXIT_CELLS;
     }
     if (interrupted) {
         fprintf(stderr, "nprbench: interrupted: rows marked interrupted "
                 "have fewer repetitions than asked for\n");
-        return 1;
+        return NPR_EXIT_CELLS;
     }
     if (failed)
         fprintf(stderr, "nprbench: %d of %zu cells failed; their rows in "
                 "runs.csv say why\n", failed, n);
-    return failed ? 1 : 0;
+    return failed ? NPR_EXIT_CELLS : NPR_EXIT_OK;
 }

@@ -11,43 +11,16 @@
 #include "gl.h"
 #include "mesh_gl.h"
 #include "model.h"
+#include "model_cache.h"
 #include "variant.h"
 
-enum { MAX_MODELS = 64 };
-
-/* A crease set built for one threshold. */
-typedef struct crease_set {
-    double degrees;
-    uint32_t *edges;
-    uint32_t count;
-} crease_set;
-
-enum { MAX_CREASE_SETS = 8 };
-
-/* A loaded model, as drawn (after level of detail and vertex order), and
- * the derived data built for it so far. */
-typedef struct model_entry {
-    char name[NPR_VALUE_TEXT_MAX];
-    long opt;   /* the cell's opt= index: cache order or the file's */
-    double lod; /* the cell's lod= ratio */
-    npr_mesh mesh;
-    double lod_error;
-    int failed;
-    char error[1024];
-    float *face_normals;
-    npr_adjacency adjacency;
-    int has_adjacency;
-    crease_set creases[MAX_CREASE_SETS];
-    int crease_sets;
-} model_entry;
 
 struct npr_runner {
     npr_backend backend;
     int backend_open;
     npr_backend_kind backend_kind;
     char backend_error[1024]; /* why backend_kind could not start */
-    model_entry models[MAX_MODELS];
-    int model_count;
+    npr_model_cache models;
 };
 
 enum { GPU_QUERIES = 4 };
@@ -97,15 +70,6 @@ static double now_ms(void)
     return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
 }
 
-static void entry_free(model_entry *e)
-{
-    npr_mesh_free(&e->mesh);
-    free(e->face_normals);
-    npr_adjacency_free(&e->adjacency);
-    for (int i = 0; i < e->crease_sets; i++)
-        free(e->creases[i].edges);
-    memset(e, 0, sizeof *e);
-}
 
 npr_runner *npr_runner_create(void)
 {
@@ -121,8 +85,7 @@ void npr_runner_destroy(npr_runner *r)
         return;
     if (r->backend_open)
         npr_backend_close(&r->backend);
-    for (int i = 0; i < r->model_count; i++)
-        entry_free(&r->models[i]);
+    npr_model_cache_free(&r->models);
     free(r);
 }
 
@@ -150,152 +113,9 @@ static int use_backend(npr_runner *r, npr_backend_kind kind, char *err,
     return 0;
 }
 
-static void add_built(npr_cell_result *res, const char *what)
-{
-    size_t n = strlen(res->built);
-    snprintf(res->built + n, sizeof res->built - n, "%s%s", n ? "," : "",
-             what);
-}
-
-/* Loads the cell's model into e: read, weld, normalise, level of detail,
- * topology, vertex order. Load time and the preparation steps go to res. */
-static void load_entry(model_entry *e, const npr_cell *c,
-                       npr_cell_result *res)
-{
-    const char *name = c->key[NPR_KEY_MODEL].text;
-    double t0 = now_ms();
-    if (npr_model_load(name, &e->mesh, e->error, sizeof e->error) != 0) {
-        e->failed = 1;
-        res->load_ms = now_ms() - t0;
-        return;
-    }
-    res->load_ms = now_ms() - t0;
-    int oom = 0;
-    if (e->lod < 1.0) {
-        t0 = now_ms();
-        oom |= npr_mesh_simplify(&e->mesh, e->lod, &e->lod_error) != 0;
-        res->prep_ms += now_ms() - t0;
-        add_built(res, "lod");
-    }
-    /* Statistics and the culling decision: always, on the mesh as drawn. */
-    t0 = now_ms();
-    oom |= npr_mesh_topology(&e->mesh) != 0;
-    res->load_ms += now_ms() - t0;
-    if (!oom && e->mesh.stats.degenerate_faces == e->mesh.face_count) {
-        snprintf(e->error, sizeof e->error, "%s: all %u faces are degenerate "
-                 "(zero area): nothing to draw", name, e->mesh.face_count);
-        e->failed = 1;
-        return;
-    }
-    if (e->opt == 0) {
-        t0 = now_ms();
-        oom |= npr_mesh_optimise(&e->mesh) != 0;
-        res->prep_ms += now_ms() - t0;
-        add_built(res, "cache_order");
-    }
-    if (oom) {
-        snprintf(e->error, sizeof e->error, "%s: out of memory preparing it",
-                 name);
-        e->failed = 1;
-    }
-}
-
-/* The crease set of e at `degrees`, built if missing; NULL on OOM. */
-static crease_set *get_creases(model_entry *e, double degrees,
-                               npr_cell_result *res)
-{
-    for (int i = 0; i < e->crease_sets; i++)
-        if (e->creases[i].degrees == degrees)
-            return &e->creases[i];
-    if (e->crease_sets == MAX_CREASE_SETS) { /* forget the oldest */
-        free(e->creases[0].edges);
-        memmove(&e->creases[0], &e->creases[1],
-                (MAX_CREASE_SETS - 1) * sizeof e->creases[0]);
-        e->crease_sets--;
-    }
-    crease_set *cs = &e->creases[e->crease_sets];
-    double t0 = now_ms();
-    if (npr_creases_build(&e->mesh, &e->adjacency, e->face_normals, degrees,
-                          &cs->edges, &cs->count) != 0)
-        return NULL;
-    res->prep_ms += now_ms() - t0;
-    cs->degrees = degrees;
-    e->crease_sets++;
-    char what[48];
-    snprintf(what, sizeof what, "creases(%g)", degrees);
-    add_built(res, what);
-    return cs;
-}
-
-/* Builds what `needs` asks for and e lacks. Returns 0, or -1 (memory). */
-static int build_needs(model_entry *e, unsigned needs, npr_cell_result *res)
-{
-    if (needs & NPR_NEED_GPU_MESH)
-        needs |= NPR_NEED_NORMALS;
-    if (needs & NPR_NEED_CREASES)
-        needs |= NPR_NEED_ADJACENCY | NPR_NEED_FACE_NORMALS;
-    double t0;
-    if ((needs & NPR_NEED_NORMALS) && !e->mesh.normals) {
-        t0 = now_ms();
-        if (npr_mesh_vertex_normals(&e->mesh) != 0)
-            return -1;
-        res->prep_ms += now_ms() - t0;
-        add_built(res, "normals");
-    }
-    if ((needs & NPR_NEED_FACE_NORMALS) && !e->face_normals) {
-        t0 = now_ms();
-        e->face_normals = malloc(((size_t)e->mesh.face_count * 3 + 1) *
-                                 sizeof(float));
-        if (!e->face_normals)
-            return -1;
-        npr_mesh_face_normals(&e->mesh, e->face_normals);
-        res->prep_ms += now_ms() - t0;
-        add_built(res, "face_normals");
-    }
-    if ((needs & NPR_NEED_ADJACENCY) && !e->has_adjacency) {
-        t0 = now_ms();
-        if (npr_adjacency_build(&e->mesh, &e->adjacency) != 0)
-            return -1;
-        e->has_adjacency = 1;
-        res->prep_ms += now_ms() - t0;
-        add_built(res, "adjacency");
-    }
-    return 0;
-}
-
-/* The cell's model entry, loading it if no earlier cell did. */
-static model_entry *get_model(npr_runner *r, const npr_cell *c,
-                              npr_cell_result *res)
-{
-    const char *name = c->key[NPR_KEY_MODEL].text;
-    long opt = c->key[NPR_KEY_OPT].i;
-    double lod = c->key[NPR_KEY_LOD].f;
-    for (int i = 0; i < r->model_count; i++) {
-        model_entry *e = &r->models[i];
-        if (strcmp(e->name, name) == 0 && e->opt == opt && e->lod == lod)
-            return e;
-    }
-    if (r->model_count == MAX_MODELS) { /* evict the oldest */
-        entry_free(&r->models[0]);
-        memmove(&r->models[0], &r->models[1],
-                (MAX_MODELS - 1) * sizeof r->models[0]);
-        r->model_count--;
-    }
-    model_entry *e = &r->models[r->model_count++];
-    memset(e, 0, sizeof *e);
-    snprintf(e->name, sizeof e->name, "%s", name);
-    e->opt = opt;
-    e->lod = lod;
-    load_entry(e, c, res);
-    return e;
-}
-
 int npr_runner_has_model(const npr_runner *r, const char *name)
 {
-    for (int i = 0; i < r->model_count; i++)
-        if (strcmp(r->models[i].name, name) == 0 && !r->models[i].error[0])
-            return 1;
-    return 0;
+    return npr_model_cache_has(&r->models, name);
 }
 
 /* Colour and depth, 4 bytes a sample each, plus the resolve buffers. */
@@ -388,12 +208,12 @@ static void depth_warning(const npr_cell *c, char *warning, size_t n)
 static model_entry *prepare(npr_runner *r, const npr_cell *c,
                             npr_cell_result *res)
 {
-    model_entry *e = get_model(r, c, res);
+    model_entry *e = npr_model_cache_get(&r->models, c, res);
     if (e->failed) {
         snprintf(res->error, sizeof res->error, "%s", e->error);
         return NULL;
     }
-    if (build_needs(e, cell_needs(c), res) != 0) {
+    if (npr_model_cache_build(e, cell_needs(c), res) != 0) {
         snprintf(res->error, sizeof res->error, "%s: out of memory building "
                  "derived data", e->name);
         return NULL;
@@ -493,6 +313,7 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
         if (!v)
             continue;
         npr_scene scene = {
+            .variant = v,
             .mesh = mesh,
             .gpu = (v->needs & NPR_NEED_GPU_MESH) ? &x->gpu : NULL,
             .face_normals = (v->needs & (NPR_NEED_FACE_NORMALS |
@@ -510,7 +331,7 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
         if (v->needs & NPR_NEED_CREASES) {
             double deg = npr_variant_param(v, c->params[k],
                                            v->crease_param)->f;
-            crease_set *cs = get_creases(e, deg, res);
+            crease_set *cs = npr_model_cache_creases(e, deg, res);
             if (!cs) {
                 snprintf(res->error, sizeof res->error, "%s: out of memory "
                          "building creases", e->name);
@@ -913,7 +734,7 @@ int npr_cell_result_finish(const npr_cell *c, npr_cell_result *res)
         return -1;
     }
     res->ok = 1;
-    snprintf(res->status, sizeof res->status, "ok");
+    res->status = NPR_CELL_OK;
     return 0;
 }
 
@@ -921,7 +742,7 @@ void npr_cell_time(npr_runner *r, const npr_cell *c, npr_cell_result *res,
                    npr_progress_fn progress, void *user)
 {
     memset(res, 0, sizeof *res);
-    snprintf(res->status, sizeof res->status, "error");
+    res->status = NPR_CELL_ERROR;
     if (npr_cell_result_init(res, c) != 0)
         return;
     npr_cell_ctx *x = npr_cell_open(r, c, res);

@@ -17,9 +17,39 @@
 typedef struct npr_runner npr_runner;
 typedef struct npr_cell_ctx npr_cell_ctx;
 
+/* Where a cell's result stands: X(NAME, the name runs.csv writes). NONE
+ * (zero) until known. */
+#define NPR_CELL_STATUS(X)                                                   \
+    X(NONE, "")                                                              \
+    X(OK, "ok")                                                              \
+    X(ERROR, "error")                                                        \
+    X(CRASHED, "crashed")                                                    \
+    X(TIMEOUT, "timeout")                                                    \
+    X(INTERRUPTED, "interrupted")                                            \
+    X(RUNNING, "running")
+
+typedef enum npr_cell_status {
+#define NPR_CELL_STATUS_ENUM_(name, text) NPR_CELL_##name,
+    NPR_CELL_STATUS(NPR_CELL_STATUS_ENUM_)
+#undef NPR_CELL_STATUS_ENUM_
+    NPR_CELL_STATUS_COUNT
+} npr_cell_status;
+
+/* The status's name, as runs.csv writes it ("" for NONE). */
+static inline const char *npr_cell_status_name(npr_cell_status s)
+{
+    static const char *const names[] = {
+#define NPR_CELL_STATUS_NAME_(name, text) text,
+        NPR_CELL_STATUS(NPR_CELL_STATUS_NAME_)
+#undef NPR_CELL_STATUS_NAME_
+    };
+    return (unsigned)s < NPR_CELL_STATUS_COUNT ? names[s] : "";
+}
+
 typedef struct npr_cell_result {
     int ok;
-    char status[16];     /* ok, error, crashed, timeout ("" until known) */
+    npr_cell_status status; /* ok, error, crashed, timeout (NONE until
+                               known) */
     char error[1024];
     char warning[512];   /* what the row's numbers should be read with */
     char backend[32]; /* what started: egl-device, egl-surfaceless, osmesa */

@@ -6,14 +6,59 @@
 
 #include "csv.h"
 #include "runs_csv.h"
+#include "runs_metrics.h"
 
-enum { FIELD = 64 };
+enum { FIELD = NPR_RUNS_METRIC_TEXT };
+
+/* When each metric is filled (results/runs_metrics.h's `when`). */
+#define WHEN_OK(r) ((r)->ok)
+#define WHEN_LOADED(r) ((r)->loaded)
+#define WHEN_CI(r) ((r)->ok && !isnan((r)->fps_ci_lo)) /* >= 6 reps */
+#define WHEN_STABILITY(r) ((r)->ok && (r)->has_stability)
+#define WHEN_LINE_POP(r) ((r)->ok && (r)->has_line_pop)
+#define WHEN_REF(r) ((r)->ok && (r)->has_ref)
+#define WHEN_SIL(r) ((r)->ok && (r)->has_sil)
+#define WHEN_NAN(r) ((r)->ok && (r)->has_nan)
+/* A metric's value from its fields, by merge rule: the field itself, or
+ * for MEAN the sum over the count (filled only while the count is > 0). */
+#define ONE_FIELD(a) a
+#define VALUE_ONE(r, f) ((r)->ONE_FIELD f)
+#define VALUE_FINISH VALUE_ONE
+#define VALUE_PREPARE VALUE_ONE
+#define VALUE_FIRST VALUE_ONE
+#define VALUE_MAX VALUE_ONE
+#define VALUE_CAPTURE VALUE_ONE
+#define MEAN_FIELDS(sum, count) sum, count
+#define MEAN_OF(...) MEAN_OF_(__VA_ARGS__)
+#define MEAN_OF_(r, sum, count) ((r)->sum / (double)(r)->count)
+#define MEAN_HAS(...) MEAN_HAS_(__VA_ARGS__)
+#define MEAN_HAS_(r, sum, count) ((r)->count > 0)
+#define VALUE_MEAN(r, f) MEAN_OF(r, MEAN_FIELDS f)
+#define HAS_ONE(r, f) 1
+#define HAS_FINISH HAS_ONE
+#define HAS_PREPARE HAS_ONE
+#define HAS_FIRST HAS_ONE
+#define HAS_MAX HAS_ONE
+#define HAS_CAPTURE HAS_ONE
+#define HAS_MEAN(r, f) MEAN_HAS(r, MEAN_FIELDS f)
+
+/* The row's metrics from the cell's result, by the table. */
+static void npr_runs_row_metrics(const npr_cell_result *res,
+                                 npr_runs_metrics *m)
+{
+#define METRIC(col, type, fmt, when, merge, fields)                          \
+    m->has_##col = WHEN_##when(res) && HAS_##merge(res, fields);             \
+    m->col = m->has_##col ? VALUE_##merge(res, fields) : 0;
+    NPR_RUNS_METRICS(METRIC)
+#undef METRIC
+}
 
 int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
                      const npr_cell_result *res, const char *malloc_tuning)
 {
     static char params[4096], spec[8192], rep_fps[4096];
     char num[NPR_RUNS_COLUMN_COUNT][FIELD];
+    npr_runs_metrics m;
     const char *v[NPR_RUNS_COLUMN_COUNT] = {0};
     const npr_variant *shade = c->variant[NPR_KIND_SHADE];
     const npr_variant *lines = c->variant[NPR_KIND_LINES];
@@ -27,6 +72,7 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
     v[NPR_RUNS_COL_model] = c->key[NPR_KEY_MODEL].text;
     v[NPR_RUNS_COL_shade] = shade ? shade->name : "none";
     v[NPR_RUNS_COL_lines] = lines ? lines->name : "none";
+    v[NPR_RUNS_COL_lines_exact] = lines ? lines->exact ? "1" : "0" : "";
     v[NPR_RUNS_COL_params] = params;
     /* The backend that started, or the one asked for if none did. */
     v[NPR_RUNS_COL_backend] =
@@ -55,7 +101,7 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
     v[NPR_RUNS_COL_malloc_tuning] = malloc_tuning;
     v[NPR_RUNS_COL_spec] = spec;
     v[NPR_RUNS_COL_status] =
-        res->status[0] ? res->status : res->ok ? "ok" : "error";
+        res->status ? npr_cell_status_name(res->status) : res->ok ? "ok" : "error";
     v[NPR_RUNS_COL_error] = res->ok ? "" : res->error;
     v[NPR_RUNS_COL_warning] = res->warning;
     if (res->loaded) {
@@ -73,12 +119,9 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
         v[NPR_RUNS_COL_model_source] = res->model_source;
         NUM(NPR_RUNS_COL_lod_error, "%.6g", res->lod_error);
         NUM(NPR_RUNS_COL_cull, "%d", res->cull);
-        NUM(NPR_RUNS_COL_load_ms, "%.3f", res->load_ms);
-        NUM(NPR_RUNS_COL_prep_ms, "%.3f", res->prep_ms);
         v[NPR_RUNS_COL_built] = res->built;
     }
     if (res->ok) {
-        const npr_ft_stats *s = &res->ft;
         size_t used = 0;
         rep_fps[0] = '\0';
         for (int i = 0; i < res->repeats && used < sizeof rep_fps; i++)
@@ -88,53 +131,9 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
         NUM(NPR_RUNS_COL_reps, "%d", res->repeats);
         if (res->auto_capped >= 0)
             NUM(NPR_RUNS_COL_reps_capped, "%d", res->auto_capped);
-        NUM(NPR_RUNS_COL_fps, "%.3f", res->fps);
-        if (!isnan(res->fps_ci_lo)) { /* none below 6 repetitions */
-            NUM(NPR_RUNS_COL_fps_ci_lo, "%.3f", res->fps_ci_lo);
-            NUM(NPR_RUNS_COL_fps_ci_hi, "%.3f", res->fps_ci_hi);
-        }
-        if (res->cpu_frames > 0)
-            NUM(NPR_RUNS_COL_cpu_ms, "%.4f",
-                res->cpu_ms_sum / (double)res->cpu_frames);
-        NUM(NPR_RUNS_COL_gpu_bytes, "%zu", res->gpu_bytes);
-        NUM(NPR_RUNS_COL_tex_bytes, "%zu", res->tex_bytes);
-        if (res->gpu_frames > 0)
-            NUM(NPR_RUNS_COL_gpu_ms, "%.4f",
-                res->gpu_ms_sum / (double)res->gpu_frames);
-        if (res->has_stability) {
-            NUM(NPR_RUNS_COL_flicker, "%.6f", res->flicker);
-            NUM(NPR_RUNS_COL_static_diff, "%.6f", res->static_diff);
-            NUM(NPR_RUNS_COL_shower_door, "%.6f", res->shower_door);
-            NUM(NPR_RUNS_COL_flicker_tone, "%.6f", res->flicker_tone);
-        }
-        if (res->has_line_pop)
-            NUM(NPR_RUNS_COL_line_pop, "%.6f", res->line_pop);
-        if (res->has_sil) {
-            NUM(NPR_RUNS_COL_sil_precision, "%.6f", res->sil_precision);
-            NUM(NPR_RUNS_COL_sil_recall, "%.6f", res->sil_recall);
-        }
-        if (res->tested_frames > 0)
-            NUM(NPR_RUNS_COL_edges_tested, "%.6f",
-                res->tested_sum / (double)res->tested_frames);
-        if (res->has_nan)
-            NUM(NPR_RUNS_COL_nan_pixels, "%ld", res->nan_pixels);
-        if (res->has_ref) {
-            NUM(NPR_RUNS_COL_rmse_ref, "%.6f", res->rmse_ref);
-            NUM(NPR_RUNS_COL_psnr_ref, "%.3f", res->psnr_ref);
-            NUM(NPR_RUNS_COL_maxerr_ref, "%.6f", res->maxerr_ref);
-            NUM(NPR_RUNS_COL_fail_pct_ref, "%.4f", res->fail_pct_ref);
-        }
-        NUM(NPR_RUNS_COL_ft_mean_ms, "%.4f", s->mean);
-        NUM(NPR_RUNS_COL_ft_median_ms, "%.4f", s->median);
-        NUM(NPR_RUNS_COL_ft_p95_ms, "%.4f", s->p95);
-        NUM(NPR_RUNS_COL_ft_p99_ms, "%.4f", s->p99);
-        NUM(NPR_RUNS_COL_ft_min_ms, "%.4f", s->min);
-        NUM(NPR_RUNS_COL_ft_max_ms, "%.4f", s->max);
-        NUM(NPR_RUNS_COL_ft_sd_ms, "%.4f", s->sd);
-        NUM(NPR_RUNS_COL_ft_cv, "%.4f", s->cv);
-        NUM(NPR_RUNS_COL_ft_outliers, "%zu", s->outliers);
-        NUM(NPR_RUNS_COL_setup_ms, "%.3f", res->setup_ms);
     }
 #undef NUM
+    npr_runs_row_metrics(res, &m);
+    npr_runs_metrics_format(&m, num, v);
     return npr_csv_write_row(f, v, NPR_RUNS_COLUMN_COUNT);
 }

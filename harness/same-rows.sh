@@ -12,7 +12,9 @@
 # frame (frames/cell-NNN/*) must be byte for byte the same. Prints one line
 # a suite and exits 0 when all are the same, 1 otherwise.
 #
-# A base binary from an earlier revision: `git worktree add /tmp/base REV
+# KEEP=base keeps base run directories already in OUT_DIR (run the base
+# once, check new builds against it). A base binary from an earlier
+# revision: `git worktree add /tmp/base REV
 # && cmake -S /tmp/base -B /tmp/base/build -DCMAKE_BUILD_TYPE=Release &&
 # cmake --build /tmp/base/build -j2`, then /tmp/base/build/nprbench.
 set -euo pipefail
@@ -34,6 +36,11 @@ for s in "${suites[@]}"; do
     for side in base new; do
         bin=$base_bin
         [ $side = new ] && bin=$new_bin
+        # a side already run (KEEP=base or KEEP=new): kept, so the base
+        # can be run once and several new builds checked against it
+        if [ "${KEEP:-}" = $side ] && [ -f "$out/$s-$side/runs.csv" ]; then
+            continue
+        fi
         rm -rf "$out/$s-$side" "$out/$s-$side.cache"
         NPR_CACHE_DIR=$out/$s-$side.cache "$bin" run "$cut" \
             --out "$out/$s-$side" >"$out/$s-$side.log" 2>&1 || true

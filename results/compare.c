@@ -645,12 +645,12 @@ int npr_compare_main(int argc, char **argv)
         const char *a = argv[i];
         if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
             fputs(usage, stdout);
-            return NPR_COMPARE_EXIT_OK;
+            return NPR_EXIT_OK;
         } else if (strcmp(a, "--noise") == 0 || strcmp(a, "--out") == 0) {
             if (i + 1 >= argc) {
                 fprintf(stderr, "nprbench compare: %s needs an argument\n%s",
                         a, usage);
-                return NPR_COMPARE_EXIT_USAGE;
+                return NPR_EXIT_USAGE;
             }
             const char *v = argv[++i];
             if (strcmp(a, "--out") == 0) {
@@ -658,7 +658,7 @@ int npr_compare_main(int argc, char **argv)
             } else if (parse_noise(v, &noise) != 0) {
                 fprintf(stderr, "nprbench compare: --noise %s: not a "
                         "percentage >= 0 (e.g. 2 for 2%%)\n", v);
-                return NPR_COMPARE_EXIT_USAGE;
+                return NPR_EXIT_USAGE;
             }
         } else if (strcmp(a, "--fail-on-regression") == 0) {
             fail_on_regression = 1;
@@ -667,11 +667,11 @@ int npr_compare_main(int argc, char **argv)
         } else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr, "nprbench compare: unknown option %s\n%s", a,
                     usage);
-            return NPR_COMPARE_EXIT_USAGE;
+            return NPR_EXIT_USAGE;
         } else if (ndirs == 2) {
             fprintf(stderr, "nprbench compare: one BASE_DIR and one NEW_DIR, "
                     "'%s' is a third\n%s", a, usage);
-            return NPR_COMPARE_EXIT_USAGE;
+            return NPR_EXIT_USAGE;
         } else {
             dirs[ndirs++] = a;
         }
@@ -679,12 +679,12 @@ int npr_compare_main(int argc, char **argv)
     if (ndirs < 2) {
         fprintf(stderr, "nprbench compare: name BASE_DIR and NEW_DIR\n%s",
                 usage);
-        return NPR_COMPARE_EXIT_USAGE;
+        return NPR_EXIT_USAGE;
     }
 
     run base, new_;
     char err[ERR], path[4096];
-    int rc = NPR_COMPARE_EXIT_USAGE;
+    int rc = NPR_EXIT_USAGE;
     const cell **match = NULL;
     char *paired = NULL;
     result *rs = NULL;
@@ -745,18 +745,18 @@ int npr_compare_main(int argc, char **argv)
                 strerror(errno));
         if (f)
             fclose(f);
-        rc = NPR_COMPARE_EXIT_OUTPUT;
+        rc = NPR_EXIT_OUTPUT;
         goto done;
     }
     if (fclose(f) != 0) {
         fprintf(stderr, "nprbench compare: cannot write %s: %s\n", out,
                 strerror(errno));
-        rc = NPR_COMPARE_EXIT_OUTPUT;
+        rc = NPR_EXIT_OUTPUT;
         goto done;
     }
     printf("wrote %s\n", out);
-    rc = fail_on_regression && regressed ? NPR_COMPARE_EXIT_REGRESSED
-                                         : NPR_COMPARE_EXIT_OK;
+    rc = fail_on_regression && regressed ? NPR_EXIT_REGRESSED
+                                         : NPR_EXIT_OK;
     goto done;
 oom:
     fprintf(stderr, "nprbench compare: out of memory\n");

@@ -88,13 +88,9 @@ extern const char *const npr_verdict_names[];
 #define NPR_COMPARE_ALPHA 0.05 /* the test rejects when p is below this */
 #define NPR_COMPARE_Z 1.959964 /* the normal quantile for NPR_LEVEL (0.95) */
 
-/* Exit statuses of npr_compare_main (the same numbers as cli.h's). */
-enum {
-    NPR_COMPARE_EXIT_OK = 0,
-    NPR_COMPARE_EXIT_REGRESSED = 1, /* only with --fail-on-regression */
-    NPR_COMPARE_EXIT_USAGE = 2,     /* bad arguments, unreadable runs */
-    NPR_COMPARE_EXIT_OUTPUT = 3,    /* compare.csv could not be written */
-};
+/* Exit statuses of npr_compare_main: NPR_EXIT_ of exit_codes.h
+ * (REGRESSED only with --fail-on-regression). */
+#include "exit_codes.h"
 
 /* The verdict for a relative change's interval [lo, hi] (fractions) and
  * its test's p-value, noise a fraction (0.02):
@@ -145,7 +141,7 @@ void npr_compare_print_table(FILE *f, const npr_compare_row *rows, size_t n,
  * `compare` (as cli.c passes them to its commands, argv + 2): BASE_DIR
  * NEW_DIR [--noise PCT] [--normalize] [--fail-on-regression] [--out FILE]
  * | --help. Prints a table to stdout, messages to stderr, writes
- * compare.csv. Returns an NPR_COMPARE_EXIT_ status. argv is only read. */
+ * compare.csv. Returns an NPR_EXIT_ status. argv is only read. */
 int npr_compare_main(int argc, char **argv);
 
 #endif

@@ -33,11 +33,11 @@
 #include <sys/stat.h>
 
 #include "csv.h"
+#include "exit_codes.h"
 #include "pareto.h"
 #include "report.h"
 #include "table.h"
 
-enum { EXIT_OK = 0, EXIT_CELLS = 1, EXIT_USAGE = 2, EXIT_OUTPUT = 3 };
 
 static const char usage[] =
     "usage: nprbench merge DIR... --out DIR [--partial]\n"
@@ -406,7 +406,7 @@ static int write_env(const shard *sh, const char *out)
 int npr_merge_main(int argc, char **argv)
 {
     const char *out = NULL;
-    int partial = 0, nshards = 0, rc = EXIT_USAGE;
+    int partial = 0, nshards = 0, rc = NPR_EXIT_USAGE;
     shard *sh = calloc((size_t)argc + 1, sizeof *sh);
     row *rows = NULL;
     size_t nrows = 0, cap = 0;
@@ -414,12 +414,12 @@ int npr_merge_main(int argc, char **argv)
     int nheader = 0;
     if (!sh) {
         fprintf(stderr, "nprbench merge: out of memory\n");
-        return EXIT_USAGE;
+        return NPR_EXIT_USAGE;
     }
     for (int i = 0; i < argc; i++) {
         if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
             fputs(usage, stdout);
-            rc = EXIT_OK;
+            rc = NPR_EXIT_OK;
             goto done;
         } else if (strcmp(argv[i], "--out") == 0) {
             if (i + 1 >= argc) {
@@ -458,7 +458,7 @@ int npr_merge_main(int argc, char **argv)
             goto done;
         }
 
-    rc = EXIT_OUTPUT;
+    rc = NPR_EXIT_OUTPUT;
     if (mkdir(out, 0777) != 0) {
         fprintf(stderr, "nprbench merge: cannot create %s: %s\n", out,
                 strerror(errno));
@@ -486,7 +486,7 @@ int npr_merge_main(int argc, char **argv)
            "%ld missing\nresults: %s/runs.csv\n", nshards,
            nshards == 1 ? "" : "s", total, nrows, ok, (long)nrows - ok,
            total - (long)nrows, out);
-    rc = ok == total ? EXIT_OK : EXIT_CELLS;
+    rc = ok == total ? NPR_EXIT_OK : NPR_EXIT_CELLS;
     if (npr_report_write(out, NULL, stderr) == 0)
         printf("report: %s/report/index.html\n", out);
 done:

@@ -19,10 +19,10 @@
 #include <errno.h>
 #include <sys/stat.h>
 
+#include "exit_codes.h"
 #include "report_int.h"
 #include "report_plot.h"
 
-enum { EXIT_OK = 0, EXIT_USAGE = 2, EXIT_OUTPUT = 3 };
 
 static const char usage[] =
     "usage: nprbench report RUN_DIR [--out DIR]\n"
@@ -276,19 +276,12 @@ int npr_report_write(const char *run_dir, const char *out_dir, FILE *log)
     memset(&rp, 0, sizeof rp);
     rp.log = log;
     rp.r.dir = run_dir;
-    char path[4400], err[4600];
-    snprintf(path, sizeof path, "%s/runs.csv", run_dir);
-    if (npr_table_read(path, &rp.r.t, err, sizeof err) != 0) {
+    char err[4600];
+    if (npr_run_dir_open(run_dir, &rp.r, err, sizeof err) != 0) {
         fprintf(log, "nprbench report: %s\n", err);
         return -1;
     }
-    for (int c = 0; c < NPR_RUNS_COLUMN_COUNT; c++)
-        rp.r.col[c] = npr_table_col(&rp.r.t, npr_runs_column_names[c]);
-    snprintf(path, sizeof path, "%s/env.json", run_dir);
-    rp.r.env = npr_file_slurp(path);
-    snprintf(path, sizeof path, "%s/shards.csv", run_dir);
-    if (file_exists(path) &&
-        npr_table_read(path, &rp.r.shards, err, sizeof err) != 0)
+    if (npr_run_dir_read_shards(&rp.r, err, sizeof err) != 0)
         fprintf(log,
                 "nprbench report: %s: the shards' frames are not "
                 "looked for\n",
@@ -350,9 +343,7 @@ done:
         fprintf(log, "nprbench report: writing %s failed\n", md_path);
         rc = -1;
     }
-    npr_table_free(&rp.r.t);
-    npr_table_free(&rp.r.shards);
-    free(rp.r.env);
+    npr_run_dir_close(&rp.r);
     npr_ratio_run_free(rp.rr);
     free(rp.ratio);
     return rc;
@@ -364,20 +355,20 @@ int npr_report_main(int argc, char **argv)
     for (int i = 0; i < argc; i++) {
         if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
             fputs(usage, stdout);
-            return EXIT_OK;
+            return NPR_EXIT_OK;
         } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
             out = argv[++i];
         } else if (argv[i][0] == '-' || dir) {
             fprintf(stderr, "nprbench report: unexpected argument '%s'\n%s",
                     argv[i], usage);
-            return EXIT_USAGE;
+            return NPR_EXIT_USAGE;
         } else {
             dir = argv[i];
         }
     }
     if (!dir) {
         fprintf(stderr, "nprbench report: give a run directory\n%s", usage);
-        return EXIT_USAGE;
+        return NPR_EXIT_USAGE;
     }
     char path[4200];
     snprintf(path, sizeof path, "%s/runs.csv", dir);
@@ -386,13 +377,13 @@ int npr_report_main(int argc, char **argv)
                 "nprbench report: %s: no runs.csv there: give a "
                 "directory that `nprbench run` or `nprbench merge` wrote\n",
                 dir);
-        return EXIT_USAGE;
+        return NPR_EXIT_USAGE;
     }
     if (npr_report_write(dir, out, stderr) != 0)
-        return EXIT_OUTPUT;
+        return NPR_EXIT_OUTPUT;
     if (out)
         printf("report: %s/index.html\n", out);
     else
         printf("report: %s/report/index.html\n", dir);
-    return EXIT_OK;
+    return NPR_EXIT_OK;
 }

@@ -17,18 +17,13 @@
 #include "labels.h"
 #include "ratios.h"
 #include "report_doc.h"
+#include "run_dir.h"
 #include "runs_csv.h"
 #include "table.h"
 
 /* ---- the run as read back ---------------------------------------------- */
 
-typedef struct run {
-    const char *dir;
-    npr_table t;
-    int col[NPR_RUNS_COLUMN_COUNT];
-    npr_table shards; /* a merged run's shards.csv, else empty */
-    char *env;        /* env.json, or NULL */
-} run;
+typedef npr_run_dir run; /* results/run_dir.h */
 
 static inline const char *fld(const run *r, size_t i, npr_runs_column c)
 {

@@ -7,11 +7,11 @@
 
 #include "spec_text.h"
 
-static int exact_line_variant(const char *lines)
+/* A line variant whose edge set is exact (runs.csv's lines_exact, from the
+ * variant's `exact` field). A run from before the column has none. */
+static int exact_line_variant(const run *r, size_t i)
 {
-    return strcmp(lines, "silhouette.perframe") == 0 ||
-           strcmp(lines, "silhouette.cached") == 0 ||
-           strcmp(lines, "silhouette.tree") == 0;
+    return strcmp(fld(r, i, NPR_RUNS_COL_lines_exact), "1") == 0;
 }
 
 void section_problems(report *rp, const report_section *sec)
@@ -83,7 +83,7 @@ void section_problems(report *rp, const report_section *sec)
     /* exact line variants against the double-precision edge set */
     size_t exact = 0, differ = 0;
     for (size_t i = 0; i < r->t.nrows; i++) {
-        if (!is_ok(r, i) || !exact_line_variant(fld(r, i, NPR_RUNS_COL_lines)))
+        if (!is_ok(r, i) || !exact_line_variant(r, i))
             continue;
         double p = num(r, i, NPR_RUNS_COL_sil_precision);
         double rc = num(r, i, NPR_RUNS_COL_sil_recall);
@@ -95,7 +95,7 @@ void section_problems(report *rp, const report_section *sec)
     if (exact) {
         npr_doc_text(
             d,
-            "Exact line variants (perframe, cached, tree) whose "
+            "Exact line variants (lines_exact=1) whose "
             "silhouette edges differ from the double-precision "
             "reference (silhouette.exact) in some captured frame: %zu "
             "of %zu cells. With precision=float these are float/double "
@@ -107,8 +107,7 @@ void section_problems(report *rp, const report_section *sec)
                                                "sil_precision", "sil_recall"};
             npr_doc_table(d, "disagree", cols, 6);
             for (size_t i = 0; i < r->t.nrows; i++) {
-                if (!is_ok(r, i) ||
-                    !exact_line_variant(fld(r, i, NPR_RUNS_COL_lines)))
+                if (!is_ok(r, i) || !exact_line_variant(r, i))
                     continue;
                 double p = num(r, i, NPR_RUNS_COL_sil_precision);
                 double rc = num(r, i, NPR_RUNS_COL_sil_recall);
@@ -128,6 +127,13 @@ void section_problems(report *rp, const report_section *sec)
             npr_doc_table_end(d);
         }
     }
+    size_t line_cells = 0;
+    for (size_t i = 0; i < r->t.nrows; i++)
+        line_cells += strcmp(fld(r, i, NPR_RUNS_COL_lines), "none") != 0;
+    if (line_cells && r->col[NPR_RUNS_COL_lines_exact] < 0)
+        npr_doc_text(d, "This runs.csv predates its lines_exact column: "
+                     "exact line variants are not checked against the "
+                     "reference.");
 
     size_t warned = 0;
     for (size_t i = 0; i < r->t.nrows; i++)

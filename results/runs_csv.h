@@ -29,7 +29,7 @@
     X(setup_ms) X(flicker) X(static_diff) X(shower_door) X(flicker_tone)     \
     X(line_pop) X(rmse_ref) X(psnr_ref) X(maxerr_ref) X(fail_pct_ref)        \
     X(sil_precision) X(sil_recall) X(edges_tested) X(nan_pixels)            \
-    X(pareto) X(spec) X(status) X(error) X(warning)
+    X(pareto) X(spec) X(status) X(error) X(warning) X(lines_exact)
 
 typedef enum npr_runs_column {
 #define NPR_RUNS_ENUM(name) NPR_RUNS_COL_##name,

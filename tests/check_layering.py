@@ -10,7 +10,9 @@ npr_algorithms, npr_results, npr_variants, npr_harness). The only statement
 of what may include what is those targets' links: there is no list here to
 edit. The checker reads ROOT/CMakeLists.txt and the CMakeLists.txt files it
 adds with add_subdirectory(): add_library() and target_sources() for which
-target builds which folder, target_link_libraries() for the links (any
+target builds which folder (a ${VAR} among their sources expands to what
+file(GLOB VAR ...) or file(GLOB_RECURSE VAR ...) set it to, globbed here
+as CMake globs them), target_link_libraries() for the links (any
 keyword; transitively), target_include_directories() for what each target
 puts on the include path. It then reads every #include "..." in the
 folders' .c, .cpp and .h files and fails on:
@@ -32,6 +34,7 @@ including file's own folder (with any relative path the name carries),
 then in the library folders.
 """
 
+import glob
 import os
 import re
 import shutil
@@ -114,6 +117,35 @@ class Project:
         self.sources = {}  # target -> [paths relative to the root]
         self.links = {}    # target -> [items]
         self.incdirs = {}  # target -> [(directory as written, file)]
+        self.globs = {}    # variable -> [paths relative to the root]
+
+    def file_glob(self, root, subdir, args):
+        """file(GLOB|GLOB_RECURSE VAR [options] patterns...): the files
+        CMake would list, relative to the root, sorted as CMake sorts."""
+        mode, var, rest = args[0], args[1], args[2:]
+        found, i = set(), 0
+        while i < len(rest):
+            a = rest[i]
+            if a in ("LIST_DIRECTORIES", "RELATIVE"):
+                i += 2
+                continue
+            if a in ("CONFIGURE_DEPENDS", "FOLLOW_SYMLINKS"):
+                i += 1
+                continue
+            pat = a
+            for pre in DIR_PREFIXES:
+                if pat.startswith(pre):
+                    pat = pat[len(pre):]
+            full = os.path.join(root, subdir, pat)
+            rec = mode == "GLOB_RECURSE"
+            if rec:
+                d, base = os.path.split(full)
+                full = os.path.join(d, "**", base)
+            for x in glob.glob(full, recursive=rec):
+                if os.path.isfile(x):
+                    found.add(os.path.relpath(x, root))
+            i += 1
+        self.globs[var] = sorted(found)
 
     def read(self, root, subdir=""):
         path = os.path.join(root, subdir, "CMakeLists.txt")
@@ -133,7 +165,14 @@ class Project:
                              "INTERFACE", "PUBLIC", "PRIVATE",
                              "EXCLUDE_FROM_ALL", "IMPORTED", "GLOBAL"):
                         continue
+                    m = re.fullmatch(r"\$\{(\w+)\}", a)
+                    if m and m.group(1) in self.globs:
+                        srcs.extend(self.globs[m.group(1)])
+                        continue
                     srcs.append(os.path.normpath(os.path.join(subdir, a)))
+            elif name == "file" and len(args) > 2 and \
+                    args[0] in ("GLOB", "GLOB_RECURSE"):
+                self.file_glob(root, subdir, args)
             elif name == "target_link_libraries":
                 self.links.setdefault(t, []).extend(args[1:])
             elif name == "target_include_directories":
@@ -351,6 +390,21 @@ def self_test():
         ("an include of no library header", GOOD_CMAKE,
          {"low/a.c": '#include "nowhere.h"\n'},
          "no library folder has this header"),
+        ("a folder built from file(GLOB)",
+         GOOD_CMAKE.replace("add_library(high STATIC high/b.c)",
+                            "file(GLOB HIGH CONFIGURE_DEPENDS high/*.c)\n"
+                            "add_library(high STATIC ${HIGH})"), {}, None),
+        ("an upward include from a globbed folder",
+         GOOD_CMAKE.replace("add_library(low STATIC low/a.c)",
+                            "file(GLOB LOW CONFIGURE_DEPENDS low/*.c)\n"
+                            "add_library(low STATIC ${LOW})"),
+         {"low/a.c": '#include "a.h"\n#include "b.h"\n'},
+         "low/ includes high/, but low does not link high"),
+        ("a glob that matches nothing",
+         GOOD_CMAKE.replace("add_library(high STATIC high/b.c)",
+                            "file(GLOB HIGH high/*.cc)\n"
+                            "add_library(high STATIC ${HIGH})"), {},
+         "high/: built by no library target"),
         ("a folder no target builds",
          GOOD_CMAKE.replace("add_library(high STATIC high/b.c)",
                             "add_executable(high high/b.c)"), {},

@@ -346,8 +346,9 @@ static void ctrl_c_stops_rounds_at_the_end_of_the_round(void **unused)
 
 /* repeat=auto runs at least 6 repetitions and stops at repeat_max= when
  * the target cannot be met (target=0.1%: a spread no machine gives over
- * 6 repetitions of 3 frames), or at 6 when any spread will do
- * (target=1000%: the interval within 10 times the median); the rows say
+ * 6 repetitions of 20 frames), or at 6 when any spread will do
+ * (target=1000%: the interval within 10 times the median, which the
+ * median of 20 frames keeps even on a loaded machine); the rows say
  * how many it took and whether it hit the
  * cap, and reps.csv holds every one of them. */
 static void repeat_auto_stops_at_its_target_or_its_cap(void **unused)
@@ -355,7 +356,7 @@ static void repeat_auto_stops_at_its_target_or_its_cap(void **unused)
     char out[512], reps[600];
     path_in(out, sizeof out, "repeat-auto");
     assert_int_equal(CLI("run", "-b",
-                         "model=cube:shade=test.triangle:size=16x16:frames=3:"
+                         "model=cube:shade=test.triangle:size=16x16:frames=20:"
                          "warmup=0:repeat=auto:captures=0:"
                          "target=0.1,1000:repeat_max=8",
                          "--out", out),
@@ -555,6 +556,8 @@ static void help_and_list_exit_0(void **unused)
     assert_int_equal(CLI("run", "--help"), NPR_EXIT_OK);
     assert_int_equal(CLI("list", "--help"), NPR_EXIT_OK);
     assert_int_equal(CLI("list"), NPR_EXIT_OK);
+    assert_int_equal(CLI("list", "--all"), NPR_EXIT_OK);
+    assert_int_equal(CLI("list", "variants", "--all"), NPR_EXIT_OK);
 }
 
 /* tex_bytes is the textures' part of gpu_bytes: none for gooch.vertex,

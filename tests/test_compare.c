@@ -686,7 +686,7 @@ static void fail_on_regression_exits_1_only_when_a_cell_regressed(
     snprintf(out, sizeof out, "%s/gate.csv", root);
     assert_int_equal(compare(NULL, 0, b, n, "--out", out,
                              "--fail-on-regression", NULL),
-                     NPR_COMPARE_EXIT_REGRESSED);
+                     NPR_EXIT_REGRESSED);
     /* a run against itself: nothing regressed or improved */
     assert_int_equal(compare(NULL, 0, b, b, "--out", out,
                              "--fail-on-regression", NULL),

@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 #include "csv.h"
+#include "runs_metrics.h"
 
 /* A tmpfile() holding exactly text, rewound. */
 static FILE *file_with(const char *text)
@@ -126,6 +127,47 @@ static void unterminated_quoted_field_is_an_error(void **state)
     fclose(f);
 }
 
+/* runs.csv's metric columns format as the table says, leave unmeasured
+ * ones empty, and parse back to the same text. */
+static void metrics_format_and_parse_back(void **state)
+{
+    (void)state;
+    npr_runs_metrics m, back;
+    memset(&m, 0, sizeof m);
+    m.fps = 123.4567, m.has_fps = 1;
+    m.ft_median_ms = 8.14579, m.has_ft_median_ms = 1;
+    m.gpu_bytes = 123456789, m.has_gpu_bytes = 1;
+    m.psnr_ref = 41.25, m.has_psnr_ref = 1;
+    m.nan_pixels = 3, m.has_nan_pixels = 1;
+    char text[NPR_RUNS_COLUMN_COUNT][NPR_RUNS_METRIC_TEXT];
+    const char *v[NPR_RUNS_COLUMN_COUNT] = {0};
+    npr_runs_metrics_format(&m, text, v);
+    assert_string_equal(v[NPR_RUNS_COL_fps], "123.457");
+    assert_string_equal(v[NPR_RUNS_COL_ft_median_ms], "8.1458");
+    assert_string_equal(v[NPR_RUNS_COL_gpu_bytes], "123456789");
+    assert_string_equal(v[NPR_RUNS_COL_psnr_ref], "41.250");
+    assert_string_equal(v[NPR_RUNS_COL_nan_pixels], "3");
+    assert_null(v[NPR_RUNS_COL_flicker]);
+    assert_null(v[NPR_RUNS_COL_cpu_ms]);
+    npr_runs_column bad = NPR_RUNS_COLUMN_COUNT;
+    assert_int_equal(npr_runs_metrics_parse(v, &back, &bad), 0);
+    assert_true(back.has_fps && !back.has_flicker && !back.has_cpu_ms);
+    assert_true(back.has_gpu_bytes && back.gpu_bytes == 123456789);
+    assert_int_equal(back.nan_pixels, 3);
+    char text2[NPR_RUNS_COLUMN_COUNT][NPR_RUNS_METRIC_TEXT];
+    const char *v2[NPR_RUNS_COLUMN_COUNT] = {0};
+    npr_runs_metrics_format(&back, text2, v2);
+    for (int c = 0; c < NPR_RUNS_COLUMN_COUNT; c++) {
+        if (!v[c])
+            assert_null(v2[c]);
+        else
+            assert_string_equal(v[c], v2[c]);
+    }
+    v[NPR_RUNS_COL_gpu_bytes] = "12x";
+    assert_int_equal(npr_runs_metrics_parse(v, &back, &bad), -1);
+    assert_int_equal(bad, NPR_RUNS_COL_gpu_bytes);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -136,6 +178,7 @@ int main(void)
         cmocka_unit_test(last_row_without_newline_is_read_then_eof),
         cmocka_unit_test(empty_file_is_eof),
         cmocka_unit_test(unterminated_quoted_field_is_an_error),
+        cmocka_unit_test(metrics_format_and_parse_back),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

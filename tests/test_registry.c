@@ -7,8 +7,13 @@
  * teardown; its `reference`, when it names one, is a variant of the same
  * kind; with NPR_NEED_CREASES, its crease_param names a FLOAT parameter of
  * its own table; parameter names are unique within the table and none is
- * also a harness key; every default parses with npr_param_parse; and
- * npr_variant_param returns the entry of each declared name.
+ * also a harness key; every default parses with npr_param_parse;
+ * npr_variant_param and npr_scene_param return the entry of each declared
+ * name. And for variants/variant_list.h: the registry holds each listed
+ * variant once, in the list's order, and nothing else; `exact` is set on
+ * line variants only; each variant's name is its list id with the dot
+ * (gooch.vertex: gooch_vertex) and its file is variants/<id>.c (the
+ * test.* ones share variants/test_variants.c).
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -18,10 +23,27 @@
 
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "params.h"
 #include "spec.h"
 #include "variant.h"
+
+#define X(id) extern const npr_variant npr_variant_##id;
+#include "variant_list.h"
+#undef X
+
+typedef struct listed {
+    const npr_variant *v;
+    const char *id;
+} listed;
+
+static const listed list[] = {
+#define X(id) {&npr_variant_##id, #id},
+#include "variant_list.h"
+#undef X
+};
+#define LISTED (int)(sizeof list / sizeof list[0])
 
 static int variant_count(void)
 {
@@ -178,6 +200,69 @@ static void variant_param_returns_each_declared_entry(void **state)
     assert_true(checked > 0);
 }
 
+static void registry_is_the_list_in_order(void **state)
+{
+    (void)state;
+    assert_int_equal(variant_count(), LISTED);
+    for (int i = 0; i < LISTED; i++) {
+        if (npr_variants[i] != list[i].v)
+            fail_msg("registry entry %d is %s, variant_list.h says %s", i,
+                     npr_variants[i]->name, list[i].id);
+        for (int j = 0; j < i; j++)
+            if (list[j].v == list[i].v)
+                fail_msg("%s listed twice", list[i].id);
+    }
+}
+
+static void exact_only_on_line_variants(void **state)
+{
+    (void)state;
+    int exact = 0;
+    for (int v = 0; npr_variants[v]; v++) {
+        const npr_variant *var = npr_variants[v];
+        if (var->exact != 0 && var->exact != 1)
+            fail_msg("%s: exact is %d, not 0 or 1", var->name, var->exact);
+        if (var->exact && var->kind != NPR_KIND_LINES)
+            fail_msg("%s is exact but not a line variant", var->name);
+        exact += var->exact;
+    }
+    /* perframe, cached, tree, exact */
+    assert_true(exact >= 4);
+}
+
+static void names_match_ids_and_files(void **state)
+{
+    (void)state;
+    for (int i = 0; i < LISTED; i++) {
+        char id[128], path[1024];
+        snprintf(id, sizeof id, "%s", list[i].v->name);
+        for (char *c = id; *c; c++)
+            if (*c == '.')
+                *c = '_';
+        if (strcmp(id, list[i].id) != 0)
+            fail_msg("variant %s is listed as %s", list[i].v->name,
+                     list[i].id);
+        int test = strncmp(list[i].id, "test_", 5) == 0;
+        snprintf(path, sizeof path, "%s/variants/%s.c", NPR_SOURCE_DIR,
+                 test ? "test_variants" : list[i].id);
+        if (access(path, R_OK) != 0)
+            fail_msg("%s: no file %s", list[i].v->name, path);
+    }
+}
+
+static void scene_param_is_variant_param(void **state)
+{
+    (void)state;
+    const npr_variant *var = npr_variant_find(NPR_KIND_SHADE, "gooch.vertex");
+    assert_non_null(var);
+    npr_value values[NPR_MAX_PARAMS];
+    memset(values, 0, sizeof values);
+    npr_scene scene = {.variant = var, .params = values};
+    for (int i = 0; var->params[i].name; i++)
+        assert_ptr_equal(npr_scene_param(&scene, var->params[i].name),
+                         npr_variant_param(var, values, var->params[i].name));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -189,6 +274,10 @@ int main(void)
         cmocka_unit_test(parameter_names_are_unique_and_not_harness_keys),
         cmocka_unit_test(every_default_parses),
         cmocka_unit_test(variant_param_returns_each_declared_entry),
+        cmocka_unit_test(registry_is_the_list_in_order),
+        cmocka_unit_test(exact_only_on_line_variants),
+        cmocka_unit_test(names_match_ids_and_files),
+        cmocka_unit_test(scene_param_is_variant_param),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -336,7 +336,7 @@ static uint32_t variant_misses(npr_runner *r, const char *spec,
     npr_cell_ctx *x = npr_cell_open(r, c, &res);
     if (!x)
         fail_msg("%s: %s", spec, res.error);
-    npr_scene scene = {.mesh = &e->m, .face_normals = e->fn,
+    npr_scene scene = {.variant = v, .mesh = &e->m, .face_normals = e->fn,
                        .adjacency = &e->a,
                        .params = c->params[NPR_KIND_LINES],
                        .width = 64, .height = 64};

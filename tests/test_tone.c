@@ -378,7 +378,8 @@ static void light_along_and_across_a_cube_face_gives_the_expected_band(
             glm_mat4_mulv(f.mvp, p, q);
             int px = (int)floor((q[0] / q[3] * 0.5 + 0.5) * 128);
             int py = (int)floor((q[1] / q[3] * 0.5 + 0.5) * 128);
-            npr_scene scene = {.gpu = npr_cell_gpu_mesh(x),
+            npr_scene scene = {.variant = v,
+                               .gpu = npr_cell_gpu_mesh(x),
                                .params = c->params[NPR_KIND_SHADE],
                                .width = 128, .height = 128};
             void *vs;
@@ -474,7 +475,8 @@ static void zero_vertex_normals_shade_as_perpendicular(void **state)
             fail_msg("%s: %s", spec, res.error);
         npr_gpu_mesh g;
         assert_int_equal(npr_gpu_mesh_create(&g, &m, 1), 0);
-        npr_scene scene = {.gpu = &g, .params = c->params[NPR_KIND_SHADE],
+        npr_scene scene = {.variant = v, .gpu = &g,
+                           .params = c->params[NPR_KIND_SHADE],
                            .width = W, .height = W};
         void *vs;
         char err[512];

@@ -54,10 +54,10 @@ static unsigned char to_byte(float c)
     return (unsigned char)(c * 255.0f + 0.5f);
 }
 
-int npr_cel_setup(const npr_variant *v, const char *vs, const char *fs,
-                  const npr_scene *scene, void **out, char *err,
-                  size_t errlen)
+int npr_cel_setup(const char *vs, const char *fs, const npr_scene *scene,
+                  void **out, char *err, size_t errlen)
 {
+    const npr_variant *v = scene->variant;
     static const char *const attribs[] = {"a_position", "a_normal", NULL};
     float palette[NPR_CEL_MAX_LEVELS][3];
     unsigned char texels[NPR_CEL_MAX_LEVELS * 4];

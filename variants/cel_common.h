@@ -21,8 +21,8 @@ int npr_cel_params_palette(const npr_variant *v, const npr_value *params,
 
 /* Compiles vs/fs as v's name and uploads the palette. Returns 0, or -1
  * with a message. */
-int npr_cel_setup(const npr_variant *v, const char *vs, const char *fs,
-                  const npr_scene *scene, void **state, char *err,
+int npr_cel_setup(const char *vs, const char *fs, const npr_scene *scene,
+                  void **state, char *err,
                   size_t errlen);
 void npr_cel_draw(void *state, const npr_frame *frame);
 size_t npr_cel_gpu_bytes(const void *state);

@@ -12,13 +12,11 @@
 #include "cel_common.h"
 #include "surface.h"
 
-extern const npr_variant npr_variant_cel_pixel;
-
 static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
-    return npr_cel_setup(&npr_variant_cel_pixel, npr_normal_vs,
-                         npr_cel_pixel_fs, scene, state, err, errlen);
+    return npr_cel_setup(npr_normal_vs, npr_cel_pixel_fs,
+                         scene, state, err, errlen);
 }
 
 const npr_variant npr_variant_cel_pixel = {

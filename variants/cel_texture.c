@@ -11,13 +11,11 @@
 #include "cel.h"
 #include "cel_common.h"
 
-extern const npr_variant npr_variant_cel_texture;
-
 static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
-    return npr_cel_setup(&npr_variant_cel_texture, npr_cel_texture_vs,
-                         npr_cel_texture_fs, scene, state, err, errlen);
+    return npr_cel_setup(npr_cel_texture_vs, npr_cel_texture_fs,
+                         scene, state, err, errlen);
 }
 
 const npr_variant npr_variant_cel_texture = {

@@ -52,10 +52,10 @@ void npr_gooch_params_colors(const npr_variant *v, const npr_value *params,
     }
 }
 
-int npr_gooch_setup(const npr_variant *v, const char *vs, const char *fs,
-                    const npr_scene *scene, void **out, char *err,
-                    size_t errlen)
+int npr_gooch_setup(const char *vs, const char *fs, const npr_scene *scene,
+                    void **out, char *err, size_t errlen)
 {
+    const npr_variant *v = scene->variant;
     static const char *const attribs[] = {"a_position", "a_normal", NULL};
     state *s = calloc(1, sizeof *s);
     if (!s) {

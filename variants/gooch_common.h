@@ -22,8 +22,8 @@ void npr_gooch_params_colors(const npr_variant *v, const npr_value *params,
 
 /* Compiles vs/fs as `name`, sets u_cool and u_warm from v's parameters
  * (npr_gooch_params_colors). */
-int npr_gooch_setup(const npr_variant *v, const char *vs, const char *fs,
-                    const npr_scene *scene, void **state, char *err,
+int npr_gooch_setup(const char *vs, const char *fs, const npr_scene *scene,
+                    void **state, char *err,
                     size_t errlen);
 void npr_gooch_draw(void *state, const npr_frame *frame);
 void npr_gooch_teardown(void *state);

@@ -12,13 +12,11 @@
 #include "gooch_common.h"
 #include "surface.h"
 
-extern const npr_variant npr_variant_gooch_pixel;
-
 static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
-    return npr_gooch_setup(&npr_variant_gooch_pixel, npr_normal_vs,
-                           npr_gooch_pixel_fs, scene, state, err, errlen);
+    return npr_gooch_setup(npr_normal_vs, npr_gooch_pixel_fs,
+                           scene, state, err, errlen);
 }
 
 const npr_variant npr_variant_gooch_pixel = {

@@ -5,13 +5,11 @@
 #include "gooch.h"
 #include "gooch_common.h"
 
-extern const npr_variant npr_variant_gooch_vertex;
-
 static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
-    return npr_gooch_setup(&npr_variant_gooch_vertex, npr_gooch_vertex_vs,
-                           npr_gooch_vertex_fs, scene, state, err, errlen);
+    return npr_gooch_setup(npr_gooch_vertex_vs, npr_gooch_vertex_fs,
+                           scene, state, err, errlen);
 }
 
 const npr_variant npr_variant_gooch_vertex = {

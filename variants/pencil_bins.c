@@ -18,8 +18,6 @@
 _Static_assert((int)NPR_BINS_MAX_LEVELS >= (int)NPR_PENCIL_MAX_LEVELS,
                "the bins hold every band levels= allows");
 
-extern const npr_variant npr_variant_pencil_bins;
-
 typedef struct state {
     npr_pencil pencil;
     npr_bins bins;
@@ -61,13 +59,13 @@ static void teardown(void *p)
 static int setup(const npr_scene *scene, void **out, char *err,
                  size_t errlen)
 {
-    const npr_variant *v = &npr_variant_pencil_bins;
+    const npr_variant *v = scene->variant;
     state *s = calloc(1, sizeof *s);
     if (!s) {
         snprintf(err, errlen, "%s: out of memory", v->name);
         return -1;
     }
-    if (npr_pencil_setup(v, NPR_PENCIL_KIND_BINS, scene, &s->pencil, err,
+    if (npr_pencil_setup(NPR_PENCIL_KIND_BINS, scene, &s->pencil, err,
                          errlen) != 0) {
         free(s);
         return -1;

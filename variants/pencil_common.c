@@ -201,10 +201,10 @@ static int make_textures(npr_pencil *p, const npr_pencil_tex_params *tp,
     return 0;
 }
 
-int npr_pencil_setup(const npr_variant *v, npr_pencil_kind kind,
-                     const npr_scene *scene, npr_pencil *p, char *err,
-                     size_t errlen)
+int npr_pencil_setup(npr_pencil_kind kind, const npr_scene *scene,
+                     npr_pencil *p, char *err, size_t errlen)
 {
+    const npr_variant *v = scene->variant;
     memset(p, 0, sizeof *p);
     p->variant = v;
     p->kind = kind;
@@ -422,16 +422,16 @@ void npr_pencil_teardown(npr_pencil *p)
     p->texture = p->program = 0;
 }
 
-int npr_pencil_create(const npr_variant *v, npr_pencil_kind kind,
-                      const npr_scene *scene, void **state, char *err,
-                      size_t errlen)
+int npr_pencil_create(npr_pencil_kind kind, const npr_scene *scene,
+                      void **state, char *err, size_t errlen)
 {
+    const npr_variant *v = scene->variant;
     npr_pencil *p = malloc(sizeof *p);
     if (!p) {
         snprintf(err, errlen, "%s: out of memory", v->name);
         return -1;
     }
-    if (npr_pencil_setup(v, kind, scene, p, err, errlen) != 0) {
+    if (npr_pencil_setup(kind, scene, p, err, errlen) != 0) {
         free(p);
         return -1;
     }

@@ -77,8 +77,8 @@ typedef struct npr_pencil {
 
 /* Reads v's parameters from scene, makes the stroke textures (the TAM for
  * kind TAM) and the program. Returns 0, or -1 with a message. */
-int npr_pencil_setup(const npr_variant *v, npr_pencil_kind kind,
-                     const npr_scene *scene, npr_pencil *p, char *err,
+int npr_pencil_setup(npr_pencil_kind kind, const npr_scene *scene,
+                     npr_pencil *p, char *err,
                      size_t errlen);
 
 /* The frame's CPU work common to every kind: the texture choice and the
@@ -98,8 +98,8 @@ void npr_pencil_teardown(npr_pencil *p);
  * harness's GPU mesh in one call (pencil.shader, pencil.tam): create
  * allocates and sets up, cpu is npr_pencil_frame, draw binds and draws,
  * destroy tears down and frees. */
-int npr_pencil_create(const npr_variant *v, npr_pencil_kind kind,
-                      const npr_scene *scene, void **state, char *err,
+int npr_pencil_create(npr_pencil_kind kind, const npr_scene *scene,
+                      void **state, char *err,
                       size_t errlen);
 void npr_pencil_cpu(void *state, const npr_frame *f);
 void npr_pencil_draw(void *state, const npr_frame *f);

@@ -10,12 +10,10 @@
  */
 #include "pencil_common.h"
 
-extern const npr_variant npr_variant_pencil_shader;
-
 static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
-    return npr_pencil_create(&npr_variant_pencil_shader, NPR_PENCIL_KIND_SHADER,
+    return npr_pencil_create(NPR_PENCIL_KIND_SHADER,
                              scene, state, err, errlen);
 }
 

@@ -13,12 +13,10 @@
  */
 #include "pencil_common.h"
 
-extern const npr_variant npr_variant_pencil_tam;
-
 static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
-    return npr_pencil_create(&npr_variant_pencil_tam, NPR_PENCIL_KIND_TAM,
+    return npr_pencil_create(NPR_PENCIL_KIND_TAM,
                              scene, state, err, errlen);
 }
 

@@ -3,53 +3,14 @@
 #include "check.h"
 #include "variant.h"
 
-extern const npr_variant npr_variant_gooch_vertex;
-extern const npr_variant npr_variant_gooch_pixel;
-extern const npr_variant npr_variant_cel_texture;
-extern const npr_variant npr_variant_cel_pixel;
-extern const npr_variant npr_variant_pencil_bins;
-extern const npr_variant npr_variant_pencil_shader;
-extern const npr_variant npr_variant_pencil_tam;
-extern const npr_variant npr_variant_silhouette_perframe;
-extern const npr_variant npr_variant_silhouette_cached;
-extern const npr_variant npr_variant_silhouette_exact;
-extern const npr_variant npr_variant_silhouette_randomized;
-extern const npr_variant npr_variant_silhouette_tree;
-extern const npr_variant npr_variant_silhouette_gpu;
-extern const npr_variant npr_variant_silhouette_image;
-extern const npr_variant npr_variant_test_screen;
-extern const npr_variant npr_variant_test_surface;
-extern const npr_variant npr_variant_test_random;
-extern const npr_variant npr_variant_test_nan;
-extern const npr_variant npr_variant_test_crash;
-extern const npr_variant npr_variant_test_triangle;
-extern const npr_variant npr_variant_test_busy;
-extern const npr_variant npr_variant_test_spin;
+#define X(id) extern const npr_variant npr_variant_##id;
+#include "variant_list.h"
+#undef X
 
 const npr_variant *const npr_variants[] = {
-    &npr_variant_gooch_vertex,
-    &npr_variant_gooch_pixel,
-    &npr_variant_cel_texture,
-    &npr_variant_cel_pixel,
-    &npr_variant_pencil_bins,
-    &npr_variant_pencil_shader,
-    &npr_variant_pencil_tam,
-    &npr_variant_silhouette_perframe,
-    &npr_variant_silhouette_cached,
-    &npr_variant_silhouette_randomized,
-    &npr_variant_silhouette_tree,
-    &npr_variant_silhouette_exact,
-    &npr_variant_silhouette_gpu,
-    &npr_variant_silhouette_image,
-    /* For the harness's own tests (variants/test_variants.c). */
-    &npr_variant_test_screen,
-    &npr_variant_test_surface,
-    &npr_variant_test_random,
-    &npr_variant_test_nan,
-    &npr_variant_test_crash,
-    &npr_variant_test_triangle,
-    &npr_variant_test_busy,
-    &npr_variant_test_spin,
+#define X(id) &npr_variant_##id,
+#include "variant_list.h"
+#undef X
     NULL,
 };
 
@@ -71,4 +32,10 @@ const npr_value *npr_variant_param(const npr_variant *v,
     NPR_CHECK(i >= 0, "variant %s reads parameter \"%s\", which its table "
               "does not declare", v->name, name);
     return &params[i];
+}
+
+const npr_value *npr_scene_param(const npr_scene *scene, const char *name)
+{
+    NPR_CHECK(scene, "npr_scene_param(NULL, %s)", name ? name : "NULL");
+    return npr_variant_param(scene->variant, scene->params, name);
 }

@@ -18,8 +18,6 @@
 #include "silhouette_codes.h"
 #include "silhouette_common.h"
 
-extern const npr_variant npr_variant_silhouette_cached;
-
 static void codes_free(void *p)
 {
     npr_sil_codes_free(p);
@@ -29,8 +27,7 @@ static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
     npr_sil_state *s;
-    if (npr_sil_setup(&npr_variant_silhouette_cached, scene, 1, &s, err,
-                      errlen) != 0)
+    if (npr_sil_setup(scene, 1, &s, err, errlen) != 0)
         return -1;
     s->algo = npr_sil_codes_create(&s->sm);
     s->algo_free = codes_free;
@@ -69,6 +66,7 @@ const npr_variant npr_variant_silhouette_cached = {
     .needs = NPR_SIL_NEEDS | NPR_NEED_CREASES,
     .crease_param = "crease",
     .reference = "silhouette.exact",
+    .exact = 1,
     .setup = setup,
     .cpu = cpu,
 };

@@ -15,10 +15,10 @@ const npr_param_def npr_sil_precision_params[] = {
     {NULL, 0, NULL, 0, 0, NULL, NULL},
 };
 
-int npr_sil_setup(const npr_variant *v, const npr_scene *scene,
-                  int fixed_lines, npr_sil_state **out, char *err,
-                  size_t errlen)
+int npr_sil_setup(const npr_scene *scene, int fixed_lines,
+                  npr_sil_state **out, char *err, size_t errlen)
 {
+    const npr_variant *v = scene->variant;
     npr_sil_state *s = calloc(1, sizeof *s);
     if (!s) {
         snprintf(err, errlen, "%s: out of memory", v->name);

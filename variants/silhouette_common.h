@@ -90,8 +90,8 @@ typedef struct npr_sil_state {
  * the variant needs NPR_NEED_CREASES) go into s->fixed once; without, the
  * variant finds them each frame into s->others. Returns 0, or -1 with a
  * message. */
-int npr_sil_setup(const npr_variant *v, const npr_scene *scene,
-                  int fixed_lines, npr_sil_state **out, char *err,
+int npr_sil_setup(const npr_scene *scene, int fixed_lines,
+                  npr_sil_state **out, char *err,
                   size_t errlen);
 /* width= and color= of v's parameters (NPR_SIL_STROKE_PARAMS). */
 void npr_sil_stroke(const npr_variant *v, const npr_value *params,

@@ -8,14 +8,11 @@
  */
 #include "silhouette_common.h"
 
-extern const npr_variant npr_variant_silhouette_exact;
-
 static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
     npr_sil_state *s;
-    if (npr_sil_setup(&npr_variant_silhouette_exact, scene, 1, &s, err,
-                      errlen) != 0)
+    if (npr_sil_setup(scene, 1, &s, err, errlen) != 0)
         return -1;
     s->tested = 1.0; /* brute force: every edge */
     *state = s;
@@ -41,6 +38,7 @@ const npr_variant npr_variant_silhouette_exact = {
     .needs = NPR_SIL_NEEDS | NPR_NEED_CREASES,
     .crease_param = "crease",
     .reference = "silhouette.exact", /* its own, as gooch.pixel's */
+    .exact = 1,
     .setup = setup,
     .cpu = cpu,
 };

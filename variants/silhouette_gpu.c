@@ -23,8 +23,6 @@
 #include "silhouette_common.h"
 #include "silhouette_gpu.h"
 
-extern const npr_variant npr_variant_silhouette_gpu;
-
 typedef struct gpu_state {
     GLuint program, vao, ibo, code_buffer, code_texture;
     GLint u_mvp, u_codes, u_eye, u_ortho, u_crease, u_viewport, u_width,
@@ -103,7 +101,7 @@ static int upload(gpu_state *s, const npr_scene *scene)
 static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
-    const npr_variant *v = &npr_variant_silhouette_gpu;
+    const npr_variant *v = scene->variant;
     static const char *const attribs[] = {"a_position", NULL};
     gpu_state *s = calloc(1, sizeof *s);
     if (!s) {

@@ -17,8 +17,6 @@
 #include "saito_takahashi.h"
 #include "silhouette_common.h"
 
-extern const npr_variant npr_variant_silhouette_image;
-
 static const npr_param_def image_params[] = {
     NPR_SIL_STROKE_PARAMS,
     {"depth_threshold", NPR_PARAM_FLOAT, "0.02", 0, 1, NULL,
@@ -108,7 +106,7 @@ static void teardown(void *state)
 static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
-    const npr_variant *v = &npr_variant_silhouette_image;
+    const npr_variant *v = scene->variant;
     static const char *const attribs[] = {"a_position", NULL};
     image_state *s = calloc(1, sizeof *s);
     if (!s) {

@@ -15,14 +15,11 @@
 
 #include "silhouette_common.h"
 
-extern const npr_variant npr_variant_silhouette_perframe;
-
 static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
     npr_sil_state *s;
-    if (npr_sil_setup(&npr_variant_silhouette_perframe, scene, 0, &s, err,
-                      errlen) != 0)
+    if (npr_sil_setup(scene, 0, &s, err, errlen) != 0)
         return -1;
     s->tested = 1.0;
     *state = s;
@@ -87,6 +84,7 @@ const npr_variant npr_variant_silhouette_perframe = {
     .params = npr_sil_precision_params,
     .needs = NPR_SIL_NEEDS,
     .reference = "silhouette.exact",
+    .exact = 1,
     .setup = setup,
     .cpu = cpu,
 };

@@ -18,8 +18,6 @@
 #include "silhouette_common.h"
 #include "silhouette_random.h"
 
-extern const npr_variant npr_variant_silhouette_randomized;
-
 static const npr_param_def params[] = {
     NPR_SIL_COMMON_PARAMS,
     {"factor", NPR_PARAM_FLOAT, "2", 0.01, 1000, NULL,
@@ -39,9 +37,9 @@ static void random_free(void *p) { npr_sil_random_destroy(p); }
 static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
-    const npr_variant *v = &npr_variant_silhouette_randomized;
+    const npr_variant *v = scene->variant;
     npr_sil_state *s;
-    if (npr_sil_setup(v, scene, 1, &s, err, errlen) != 0)
+    if (npr_sil_setup(scene, 1, &s, err, errlen) != 0)
         return -1;
     s->algo = npr_sil_random_create(
         &s->sm, npr_variant_param(v, scene->params, "factor")->f,

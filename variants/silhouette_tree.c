@@ -11,16 +11,13 @@
 #include "silhouette_common.h"
 #include "silhouette_tree.h"
 
-extern const npr_variant npr_variant_silhouette_tree;
-
 static void tree_free(void *p) { npr_sil_tree_destroy(p); }
 
 static int setup(const npr_scene *scene, void **state, char *err,
                  size_t errlen)
 {
     npr_sil_state *s;
-    if (npr_sil_setup(&npr_variant_silhouette_tree, scene, 1, &s, err,
-                      errlen) != 0)
+    if (npr_sil_setup(scene, 1, &s, err, errlen) != 0)
         return -1;
     s->algo = npr_sil_tree_create(&s->sm);
     s->algo_free = tree_free;
@@ -55,6 +52,7 @@ const npr_variant npr_variant_silhouette_tree = {
     .needs = NPR_SIL_NEEDS | NPR_NEED_CREASES,
     .crease_param = "crease",
     .reference = "silhouette.exact",
+    .exact = 1,
     .setup = setup,
     .cpu = cpu,
 };

@@ -157,14 +157,11 @@ static const npr_param_def crash_params[] = {
     {NULL, 0, NULL, 0, 0, NULL, NULL},
 };
 
-extern const npr_variant npr_variant_test_crash;
-
 static int crash_setup(const npr_scene *scene, void **out, char *err,
                        size_t errlen)
 {
     static long mode;
-    mode = npr_variant_param(&npr_variant_test_crash, scene->params,
-                             "mode")->i;
+    mode = npr_scene_param(scene, "mode")->i;
     *out = &mode;
     return 0;
 }
@@ -277,8 +274,6 @@ static const npr_param_def busy_params[] = {
     {NULL, 0, NULL, 0, 0, NULL, NULL},
 };
 
-extern const npr_variant npr_variant_test_busy;
-
 typedef struct busy {
     triangle tri; /* first, so the triangle's draw and teardown take it */
     double ms;
@@ -308,8 +303,7 @@ static int busy_setup(const npr_scene *scene, void **out, char *err,
      * pointer serves the triangle's draw and teardown */
     s->tri = *(triangle *)tri;
     free(tri);
-    s->ms = npr_variant_param(&npr_variant_test_busy, scene->params,
-                              "ms")->f;
+    s->ms = npr_scene_param(scene, "ms")->f;
     *out = s;
     return 0;
 }

@@ -9,7 +9,8 @@
  * the mesh allows it, and times and syncs each frame. A variant never
  * writes files, reads the clock or parses options itself.
  *
- * Adding a variant is one file in variants/ and one line in registry.c.
+ * Adding a variant is one file in variants/ and one line in
+ * variants/variant_list.h.
  */
 #ifndef NPR_VARIANT_H
 #define NPR_VARIANT_H
@@ -44,6 +45,7 @@ typedef enum npr_need {
 /* What setup receives. Everything is owned by the harness and outlives the
  * variant's state; what the variant did not ask for is NULL. */
 typedef struct npr_scene {
+    const struct npr_variant *variant; /* the variant being set up */
     const npr_mesh *mesh;
     const npr_gpu_mesh *gpu;
     const float *face_normals;       /* 3 per face */
@@ -94,6 +96,10 @@ typedef struct npr_variant {
      * what this variant approximates, a variant of the same kind. It gets
      * this variant's values for the parameters they share. NULL: none. */
     const char *reference;
+    /* Line variants: 1 when the edge set it finds is exactly the
+     * reference's (an exact search, not an approximation); runs.csv's
+     * lines_exact. 0 otherwise. */
+    int exact;
     /* Creates GL objects for the cell. Returns 0, or -1 with a message. */
     int (*setup)(const npr_scene *scene, void **state, char *err,
                  size_t errlen);
@@ -116,7 +122,8 @@ typedef struct npr_variant {
     void (*teardown)(void *state);
 } npr_variant;
 
-/* The registry: a static NULL-terminated list (variants/registry.c). */
+/* The registry: a static NULL-terminated list, generated from
+ * variants/variant_list.h (variants/registry.c). */
 extern const npr_variant *const npr_variants[];
 
 /* The variant of that kind and name, or NULL. */
@@ -127,5 +134,8 @@ const npr_variant *npr_variant_find(npr_variant_kind kind, const char *name);
  * every build (NPR_CHECK). */
 const npr_value *npr_variant_param(const npr_variant *v,
                                    const npr_value *params, const char *name);
+
+/* npr_variant_param of the scene's variant and parameters. */
+const npr_value *npr_scene_param(const npr_scene *scene, const char *name);
 
 #endif

@@ -1,0 +1,30 @@
+/*
+ * Every variant, one line each, in the order `nprbench list` shows them:
+ * X(id) for the const npr_variant npr_variant_<id> that variants/<id>.c
+ * defines (the test.* variants share variants/test_variants.c). No include
+ * guard: variants/registry.c and tests/test_registry.c include it with
+ * their own X.
+ */
+X(gooch_vertex)
+X(gooch_pixel)
+X(cel_texture)
+X(cel_pixel)
+X(pencil_bins)
+X(pencil_shader)
+X(pencil_tam)
+X(silhouette_perframe)
+X(silhouette_cached)
+X(silhouette_randomized)
+X(silhouette_tree)
+X(silhouette_exact)
+X(silhouette_gpu)
+X(silhouette_image)
+/* For the harness's own tests (variants/test_variants.c). */
+X(test_screen)
+X(test_surface)
+X(test_random)
+X(test_nan)
+X(test_crash)
+X(test_triangle)
+X(test_busy)
+X(test_spin)
