@@ -136,7 +136,7 @@ static int reference_open(reference *ref, npr_cell_ctx *x, char *err,
         .params = ref->params,
         .width = SUPERSAMPLE * w,
         .height = SUPERSAMPLE * h,
-        .seed = (unsigned)c->key[NPR_KEY_SEED].i,
+        .seed = c->opts.seed,
     };
     if (ref->variant->setup(&scene, &ref->state, err, errlen) != 0) {
         npr_target_destroy(&ref->target);
@@ -315,7 +315,7 @@ static int line_score_open(line_score *ls, npr_cell_ctx *x, char *err,
         .params = ls->ref_params,
         .width = w,
         .height = h,
-        .seed = (unsigned)c->key[NPR_KEY_SEED].i,
+        .seed = c->opts.seed,
     };
     if (ls->ref->setup(&scene, &ls->ref_state, err, errlen) != 0)
         return -1;
@@ -419,9 +419,9 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
                      npr_cell_result *res)
 {
     const npr_cell *c = npr_cell_of(x);
-    int n = (int)c->key[NPR_KEY_CAPTURES].i;
-    int stride = (int)c->key[NPR_KEY_CAPTURE_STRIDE].i;
-    int save = (int)c->key[NPR_KEY_SAVE].i;
+    int n = c->opts.captures;
+    int stride = c->opts.capture_stride;
+    npr_save save = c->opts.save;
     int w = npr_cell_width(x), h = npr_cell_height(x);
     size_t pixels = (size_t)w * h;
     char err[1024] = "";
@@ -448,8 +448,7 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
                                                sizeof err) == 0;
     if (!have_target || alloc_frame(&fb[0], pixels) != 0 ||
         alloc_frame(&fb[1], pixels) != 0 ||
-        (c->key[NPR_KEY_REF].i && reference_open(&ref, x, err,
-                                                  sizeof err) != 0) ||
+        (c->opts.ref && reference_open(&ref, x, err, sizeof err) != 0) ||
         line_score_open(&ls, x, err, sizeof err) != 0) {
         snprintf(res->error, sizeof res->error, "capture pass: %s",
                  err[0] ? err : "out of memory");

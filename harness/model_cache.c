@@ -148,8 +148,8 @@ static model_entry *get_model(npr_model_cache *r, const npr_cell *c,
                               npr_cell_result *res)
 {
     const char *name = c->key[NPR_KEY_MODEL].text;
-    long opt = c->key[NPR_KEY_OPT].i;
-    double lod = c->key[NPR_KEY_LOD].f;
+    long opt = c->opts.opt;
+    double lod = c->opts.lod;
     for (int i = 0; i < r->model_count; i++) {
         model_entry *e = &r->models[i];
         if (strcmp(e->name, name) == 0 && e->opt == opt && e->lod == lod)

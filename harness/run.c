@@ -96,7 +96,7 @@ static void progress(run_ctx *x, size_t i, int round, int rep)
                  elapsed / x->units_done * (double)(x->units - x->units_done));
     if (rep < 0)
         snprintf(what, sizeof what, "capture pass");
-    else if (c->key[NPR_KEY_REPEAT].i == NPR_REPEAT_AUTO)
+    else if (c->opts.repeat == NPR_REPEAT_AUTO)
         snprintf(what, sizeof what, "repetition %d, auto to at most %d",
                  rep + 1, npr_cell_max_reps(c));
     else
@@ -117,9 +117,9 @@ static void progress(run_ctx *x, size_t i, int round, int rep)
  * and the capture pass. */
 static size_t expected_units(const npr_cell *c)
 {
-    long rep = c->key[NPR_KEY_REPEAT].i;
+    long rep = c->opts.repeat;
     return (size_t)(rep == NPR_REPEAT_AUTO ? NPR_REPEAT_AUTO_MIN : rep) +
-           (c->key[NPR_KEY_CAPTURES].i > 0);
+           (c->opts.captures > 0);
 }
 
 static uint64_t splitmix64(uint64_t *s)
@@ -494,7 +494,7 @@ static void start_cell(run_ctx *x, size_t i)
     } else if (npr_cell_result_init(cr, c) != 0 ||
                (!x->o->in_process &&
                 !npr_runner_has_model(x->r, c->key[NPR_KEY_MODEL].text) &&
-                npr_isolate_probe_model(c, c->key[NPR_KEY_CELL_TIMEOUT].f,
+                npr_isolate_probe_model(c, c->opts.cell_timeout,
                                         cr) != 0) ||
                npr_cell_prepare(x->r, c, cr) != 0) {
         st->failed = 1;
@@ -515,11 +515,11 @@ static int run_one(run_ctx *x, size_t i, int rep, int round)
     unit u = {i, rep};
     progress(x, i, round, rep);
     char save_dir[4300] = "";
-    if (c->key[NPR_KEY_SAVE].i != NPR_SAVE_NONE)
+    if (c->opts.save != NPR_SAVE_NONE)
         snprintf(save_dir, sizeof save_dir, "%s/frames/cell-%03d", x->o->dir,
                  cell_number(x, i));
     double t0 = wall_s();
-    double left = c->key[NPR_KEY_CELL_TIMEOUT].f - st->spent;
+    double left = c->opts.cell_timeout - st->spent;
     int rc = x->o->in_process
                  ? run_unit_in_process(x->r, c, &u, save_dir, cr)
                  : run_unit_isolated(x->r, c, &u, save_dir,
@@ -549,8 +549,8 @@ static void update_done(run_ctx *x, size_t i)
     cell_state *st = &x->st[i];
     if (st->done)
         return;
-    if (c->key[NPR_KEY_REPEAT].i != NPR_REPEAT_AUTO) {
-        st->done = st->reps >= c->key[NPR_KEY_REPEAT].i;
+    if (c->opts.repeat != NPR_REPEAT_AUTO) {
+        st->done = st->reps >= c->opts.repeat;
         return;
     }
     double *med = malloc(((size_t)st->reps + 1) * sizeof *med);
@@ -568,8 +568,7 @@ static void update_done(run_ctx *x, size_t i)
         free(s);
     }
     int rc = med ? npr_auto_done(med, (size_t)st->reps,
-                                 c->key[NPR_KEY_TARGET].f / 100.0,
-                                 NPR_REPEAT_AUTO_MIN, (size_t)npr_cell_max_reps(c),
+                                 c->opts.target, NPR_REPEAT_AUTO_MIN, (size_t)npr_cell_max_reps(c),
                                  &st->capped)
                  : -1;
     free(med);
@@ -590,11 +589,11 @@ static void finish_cell(run_ctx *x, size_t i, int cut_short)
     const npr_cell *c = &x->cells->cells[i];
     npr_cell_result *cr = &x->res[i];
     cell_state *st = &x->st[i];
-    if (!st->failed && !cut_short && c->key[NPR_KEY_CAPTURES].i > 0)
+    if (!st->failed && !cut_short && c->opts.captures > 0)
         run_one(x, i, CAPTURE_UNIT, 0);
     if (!st->failed) {
         cr->repeats = st->reps;
-        cr->auto_capped = c->key[NPR_KEY_REPEAT].i == NPR_REPEAT_AUTO
+        cr->auto_capped = c->opts.repeat == NPR_REPEAT_AUTO
                               ? st->capped
                               : -1;
         if (npr_cell_result_finish(c, cr) != 0)

@@ -136,12 +136,12 @@ static unsigned cell_needs(const npr_cell *c)
      * line cells draw it into depth alone to hide lines (faces=off and the
      * capture pass's line masks), and the capture pass scores lines
      * against the exact edge set. */
-    if (c->key[NPR_KEY_CAPTURES].i > 0)
+    if (c->opts.captures > 0)
         needs |= NPR_NEED_GPU_MESH;
     if (c->variant[NPR_KIND_LINES]) {
-        if (c->key[NPR_KEY_FACES].i == 1 || c->variant[NPR_KIND_SHADE])
+        if (c->opts.faces == NPR_FACES_OFF || c->variant[NPR_KIND_SHADE])
             needs |= NPR_NEED_GPU_MESH;
-        if (c->key[NPR_KEY_CAPTURES].i > 0)
+        if (c->opts.captures > 0)
             needs |= NPR_NEED_ADJACENCY | NPR_NEED_FACE_NORMALS;
     }
     return needs;
@@ -170,13 +170,12 @@ static unsigned cell_needs(const npr_cell *c)
  * warn: 2.1 units over 2^24 steps. */
 static void depth_warning(const npr_cell *c, char *warning, size_t n)
 {
-    double near_key = c->key[NPR_KEY_NEAR].f, far_key = c->key[NPR_KEY_FAR].f;
+    double near_key = c->opts.near, far_key = c->opts.far;
     if (near_key <= 0.0 && far_key <= 0.0)
         return;
-    int ortho = (int)c->key[NPR_KEY_PROJECTION].i;
+    int ortho = c->opts.projection;
     double lo, hi;
-    npr_camera_distance_range((npr_camera_path)c->key[NPR_KEY_CAMERA].i, &lo,
-                              &hi);
+    npr_camera_distance_range(c->opts.camera, &lo, &hi);
     double near = near_key > 0.0 ? near_key : hi - NPR_CAMERA_MARGIN;
     double far = far_key > 0.0 ? far_key : hi + NPR_CAMERA_MARGIN;
     double back = hi + 1.0;
@@ -253,8 +252,7 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
     npr_mesh *mesh = &e->mesh;
 
     char err[1024] = "";
-    if (use_backend(r, (npr_backend_kind)c->key[NPR_KEY_BACKEND].i, err,
-                    sizeof err) != 0) {
+    if (use_backend(r, c->opts.backend, err, sizeof err) != 0) {
         snprintf(res->error, sizeof res->error, "%s", err);
         return NULL;
     }
@@ -282,8 +280,8 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
     x->software = is_software(r->backend.gl_renderer);
 
     double t0 = now_ms();
-    int w = (int)c->key[NPR_KEY_SIZE].i, h = (int)c->key[NPR_KEY_SIZE].j;
-    if (npr_target_create(&x->target, w, h, (int)c->key[NPR_KEY_SAMPLES].i,
+    int w = c->opts.width, h = c->opts.height;
+    if (npr_target_create(&x->target, w, h, c->opts.samples,
                           err, sizeof err) != 0) {
         snprintf(res->error, sizeof res->error, "%s", err);
         free(x);
@@ -291,7 +289,7 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
     }
     if ((needs & NPR_NEED_GPU_MESH) &&
         npr_gpu_mesh_create(&x->gpu, mesh,
-                            (int)c->key[NPR_KEY_SPLIT].i) != 0) {
+                            c->opts.split) != 0) {
         snprintf(res->error, sizeof res->error, "out of memory uploading "
                  "the mesh");
         npr_cell_close(x);
@@ -326,7 +324,7 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
             .params = c->params[k],
             .width = w,
             .height = h,
-            .seed = (unsigned)c->key[NPR_KEY_SEED].i,
+            .seed = c->opts.seed,
         };
         if (v->needs & NPR_NEED_CREASES) {
             double deg = npr_variant_param(v, c->params[k],
@@ -371,7 +369,7 @@ static void light_for_view(const npr_cell *c, const npr_view *v,
 {
     vec3 l0 = {-0.3f, 0.5f, 1.0f};
     glm_vec3_normalize(l0);
-    if (c->key[NPR_KEY_LIGHT].i != 0) { /* world, object: the same here */
+    if (c->opts.light != NPR_LIGHT_CAMERA) { /* world, object: the same here */
         glm_vec3_copy(l0, light);
         return;
     }
@@ -388,9 +386,8 @@ static void light_for_view(const npr_cell *c, const npr_view *v,
 void npr_cell_light(const npr_cell *c, int frame, float light[3])
 {
     npr_view v;
-    npr_camera_eval((npr_camera_path)c->key[NPR_KEY_CAMERA].i,
-                    c->key[NPR_KEY_SPEED].f, frame, 1.0,
-                    (int)c->key[NPR_KEY_PROJECTION].i, &v);
+    npr_camera_eval(c->opts.camera, c->opts.speed, frame, 1.0,
+                    c->opts.projection, &v);
     light_for_view(c, &v, light);
 }
 
@@ -398,13 +395,12 @@ void npr_cell_frame_info(const npr_cell_ctx *x, int frame, npr_frame *f)
 {
     const npr_cell *c = x->cell;
     npr_view v;
-    npr_camera_eval_planes((npr_camera_path)c->key[NPR_KEY_CAMERA].i,
-                           c->key[NPR_KEY_SPEED].f, frame,
+    npr_camera_eval_planes(c->opts.camera, c->opts.speed, frame,
                            (double)x->target.width / x->target.height,
-                           (int)c->key[NPR_KEY_PROJECTION].i,
-                           c->key[NPR_KEY_NEAR].f, c->key[NPR_KEY_FAR].f, &v);
+                           c->opts.projection, c->opts.near, c->opts.far,
+                           &v);
     f->index = frame;
-    f->ortho = (int)c->key[NPR_KEY_PROJECTION].i;
+    f->ortho = c->opts.projection;
     f->width = x->target.width;
     f->height = x->target.height;
     glm_mat4_copy(v.view, f->view);
@@ -440,7 +436,7 @@ int npr_cell_hides_lines(const npr_cell_ctx *x)
 {
     const npr_cell *c = x->cell;
     return c->variant[NPR_KIND_LINES] &&
-           (c->key[NPR_KEY_FACES].i == 1 || c->variant[NPR_KIND_SHADE]);
+           (c->opts.faces == NPR_FACES_OFF || c->variant[NPR_KIND_SHADE]);
 }
 
 void npr_cell_draw_surface(npr_cell_ctx *x, const npr_frame *f,
@@ -454,7 +450,7 @@ void npr_cell_draw_surface(npr_cell_ctx *x, const npr_frame *f,
         gl.Enable(GL_POLYGON_OFFSET_FILL);
         gl.PolygonOffset(1.0f, 1.0f);
     }
-    if (lines && (depth_only || c->key[NPR_KEY_FACES].i == 1)) {
+    if (lines && (depth_only || c->opts.faces == NPR_FACES_OFF)) {
         if (npr_cell_hides_lines(x))
             npr_cell_depth_pass(x, f);
     } else if (shade) {
@@ -501,7 +497,7 @@ void npr_cell_frame_into(npr_cell_ctx *x, int index, npr_target *t)
 
 void npr_cell_sync(npr_cell_ctx *x)
 {
-    if (x->cell->key[NPR_KEY_SYNC].i == 0) {
+    if (x->cell->opts.sync == NPR_SYNC_FINISH) {
         gl.Finish();
         return;
     }
@@ -642,9 +638,9 @@ void npr_cell_note_bytes(const npr_cell_ctx *x, npr_cell_result *res)
 int npr_cell_run_rep(npr_cell_ctx *x, int rep, npr_cell_result *res)
 {
     const npr_cell *c = x->cell;
-    int frames = (int)c->key[NPR_KEY_FRAMES].i;
-    int warmup = (int)c->key[NPR_KEY_WARMUP].i;
-    double duration_ms = c->key[NPR_KEY_DURATION].f * 1e3;
+    int frames = c->opts.frames;
+    int warmup = c->opts.warmup;
+    double duration_ms = c->opts.duration * 1e3;
     size_t cap = duration_ms > 0 ? 1024 : (size_t)frames;
     double *ms = malloc(cap * sizeof *ms);
     if (!ms) {

@@ -80,8 +80,8 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
     v[NPR_RUNS_COL_gl_vendor] = res->gl_vendor;
     v[NPR_RUNS_COL_gl_renderer] = res->gl_renderer;
     v[NPR_RUNS_COL_gl_version] = res->gl_version;
-    NUM(NPR_RUNS_COL_width, "%ld", c->key[NPR_KEY_SIZE].i);
-    NUM(NPR_RUNS_COL_height, "%ld", c->key[NPR_KEY_SIZE].j);
+    NUM(NPR_RUNS_COL_width, "%d", c->opts.width);
+    NUM(NPR_RUNS_COL_height, "%d", c->opts.height);
     v[NPR_RUNS_COL_samples] = c->key[NPR_KEY_SAMPLES].text;
     v[NPR_RUNS_COL_camera] = c->key[NPR_KEY_CAMERA].text;
     v[NPR_RUNS_COL_speed] = c->key[NPR_KEY_SPEED].text;

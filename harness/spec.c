@@ -240,7 +240,8 @@ static int emit(expansion *x)
             }
         }
     }
-    if (c->key[NPR_KEY_FACES].i == 1 &&
+    npr_cell_opts_decode(c);
+    if (c->opts.faces == NPR_FACES_OFF &&
         (!c->variant[NPR_KIND_LINES] || c->variant[NPR_KIND_SHADE])) {
         snprintf(x->err, x->errlen, "%s: faces=off draws lines and no "
                  "shading: it needs lines= and shade=none (this cell has "
@@ -248,8 +249,7 @@ static int emit(expansion *x)
                  c->key[NPR_KEY_LINES].text);
         return -1;
     }
-    if (npr_camera_planes_check((npr_camera_path)c->key[NPR_KEY_CAMERA].i,
-                                c->key[NPR_KEY_NEAR].f, c->key[NPR_KEY_FAR].f,
+    if (npr_camera_planes_check(c->opts.camera, c->opts.near, c->opts.far,
                                 msg, sizeof msg) != 0) {
         snprintf(x->err, x->errlen, "%s: %s", x->origin, msg);
         return -1;
@@ -635,10 +635,43 @@ int npr_suite_load(const char *path, const char *base, npr_cell_list *out,
     return rc;
 }
 
+void npr_cell_opts_decode(npr_cell *c)
+{
+    const npr_value *k = c->key;
+    npr_cell_opts *o = &c->opts;
+    o->faces = (npr_faces)k[NPR_KEY_FACES].i;
+    o->backend = (npr_backend_kind)k[NPR_KEY_BACKEND].i;
+    o->width = (int)k[NPR_KEY_SIZE].i;
+    o->height = (int)k[NPR_KEY_SIZE].j;
+    o->samples = (int)k[NPR_KEY_SAMPLES].i;
+    o->frames = (int)k[NPR_KEY_FRAMES].i;
+    o->warmup = (int)k[NPR_KEY_WARMUP].i;
+    o->repeat = (int)k[NPR_KEY_REPEAT].i;
+    o->target = k[NPR_KEY_TARGET].f / 100.0;
+    o->repeat_max = (int)k[NPR_KEY_REPEAT_MAX].i;
+    o->camera = (npr_camera_path)k[NPR_KEY_CAMERA].i;
+    o->projection = (npr_projection)k[NPR_KEY_PROJECTION].i;
+    o->near = k[NPR_KEY_NEAR].f;
+    o->far = k[NPR_KEY_FAR].f;
+    o->speed = k[NPR_KEY_SPEED].f;
+    o->light = (npr_light)k[NPR_KEY_LIGHT].i;
+    o->seed = (unsigned)k[NPR_KEY_SEED].i;
+    o->sync = (npr_sync)k[NPR_KEY_SYNC].i;
+    o->opt = (npr_opt)k[NPR_KEY_OPT].i;
+    o->lod = k[NPR_KEY_LOD].f;
+    o->duration = k[NPR_KEY_DURATION].f;
+    o->captures = (int)k[NPR_KEY_CAPTURES].i;
+    o->capture_stride = (int)k[NPR_KEY_CAPTURE_STRIDE].i;
+    o->save = (npr_save)k[NPR_KEY_SAVE].i;
+    o->ref = (int)k[NPR_KEY_REF].i;
+    o->cell_timeout = k[NPR_KEY_CELL_TIMEOUT].f;
+    o->split = (int)k[NPR_KEY_SPLIT].i;
+}
+
 int npr_cell_max_reps(const npr_cell *c)
 {
-    long r = c->key[NPR_KEY_REPEAT].i;
-    return (int)(r == NPR_REPEAT_AUTO ? c->key[NPR_KEY_REPEAT_MAX].i : r);
+    return c->opts.repeat == NPR_REPEAT_AUTO ? c->opts.repeat_max
+                                             : c->opts.repeat;
 }
 
 void npr_cell_list_free(npr_cell_list *l)

@@ -18,6 +18,7 @@
 
 #include <stddef.h>
 
+#include "backend.h"
 #include "camera.h"
 #include "params.h"
 #include "spec_text.h"
@@ -123,17 +124,59 @@ extern const npr_param_def npr_harness_params[];
 
 enum { NPR_MAX_PARAMS = 16, NPR_MAX_CELLS = 20000 };
 
-/* repeat=auto's value of key[NPR_KEY_REPEAT].i, and the fewest
- * repetitions it runs: the smallest sample with a distribution-free 95%
- * interval of a median. */
+/* repeat=auto's value of opts.repeat (and of key[NPR_KEY_REPEAT].i), and
+ * the fewest repetitions it runs: the smallest sample with a
+ * distribution-free 95% interval of a median. */
 enum { NPR_REPEAT_AUTO = 0, NPR_REPEAT_AUTO_MIN = 6 };
 
+
+/* Orders match the keys' choices. */
+typedef enum npr_faces { NPR_FACES_ON, NPR_FACES_OFF } npr_faces;
+typedef enum npr_projection {
+    NPR_PROJECTION_PERSPECTIVE,
+    NPR_PROJECTION_ORTHO
+} npr_projection;
+typedef enum npr_light {
+    NPR_LIGHT_CAMERA,
+    NPR_LIGHT_WORLD,
+    NPR_LIGHT_OBJECT
+} npr_light;
+typedef enum npr_sync { NPR_SYNC_FINISH, NPR_SYNC_FENCE } npr_sync;
+typedef enum npr_opt { NPR_OPT_CACHE, NPR_OPT_NONE } npr_opt;
+
+/* The numeric harness keys, decoded once from key[] when the cell is made
+ * (key[].text stays the canonical text that specs and runs.csv write). */
+typedef struct npr_cell_opts {
+    npr_faces faces;
+    npr_backend_kind backend;
+    int width, height;
+    int samples, frames, warmup;
+    int repeat;       /* NPR_REPEAT_AUTO for repeat=auto */
+    double target;    /* target= as a fraction (3 -> 0.03) */
+    int repeat_max;
+    npr_camera_path camera;
+    npr_projection projection;
+    double near, far; /* 0: automatic */
+    double speed;
+    npr_light light;
+    unsigned seed;
+    npr_sync sync;
+    npr_opt opt;
+    double lod;
+    double duration;  /* seconds; 0: off */
+    int captures, capture_stride;
+    npr_save save;
+    int ref;          /* 1: ref=on */
+    double cell_timeout;
+    int split;
+} npr_cell_opts;
 
 /* One cell: a suite line after sweep expansion. */
 typedef struct npr_cell {
     char origin[300];           /* "file.suite:12" or "-b #1" */
     char set[64];               /* the set= its model came from, or "" */
     npr_value key[NPR_KEY_COUNT];
+    npr_cell_opts opts;         /* key[] decoded (npr_cell_opts_decode) */
     const npr_variant *variant[NPR_KIND_COUNT]; /* NULL for none */
     npr_value params[NPR_KIND_COUNT][NPR_MAX_PARAMS];
 } npr_cell;
@@ -144,6 +187,9 @@ typedef struct npr_cell_list {
 } npr_cell_list;
 
 void npr_cell_list_free(npr_cell_list *l);
+
+/* Fills c->opts from c->key[]; npr_spec_expand calls it for every cell. */
+void npr_cell_opts_decode(npr_cell *c);
 
 /* The most repetitions the cell can run: repeat=, or repeat_max= for
  * repeat=auto. */

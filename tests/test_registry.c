@@ -13,7 +13,10 @@
  * variant once, in the list's order, and nothing else; `exact` is set on
  * line variants only; each variant's name is its list id with the dot
  * (gooch.vertex: gooch_vertex) and its file is variants/<id>.c (the
- * test.* ones share variants/test_variants.c).
+ * test.* ones share variants/test_variants.c); every variant whose setup
+ * is a family's shared one (npr_gooch_setup, npr_cel_setup,
+ * npr_pencil_create), which reads the variant's constants from its impl,
+ * has an impl.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -25,7 +28,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cel_common.h"
+#include "gooch_common.h"
 #include "params.h"
+#include "pencil_common.h"
 #include "spec.h"
 #include "variant.h"
 
@@ -263,6 +269,29 @@ static void scene_param_is_variant_param(void **state)
                          npr_variant_param(var, values, var->params[i].name));
 }
 
+static void shared_setups_have_an_impl(void **state)
+{
+    (void)state;
+    typedef int (*setup_fn)(const npr_scene *, void **, char *, size_t);
+    static const setup_fn shared[] = {npr_gooch_setup, npr_cel_setup,
+                                      npr_pencil_create};
+    int checked = 0;
+    for (int v = 0; npr_variants[v]; v++) {
+        const npr_variant *var = npr_variants[v];
+        for (size_t k = 0; k < sizeof shared / sizeof shared[0]; k++) {
+            if (var->setup != shared[k])
+                continue;
+            if (!var->impl)
+                fail_msg("%s's setup is a family's shared setup, which "
+                         "reads its impl, and its impl is NULL", var->name);
+            checked++;
+        }
+    }
+    /* gooch.vertex, gooch.pixel, cel.texture, cel.pixel, pencil.shader,
+     * pencil.tam: fewer means the shared setups went unrecognised. */
+    assert_true(checked >= 6);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -278,6 +307,7 @@ int main(void)
         cmocka_unit_test(exact_only_on_line_variants),
         cmocka_unit_test(names_match_ids_and_files),
         cmocka_unit_test(scene_param_is_variant_param),
+        cmocka_unit_test(shared_setups_have_an_impl),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

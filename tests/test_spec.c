@@ -235,6 +235,54 @@ static void size_puts_width_in_i_and_height_in_j(void **state)
     npr_cell_list_free(&l);
 }
 
+static void every_harness_key_decodes_into_the_typed_opts(void **state)
+{
+    npr_cell_list l;
+    expand_ok("model=cube:shade=none:lines=silhouette.cached:faces=off:"
+              "backend=osmesa:size=640x480:samples=4:frames=7:warmup=2:"
+              "repeat=auto:target=2.5:repeat_max=12:camera=tour:"
+              "projection=ortho:near=0.5:far=9:speed=-2.5:light=object:"
+              "seed=4000000000:sync=fence:opt=none:lod=0.5:duration=1.5:"
+              "captures=3:capture_stride=4:save=all:ref=on:cell_timeout=60:"
+              "split=2",
+              NULL, &l, 1);
+    const npr_cell_opts *o = &l.cells[0].opts;
+    assert_int_equal(o->faces, NPR_FACES_OFF);
+    assert_int_equal(o->backend, NPR_BACKEND_OSMESA);
+    assert_int_equal(o->width, 640);
+    assert_int_equal(o->height, 480);
+    assert_int_equal(o->samples, 4);
+    assert_int_equal(o->frames, 7);
+    assert_int_equal(o->warmup, 2);
+    assert_int_equal(o->repeat, NPR_REPEAT_AUTO);
+    assert_true(o->target == 2.5 / 100.0);
+    assert_int_equal(o->repeat_max, 12);
+    assert_int_equal(npr_cell_max_reps(&l.cells[0]), 12);
+    assert_int_equal(o->camera, NPR_CAMERA_TOUR);
+    assert_int_equal(o->projection, NPR_PROJECTION_ORTHO);
+    assert_true(o->near == 0.5);
+    assert_true(o->far == 9.0);
+    assert_true(o->speed == -2.5);
+    assert_int_equal(o->light, NPR_LIGHT_OBJECT);
+    assert_true(o->seed == 4000000000u);
+    assert_int_equal(o->sync, NPR_SYNC_FENCE);
+    assert_int_equal(o->opt, NPR_OPT_NONE);
+    assert_true(o->lod == 0.5);
+    assert_true(o->duration == 1.5);
+    assert_int_equal(o->captures, 3);
+    assert_int_equal(o->capture_stride, 4);
+    assert_int_equal(o->save, NPR_SAVE_ALL);
+    assert_int_equal(o->ref, 1);
+    assert_true(o->cell_timeout == 60.0);
+    assert_int_equal(o->split, 2);
+    npr_cell_list_free(&l);
+
+    expand_ok("repeat=5", NULL, &l, 1);
+    assert_int_equal(l.cells[0].opts.repeat, 5);
+    assert_int_equal(npr_cell_max_reps(&l.cells[0]), 5);
+    npr_cell_list_free(&l);
+}
+
 static void white_space_around_keys_and_values_is_trimmed(void **state)
 {
     npr_cell_list l;
@@ -973,6 +1021,7 @@ int main(void)
             plain_spec_gives_one_cell_with_its_values_over_defaults),
         cmocka_unit_test(empty_spec_is_one_cell_of_defaults),
         cmocka_unit_test(size_puts_width_in_i_and_height_in_j),
+        cmocka_unit_test(every_harness_key_decodes_into_the_typed_opts),
         cmocka_unit_test(white_space_around_keys_and_values_is_trimmed),
         cmocka_unit_test(numbers_get_canonical_text),
         cmocka_unit_test(sweep_over_two_keys_makes_their_product),

@@ -54,10 +54,11 @@ static unsigned char to_byte(float c)
     return (unsigned char)(c * 255.0f + 0.5f);
 }
 
-int npr_cel_setup(const char *vs, const char *fs, const npr_scene *scene,
-                  void **out, char *err, size_t errlen)
+int npr_cel_setup(const npr_scene *scene, void **out, char *err,
+                  size_t errlen)
 {
     const npr_variant *v = scene->variant;
+    const npr_cel_impl *impl = v->impl;
     static const char *const attribs[] = {"a_position", "a_normal", NULL};
     float palette[NPR_CEL_MAX_LEVELS][3];
     unsigned char texels[NPR_CEL_MAX_LEVELS * 4];
@@ -78,7 +79,8 @@ int npr_cel_setup(const char *vs, const char *fs, const npr_scene *scene,
     }
     s->gpu = scene->gpu;
     s->levels = levels;
-    s->program = npr_gl_program(v->name, vs, fs, attribs, err, errlen);
+    s->program = npr_gl_program(v->name, impl->vs, impl->fs, attribs, err,
+                                errlen);
     if (!s->program) {
         free(s);
         return -1;

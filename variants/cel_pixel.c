@@ -12,24 +12,12 @@
 #include "cel_common.h"
 #include "surface.h"
 
-static int setup(const npr_scene *scene, void **state, char *err,
-                 size_t errlen)
-{
-    return npr_cel_setup(npr_normal_vs, npr_cel_pixel_fs,
-                         scene, state, err, errlen);
-}
+static const npr_cel_impl impl = {npr_normal_vs, npr_cel_pixel_fs};
 
 const npr_variant npr_variant_cel_pixel = {
+    NPR_CEL_VARIANT,
     .name = "cel.pixel",
-    .kind = NPR_KIND_SHADE,
     .summary = "cartoon bands chosen per fragment, renormalised normals",
-    .cite = "Lake et al. 2000, NPAR",
-    .params = npr_cel_params,
-    .needs = NPR_NEED_NORMALS | NPR_NEED_GPU_MESH,
-    .setup = setup,
-    .draw = npr_cel_draw,
-    .gpu_bytes = npr_cel_gpu_bytes,
-    .texture_bytes = npr_cel_gpu_bytes, /* all of it is the tone ramp */
-    .teardown = npr_cel_teardown,
     .reference = "cel.pixel",
+    .impl = &impl,
 };

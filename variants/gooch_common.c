@@ -52,10 +52,11 @@ void npr_gooch_params_colors(const npr_variant *v, const npr_value *params,
     }
 }
 
-int npr_gooch_setup(const char *vs, const char *fs, const npr_scene *scene,
-                    void **out, char *err, size_t errlen)
+int npr_gooch_setup(const npr_scene *scene, void **out, char *err,
+                    size_t errlen)
 {
     const npr_variant *v = scene->variant;
+    const npr_gooch_impl *impl = v->impl;
     static const char *const attribs[] = {"a_position", "a_normal", NULL};
     state *s = calloc(1, sizeof *s);
     if (!s) {
@@ -63,7 +64,8 @@ int npr_gooch_setup(const char *vs, const char *fs, const npr_scene *scene,
         return -1;
     }
     s->gpu = scene->gpu;
-    s->program = npr_gl_program(v->name, vs, fs, attribs, err, errlen);
+    s->program = npr_gl_program(v->name, impl->vs, impl->fs, attribs, err,
+                                errlen);
     if (!s->program) {
         free(s);
         return -1;

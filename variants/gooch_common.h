@@ -1,7 +1,7 @@
 /*
  * What the gooch.* variants share: a program with u_mvp, u_light, u_cool
- * and u_warm, drawn over the harness's GPU mesh. Each variant file passes
- * its own shaders.
+ * and u_warm, drawn over the harness's GPU mesh. Each variant file names
+ * its own shaders as its impl.
  */
 #ifndef NPR_GOOCH_COMMON_H
 #define NPR_GOOCH_COMMON_H
@@ -20,10 +20,23 @@ enum { NPR_GOOCH_FORMULA_SIMPLE, NPR_GOOCH_FORMULA_98 };
 void npr_gooch_params_colors(const npr_variant *v, const npr_value *params,
                              float cool[3], float warm[3]);
 
-/* Compiles vs/fs as `name`, sets u_cool and u_warm from v's parameters
- * (npr_gooch_params_colors). */
-int npr_gooch_setup(const char *vs, const char *fs, const npr_scene *scene,
-                    void **state, char *err,
+/* A gooch.* variant's impl: its shaders. */
+typedef struct npr_gooch_impl {
+    const char *vs, *fs;
+} npr_gooch_impl;
+
+/* Every gooch.* variant's table, needs and hooks; each adds its name,
+ * summary, cite, reference and impl (an npr_gooch_impl). */
+#define NPR_GOOCH_VARIANT                                                    \
+    .kind = NPR_KIND_SHADE, .params = npr_gooch_params,                      \
+    .needs = NPR_NEED_NORMALS | NPR_NEED_GPU_MESH,                           \
+    .cite = "Gooch et al. 1998, SIGGRAPH", .setup = npr_gooch_setup,         \
+    .draw = npr_gooch_draw, .teardown = npr_gooch_teardown
+
+/* Every gooch.* variant's setup: compiles the shaders of the variant's
+ * impl (an npr_gooch_impl) as its name, sets u_cool and u_warm from its
+ * parameters (npr_gooch_params_colors). */
+int npr_gooch_setup(const npr_scene *scene, void **state, char *err,
                     size_t errlen);
 void npr_gooch_draw(void *state, const npr_frame *frame);
 void npr_gooch_teardown(void *state);

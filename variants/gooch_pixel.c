@@ -12,22 +12,12 @@
 #include "gooch_common.h"
 #include "surface.h"
 
-static int setup(const npr_scene *scene, void **state, char *err,
-                 size_t errlen)
-{
-    return npr_gooch_setup(npr_normal_vs, npr_gooch_pixel_fs,
-                           scene, state, err, errlen);
-}
+static const npr_gooch_impl impl = {npr_normal_vs, npr_gooch_pixel_fs};
 
 const npr_variant npr_variant_gooch_pixel = {
+    NPR_GOOCH_VARIANT,
     .name = "gooch.pixel",
-    .kind = NPR_KIND_SHADE,
     .summary = "cool-to-warm per fragment, renormalised normals",
-    .cite = "Gooch et al. 1998, SIGGRAPH",
-    .params = npr_gooch_params,
-    .needs = NPR_NEED_NORMALS | NPR_NEED_GPU_MESH,
-    .setup = setup,
-    .draw = npr_gooch_draw,
-    .teardown = npr_gooch_teardown,
     .reference = "gooch.pixel",
+    .impl = &impl,
 };

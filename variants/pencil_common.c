@@ -422,16 +422,17 @@ void npr_pencil_teardown(npr_pencil *p)
     p->texture = p->program = 0;
 }
 
-int npr_pencil_create(npr_pencil_kind kind, const npr_scene *scene,
-                      void **state, char *err, size_t errlen)
+int npr_pencil_create(const npr_scene *scene, void **state, char *err,
+                      size_t errlen)
 {
     const npr_variant *v = scene->variant;
+    const npr_pencil_impl *impl = v->impl;
     npr_pencil *p = malloc(sizeof *p);
     if (!p) {
         snprintf(err, errlen, "%s: out of memory", v->name);
         return -1;
     }
-    if (npr_pencil_setup(kind, scene, p, err, errlen) != 0) {
+    if (npr_pencil_setup(impl->kind, scene, p, err, errlen) != 0) {
         free(p);
         return -1;
     }

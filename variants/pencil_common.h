@@ -94,15 +94,30 @@ size_t npr_pencil_gpu_bytes(const void *p);
 /* Frees p's GL objects and samples, not p itself. */
 void npr_pencil_teardown(npr_pencil *p);
 
+/* The impl of a variant whose setup is npr_pencil_create: its kind. */
+typedef struct npr_pencil_impl {
+    npr_pencil_kind kind;
+} npr_pencil_impl;
+
 /* The hooks of variants whose state is an npr_pencil drawing the
  * harness's GPU mesh in one call (pencil.shader, pencil.tam): create
- * allocates and sets up, cpu is npr_pencil_frame, draw binds and draws,
+ * allocates and sets up with the kind of the variant's impl (an
+ * npr_pencil_impl), cpu is npr_pencil_frame, draw binds and draws,
  * destroy tears down and frees. */
-int npr_pencil_create(npr_pencil_kind kind, const npr_scene *scene,
-                      void **state, char *err,
+int npr_pencil_create(const npr_scene *scene, void **state, char *err,
                       size_t errlen);
 void npr_pencil_cpu(void *state, const npr_frame *f);
 void npr_pencil_draw(void *state, const npr_frame *f);
 void npr_pencil_destroy(void *state);
+
+/* Those hooks, table and needs, for such a variant; each adds its name,
+ * summary, cite and impl (an npr_pencil_impl). */
+#define NPR_PENCIL_ONE_DRAW_VARIANT                                          \
+    .kind = NPR_KIND_SHADE, .params = npr_pencil_params,                     \
+    .needs = NPR_NEED_NORMALS | NPR_NEED_GPU_MESH,                           \
+    .setup = npr_pencil_create, .cpu = npr_pencil_cpu,                       \
+    .draw = npr_pencil_draw, .gpu_bytes = npr_pencil_gpu_bytes,              \
+    .texture_bytes = npr_pencil_gpu_bytes, /* all of it is strokes */        \
+    .teardown = npr_pencil_destroy
 
 #endif

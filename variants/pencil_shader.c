@@ -10,25 +10,13 @@
  */
 #include "pencil_common.h"
 
-static int setup(const npr_scene *scene, void **state, char *err,
-                 size_t errlen)
-{
-    return npr_pencil_create(NPR_PENCIL_KIND_SHADER,
-                             scene, state, err, errlen);
-}
+static const npr_pencil_impl impl = {NPR_PENCIL_KIND_SHADER};
 
 const npr_variant npr_variant_pencil_shader = {
+    NPR_PENCIL_ONE_DRAW_VARIANT,
     .name = "pencil.shader",
-    .kind = NPR_KIND_SHADE,
     .summary = "pencil strokes, band per fragment from a texture array, "
                "one draw",
     .cite = "the 2004 program's pencil shading, moved to the GPU",
-    .params = npr_pencil_params,
-    .needs = NPR_NEED_NORMALS | NPR_NEED_GPU_MESH,
-    .setup = setup,
-    .cpu = npr_pencil_cpu,
-    .draw = npr_pencil_draw,
-    .gpu_bytes = npr_pencil_gpu_bytes,
-    .texture_bytes = npr_pencil_gpu_bytes, /* all of it is strokes */
-    .teardown = npr_pencil_destroy,
+    .impl = &impl,
 };

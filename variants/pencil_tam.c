@@ -13,25 +13,13 @@
  */
 #include "pencil_common.h"
 
-static int setup(const npr_scene *scene, void **state, char *err,
-                 size_t errlen)
-{
-    return npr_pencil_create(NPR_PENCIL_KIND_TAM,
-                             scene, state, err, errlen);
-}
+static const npr_pencil_impl impl = {NPR_PENCIL_KIND_TAM};
 
 const npr_variant npr_variant_pencil_tam = {
+    NPR_PENCIL_ONE_DRAW_VARIANT,
     .name = "pencil.tam",
-    .kind = NPR_KIND_SHADE,
     .summary = "tonal art map: nested strokes, mip-mapped, the two nearest "
                "tones blended per fragment",
     .cite = "Praun et al. 2001, SIGGRAPH",
-    .params = npr_pencil_params,
-    .needs = NPR_NEED_NORMALS | NPR_NEED_GPU_MESH,
-    .setup = setup,
-    .cpu = npr_pencil_cpu,
-    .draw = npr_pencil_draw,
-    .gpu_bytes = npr_pencil_gpu_bytes,
-    .texture_bytes = npr_pencil_gpu_bytes, /* all of it is strokes */
-    .teardown = npr_pencil_destroy,
+    .impl = &impl,
 };

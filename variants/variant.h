@@ -100,6 +100,11 @@ typedef struct npr_variant {
      * reference's (an exact search, not an approximation); runs.csv's
      * lines_exact. 0 otherwise. */
     int exact;
+    /* What the family's shared code needs of this variant (its shaders, its
+     * pencil kind), for a setup shared by a family (npr_gooch_setup,
+     * npr_cel_setup, npr_pencil_create), which reads it as
+     * scene->variant->impl. NULL if none. */
+    const void *impl;
     /* Creates GL objects for the cell. Returns 0, or -1 with a message. */
     int (*setup)(const npr_scene *scene, void **state, char *err,
                  size_t errlen);
