@@ -22,7 +22,6 @@
 #include "stats.h"
 #include "table.h"
 
-#define SUITES_DIR NPR_SOURCE_DIR "/harness/suites"
 
 enum { SPEC_MAX = 8192, AB_PAIRS_DEFAULT = 10, AB_PAIRS_MAX = 1000 };
 
@@ -271,17 +270,6 @@ typedef struct ab_cell {
     char why[600];
 } ab_cell;
 
-/* A suite argument: an existing path, or a name in harness/suites/ (as
- * `nprbench run` takes it). */
-static void suite_path(const char *arg, char *out, size_t n)
-{
-    struct stat st;
-    if (stat(arg, &st) == 0 || strchr(arg, '/'))
-        snprintf(out, n, "%s", arg);
-    else
-        snprintf(out, n, "%s/%s.suite", SUITES_DIR, arg);
-}
-
 /* 0: dir does not exist or is an empty directory; 1: it holds something;
  * -1: it is not a directory. */
 static int dir_state(const char *dir)
@@ -396,21 +384,6 @@ static int parse_count(const char *s, long lo, long hi, long *out)
     return 0;
 }
 
-static int parse_noise(const char *s, double *out)
-{
-    char buf[64], *end;
-    snprintf(buf, sizeof buf, "%s", s);
-    size_t len = strlen(buf);
-    if (len > 0 && buf[len - 1] == '%')
-        buf[len - 1] = '\0';
-    errno = 0;
-    double v = strtod(buf, &end);
-    if (end == buf || *end || errno || !isfinite(v) || v < 0.0)
-        return -1;
-    *out = v / 100.0;
-    return 0;
-}
-
 static double sd_of(const double *v, size_t n)
 {
     if (n < 2)
@@ -519,7 +492,7 @@ static int ab_parse(int argc, char **argv, ab_main *m)
                     return -1;
                 }
             } else if (strcmp(a, "--noise") == 0) {
-                if (parse_noise(v, &m->noise) != 0) {
+                if (npr_compare_parse_noise(v, &m->noise) != 0) {
                     fprintf(stderr, "nprbench ab: --noise %s: not a "
                             "percentage >= 0 (e.g. 2 for 2%%)\n", v);
                     return -1;
@@ -569,7 +542,7 @@ static int ab_plan(ab_main *m)
     char err[2048];
     for (int i = 0; i < m->nsuites; i++) {
         char sp[4096];
-        suite_path(m->suites[i], sp, sizeof sp);
+        npr_suite_path(m->suites[i], sp, sizeof sp);
         if (npr_suite_load(sp, "", &m->list, err, sizeof err) != 0) {
             fprintf(stderr, "nprbench ab: %s\n", err);
             return -1;

@@ -279,8 +279,7 @@ static int cmd_list(int argc, char **argv)
     return NPR_EXIT_OK;
 }
 
-/* A suite argument: an existing path, or a name in harness/suites/. */
-static void suite_path(const char *arg, char *out, size_t n)
+void npr_suite_path(const char *arg, char *out, size_t n)
 {
     struct stat st;
     if (stat(arg, &st) == 0 || strchr(arg, '/'))
@@ -506,7 +505,7 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
     char label[256] = "";
     for (int i = 0; i < ra.nsuites; i++) {
         char path[4096], name[128];
-        suite_path(suites[i], path, sizeof path);
+        npr_suite_path(suites[i], path, sizeof path);
         if (npr_suite_load(path, base, &cells, err, sizeof err) != 0) {
             fprintf(stderr, "nprbench: %s\n", err);
             goto done;

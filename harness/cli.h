@@ -5,9 +5,15 @@
 #ifndef NPR_CLI_H
 #define NPR_CLI_H
 
+#include <stddef.h>
+
 /* Exit statuses: NPR_EXIT_ of results/exit_codes.h. */
 #include "exit_codes.h"
 
 int npr_cli_main(int argc, char **argv);
+
+/* A suite argument as `run` and `ab` take it: an existing path, or a name
+ * in harness/suites/ ("default" -> .../harness/suites/default.suite). */
+void npr_suite_path(const char *arg, char *out, size_t n);
 
 #endif

@@ -620,7 +620,7 @@ static void say_shared_shift(const shared_shift *sh, size_t compared)
 
 /* ---- the command ------------------------------------------------------- */
 
-static int parse_noise(const char *s, double *out)
+int npr_compare_parse_noise(const char *s, double *out)
 {
     char buf[64], *end;
     snprintf(buf, sizeof buf, "%s", s);
@@ -655,7 +655,7 @@ int npr_compare_main(int argc, char **argv)
             const char *v = argv[++i];
             if (strcmp(a, "--out") == 0) {
                 out = v;
-            } else if (parse_noise(v, &noise) != 0) {
+            } else if (npr_compare_parse_noise(v, &noise) != 0) {
                 fprintf(stderr, "nprbench compare: --noise %s: not a "
                         "percentage >= 0 (e.g. 2 for 2%%)\n", v);
                 return NPR_EXIT_USAGE;

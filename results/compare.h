@@ -144,4 +144,8 @@ void npr_compare_print_table(FILE *f, const npr_compare_row *rows, size_t n,
  * compare.csv. Returns an NPR_EXIT_ status. argv is only read. */
 int npr_compare_main(int argc, char **argv);
 
+/* A --noise argument, "2" or "2%", into a fraction (0.02). Returns 0, or
+ * -1 when it is not a percentage >= 0. */
+int npr_compare_parse_noise(const char *s, double *out);
+
 #endif
