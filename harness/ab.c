@@ -19,6 +19,7 @@
 #include "labels.h"
 #include "params.h"
 #include "spec_text.h"
+#include "run_dir.h"
 #include "stats.h"
 #include "table.h"
 
@@ -211,10 +212,9 @@ static void run_rep(binary *bin, const char *spec, const char *dir,
     int st = 0;
     while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
         ;
-    char path[4200], err[4400];
-    snprintf(path, sizeof path, "%s/runs.csv", dir);
-    npr_table t;
-    if (npr_table_read(path, &t, err, sizeof err) != 0 || t.nrows < 1) {
+    char err[4400];
+    npr_run_dir d;
+    if (npr_run_dir_open(dir, &d, err, sizeof err) != 0 || d.t.nrows < 1) {
         if (WIFEXITED(st))
             snprintf(res->error, sizeof res->error, "%s exited with status "
                      "%d and left no runs.csv row (see %s)", bin->path,
@@ -223,13 +223,12 @@ static void run_rep(binary *bin, const char *spec, const char *dir,
             snprintf(res->error, sizeof res->error, "%s was killed by "
                      "signal %d and left no runs.csv row (see %s)",
                      bin->path, WIFSIGNALED(st) ? WTERMSIG(st) : 0, log);
-        if (t.header)
-            npr_table_free(&t);
+        npr_run_dir_close(&d);
         return;
     }
-    const char *status = npr_table_get(&t, 0, npr_table_col(&t, "status"));
-    const char *ms = npr_table_get(&t, 0, npr_table_col(&t, "ft_median_ms"));
-    const char *error = npr_table_get(&t, 0, npr_table_col(&t, "error"));
+    const char *status = npr_run_dir_get(&d, 0, NPR_RUNS_COL_status);
+    const char *ms = npr_run_dir_get(&d, 0, NPR_RUNS_COL_ft_median_ms);
+    const char *error = npr_run_dir_get(&d, 0, NPR_RUNS_COL_error);
     char *end;
     double v = strtod(ms, &end);
     if (strcmp(status, "ok") != 0) {
@@ -238,26 +237,21 @@ static void run_rep(binary *bin, const char *spec, const char *dir,
                  log);
     } else if (end == ms || *end || !(v > 0.0) || !isfinite(v)) {
         snprintf(res->error, sizeof res->error, "ft_median_ms '%s' in %s is "
-                 "not a positive number", ms, path);
+                 "not a positive number", ms, dir);
     } else {
         res->ok = 1;
         res->ms = v;
     }
-    npr_table_free(&t);
-    if (res->ok && !bin->have_env) {
-        snprintf(path, sizeof path, "%s/env.json", dir);
-        char *env = npr_file_slurp(path);
-        if (env) {
-            npr_json_flat_value(env, "git_revision", bin->revision,
-                                sizeof bin->revision);
-            npr_json_flat_value(env, "git_dirty", bin->dirty,
-                                sizeof bin->dirty);
-            npr_json_flat_value(env, "build_type", bin->build_type,
-                                sizeof bin->build_type);
-            bin->have_env = 1;
-            free(env);
-        }
+    if (res->ok && !bin->have_env && d.env) {
+        npr_json_flat_value(d.env, "git_revision", bin->revision,
+                            sizeof bin->revision);
+        npr_json_flat_value(d.env, "git_dirty", bin->dirty,
+                            sizeof bin->dirty);
+        npr_json_flat_value(d.env, "build_type", bin->build_type,
+                            sizeof bin->build_type);
+        bin->have_env = 1;
     }
+    npr_run_dir_close(&d);
 }
 
 /* ---- the command ---------------------------------------------------------- */

@@ -787,7 +787,7 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
             wall_s() - x.t0);
     if (close_outputs(&x) != 0)
         x.write_failed = 1;
-    if (!x.write_failed && npr_pareto_fill(runs_path) != 0)
+    if (!x.write_failed && npr_pareto_fill(o->dir) != 0)
         fprintf(stderr, "nprbench: could not fill the pareto column of %s\n",
                 runs_path);
     npr_env_write(env_path, &x.env);

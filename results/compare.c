@@ -522,23 +522,21 @@ void npr_compare_print_table(FILE *f, const npr_compare_row *rows, size_t n,
 /* Says on stderr which of what the runs' env.json record about the build,
  * the machine and the GL differs: any of these changes speed for every
  * cell, and should be read before the verdicts. */
-static void say_env_differences(const char *base_dir, const char *new_dir)
+static void say_env_differences(const run *base, const run *new_)
 {
     static const char *const keys[] = {
         "backend",     "gl_renderer",    "gl_version",     "cpu_model",
         "cpu_count",   "LP_NUM_THREADS", "GALLIUM_DRIVER", "malloc_tuning",
         "build_type",  "compiler",       "git_revision",   "hostname",
         "os"};
-    const char *dirs[2] = {base_dir, new_dir};
-    char *env[2];
+    const run *runs[2] = {base, new_};
+    const char *env[2];
     for (int k = 0; k < 2; k++) {
-        char path[4200];
-        snprintf(path, sizeof path, "%s/env.json", dirs[k]);
-        env[k] = npr_file_slurp(path);
+        env[k] = runs[k]->d.env;
         if (!env[k])
             fprintf(stderr, "nprbench compare: %s has no env.json: whether "
                     "the build or the machine changed is not known\n",
-                    dirs[k]);
+                    runs[k]->d.dir);
     }
     for (size_t i = 0; env[0] && env[1] && i < sizeof keys / sizeof *keys;
          i++) {
@@ -550,8 +548,6 @@ static void say_env_differences(const char *base_dir, const char *new_dir)
                     "but %s in NEW\n", keys[i], a[0] ? a : "null",
                     b[0] ? b : "null");
     }
-    free(env[0]);
-    free(env[1]);
 }
 
 /* When at least 3 in 4 of the compared cells (and 4 or more) moved beyond
@@ -737,7 +733,7 @@ int npr_compare_main(int argc, char **argv)
     if (want_normalize)
         say_shared_shift(&sh, compared);
     npr_compare_print_table(stdout, rows, n, "base", "new");
-    say_env_differences(dirs[0], dirs[1]);
+    say_env_differences(&base, &new_);
     say_common_shift(rs, n, noise, sh.k > 0);
     FILE *f = fopen(out, "w");
     if (!f || npr_compare_write_csv(f, rows, n) != 0) {

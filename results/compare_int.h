@@ -1,12 +1,15 @@
 /*
  * Inside `nprbench compare` (compare.c; compare.h is its interface): a run
- * directory as compare reads it back (compare_run.c): its cells from
- * runs.csv, their frames from frames.csv, each repetition's median.
+ * directory as compare reads it back (compare_run.c, through run_dir.h):
+ * its cells from runs.csv, their frames from frames.csv, each
+ * repetition's median.
  */
 #ifndef NPR_COMPARE_INT_H
 #define NPR_COMPARE_INT_H
 
 #include <stddef.h>
+
+#include "run_dir.h"
 
 typedef struct frame {
     int rep;
@@ -14,8 +17,8 @@ typedef struct frame {
 } frame;
 
 typedef struct cell {
-    int number; /* runs.csv `cell`, which frames.csv refers to */
-    char *spec, *model, *shade, *lines, *error;
+    long number; /* runs.csv `cell`, which frames.csv refers to */
+    const char *spec, *model, *shade, *lines, *error; /* the run dir's */
     char *key; /* spec without the keys that change nothing timed */
     int ok;
     double ft_median; /* NAN when absent */
@@ -26,7 +29,7 @@ typedef struct cell {
 } cell;
 
 typedef struct run {
-    const char *dir;
+    npr_run_dir d; /* runs.csv, env.json; the cells' fields point into it */
     cell *cells;
     size_t n;
     int has_frames;

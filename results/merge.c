@@ -36,7 +36,7 @@
 #include "exit_codes.h"
 #include "pareto.h"
 #include "report.h"
-#include "table.h"
+#include "run_dir.h"
 
 
 static const char usage[] =
@@ -58,7 +58,7 @@ static const char usage[] =
 
 typedef struct shard {
     const char *dir;
-    char *env;
+    npr_run_dir d; /* runs.csv, env.json, reps.csv (run_dir.h) */
     int index, count;
 } shard;
 
@@ -107,52 +107,44 @@ static int by_cell(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Reads dir/runs.csv's rows onto *rows (growing it; the rows' fields are
- * theirs now), checking its header against *header (taken from the first
- * file). Returns 0, or -1 with a message. */
-static int read_runs(const char *dir, char ***header, int *nheader,
-                     row **rows, size_t *nrows, size_t *cap)
+/* Moves shard s's runs.csv rows onto *rows (growing it; the rows' fields
+ * are theirs now), checking its header against *header (taken from the
+ * first shard's). Returns 0, or -1 with a message. */
+static int read_runs(shard *s, char ***header, int *nheader, row **rows,
+                     size_t *nrows, size_t *cap)
 {
-    char path[4200], err[4400];
-    snprintf(path, sizeof path, "%s/runs.csv", dir);
-    npr_table t;
-    if (npr_table_read(path, &t, err, sizeof err) != 0) {
-        fprintf(stderr, "nprbench merge: %s\n", err);
-        return -1;
-    }
-    int rc = -1;
+    npr_table *t = &s->d.t;
     if (!*header) {
-        *header = t.header;
-        *nheader = t.ncols;
-        t.header = NULL;
+        *header = t->header;
+        *nheader = t->ncols;
+        t->header = NULL;
+        t->ncols = 0;
     } else {
-        int same = t.ncols == *nheader;
-        for (int i = 0; same && i < t.ncols; i++)
-            same = strcmp(t.header[i], (*header)[i]) == 0;
+        int same = t->ncols == *nheader;
+        for (int i = 0; same && i < t->ncols; i++)
+            same = strcmp(t->header[i], (*header)[i]) == 0;
         if (!same) {
-            fprintf(stderr, "nprbench merge: %s: its columns differ from "
-                    "the first shard's: not the same build\n", path);
-            goto done;
+            fprintf(stderr, "nprbench merge: %s/runs.csv: its columns differ "
+                    "from the first shard's: not the same build\n", s->dir);
+            return -1;
         }
     }
-    if (*nrows + t.nrows > *cap) {
-        size_t c = 2 * *cap > *nrows + t.nrows ? 2 * *cap : *nrows + t.nrows;
+    if (*nrows + t->nrows > *cap) {
+        size_t c = 2 * *cap > *nrows + t->nrows ? 2 * *cap
+                                                : *nrows + t->nrows;
         row *g = realloc(*rows, c * sizeof *g);
         if (!g) {
             fprintf(stderr, "nprbench merge: out of memory\n");
-            goto done;
+            return -1;
         }
         *rows = g;
         *cap = c;
     }
-    for (size_t r = 0; r < t.nrows; r++)
-        (*rows)[(*nrows)++] =
-            (row){t.rows[r], t.ncols, strtol(t.rows[r][0], NULL, 10)};
-    t.nrows = 0; /* the rows are *rows' now */
-    rc = 0;
-done:
-    npr_table_free(&t);
-    return rc;
+    for (size_t r = 0; r < t->nrows; r++)
+        (*rows)[(*nrows)++] = (row){t->rows[r], *nheader,
+                                    npr_run_dir_cell(&s->d, r)};
+    t->nrows = 0; /* the rows are *rows' now */
+    return 0;
 }
 
 /* Appends dir/frames.csv's rows, without its header, to out. */
@@ -180,7 +172,7 @@ static int append_frames(const char *dir, FILE *out, int first)
  * first shard's file (a column another shard lacks is left empty there).
  * Shards without reps.csv (older runs) are named on stderr, and without
  * any none is written. Returns 0 or -1 (said on stderr). */
-static int merge_reps(const shard *sh, int nshards, const char *out)
+static int merge_reps(shard *sh, int nshards, const char *out)
 {
     char path[4200], err[4400];
     FILE *f = NULL;
@@ -188,30 +180,27 @@ static int merge_reps(const shard *sh, int nshards, const char *out)
     char **names = NULL; /* the output's columns but shard */
     snprintf(path, sizeof path, "%s/reps.csv", out);
     for (int s = 0; s < nshards; s++) {
-        char in[4200];
-        snprintf(in, sizeof in, "%s/reps.csv", sh[s].dir);
-        struct stat st;
-        if (stat(in, &st) != 0) {
+        if (npr_run_dir_read_reps(&sh[s].d, err, sizeof err) != 0) {
+            fprintf(stderr, "nprbench merge: %s\n", err);
+            goto done;
+        }
+        if (!sh[s].d.has_reps) {
             fprintf(stderr, "nprbench merge: %s has no reps.csv (made by an "
                     "older nprbench): its cells' ratios have no interval\n",
                     sh[s].dir);
             continue;
         }
-        npr_table t;
-        if (npr_table_read(in, &t, err, sizeof err) != 0) {
-            fprintf(stderr, "nprbench merge: %s\n", err);
-            goto done;
-        }
+        const npr_table *t = &sh[s].d.reps;
         int bad = 0;
         if (!f) {
             /* the first shard's columns, less any shard column of its own */
             f = fopen(path, "wb");
-            names = calloc((size_t)t.ncols + 1, sizeof *names);
-            map = malloc(((size_t)t.ncols + 1) * sizeof *map);
+            names = calloc((size_t)t->ncols + 1, sizeof *names);
+            map = malloc(((size_t)t->ncols + 1) * sizeof *map);
             bad = !f || !names || !map;
-            for (int c = 0; !bad && c < t.ncols; c++)
-                if (strcmp(t.header[c], "shard") != 0 &&
-                    !(names[ncols++] = strdup(t.header[c])))
+            for (int c = 0; !bad && c < t->ncols; c++)
+                if (strcmp(t->header[c], "shard") != 0 &&
+                    !(names[ncols++] = strdup(t->header[c])))
                     bad = 1;
             if (!bad) {
                 names[ncols] = "shard";
@@ -222,19 +211,19 @@ static int merge_reps(const shard *sh, int nshards, const char *out)
         }
         /* where each output column is in this shard's file */
         for (int o = 0; !bad && o < ncols; o++)
-            map[o] = npr_table_col(&t, names[o]);
+            map[o] = npr_table_col(t, names[o]);
         char idx[16];
         snprintf(idx, sizeof idx, "%d", sh[s].index);
         const char **v = malloc(((size_t)ncols + 1) * sizeof *v);
         bad = bad || !v;
-        for (size_t r = 0; !bad && r < t.nrows; r++) {
+        for (size_t r = 0; !bad && r < t->nrows; r++) {
             for (int o = 0; o < ncols; o++)
-                v[o] = npr_table_get(&t, r, map[o]);
+                v[o] = npr_table_get(t, r, map[o]);
             v[ncols] = idx;
             bad = npr_csv_write_row(f, v, ncols + 1) != 0;
         }
         free(v);
-        npr_table_free(&t);
+        npr_table_free(&sh[s].d.reps);
         if (bad) {
             fprintf(stderr, "nprbench merge: cannot write %s\n", path);
             goto done;
@@ -254,7 +243,7 @@ done:
 }
 
 /* One suite, one build, each shard once, and all of them unless partial:
- * reads each shard's env.json into sh[s].env and its place in the suite,
+ * reads each shard's env.json into sh[s].d.env and its place in the suite,
  * and first[k] the first shard's value of the k-th key that must agree.
  * Returns 0, or -1 said on stderr. */
 static int check_shards(shard *sh, int nshards, int partial,
@@ -264,16 +253,20 @@ static int check_shards(shard *sh, int nshards, int partial,
                                        "git_revision", "build_type",
                                        "compiler"};
     for (int s = 0; s < nshards; s++) {
-        char path[4200], v[256];
+        char path[4200], v[256], err[4400];
+        if (npr_run_dir_open(sh[s].dir, &sh[s].d, err, sizeof err) != 0) {
+            fprintf(stderr, "nprbench merge: %s (not a run directory?)\n",
+                    err);
+            return -1;
+        }
         snprintf(path, sizeof path, "%s/env.json", sh[s].dir);
-        sh[s].env = npr_file_slurp(path);
-        if (!sh[s].env) {
-            fprintf(stderr, "nprbench merge: %s: %s (not a run directory?)\n",
-                    path, strerror(errno));
+        if (!sh[s].d.env) {
+            fprintf(stderr, "nprbench merge: %s: missing or unreadable (not "
+                    "a run directory?)\n", path);
             return -1;
         }
         for (int k = 0; k < 5; k++) {
-            npr_json_flat_value(sh[s].env, same[k], v, sizeof v);
+            npr_json_flat_value(sh[s].d.env, same[k], v, sizeof v);
             if (k < 2 && !v[0]) {
                 fprintf(stderr, "nprbench merge: %s has no %s: made by an "
                         "older nprbench, it cannot be matched\n", path,
@@ -289,7 +282,7 @@ static int check_shards(shard *sh, int nshards, int partial,
                 return -1;
             }
         }
-        npr_json_flat_value(sh[s].env, "shard", v, sizeof v);
+        npr_json_flat_value(sh[s].d.env, "shard", v, sizeof v);
         if (sscanf(v, "%d/%d", &sh[s].index, &sh[s].count) != 2) {
             sh[s].index = 1; /* an unsharded run: the one shard of one */
             sh[s].count = 1;
@@ -340,7 +333,7 @@ static int write_runs(const char *out, char **header, int nheader,
     }
     if (f && fclose(f) != 0)
         bad = 1;
-    if (bad || npr_pareto_fill(path) != 0) {
+    if (bad || npr_pareto_fill(out) != 0) {
         fprintf(stderr, "nprbench merge: cannot write %s\n", path);
         return -1;
     }
@@ -362,9 +355,9 @@ static int write_shards_csv(const shard *sh, int nshards, const char *out)
         char v[4][512], idx[32], rel[PATH_MAX];
         snprintf(idx, sizeof idx, "%d/%d", sh[s].index, sh[s].count);
         relative_dir(out, sh[s].dir, rel, sizeof rel);
-        npr_json_flat_value(sh[s].env, "hostname", v[1], sizeof v[1]);
-        npr_json_flat_value(sh[s].env, "gl_renderer", v[2], sizeof v[2]);
-        npr_json_flat_value(sh[s].env, "start_time", v[3], sizeof v[3]);
+        npr_json_flat_value(sh[s].d.env, "hostname", v[1], sizeof v[1]);
+        npr_json_flat_value(sh[s].d.env, "gl_renderer", v[2], sizeof v[2]);
+        npr_json_flat_value(sh[s].d.env, "start_time", v[3], sizeof v[3]);
         const char *fields[] = {idx, rel, v[1], v[2], v[3]};
         bad = npr_csv_write_row(f, fields, 5) != 0;
     }
@@ -385,14 +378,14 @@ static int write_env(const shard *sh, const char *out)
     FILE *f = fopen(path, "wb");
     int bad = !f;
     if (f) {
-        char *shard_at = strstr(sh[0].env, "\"shard\": ");
+        char *shard_at = strstr(sh[0].d.env, "\"shard\": ");
         if (shard_at) {
             const char *after = shard_at + strlen("\"shard\": ");
             after += strcspn(after, ",\n}");
-            fprintf(f, "%.*s\"shard\": null%s", (int)(shard_at - sh[0].env),
-                    sh[0].env, after);
+            fprintf(f, "%.*s\"shard\": null%s", (int)(shard_at - sh[0].d.env),
+                    sh[0].d.env, after);
         } else {
-            fputs(sh[0].env, f);
+            fputs(sh[0].d.env, f);
         }
         bad = fclose(f) != 0;
     }
@@ -448,7 +441,7 @@ int npr_merge_main(int argc, char **argv)
     if (check_shards(sh, nshards, partial, first) != 0)
         goto done;
     for (int s = 0; s < nshards; s++)
-        if (read_runs(sh[s].dir, &header, &nheader, &rows, &nrows, &cap) != 0)
+        if (read_runs(&sh[s], &header, &nheader, &rows, &nrows, &cap) != 0)
             goto done;
     qsort(rows, nrows, sizeof *rows, by_cell);
     for (size_t i = 1; i < nrows; i++)
@@ -496,7 +489,7 @@ done:
     if (header)
         npr_csv_free_row(header, nheader);
     for (int s = 0; s < nshards; s++)
-        free(sh[s].env);
+        npr_run_dir_close(&sh[s].d);
     free(sh);
     return rc;
 }

@@ -6,15 +6,20 @@
 #include <unistd.h>
 
 #include "csv.h"
-#include "table.h"
+#include "run_dir.h"
 
 /* The group a cell is compared within: family (up to the dot of the shade
- * variant), model, backend, size. cols: shade, model, backend, width,
- * height. */
-static int same_group(char *const *a, char *const *b, const int *cols)
+ * variant), model, backend, size. */
+static const npr_runs_column group[] = {NPR_RUNS_COL_shade, NPR_RUNS_COL_model,
+                                        NPR_RUNS_COL_backend,
+                                        NPR_RUNS_COL_width,
+                                        NPR_RUNS_COL_height};
+
+static int same_group(const npr_run_dir *d, size_t i, size_t j)
 {
     for (int k = 0; k < 5; k++) {
-        const char *x = a[cols[k]], *y = b[cols[k]];
+        const char *x = npr_run_dir_get(d, i, group[k]);
+        const char *y = npr_run_dir_get(d, j, group[k]);
         if (k == 0) {
             size_t lx = strcspn(x, "."), ly = strcspn(y, ".");
             if (lx != ly || strncmp(x, y, lx) != 0)
@@ -26,47 +31,46 @@ static int same_group(char *const *a, char *const *b, const int *cols)
     return 1;
 }
 
-int npr_pareto_fill(const char *path)
+int npr_pareto_fill(const char *dir)
 {
-    npr_table t;
+    npr_run_dir d;
     char err[4400];
-    if (npr_table_read(path, &t, err, sizeof err) != 0)
+    if (npr_run_dir_open(dir, &d, err, sizeof err) != 0)
         return -1;
-    static const char *const names[] = {"shade", "model", "backend", "width",
-                                        "height"};
-    int cols[5], bad = 0;
+    npr_table *t = &d.t;
+    int bad = 0;
     for (int k = 0; k < 5; k++)
-        bad |= (cols[k] = npr_table_col(&t, names[k])) < 0;
-    int c_fps = npr_table_col(&t, "fps");
-    int c_rmse = npr_table_col(&t, "rmse_ref");
-    int c_pareto = npr_table_col(&t, "pareto");
-    bad |= c_fps < 0 || c_rmse < 0 || c_pareto < 0;
+        bad |= d.col[group[k]] < 0;
+    int c_pareto = d.col[NPR_RUNS_COL_pareto];
+    bad |= d.col[NPR_RUNS_COL_fps] < 0 || d.col[NPR_RUNS_COL_rmse_ref] < 0 ||
+           c_pareto < 0;
+    npr_runs_metrics *m = calloc(t->nrows + 1, sizeof *m);
+    bad |= !m;
+    for (size_t i = 0; !bad && i < t->nrows; i++)
+        npr_run_dir_metrics(&d, i, &m[i]);
 
-    char tmp[4200];
+    char path[4200], tmp[4300];
+    snprintf(path, sizeof path, "%s/runs.csv", dir);
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     FILE *out = bad ? NULL : fopen(tmp, "w");
-    if (out && npr_csv_write_row(out, (const char *const *)t.header,
-                                 t.ncols) != 0)
+    if (out && npr_csv_write_row(out, (const char *const *)t->header,
+                                 t->ncols) != 0)
         bad = 1;
-    for (size_t i = 0; out && !bad && i < t.nrows; i++) {
-        char **a = t.rows[i];
+    for (size_t i = 0; out && !bad && i < t->nrows; i++) {
         const char *mark = "";
-        if (a[c_fps][0] && a[c_rmse][0]) {
-            double fa = atof(a[c_fps]), ea = atof(a[c_rmse]);
+        if (m[i].has_fps && m[i].has_rmse_ref) {
             int dominated = 0;
-            for (size_t j = 0; j < t.nrows && !dominated; j++) {
-                char **b = t.rows[j];
-                if (j == i || !b[c_fps][0] || !b[c_rmse][0] ||
-                    !same_group(a, b, cols))
-                    continue;
-                dominated = atof(b[c_fps]) > fa && atof(b[c_rmse]) < ea;
-            }
+            for (size_t j = 0; j < t->nrows && !dominated; j++)
+                dominated = j != i && m[j].has_fps && m[j].has_rmse_ref &&
+                            same_group(&d, i, j) && m[j].fps > m[i].fps &&
+                            m[j].rmse_ref < m[i].rmse_ref;
             mark = dominated ? "0" : "1";
         }
+        char **a = t->rows[i];
         free(a[c_pareto]);
         a[c_pareto] = strdup(mark);
         if (!a[c_pareto] ||
-            npr_csv_write_row(out, (const char *const *)a, t.ncols) != 0)
+            npr_csv_write_row(out, (const char *const *)a, t->ncols) != 0)
             bad = 1;
     }
     if (out && fclose(out) != 0)
@@ -75,6 +79,7 @@ int npr_pareto_fill(const char *path)
         bad = 1;
     if (bad && out)
         unlink(tmp);
-    npr_table_free(&t);
+    free(m);
+    npr_run_dir_close(&d);
     return bad ? -1 : 0;
 }

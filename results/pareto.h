@@ -8,9 +8,10 @@
 #ifndef NPR_PARETO_H
 #define NPR_PARETO_H
 
-/* Rewrites runs.csv at path with the pareto column filled, atomically (a
- * temporary file renamed over it), so the file stays valid if this is
- * interrupted. Returns 0 or -1 (the file is then left as it was). */
-int npr_pareto_fill(const char *path);
+/* Rewrites the runs.csv of run directory dir with the pareto column
+ * filled, atomically (a temporary file renamed over it), so the file stays
+ * valid if this is interrupted. Returns 0 or -1 (the file is then left as
+ * it was). */
+int npr_pareto_fill(const char *dir);
 
 #endif

@@ -13,7 +13,7 @@
 #include "csv.h"
 #include "spec_text.h"
 #include "stats.h"
-#include "table.h"
+#include "run_dir.h"
 
 /* One cell's repetitions as reps.csv gives them. */
 typedef struct rep_set {
@@ -24,41 +24,33 @@ typedef struct rep_set {
     char shard[16];  /* reps.csv's shard field (merged runs), or "" */
 } rep_set;
 
-enum {
-    C_CELL, C_MODEL, C_WIDTH, C_HEIGHT, C_BACKEND, C_SAMPLES, C_SHADE,
-    C_LINES, C_SPEC, C_STATUS, C_FPS, C_COUNT
-};
-static const char *const col_names[C_COUNT] = {
-    "cell",  "model", "width", "height", "backend", "samples",
-    "shade", "lines", "spec",  "status", "fps"};
-
 struct npr_ratio_run {
-    npr_table t;
-    int col[C_COUNT];
+    npr_run_dir d; /* runs.csv, reps.csv */
     long maxcell;
     size_t *row_of; /* cell number -> runs.csv row + 1; 0: no row */
     int has_reps;
     rep_set *reps;  /* indexed by cell number, maxcell + 1 of them */
 };
 
-static const char *fld(const npr_ratio_run *run, size_t i, int c)
+static const char *fld(const npr_ratio_run *run, size_t i,
+                       npr_runs_column c)
 {
-    return npr_table_get(&run->t, i, run->col[c]);
+    return npr_run_dir_get(&run->d, i, c);
 }
 
 static long cell_at(const npr_ratio_run *run, size_t i)
 {
-    return strtol(fld(run, i, C_CELL), NULL, 10);
+    return npr_run_dir_cell(&run->d, i);
 }
 
 static int row_is_ok(const npr_ratio_run *run, size_t i)
 {
-    return strcmp(fld(run, i, C_STATUS), "ok") == 0;
+    return strcmp(fld(run, i, NPR_RUNS_COL_status), "ok") == 0;
 }
 
 static int row_has_lines(const npr_ratio_run *run, size_t i)
 {
-    const char *l = fld(run, i, C_LINES);
+    const char *l = fld(run, i, NPR_RUNS_COL_lines);
     return *l && strcmp(l, "none") != 0;
 }
 
@@ -97,52 +89,37 @@ static int rep_push(rep_set *s, double logm, long round)
     return 0;
 }
 
-/* reps.csv of run_dir into run->reps, when the file is there. */
-static int read_reps(npr_ratio_run *run, const char *run_dir, char *err,
-                     size_t errlen)
+/* The run's reps.csv (read by npr_run_dir_read_reps) into run->reps. */
+static int read_reps(npr_ratio_run *run, char *err, size_t errlen)
 {
-    char path[4200];
-    snprintf(path, sizeof path, "%s/reps.csv", run_dir);
-    FILE *probe = fopen(path, "rb");
-    if (!probe)
+    const npr_table *t = &run->d.reps;
+    if (!run->d.has_reps)
         return 0; /* a run from before reps.csv */
-    fclose(probe);
-    npr_table t;
-    if (npr_table_read(path, &t, err, errlen) != 0)
-        return -1;
-    int ccell = npr_table_col(&t, "cell"), cround = npr_table_col(&t, "round");
-    int cms = npr_table_col(&t, "median_ms");
-    int cshard = npr_table_col(&t, "shard");
-    if (ccell < 0 || cround < 0 || cms < 0) {
-        snprintf(err, errlen, "%s: no cell, round and median_ms columns",
-                 path);
-        npr_table_free(&t);
-        return -1;
-    }
+    int ccell = npr_table_col(t, "cell"), cround = npr_table_col(t, "round");
+    int cms = npr_table_col(t, "median_ms");
+    int cshard = npr_table_col(t, "shard");
     run->has_reps = 1;
     for (long c = 0; c <= run->maxcell; c++)
         run->reps[c].all_rounds = 1;
-    for (size_t r = 0; r < t.nrows; r++) {
-        long c = strtol(t.rows[r][ccell], NULL, 10);
-        double ms = parse_num(t.rows[r][cms]);
+    for (size_t r = 0; r < t->nrows; r++) {
+        long c = strtol(t->rows[r][ccell], NULL, 10);
+        double ms = parse_num(t->rows[r][cms]);
         if (c < 1 || c > run->maxcell || !(ms > 0) || !isfinite(ms))
             continue; /* no cell of runs.csv, or a repetition without time */
         rep_set *s = &run->reps[c];
-        const char *rs = t.rows[r][cround];
+        const char *rs = t->rows[r][cround];
         long round = *rs ? strtol(rs, NULL, 10) : 0;
         if (round < 1) {
             round = 0;
             s->all_rounds = 0;
         }
         if (cshard >= 0)
-            snprintf(s->shard, sizeof s->shard, "%s", t.rows[r][cshard]);
+            snprintf(s->shard, sizeof s->shard, "%s", t->rows[r][cshard]);
         if (rep_push(s, log(ms), round) != 0) {
-            snprintf(err, errlen, "%s: out of memory", path);
-            npr_table_free(&t);
+            snprintf(err, errlen, "%s/reps.csv: out of memory", run->d.dir);
             return -1;
         }
     }
-    npr_table_free(&t);
     return 0;
 }
 
@@ -156,7 +133,7 @@ void npr_ratio_run_free(npr_ratio_run *run)
     }
     free(run->reps);
     free(run->row_of);
-    npr_table_free(&run->t);
+    npr_run_dir_close(&run->d);
     free(run);
 }
 
@@ -169,15 +146,16 @@ int npr_ratio_run_read(const char *run_dir, npr_ratio_run **out, char *err,
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    char path[4200];
-    snprintf(path, sizeof path, "%s/runs.csv", run_dir);
-    if (npr_table_read(path, &run->t, err, errlen) != 0) {
+    if (npr_run_dir_open(run_dir, &run->d, err, errlen) != 0) {
         free(run);
         return -1;
     }
-    for (int c = 0; c < C_COUNT; c++)
-        run->col[c] = npr_table_col(&run->t, col_names[c]);
-    for (size_t i = 0; i < run->t.nrows; i++)
+    if (npr_run_dir_read_reps(&run->d, err, errlen) != 0) {
+        npr_run_dir_close(&run->d);
+        free(run);
+        return -1;
+    }
+    for (size_t i = 0; i < run->d.t.nrows; i++)
         run->maxcell = cell_at(run, i) > run->maxcell ? cell_at(run, i)
                                                       : run->maxcell;
     run->row_of = calloc((size_t)run->maxcell + 1, sizeof *run->row_of);
@@ -187,12 +165,12 @@ int npr_ratio_run_read(const char *run_dir, npr_ratio_run **out, char *err,
         npr_ratio_run_free(run);
         return -1;
     }
-    for (size_t i = 0; i < run->t.nrows; i++) {
+    for (size_t i = 0; i < run->d.t.nrows; i++) {
         long c = cell_at(run, i);
         if (c >= 1 && !run->row_of[c]) /* a cell's first row counts */
             run->row_of[c] = i + 1;
     }
-    if (read_reps(run, run_dir, err, errlen) != 0) {
+    if (read_reps(run, err, errlen) != 0) {
         npr_ratio_run_free(run);
         return -1;
     }
@@ -238,13 +216,13 @@ static void base_variant_of(const npr_ratio_run *run, size_t i, char *out,
                             size_t n)
 {
     char b[128];
-    npr_spec_value(fld(run, i, C_SPEC), "ratio_base", b, sizeof b);
+    npr_spec_value(fld(run, i, NPR_RUNS_COL_spec), "ratio_base", b, sizeof b);
     if (b[0] && strcmp(b, "auto") != 0) {
         snprintf(out, n, "%s", b);
         return;
     }
-    const char *v = row_has_lines(run, i) ? fld(run, i, C_LINES)
-                                          : fld(run, i, C_SHADE);
+    const char *v = row_has_lines(run, i) ? fld(run, i, NPR_RUNS_COL_lines)
+                                          : fld(run, i, NPR_RUNS_COL_shade);
     const char *d = family_default(v);
     snprintf(out, n, "%s", d ? d : "");
 }
@@ -281,8 +259,8 @@ static int same_spec_value(const npr_ratio_run *run, size_t i, size_t j,
                            const char *key)
 {
     char a[128], b[128];
-    npr_spec_value(fld(run, i, C_SPEC), key, a, sizeof a);
-    npr_spec_value(fld(run, j, C_SPEC), key, b, sizeof b);
+    npr_spec_value(fld(run, i, NPR_RUNS_COL_spec), key, a, sizeof a);
+    npr_spec_value(fld(run, j, NPR_RUNS_COL_spec), key, b, sizeof b);
     return strcmp(a, b) == 0;
 }
 
@@ -290,15 +268,15 @@ static int same_spec_value(const npr_ratio_run *run, size_t i, size_t j,
 static int base_candidate(const npr_ratio_run *run, size_t i, size_t j,
                           const char *v)
 {
-    if (!row_is_ok(run, j) || !same_field(run, i, j, C_MODEL) ||
-        !same_field(run, i, j, C_WIDTH) || !same_field(run, i, j, C_HEIGHT) ||
-        !same_field(run, i, j, C_BACKEND) || !same_field(run, i, j, C_SAMPLES))
+    if (!row_is_ok(run, j) || !same_field(run, i, j, NPR_RUNS_COL_model) ||
+        !same_field(run, i, j, NPR_RUNS_COL_width) || !same_field(run, i, j, NPR_RUNS_COL_height) ||
+        !same_field(run, i, j, NPR_RUNS_COL_backend) || !same_field(run, i, j, NPR_RUNS_COL_samples))
         return 0;
     if (row_has_lines(run, i))
-        return row_has_lines(run, j) && strcmp(fld(run, j, C_LINES), v) == 0 &&
-               same_field(run, i, j, C_SHADE) &&
+        return row_has_lines(run, j) && strcmp(fld(run, j, NPR_RUNS_COL_lines), v) == 0 &&
+               same_field(run, i, j, NPR_RUNS_COL_shade) &&
                same_spec_value(run, i, j, "faces");
-    return !row_has_lines(run, j) && strcmp(fld(run, j, C_SHADE), v) == 0;
+    return !row_has_lines(run, j) && strcmp(fld(run, j, NPR_RUNS_COL_shade), v) == 0;
 }
 
 long npr_ratio_base_of(const npr_ratio_run *run, long cell, char *variant,
@@ -314,11 +292,11 @@ long npr_ratio_base_of(const npr_ratio_run *run, long cell, char *variant,
     if (!v[0])
         return 0;
     int best_score = -1;
-    const char *spec = fld(run, (size_t)i, C_SPEC);
-    for (size_t j = 0; j < run->t.nrows; j++) {
+    const char *spec = fld(run, (size_t)i, NPR_RUNS_COL_spec);
+    for (size_t j = 0; j < run->d.t.nrows; j++) {
         if (!base_candidate(run, (size_t)i, j, v))
             continue;
-        int score = shared_tokens(fld(run, j, C_SPEC), spec);
+        int score = shared_tokens(fld(run, j, NPR_RUNS_COL_spec), spec);
         long c = cell_at(run, j);
         if (score > best_score || (score == best_score && c < best)) {
             best_score = score;
@@ -342,8 +320,8 @@ static void ratio_empty(npr_ratio *out, long cell, long base)
 static void fps_ratio(const npr_ratio_run *run, size_t i, size_t b,
                       npr_ratio *out, const char *why)
 {
-    double f = parse_num(fld(run, i, C_FPS));
-    double fb = parse_num(fld(run, b, C_FPS));
+    double f = parse_num(fld(run, i, NPR_RUNS_COL_fps));
+    double fb = parse_num(fld(run, b, NPR_RUNS_COL_fps));
     if (f > 0 && fb > 0) {
         out->has_ratio = 1;
         out->ratio = f / fb;
@@ -438,7 +416,7 @@ int npr_ratio_between(const npr_ratio_run *run, long cell, long base,
     if (!row_is_ok(run, (size_t)i) || !row_is_ok(run, (size_t)b)) {
         long c = !row_is_ok(run, (size_t)i) ? i : b;
         snprintf(out->note, sizeof out->note, "cell %ld did not run (%s)",
-                 cell_at(run, (size_t)c), fld(run, (size_t)c, C_STATUS));
+                 cell_at(run, (size_t)c), fld(run, (size_t)c, NPR_RUNS_COL_status));
         return 0;
     }
     if (cell == base) {
@@ -487,7 +465,7 @@ int npr_ratio_of(const npr_ratio_run *run, long cell, npr_ratio *out)
             snprintf(out->note, sizeof out->note, "not in runs.csv");
         else if (!row_is_ok(run, (size_t)i))
             snprintf(out->note, sizeof out->note, "did not run (%s)",
-                     fld(run, (size_t)i, C_STATUS));
+                     fld(run, (size_t)i, NPR_RUNS_COL_status));
         else if (!v[0])
             snprintf(out->note, sizeof out->note,
                      "no base: its family has no 2004 variant (set ratio_base=)");
@@ -515,16 +493,16 @@ int npr_ratios_compute(const char *run_dir, npr_ratio **out, size_t *n,
     npr_ratio_run *run;
     if (npr_ratio_run_read(run_dir, &run, err, errlen) != 0)
         return -1;
-    npr_ratio *r = calloc(run->t.nrows ? run->t.nrows : 1, sizeof *r);
+    npr_ratio *r = calloc(run->d.t.nrows ? run->d.t.nrows : 1, sizeof *r);
     int rc = r ? 0 : -1;
-    for (size_t i = 0; r && i < run->t.nrows && rc == 0; i++)
+    for (size_t i = 0; r && i < run->d.t.nrows && rc == 0; i++)
         rc = npr_ratio_of(run, cell_at(run, i), &r[i]);
     if (rc != 0) {
         snprintf(err, errlen, "out of memory");
         free(r);
     } else {
         *out = r;
-        *n = run->t.nrows;
+        *n = run->d.t.nrows;
     }
     npr_ratio_run_free(run);
     return rc;

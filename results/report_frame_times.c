@@ -4,7 +4,6 @@
  */
 #include "report_int.h"
 
-#include "csv.h"
 #include "report_plot.h"
 #include "stats.h"
 
@@ -21,64 +20,49 @@ typedef struct frame_times {
     size_t n, cap;
 } frame_times;
 
-/* The timed frames of cells 1..maxcell from run_dir/frames.csv, read a row
- * at a time (a large suite's file holds millions), into a calloc'd array
- * indexed by cell number; rows of other cells are skipped. NULL when there
- * is no frames.csv, or (said on log) it cannot be read. */
-static frame_times *read_frame_times(const char *run_dir, long maxcell,
+typedef struct frame_sink {
+    frame_times *ft;
+    long maxcell;
+} frame_sink;
+
+/* One frame onto its cell's list; frames of other cells are skipped. */
+static int take_frame(void *ctx, const npr_run_frame *fr)
+{
+    frame_sink *s = ctx;
+    if (fr->cell < 1 || fr->cell > s->maxcell)
+        return 0;
+    frame_times *t = &s->ft[fr->cell];
+    if (t->n == t->cap) {
+        size_t cap = t->cap ? 2 * t->cap : 256;
+        double *g = realloc(t->ms, cap * sizeof *g);
+        if (!g)
+            return 2;
+        t->ms = g;
+        t->cap = cap;
+    }
+    t->ms[t->n++] = fr->ms;
+    return 0;
+}
+
+/* The timed frames of cells 1..maxcell of the run's frames.csv (streamed
+ * by run_dir.h), into a calloc'd array indexed by cell number. NULL when
+ * there is no frames.csv, or (said on log) it cannot be read. */
+static frame_times *read_frame_times(const npr_run_dir *d, long maxcell,
                                      FILE *log)
 {
-    char path[4400];
-    snprintf(path, sizeof path, "%s/frames.csv", run_dir);
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    frame_times *ft = calloc((size_t)maxcell + 1, sizeof *ft);
-    char **h = NULL, **row = NULL;
-    int nh = npr_csv_read_row(f, &h), n = 0, ccell = -1, cms = -1;
-    for (int c = 0; c < nh; c++) {
-        ccell = strcmp(h[c], "cell") == 0 ? c : ccell;
-        cms = strcmp(h[c], "ms") == 0 ? c : cms;
-    }
-    const char *why = ccell < 0 || cms < 0 ? "no cell and ms columns" : NULL;
-    for (size_t line = 2; ft && !why && (n = npr_csv_read_row(f, &row)) != 0;
-         line++) {
-        if (n < 0 || n != nh) {
-            why = "a malformed row";
-            break;
-        }
-        long c = strtol(row[ccell], NULL, 10);
-        if (c >= 1 && c <= maxcell) {
-            frame_times *t = &ft[c];
-            if (t->n == t->cap) {
-                size_t cap = t->cap ? 2 * t->cap : 256;
-                double *g = realloc(t->ms, cap * sizeof *g);
-                if (!g) {
-                    why = "out of memory";
-                    break;
-                }
-                t->ms = g;
-                t->cap = cap;
-            }
-            t->ms[t->n++] = strtod(row[cms], NULL);
-        }
-        npr_csv_free_row(row, n);
-        row = NULL;
-    }
-    if (row)
-        npr_csv_free_row(row, n);
-    if (h && nh > 0)
-        npr_csv_free_row(h, nh);
-    fclose(f);
-    if (why || !ft) {
-        fprintf(log, "nprbench report: %s: %s: frame-time plots skipped\n",
-                path, why ? why : "out of memory");
-        for (long c = 0; ft && c <= maxcell; c++)
-            free(ft[c].ms);
-        free(ft);
-        return NULL;
-    }
-    return ft;
+    char err[4600] = "out of memory";
+    frame_sink s = {calloc((size_t)maxcell + 1, sizeof *s.ft), maxcell};
+    int rc = s.ft ? npr_run_dir_frames(d, take_frame, &s, err, sizeof err)
+                  : 2;
+    if (rc == 0)
+        return s.ft;
+    if (rc != 1)
+        fprintf(log, "nprbench report: %s%s: frame-time plots skipped\n",
+                rc == 2 ? d->dir : err, rc == 2 ? ": out of memory" : "");
+    for (long c = 0; s.ft && c <= maxcell; c++)
+        free(s.ft[c].ms);
+    free(s.ft);
+    return NULL;
 }
 
 void section_frame_times(report *rp, const report_section *sec)
@@ -88,7 +72,7 @@ void section_frame_times(report *rp, const report_section *sec)
     long maxcell = 0;
     for (size_t i = 0; i < r->t.nrows; i++)
         maxcell = cell_no(r, i) > maxcell ? cell_no(r, i) : maxcell;
-    frame_times *ft = read_frame_times(r->dir, maxcell, rp->log);
+    frame_times *ft = read_frame_times(r, maxcell, rp->log);
     if (!ft)
         return;
     int any = 0;

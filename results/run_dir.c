@@ -1,9 +1,25 @@
 #include "run_dir.h"
 
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+
+#include "csv.h"
+
+/* s as a count 0..10^9 into *out; -1 when it is not one. */
+static int parse_count(const char *s, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (end == s || *end || errno || v < 0 || v > 1000000000)
+        return -1;
+    *out = v;
+    return 0;
+}
 
 int npr_run_dir_open(const char *dir, npr_run_dir *d, char *err,
                      size_t errlen)
@@ -31,6 +47,109 @@ int npr_run_dir_read_shards(npr_run_dir *d, char *err, size_t errlen)
     return npr_table_read(path, &d->shards, err, errlen);
 }
 
+int npr_run_dir_read_reps(npr_run_dir *d, char *err, size_t errlen)
+{
+    char path[4400];
+    struct stat st;
+    snprintf(path, sizeof path, "%s/reps.csv", d->dir);
+    if (stat(path, &st) != 0)
+        return 0;
+    if (npr_table_read(path, &d->reps, err, errlen) != 0)
+        return -1;
+    if (npr_table_col(&d->reps, "cell") < 0 ||
+        npr_table_col(&d->reps, "round") < 0 ||
+        npr_table_col(&d->reps, "median_ms") < 0) {
+        snprintf(err, errlen, "%s: no cell, round and median_ms columns",
+                 path);
+        npr_table_free(&d->reps);
+        return -1;
+    }
+    d->has_reps = 1;
+    return 0;
+}
+
+/* One row of frames.csv into *fr; -1 with a message naming it. */
+static int frame_of(char **row, int n, const int col[3], const char *path,
+                    long line, npr_run_frame *fr, char *err, size_t errlen)
+{
+    static const char *const name[3] = {"cell", "repetition", "ms"};
+    const char *v[3];
+    for (int k = 0; k < 3; k++)
+        v[k] = col[k] < n ? row[col[k]] : "";
+    long rep;
+    char *end;
+    errno = 0;
+    fr->ms = strtod(v[2], &end);
+    int bad = parse_count(v[0], &fr->cell) != 0 ? 0
+              : parse_count(v[1], &rep) != 0    ? 1
+              : end == v[2] || *end || errno || !isfinite(fr->ms) ||
+                      fr->ms <= 0.0
+                  ? 2
+                  : -1;
+    if (bad >= 0) {
+        snprintf(err, errlen, "%s: row %ld: %s '%s' is not a %s", path, line,
+                 name[bad], v[bad],
+                 bad == 2 ? "positive number" : "number");
+        return -1;
+    }
+    fr->rep = (int)rep;
+    return 0;
+}
+
+int npr_run_dir_frames(const npr_run_dir *d, npr_run_frame_fn fn, void *ctx,
+                       char *err, size_t errlen)
+{
+    char path[4400];
+    snprintf(path, sizeof path, "%s/frames.csv", d->dir);
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        if (errno == ENOENT)
+            return 1;
+        snprintf(err, errlen, "cannot read %s: %s", path, strerror(errno));
+        return -1;
+    }
+    char **h = NULL, **row = NULL;
+    int nh = npr_csv_read_row(f, &h), n = 0, rc = 0, col[3] = {-1, -1, -1};
+    static const char *const need[3] = {"cell", "repetition", "ms"};
+    for (int c = 0; c < nh; c++)
+        for (int k = 0; k < 3; k++)
+            col[k] = strcmp(h[c], need[k]) == 0 ? c : col[k];
+    if (nh < 0 || (nh > 0 && (col[0] < 0 || col[1] < 0 || col[2] < 0))) {
+        snprintf(err, errlen, "%s: %s", path,
+                 nh < 0 ? "malformed header"
+                        : "no cell, repetition and ms columns in the header");
+        rc = -1;
+    }
+    for (long line = 2; rc == 0 && nh > 0 &&
+                        (n = npr_csv_read_row(f, &row)) != 0;
+         line++) {
+        npr_run_frame fr;
+        if (n < 0) {
+            snprintf(err, errlen, "%s: row %ld is malformed", path, line);
+            rc = -1;
+            break;
+        }
+        if (!(n == 1 && row[0][0] == '\0')) /* a blank line */
+            rc = frame_of(row, n, col, path, line, &fr, err, errlen) != 0
+                     ? -1
+                     : fn(ctx, &fr);
+        npr_csv_free_row(row, n);
+        row = NULL;
+    }
+    if (nh > 0)
+        npr_csv_free_row(h, nh);
+    fclose(f);
+    return rc;
+}
+
+long npr_run_dir_cell(const npr_run_dir *d, size_t i)
+{
+    long c;
+    return parse_count(npr_run_dir_get(d, i, NPR_RUNS_COL_cell), &c) == 0
+               ? c
+               : -1;
+}
+
 const char *npr_run_dir_get(const npr_run_dir *d, size_t i,
                             npr_runs_column c)
 {
@@ -53,6 +172,7 @@ void npr_run_dir_close(npr_run_dir *d)
 {
     npr_table_free(&d->t);
     npr_table_free(&d->shards);
+    npr_table_free(&d->reps);
     free(d->env);
     memset(d, 0, sizeof *d);
 }

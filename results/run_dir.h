@@ -1,8 +1,10 @@
 /*
- * A run directory read back: runs.csv as a table with its columns found
+ * A run directory read back, the one reader compare, report, merge, the
+ * ratios and the tests share: runs.csv as a table with its columns found
  * by results/runs_csv.h's enum (so runs from before a column existed still
  * read), each row's metrics typed by results/runs_metrics.h's parser,
- * env.json's text and a merged run's shards.csv.
+ * env.json's text, reps.csv (each repetition's median), a merged run's
+ * shards.csv, and frames.csv streamed a row at a time.
  */
 #ifndef NPR_RUN_DIR_H
 #define NPR_RUN_DIR_H
@@ -18,8 +20,20 @@ typedef struct npr_run_dir {
     npr_table t;                     /* runs.csv */
     int col[NPR_RUNS_COLUMN_COUNT];  /* t's column of each, or -1 */
     npr_table shards; /* a merged run's shards.csv, else empty */
+    npr_table reps;   /* reps.csv, else empty */
+    int has_reps;     /* reps.csv was there (runs before it had none) */
     char *env;        /* env.json, or NULL */
 } npr_run_dir;
+
+/* One timed frame, a row of frames.csv. */
+typedef struct npr_run_frame {
+    long cell; /* runs.csv's `cell` */
+    int rep;   /* the repetition, from 0 */
+    double ms;
+} npr_run_frame;
+
+/* Called for each frame; returns 0 to go on, anything else to stop. */
+typedef int (*npr_run_frame_fn)(void *ctx, const npr_run_frame *fr);
 
 /* Reads dir/runs.csv and dir/env.json (which may be missing) into d,
  * keeping the pointer dir. Returns 0, or -1 with a message in err (runs.csv
@@ -30,6 +44,23 @@ int npr_run_dir_open(const char *dir, npr_run_dir *d, char *err,
 /* Reads dir/shards.csv when there is one. Returns 0 (read or absent), or
  * -1 with a message in err (shards then stays empty). */
 int npr_run_dir_read_shards(npr_run_dir *d, char *err, size_t errlen);
+
+/* Reads dir/reps.csv when there is one, setting has_reps. Returns 0 (read
+ * or absent), or -1 with a message in err (a malformed file, or no cell,
+ * round and median_ms columns). */
+int npr_run_dir_read_reps(npr_run_dir *d, char *err, size_t errlen);
+
+/* Streams dir/frames.csv to fn a row at a time (a large suite's holds
+ * millions of rows). Returns 1 when the run has no frames.csv, 0 when every
+ * row was passed, fn's value when it stopped, or -1 with a message in err
+ * naming the file and the row: a malformed row, no cell, repetition and ms
+ * columns, a cell or repetition that is not a count, or an ms that is not
+ * a positive number. Blank lines are skipped. */
+int npr_run_dir_frames(const npr_run_dir *d, npr_run_frame_fn fn, void *ctx,
+                       char *err, size_t errlen);
+
+/* Row i's cell number, or -1 when its `cell` is not a count. */
+long npr_run_dir_cell(const npr_run_dir *d, size_t i);
 
 /* Row i's field of column c, "" where runs.csv has no such column. */
 const char *npr_run_dir_get(const npr_run_dir *d, size_t i,

@@ -22,16 +22,20 @@ int npr_table_read(const char *path, npr_table *t, char *err, size_t errlen)
         goto fail;
     }
     t->ncols = n;
-    for (;;) {
+    for (size_t line = 2;; line++) {
         char **fields;
         n = npr_csv_read_row(f, &fields);
         if (n == 0)
             break;
+        if (n == 1 && t->ncols > 1 && fields[0][0] == '\0') {
+            npr_csv_free_row(fields, n); /* a blank line */
+            continue;
+        }
         if (n != t->ncols) {
             if (n > 0)
                 npr_csv_free_row(fields, n);
             snprintf(err, errlen, "%s: row %zu is malformed or has not %d "
-                     "fields", path, t->nrows + 2, t->ncols);
+                     "fields", path, line, t->ncols);
             goto fail;
         }
         if (t->nrows == cap) {

@@ -15,7 +15,8 @@ typedef struct npr_table {
     size_t nrows;
 } npr_table;
 
-/* Reads the CSV file at path: a header row, then rows with as many fields.
+/* Reads the CSV file at path: a header row, then rows with as many fields
+ * (blank lines are skipped).
  * Returns 0, or -1 with a message naming the file (and the row) in err;
  * *t is then empty. Free with npr_table_free. */
 int npr_table_read(const char *path, npr_table *t, char *err, size_t errlen);

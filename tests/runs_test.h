@@ -1,14 +1,17 @@
 /*
- * What the tests that read a run back share: its runs.csv as an npr_table
- * (results/table.h), checked to have this build's columns, and a row's
- * field by column. Include after <cmocka.h>.
+ * What the tests that read a run back share, through the one reader of a
+ * run directory (results/run_dir.h): its runs.csv as an npr_table
+ * (results/table.h), checked to have this build's columns, a row's field
+ * by column, and its reps.csv and shards.csv. Include after <cmocka.h>.
  */
 #ifndef NPR_RUNS_TEST_H
 #define NPR_RUNS_TEST_H
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
+#include "run_dir.h"
 #include "runs_csv.h"
 #include "table.h"
 
@@ -25,14 +28,36 @@ static inline int runs_test_by_cell(const void *a, const void *b)
  * a failed cell finishes first. */
 static inline void runs_test_read(const char *dir, npr_table *t)
 {
-    char path[600], err[800];
-    snprintf(path, sizeof path, "%s/runs.csv", dir);
-    if (npr_table_read(path, t, err, sizeof err) != 0)
+    char err[800];
+    npr_run_dir d;
+    if (npr_run_dir_open(dir, &d, err, sizeof err) != 0)
         fail_msg("%s", err);
+    *t = d.t; /* the table is the caller's now */
+    memset(&d.t, 0, sizeof d.t);
+    npr_run_dir_close(&d);
     assert_int_equal(t->ncols, NPR_RUNS_COLUMN_COUNT);
     for (int i = 0; i < NPR_RUNS_COLUMN_COUNT; i++)
         assert_string_equal(t->header[i], npr_runs_column_names[i]);
     qsort(t->rows, t->nrows, sizeof *t->rows, runs_test_by_cell);
+}
+
+/* dir's reps.csv (which must be there) or, with shards set, a merged
+ * run's shards.csv, into *t (free with npr_table_free). */
+static inline void runs_test_read_aux(const char *dir, int shards,
+                                      npr_table *t)
+{
+    char err[800];
+    npr_run_dir d = {.dir = dir};
+    int rc = shards ? npr_run_dir_read_shards(&d, err, sizeof err)
+                    : npr_run_dir_read_reps(&d, err, sizeof err);
+    if (rc != 0)
+        fail_msg("%s", err);
+    npr_table *from = shards ? &d.shards : &d.reps;
+    if (!from->header)
+        fail_msg("%s has no %s", dir, shards ? "shards.csv" : "reps.csv");
+    *t = *from;
+    memset(from, 0, sizeof *from);
+    npr_run_dir_close(&d);
 }
 
 /* Row `row`'s field in column c; the row must exist. */

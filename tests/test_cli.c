@@ -306,7 +306,7 @@ static void ctrl_c_stops_a_sequential_run_after_the_current_cell(
  * interrupted, with reps.csv's rounds 1..3 and no capture pass. */
 static void ctrl_c_stops_rounds_at_the_end_of_the_round(void **unused)
 {
-    char out[512], reps[600];
+    char out[512];
     path_in(out, sizeof out, "interrupted-rounds");
     int st = interrupt_run_when("model=cube,sphere,cube:shade=gooch.vertex:"
                                 "frames=60:warmup=0:repeat=8:size=64x64:"
@@ -327,10 +327,8 @@ static void ctrl_c_stops_rounds_at_the_end_of_the_round(void **unused)
                             "");
     }
     npr_table_free(&t);
-    snprintf(reps, sizeof reps, "%s/reps.csv", out);
     npr_table r;
-    char err[256];
-    assert_int_equal(npr_table_read(reps, &r, err, sizeof err), 0);
+    runs_test_read_aux(out, 0, &r);
     assert_int_equal(r.nrows, 9);
     int c_round = npr_table_col(&r, "round"), seen[4] = {0};
     assert_true(c_round >= 0);
@@ -353,7 +351,7 @@ static void ctrl_c_stops_rounds_at_the_end_of_the_round(void **unused)
  * cap, and reps.csv holds every one of them. */
 static void repeat_auto_stops_at_its_target_or_its_cap(void **unused)
 {
-    char out[512], reps[600];
+    char out[512];
     path_in(out, sizeof out, "repeat-auto");
     assert_int_equal(CLI("run", "-b",
                          "model=cube:shade=test.triangle:size=16x16:frames=20:"
@@ -372,10 +370,8 @@ static void repeat_auto_stops_at_its_target_or_its_cap(void **unused)
     /* 6 or more repetitions: the fps interval is there */
     assert_true(atof(runs_test_col(&t, 1, NPR_RUNS_COL_fps_ci_lo)) > 0.0);
     npr_table_free(&t);
-    snprintf(reps, sizeof reps, "%s/reps.csv", out);
     npr_table r;
-    char err[256];
-    assert_int_equal(npr_table_read(reps, &r, err, sizeof err), 0);
+    runs_test_read_aux(out, 0, &r);
     assert_int_equal(r.nrows, 14);
     npr_table_free(&r);
 }

@@ -3,17 +3,23 @@
  * byte for byte (commas, quotes, CR, LF and empty fields included); the
  * writer quotes exactly the fields that need it; CRLF files read like LF
  * files; an unterminated quoted field is an error; end of file is 0.
+ * The run-directory reader built on it (run_dir.h) skips blank lines,
+ * streams frames.csv with each frame's cell, repetition and time, names
+ * the row of a bad field, and tells a missing frames.csv from an empty one.
  */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <cmocka.h>
 
 #include "csv.h"
+#include "run_dir.h"
 #include "runs_metrics.h"
 
 /* A tmpfile() holding exactly text, rewound. */
@@ -129,6 +135,96 @@ static void unterminated_quoted_field_is_an_error(void **state)
 
 /* runs.csv's metric columns format as the table says, leave unmeasured
  * ones empty, and parse back to the same text. */
+/* A fresh run directory under the working directory holding runs.csv and,
+ * when frames is not NULL, frames.csv with that text. */
+static void run_dir_with(char *dir, size_t n, const char *name,
+                         const char *runs, const char *frames)
+{
+    snprintf(dir, n, "run_dir_%s", name);
+    mkdir(dir, 0777);
+    char p[256];
+    snprintf(p, sizeof p, "%s/runs.csv", dir);
+    FILE *f = fopen(p, "w");
+    assert_non_null(f);
+    fputs(runs, f);
+    fclose(f);
+    snprintf(p, sizeof p, "%s/frames.csv", dir);
+    remove(p);
+    if (frames) {
+        f = fopen(p, "w");
+        assert_non_null(f);
+        fputs(frames, f);
+        fclose(f);
+    }
+}
+
+typedef struct frames_seen {
+    long cell[8];
+    int rep[8];
+    double ms[8];
+    int n;
+} frames_seen;
+
+static int see_frame(void *ctx, const npr_run_frame *fr)
+{
+    frames_seen *s = ctx;
+    if (s->n == 8)
+        return 7;
+    s->cell[s->n] = fr->cell;
+    s->rep[s->n] = fr->rep;
+    s->ms[s->n++] = fr->ms;
+    return 0;
+}
+
+static void run_dir_reads_rows_and_streams_frames(void **state)
+{
+    (void)state;
+    char dir[128], err[512];
+    run_dir_with(dir, sizeof dir, "good",
+                 "cell,spec,status\n2,model=sphere,ok\n\n7,model=cube,"
+                 "error\n",
+                 "cell,repetition,frame,ms\n2,0,0,1.5\n\n7,3,1,20\n");
+    npr_run_dir d;
+    assert_int_equal(npr_run_dir_open(dir, &d, err, sizeof err), 0);
+    assert_int_equal(d.t.nrows, 2); /* the blank line is skipped */
+    assert_int_equal(npr_run_dir_cell(&d, 1), 7);
+    assert_string_equal(npr_run_dir_get(&d, 1, NPR_RUNS_COL_spec),
+                        "model=cube");
+    assert_string_equal(npr_run_dir_get(&d, 0, NPR_RUNS_COL_fps), "");
+    assert_null(d.env);
+    frames_seen s = {0};
+    assert_int_equal(npr_run_dir_frames(&d, see_frame, &s, err, sizeof err),
+                     0);
+    assert_int_equal(s.n, 2);
+    assert_int_equal(s.cell[0], 2);
+    assert_int_equal(s.rep[1], 3);
+    assert_true(s.ms[0] == 1.5 && s.ms[1] == 20.0);
+    assert_int_equal(npr_run_dir_read_reps(&d, err, sizeof err), 0);
+    assert_false(d.has_reps);
+    npr_run_dir_close(&d);
+
+    run_dir_with(dir, sizeof dir, "bad", "cell,spec,status\nx,a,ok\n",
+                 "cell,repetition,frame,ms\n1,0,0,1\n1,0,1,-2\n");
+    assert_int_equal(npr_run_dir_open(dir, &d, err, sizeof err), 0);
+    assert_int_equal(npr_run_dir_cell(&d, 0), -1);
+    s.n = 0;
+    assert_int_equal(npr_run_dir_frames(&d, see_frame, &s, err, sizeof err),
+                     -1);
+    assert_non_null(strstr(err, "frames.csv: row 3: ms '-2' is not a "
+                                "positive number"));
+    assert_int_equal(s.n, 1);
+    npr_run_dir_close(&d);
+
+    run_dir_with(dir, sizeof dir, "none", "cell\n1\n", NULL);
+    assert_int_equal(npr_run_dir_open(dir, &d, err, sizeof err), 0);
+    assert_int_equal(npr_run_dir_frames(&d, see_frame, &s, err, sizeof err),
+                     1);
+    npr_run_dir_close(&d);
+    assert_int_equal(npr_run_dir_open("run_dir_absent", &d, err, sizeof err),
+                     -1);
+    assert_non_null(strstr(err, "run_dir_absent/runs.csv"));
+}
+
 static void metrics_format_and_parse_back(void **state)
 {
     (void)state;
@@ -179,6 +275,7 @@ int main(void)
         cmocka_unit_test(empty_file_is_eof),
         cmocka_unit_test(unterminated_quoted_field_is_an_error),
         cmocka_unit_test(metrics_format_and_parse_back),
+        cmocka_unit_test(run_dir_reads_rows_and_streams_frames),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

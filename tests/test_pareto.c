@@ -45,10 +45,9 @@ static void write_runs(const char *path, const fake *rows, int n)
 
 static void front_is_the_cells_no_other_beats_on_both(void **state)
 {
-    char path[] = "/tmp/nprbench-test-pareto-XXXXXX";
-    int fd = mkstemp(path);
-    assert_true(fd >= 0);
-    close(fd);
+    char dir[] = "/tmp/nprbench-test-pareto-XXXXXX", path[64];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/runs.csv", dir);
     static const fake rows[] = {
         {"gooch.vertex", "bunny", "512", "150", "0.020"}, /* fast, rough */
         {"gooch.pixel", "bunny", "512", "120", "0.010"},  /* slower, better */
@@ -60,7 +59,7 @@ static void front_is_the_cells_no_other_beats_on_both(void **state)
     };
     static const char *const want[] = {"1", "1", "0", "1", "1", "", "1"};
     write_runs(path, rows, 7);
-    assert_int_equal(npr_pareto_fill(path), 0);
+    assert_int_equal(npr_pareto_fill(dir), 0);
 
     FILE *f = fopen(path, "r");
     char **fields;
@@ -77,11 +76,12 @@ static void front_is_the_cells_no_other_beats_on_both(void **state)
     assert_int_equal(npr_csv_read_row(f, &fields), 0);
     fclose(f);
     unlink(path);
+    rmdir(dir);
 }
 
 static void a_missing_file_is_an_error_and_creates_nothing(void **state)
 {
-    assert_int_equal(npr_pareto_fill("/nonexistent/runs.csv"), -1);
+    assert_int_equal(npr_pareto_fill("/nonexistent"), -1);
     assert_int_equal(access("/nonexistent/runs.csv.tmp", F_OK), -1);
 }
 

@@ -113,11 +113,8 @@ static void read_pairings(const char *dir, long *bases, char pairing[][16],
 static void expect_reps_by_shard(const char *merged, const npr_table *a,
                                  const npr_table *b)
 {
-    char path[600], err[800];
-    snprintf(path, sizeof path, "%s/reps.csv", merged);
     npr_table t;
-    if (npr_table_read(path, &t, err, sizeof err) != 0)
-        fail_msg("%s", err);
+    runs_test_read_aux(merged, 0, &t);
     int cell = npr_table_col(&t, "cell"), shard = npr_table_col(&t, "shard");
     assert_true(cell >= 0);
     assert_int_equal(shard, t.ncols - 1);
@@ -132,7 +129,8 @@ static void expect_reps_by_shard(const char *merged, const npr_table *a,
                        t.rows[r][cell]) == 0)
                 want = "2";
         if (!want)
-            fail_msg("%s: cell %s ran in no shard", path, t.rows[r][cell]);
+            fail_msg("%s/reps.csv: cell %s ran in no shard", merged,
+                     t.rows[r][cell]);
         assert_string_equal(t.rows[r][shard], want);
     }
     npr_table_free(&t);
@@ -254,9 +252,7 @@ static void merged_report_survives_a_moved_tree(void **unused)
     assert_int_equal(CLI("merge", s1, s2, "--out", merged), 0);
 
     npr_table sh;
-    char path[700], err[256];
-    snprintf(path, sizeof path, "%s/shards.csv", merged);
-    assert_int_equal(npr_table_read(path, &sh, err, sizeof err), 0);
+    runs_test_read_aux(merged, 1, &sh);
     int dir = npr_table_col(&sh, "dir");
     assert_true(dir >= 0);
     assert_int_equal(sh.nrows, 2);
