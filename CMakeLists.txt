@@ -147,11 +147,13 @@ target_include_directories(npr_variants PUBLIC variants)
 target_link_libraries(npr_variants PUBLIC npr_algorithms)
 npr_layer_options(npr_variants)
 
+# Every backend file (a new backend is harness/backend_NAME.c and its line
+# in NPR_BACKEND_KINDS, harness/backend.h).
+file(GLOB NPR_BACKEND_SOURCES CONFIGURE_DEPENDS harness/backend_*.c)
 add_library(npr_harness STATIC
+  ${NPR_BACKEND_SOURCES}
   harness/ab.c
   harness/backend.c
-  harness/backend_egl.c
-  harness/backend_osmesa.c
   harness/camera.c
   harness/capture.c
   harness/cli.c

@@ -6,9 +6,21 @@
 #include "gl.h"
 
 static const char *const kind_names[] = {
-#define NPR_BACKEND_NAME(id, name, help) name,
+#define NPR_BACKEND_NAME(id, name, impl, help) name,
     NPR_BACKEND_KINDS(NPR_BACKEND_NAME)
 #undef NPR_BACKEND_NAME
+};
+
+typedef struct backend_impl {
+    int (*open)(npr_backend *b, char *err, size_t errlen);
+    void (*close)(npr_backend *b);
+} backend_impl;
+
+static const backend_impl impls[] = {
+#define NPR_BACKEND_IMPL(id, name, impl, help)                               \
+    {npr_backend_##impl##_open, npr_backend_##impl##_close},
+    NPR_BACKEND_KINDS(NPR_BACKEND_IMPL)
+#undef NPR_BACKEND_IMPL
 };
 
 const char *npr_backend_kind_name(npr_backend_kind kind)
@@ -34,10 +46,12 @@ int npr_backend_open(npr_backend *b, npr_backend_kind kind, char *err,
                      size_t errlen)
 {
     memset(b, 0, sizeof *b);
+    if (kind >= NPR_BACKEND_COUNT) {
+        snprintf(err, errlen, "no backend of kind %d", (int)kind);
+        return -1;
+    }
     b->requested = kind;
-    int rc = kind == NPR_BACKEND_OSMESA ? npr_backend_osmesa_open(b, err, errlen)
-                                        : npr_backend_egl_open(b, err, errlen);
-    if (rc != 0) {
+    if (impls[kind].open(b, err, errlen) != 0) {
         memset(b, 0, sizeof *b);
         return -1;
     }
@@ -51,10 +65,7 @@ void npr_backend_close(npr_backend *b)
 {
     if (!b->name)
         return;
-    if (b->requested == NPR_BACKEND_OSMESA)
-        npr_backend_osmesa_close(b);
-    else
-        npr_backend_egl_close(b);
+    impls[b->requested].close(b);
     npr_gl_unload();
     memset(b, 0, sizeof *b);
 }
