@@ -157,6 +157,7 @@ add_library(npr_harness STATIC
   harness/camera.c
   harness/capture.c
   harness/cli.c
+  harness/flight.c
   harness/isolate.c
   harness/malloc_tuning.c
   harness/mesh_cache.c
@@ -190,8 +191,39 @@ if(NPR_FUZZ)
   return()
 endif()
 
-add_executable(nprbench harness/main.c)
-target_link_libraries(nprbench PRIVATE npr)
+# The viewer, a fifth layer on top (viewer/): `nprbench view`. With GLFW 3
+# and Dear ImGui it opens a window; without them the rest still builds and
+# view_missing.c says that this build has no viewer.
+pkg_check_modules(GLFW IMPORTED_TARGET glfw3)
+pkg_check_modules(IMGUI IMPORTED_TARGET imgui)
+add_library(npr_viewer STATIC)
+target_include_directories(npr_viewer PUBLIC viewer)
+target_link_libraries(npr_viewer PUBLIC npr_harness)
+if(GLFW_FOUND AND IMGUI_FOUND)
+  target_sources(npr_viewer PRIVATE
+    viewer/view.c
+    viewer/view_actions.c
+    viewer/view_cell.c
+    viewer/view_panel.cpp
+    viewer/view_panel_model.c
+    viewer/view_script.c
+    viewer/view_stability.c
+  )
+  # Dear ImGui's OpenGL 3 backend loads GL itself, through libGL.
+  find_package(Threads REQUIRED)
+  target_link_libraries(npr_viewer PRIVATE PkgConfig::GLFW PkgConfig::IMGUI
+    GL ${CMAKE_DL_LIBS} Threads::Threads)
+  set(NPR_HAVE_VIEWER 1)
+else()
+  target_sources(npr_viewer PRIVATE viewer/view_missing.c)
+  message(WARNING "GLFW 3 or Dear ImGui not found: `nprbench view` will say "
+                  "that this build has no viewer (install libglfw3-dev "
+                  "libimgui-dev libstb-dev)")
+endif()
+npr_layer_options(npr_viewer)
+
+add_executable(nprbench app/main.c)
+target_link_libraries(nprbench PRIVATE npr npr_viewer)
 target_compile_options(nprbench PRIVATE ${NPR_WARNINGS})
 
 add_subdirectory(tests)

@@ -80,29 +80,13 @@ static const char usage[] =
 
 /* ---- CELL_SPEC ---------------------------------------------------------- */
 
-/* Whether cell c holds its default for the harness key called name, the
- * values compared as parsed, so that target=3.0 counts as the default 3.
- * 0 when this build has no such key. */
+/* Whether cell c holds its default for the harness key called name
+ * (npr_cell_key_at_default). 0 when this build has no such key. */
 static int holds_default(const npr_cell *c, const char *name)
 {
-    for (int k = 0; k < NPR_KEY_COUNT; k++) {
-        const npr_param_def *d = &npr_harness_params[k];
-        if (strcmp(d->name, name) != 0)
-            continue;
-        npr_value def;
-        char err[256];
-        if (npr_param_parse(d, d->def, &def, err, sizeof err) != 0)
-            return 0;
-        switch (d->type) {
-        case NPR_PARAM_INT:
-        case NPR_PARAM_ENUM:
-            return c->key[k].i == def.i;
-        case NPR_PARAM_FLOAT:
-            return c->key[k].f == def.f;
-        default:
-            return strcmp(c->key[k].text, def.text) == 0;
-        }
-    }
+    for (int k = 0; k < NPR_KEY_COUNT; k++)
+        if (strcmp(npr_harness_params[k].name, name) == 0)
+            return npr_cell_key_at_default(c, (npr_key)k);
     return 0;
 }
 
@@ -118,6 +102,8 @@ int npr_ab_cell_spec(const npr_cell *c, char *out, size_t n)
         npr_spec_with(b, "captures", "0", a, SPEC_MAX) != 0)
         goto done;
     /* The keys newer builds added, by name: left out at their
+     * defaults. NPR_LATE_KEYS (the pose keys, flight=) are not among
+     * them: npr_cell_spec_text already leaves those out at their
      * defaults. */
     static const char *const newer[] = {"ratio_base", "target",
                                         "repeat_max"};

@@ -31,7 +31,9 @@
  * place of its repeat= and captures= (the parser rejects a key given
  * twice), and without ratio_base=, target= and repeat_max= where they hold
  * their defaults (auto, 3, 30), so that a build from before those keys
- * existed accepts it. Returns 0, or -1 when it does not fit in n bytes. */
+ * existed accepts it; NPR_LATE_KEYS at their defaults (the pose keys,
+ * flight=) are never in a spec text to begin with. Returns 0, or -1 when
+ * it does not fit in n bytes. */
 int npr_ab_cell_spec(const npr_cell *c, char *out, size_t n);
 
 /* `nprbench ab`: argv[0..argc-1] are the arguments after the word `ab`.

@@ -18,6 +18,8 @@
 
 #include <stddef.h>
 
+#include "gl.h"
+
 /* X(ID, name, IMPL, what it is) */
 #define NPR_BACKEND_KINDS(X)                                                 \
     X(EGL, "egl", egl, "EGL device if there is one, else EGL surfaceless")  \
@@ -25,7 +27,9 @@
       "a hardware GPU via EGL_EXT_platform_device")                         \
     X(EGL_SURFACELESS, "egl-surfaceless", egl,                               \
       "Mesa's EGL_MESA_platform_surfaceless (llvmpipe without a GPU)")       \
-    X(OSMESA, "osmesa", osmesa, "Mesa's OSMesa, core profile")
+    X(OSMESA, "osmesa", osmesa, "Mesa's OSMesa, core profile")             \
+    X(WINDOW, "window", window,                                              \
+      "the context current on this thread (nprbench view's window)")
 
 typedef enum npr_backend_kind {
 #define NPR_BACKEND_ENUM(id, name, impl, help) NPR_BACKEND_##id,
@@ -51,6 +55,10 @@ typedef struct npr_backend {
     void npr_backend_##impl##_close(npr_backend *b);
 NPR_BACKEND_KINDS(NPR_BACKEND_DECLARE)
 #undef NPR_BACKEND_DECLARE
+
+/* The window backend's loader, set by the program whose context it is
+ * (backend_window.c). */
+void npr_backend_window_set_loader(npr_gl_getproc getproc);
 
 /* Creates the context, makes it current and loads `gl`. Returns 0, or -1
  * with a message naming what is missing. b is zeroed on failure. */

@@ -3,40 +3,69 @@
 #include <math.h>
 #include <stdio.h>
 
-void npr_camera_eval(npr_camera_path path, double speed, int frame,
-                     double aspect, int ortho, npr_view *out)
+npr_camera npr_camera_on(npr_camera_path path, double speed)
 {
-    npr_camera_eval_planes(path, speed, frame, aspect, ortho, 0.0, 0.0, out);
+    npr_camera cam = {.path = path, .speed = speed};
+    cam.pose.azimuth = NPR_CAMERA_AZIMUTH;
+    cam.pose.elevation = NPR_CAMERA_ELEVATION;
+    cam.pose.distance = NPR_CAMERA_DISTANCE;
+    return cam;
 }
 
-void npr_camera_eval_planes(npr_camera_path path, double speed, int frame,
-                            double aspect, int ortho, double near_key,
-                            double far_key, npr_view *out)
+void npr_camera_pose(const npr_camera *cam, int frame, npr_pose *out)
 {
     const double deg = 3.14159265358979323846 / 180.0;
-    double t = speed * frame; /* degrees of the path's main motion */
-    double azimuth = 30.0, elevation = 10.0, distance = 3.0;
+    double t = cam->speed * frame; /* degrees of the path's main motion */
+    out->azimuth = NPR_CAMERA_AZIMUTH;
+    out->elevation = NPR_CAMERA_ELEVATION;
+    out->distance = NPR_CAMERA_DISTANCE;
 
-    switch (path) {
+    switch (cam->path) {
     case NPR_CAMERA_ORBIT:
-        azimuth = t;
+        out->azimuth = t;
         break;
     case NPR_CAMERA_DOLLY:
-        distance = 3.0 + 0.8 * sin(2.0 * t * deg);
+        out->distance = 3.0 + 0.8 * sin(2.0 * t * deg);
         break;
     case NPR_CAMERA_ELEVATE:
-        elevation = 60.0 * sin(t * deg);
+        out->elevation = 60.0 * sin(t * deg);
         break;
     case NPR_CAMERA_STATIC:
+        *out = cam->pose;
         break;
     case NPR_CAMERA_TOUR:
-        azimuth = t;
-        elevation = 30.0 * sin(0.37 * t * deg);
-        distance = 3.0 + 0.5 * sin(0.23 * t * deg);
+        out->azimuth = t;
+        out->elevation = 30.0 * sin(0.37 * t * deg);
+        out->distance = 3.0 + 0.5 * sin(0.23 * t * deg);
+        break;
+    case NPR_CAMERA_FLIGHT:
+        /* Frame i is pose i; past the last it wraps round. speed= does
+         * not apply, as with static. */
+        if (cam->flight && cam->flight->count) {
+            long long n = (long long)cam->flight->count;
+            *out = cam->flight->poses[((frame % n) + n) % n];
+        }
         break;
     default:
         break;
     }
+}
+
+void npr_camera_eval(const npr_camera *cam, int frame, double aspect,
+                     int ortho, npr_view *out)
+{
+    npr_camera_eval_planes(cam, frame, aspect, ortho, 0.0, 0.0, out);
+}
+
+void npr_camera_eval_planes(const npr_camera *cam, int frame, double aspect,
+                            int ortho, double near_key, double far_key,
+                            npr_view *out)
+{
+    const double deg = 3.14159265358979323846 / 180.0;
+    npr_pose p;
+    npr_camera_pose(cam, frame, &p);
+    double azimuth = p.azimuth, elevation = p.elevation,
+           distance = p.distance;
     double ce = cos(elevation * deg), se = sin(elevation * deg);
     vec3 eye = {(float)(distance * ce * sin(azimuth * deg)),
                 (float)(distance * se),
@@ -61,10 +90,11 @@ void npr_camera_eval_planes(npr_camera_path path, double speed, int frame,
     out->far = far;
 }
 
-/* The bounds of the swings in npr_camera_eval_planes. */
-void npr_camera_distance_range(npr_camera_path path, double *lo, double *hi)
+/* The bounds of the swings in npr_camera_pose. */
+void npr_camera_distance_range(const npr_camera *cam, double *lo,
+                               double *hi)
 {
-    switch (path) {
+    switch (cam->path) {
     case NPR_CAMERA_DOLLY:
         *lo = 3.0 - 0.8;
         *hi = 3.0 + 0.8;
@@ -73,17 +103,33 @@ void npr_camera_distance_range(npr_camera_path path, double *lo, double *hi)
         *lo = 3.0 - 0.5;
         *hi = 3.0 + 0.5;
         break;
+    case NPR_CAMERA_STATIC:
+        *lo = *hi = cam->pose.distance;
+        break;
+    case NPR_CAMERA_FLIGHT:
+        *lo = *hi = NPR_CAMERA_DISTANCE; /* a flight of no poses */
+        for (size_t i = 0; cam->flight && i < cam->flight->count; i++) {
+            double d = cam->flight->poses[i].distance;
+            *lo = i == 0 || d < *lo ? d : *lo;
+            *hi = i == 0 || d > *hi ? d : *hi;
+        }
+        break;
     default:
-        *lo = *hi = 3.0;
+        *lo = *hi = NPR_CAMERA_DISTANCE;
         break;
     }
 }
 
-int npr_camera_planes_check(npr_camera_path path, double near, double far,
+int npr_camera_planes_check(const npr_camera *cam, double near, double far,
                             char *err, size_t errlen)
 {
+    /* Both automatic: each frame's planes hug its own distance, ordered
+     * however far the camera ranges (a flight's poses may span 1.2 to
+     * 1000). */
+    if (near <= 0.0 && far <= 0.0)
+        return 0;
     double lo, hi;
-    npr_camera_distance_range(path, &lo, &hi);
+    npr_camera_distance_range(cam, &lo, &hi);
     /* With one plane automatic, the other must clear it at every distance
      * of the path: the automatic far is nearest at the path's least
      * distance, the automatic near farthest at its greatest. */

@@ -65,6 +65,61 @@ static void free_frame(frame_buffers *b)
     free(b->line);
 }
 
+int npr_surface_pass_open(npr_surface_pass *p, int w, int h, char *err,
+                          size_t errlen)
+{
+    static const char *const attribs[] = {"a_position", "a_normal", NULL};
+    memset(p, 0, sizeof *p);
+    p->prog = npr_gl_program("capture pass", surface_vs, surface_fs, attribs,
+                             err, errlen);
+    if (!p->prog)
+        return -1;
+    if (npr_target_create_format(&p->target, w, h, 0, GL_RGBA32F, err,
+                                 errlen) != 0) {
+        gl.DeleteProgram(p->prog);
+        p->prog = 0;
+        return -1;
+    }
+    p->u_mvp = gl.GetUniformLocation(p->prog, "u_mvp");
+    p->u_light = gl.GetUniformLocation(p->prog, "u_light");
+    p->u_mode = gl.GetUniformLocation(p->prog, "u_mode");
+    return 0;
+}
+
+void npr_surface_pass_run(npr_surface_pass *p, npr_cell_ctx *x,
+                          const npr_frame *f, float *position, float *depth,
+                          unsigned char *tone)
+{
+    gl.UseProgram(p->prog);
+    gl.UniformMatrix4fv(p->u_mvp, 1, GL_FALSE, (const GLfloat *)f->mvp);
+    gl.Uniform3fv(p->u_light, 1, f->light);
+    npr_target_bind(&p->target);
+    gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    npr_cell_apply_state(x);
+    gl.Uniform1i(p->u_mode, 0);
+    npr_gpu_mesh_draw(npr_cell_gpu_mesh(x));
+    npr_target_read_rgba_float(&p->target, position);
+    npr_target_read_depth(&p->target, depth);
+    if (!tone)
+        return;
+    gl.ClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl.UseProgram(p->prog);
+    gl.Uniform1i(p->u_mode, 1);
+    npr_gpu_mesh_draw(npr_cell_gpu_mesh(x));
+    npr_target_read_rgba(&p->target, tone); /* converted to bytes */
+}
+
+void npr_surface_pass_close(npr_surface_pass *p)
+{
+    if (!p->prog)
+        return;
+    npr_target_destroy(&p->target);
+    gl.DeleteProgram(p->prog);
+    memset(p, 0, sizeof *p);
+}
+
 static npr_capture as_capture(const frame_buffers *b, int w, int h,
                               const unsigned char *image, int lines)
 {
@@ -428,25 +483,16 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
     if (n <= 0)
         return 0;
 
-    static const char *const attribs[] = {"a_position", "a_normal", NULL};
-    GLuint prog = npr_gl_program("capture pass", surface_vs, surface_fs,
-                                 attribs, err, sizeof err);
-    npr_target pos_target;
+    npr_surface_pass pass;
     frame_buffers fb[2];
     memset(fb, 0, sizeof fb);
     reference ref;
     memset(&ref, 0, sizeof ref);
     line_score ls;
     memset(&ls, 0, sizeof ls);
-    if (!prog) {
-        snprintf(res->error, sizeof res->error, "%s", err);
-        return -1;
-    }
     int rc = -1;
-    int have_target = npr_target_create_format(&pos_target, w, h, 0,
-                                               GL_RGBA32F, err,
-                                               sizeof err) == 0;
-    if (!have_target || alloc_frame(&fb[0], pixels) != 0 ||
+    int have_pass = npr_surface_pass_open(&pass, w, h, err, sizeof err) == 0;
+    if (!have_pass || alloc_frame(&fb[0], pixels) != 0 ||
         alloc_frame(&fb[1], pixels) != 0 ||
         (c->opts.ref && reference_open(&ref, x, err, sizeof err) != 0) ||
         line_score_open(&ls, x, err, sizeof err) != 0) {
@@ -456,9 +502,6 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
     }
     if (save_dir && save_dir[0])
         make_dirs(save_dir);
-    GLint u_mvp = gl.GetUniformLocation(prog, "u_mvp");
-    GLint u_light = gl.GetUniformLocation(prog, "u_light");
-    GLint u_mode = gl.GetUniformLocation(prog, "u_mode");
     npr_stability_sum look = {0}, tone = {0};
 
     for (int i = 0; i < n; i++) {
@@ -477,24 +520,7 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
             line_score_frame(&ls, x, &f, b->line);
 
         /* The harness's surface: position and depth, then the tone. */
-        gl.UseProgram(prog);
-        gl.UniformMatrix4fv(u_mvp, 1, GL_FALSE, (const GLfloat *)f.mvp);
-        gl.Uniform3fv(u_light, 1, f.light);
-        npr_target_bind(&pos_target);
-        gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-        gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-        npr_cell_apply_state(x);
-        gl.Uniform1i(u_mode, 0);
-        npr_gpu_mesh_draw(npr_cell_gpu_mesh(x));
-        npr_target_read_rgba_float(&pos_target, b->position);
-        npr_target_read_depth(&pos_target, b->depth);
-
-        gl.ClearColor(1.0f, 1.0f, 1.0f, 1.0f);
-        gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-        gl.UseProgram(prog);
-        gl.Uniform1i(u_mode, 1);
-        npr_gpu_mesh_draw(npr_cell_gpu_mesh(x));
-        npr_target_read_rgba(&pos_target, b->tone); /* converted to bytes */
+        npr_surface_pass_run(&pass, x, &f, b->position, b->depth, b->tone);
 
         if (save_dir && save_dir[0] && (i == 0 || save != NPR_SAVE_FIRST))
             save_frame(save_dir, i, b, w, h, save == NPR_SAVE_ALL);
@@ -556,8 +582,7 @@ done:
     line_score_close(&ls);
     free_frame(&fb[0]);
     free_frame(&fb[1]);
-    if (have_target)
-        npr_target_destroy(&pos_target);
-    gl.DeleteProgram(prog);
+    if (have_pass)
+        npr_surface_pass_close(&pass);
     return rc;
 }

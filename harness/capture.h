@@ -19,6 +19,26 @@
  * +-1.05 around the unit sphere, so 2e-3 is about 4e-3 object units. */
 #define NPR_CAPTURE_DEPTH_TOLERANCE 2e-3
 
+/* The harness's own surface pass, which the capture pass draws after each
+ * variant frame: the object-space position and window depth of the
+ * visible surface, and a plain diffuse tone image, into a float target of
+ * the cell's size. nprbench view runs it too, for its live stability
+ * numbers, so that they come from the same code. */
+typedef struct npr_surface_pass {
+    GLuint prog;
+    GLint u_mvp, u_light, u_mode;
+    npr_target target;
+} npr_surface_pass;
+
+int npr_surface_pass_open(npr_surface_pass *p, int w, int h, char *err,
+                          size_t errlen);
+/* Frame f of cell x: position (4 floats a pixel), depth (1) and, when
+ * tone is not NULL, the tone image (4 bytes a pixel), bottom row first. */
+void npr_surface_pass_run(npr_surface_pass *p, npr_cell_ctx *x,
+                          const npr_frame *f, float *position, float *depth,
+                          unsigned char *tone);
+void npr_surface_pass_close(npr_surface_pass *p);
+
 /* Runs the capture pass of an open cell into res (has_stability, the
  * stability columns, has_ref and the accuracy columns, captures). With
  * save_dir non-empty (any save= but none) captured frames are written

@@ -41,6 +41,8 @@ static const char usage_main[] =
     "                     join the run directories of a suite's shards\n"
     "  report RUN_DIR     write RUN_DIR/report/: a page with plots and\n"
     "                     contact sheets, and summary.md\n"
+    "  view [SPEC]        open a window on one cell, live, with the 2004\n"
+    "                     program's keys and a panel (needs a display)\n"
     "\n"
     "`nprbench COMMAND --help` tells more.\n";
 

@@ -85,12 +85,19 @@ static crease_set *get_creases(model_entry *e, double degrees,
                                npr_cell_result *res)
 {
     for (int i = 0; i < e->crease_sets; i++)
-        if (e->creases[i].degrees == degrees)
+        if (e->creases[i].degrees == degrees) {
+            e->creases[i].users++;
             return &e->creases[i];
-    if (e->crease_sets == MAX_CREASE_SETS) { /* forget the oldest */
-        free(e->creases[0].edges);
-        memmove(&e->creases[0], &e->creases[1],
-                (MAX_CREASE_SETS - 1) * sizeof e->creases[0]);
+        }
+    if (e->crease_sets == MAX_CREASE_SETS) { /* forget the oldest unheld */
+        int old = 0;
+        while (old < MAX_CREASE_SETS && e->creases[old].users > 0)
+            old++;
+        if (old == MAX_CREASE_SETS)
+            return NULL; /* every set is held by an open cell */
+        free(e->creases[old].edges);
+        memmove(&e->creases[old], &e->creases[old + 1],
+                (size_t)(MAX_CREASE_SETS - 1 - old) * sizeof e->creases[0]);
         e->crease_sets--;
     }
     crease_set *cs = &e->creases[e->crease_sets];
@@ -100,6 +107,7 @@ static crease_set *get_creases(model_entry *e, double degrees,
         return NULL;
     res->prep_ms += now_ms() - t0;
     cs->degrees = degrees;
+    cs->users = 1;
     e->crease_sets++;
     char what[48];
     snprintf(what, sizeof what, "creases(%g)", degrees);
@@ -150,18 +158,23 @@ static model_entry *get_model(npr_model_cache *r, const npr_cell *c,
     const char *name = c->key[NPR_KEY_MODEL].text;
     long opt = c->opts.opt;
     double lod = c->opts.lod;
+    model_entry *e = NULL;
     for (int i = 0; i < r->model_count; i++) {
-        model_entry *e = &r->models[i];
-        if (strcmp(e->name, name) == 0 && e->opt == opt && e->lod == lod)
-            return e;
+        model_entry *m = &r->models[i];
+        if (strcmp(m->name, name) == 0 && m->opt == opt && m->lod == lod)
+            return m;
+        if (!m->name[0] && !e)
+            e = m; /* a slot npr_model_cache_forget_failed freed */
     }
-    if (r->model_count == MAX_MODELS) { /* evict the oldest */
-        entry_free(&r->models[0]);
-        memmove(&r->models[0], &r->models[1],
-                (MAX_MODELS - 1) * sizeof r->models[0]);
-        r->model_count--;
+    if (!e) {
+        if (r->model_count == MAX_MODELS) { /* evict the oldest */
+            entry_free(&r->models[0]);
+            memmove(&r->models[0], &r->models[1],
+                    (MAX_MODELS - 1) * sizeof r->models[0]);
+            r->model_count--;
+        }
+        e = &r->models[r->model_count++];
     }
-    model_entry *e = &r->models[r->model_count++];
     memset(e, 0, sizeof *e);
     snprintf(e->name, sizeof e->name, "%s", name);
     e->opt = opt;
@@ -194,4 +207,23 @@ int npr_model_cache_has(const npr_model_cache *r, const char *name)
         if (strcmp(r->models[i].name, name) == 0 && !r->models[i].error[0])
             return 1;
     return 0;
+}
+
+void npr_model_cache_release_creases(model_entry *e, const uint32_t *edges)
+{
+    for (int i = 0; i < e->crease_sets; i++)
+        if (e->creases[i].edges == edges && e->creases[i].users > 0)
+            e->creases[i].users--;
+}
+
+/* In place, without moving the other entries (an open cell points at its
+ * own): a failed entry becomes a free slot, with no name, that the next
+ * model loaded takes. */
+void npr_model_cache_forget_failed(npr_model_cache *mc)
+{
+    for (int i = 0; i < mc->model_count; i++)
+        if (mc->models[i].failed && mc->models[i].name[0]) {
+            entry_free(&mc->models[i]);
+            memset(&mc->models[i], 0, sizeof mc->models[i]);
+        }
 }

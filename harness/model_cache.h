@@ -19,6 +19,7 @@ typedef struct crease_set {
     double degrees;
     uint32_t *edges;
     uint32_t count;
+    int users; /* open cells holding it: it is not evicted while any is */
 } crease_set;
 
 enum { MAX_CREASE_SETS = 8 };
@@ -54,10 +55,18 @@ void npr_model_cache_free(npr_model_cache *mc);
 model_entry *npr_model_cache_get(npr_model_cache *mc, const npr_cell *c,
                                  npr_cell_result *res);
 
+/* Drops the entries of models that failed to load. */
+void npr_model_cache_forget_failed(npr_model_cache *mc);
+
+/* Lets go of a crease set npr_model_cache_creases gave (by its edges). */
+void npr_model_cache_release_creases(model_entry *e, const uint32_t *edges);
+
 /* Whether a model of that name loaded without error. */
 int npr_model_cache_has(const npr_model_cache *mc, const char *name);
 
 /* The crease set of e at `degrees`, built if missing; NULL on OOM. */
+/* The caller holds the set until npr_model_cache_release_creases: the
+ * oldest set no cell holds is evicted when MAX_CREASE_SETS are built. */
 crease_set *npr_model_cache_creases(model_entry *e, double degrees,
                                     npr_cell_result *res);
 

@@ -1,5 +1,6 @@
 #include "runner.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,6 +42,9 @@ struct npr_cell_ctx {
     model_entry *entry;           /* the model's derived data */
     GLuint depth_prog;            /* the depth-only pass, for line cells */
     GLint depth_u_mvp;
+    const uint32_t *creases;      /* the crease set the cell holds (the
+                                     model cache keeps it while held) */
+    uint32_t crease_count;
 };
 
 /* The depth-only pass that hides lines behind the surface when faces=off
@@ -175,7 +179,8 @@ static void depth_warning(const npr_cell *c, char *warning, size_t n)
         return;
     int ortho = c->opts.projection;
     double lo, hi;
-    npr_camera_distance_range(c->opts.camera, &lo, &hi);
+    npr_camera cam = npr_cell_camera(c);
+    npr_camera_distance_range(&cam, &lo, &hi);
     double near = near_key > 0.0 ? near_key : hi - NPR_CAMERA_MARGIN;
     double far = far_key > 0.0 ? far_key : hi + NPR_CAMERA_MARGIN;
     double back = hi + 1.0;
@@ -338,6 +343,12 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
             }
             scene.creases = cs->edges;
             scene.crease_count = cs->count;
+            if (!x->creases) { /* one variant asks: lines' only */
+                x->creases = cs->edges;
+                x->crease_count = cs->count;
+            } else {
+                npr_model_cache_release_creases(e, cs->edges);
+            }
         }
         if (v->setup(&scene, &x->state[k], err, sizeof err) != 0) {
             snprintf(res->error, sizeof res->error, "%s", err);
@@ -361,13 +372,17 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
 }
 
 /* The light for view v, as a unit vector towards the light in object
- * space. Above, to the left of and in front of the viewer (light=camera)
- * or of the world's +z axis (world, object): lit from the upper left, as
- * illustrations conventionally are. */
+ * space: light_azimuth= and light_elevation= in the frame of light=, the
+ * viewer's (light=camera: x to the right, y up, z towards the viewer) or
+ * the world's. */
 static void light_for_view(const npr_cell *c, const npr_view *v,
                            float light[3])
 {
-    vec3 l0 = {-0.3f, 0.5f, 1.0f};
+    const double deg = 3.14159265358979323846 / 180.0;
+    double az = c->opts.light_azimuth * deg;
+    double el = c->opts.light_elevation * deg;
+    vec3 l0 = {(float)(cos(el) * sin(az)), (float)sin(el),
+               (float)(cos(el) * cos(az))};
     glm_vec3_normalize(l0);
     if (c->opts.light != NPR_LIGHT_CAMERA) { /* world, object: the same here */
         glm_vec3_copy(l0, light);
@@ -386,8 +401,8 @@ static void light_for_view(const npr_cell *c, const npr_view *v,
 void npr_cell_light(const npr_cell *c, int frame, float light[3])
 {
     npr_view v;
-    npr_camera_eval(c->opts.camera, c->opts.speed, frame, 1.0,
-                    c->opts.projection, &v);
+    npr_camera cam = npr_cell_camera(c);
+    npr_camera_eval(&cam, frame, 1.0, c->opts.projection, &v);
     light_for_view(c, &v, light);
 }
 
@@ -395,7 +410,8 @@ void npr_cell_frame_info(const npr_cell_ctx *x, int frame, npr_frame *f)
 {
     const npr_cell *c = x->cell;
     npr_view v;
-    npr_camera_eval_planes(c->opts.camera, c->opts.speed, frame,
+    npr_camera cam = npr_cell_camera(c);
+    npr_camera_eval_planes(&cam, frame,
                            (double)x->target.width / x->target.height,
                            c->opts.projection, c->opts.near, c->opts.far,
                            &v);
@@ -551,6 +567,8 @@ void npr_cell_close(npr_cell_ctx *x)
         gl.DeleteQueries(GPU_QUERIES, x->queries);
     if (x->depth_prog)
         gl.DeleteProgram(x->depth_prog);
+    if (x->creases)
+        npr_model_cache_release_creases(x->entry, x->creases);
     npr_gpu_mesh_destroy(&x->gpu);
     npr_target_destroy(&x->target);
     free(x);
@@ -768,4 +786,43 @@ void npr_cell_result_free(npr_cell_result *res)
     res->rep_frames = NULL;
     res->rep_fps = NULL;
     res->frame_ms = NULL;
+}
+
+/* ---- for nprbench view (runner.h) ------------------------------------- */
+
+double npr_cell_time_frame(npr_cell_ctx *x, int index, npr_cell_result *res)
+{
+    return timed_frame(x, index, res);
+}
+
+void npr_runner_forget_failed(npr_runner *r)
+{
+    npr_model_cache_forget_failed(&r->models);
+}
+
+unsigned npr_cell_color_fbo(npr_cell_ctx *x)
+{
+    npr_target *t = &x->target;
+    if (!t->resolve_fbo)
+        return t->fbo;
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, t->fbo);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, t->resolve_fbo);
+    gl.BlitFramebuffer(0, 0, t->width, t->height, 0, 0, t->width, t->height,
+                       GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    return t->resolve_fbo;
+}
+
+uint32_t npr_cell_crease_count(const npr_cell_ctx *x)
+{
+    return x->crease_count;
+}
+
+long npr_cell_lines_drawn(const npr_cell_ctx *x)
+{
+    const npr_variant *lines = x->cell->variant[NPR_KIND_LINES];
+    if (!lines || !lines->report)
+        return -1;
+    npr_line_report r = {.tested = -1.0};
+    lines->report(x->state[NPR_KIND_LINES], &r);
+    return r.silhouettes ? (long)r.count : -1;
 }

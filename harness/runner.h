@@ -9,6 +9,7 @@
 #define NPR_RUNNER_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "spec.h"
 #include "stats.h"
@@ -202,5 +203,27 @@ void *npr_cell_state(const npr_cell_ctx *x, npr_variant_kind kind);
 void npr_cell_bind_target(npr_cell_ctx *x);
 
 void npr_cell_result_free(npr_cell_result *res);
+
+/* ---- for nprbench view -------------------------------------------------- */
+
+/* One frame `index` of an open cell timed exactly as a repetition's timed
+ * frames are (the variants' CPU stage, the draws and the sync; cpu_ms,
+ * gpu_ms and edges tested added to res's sums). Returns its time in ms. */
+double npr_cell_time_frame(npr_cell_ctx *x, int index, npr_cell_result *res);
+
+/* Forgets the models that failed to load, so that the next cell naming
+ * one tries the file again (it may have been fixed or created since). */
+void npr_runner_forget_failed(npr_runner *r);
+
+/* The framebuffer holding the cell's last frame, single-sampled (an MSAA
+ * target is resolved into it first), for a copy to a window. */
+unsigned npr_cell_color_fbo(npr_cell_ctx *x);
+
+/* The crease edges the cell's line variant was set up with (0: none). */
+uint32_t npr_cell_crease_count(const npr_cell_ctx *x);
+
+/* The edges the line variant drew in its last frame, when it knows them
+ * on the CPU (npr_line_report); -1 otherwise. */
+long npr_cell_lines_drawn(const npr_cell_ctx *x);
 
 #endif

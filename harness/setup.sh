@@ -29,6 +29,9 @@ packages=(
     fonts-dejavu-core  # the labels of contact sheets (npr_image_sheet)
     gnuplot-nox  # nprbench report's plots (skipped, and said so, without it)
     chromium  # the report's browser test (tests/test_report_html.py)
+    libglfw3-dev libimgui-dev libstb-dev  # nprbench view's window and panel
+    xvfb xdotool imagemagick  # the viewer's tests: a virtual display, keys
+                              # through XTEST, screenshots of the window
 )
 
 missing=()

@@ -194,7 +194,7 @@ static int emit(expansion *x)
     npr_cell *c = &out->cells[out->count];
     memset(c, 0, sizeof *c);
     snprintf(c->origin, sizeof c->origin, "%s", x->origin);
-    char msg[512];
+    char msg[1024];
     for (int k = 0; k < NPR_KEY_COUNT; k++)
         if (npr_param_parse(&npr_harness_params[k], npr_harness_params[k].def,
                             &c->key[k], msg, sizeof msg) != 0)
@@ -249,8 +249,7 @@ static int emit(expansion *x)
                  c->key[NPR_KEY_LINES].text);
         return -1;
     }
-    if (npr_camera_planes_check(c->opts.camera, c->opts.near, c->opts.far,
-                                msg, sizeof msg) != 0) {
+    if (npr_cell_camera_resolve(c, msg, sizeof msg) != 0) {
         snprintf(x->err, x->errlen, "%s: %s", x->origin, msg);
         return -1;
     }
@@ -650,11 +649,16 @@ void npr_cell_opts_decode(npr_cell *c)
     o->target = k[NPR_KEY_TARGET].f / 100.0;
     o->repeat_max = (int)k[NPR_KEY_REPEAT_MAX].i;
     o->camera = (npr_camera_path)k[NPR_KEY_CAMERA].i;
+    o->azimuth = k[NPR_KEY_AZIMUTH].f;
+    o->elevation = k[NPR_KEY_ELEVATION].f;
+    o->distance = k[NPR_KEY_DISTANCE].f;
     o->projection = (npr_projection)k[NPR_KEY_PROJECTION].i;
     o->near = k[NPR_KEY_NEAR].f;
     o->far = k[NPR_KEY_FAR].f;
     o->speed = k[NPR_KEY_SPEED].f;
     o->light = (npr_light)k[NPR_KEY_LIGHT].i;
+    o->light_azimuth = k[NPR_KEY_LIGHT_AZIMUTH].f;
+    o->light_elevation = k[NPR_KEY_LIGHT_ELEVATION].f;
     o->seed = (unsigned)k[NPR_KEY_SEED].i;
     o->sync = (npr_sync)k[NPR_KEY_SYNC].i;
     o->opt = (npr_opt)k[NPR_KEY_OPT].i;
@@ -694,18 +698,116 @@ void npr_cell_params_text(const npr_cell *c, char *buf, size_t n)
     }
 }
 
+/* The rule npr_cell_spec_text follows for NPR_LATE_KEYS (spec.h): a key
+ * added after runs were recorded is written only away from its default. */
+int npr_key_is_late(npr_key k)
+{
+    static const npr_key late[] = {
+#define NPR_LATE_KEY_ID(id) NPR_KEY_##id,
+        NPR_LATE_KEYS(NPR_LATE_KEY_ID)
+#undef NPR_LATE_KEY_ID
+    };
+    for (size_t i = 0; i < sizeof late / sizeof *late; i++)
+        if (late[i] == k)
+            return 1;
+    return 0;
+}
+
+int npr_cell_key_at_default(const npr_cell *c, npr_key k)
+{
+    const npr_param_def *d = &npr_harness_params[k];
+    const npr_value *v = &c->key[k];
+    npr_value def;
+    char err[256];
+    if (npr_param_parse(d, d->def, &def, err, sizeof err) != 0)
+        abort(); /* a default that does not parse is a programmer error */
+    switch (d->type) {
+    case NPR_PARAM_INT:
+    case NPR_PARAM_ENUM:
+        return v->i == def.i;
+    case NPR_PARAM_FLOAT:
+        return v->f == def.f;
+    case NPR_PARAM_SIZE:
+        return v->i == def.i && v->j == def.j;
+    default:
+        return strcmp(v->text, def.text) == 0;
+    }
+}
+
 void npr_cell_spec_text(const npr_cell *c, char *buf, size_t n)
 {
     size_t used = 0;
     buf[0] = '\0';
     for (int k = 0; k < NPR_KEY_COUNT && used < n; k++)
-        used += (size_t)snprintf(buf + used, n - used, "%s%s=%s",
-                                 k ? ":" : "", npr_harness_params[k].name,
-                                 c->key[k].text);
+        if (!npr_key_is_late((npr_key)k) ||
+            !npr_cell_key_at_default(c, (npr_key)k))
+            used += (size_t)snprintf(buf + used, n - used, "%s%s=%s",
+                                     used ? ":" : "",
+                                     npr_harness_params[k].name,
+                                     c->key[k].text);
     if (used < n) {
         char params[4096];
         npr_cell_params_text(c, params, sizeof params);
         if (params[0])
             snprintf(buf + used, n - used, ":%s", params);
     }
+}
+
+/* ---- the camera ---------------------------------------------------------- */
+
+npr_camera npr_cell_camera(const npr_cell *c)
+{
+    npr_camera cam = {.path = c->opts.camera, .speed = c->opts.speed,
+                      .flight = c->opts.flight};
+    cam.pose.azimuth = c->opts.azimuth;
+    cam.pose.elevation = c->opts.elevation;
+    cam.pose.distance = c->opts.distance;
+    return cam;
+}
+
+int npr_cell_camera_resolve(npr_cell *c, char *err, size_t errlen)
+{
+    static const npr_key pose_keys[] = {NPR_KEY_AZIMUTH, NPR_KEY_ELEVATION,
+                                        NPR_KEY_DISTANCE};
+    const char *camera = c->key[NPR_KEY_CAMERA].text;
+    const char *flight = c->key[NPR_KEY_FLIGHT].text;
+    c->opts.flight = NULL;
+    for (size_t i = 0; i < sizeof pose_keys / sizeof *pose_keys; i++) {
+        npr_key k = pose_keys[i];
+        if (c->opts.camera == NPR_CAMERA_STATIC ||
+            npr_cell_key_at_default(c, k))
+            continue;
+        snprintf(err, errlen, "%s=%s applies to camera=static, and this "
+                 "cell has camera=%s%s: set camera=static, or leave %s= "
+                 "out", npr_harness_params[k].name, c->key[k].text, camera,
+                 c->opts.camera == NPR_CAMERA_FLIGHT
+                     ? " (camera=flight's poses come from its flight= file)"
+                     : "",
+                 npr_harness_params[k].name);
+        return -1;
+    }
+    if (c->opts.camera != NPR_CAMERA_FLIGHT && flight[0]) {
+        snprintf(err, errlen, "flight=%s applies to camera=flight, and this "
+                 "cell has camera=%s: set camera=flight, or leave flight= "
+                 "out", flight, camera);
+        return -1;
+    }
+    if (c->opts.camera == NPR_CAMERA_FLIGHT) {
+        if (!flight[0]) {
+            snprintf(err, errlen, "camera=flight replays a recorded flight "
+                     "and needs flight=FILE: a file whose first line is '"
+                     NPR_FLIGHT_HEADER "', then one 'AZIMUTH ELEVATION "
+                     "DISTANCE' line a frame, as the viewer records it");
+            return -1;
+        }
+        char msg[1024];
+        c->opts.flight = npr_flight_load(flight, msg, sizeof msg);
+        if (!c->opts.flight) {
+            snprintf(err, errlen, "camera=flight: %s", msg);
+            return -1;
+        }
+    }
+    npr_camera cam = npr_cell_camera(c);
+    return npr_camera_planes_check(&cam, c->opts.near, c->opts.far, err,
+                                   errlen);
 }

@@ -70,7 +70,23 @@ typedef enum npr_save {
       "the same model and size (auto: the family's 2004 variant, "           \
       "gooch.vertex, cel.texture, pencil.bins or silhouette.cached)")        \
     X(CAMERA, "camera", ENUM, "orbit", 0, 0, NPR_CAMERA_CHOICES,             \
-      "camera path")                                                         \
+      "camera path: static holds the pose azimuth=, elevation= and "         \
+      "distance= give; flight replays flight='s poses, one a frame")         \
+    X(AZIMUTH, "azimuth", FLOAT, "30", -NPR_POSE_AZIMUTH_MAX,                \
+      NPR_POSE_AZIMUTH_MAX, NULL,                                            \
+      "camera=static's eye: degrees about +y, measured from +z")             \
+    X(ELEVATION, "elevation", FLOAT, "10", -NPR_POSE_ELEVATION_MAX,          \
+      NPR_POSE_ELEVATION_MAX, NULL,                                          \
+      "camera=static's eye: degrees above the xz plane")                     \
+    X(DISTANCE, "distance", FLOAT, "3", NPR_POSE_DISTANCE_MIN,               \
+      NPR_POSE_DISTANCE_MAX, NULL,                                           \
+      "camera=static's eye: distance from the model's centre in model "      \
+      "units (the model fills the unit sphere)")                             \
+    X(FLIGHT, "flight", STRING, "", 0, 0, NULL,                              \
+      "camera=flight's file (none by default; a path without ':' or "        \
+      "','): '"                                                              \
+      NPR_FLIGHT_HEADER "', then one 'AZIMUTH ELEVATION DISTANCE' line a "   \
+      "frame; frames past its last pose wrap round to its first")            \
     X(PROJECTION, "projection", ENUM, "perspective", 0, 0,                   \
       "perspective|ortho", "camera projection (ortho: the same view height "\
       "at the origin as perspective's 45 degrees)")                          \
@@ -82,10 +98,17 @@ typedef enum npr_save {
       "distance + 1.05); must exceed near= when both are set; a 24-bit "    \
       "depth buffer too coarse for the pair is reported in `warning`")      \
     X(SPEED, "speed", FLOAT, "1", -360, 360, NULL,                           \
-      "camera path rate (1: one degree of orbit per frame)")                 \
+      "camera path rate (1: one degree of orbit per frame; static and "      \
+      "flight do not move by it)")                                           \
     X(LIGHT, "light", ENUM, "camera", 0, 0, "camera|world|object",           \
       "frame the light is fixed in (world and object coincide: the model "  \
       "does not move in the world)")                                         \
+    X(LIGHT_AZIMUTH, "light_azimuth", FLOAT, "-16.699244", -3600, 3600,      \
+      NULL, "the light's direction in light='s frame: degrees about its "   \
+      "up axis from its +z (towards the viewer for light=camera), "          \
+      "negative to the left")                                                \
+    X(LIGHT_ELEVATION, "light_elevation", FLOAT, "25.590373", -90, 90, NULL, \
+      "the light's degrees above the horizontal plane of light='s frame")    \
     X(SEED, "seed", INT, "1", 0, 4294967295.0, NULL,                         \
       "seed of every random choice")                                         \
     X(SYNC, "sync", ENUM, "finish", 0, 0, "finish|fence",                    \
@@ -155,10 +178,16 @@ typedef struct npr_cell_opts {
     double target;    /* target= as a fraction (3 -> 0.03) */
     int repeat_max;
     npr_camera_path camera;
+    double azimuth, elevation, distance; /* camera=static's pose */
+    /* camera=flight's poses, in npr_flight_load's process-wide cache (see
+     * there why a cell points at them); set by npr_cell_camera_resolve,
+     * not by npr_cell_opts_decode; NULL for other paths. */
+    const npr_flight *flight;
     npr_projection projection;
     double near, far; /* 0: automatic */
     double speed;
     npr_light light;
+    double light_azimuth, light_elevation; /* degrees */
     unsigned seed;
     npr_sync sync;
     npr_opt opt;
@@ -218,8 +247,38 @@ int npr_suite_parse(const char *text, size_t n, const char *name,
  * grammar ("cool=#3045b5:warm=#f2c84b"), shade's first; "" when none. */
 void npr_cell_params_text(const npr_cell *c, char *buf, size_t n);
 
-/* The cell's full spec: every harness key, then the params. Running it with
- * -b reproduces the cell. */
+/* Keys added after runs were recorded: npr_cell_spec_text writes one only
+ * where the cell holds another value than its default, so that a cell
+ * that leaves them alone keeps the spec text it had before they existed
+ * (runs.csv's `spec` column, `nprbench compare`'s cell matching and the
+ * suite digest all read that text), and a spec without them means their
+ * defaults. A harness key added from now on belongs in this list. */
+#define NPR_LATE_KEYS(X)                                                     \
+    X(AZIMUTH) X(ELEVATION) X(DISTANCE) X(FLIGHT) X(LIGHT_AZIMUTH)           \
+    X(LIGHT_ELEVATION)
+
+/* 1 when k is in NPR_LATE_KEYS. */
+int npr_key_is_late(npr_key k);
+
+/* 1 when the cell holds key k's default, the values compared as parsed
+ * (target=3.0 holds the default 3). */
+int npr_cell_key_at_default(const npr_cell *c, npr_key k);
+
+/* The cell's full spec: every harness key (but NPR_LATE_KEYS at their
+ * defaults), then the params. Running it with -b reproduces the cell. */
 void npr_cell_spec_text(const npr_cell *c, char *buf, size_t n);
+
+/* Checks the cell's camera keys against its path and loads camera=flight's
+ * poses into c->opts.flight: a pose key away from its default needs
+ * camera=static, flight= needs camera=flight and camera=flight needs a
+ * readable flight=, and near= and far= must clear the path's distances.
+ * npr_spec_expand calls it for every cell; a caller that edits key[] (the
+ * viewer) calls npr_cell_opts_decode and then this. Returns 0, or -1 with
+ * a message naming the key, the file and line of a bad flight, and what
+ * to do. */
+int npr_cell_camera_resolve(npr_cell *c, char *err, size_t errlen);
+
+/* The cell's camera for npr_camera_eval: path, speed, pose and flight. */
+npr_camera npr_cell_camera(const npr_cell *c);
 
 #endif

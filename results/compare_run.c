@@ -26,20 +26,10 @@ static char *match_key(const char *spec)
                                           "ratio_base", "target",
                                           "repeat_max"};
     size_t n = strlen(spec) + 1;
-    char *a = malloc(n), *b = malloc(n);
-    if (!a || !b) {
-        free(a);
-        free(b);
-        return NULL;
-    }
-    snprintf(a, n, "%s", spec);
-    for (size_t i = 0; i < sizeof untimed / sizeof *untimed; i++) {
-        npr_spec_without(a, untimed[i], b, n);
-        char *t = a;
-        a = b;
-        b = t;
-    }
-    free(b);
+    char *a = malloc(n);
+    if (a)
+        npr_spec_without_keys(spec, untimed,
+                              sizeof untimed / sizeof *untimed, a, n);
     return a;
 }
 

@@ -1,6 +1,6 @@
 /*
  * The exit statuses of every nprbench command (run, ab, compare, report,
- * merge): one table, X(NAME, number, meaning), giving NPR_EXIT_NAME. At
+ * merge, view): one table, X(NAME, number, meaning), giving NPR_EXIT_NAME. At
  * the results layer so that results' commands and harness share it.
  */
 #ifndef NPR_EXIT_CODES_H
@@ -12,7 +12,9 @@
     X(CELLS, 1, "the run finished, some cells failed or were interrupted "  \
                 "(compare --fail-on-regression: a cell regressed)")          \
     X(USAGE, 2, "bad command line, suite, spec or input runs: nothing ran") \
-    X(OUTPUT, 3, "the output directory or a file could not be written")
+    X(OUTPUT, 3, "the output directory or a file could not be written")    \
+    X(START, 4, "view: cannot start: no display, or no OpenGL 3.3 core "     \
+                "context from it")
 
 enum npr_exit_code {
 #define NPR_EXIT_ENUM_(name, value, meaning) NPR_EXIT_##name = value,

@@ -27,11 +27,27 @@ void npr_spec_value(const char *spec, const char *key, char *out, size_t n)
 void npr_spec_without(const char *spec, const char *key, char *out,
                       size_t n)
 {
-    size_t k = strlen(key), o = 0;
+    npr_spec_without_keys(spec, &key, 1, out, n);
+}
+
+/* Whether the token p (len bytes) is key= of one of keys. */
+static int token_in(const char *p, size_t len, const char *const *keys,
+                    size_t nkeys)
+{
+    for (size_t i = 0; i < nkeys; i++)
+        if (token_is(p, len, keys[i], strlen(keys[i])))
+            return 1;
+    return 0;
+}
+
+void npr_spec_without_keys(const char *spec, const char *const *keys,
+                           size_t nkeys, char *out, size_t n)
+{
+    size_t o = 0;
     out[0] = '\0';
     for (const char *p = spec; *p;) {
         size_t len = strcspn(p, ":"), sep = o ? 1 : 0;
-        if (!token_is(p, len, key, k) && o + sep + len < n) {
+        if (!token_in(p, len, keys, nkeys) && o + sep + len < n) {
             snprintf(out + o, n - o, "%s%.*s", sep ? ":" : "", (int)len, p);
             o += sep + len;
         }

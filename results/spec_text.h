@@ -18,6 +18,10 @@ void npr_spec_value(const char *spec, const char *key, char *out, size_t n);
 void npr_spec_without(const char *spec, const char *key, char *out,
                       size_t n);
 
+/* npr_spec_without for each of nkeys keys at once. */
+void npr_spec_without_keys(const char *spec, const char *const *keys,
+                           size_t nkeys, char *out, size_t n);
+
 /* The spec string with key= set to value: the token replaced where it
  * stands, or appended when the spec has none. out holds n bytes; returns
  * 0, or -1 when the result does not fit. */

@@ -13,6 +13,8 @@ if(NPR_SANITIZE)
     "UBSAN_OPTIONS=print_stacktrace=1")
 endif()
 
+# npr_test(NAME [COMMAND PREFIX...]): the prefix (xvfb-run for the viewer's
+# tests) runs before the test binary.
 function(npr_test name)
   add_executable(${name} ${name}.c)
   target_link_libraries(${name} PRIVATE npr PkgConfig::CMOCKA)
@@ -20,7 +22,7 @@ function(npr_test name)
   target_compile_definitions(${name} PRIVATE
     NPR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     NPR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-  add_test(NAME ${name} COMMAND ${name})
+  add_test(NAME ${name} COMMAND ${ARGN} $<TARGET_FILE:${name}>)
   # The tests keep their mesh cache in the build tree, not in $HOME.
   set(env "NPR_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache"
     ${NPR_SANITIZER_ENV})
@@ -36,6 +38,7 @@ function(npr_test name)
 endfunction()
 
 npr_test(test_spec)
+npr_test(test_camera)
 npr_test(test_stats)
 npr_test(test_compare)
 npr_test(test_image_sheet)
@@ -66,6 +69,25 @@ npr_test(test_shard)
 npr_test(test_bad_input)
 npr_test(test_registry)
 npr_test(test_ab)
+
+# The viewer's tests, under a virtual X display (harness/setup.sh installs
+# xvfb, xdotool and imagemagick with the viewer's packages).
+if(NPR_HAVE_VIEWER)
+  find_program(XVFB_RUN xvfb-run)
+  if(NOT XVFB_RUN)
+    message(FATAL_ERROR "the viewer is built but xvfb-run is missing: run "
+                        "harness/setup.sh (apt-get install xvfb)")
+  endif()
+  set(NPR_XVFB ${XVFB_RUN} -a -s "-screen 0 1024x768x24")
+  npr_test(test_view ${NPR_XVFB})
+  target_link_libraries(test_view PRIVATE npr_viewer)
+  # the real window, with keys sent through XTEST
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME view_window COMMAND ${NPR_XVFB} ${Python3_EXECUTABLE}
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_view_window.py $<TARGET_FILE:nprbench>)
+  set_tests_properties(view_window PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "NPR_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+endif()
 
 # test_cli also runs the real binary, to kill it mid-run.
 target_compile_definitions(test_cli PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")

@@ -5,8 +5,8 @@ their CMake targets link each other.
     check_layering.py ROOT        check the tree at ROOT (the repository)
     check_layering.py --self-test check the checker on small fake trees
 
-The library is four folders, one CMake library target each (CMakeLists.txt:
-npr_algorithms, npr_results, npr_variants, npr_harness). The only statement
+The library is five folders, one CMake library target each (CMakeLists.txt:
+npr_algorithms, npr_results, npr_variants, npr_harness, npr_viewer). The only statement
 of what may include what is those targets' links: there is no list here to
 edit. The checker reads ROOT/CMakeLists.txt and the CMakeLists.txt files it
 adds with add_subdirectory(): add_library() and target_sources() for which
@@ -41,7 +41,7 @@ import shutil
 import sys
 import tempfile
 
-LIBRARY_FOLDERS = ("algorithms", "results", "variants", "harness")
+LIBRARY_FOLDERS = ("algorithms", "results", "variants", "harness", "viewer")
 SOURCE_EXT = (".c", ".cpp", ".h", ".hpp")
 HEADER_EXT = (".h", ".hpp")
 INCLUDE_RE = re.compile(r'^\s*#\s*include\s*"([^"]+)"', re.M)

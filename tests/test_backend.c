@@ -277,8 +277,9 @@ static void backend_kind_names_round_trip(void **st)
 {
     (void)st;
     static const char *const names[] = {"egl", "egl-device",
-                                        "egl-surfaceless", "osmesa"};
-    assert_int_equal(NPR_BACKEND_COUNT, 4);
+                                        "egl-surfaceless", "osmesa",
+                                        "window"};
+    assert_int_equal(NPR_BACKEND_COUNT, 5);
     for (int k = 0; k < NPR_BACKEND_COUNT; k++) {
         const char *n = npr_backend_kind_name((npr_backend_kind)k);
         assert_string_equal(n, names[k]);
@@ -288,6 +289,20 @@ static void backend_kind_names_round_trip(void **st)
     assert_int_equal(npr_backend_kind_parse(""), NPR_BACKEND_COUNT);
     assert_int_equal(npr_backend_kind_parse("EGL"), NPR_BACKEND_COUNT);
     assert_string_equal(npr_backend_kind_name(NPR_BACKEND_COUNT), "?");
+}
+
+/* The window backend is the caller's context: without a loader (no
+ * nprbench view) it says so and leaves b as it was. */
+static void the_window_backend_needs_a_window(void **st)
+{
+    (void)st;
+    npr_backend b;
+    char err[256];
+    npr_backend_window_set_loader(NULL);
+    assert_int_equal(npr_backend_open(&b, NPR_BACKEND_WINDOW, err,
+                                      sizeof err), -1);
+    assert_non_null(strstr(err, "nprbench view"));
+    assert_null(b.name);
 }
 
 int main(void)
@@ -301,6 +316,7 @@ int main(void)
         cmocka_unit_test(target_with_4_samples_resolves_on_readback),
         cmocka_unit_test(target_of_absurd_size_fails_with_message),
         cmocka_unit_test(backend_kind_names_round_trip),
+        cmocka_unit_test(the_window_backend_needs_a_window),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -24,6 +24,7 @@
 
 #include "cli.h"
 #include "csv.h"
+#include "flight.h"
 #include "table.h"
 #include "image.h"
 #include "runs_csv.h"
@@ -504,6 +505,96 @@ static void save_keeps_the_first_capture_unless_told_otherwise(void **unused)
     free(b);
 }
 
+/* The frame saved as RUN_DIR/frames/cell-NNN/capture-KKKK.png (w x h). */
+static unsigned char *saved_frame(const char *out, int cell, int capture,
+                                  int w, int h)
+{
+    char path[800];
+    snprintf(path, sizeof path, "%s/frames/cell-%03d/capture-%04d.png", out,
+             cell, capture);
+    int fw, fh;
+    unsigned char *px = read_frame(path, &fw, &fh);
+    assert_int_equal(fw, w);
+    assert_int_equal(fh, h);
+    return px;
+}
+
+/* camera=flight replays its file frame for frame, through the timed and
+ * the capture pass: its captures are camera=static's images at each pose,
+ * wrapping past the last; a static pose's spec from runs.csv renders the
+ * same image again. */
+static void a_flight_runs_and_replays_static_poses(void **unused)
+{
+    char flight[512], out[512], again[512], spec[2048];
+    path_in(flight, sizeof flight, "three.flight");
+    path_in(out, sizeof out, "flight");
+    path_in(again, sizeof again, "flight-again");
+    const npr_pose poses[3] = {
+        {120.0, -20.0, 5.0}, {200.0, 35.0, 2.5}, {0.0, 0.0, 3.0}};
+    char err[1024] = "";
+    if (npr_flight_write(flight, poses, 3, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    char c1[700], c2[700];
+    snprintf(c1, sizeof c1, "model=sphere:camera=flight:flight=%s:frames=3:"
+             "warmup=0:repeat=1:captures=1", flight);
+#define TORUS "model=torus:shade=gooch.vertex:size=48x40:frames=2:warmup=0:" \
+              "repeat=1"
+    snprintf(c2, sizeof c2, TORUS ":camera=flight:flight=%s:captures=4:"
+             "save=frames", flight);
+    assert_int_equal(CLI("run", "-b", c1, "-b", c2, "-b",
+                         TORUS ":camera=static:azimuth=120:elevation=-20:"
+                               "distance=5:captures=1",
+                         "-b",
+                         TORUS ":camera=static:azimuth=200:elevation=35:"
+                               "distance=2.5:captures=1",
+                         "-b", TORUS ":camera=static:captures=1", "--out",
+                         out),
+                     NPR_EXIT_OK);
+    npr_table t;
+    runs_test_read(out, &t);
+    assert_int_equal(t.nrows, 5);
+    for (int i = 0; i < 5; i++)
+        assert_string_equal(runs_test_col(&t, i, NPR_RUNS_COL_status), "ok");
+    char want[700];
+    snprintf(want, sizeof want, ":camera=flight:flight=%s:", flight);
+    assert_non_null(strstr(runs_test_col(&t, 0, NPR_RUNS_COL_spec), want));
+    assert_null(strstr(runs_test_col(&t, 0, NPR_RUNS_COL_spec), "azimuth="));
+    snprintf(spec, sizeof spec, "%s", runs_test_col(&t, 2, NPR_RUNS_COL_spec));
+    assert_non_null(
+        strstr(spec, ":camera=static:azimuth=120:elevation=-20:distance=5:"));
+    assert_null(strstr(runs_test_col(&t, 4, NPR_RUNS_COL_spec), "azimuth="));
+    npr_table_free(&t);
+
+    size_t bytes = 48 * 40 * 4;
+    unsigned char *f0 = saved_frame(out, 2, 0, 48, 40);
+    unsigned char *f1 = saved_frame(out, 2, 1, 48, 40);
+    unsigned char *f3 = saved_frame(out, 2, 3, 48, 40);
+    unsigned char *s0 = saved_frame(out, 3, 0, 48, 40);
+    unsigned char *s1 = saved_frame(out, 4, 0, 48, 40);
+    unsigned char *sd = saved_frame(out, 5, 0, 48, 40);
+    assert_memory_equal(f0, s0, bytes);
+    assert_memory_equal(f1, s1, bytes);
+    assert_memory_equal(f3, f0, bytes); /* frame 3 wraps to pose 0 */
+    assert_memory_not_equal(s0, sd, bytes);
+    assert_memory_not_equal(s0, s1, bytes);
+
+    /* The static pose's spec, as the viewer prints it, renders it again. */
+    assert_int_equal(CLI("run", "-b", spec, "--out", again), NPR_EXIT_OK);
+    runs_test_read(again, &t);
+    assert_string_equal(runs_test_col(&t, 0, NPR_RUNS_COL_spec), spec);
+    npr_table_free(&t);
+    unsigned char *r0 = saved_frame(again, 1, 0, 48, 40);
+    assert_memory_equal(r0, s0, bytes);
+#undef TORUS
+    free(f0);
+    free(f1);
+    free(f3);
+    free(s0);
+    free(s1);
+    free(sd);
+    free(r0);
+}
+
 static void a_shards_frames_go_under_the_whole_suites_cell_numbers(
     void **unused)
 {
@@ -645,6 +736,7 @@ int main(void)
         cmocka_unit_test(an_existing_run_is_never_overwritten),
         cmocka_unit_test(an_output_directory_that_cannot_be_made_exits_3),
         cmocka_unit_test(save_keeps_the_first_capture_unless_told_otherwise),
+        cmocka_unit_test(a_flight_runs_and_replays_static_poses),
         cmocka_unit_test(
             a_shards_frames_go_under_the_whole_suites_cell_numbers),
         cmocka_unit_test(bad_command_lines_exit_2_and_run_nothing),

@@ -260,7 +260,8 @@ static void default_planes_are_the_automatic_ones(void **state)
     /* The keys at 0 build the planes as before them: distance -+ 1.05 ... */
     npr_view v;
     mat4 proj;
-    npr_camera_eval_planes(NPR_CAMERA_STATIC, 1.0, 0, 1.5, 0, 0.0, 0.0, &v);
+    npr_camera cam = npr_camera_on(NPR_CAMERA_STATIC, 1.0);
+    npr_camera_eval_planes(&cam, 0, 1.5, 0, 0.0, 0.0, &v);
     glm_perspective(45.0f * (float)(3.14159265358979323846 / 180.0), 1.5f,
                     (float)(3.0 - 1.05), (float)(3.0 + 1.05), proj);
     assert_memory_equal(v.proj, proj, sizeof proj);

@@ -67,7 +67,8 @@ static long count_dark(const unsigned char *px)
 static double circle_radius(int ortho)
 {
     npr_view v;
-    npr_camera_eval(NPR_CAMERA_STATIC, 1.0, 0, 1.0, ortho, &v);
+    npr_camera cam = npr_camera_on(NPR_CAMERA_STATIC, 1.0);
+    npr_camera_eval(&cam, 0, 1.0, ortho, &v);
     double d = v.distance, deg = 3.14159265358979323846 / 180.0;
     if (ortho)
         return 0.5 * H / (d * tan(22.5 * deg));

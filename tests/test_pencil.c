@@ -186,8 +186,9 @@ static void anchored_fit_recovers_an_orthographic_zoom(void **state)
     for (int f = 0; f <= 20; f++)
         npr_cell_frame(x, f);
     npr_view v0, v20;
-    npr_camera_eval(NPR_CAMERA_DOLLY, 3.0, 0, 2.0, 1, &v0);
-    npr_camera_eval(NPR_CAMERA_DOLLY, 3.0, 20, 2.0, 1, &v20);
+    npr_camera dolly = npr_camera_on(NPR_CAMERA_DOLLY, 3.0);
+    npr_camera_eval(&dolly, 0, 2.0, 1, &v0);
+    npr_camera_eval(&dolly, 20, 2.0, 1, &v20);
     double zoom = (double)v0.distance / v20.distance;
     print_message("zoom %.6f, fitted %.6f %+.6fi, b = %.4f %+.4fi\n", zoom,
                   p->anchor_a[0], p->anchor_a[1], p->anchor_b[0],

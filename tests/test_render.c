@@ -93,7 +93,8 @@ static double disc_ndc_radius(double radius, double d)
 static double static_distance(void)
 {
     npr_view v;
-    npr_camera_eval(NPR_CAMERA_STATIC, 1.0, 0, 1.0, 0, &v);
+    npr_camera cam = npr_camera_on(NPR_CAMERA_STATIC, 1.0);
+    npr_camera_eval(&cam, 0, 1.0, 0, &v);
     return v.distance;
 }
 
@@ -191,8 +192,8 @@ static double check_centre_colour(npr_runner *r, const char *spec)
     unsigned char *px = render(r, c, &res);
 
     npr_view v;
-    npr_camera_eval(NPR_CAMERA_STATIC, c->key[NPR_KEY_SPEED].f, 0,
-                    (double)w / h, 0, &v);
+    npr_camera cam = npr_cell_camera(c);
+    npr_camera_eval(&cam, 0, (double)w / h, 0, &v);
     double n[3], len = 0.0, ndotl = 0.0;
     for (int k = 0; k < 3; k++)
         len += (double)v.eye[k] * v.eye[k];
@@ -251,6 +252,24 @@ static void centre_pixel_is_gooch_colour_of_eye_facing_point(void **state)
     /* The world-fixed light does not turn with the camera (30 degrees of
      * azimuth, 10 of elevation), so the two must differ visibly. */
     assert_true(fabs(cam - world) > 0.1);
+    /* light_azimuth= and light_elevation= turn it about the viewer: head
+     * on, n.l = 1 at the centre; 60 degrees to the side, cos 60 = 0.5;
+     * 60 up and 60 to the side, cos 60 cos 60. */
+    assert_float_equal(check_centre_colour(
+                           r, "model=sphere:shade=gooch.vertex:size=256x256:"
+                              "camera=static:light_azimuth=0:"
+                              "light_elevation=0"),
+                       1.0, 1e-5);
+    assert_float_equal(check_centre_colour(
+                           r, "model=sphere:shade=gooch.vertex:size=256x256:"
+                              "camera=static:light_azimuth=60:"
+                              "light_elevation=0"),
+                       0.5, 1e-3);
+    assert_float_equal(check_centre_colour(
+                           r, "model=sphere:shade=gooch.vertex:size=256x256:"
+                              "camera=static:light_azimuth=-60:"
+                              "light_elevation=60"),
+                       0.25, 1e-3);
 }
 
 static void egl_surfaceless_and_osmesa_render_the_same_image(void **state)

@@ -372,7 +372,8 @@ static void check_ring(npr_runner *r, const char *spec, double width)
     int w, h;
     unsigned char *m = line_mask(r, spec, 1, &w, &h);
     npr_view view;
-    npr_camera_eval(NPR_CAMERA_STATIC, 1.0, 0, 1.0, 0, &view);
+    npr_camera cam = npr_camera_on(NPR_CAMERA_STATIC, 1.0);
+    npr_camera_eval(&cam, 0, 1.0, 0, &view);
     /* The unit sphere seen from distance d: angular radius asin(1 / d). */
     double radius = tan(asin(1.0 / view.distance)) / tan(fov_y / 2.0) *
                     (w / 2.0);

@@ -81,7 +81,8 @@ static void eye_at(npr_camera_path path, double speed, int frame, int ortho,
                    float eye[3])
 {
     npr_view v;
-    npr_camera_eval(path, speed, frame, 1.0, 0, &v);
+    npr_camera cam = npr_camera_on(path, speed);
+    npr_camera_eval(&cam, frame, 1.0, 0, &v);
     float len = sqrtf(v.eye[0] * v.eye[0] + v.eye[1] * v.eye[1] +
                       v.eye[2] * v.eye[2]);
     for (int k = 0; k < 3; k++)

@@ -119,8 +119,9 @@ static void expect_exact_along_paths(const char *name)
         for (int ortho = 0; ortho < 2; ortho++)
             for (int f = 0; f < 60; f++) {
                 npr_view view;
-                npr_camera_eval(path ? NPR_CAMERA_TOUR : NPR_CAMERA_ORBIT,
-                                1.0, 3 * f, 1.0, 0, &view);
+                npr_camera cam = npr_camera_on(
+                    path ? NPR_CAMERA_TOUR : NPR_CAMERA_ORBIT, 1.0);
+                npr_camera_eval(&cam, 3 * f, 1.0, 0, &view);
                 npr_sil_view v;
                 npr_sil_view_set(&v, view.eye, ortho);
                 uint32_t t;
@@ -270,7 +271,8 @@ static void tree_tests_under_a_fifth_of_bumpy_100k_along_the_orbit(void **st)
     double worst = 0.0, sum = 0.0;
     for (int f = 0; f < 360; f += 6) {
         npr_view view;
-        npr_camera_eval(NPR_CAMERA_ORBIT, 1.0, f, 1.0, 0, &view);
+        npr_camera cam = npr_camera_on(NPR_CAMERA_ORBIT, 1.0);
+        npr_camera_eval(&cam, f, 1.0, 0, &view);
         npr_sil_view v;
         npr_sil_view_set(&v, view.eye, 0);
         uint32_t tested;

@@ -63,7 +63,8 @@ static void edged_free(edged *e)
 static void orbit_eye(int frame, float eye[3])
 {
     npr_view v;
-    npr_camera_eval(NPR_CAMERA_ORBIT, 7.0, frame, 1.0, 0, &v);
+    npr_camera cam = npr_camera_on(NPR_CAMERA_ORBIT, 7.0);
+    npr_camera_eval(&cam, frame, 1.0, 0, &v);
     memcpy(eye, v.eye, sizeof(float[3]));
 }
 

@@ -22,6 +22,7 @@
 #include <cmocka.h>
 
 #include "spec.h"
+#include "spec_test.h"
 
 /* ---- helpers ---------------------------------------------------------- */
 
@@ -68,12 +69,6 @@ static const char *write_suite_text(const char *name, const char *text)
     return write_suite(name, text, strlen(text));
 }
 
-static void assert_contains(const char *haystack, const char *needle)
-{
-    if (!strstr(haystack, needle))
-        fail_msg("message \"%s\" lacks \"%s\"", haystack, needle);
-}
-
 /* The cell's variant parameter by name. */
 static const npr_value *param(const npr_cell *c, npr_variant_kind kind,
                               const char *name)
@@ -93,34 +88,6 @@ static void expand_ok(const char *spec, const char *defaults,
     if (npr_spec_expand(spec, defaults, "t", l, err, sizeof err) != 0)
         fail_msg("spec \"%s\" failed: %s", spec, err);
     assert_int_equal(l->count, ncells);
-}
-
-/* Asserts spec is an error whose message holds every string of the
- * NULL-terminated list, and that a list already holding one cell is left
- * with that cell, unchanged. */
-static void expand_fails(const char *spec, const char *defaults, ...)
-{
-    npr_cell_list l = {0};
-    char err[2048] = "", before[4096], after[4096];
-    assert_int_equal(npr_spec_expand("model=sphere:frames=7", NULL, "keep",
-                                     &l, err, sizeof err),
-                     0);
-    npr_cell_spec_text(&l.cells[0], before, sizeof before);
-
-    if (npr_spec_expand(spec, defaults, "t", &l, err, sizeof err) != -1)
-        fail_msg("spec \"%s\" was accepted", spec);
-    assert_contains(err, "t: ");
-    va_list ap;
-    va_start(ap, defaults);
-    for (const char *s; (s = va_arg(ap, const char *)) != NULL;)
-        assert_contains(err, s);
-    va_end(ap);
-
-    assert_int_equal(l.count, 1);
-    npr_cell_spec_text(&l.cells[0], after, sizeof after);
-    assert_string_equal(after, before);
-    assert_string_equal(l.cells[0].origin, "keep");
-    npr_cell_list_free(&l);
 }
 
 /* Loads path into a fresh list and asserts it gives ncells cells. */

@@ -221,7 +221,9 @@ int npr_param_parse(const npr_param_def *d, const char *text, npr_value *out,
         break;
     }
     case NPR_PARAM_STRING:
-        bad = text[0] == '\0';
+        /* Empty only as a default that means "unset" (flight=): a spec
+         * cannot give an empty value. */
+        bad = text[0] == '\0' && d->def && d->def[0] != '\0';
         break;
     case NPR_PARAM_COLOR_LIST:
         out->i = parse_color_list(text);

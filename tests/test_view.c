@@ -1,0 +1,370 @@
+/*
+ * nprbench view, in process, under Xvfb (ctest runs it through xvfb-run):
+ * the viewer is driven by its script of input events keyed by frame
+ * number (viewer/view_script.c), which goes through the same key gate and
+ * action layer as the window's keys, and writes its frames and state. No
+ * assertion depends on timing.
+ *   - a turns the camera and changes the image;
+ *   - x leaves only lines (no shaded pixel), and x again brings them back;
+ *   - z switches pencil.bins's per-frame texture swap off and on, and the
+ *     live flicker follows;
+ *   - the crease slider changes the crease count;
+ *   - a bad file in the file box keeps the model and shows the error, and
+ *     a name that failed opens once the file exists (the 2004 bug);
+ *   - a space typed into the file box goes to the box, not to quit;
+ *   - "Copy spec" run through `nprbench run -b` gives the same first frame;
+ *   - a recorded flight replays in `nprbench run` frame for frame.
+ * Without a display the viewer exits 4 (cannot start).
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "image.h"
+#include "runner.h"
+#include "spec.h"
+#include "spec_text.h"
+#include "view.h"
+
+static char tmpdir[256];
+
+static void path_in(char *out, size_t n, const char *name)
+{
+    snprintf(out, n, "%s/%s", tmpdir, name);
+}
+
+/* Runs the viewer on spec with the script text (%s in it stands for the
+ * test's directory), at 160x160. Returns its exit status. */
+static int view(const char *spec, const char *script_fmt)
+{
+    char script[4096], text[8192], path[400];
+    snprintf(text, sizeof text, script_fmt, tmpdir, tmpdir, tmpdir, tmpdir,
+             tmpdir, tmpdir, tmpdir, tmpdir, tmpdir, tmpdir);
+    path_in(path, sizeof path, "script.txt");
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+    snprintf(script, sizeof script, "%s", path);
+    char *argv[] = {"--size", "160x160", "--out", tmpdir, "--script",
+                    script, "--frames", "400", (char *)spec, NULL};
+    return npr_view_main(9, argv);
+}
+
+/* The value of "key: " in a state file the script wrote. */
+static void state(const char *name, const char *key, char *out, size_t n)
+{
+    char path[400], line[1200];
+    path_in(path, sizeof path, name);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        fail_msg("%s: not written", path);
+    out[0] = '\0';
+    size_t k = strlen(key);
+    while (fgets(line, sizeof line, f))
+        if (strncmp(line, key, k) == 0 && line[k] == ':') {
+            snprintf(out, n, "%s", line + k + 2);
+            out[strcspn(out, "\n")] = '\0';
+        }
+    fclose(f);
+}
+
+static unsigned char *image(const char *name, int *w, int *h)
+{
+    char path[400], err[600];
+    unsigned char *rgba;
+    path_in(path, sizeof path, name);
+    if (npr_image_read_rgba(path, w, h, &rgba, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    return rgba;
+}
+
+/* The RMS difference of two dumped frames, in [0,1]. */
+static double rms(const char *a, const char *b)
+{
+    int w, h, w2, h2;
+    unsigned char *x = image(a, &w, &h), *y = image(b, &w2, &h2);
+    assert_int_equal(w, w2);
+    assert_int_equal(h, h2);
+    npr_image_diff d;
+    assert_int_equal(npr_image_compare(x, y, w, h, 1.0 / 255, &d), 0);
+    free(x);
+    free(y);
+    return d.rms_error;
+}
+
+static void a_turns_the_camera_and_changes_the_image(void **unused)
+{
+    assert_int_equal(view("model=bunny:shade=gooch.vertex",
+                          "1 dump %s/a0.png\n2 state %s/a0.state\n"
+                          "3 key a\n5 dump %s/a1.png\n6 state %s/a1.state\n"
+                          "7 key d\n9 dump %s/a2.png\n10 quit\n"),
+                     0);
+    char az0[64], az1[64];
+    state("a0.state", "azimuth", az0, sizeof az0);
+    state("a1.state", "azimuth", az1, sizeof az1);
+    assert_string_equal(az0, "30");
+    assert_string_equal(az1, "25");
+    assert_true(rms("a0.png", "a1.png") > 0.01);
+    assert_true(rms("a0.png", "a2.png") == 0.0); /* d undoes a */
+}
+
+/* The fraction of pixels that are neither white nor grey: shading. */
+static double coloured(const char *name)
+{
+    int w, h;
+    unsigned char *p = image(name, &w, &h);
+    long n = 0;
+    for (long i = 0; i < (long)w * h; i++) {
+        int r = p[4 * i], g = p[4 * i + 1], b = p[4 * i + 2];
+        int mx = r > g ? (r > b ? r : b) : (g > b ? g : b);
+        int mn = r < g ? (r < b ? r : b) : (g < b ? g : b);
+        n += mx - mn > 16;
+    }
+    free(p);
+    return (double)n / ((double)w * h);
+}
+
+static void x_leaves_only_lines_and_brings_the_faces_back(void **unused)
+{
+    assert_int_equal(view("model=bunny:shade=gooch.vertex",
+                          "1 dump %s/x0.png\n2 key x\n4 dump %s/x1.png\n"
+                          "5 state %s/x1.state\n6 key x\n8 dump %s/x2.png\n"
+                          "9 state %s/x2.state\n10 quit\n"),
+                     0);
+    char v[64];
+    assert_true(coloured("x0.png") > 0.1);
+    assert_true(coloured("x1.png") == 0.0);
+    int w, h;
+    unsigned char *p = image("x1.png", &w, &h);
+    long dark = 0;
+    for (long i = 0; i < (long)w * h; i++)
+        dark += p[4 * i] < 128;
+    free(p);
+    assert_true(dark > 50); /* the silhouettes are there */
+    state("x1.state", "lines", v, sizeof v);
+    assert_string_equal(v, "silhouette.cached");
+    state("x1.state", "faces_key", v, sizeof v);
+    assert_string_equal(v, "off");
+    state("x2.state", "shade", v, sizeof v);
+    assert_string_equal(v, "gooch.vertex");
+    state("x2.state", "lines", v, sizeof v);
+    assert_string_equal(v, "none");
+    assert_true(rms("x0.png", "x2.png") == 0.0);
+}
+
+static void z_turns_the_texture_swap_off_and_on(void **unused)
+{
+    assert_int_equal(view("model=sphere:shade=pencil.bins",
+                          "1 dump %s/z0.png\n2 dump %s/z1.png\n"
+                          "2 state %s/z1.state\n3 key z\n"
+                          "5 dump %s/z2.png\n6 dump %s/z3.png\n"
+                          "6 state %s/z3.state\n7 key z\n"
+                          "9 dump %s/z4.png\n10 dump %s/z5.png\n11 quit\n"),
+                     0);
+    /* swap=random: another texture per band each frame; none: the same */
+    assert_true(rms("z0.png", "z1.png") > 0.0);
+    assert_true(rms("z2.png", "z3.png") == 0.0);
+    assert_true(rms("z4.png", "z5.png") > 0.0);
+    /* and the live numbers say so: the camera stands still, so with
+     * swap=none nothing flickers, with random the strokes do */
+    char v[64];
+    state("z1.state", "flicker", v, sizeof v);
+    assert_true(atof(v) > 0.01);
+    state("z3.state", "stability_pairs", v, sizeof v);
+    assert_true(atoi(v) >= 1);
+    state("z3.state", "flicker", v, sizeof v);
+    assert_true(atof(v) == 0.0);
+}
+
+static void the_crease_slider_changes_the_crease_count(void **unused)
+{
+    assert_int_equal(view("model=bunny:lines=silhouette.cached",
+                          "1 state %s/c0.state\n2 crease 30\n"
+                          "3 state %s/c1.state\n"
+                          "4 crease 60\n5 state %s/c2.state\n6 quit\n"),
+                     0);
+    char a[32], b[32], c[32], deg[32];
+    state("c0.state", "crease_edges", a, sizeof a);
+    state("c1.state", "crease_edges", b, sizeof b);
+    state("c2.state", "crease_edges", c, sizeof c);
+    state("c1.state", "crease", deg, sizeof deg);
+    assert_string_equal(deg, "30");
+    assert_true(atol(b) > atol(a)); /* a lower threshold: more creases */
+    assert_true(atol(a) > 0);
+    assert_string_equal(a, c); /* back at 60: the set built first */
+}
+
+static void a_bad_file_keeps_the_model_and_shows_the_error(void **unused)
+{
+    char late[400];
+    path_in(late, sizeof late, "late.obj");
+    unlink(late);
+    assert_int_equal(view("model=sphere:shade=gooch.vertex",
+                          "1 dump %s/b0.png\n2 open %s/late.obj\n"
+                          "3 state %s/b1.state\n4 dump %s/b1.png\n5 quit\n"),
+                     0);
+    char v[1200];
+    state("b1.state", "model", v, sizeof v);
+    assert_string_equal(v, "sphere");
+    state("b1.state", "error", v, sizeof v);
+    assert_string_equal(v, "1");
+    state("b1.state", "message", v, sizeof v);
+    assert_non_null(strstr(v, "late.obj"));
+    assert_true(rms("b0.png", "b1.png") == 0.0);
+}
+
+/* The 2004 bug ("loading works wrong if a file it was looking for was not
+ * found"), at the runner the viewer keeps: a name that failed to load is
+ * tried again on the next open, and opens once the file exists. */
+static void a_file_that_failed_opens_once_it_exists(void **unused)
+{
+    char late[400], spec[600], err[1024];
+    path_in(late, sizeof late, "later.obj");
+    unlink(late);
+    snprintf(spec, sizeof spec, "model=%s:shade=gooch.vertex:size=32x32",
+             late);
+    npr_cell_list cells = {0};
+    assert_int_equal(npr_spec_expand(spec, NULL, "test", &cells, err,
+                                     sizeof err), 0);
+    npr_runner *r = npr_runner_create();
+    npr_cell_result res;
+    memset(&res, 0, sizeof res);
+    assert_null(npr_cell_open(r, &cells.cells[0], &res));
+    assert_non_null(strstr(res.error, "later.obj"));
+    FILE *f = fopen(late, "w");
+    assert_non_null(f);
+    fputs("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+          "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n", f);
+    fclose(f);
+    memset(&res, 0, sizeof res);
+    assert_null(npr_cell_open(r, &cells.cells[0], &res)); /* remembered */
+    npr_runner_forget_failed(r);
+    memset(&res, 0, sizeof res);
+    npr_cell_ctx *x = npr_cell_open(r, &cells.cells[0], &res);
+    assert_non_null(x);
+    assert_int_equal(res.faces, 4);
+    npr_cell_close(x);
+    npr_runner_destroy(r);
+    npr_cell_list_free(&cells);
+}
+
+static void a_space_typed_in_the_file_box_does_not_quit(void **unused)
+{
+    assert_int_equal(view("model=sphere:shade=gooch.vertex",
+                          "1 focus file\n3 type ab\n4 key space\n5 key c\n"
+                          "6 state %s/t1.state\n7 quit\n"),
+                     0);
+    char v[256];
+    state("t1.state", "panel_keyboard", v, sizeof v);
+    assert_string_equal(v, "1");
+    state("t1.state", "frame", v, sizeof v);
+    assert_string_equal(v, "6"); /* the space did not end it at 4 */
+    state("t1.state", "shade", v, sizeof v);
+    assert_string_equal(v, "gooch.vertex"); /* c went to the box too */
+    state("t1.state", "file_box", v, sizeof v);
+    assert_string_equal(v, "ab c");
+}
+
+static char *slurp_line(const char *name)
+{
+    char path[400];
+    static char line[8192];
+    path_in(path, sizeof path, name);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    assert_non_null(fgets(line, sizeof line, f));
+    fclose(f);
+    line[strcspn(line, "\n")] = '\0';
+    return line;
+}
+
+static void copy_spec_renders_the_same_first_frame_in_run(void **unused)
+{
+    assert_int_equal(view("model=bunny:shade=cel.texture:lines="
+                          "silhouette.cached",
+                          "1 key a\n2 key q\n3 key w\n5 dump %s/s0.png\n"
+                          "6 spec %s/s0.spec\n7 quit\n"),
+                     0);
+    char spec[8400], a[8400], out[400];
+    snprintf(spec, sizeof spec, "%s", slurp_line("s0.spec"));
+    static const char *const quick[][2] = {
+        {"frames", "1"}, {"warmup", "0"}, {"repeat", "1"}, {"captures", "1"}};
+    for (int i = 0; i < 4; i++) {
+        assert_int_equal(npr_spec_with(spec, quick[i][0], quick[i][1], a,
+                                       sizeof a), 0);
+        memcpy(spec, a, sizeof spec);
+    }
+    path_in(out, sizeof out, "s0-run");
+    const char *argv[] = {"nprbench", "run", "-b", spec, "--out", out};
+    assert_int_equal(npr_cli_main(6, (char **)argv), 0);
+    assert_true(rms("s0.png", "s0-run/frames/cell-001/capture-0000.png") <=
+                1.0 / 255);
+}
+
+static void a_recorded_flight_replays_frame_for_frame(void **unused)
+{
+    assert_int_equal(view("model=bunny:shade=gooch.vertex",
+                          "1 key f\n2 dump %s/f0.png\n2 key a\n"
+                          "3 dump %s/f1.png\n3 key q\n4 dump %s/f2.png\n"
+                          "4 key w\n5 dump %s/f3.png\n5 key f\n6 quit\n"),
+                     0);
+    /* f before frame 1 records frames 1..4; a dump before frame i + 1
+     * holds frame i, the last one drawn */
+    char spec[1200], out[400], flight[400];
+    path_in(flight, sizeof flight, "flight-1.txt");
+    snprintf(spec, sizeof spec, "model=bunny:shade=gooch.vertex:size="
+             "160x160:camera=flight:flight=%s:frames=4:warmup=0:repeat=1:"
+             "captures=4:save=frames", flight);
+    path_in(out, sizeof out, "f-run");
+    const char *argv[] = {"nprbench", "run", "-b", spec, "--out", out};
+    assert_int_equal(npr_cli_main(6, (char **)argv), 0);
+    for (int i = 0; i < 4; i++) {
+        char a[64], b[128];
+        snprintf(a, sizeof a, "f%d.png", i);
+        snprintf(b, sizeof b, "f-run/frames/cell-001/capture-%04d.png", i);
+        assert_true(rms(a, b) <= 1.0 / 255);
+    }
+    assert_true(rms("f0.png", "f1.png") > 0.01);
+}
+
+static void without_a_display_it_cannot_start(void **unused)
+{
+    char *display = getenv("DISPLAY") ? strdup(getenv("DISPLAY")) : NULL;
+    unsetenv("DISPLAY");
+    char *argv[] = {"model=sphere", NULL};
+    assert_int_equal(npr_view_main(1, argv), 4);
+    if (display)
+        setenv("DISPLAY", display, 1);
+    free(display);
+}
+
+int main(void)
+{
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/nprbench-test-view-XXXXXX");
+    if (!mkdtemp(tmpdir))
+        return 1;
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(a_turns_the_camera_and_changes_the_image),
+        cmocka_unit_test(x_leaves_only_lines_and_brings_the_faces_back),
+        cmocka_unit_test(z_turns_the_texture_swap_off_and_on),
+        cmocka_unit_test(the_crease_slider_changes_the_crease_count),
+        cmocka_unit_test(a_bad_file_keeps_the_model_and_shows_the_error),
+        cmocka_unit_test(a_file_that_failed_opens_once_it_exists),
+        cmocka_unit_test(a_space_typed_in_the_file_box_does_not_quit),
+        cmocka_unit_test(copy_spec_renders_the_same_first_frame_in_run),
+        cmocka_unit_test(a_recorded_flight_replays_frame_for_frame),
+        cmocka_unit_test(without_a_display_it_cannot_start),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

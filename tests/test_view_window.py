@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""The `view_window` test: nprbench view in a real window under Xvfb,
+driven by key events sent through XTEST (xdotool), as a person's keyboard
+sends them, and looked at through screenshots of the window (ImageMagick's
+import).
+
+    test_view_window.py NPRBENCH
+
+It checks that the window's title begins with "nprbench", that h hides
+and shows the panel, that a turns the model (the window's pixels change,
+and d turns it back), that x leaves only lines and brings the faces back, and that
+space ends the process with status 0. Waits poll for the change asked
+for, with a generous limit, so that the test does not depend on speed.
+"""
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+LIMIT_S = 60.0
+
+
+def run(*args):
+    return subprocess.run(args, check=True, capture_output=True,
+                          text=True).stdout.strip()
+
+
+def shot(win, path):
+    run("import", "-window", win, path)
+    return path
+
+
+def differ(a, b):
+    """Pixels that differ between two screenshots (ImageMagick's AE)."""
+    p = subprocess.run(["compare", "-metric", "AE", a, b, "null:"],
+                       capture_output=True, text=True)
+    return int(float(p.stderr.split()[0]))
+
+
+def wait_for(win, tmp, name, pred):
+    """Screenshots until pred(path) holds; fails after LIMIT_S."""
+    t0 = time.monotonic()
+    n = 0
+    while time.monotonic() - t0 < LIMIT_S:
+        n += 1
+        path = shot(win, os.path.join(tmp, "%s-%d.png" % (name, n)))
+        if pred(path):
+            return path
+        time.sleep(0.1)
+    sys.exit("view_window: %s: not seen within %.0f s" % (name, LIMIT_S))
+
+
+def key(win, k):
+    run("xdotool", "key", "--window", win, k)
+
+
+def main():
+    binary = sys.argv[1]
+    tmp = tempfile.mkdtemp(prefix="nprbench-view-window-")
+    proc = subprocess.Popen([binary, "view", "--size", "320x320", "--out",
+                             tmp, "model=sphere:shade=gooch.vertex"])
+    try:
+        win = run("xdotool", "search", "--sync", "--onlyvisible", "--name",
+                  "^nprbench").split()[0]
+        title = run("xdotool", "getwindowname", win)
+        if not title.startswith("nprbench"):
+            sys.exit("view_window: the window's title is %r" % title)
+        run("xdotool", "windowfocus", "--sync", win)
+        # The panel's numbers change every frame; h hides it, and then
+        # two screenshots in a row agree.
+        key(win, "h")
+        last = [shot(win, os.path.join(tmp, "start.png"))]
+
+        def settled(p):
+            same = differ(last[0], p) == 0
+            last[0] = p
+            return same
+        s1 = wait_for(win, tmp, "s0", settled)
+        key(win, "h")  # the panel is back
+        wait_for(win, tmp, "s1", lambda p: differ(s1, p) > 1000)
+        key(win, "h")
+        wait_for(win, tmp, "s1b", lambda p: differ(s1, p) == 0)
+        key(win, "a")  # the model turns
+        wait_for(win, tmp, "s2", lambda p: differ(s1, p) > 100)
+        key(win, "d")  # and back
+        wait_for(win, tmp, "s3", lambda p: differ(s1, p) == 0)
+        key(win, "x")  # lines only: far fewer non-white pixels
+        wait_for(win, tmp, "s4", lambda p: differ(s1, p) > 1000)
+        key(win, "x")
+        wait_for(win, tmp, "s5", lambda p: differ(s1, p) == 0)
+        key(win, "space")
+        rc = proc.wait(timeout=LIMIT_S)
+        if rc != 0:
+            sys.exit("view_window: space ended the viewer with status %d"
+                     % rc)
+        print("view_window: a, d, h, x and space did what they say (%s)"
+              % tmp)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
+if __name__ == "__main__":
+    main()
