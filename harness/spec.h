@@ -103,11 +103,12 @@ typedef enum npr_save {
     X(LIGHT, "light", ENUM, "camera", 0, 0, "camera|world|object",           \
       "frame the light is fixed in (world and object coincide: the model "  \
       "does not move in the world)")                                         \
-    X(LIGHT_AZIMUTH, "light_azimuth", FLOAT, "-16.699244", -3600, 3600,      \
-      NULL, "the light's direction in light='s frame: degrees about its "   \
-      "up axis from its +z (towards the viewer for light=camera), "          \
-      "negative to the left")                                                \
-    X(LIGHT_ELEVATION, "light_elevation", FLOAT, "25.590373", -90, 90, NULL, \
+    X(LIGHT_AZIMUTH, "light_azimuth", FLOAT, "-75", -3600, 3600, NULL,       \
+      "the light's direction in light='s frame: degrees about its up axis "  \
+      "from its +z (towards the viewer for light=camera), negative to the "  \
+      "left; the default lights from well to the left, so that "             \
+      "cool-to-warm shading shows both its ends")                            \
+    X(LIGHT_ELEVATION, "light_elevation", FLOAT, "30", -90, 90, NULL,        \
       "the light's degrees above the horizontal plane of light='s frame")    \
     X(SEED, "seed", INT, "1", 0, 4294967295.0, NULL,                         \
       "seed of every random choice")                                         \
@@ -253,9 +254,7 @@ void npr_cell_params_text(const npr_cell *c, char *buf, size_t n);
  * (runs.csv's `spec` column, `nprbench compare`'s cell matching and the
  * suite digest all read that text), and a spec without them means their
  * defaults. A harness key added from now on belongs in this list. */
-#define NPR_LATE_KEYS(X)                                                     \
-    X(AZIMUTH) X(ELEVATION) X(DISTANCE) X(FLIGHT) X(LIGHT_AZIMUTH)           \
-    X(LIGHT_ELEVATION)
+#define NPR_LATE_KEYS(X) X(AZIMUTH) X(ELEVATION) X(DISTANCE) X(FLIGHT)
 
 /* 1 when k is in NPR_LATE_KEYS. */
 int npr_key_is_late(npr_key k);

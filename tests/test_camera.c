@@ -124,7 +124,9 @@ static void old_view(double a, double e, double d, double aspect, int ortho,
 /* ---- the pose keys ------------------------------------------------------ */
 
 /* The spec text of a default cell, as the build before the pose keys
- * wrote it (runs.csv's spec column of `run -b` with this spec). */
+ * wrote it (runs.csv's spec column of `run -b` with this spec), with the
+ * light's keys since, which are written always: their default changed
+ * what cells render, so new runs must not pair with older ones. */
 static void default_cell_spec_text_is_what_it_was(void **state)
 {
     npr_cell_list l;
@@ -136,6 +138,7 @@ static void default_cell_spec_text_is_what_it_was(void **state)
               "size=512x512:samples=0:frames=2:warmup=0:repeat=1:target=3:"
               "repeat_max=30:ratio_base=auto:camera=orbit:"
               "projection=perspective:near=0:far=0:speed=1:light=camera:"
+              "light_azimuth=-75:light_elevation=30:"
               "seed=1:sync=finish:opt=cache:lod=1:duration=0:captures=0:"
               "capture_stride=1:save=first:ref=off:cell_timeout=120:split=8");
     npr_cell_list_free(&l);
@@ -149,8 +152,8 @@ static void default_cell_spec_text_is_what_it_was(void **state)
     for (size_t i = 0; i < sizeof specs / sizeof *specs; i++) {
         expand_one(specs[i], &l);
         npr_cell_spec_text(&l.cells[0], spec, sizeof spec);
-        assert_null(strstr(spec, "azimuth="));
-        assert_null(strstr(spec, "elevation="));
+        assert_null(strstr(spec, ":azimuth="));
+        assert_null(strstr(spec, ":elevation="));
         assert_null(strstr(spec, "distance="));
         assert_null(strstr(spec, "flight="));
         npr_cell_list_free(&l);
@@ -162,9 +165,7 @@ static void late_keys_are_the_pose_keys_and_flight(void **state)
     for (int k = 0; k < NPR_KEY_COUNT; k++)
         assert_int_equal(npr_key_is_late((npr_key)k),
                          k == NPR_KEY_AZIMUTH || k == NPR_KEY_ELEVATION ||
-                             k == NPR_KEY_DISTANCE || k == NPR_KEY_FLIGHT ||
-                             k == NPR_KEY_LIGHT_AZIMUTH ||
-                             k == NPR_KEY_LIGHT_ELEVATION);
+                             k == NPR_KEY_DISTANCE || k == NPR_KEY_FLIGHT);
 }
 
 /* `nprbench ab`'s CELL_SPEC, which older builds must accept, names none
@@ -175,8 +176,8 @@ static void ab_cell_spec_leaves_the_pose_keys_out(void **state)
     expand_one("model=sphere:camera=static", &l);
     char spec[8192];
     assert_int_equal(npr_ab_cell_spec(&l.cells[0], spec, sizeof spec), 0);
-    assert_null(strstr(spec, "azimuth="));
-    assert_null(strstr(spec, "elevation="));
+    assert_null(strstr(spec, ":azimuth="));
+    assert_null(strstr(spec, ":elevation="));
     assert_null(strstr(spec, "distance="));
     assert_null(strstr(spec, "flight="));
     assert_contains(spec, "camera=static");

@@ -558,11 +558,11 @@ static void a_flight_runs_and_replays_static_poses(void **unused)
     char want[700];
     snprintf(want, sizeof want, ":camera=flight:flight=%s:", flight);
     assert_non_null(strstr(runs_test_col(&t, 0, NPR_RUNS_COL_spec), want));
-    assert_null(strstr(runs_test_col(&t, 0, NPR_RUNS_COL_spec), "azimuth="));
+    assert_null(strstr(runs_test_col(&t, 0, NPR_RUNS_COL_spec), ":azimuth="));
     snprintf(spec, sizeof spec, "%s", runs_test_col(&t, 2, NPR_RUNS_COL_spec));
     assert_non_null(
         strstr(spec, ":camera=static:azimuth=120:elevation=-20:distance=5:"));
-    assert_null(strstr(runs_test_col(&t, 4, NPR_RUNS_COL_spec), "azimuth="));
+    assert_null(strstr(runs_test_col(&t, 4, NPR_RUNS_COL_spec), ":azimuth="));
     npr_table_free(&t);
 
     size_t bytes = 48 * 40 * 4;

@@ -245,10 +245,12 @@ static void centre_pixel_is_gooch_colour_of_eye_facing_point(void **state)
     double world = check_centre_colour(
         r, "model=sphere:shade=gooch.vertex:size=256x256:camera=static:"
            "light=world");
-    /* A camera-fixed light sits at (-0.3, 0.5, 1) in view space, and the
-     * point facing the eye has view-space normal +z: n.l = 1/|l|,
-     * whatever the camera does. */
-    assert_float_equal(cam, 1.0 / sqrt(0.09 + 0.25 + 1.0), 1e-5);
+    /* A camera-fixed light sits at the default light_azimuth=-75 and
+     * light_elevation=30 in view space, and the point facing the eye has
+     * view-space normal +z: n.l = cos 30 cos 75, whatever the camera
+     * does. */
+    const double deg = 3.14159265358979323846 / 180.0;
+    assert_float_equal(cam, cos(30.0 * deg) * cos(75.0 * deg), 1e-5);
     /* The world-fixed light does not turn with the camera (30 degrees of
      * azimuth, 10 of elevation), so the two must differ visibly. */
     assert_true(fabs(cam - world) > 0.1);

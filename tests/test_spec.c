@@ -358,7 +358,9 @@ static void cell_spec_text_expands_back_to_the_same_cell(void **state)
         spec, "model=sphere:shade=gooch.vertex:lines=none:faces=on:"
               "backend=osmesa:size=640x480:samples=0:frames=300:warmup=30:"
               "repeat=3:target=3:repeat_max=30:ratio_base=auto:"
-              "camera=tour:projection=perspective:near=0:far=0:speed=0.5:light=camera:seed=7:sync=finish:"
+              "camera=tour:projection=perspective:near=0:far=0:speed=0.5:"
+              "light=camera:light_azimuth=-75:light_elevation=30:seed=7:"
+              "sync=finish:"
               "opt=cache:lod=1:duration=0:captures=32:capture_stride=1:"
               "save=first:ref=off:cell_timeout=120:split=8:cool=#ffffff:"
               "warm=#f2c84b" GOOCH_REST);
@@ -392,7 +394,10 @@ static void cell_spec_text_of_a_plain_cell_has_no_params(void **state)
     assert_string_equal(
         spec, "model=bunny:shade=none:lines=none:faces=on:backend=egl:"
               "size=512x512:samples=0:frames=300:warmup=30:repeat=3:"
-              "target=3:repeat_max=30:ratio_base=auto:camera=orbit:projection=perspective:near=0:far=0:speed=1:light=camera:seed=1:sync=finish:opt=cache:lod=1:"
+              "target=3:repeat_max=30:ratio_base=auto:camera=orbit:"
+              "projection=perspective:near=0:far=0:speed=1:light=camera:"
+              "light_azimuth=-75:light_elevation=30:seed=1:sync=finish:"
+              "opt=cache:lod=1:"
               "duration=0:captures=32:capture_stride=1:save=first:ref=off:"
               "cell_timeout=120:split=8");
     npr_cell_list_free(&l);

@@ -523,9 +523,13 @@ static void sphere_band_errors(npr_runner *r, const char *model,
     enum { W = 256 };
     char colors[400], spec[600];
     distinct_colors(L, colors, sizeof colors);
+    /* The light of the figures in the README's tone section: mostly
+     * towards the viewer, where the bands lie across the sphere's face
+     * (the default light since lies well to the side). */
     snprintf(spec, sizeof spec, "model=%s:shade=%s:levels=%d:colors=%s:"
-             "size=%dx%d:camera=static:light=camera", model, shade, L,
-             colors, W, W);
+             "size=%dx%d:camera=static:light=camera:"
+             "light_azimuth=-16.699244:light_elevation=25.590373", model,
+             shade, L, colors, W, W);
     npr_cell_list l = gl_test_expand(spec);
     const npr_cell *c = &l.cells[0];
     npr_cell_result res;

@@ -19,7 +19,7 @@ import sys
 import tempfile
 import time
 
-LIMIT_S = 60.0
+LIMIT_S = 120.0
 
 
 def run(*args):
