@@ -86,7 +86,11 @@ if(NPR_HAVE_VIEWER)
   add_test(NAME view_window COMMAND ${NPR_XVFB} ${Python3_EXECUTABLE}
     ${CMAKE_CURRENT_SOURCE_DIR}/test_view_window.py $<TARGET_FILE:nprbench>)
   set_tests_properties(view_window PROPERTIES TIMEOUT 300 ENVIRONMENT
-    "NPR_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+    "NPR_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache;${NPR_SANITIZER_ENV}")
+  if(NPR_SANITIZE) # as npr_test: a leak reaching our own code fails it
+    set_tests_properties(view_window PROPERTIES FAIL_REGULAR_EXPRESSION
+      "${NPR_OWN_FRAME_RE}")
+  endif()
 endif()
 
 # test_cli also runs the real binary, to kill it mid-run.

@@ -275,6 +275,7 @@ static int write_times(const char *path, const npr_view_times *t, long n,
 
 int npr_view_main(int argc, char **argv)
 {
+    double start_ms = npr_view_now_ms();
     view_args a;
     int rc = parse_args(argc, argv, &a);
     if (rc != 0)
@@ -296,6 +297,7 @@ int npr_view_main(int argc, char **argv)
                                     : NULL;
     static npr_viewer v; /* large: its history and two cells */
     memset(&v, 0, sizeof v);
+    v.start_ms = start_ms;
     v.panel = 1;
     v.stab.on = 1;
     snprintf(v.out_dir, sizeof v.out_dir, "%s", a.out ? a.out : ".");

@@ -76,6 +76,12 @@ static int finish_open(npr_viewer *v, int into)
     v->ctx = x;
     v->res = res;
     v->cur = into;
+    if (v->first_shown_s == 0.0) {
+        v->first_shown_s = (npr_view_now_ms() - v->start_ms) / 1000.0;
+        npr_view_say(v, 0, "%s: %u faces, ready %.2f s after start",
+                     c->key[NPR_KEY_MODEL].text, res.faces,
+                     v->first_shown_s);
+    }
     return 0;
 }
 

@@ -132,6 +132,9 @@ typedef struct npr_viewer {
     char out_dir[1024]; /* screenshots and flights go here */
     int shots;
 
+    double start_ms;      /* when the viewer started */
+    double first_shown_s; /* start to the first cell's first frame's setup */
+
     /* a model loading off the render thread (view_cell.c) */
     int loading;
     int load_slot;

@@ -102,14 +102,14 @@ static void write_state(npr_viewer *v, const char *path)
             "azimuth: %.9g\nelevation: %.9g\ndistance: %.9g\ncrease: %g\n"
             "crease_edges: %ld\nmessage: %s\nerror: %d\nframe: %d\n"
             "panel_keyboard: %d\nfile_box: %s\nflicker: %.6f\n"
-            "shower_door: %.6f\nstability_pairs: %d\n",
+            "shower_door: %.6f\nstability_pairs: %d\nready_s: %.3f\n",
             c->key[NPR_KEY_MODEL].text, v->res.faces,
             c->key[NPR_KEY_SHADE].text, c->key[NPR_KEY_LINES].text,
             c->key[NPR_KEY_FACES].text, c->opts.azimuth, c->opts.elevation,
             c->opts.distance, crease, creases, v->message,
             v->message_is_error, v->frame, npr_panel_wants_keyboard(),
             v->file_box, v->stab.flicker, v->stab.shower_door,
-            v->stab.pairs);
+            v->stab.pairs, v->first_shown_s);
     fclose(f);
 }
 
