@@ -91,6 +91,9 @@ if(NPR_HAVE_VIEWER)
     set_tests_properties(view_window PROPERTIES FAIL_REGULAR_EXPRESSION
       "${NPR_OWN_FRAME_RE}")
   endif()
+  # Two `xvfb-run -a` starting at once can pick the same display number:
+  # ctest -j runs the two tests one after the other.
+  set_tests_properties(test_view view_window PROPERTIES RESOURCE_LOCK xvfb)
 endif()
 
 # test_cli also runs the real binary, to kill it mid-run.

@@ -8,7 +8,8 @@
  *   - x leaves only lines (no shaded pixel), and x again brings them back;
  *   - z switches pencil.bins's per-frame texture swap off and on, and the
  *     live flicker follows;
- *   - the crease slider changes the crease count;
+ *   - the crease slider changes the crease count, and a crease set stays
+ *     alive while a cell holds it;
  *   - a bad file in the file box keeps the model and shows the error, and
  *     a name that failed opens once the file exists (the 2004 bug);
  *   - a space typed into the file box goes to the box, not to quit;
@@ -137,7 +138,7 @@ static double coloured(const char *name)
 
 static void x_leaves_only_lines_and_brings_the_faces_back(void **unused)
 {
-    assert_int_equal(view("model=bunny:shade=gooch.vertex",
+    assert_int_equal(view("model=bunny:shade=gooch.vertex:cool=#2060ff",
                           "1 dump %s/x0.png\n2 key x\n4 dump %s/x1.png\n"
                           "5 state %s/x1.state\n6 key x\n8 dump %s/x2.png\n"
                           "9 state %s/x2.state\n10 quit\n"),
@@ -259,6 +260,49 @@ static void a_file_that_failed_opens_once_it_exists(void **unused)
     npr_cell_list_free(&cells);
 }
 
+/* The crease set a line cell was set up with stays alive while the cell
+ * is open, however many other thresholds are built meanwhile (the model
+ * cache keeps MAX_CREASE_SETS and evicts only sets no open cell holds):
+ * the held cell still draws its creases afterwards (under ASan a freed
+ * set would be a use after free) and counts as many. */
+static void a_held_crease_set_outlives_newer_thresholds(void **unused)
+{
+    char err[1024];
+    npr_cell_list cells = {0};
+    assert_int_equal(npr_spec_expand("model=bunny:lines=silhouette.cached:"
+                                     "size=64x64:crease=60,10,15,20,25,30,"
+                                     "35,40,45,50,55",
+                                     NULL, "test", &cells, err, sizeof err),
+                     0);
+    assert_int_equal(cells.count, 11);
+    npr_runner *r = npr_runner_create();
+    npr_cell_result res;
+    memset(&res, 0, sizeof res);
+    npr_cell_ctx *held = npr_cell_open(r, &cells.cells[0], &res);
+    assert_non_null(held);
+    uint32_t count = npr_cell_crease_count(held);
+    assert_true(count > 0);
+    unsigned char *before = malloc(64 * 64 * 4), *after = malloc(64 * 64 * 4);
+    npr_cell_time_frame(held, 0, &res);
+    npr_cell_read_rgba(held, before);
+    for (size_t i = 1; i < cells.count; i++) {
+        npr_cell_result other;
+        memset(&other, 0, sizeof other);
+        npr_cell_ctx *x = npr_cell_open(r, &cells.cells[i], &other);
+        assert_non_null(x);
+        npr_cell_close(x);
+    }
+    npr_cell_time_frame(held, 0, &res);
+    npr_cell_read_rgba(held, after);
+    assert_int_equal(npr_cell_crease_count(held), count);
+    assert_memory_equal(before, after, 64 * 64 * 4);
+    free(before);
+    free(after);
+    npr_cell_close(held);
+    npr_runner_destroy(r);
+    npr_cell_list_free(&cells);
+}
+
 static void a_space_typed_in_the_file_box_does_not_quit(void **unused)
 {
     assert_int_equal(view("model=sphere:shade=gooch.vertex",
@@ -361,6 +405,7 @@ int main(void)
         cmocka_unit_test(the_crease_slider_changes_the_crease_count),
         cmocka_unit_test(a_bad_file_keeps_the_model_and_shows_the_error),
         cmocka_unit_test(a_file_that_failed_opens_once_it_exists),
+        cmocka_unit_test(a_held_crease_set_outlives_newer_thresholds),
         cmocka_unit_test(a_space_typed_in_the_file_box_does_not_quit),
         cmocka_unit_test(copy_spec_renders_the_same_first_frame_in_run),
         cmocka_unit_test(a_recorded_flight_replays_frame_for_frame),

@@ -49,15 +49,13 @@ static void move(npr_viewer *v, npr_view_action a)
     npr_view_set_spec(v, change);
 }
 
-/* x: the faces off and only lines, or back. */
+/* x: the faces off and only lines, or back to the spec shown before,
+ * its shading's parameters included, at the camera and light shown now. */
 static void toggle_faces(npr_viewer *v)
 {
     const npr_cell *c = npr_view_cell(v);
     if (!v->faces_only) {
-        snprintf(v->saved_shade, sizeof v->saved_shade, "%s",
-                 c->key[NPR_KEY_SHADE].text);
-        snprintf(v->saved_lines, sizeof v->saved_lines, "%s",
-                 c->key[NPR_KEY_LINES].text);
+        npr_cell_spec_text(c, v->saved_spec, sizeof v->saved_spec);
         int no_lines = c->variant[NPR_KIND_LINES] == NULL;
         if (npr_view_set_spec(v, no_lines ? "faces=off:shade=none:lines="
                                             "silhouette.cached"
@@ -65,10 +63,22 @@ static void toggle_faces(npr_viewer *v)
             v->faces_only = 1;
         return;
     }
-    char change[300];
-    snprintf(change, sizeof change, "faces=on:shade=%s:lines=%s",
-             v->saved_shade, v->saved_lines);
-    if (npr_view_set_spec(v, change) == 0)
+    static const char *const now[] = {"camera", "azimuth", "elevation",
+                                      "distance", "light_azimuth",
+                                      "light_elevation"};
+    static char back[NPR_VIEW_SPEC_MAX], tmp[NPR_VIEW_SPEC_MAX];
+    snprintf(back, sizeof back, "%s", v->saved_spec);
+    for (size_t i = 0; i < sizeof now / sizeof *now; i++) {
+        char val[NPR_VALUE_TEXT_MAX];
+        const npr_value *k = NULL;
+        for (int j = 0; j < NPR_KEY_COUNT && !k; j++)
+            if (strcmp(npr_harness_params[j].name, now[i]) == 0)
+                k = &c->key[j];
+        snprintf(val, sizeof val, "%s", k ? k->text : "");
+        if (npr_spec_with(back, now[i], val, tmp, sizeof tmp) == 0)
+            memcpy(back, tmp, sizeof back);
+    }
+    if (npr_view_set_spec(v, back) == 0)
         v->faces_only = 0;
 }
 

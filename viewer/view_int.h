@@ -109,9 +109,10 @@ typedef struct npr_viewer {
     int panel;      /* the panel is shown */
     int width, height; /* the window's framebuffer */
 
-    /* x: what the press turned off, restored by the next */
+    /* x: the spec before the press turned the faces off, restored by the
+     * next */
     int faces_only;
-    char saved_shade[64], saved_lines[64];
+    char saved_spec[NPR_VIEW_SPEC_MAX];
 
     /* the numbers on screen, the last NPR_VIEW_HISTORY frames */
     npr_view_times hist[NPR_VIEW_HISTORY];
