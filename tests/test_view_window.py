@@ -39,6 +39,15 @@ def differ(a, b):
     return int(float(p.stderr.split()[0]))
 
 
+def white(path):
+    """The fraction of a screenshot's pixels that are pure white: the cell's
+    background, which the window shows only once the first model is set
+    up and drawn (before, the window's own grey)."""
+    out = run("convert", path, "-fill", "black", "+opaque", "white",
+              "-format", "%[fx:mean]", "info:")
+    return float(out)
+
+
 def wait_for(win, tmp, name, pred):
     """Screenshots until pred(path) holds; fails after LIMIT_S."""
     t0 = time.monotonic()
@@ -53,7 +62,11 @@ def wait_for(win, tmp, name, pred):
 
 
 def key(win, k):
-    run("xdotool", "key", "--window", win, k)
+    """k through XTEST, as a keyboard types it, to the window with the
+    focus (given it again first). Not `key --window`: that sends
+    synthetic events with XSendEvent instead."""
+    run("xdotool", "windowfocus", "--sync", win)
+    run("xdotool", "key", k)
 
 
 def main():
@@ -68,13 +81,16 @@ def main():
         if not title.startswith("nprbench"):
             sys.exit("view_window: the window's title is %r" % title)
         run("xdotool", "windowfocus", "--sync", win)
+        # First the model, drawn under the panel (keys sent before the
+        # window shows it could be lost).
+        wait_for(win, tmp, "ready", lambda p: white(p) > 0.02)
         # The panel's numbers change every frame; h hides it, and then
         # two screenshots in a row agree.
         key(win, "h")
         last = [shot(win, os.path.join(tmp, "start.png"))]
 
-        def settled(p):
-            same = differ(last[0], p) == 0
+        def settled(p):  # the model is shown, and two frames agree
+            same = differ(last[0], p) == 0 and white(p) > 0.1
             last[0] = p
             return same
         s1 = wait_for(win, tmp, "s0", settled)
