@@ -382,6 +382,11 @@ static void a_recorded_flight_replays_frame_for_frame(void **unused)
     assert_true(rms("f0.png", "f1.png") > 0.01);
 }
 
+static void a_script_out_of_frame_order_is_refused(void **unused)
+{
+    assert_int_equal(view("model=sphere", "5 quit\n2 key a\n"), 2);
+}
+
 static void without_a_display_it_cannot_start(void **unused)
 {
     char *display = getenv("DISPLAY") ? strdup(getenv("DISPLAY")) : NULL;
@@ -409,6 +414,7 @@ int main(void)
         cmocka_unit_test(a_space_typed_in_the_file_box_does_not_quit),
         cmocka_unit_test(copy_spec_renders_the_same_first_frame_in_run),
         cmocka_unit_test(a_recorded_flight_replays_frame_for_frame),
+        cmocka_unit_test(a_script_out_of_frame_order_is_refused),
         cmocka_unit_test(without_a_display_it_cannot_start),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

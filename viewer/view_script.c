@@ -6,7 +6,8 @@
  * has the keyboard) and then the action layer; text for the panel's
  * widgets goes to Dear ImGui's input queue, as the window's characters do.
  *
- * One step a line, "FRAME COMMAND [ARGUMENT]", '#' starting a comment:
+ * One step a line, "FRAME COMMAND [ARGUMENT]", in frame order (steps of
+ * one frame run in the order given), '#' starting a comment:
  *   key NAME      a key, by its --help name (a, space, ...)
  *   set SPEC      key=value pairs set on the cell, as the panel's widgets do
  *   crease DEG    the crease slider
@@ -65,6 +66,14 @@ int npr_view_script_load(const char *path, npr_view_script *s, char *err,
             st.frame < 0 || !known(st.cmd)) {
             snprintf(err, errlen, "%s:%d: not FRAME COMMAND [ARGUMENT] "
                      "with a known command: %s", path, no, p);
+            fclose(f);
+            npr_view_script_free(s);
+            return -1;
+        }
+        if (s->n > 0 && st.frame < s->steps[s->n - 1].frame) {
+            snprintf(err, errlen, "%s:%d: frame %d comes after frame %d: "
+                     "give the steps in frame order", path, no, st.frame,
+                     s->steps[s->n - 1].frame);
             fclose(f);
             npr_view_script_free(s);
             return -1;
