@@ -36,8 +36,9 @@ static const char usage_head[] =
     "                  viewer/view_script.c)\n"
     "  --frames N      exit after N frames (0: run until quit)\n"
     "  --times FILE    with --frames: each frame's times as CSV (frame, ms\n"
-    "                  as run times it, cpu_ms, blit_ms, panel_ms, swap_ms),\n"
-    "                  after --warmup N frames (harness/bench-view.sh)\n"
+    "                  as run times it, cpu_ms, blit_ms, panel_ms, swap_ms)\n"
+    "                  for harness/bench-view.sh\n"
+    "  --warmup N      with --times: leave out the first N frames\n"
     "\n"
     "keys (to the panel instead while one of its widgets has the keyboard):\n";
 
@@ -48,10 +49,32 @@ static const char usage_tail[] =
     "4 it cannot start: no display (run it under xvfb-run -a, or time the\n"
     "spec with nprbench run -b) or no OpenGL 3.3 core context.\n";
 
+/* One key's line of --help: its help wrapped at 76 columns, under a
+ * 9-column indent. */
+static void usage_key(FILE *f, const char *key, const char *help)
+{
+    fprintf(f, "  %-6s ", key);
+    int col = 9;
+    for (const char *p = help; *p;) {
+        size_t len = strcspn(p, " ");
+        if (col > 9 && col + 1 + (int)len > 76) {
+            fprintf(f, "\n%9s", "");
+            col = 9;
+        } else if (col > 9) {
+            fputc(' ', f);
+            col++;
+        }
+        fprintf(f, "%.*s", (int)len, p);
+        col += (int)len;
+        p += len + (p[len] == ' ');
+    }
+    fputc('\n', f);
+}
+
 static void usage(FILE *f)
 {
     fputs(usage_head, f);
-#define NPR_VIEW_USAGE_(id, key, help) fprintf(f, "  %-6s %s\n", key, help);
+#define NPR_VIEW_USAGE_(id, key, help) usage_key(f, key, help);
     NPR_VIEW_KEYS(NPR_VIEW_USAGE_)
 #undef NPR_VIEW_USAGE_
     fputs(usage_tail, f);
