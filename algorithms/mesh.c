@@ -257,20 +257,27 @@ int npr_mesh_vertex_normals(npr_mesh *m)
     return 0;
 }
 
+/* The vertices in the order the first n indices first use them
+ * (meshoptimizer's fetch order), those no index uses dropped. */
+static int fetch_order(npr_mesh *m, size_t n)
+{
+    unsigned int *map = malloc((m->vertex_count + 1) * sizeof *map);
+    if (!map)
+        return -1;
+    size_t kept = meshopt_optimizeVertexFetchRemap(map, m->indices, n,
+                                                   m->vertex_count);
+    int rc = remap(m, map, kept);
+    free(map);
+    return rc;
+}
+
 int npr_mesh_optimise(npr_mesh *m)
 {
     if (m->face_count == 0)
         return 0;
     size_t ic = (size_t)m->face_count * 3;
     meshopt_optimizeVertexCache(m->indices, m->indices, ic, m->vertex_count);
-    unsigned int *map = malloc(m->vertex_count * sizeof *map);
-    if (!map)
-        return -1;
-    size_t n = meshopt_optimizeVertexFetchRemap(map, m->indices, ic,
-                                                m->vertex_count);
-    int rc = remap(m, map, n);
-    free(map);
-    return rc;
+    return fetch_order(m, ic);
 }
 
 int npr_mesh_simplify(npr_mesh *m, double ratio, double *error)
@@ -293,15 +300,7 @@ int npr_mesh_simplify(npr_mesh *m, double ratio, double *error)
     free(dst);
     m->face_count = (uint32_t)(n / 3);
     *error = err;
-    /* Drop the vertices no face uses any more. */
-    unsigned int *map = malloc((m->vertex_count + 1) * sizeof *map);
-    if (!map)
-        return -1;
-    size_t kept = meshopt_optimizeVertexFetchRemap(map, m->indices, n,
-                                                   m->vertex_count);
-    int rc = remap(m, map, kept);
-    free(map);
-    return rc;
+    return fetch_order(m, n); /* and drops the vertices no face uses */
 }
 
 int npr_mesh_sphere(npr_mesh *m, int rings, int segments)

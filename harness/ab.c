@@ -13,13 +13,13 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cli.h"
 #include "compare.h"
 #include "csv.h"
+#include "exit_codes.h"
 #include "labels.h"
 #include "params.h"
-#include "spec_text.h"
 #include "run_dir.h"
+#include "spec_text.h"
 #include "stats.h"
 #include "table.h"
 

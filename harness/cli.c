@@ -20,7 +20,6 @@
 #include "run.h"
 #include "spec.h"
 
-#define SUITES_DIR NPR_SOURCE_DIR "/harness/suites"
 #define RUNS_DIR NPR_SOURCE_DIR "/results/runs"
 
 static const char usage_main[] =
@@ -215,10 +214,10 @@ static int by_name(const void *a, const void *b)
 
 static void list_suites(void)
 {
-    printf("suites (%s):\n", SUITES_DIR);
+    printf("suites (%s):\n", NPR_SUITES_DIR);
     char *names[256];
     size_t count = 0;
-    DIR *d = opendir(SUITES_DIR);
+    DIR *d = opendir(NPR_SUITES_DIR);
     for (struct dirent *e; d && (e = readdir(d)) && count < 256;) {
         size_t n = strlen(e->d_name);
         if (n > 6 && strcmp(e->d_name + n - 6, ".suite") == 0 &&
@@ -230,7 +229,7 @@ static void list_suites(void)
     qsort(names, count, sizeof *names, by_name);
     for (size_t i = 0; i < count; i++) {
         char path[4400], about[128];
-        snprintf(path, sizeof path, "%s/%s", SUITES_DIR, names[i]);
+        snprintf(path, sizeof path, "%s/%s", NPR_SUITES_DIR, names[i]);
         suite_summary(path, about, sizeof about);
         printf("  %-10.*s %s\n", (int)(strlen(names[i]) - 6), names[i],
                about);
@@ -279,15 +278,6 @@ static int cmd_list(int argc, char **argv)
         return NPR_EXIT_USAGE;
     }
     return NPR_EXIT_OK;
-}
-
-void npr_suite_path(const char *arg, char *out, size_t n)
-{
-    struct stat st;
-    if (stat(arg, &st) == 0 || strchr(arg, '/'))
-        snprintf(out, n, "%s", arg);
-    else
-        snprintf(out, n, "%s/%s.suite", SUITES_DIR, arg);
 }
 
 static void suite_label(const char *arg, char *out, size_t n)

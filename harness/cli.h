@@ -12,8 +12,5 @@
 
 int npr_cli_main(int argc, char **argv);
 
-/* A suite argument as `run` and `ab` take it: an existing path, or a name
- * in harness/suites/ ("default" -> .../harness/suites/default.suite). */
-void npr_suite_path(const char *arg, char *out, size_t n);
 
 #endif

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "check.h"
 #include "model.h"
@@ -810,4 +811,13 @@ int npr_cell_camera_resolve(npr_cell *c, char *err, size_t errlen)
     npr_camera cam = npr_cell_camera(c);
     return npr_camera_planes_check(&cam, c->opts.near, c->opts.far, err,
                                    errlen);
+}
+
+void npr_suite_path(const char *arg, char *out, size_t n)
+{
+    struct stat st;
+    if (stat(arg, &st) == 0 || strchr(arg, '/'))
+        snprintf(out, n, "%s", arg);
+    else
+        snprintf(out, n, "%s/%s.suite", NPR_SUITES_DIR, arg);
 }

@@ -10,7 +10,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 /* GLFW must not include GL/gl.h: algorithms/gl.h has the GL types */
 #define GLFW_INCLUDE_NONE
@@ -80,32 +79,6 @@ static void usage(FILE *f)
     fputs(usage_tail, f);
 }
 
-double npr_view_now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
-
-void npr_view_key(npr_viewer *v, const char *name)
-{
-    if (npr_panel_wants_keyboard()) {
-        /* the widget with the keyboard gets it as text */
-        unsigned c = strcmp(name, "space") == 0 ? ' ' : (unsigned char)name[0];
-        npr_view_key_char(v, c);
-        return;
-    }
-    npr_view_action a = npr_view_action_of(name);
-    if (a != NPR_VIEW_ACTION_COUNT)
-        npr_view_act(v, a);
-}
-
-void npr_view_key_char(npr_viewer *v, unsigned c)
-{
-    (void)v;
-    npr_panel_add_char(c);
-}
-
 static void on_key(GLFWwindow *w, int key, int scancode, int action, int mods)
 {
     (void)scancode;
@@ -122,9 +95,7 @@ static void on_key(GLFWwindow *w, int key, int scancode, int action, int mods)
         snprintf(name, sizeof name, "space");
     else if (key >= GLFW_KEY_A && key <= GLFW_KEY_Z)
         snprintf(name, sizeof name, "%c", 'a' + (key - GLFW_KEY_A));
-    npr_view_action a = npr_view_action_of(name);
-    if (a != NPR_VIEW_ACTION_COUNT)
-        npr_view_act(v, a);
+    npr_view_key(v, name); /* the panel does not have the keyboard */
 }
 
 static npr_gl_proc glfw_getproc(const char *name)
@@ -358,6 +329,7 @@ int npr_view_main(int argc, char **argv)
         rc = NPR_EXIT_OUTPUT;
     }
     free(times);
+    npr_view_stability_free(&v.stab); /* its GL objects, before the cell's */
     npr_view_close(&v);
     if (panel_ok)
         npr_panel_shutdown();

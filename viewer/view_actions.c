@@ -239,3 +239,4 @@ void npr_view_act(npr_viewer *v, npr_view_action a)
     default: break;
     }
 }
+

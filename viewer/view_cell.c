@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "view_int.h"
 
@@ -25,6 +26,13 @@ static const char *const pose_keys[] = {"camera",   "azimuth",
                                         "speed",    "flight",
                                         "light",    "light_azimuth",
                                         "light_elevation"};
+
+double npr_view_now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
 
 void npr_view_say(npr_viewer *v, int is_error, const char *fmt, ...)
 {
@@ -275,7 +283,6 @@ void npr_view_close(npr_viewer *v)
     if (v->loading) /* the model being loaded is waited for */
         pthread_join(v->load_thread, NULL);
     v->loading = 0;
-    npr_view_stability_free(&v->stab);
     if (v->ctx)
         npr_cell_close(v->ctx);
     v->ctx = NULL;

@@ -146,7 +146,7 @@ typedef struct npr_viewer {
     npr_cell_result load_res;
 } npr_viewer;
 
-/* Milliseconds of CLOCK_MONOTONIC. */
+/* Milliseconds of CLOCK_MONOTONIC (view_cell.c). */
 double npr_view_now_ms(void);
 
 /* Finishes a load that is done (the GL part of its open). Returns 1 while
@@ -176,7 +176,7 @@ int npr_view_set_spec(npr_viewer *v, const char *changes);
 void npr_view_act(npr_viewer *v, npr_view_action a);
 
 /* A key by name, as the window gives it: to the panel as text while one
- * of its widgets has the keyboard, else its action. */
+ * of its widgets has the keyboard, else its action (view_script.c). */
 void npr_view_key(npr_viewer *v, const char *name);
 /* A character to the panel's widget with the keyboard. */
 void npr_view_key_char(npr_viewer *v, unsigned c);

@@ -169,3 +169,24 @@ void npr_view_script_free(npr_view_script *s)
     free(s->steps);
     memset(s, 0, sizeof *s);
 }
+
+/* ---- keys by name, from the window and from scripts -------------------- */
+
+void npr_view_key(npr_viewer *v, const char *name)
+{
+    if (npr_panel_wants_keyboard()) {
+        /* the widget with the keyboard gets it as text */
+        unsigned c = strcmp(name, "space") == 0 ? ' ' : (unsigned char)name[0];
+        npr_view_key_char(v, c);
+        return;
+    }
+    npr_view_action a = npr_view_action_of(name);
+    if (a != NPR_VIEW_ACTION_COUNT)
+        npr_view_act(v, a);
+}
+
+void npr_view_key_char(npr_viewer *v, unsigned c)
+{
+    (void)v;
+    npr_panel_add_char(c);
+}
