@@ -239,4 +239,3 @@ void npr_view_act(npr_viewer *v, npr_view_action a)
     default: break;
     }
 }
-
