@@ -81,6 +81,7 @@ add_library(npr_algorithms STATIC
   algorithms/gooch.c
   algorithms/lines.c
   algorithms/mesh.c
+  algorithms/mesh_distance.c
   algorithms/mesh_edges.c
   algorithms/pencil_anchor.c
   algorithms/pencil_bins.c
