@@ -157,9 +157,12 @@ add_library(npr_harness STATIC
   harness/backend.c
   harness/camera.c
   harness/capture.c
+  harness/cell_plan.c
+  harness/cell_result.c
   harness/cli.c
   harness/flight.c
   harness/isolate.c
+  harness/lod.c
   harness/malloc_tuning.c
   harness/mesh_cache.c
   harness/model.c

@@ -303,6 +303,47 @@ int npr_mesh_simplify(npr_mesh *m, double ratio, double *error)
     return fetch_order(m, n); /* and drops the vertices no face uses */
 }
 
+double npr_mesh_extent(const npr_mesh *m)
+{
+    if (m->vertex_count == 0)
+        return 0.0;
+    return meshopt_simplifyScale(m->positions, m->vertex_count,
+                                 3 * sizeof(float));
+}
+
+int npr_mesh_simplify_to_error(const npr_mesh *src, double target,
+                               npr_mesh *dst, double *error)
+{
+    memset(dst, 0, sizeof *dst);
+    *error = 0.0;
+    size_t ic = (size_t)src->face_count * 3;
+    dst->positions = malloc(((size_t)src->vertex_count * 3 + 1) *
+                            sizeof(float));
+    dst->indices = malloc((ic + 1) * sizeof *dst->indices);
+    if (!dst->positions || !dst->indices) {
+        npr_mesh_free(dst);
+        return -1;
+    }
+    memcpy(dst->positions, src->positions,
+           (size_t)src->vertex_count * 3 * sizeof(float));
+    dst->vertex_count = src->vertex_count;
+    dst->model_scale = src->model_scale;
+    memcpy(dst->model_center, src->model_center, sizeof dst->model_center);
+    dst->source = src->source;
+    float err = 0.0f;
+    /* target_index_count 0: as far as the error allows. */
+    size_t n = meshopt_simplify(dst->indices, src->indices, ic,
+                                src->positions, src->vertex_count,
+                                3 * sizeof(float), 0, (float)target, 0, &err);
+    dst->face_count = (uint32_t)(n / 3);
+    *error = err;
+    if (fetch_order(dst, n) != 0) { /* and drops the vertices no face uses */
+        npr_mesh_free(dst);
+        return -1;
+    }
+    return 0;
+}
+
 int npr_mesh_sphere(npr_mesh *m, int rings, int segments)
 {
     /* The counts below assume these: with one ring the pole fans would

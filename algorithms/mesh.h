@@ -81,6 +81,22 @@ int npr_mesh_optimise(npr_mesh *m);
  * -1 (memory). */
 int npr_mesh_simplify(npr_mesh *m, double ratio, double *error);
 
+/* The mesh's extent as meshoptimizer measures simplification error: its
+ * bounding box's largest side (meshopt_simplifyScale). An error relative
+ * to the extent times this is in model units. */
+double npr_mesh_extent(const npr_mesh *m);
+
+/* A copy of src's positions and faces (no normals) simplified as far as
+ * meshopt_simplify can go without its error estimate passing target
+ * (relative to the extent; no face-count target), unused vertices
+ * dropped, into the empty dst. *error gets the error it reached, relative
+ * to the extent: a quadric estimate at the vertices (meshoptimizer 0.18),
+ * not a bound on the distance between the surfaces. Every level of detail
+ * is built from the full mesh this way, since the error is only measured
+ * against the input. Returns 0 or -1 (memory; dst is then empty). */
+int npr_mesh_simplify_to_error(const npr_mesh *src, double target,
+                               npr_mesh *dst, double *error);
+
 /* (P1 - P0) x (P2 - P0) of face f in double, into n; returns its length.
  * In double, so that a mesh of size 1e-20 keeps its faces (the float cross
  * product's squared length would underflow to 0). */

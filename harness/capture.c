@@ -292,7 +292,6 @@ static int count_nan_pixels(npr_cell_ctx *x, int n, int stride, long *out)
  * (edges_tested is measured on the timed frames, harness/runner.c.) */
 typedef struct line_score {
     const npr_variant *variant;
-    void *state;
     int edges;               /* 1: scored on edge sets, 0: on pixels */
     const npr_variant *ref;  /* the reference, on the cell's scene */
     void *ref_state;
@@ -312,7 +311,6 @@ static int line_score_open(line_score *ls, npr_cell_ctx *x, char *err,
     ls->variant = c->variant[NPR_KIND_LINES];
     if (!ls->variant)
         return 0;
-    ls->state = npr_cell_state(x, NPR_KIND_LINES);
     int w = npr_cell_width(x), h = npr_cell_height(x);
     const npr_mesh *m = npr_cell_mesh(x);
     const npr_adjacency *a = npr_cell_adjacency(x);
@@ -328,13 +326,14 @@ static int line_score_open(line_score *ls, npr_cell_ctx *x, char *err,
     }
     npr_line_report r = {.tested = -1.0};
     if (ls->variant->report)
-        ls->variant->report(ls->state, &r);
+        ls->variant->report(npr_cell_state(x, NPR_KIND_LINES), &r);
     if (!ls->variant->reference)
         return 0;
-    /* The reference, with the variant's shared parameters: its edge set
-     * scores a variant that reports one, its line mask one that does
-     * not. */
-    ls->edges = r.silhouettes != NULL;
+    /* The reference, with the variant's shared parameters, on the full
+     * model: its edge set scores a variant that reports one, its line
+     * mask one that does not, or one that draws a simplified mesh (whose
+     * silhouettes are other edges). */
+    ls->edges = r.silhouettes != NULL && !npr_cell_simplifies(x);
     ls->ref = npr_variant_find(NPR_KIND_LINES, ls->variant->reference);
     if (!ls->ref) {
         snprintf(err, errlen, "%s names reference %s, which is not "
@@ -385,17 +384,18 @@ static int line_score_open(line_score *ls, npr_cell_ctx *x, char *err,
     return 0;
 }
 
-/* Draws one line variant's lines alone, hidden as in the cell, over a
- * transparent clear, and marks the pixels they cover. */
+/* Draws one line variant's lines alone, hidden as in the cell (by the mesh
+ * drawn, or for the reference by the full model), over a transparent
+ * clear, and marks the pixels they cover. */
 static void line_mask(npr_cell_ctx *x, const npr_variant *v, void *state,
-                      const npr_frame *f, unsigned char *rgba,
-                      unsigned char *mask)
+                      npr_surface_mode hide, const npr_frame *f,
+                      unsigned char *rgba, unsigned char *mask)
 {
     npr_cell_bind_target(x);
     gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
     gl.ClearDepth(1.0);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    npr_cell_draw_surface(x, f, 1);
+    npr_cell_draw_surface(x, f, hide);
     v->draw(state, f);
     npr_cell_read_rgba(x, rgba);
     size_t n = (size_t)npr_cell_width(x) * npr_cell_height(x);
@@ -407,10 +407,11 @@ static void line_mask(npr_cell_ctx *x, const npr_variant *v, void *state,
 static void line_score_frame(line_score *ls, npr_cell_ctx *x,
                              const npr_frame *f, unsigned char *mask)
 {
+    void *state = npr_cell_state(x, NPR_KIND_LINES); /* the frame's level */
     npr_line_report r = {.tested = -1.0};
     if (ls->variant->report)
-        ls->variant->report(ls->state, &r);
-    line_mask(x, ls->variant, ls->state, f, ls->rgba, mask);
+        ls->variant->report(state, &r);
+    line_mask(x, ls->variant, state, NPR_SURFACE_DEPTH, f, ls->rgba, mask);
     if (!ls->ref_state)
         return;
     if (ls->ref->cpu)
@@ -424,7 +425,8 @@ static void line_score_frame(line_score *ls, npr_cell_ctx *x,
         npr_sil_score(r.silhouettes, r.count, t.silhouettes, t.count,
                       &precision, &recall);
     } else {
-        line_mask(x, ls->ref, ls->ref_state, f, ls->rgba, ls->ref_mask);
+        line_mask(x, ls->ref, ls->ref_state, NPR_SURFACE_FULL_DEPTH, f,
+                  ls->rgba, ls->ref_mask);
         int w = npr_cell_width(x), h = npr_cell_height(x);
         precision = npr_mask_near_fraction(mask, ls->ref_mask, w, h, 1);
         recall = npr_mask_near_fraction(ls->ref_mask, mask, w, h, 1);
@@ -503,6 +505,8 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
     if (save_dir && save_dir[0])
         make_dirs(save_dir);
     npr_stability_sum look = {0}, tone = {0};
+    int level = -1;
+    res->lod_switches = 0;
 
     for (int i = 0; i < n; i++) {
         frame_buffers *b = &fb[i & 1], *a = &fb[(i + 1) & 1];
@@ -514,6 +518,8 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
         /* The variant's image, as in the timed frames. */
         npr_cell_frame(x, frame);
         npr_cell_read_rgba(x, b->rgba);
+        res->lod_switches += i > 0 && npr_cell_level(x) != level;
+        level = npr_cell_level(x);
         if (ref.variant)
             reference_frame(&ref, x, frame, b->rgba);
         if (ls.variant)
@@ -565,6 +571,7 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
     }
     if (ls.frames > 0) {
         res->has_sil = 1;
+        res->sil_pixels = !ls.edges;
         res->sil_precision = ls.precision / ls.frames;
         res->sil_recall = ls.recall / ls.frames;
     }

@@ -5,6 +5,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "lod.h"
 #include "model.h"
 
 static double now_ms(void)
@@ -50,11 +51,13 @@ static void load_entry(model_entry *e, const npr_cell *c,
         return;
     }
     res->load_ms = now_ms() - t0;
+    e->extent = npr_mesh_extent(&e->mesh);
     int oom = 0;
     if (e->lod < 1.0) {
         t0 = now_ms();
         oom |= npr_mesh_simplify(&e->mesh, e->lod, &e->lod_error) != 0;
-        res->prep_ms += now_ms() - t0;
+        e->lod_ms = now_ms() - t0;
+        res->prep_ms += e->lod_ms;
         add_built(res, "lod");
     }
     /* Statistics and the culling decision: always, on the mesh as drawn. */
@@ -151,42 +154,119 @@ static int build_needs(model_entry *e, unsigned needs, npr_cell_result *res)
     return 0;
 }
 
-/* The cell's model entry, loading it if no earlier cell did. */
-static model_entry *get_model(npr_model_cache *r, const npr_cell *c,
-                              npr_cell_result *res)
+/* A slot for a new entry: a free one, a new one, or the oldest entry no
+ * cell holds (freed). NULL when every slot is held. */
+static model_entry *free_slot(npr_model_cache *r)
 {
-    const char *name = c->key[NPR_KEY_MODEL].text;
-    long opt = c->opts.opt;
-    double lod = c->opts.lod;
-    model_entry *e = NULL;
+    for (int i = 0; i < r->model_count; i++)
+        if (!r->models[i].name[0])
+            return &r->models[i]; /* npr_model_cache_forget_failed freed it */
+    if (r->model_count < MAX_MODELS)
+        return &r->models[r->model_count++];
+    model_entry *old = NULL;
+    for (int i = 0; i < MAX_MODELS; i++) {
+        model_entry *m = &r->models[i];
+        if (m->users == 0 && (!old || m->stamp < old->stamp))
+            old = m;
+    }
+    if (old)
+        entry_free(old);
+    return old;
+}
+
+static model_entry *find(npr_model_cache *r, const char *name, long opt,
+                         double lod, int level)
+{
     for (int i = 0; i < r->model_count; i++) {
         model_entry *m = &r->models[i];
-        if (strcmp(m->name, name) == 0 && m->opt == opt && m->lod == lod)
+        if (m->name[0] && strcmp(m->name, name) == 0 && m->opt == opt &&
+            m->lod == lod && m->level == level)
             return m;
-        if (!m->name[0] && !e)
-            e = m; /* a slot npr_model_cache_forget_failed freed */
     }
-    if (!e) {
-        if (r->model_count == MAX_MODELS) { /* evict the oldest */
-            entry_free(&r->models[0]);
-            memmove(&r->models[0], &r->models[1],
-                    (MAX_MODELS - 1) * sizeof r->models[0]);
-            r->model_count--;
-        }
-        e = &r->models[r->model_count++];
-    }
+    return NULL;
+}
+
+static model_entry *new_entry(npr_model_cache *r, const char *name, long opt,
+                              double lod, int level)
+{
+    model_entry *e = free_slot(r);
+    if (!e)
+        return NULL;
     memset(e, 0, sizeof *e);
     snprintf(e->name, sizeof e->name, "%s", name);
     e->opt = opt;
     e->lod = lod;
-    load_entry(e, c, res);
+    e->level = level;
+    e->stamp = ++r->loads;
     return e;
 }
 
-model_entry *npr_model_cache_get(npr_model_cache *mc, const npr_cell *c,
-                                 npr_cell_result *res)
+/* The cell's model entry, loading it if no earlier cell did. */
+static model_entry *get_model(npr_model_cache *r, const npr_cell *c,
+                              double lod, npr_cell_result *res)
 {
-    return get_model(mc, c, res);
+    const char *name = c->key[NPR_KEY_MODEL].text;
+    model_entry *e = find(r, name, c->opts.opt, lod, -1);
+    if (e)
+        return e;
+    e = new_entry(r, name, c->opts.opt, lod, -1);
+    if (e)
+        load_entry(e, c, res);
+    return e;
+}
+
+/* Builds chain level k of full into e: simplified from the full mesh,
+ * then its topology and the full mesh's vertex order. */
+static void build_level(model_entry *e, const model_entry *full, int k,
+                        npr_cell_result *res)
+{
+    double t0 = now_ms();
+    int oom = npr_mesh_simplify_to_error(&full->mesh, npr_lod_level_error(k),
+                                         &e->mesh, &e->lod_error) != 0;
+    oom |= !oom && npr_mesh_topology(&e->mesh) != 0;
+    if (!oom && full->opt == 0)
+        oom |= npr_mesh_optimise(&e->mesh) != 0;
+    e->lod_ms = now_ms() - t0;
+    e->extent = full->extent;
+    res->prep_ms += e->lod_ms;
+    char what[32];
+    snprintf(what, sizeof what, "lod(%d)", k);
+    add_built(res, what);
+    if (oom) {
+        snprintf(e->error, sizeof e->error, "%s: out of memory simplifying "
+                 "it to level %d", full->name, k);
+        e->failed = 1;
+    }
+}
+
+model_entry *npr_model_cache_level(npr_model_cache *mc, model_entry *full,
+                                   int k, npr_cell_result *res)
+{
+    if (k >= NPR_LOD_FULL)
+        return full;
+    model_entry *e = find(mc, full->name, full->opt, 1.0, k);
+    if (e)
+        return e;
+    full->users++; /* not the slot the level takes */
+    e = new_entry(mc, full->name, full->opt, 1.0, k);
+    full->users--;
+    if (e)
+        build_level(e, full, k, res);
+    return e;
+}
+
+void npr_model_cache_hold(model_entry *e) { e->users++; }
+
+void npr_model_cache_release(model_entry *e)
+{
+    if (e->users > 0)
+        e->users--;
+}
+
+model_entry *npr_model_cache_get(npr_model_cache *mc, const npr_cell *c,
+                                 double lod, npr_cell_result *res)
+{
+    return get_model(mc, c, lod, res);
 }
 
 crease_set *npr_model_cache_creases(model_entry *e, double degrees,
@@ -204,7 +284,8 @@ int npr_model_cache_build(model_entry *e, unsigned needs,
 int npr_model_cache_has(const npr_model_cache *r, const char *name)
 {
     for (int i = 0; i < r->model_count; i++)
-        if (strcmp(r->models[i].name, name) == 0 && !r->models[i].error[0])
+        if (r->models[i].name[0] && strcmp(r->models[i].name, name) == 0 &&
+            !r->models[i].error[0])
             return 1;
     return 0;
 }

@@ -29,9 +29,18 @@ enum { MAX_CREASE_SETS = 8 };
 typedef struct model_entry {
     char name[NPR_VALUE_TEXT_MAX];
     long opt;   /* the cell's opt= index: cache order or the file's */
-    double lod; /* the cell's lod= ratio */
+    double lod; /* the cell's lod= ratio (1 for a chain level) */
+    int level;  /* a chain level k of harness/lod.h, or -1: the file's mesh
+                   (at lod=, a fraction) */
     npr_mesh mesh;
-    double lod_error;
+    double lod_error; /* meshoptimizer's reached error, relative to extent */
+    double extent;    /* the full mesh's extent (npr_mesh_extent) */
+    double lod_ms;    /* what simplifying it took, when it was built */
+    int has_hausdorff;
+    double hausdorff; /* sampled Hausdorff distance to the full mesh */
+    int users;          /* open cells (and a level being built from it):
+                           not evicted while any is */
+    unsigned long stamp; /* load order: the oldest unheld is evicted */
     int failed;
     char error[1024];
     float *face_normals;
@@ -41,19 +50,34 @@ typedef struct model_entry {
     int crease_sets;
 } model_entry;
 
-/* The models loaded so far, oldest first. Zeroed: empty. */
+/* The models loaded so far. Entries never move (an open cell points at
+ * its own); a full cache reuses the oldest slot no cell holds. Zeroed:
+ * empty. */
 typedef struct npr_model_cache {
     model_entry models[MAX_MODELS];
     int model_count;
+    unsigned long loads;
 } npr_model_cache;
 
 /* Frees every entry and empties the cache. */
 void npr_model_cache_free(npr_model_cache *mc);
 
-/* The cell's model entry, loading it if no earlier cell did (the oldest
- * is evicted when the cache is full). Load time goes to res. */
+/* The cell's model at `lod` (a fraction of its faces; 1: the full
+ * model), loading it if no earlier cell did (the oldest unheld entry is
+ * evicted when the cache is full; NULL when every one is held). Load time
+ * goes to res. */
 model_entry *npr_model_cache_get(npr_model_cache *mc, const npr_cell *c,
-                                 npr_cell_result *res);
+                                 double lod, npr_cell_result *res);
+
+/* Chain level k (harness/lod.h) of the full model `full` (level -1,
+ * lod 1), built from it if no earlier cell did, with the same vertex
+ * order. Build time goes to res. NULL when every slot is held. */
+model_entry *npr_model_cache_level(npr_model_cache *mc, model_entry *full,
+                                   int k, npr_cell_result *res);
+
+/* An open cell holds e (not evicted) until it lets go. */
+void npr_model_cache_hold(model_entry *e);
+void npr_model_cache_release(model_entry *e);
 
 /* Drops the entries of models that failed to load. */
 void npr_model_cache_forget_failed(npr_model_cache *mc);

@@ -225,6 +225,7 @@ static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
     cell->has_line_pop = u->has_line_pop;
     cell->has_ref = u->has_ref;
     cell->has_sil = u->has_sil;
+    cell->sil_pixels = u->sil_pixels;
     cell->has_nan = u->has_nan;
     cell->captures = u->captures;
 }

@@ -12,6 +12,7 @@
 #include "gl.h"
 #include "mesh_gl.h"
 #include "model.h"
+#include "cell_plan.h"
 #include "model_cache.h"
 #include "variant.h"
 
@@ -26,25 +27,41 @@ struct npr_runner {
 
 enum { GPU_QUERIES = 4 };
 
-struct npr_cell_ctx {
-    const npr_cell *cell;
-    npr_runner *runner;
-    npr_mesh *mesh;
+/* One level of detail a cell draws: its model entry, its GPU mesh and its
+ * variants' states. A cell has one, but lod=path one per level its path
+ * can use, so that a variant carrying state from frame to frame
+ * (silhouette.randomized) keeps one state per level. */
+typedef struct cell_level {
+    model_entry *entry;
+    int k;                        /* chain level (harness/lod.h), or -1 */
     npr_gpu_mesh gpu;
-    npr_target target;
     void *state[NPR_KIND_COUNT];
     int cull;
     GLenum front_face;
+    const uint32_t *creases;      /* the crease set it holds (the model
+                                     cache keeps it while held) */
+    uint32_t crease_count;
+} cell_level;
+
+struct npr_cell_ctx {
+    const npr_cell *cell;
+    npr_runner *runner;
+    cell_level levels[MAX_CELL_LEVELS];
+    int level_count;
+    cell_level *lv;               /* the level of the frame being drawn */
+    cell_level own_full;          /* the full mesh, when no level is it */
+    cell_level *full;             /* what the capture pass scores against */
+    npr_lod_rule rule;            /* lod=path's, per frame */
+    unsigned char *path_slot;     /* lod=path: each frame's level (slot),
+                                     filled in frame order */
+    size_t path_known, path_cap;
+    npr_target target;
     int software;                 /* llvmpipe & co: no GPU timer queries */
     int has_cpu_stage;            /* a variant has a cpu() hook */
     GLuint queries[GPU_QUERIES];  /* GL_TIME_ELAPSED ring, made on first use */
     unsigned next_query;
-    model_entry *entry;           /* the model's derived data */
     GLuint depth_prog;            /* the depth-only pass, for line cells */
     GLint depth_u_mvp;
-    const uint32_t *creases;      /* the crease set the cell holds (the
-                                     model cache keeps it while held) */
-    uint32_t crease_count;
 };
 
 /* The depth-only pass that hides lines behind the surface when faces=off
@@ -130,27 +147,6 @@ static size_t target_bytes(const npr_target *t)
     return px * 8 * samples + (t->samples > 0 ? px * 8 : 0);
 }
 
-static unsigned cell_needs(const npr_cell *c)
-{
-    unsigned needs = 0;
-    for (int k = 0; k < NPR_KIND_COUNT; k++)
-        if (c->variant[k])
-            needs |= c->variant[k]->needs;
-    /* The capture pass draws the mesh itself: positions and a tone image;
-     * line cells draw it into depth alone to hide lines (faces=off and the
-     * capture pass's line masks), and the capture pass scores lines
-     * against the exact edge set. */
-    if (c->opts.captures > 0)
-        needs |= NPR_NEED_GPU_MESH;
-    if (c->variant[NPR_KIND_LINES]) {
-        if (c->opts.faces == NPR_FACES_OFF || c->variant[NPR_KIND_SHADE])
-            needs |= NPR_NEED_GPU_MESH;
-        if (c->opts.captures > 0)
-            needs |= NPR_NEED_ADJACENCY | NPR_NEED_FACE_NORMALS;
-    }
-    return needs;
-}
-
 /* The coarsest depth step, in model units at the model's back, at which
  * lines are still hidden. The hidden-line offset (glPolygonOffset(1, 1),
  * algorithms/lines.h) pushes the surface back by its depth slope plus one
@@ -208,117 +204,61 @@ static void depth_warning(const npr_cell *c, char *warning, size_t n)
     snprintf(warning + used, n - used, "%s%s", used ? "; " : "", msg);
 }
 
-/* The prepared model entry of the cell, or NULL with res->error. */
-static model_entry *prepare(npr_runner *r, const npr_cell *c,
-                            npr_cell_result *res)
+/* The cell's plan (harness/cell_plan.h), its entries held, and its
+ * warnings; or -1 with res->error. */
+static int prepare(npr_runner *r, const npr_cell *c, npr_cell_result *res,
+                   cell_plan *p)
 {
-    model_entry *e = npr_model_cache_get(&r->models, c, res);
-    if (e->failed) {
-        snprintf(res->error, sizeof res->error, "%s", e->error);
-        return NULL;
-    }
-    if (npr_model_cache_build(e, cell_needs(c), res) != 0) {
-        snprintf(res->error, sizeof res->error, "%s: out of memory building "
-                 "derived data", e->name);
-        return NULL;
-    }
-    res->loaded = 1;
-    res->vertices = e->mesh.vertex_count;
-    res->faces = e->mesh.face_count;
-    res->stats = e->mesh.stats;
-    res->model_scale = e->mesh.model_scale;
-    res->model_source = e->mesh.source;
-    res->lod_error = e->lod_error;
-    res->cull = e->mesh.stats.closed && e->mesh.stats.oriented;
+    if (npr_cell_plan_make(&r->models, c, res, p) != 0)
+        return -1;
+    const npr_mesh_stats *st = &res->stats;
     /* Written whole, not appended to: the parent prepares a cell and
      * npr_cell_open prepares it again. */
     res->warning[0] = '\0';
-    if (c->variant[NPR_KIND_LINES] && e->mesh.stats.misoriented_edges)
+    if (c->variant[NPR_KIND_LINES] && st->misoriented_edges)
         snprintf(res->warning, sizeof res->warning, "%u edges join faces "
                  "wound opposite ways (flipped faces): the silhouette test "
                  "negates one normal there (algorithms/silhouette.h)",
-                 e->mesh.stats.misoriented_edges);
+                 st->misoriented_edges);
     depth_warning(c, res->warning, sizeof res->warning);
-    return e;
+    return 0;
 }
 
 int npr_cell_prepare(npr_runner *r, const npr_cell *c, npr_cell_result *res)
 {
-    return prepare(r, c, res) ? 0 : -1;
+    cell_plan p;
+    if (prepare(r, c, res, &p) != 0)
+        return -1;
+    npr_cell_plan_release(&p);
+    return 0;
 }
 
-npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
-                            npr_cell_result *res)
+/* Culling is only right when every back face is hidden by a front face:
+ * a closed mesh whose faces agree on their orientation. */
+static void level_init(cell_level *lv, model_entry *e, int k)
 {
-    unsigned needs = cell_needs(c);
-    model_entry *e = prepare(r, c, res);
-    if (!e)
-        return NULL;
-    npr_mesh *mesh = &e->mesh;
+    memset(lv, 0, sizeof *lv);
+    lv->entry = e;
+    lv->k = k;
+    lv->cull = e->mesh.stats.closed && e->mesh.stats.oriented;
+    lv->front_face = e->mesh.stats.signed_volume >= 0 ? GL_CCW : GL_CW;
+}
 
+/* The variants' setup on one level's scene. Returns 0, or -1 with
+ * res->error. */
+static int setup_level(npr_cell_ctx *x, cell_level *lv, npr_cell_result *res)
+{
+    const npr_cell *c = x->cell;
+    model_entry *e = lv->entry;
     char err[1024] = "";
-    if (use_backend(r, c->opts.backend, err, sizeof err) != 0) {
-        snprintf(res->error, sizeof res->error, "%s", err);
-        return NULL;
-    }
-    snprintf(res->backend, sizeof res->backend, "%s", r->backend.name);
-    snprintf(res->gl_vendor, sizeof res->gl_vendor, "%s",
-             r->backend.gl_vendor);
-    snprintf(res->gl_renderer, sizeof res->gl_renderer, "%s",
-             r->backend.gl_renderer);
-    snprintf(res->gl_version, sizeof res->gl_version, "%s",
-             r->backend.gl_version);
-
-    npr_cell_ctx *x = calloc(1, sizeof *x);
-    if (!x) {
-        snprintf(res->error, sizeof res->error, "out of memory");
-        return NULL;
-    }
-    x->cell = c;
-    x->runner = r;
-    x->mesh = mesh;
-    x->entry = e;
-    /* Culling is only right when every back face is hidden by a front
-     * face: a closed mesh whose faces agree on their orientation. */
-    x->cull = res->cull;
-    x->front_face = mesh->stats.signed_volume >= 0 ? GL_CCW : GL_CW;
-    x->software = is_software(r->backend.gl_renderer);
-
-    double t0 = now_ms();
-    int w = c->opts.width, h = c->opts.height;
-    if (npr_target_create(&x->target, w, h, c->opts.samples,
-                          err, sizeof err) != 0) {
-        snprintf(res->error, sizeof res->error, "%s", err);
-        free(x);
-        return NULL;
-    }
-    if ((needs & NPR_NEED_GPU_MESH) &&
-        npr_gpu_mesh_create(&x->gpu, mesh,
-                            c->opts.split) != 0) {
-        snprintf(res->error, sizeof res->error, "out of memory uploading "
-                 "the mesh");
-        npr_cell_close(x);
-        return NULL;
-    }
-    if (c->variant[NPR_KIND_LINES] && (needs & NPR_NEED_GPU_MESH)) {
-        static const char *const attribs[] = {"a_position", NULL};
-        x->depth_prog = npr_gl_program("depth-only pass", depth_vs, depth_fs,
-                                       attribs, err, sizeof err);
-        if (!x->depth_prog) {
-            snprintf(res->error, sizeof res->error, "%s", err);
-            npr_cell_close(x);
-            return NULL;
-        }
-        x->depth_u_mvp = gl.GetUniformLocation(x->depth_prog, "u_mvp");
-    }
     for (int k = 0; k < NPR_KIND_COUNT; k++) {
         const npr_variant *v = c->variant[k];
         if (!v)
             continue;
         npr_scene scene = {
             .variant = v,
-            .mesh = mesh,
-            .gpu = (v->needs & NPR_NEED_GPU_MESH) ? &x->gpu : NULL,
+            .mesh = &e->mesh,
+            .gpu = (v->needs & NPR_NEED_GPU_MESH) ? &lv->gpu : NULL,
             .face_normals = (v->needs & (NPR_NEED_FACE_NORMALS |
                                          NPR_NEED_CREASES))
                                 ? e->face_normals
@@ -327,8 +267,8 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
                              ? &e->adjacency
                              : NULL,
             .params = c->params[k],
-            .width = w,
-            .height = h,
+            .width = c->opts.width,
+            .height = c->opts.height,
             .seed = c->opts.seed,
         };
         if (v->needs & NPR_NEED_CREASES) {
@@ -338,24 +278,123 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
             if (!cs) {
                 snprintf(res->error, sizeof res->error, "%s: out of memory "
                          "building creases", e->name);
-                npr_cell_close(x);
-                return NULL;
+                return -1;
             }
             scene.creases = cs->edges;
             scene.crease_count = cs->count;
-            if (!x->creases) { /* one variant asks: lines' only */
-                x->creases = cs->edges;
-                x->crease_count = cs->count;
+            if (!lv->creases) { /* one variant asks: lines' only */
+                lv->creases = cs->edges;
+                lv->crease_count = cs->count;
             } else {
                 npr_model_cache_release_creases(e, cs->edges);
             }
         }
-        if (v->setup(&scene, &x->state[k], err, sizeof err) != 0) {
+        if (v->setup(&scene, &lv->state[k], err, sizeof err) != 0) {
             snprintf(res->error, sizeof res->error, "%s", err);
-            npr_cell_close(x);
-            return NULL;
+            return -1;
         }
     }
+    return 0;
+}
+
+/* The levels' GPU meshes and variants, and the full model's GPU mesh for
+ * the capture pass when the cell draws another. */
+static int open_levels(npr_cell_ctx *x, const cell_plan *p,
+                       npr_cell_result *res)
+{
+    const npr_cell *c = x->cell;
+    for (int i = 0; i < p->count; i++) {
+        cell_level *lv = &x->levels[i];
+        level_init(lv, p->level[i], p->k[i]);
+        npr_model_cache_hold(lv->entry);
+        x->level_count++;
+        int gpu = npr_cell_plan_needs(c, p, lv->entry) & NPR_NEED_GPU_MESH;
+        if (gpu && npr_gpu_mesh_create(&lv->gpu, &lv->entry->mesh,
+                                       c->opts.split) != 0) {
+            snprintf(res->error, sizeof res->error, "out of memory "
+                     "uploading the mesh");
+            return -1;
+        }
+        if (setup_level(x, lv, res) != 0)
+            return -1;
+        if (p->level[i] == p->full)
+            x->full = lv;
+    }
+    x->lv = &x->levels[0];
+    if (x->full)
+        return 0;
+    level_init(&x->own_full, p->full, -1);
+    npr_model_cache_hold(p->full);
+    x->full = &x->own_full;
+    if (c->opts.captures > 0 &&
+        npr_gpu_mesh_create(&x->own_full.gpu, &p->full->mesh,
+                            c->opts.split) != 0) {
+        snprintf(res->error, sizeof res->error, "out of memory uploading "
+                 "the full mesh");
+        return -1;
+    }
+    return 0;
+}
+
+/* The backend and its GL strings into res. Returns 0, or -1 with
+ * res->error. */
+static int start_backend(npr_runner *r, const npr_cell *c,
+                         npr_cell_result *res)
+{
+    char err[1024] = "";
+    if (use_backend(r, c->opts.backend, err, sizeof err) != 0) {
+        snprintf(res->error, sizeof res->error, "%s", err);
+        return -1;
+    }
+    snprintf(res->backend, sizeof res->backend, "%s", r->backend.name);
+    snprintf(res->gl_vendor, sizeof res->gl_vendor, "%s",
+             r->backend.gl_vendor);
+    snprintf(res->gl_renderer, sizeof res->gl_renderer, "%s",
+             r->backend.gl_renderer);
+    snprintf(res->gl_version, sizeof res->gl_version, "%s",
+             r->backend.gl_version);
+    return 0;
+}
+
+npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
+                            npr_cell_result *res)
+{
+    cell_plan p;
+    if (prepare(r, c, res, &p) != 0)
+        return NULL;
+    npr_cell_ctx *x = NULL;
+    if (start_backend(r, c, res) != 0)
+        goto fail;
+    x = calloc(1, sizeof *x);
+    if (!x) {
+        snprintf(res->error, sizeof res->error, "out of memory");
+        goto fail;
+    }
+    x->cell = c;
+    x->runner = r;
+    x->rule = p.rule;
+    x->software = is_software(r->backend.gl_renderer);
+
+    double t0 = now_ms();
+    char err[1024] = "";
+    if (npr_target_create(&x->target, c->opts.width, c->opts.height,
+                          c->opts.samples, err, sizeof err) != 0) {
+        snprintf(res->error, sizeof res->error, "%s", err);
+        goto fail;
+    }
+    if (c->variant[NPR_KIND_LINES]) {
+        static const char *const attribs[] = {"a_position", NULL};
+        x->depth_prog = npr_gl_program("depth-only pass", depth_vs, depth_fs,
+                                       attribs, err, sizeof err);
+        if (!x->depth_prog) {
+            snprintf(res->error, sizeof res->error, "%s", err);
+            goto fail;
+        }
+        x->depth_u_mvp = gl.GetUniformLocation(x->depth_prog, "u_mvp");
+    }
+    if (open_levels(x, &p, res) != 0)
+        goto fail;
+    npr_cell_plan_release(&p); /* the context holds its entries now */
     for (int k = 0; k < NPR_KIND_COUNT; k++)
         x->has_cpu_stage |= c->variant[k] && c->variant[k]->cpu;
     npr_cell_note_bytes(x, res);
@@ -369,6 +408,10 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
     }
     res->setup_ms = now_ms() - t0;
     return x;
+fail:
+    npr_cell_plan_release(&p);
+    npr_cell_close(x);
+    return NULL;
 }
 
 /* The light for view v, as a unit vector towards the light in object
@@ -426,26 +469,37 @@ void npr_cell_frame_info(const npr_cell_ctx *x, int frame, npr_frame *f)
     light_for_view(c, &v, f->light);
 }
 
-void npr_cell_apply_state(const npr_cell_ctx *x)
+static void apply_level_state(const cell_level *lv)
 {
     gl.Enable(GL_DEPTH_TEST);
     gl.DepthFunc(GL_LESS);
-    if (x->cull) {
+    if (lv->cull) {
         gl.Enable(GL_CULL_FACE);
         gl.CullFace(GL_BACK);
-        gl.FrontFace(x->front_face);
+        gl.FrontFace(lv->front_face);
     } else {
         gl.Disable(GL_CULL_FACE);
     }
 }
 
-void npr_cell_depth_pass(const npr_cell_ctx *x, const npr_frame *f)
+void npr_cell_apply_state(const npr_cell_ctx *x)
+{
+    apply_level_state(x->full);
+}
+
+static void depth_pass(const npr_cell_ctx *x, const npr_frame *f,
+                       const cell_level *lv)
 {
     gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     gl.UseProgram(x->depth_prog);
     gl.UniformMatrix4fv(x->depth_u_mvp, 1, GL_FALSE, (const GLfloat *)f->mvp);
-    npr_gpu_mesh_draw(&x->gpu);
+    npr_gpu_mesh_draw(&lv->gpu);
     gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+}
+
+void npr_cell_depth_pass(const npr_cell_ctx *x, const npr_frame *f)
+{
+    depth_pass(x, f, x->lv);
 }
 
 int npr_cell_hides_lines(const npr_cell_ctx *x)
@@ -456,24 +510,55 @@ int npr_cell_hides_lines(const npr_cell_ctx *x)
 }
 
 void npr_cell_draw_surface(npr_cell_ctx *x, const npr_frame *f,
-                           int depth_only)
+                           npr_surface_mode mode)
 {
     const npr_cell *c = x->cell;
     const npr_variant *shade = c->variant[NPR_KIND_SHADE];
     int lines = c->variant[NPR_KIND_LINES] != NULL;
-    npr_cell_apply_state(x);
+    const cell_level *lv = mode == NPR_SURFACE_FULL_DEPTH ? x->full : x->lv;
+    apply_level_state(lv);
     if (lines) { /* the hidden-line offset (algorithms/lines.h) */
         gl.Enable(GL_POLYGON_OFFSET_FILL);
         gl.PolygonOffset(1.0f, 1.0f);
     }
-    if (lines && (depth_only || c->opts.faces == NPR_FACES_OFF)) {
+    if (lines && (mode != NPR_SURFACE_SHADED ||
+                  c->opts.faces == NPR_FACES_OFF)) {
         if (npr_cell_hides_lines(x))
-            npr_cell_depth_pass(x, f);
+            depth_pass(x, f, lv);
     } else if (shade) {
-        shade->draw(x->state[NPR_KIND_SHADE], f);
+        shade->draw(lv->state[NPR_KIND_SHADE], f);
     }
     if (lines)
         gl.Disable(GL_POLYGON_OFFSET_FILL);
+}
+
+/* lod=path: the level of `frame`, by the rule and its hysteresis from
+ * frame 0 on (harness/lod.h), remembered so that it depends on the frame
+ * alone, as the camera does: the capture pass replays what was timed. */
+static cell_level *level_of(npr_cell_ctx *x, int frame)
+{
+    if (x->cell->opts.lod_mode != NPR_LOD_PATH || frame < 0)
+        return &x->levels[0];
+    size_t want = (size_t)frame + 1;
+    if (want > x->path_cap) {
+        size_t cap = want > 2 * x->path_cap ? want : 2 * x->path_cap;
+        unsigned char *grown = realloc(x->path_slot, cap);
+        if (!grown)
+            return x->lv; /* no memory: the level stays */
+        x->path_slot = grown;
+        x->path_cap = cap;
+    }
+    for (size_t i = x->path_known; i < want; i++) {
+        int prev = i ? x->levels[x->path_slot[i - 1]].k : -1;
+        int k = npr_lod_path_step(&x->rule, prev,
+                                  npr_cell_path_distance(x->cell, (int)i));
+        int slot = k - x->levels[0].k;
+        slot = slot < 0 ? 0 : slot >= x->level_count ? x->level_count - 1
+                                                     : slot;
+        x->path_slot[i] = (unsigned char)slot;
+    }
+    x->path_known = want > x->path_known ? want : x->path_known;
+    return &x->levels[x->path_slot[frame]];
 }
 
 /* The frame f into target t: the variants' CPU stages (timed on their own
@@ -485,18 +570,19 @@ static void frame(npr_cell_ctx *x, const npr_frame *fp, npr_target *t,
     const npr_cell *c = x->cell;
     npr_frame f = *fp;
     double t0 = now_ms();
+    x->lv = level_of(x, f.index);
     for (int k = 0; k < NPR_KIND_COUNT; k++)
         if (c->variant[k] && c->variant[k]->cpu)
-            c->variant[k]->cpu(x->state[k], &f);
+            c->variant[k]->cpu(x->lv->state[k], &f);
     if (cpu_ms)
         *cpu_ms = now_ms() - t0;
     npr_target_bind(t);
     gl.ClearColor(1.0f, 1.0f, 1.0f, 1.0f);
     gl.ClearDepth(1.0);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    npr_cell_draw_surface(x, &f, 0);
+    npr_cell_draw_surface(x, &f, NPR_SURFACE_SHADED);
     if (c->variant[NPR_KIND_LINES])
-        c->variant[NPR_KIND_LINES]->draw(x->state[NPR_KIND_LINES], &f);
+        c->variant[NPR_KIND_LINES]->draw(x->lv->state[NPR_KIND_LINES], &f);
 }
 
 void npr_cell_frame(npr_cell_ctx *x, int index)
@@ -539,54 +625,58 @@ int npr_cell_width(const npr_cell_ctx *x) { return x->target.width; }
 int npr_cell_height(const npr_cell_ctx *x) { return x->target.height; }
 const npr_gpu_mesh *npr_cell_gpu_mesh(const npr_cell_ctx *x)
 {
-    return &x->gpu;
+    return &x->full->gpu;
 }
-const npr_mesh *npr_cell_mesh(const npr_cell_ctx *x) { return x->mesh; }
+const npr_mesh *npr_cell_mesh(const npr_cell_ctx *x)
+{
+    return &x->full->entry->mesh;
+}
 const npr_adjacency *npr_cell_adjacency(const npr_cell_ctx *x)
 {
-    return x->entry->has_adjacency ? &x->entry->adjacency : NULL;
+    const model_entry *e = x->full->entry;
+    return e->has_adjacency ? &e->adjacency : NULL;
 }
 const float *npr_cell_face_normals(const npr_cell_ctx *x)
 {
-    return x->entry->face_normals;
+    return x->full->entry->face_normals;
 }
+int npr_cell_simplifies(const npr_cell_ctx *x)
+{
+    return x->full == &x->own_full;
+}
+int npr_cell_level(const npr_cell_ctx *x) { return x->lv->k; }
 void *npr_cell_state(const npr_cell_ctx *x, npr_variant_kind kind)
 {
-    return x->state[kind];
+    return x->lv->state[kind];
 }
 void npr_cell_bind_target(npr_cell_ctx *x) { npr_target_bind(&x->target); }
+
+static void level_close(const npr_cell *c, cell_level *lv)
+{
+    for (int k = 0; k < NPR_KIND_COUNT; k++)
+        if (lv->state[k])
+            c->variant[k]->teardown(lv->state[k]);
+    if (lv->creases)
+        npr_model_cache_release_creases(lv->entry, lv->creases);
+    npr_gpu_mesh_destroy(&lv->gpu);
+    npr_model_cache_release(lv->entry);
+}
 
 void npr_cell_close(npr_cell_ctx *x)
 {
     if (!x)
         return;
-    for (int k = 0; k < NPR_KIND_COUNT; k++)
-        if (x->state[k])
-            x->cell->variant[k]->teardown(x->state[k]);
+    for (int i = 0; i < x->level_count; i++)
+        level_close(x->cell, &x->levels[i]);
+    if (x->full == &x->own_full)
+        level_close(x->cell, &x->own_full);
     if (x->queries[0] && gl.DeleteQueries)
         gl.DeleteQueries(GPU_QUERIES, x->queries);
     if (x->depth_prog)
         gl.DeleteProgram(x->depth_prog);
-    if (x->creases)
-        npr_model_cache_release_creases(x->entry, x->creases);
-    npr_gpu_mesh_destroy(&x->gpu);
     npr_target_destroy(&x->target);
+    free(x->path_slot);
     free(x);
-}
-
-int npr_cell_result_init(npr_cell_result *res, const npr_cell *c)
-{
-    int n = npr_cell_max_reps(c);
-    res->repeats = n;
-    res->auto_capped = -1;
-    res->rep_ms = calloc((size_t)n, sizeof *res->rep_ms);
-    res->rep_frames = calloc((size_t)n, sizeof *res->rep_frames);
-    res->rep_fps = calloc((size_t)n, sizeof *res->rep_fps);
-    if (!res->rep_ms || !res->rep_frames || !res->rep_fps) {
-        snprintf(res->error, sizeof res->error, "out of memory");
-        return -1;
-    }
-    return 0;
 }
 
 /* One timed frame: the variant's work and its sync, and the GPU time of
@@ -621,6 +711,8 @@ static double timed_frame(npr_cell_ctx *x, int index, npr_cell_result *res)
         res->cpu_ms_sum += cpu_ms;
         res->cpu_frames++;
     }
+    res->faces_sum += x->lv->entry->mesh.face_count;
+    res->faces_frames++;
     /* edges_tested over the frames cpu_ms is timed on. (The capture pass
      * replays only a few frames from a fresh start, where a search that
      * carries state, like silhouette.randomized, tests every edge on the
@@ -628,7 +720,7 @@ static double timed_frame(npr_cell_ctx *x, int index, npr_cell_result *res)
     const npr_variant *lines = x->cell->variant[NPR_KIND_LINES];
     if (lines && lines->report) {
         npr_line_report r = {.tested = -1.0};
-        lines->report(x->state[NPR_KIND_LINES], &r);
+        lines->report(x->lv->state[NPR_KIND_LINES], &r);
         if (r.tested >= 0.0) {
             res->tested_sum += r.tested;
             res->tested_frames++;
@@ -639,13 +731,21 @@ static double timed_frame(npr_cell_ctx *x, int index, npr_cell_result *res)
 
 void npr_cell_note_bytes(const npr_cell_ctx *x, npr_cell_result *res)
 {
-    size_t gpu = x->gpu.bytes + target_bytes(&x->target), tex = 0;
-    for (int k = 0; k < NPR_KIND_COUNT; k++) {
-        const npr_variant *v = x->cell->variant[k];
-        if (v && v->gpu_bytes)
-            gpu += v->gpu_bytes(x->state[k]);
-        if (v && v->texture_bytes)
-            tex += v->texture_bytes(x->state[k]);
+    /* Every level's mesh and variants' buffers, and the full mesh the
+     * capture pass draws when the cell draws another. */
+    size_t gpu = target_bytes(&x->target), tex = 0;
+    if (x->full == &x->own_full)
+        gpu += x->own_full.gpu.bytes;
+    for (int i = 0; i < x->level_count; i++) {
+        const cell_level *lv = &x->levels[i];
+        gpu += lv->gpu.bytes;
+        for (int k = 0; k < NPR_KIND_COUNT; k++) {
+            const npr_variant *v = x->cell->variant[k];
+            if (v && v->gpu_bytes)
+                gpu += v->gpu_bytes(lv->state[k]);
+            if (v && v->texture_bytes)
+                tex += v->texture_bytes(lv->state[k]);
+        }
     }
     if (gpu > res->gpu_bytes)
         res->gpu_bytes = gpu;
@@ -705,53 +805,6 @@ int npr_cell_run_rep(npr_cell_ctx *x, int rep, npr_cell_result *res)
     return 0;
 }
 
-int npr_cell_result_finish(const npr_cell *c, npr_cell_result *res)
-{
-    size_t n = 0;
-    for (int r = 0; r < res->repeats; r++) {
-        if (!res->rep_ms[r]) {
-            snprintf(res->error, sizeof res->error, "repetition %d did not "
-                     "run", r + 1);
-            return -1;
-        }
-        n += (size_t)res->rep_frames[r];
-    }
-    free(res->frame_ms);
-    res->frame_ms = malloc((n + 1) * sizeof *res->frame_ms);
-    double *fps = malloc(((size_t)res->repeats + 1) * sizeof *fps);
-    if (!res->frame_ms || !fps || n == 0) {
-        free(fps);
-        snprintf(res->error, sizeof res->error, "out of memory for statistics");
-        return -1;
-    }
-    size_t at = 0;
-    for (int r = 0; r < res->repeats; r++) {
-        memcpy(&res->frame_ms[at], res->rep_ms[r],
-               (size_t)res->rep_frames[r] * sizeof(double));
-        at += (size_t)res->rep_frames[r];
-    }
-    res->frame_count = n;
-    memcpy(fps, res->rep_fps, (size_t)res->repeats * sizeof *fps);
-    res->fps = npr_median(fps, (size_t)res->repeats);
-    free(fps);
-    /* The repetition is the unit: the order-statistic interval of the
-     * repetitions' fps, none below npr_median_min_n of them. */
-    npr_shift m;
-    if (npr_median_ci(res->rep_fps, (size_t)res->repeats, NPR_LEVEL, &m) != 0) {
-        snprintf(res->error, sizeof res->error, "out of memory for statistics");
-        return -1;
-    }
-    res->fps_ci_lo = m.has_ci ? m.lo : NAN;
-    res->fps_ci_hi = m.has_ci ? m.hi : NAN;
-    if (npr_ft_stats_compute(res->frame_ms, n, &res->ft) != 0) {
-        snprintf(res->error, sizeof res->error, "out of memory for statistics");
-        return -1;
-    }
-    res->ok = 1;
-    res->status = NPR_CELL_OK;
-    return 0;
-}
-
 void npr_cell_time(npr_runner *r, const npr_cell *c, npr_cell_result *res,
                    npr_progress_fn progress, void *user)
 {
@@ -772,20 +825,6 @@ void npr_cell_time(npr_runner *r, const npr_cell *c, npr_cell_result *res,
     }
     npr_cell_close(x);
     npr_cell_result_finish(c, res);
-}
-
-void npr_cell_result_free(npr_cell_result *res)
-{
-    for (int r = 0; res->rep_ms && r < res->repeats; r++)
-        free(res->rep_ms[r]);
-    free(res->rep_ms);
-    free(res->rep_frames);
-    free(res->rep_fps);
-    free(res->frame_ms);
-    res->rep_ms = NULL;
-    res->rep_frames = NULL;
-    res->rep_fps = NULL;
-    res->frame_ms = NULL;
 }
 
 /* ---- for nprbench view (runner.h) ------------------------------------- */
@@ -814,7 +853,7 @@ unsigned npr_cell_color_fbo(npr_cell_ctx *x)
 
 uint32_t npr_cell_crease_count(const npr_cell_ctx *x)
 {
-    return x->crease_count;
+    return x->lv->crease_count;
 }
 
 long npr_cell_lines_drawn(const npr_cell_ctx *x)
@@ -823,6 +862,6 @@ long npr_cell_lines_drawn(const npr_cell_ctx *x)
     if (!lines || !lines->report)
         return -1;
     npr_line_report r = {.tested = -1.0};
-    lines->report(x->state[NPR_KIND_LINES], &r);
+    lines->report(x->lv->state[NPR_KIND_LINES], &r);
     return r.silhouettes ? (long)r.count : -1;
 }

@@ -60,7 +60,16 @@ typedef struct npr_cell_result {
     npr_mesh_stats stats; /* of the mesh as drawn */
     double model_scale;  /* the file's bounding-sphere radius */
     const char *model_source; /* "file", "cache" or "generated" */
-    double lod_error;    /* meshopt_simplify's relative error (lod < 1) */
+    /* Level of detail (lod= other than 1; has_lod): the coarsest level
+     * drawn's reached error (meshoptimizer's estimate) relative to the
+     * full mesh's extent and in model units, the most pixels it spans
+     * along the path, what simplifying the levels drawn took when they
+     * were built, and their face counts, coarsest first, joined by ';'. */
+    int has_lod;
+    double lod_error, lod_units, lod_px, lod_ms;
+    double lod_hausdorff; /* sampled, of the coarsest level against the
+                             full mesh (model units); NaN when not taken */
+    char lod_levels[128];
     int cull;            /* back faces culled (closed, oriented mesh) */
     double load_ms;      /* reading and welding the model (0 if cached) */
     double prep_ms;      /* derived data this cell built */
@@ -80,6 +89,8 @@ typedef struct npr_cell_result {
     long gpu_frames;
     double cpu_ms_sum;   /* variants' CPU stages over timed frames */
     long cpu_frames;     /* 0 when no variant of the cell has one */
+    double faces_sum;    /* triangles drawn, over timed frames */
+    long faces_frames;
     double tested_sum;   /* line variant's fraction of edges examined, */
     long tested_frames;  /* over timed frames; 0 frames: none examined */
     size_t gpu_bytes;    /* mesh, targets and the variants' own buffers,
@@ -99,6 +110,8 @@ typedef struct npr_cell_result {
                             target */
     double flicker, static_diff, shower_door, flicker_tone, line_pop;
     double sil_precision, sil_recall; /* against silhouette.exact */
+    int sil_pixels;      /* 1: scored on line pixels, 0: on edge sets */
+    int lod_switches;    /* level changes between consecutive captures */
     double rmse_ref, psnr_ref, maxerr_ref, fail_pct_ref;
     int captures;        /* frames captured */
 } npr_cell_result;
@@ -169,7 +182,10 @@ void npr_cell_time(npr_runner *r, const npr_cell *c, npr_cell_result *res,
  * that derived data is built once per model per run. */
 int npr_cell_prepare(npr_runner *r, const npr_cell *c, npr_cell_result *res);
 
-/* The open cell's target, frame matrices and mesh, for the capture pass. */
+/* The open cell's target, frame matrices and mesh, for the capture pass.
+ * The mesh functions give the full model, which the capture pass scores
+ * against (the reference, the exact lines, the stability metrics'
+ * positions and depth): the mesh drawn, unless lod= simplifies it. */
 const npr_cell *npr_cell_of(const npr_cell_ctx *x);
 int npr_cell_width(const npr_cell_ctx *x);
 int npr_cell_height(const npr_cell_ctx *x);
@@ -177,20 +193,33 @@ int npr_cell_height(const npr_cell_ctx *x);
 void npr_cell_read_depth(npr_cell_ctx *x, float *depth);
 /* The frame's matrices and light, as the variants get them. */
 void npr_cell_frame_info(const npr_cell_ctx *x, int frame, npr_frame *f);
-/* Draws the mesh with the cell's culling and depth state through the
- * harness's own program (the capture pass's position and tone images). */
+/* The full model's GPU mesh and its culling and depth state, for the
+ * harness's own draws (the capture pass's position and tone images). */
 const npr_gpu_mesh *npr_cell_gpu_mesh(const npr_cell_ctx *x);
 void npr_cell_apply_state(const npr_cell_ctx *x);
+/* 1 when the cell draws a simplified mesh (lod=), not the full model. */
+int npr_cell_simplifies(const npr_cell_ctx *x);
+/* The chain level (harness/lod.h) of the last frame drawn, or -1 (lod=1
+ * or a fraction). */
+int npr_cell_level(const npr_cell_ctx *x);
+
+typedef enum npr_surface_mode {
+    NPR_SURFACE_SHADED,     /* the frame's own surface */
+    NPR_SURFACE_DEPTH,      /* the depth-only pass, of the mesh drawn */
+    NPR_SURFACE_FULL_DEPTH  /* the same of the full model (the exact
+                               lines' mask) */
+} npr_surface_mode;
+
 /* The surface part of a frame, after the clear: the shading variant, or
- * for line cells with faces=off (or depth_only != 0) the depth-only pass
+ * for line cells with faces=off (or another mode) the depth-only pass
  * that hides lines, drawn with the hidden-line polygon offset when the
  * cell draws lines. Leaves the lines to the caller. */
 void npr_cell_draw_surface(npr_cell_ctx *x, const npr_frame *f,
-                           int depth_only);
+                           npr_surface_mode mode);
 /* 1 when the cell's lines are hidden by the surface: faces=off, or a
  * shading variant; 0 for lines with shade=none and faces=on. */
 int npr_cell_hides_lines(const npr_cell_ctx *x);
-/* The mesh into depth only (line cells; colour writes off). */
+/* The mesh drawn into depth only (line cells; colour writes off). */
 void npr_cell_depth_pass(const npr_cell_ctx *x, const npr_frame *f);
 /* The model data of the open cell: adjacency and face normals are NULL
  * unless the cell's variants or its capture pass asked for them. */

@@ -13,6 +13,9 @@ enum { FIELD = NPR_RUNS_METRIC_TEXT };
 /* When each metric is filled (results/runs_metrics.h's `when`). */
 #define WHEN_OK(r) ((r)->ok)
 #define WHEN_LOADED(r) ((r)->loaded)
+#define WHEN_LOD(r) ((r)->loaded && (r)->has_lod)
+#define WHEN_LOD_HAUSDORFF(r) (WHEN_LOD(r) && !isnan((r)->lod_hausdorff))
+#define WHEN_LOD_STABILITY(r) (WHEN_LOD(r) && WHEN_STABILITY(r))
 #define WHEN_CI(r) ((r)->ok && !isnan((r)->fps_ci_lo)) /* >= 6 reps */
 #define WHEN_STABILITY(r) ((r)->ok && (r)->has_stability)
 #define WHEN_LINE_POP(r) ((r)->ok && (r)->has_line_pop)
@@ -90,6 +93,7 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
     v[NPR_RUNS_COL_sync] = c->key[NPR_KEY_SYNC].text;
     v[NPR_RUNS_COL_opt] = c->key[NPR_KEY_OPT].text;
     v[NPR_RUNS_COL_lod] = c->key[NPR_KEY_LOD].text;
+    v[NPR_RUNS_COL_lod_px] = c->key[NPR_KEY_LOD_PX].text;
     v[NPR_RUNS_COL_split] = c->key[NPR_KEY_SPLIT].text;
     v[NPR_RUNS_COL_frames] = c->key[NPR_KEY_FRAMES].text;
     v[NPR_RUNS_COL_warmup] = c->key[NPR_KEY_WARMUP].text;
@@ -104,6 +108,8 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
         res->status ? npr_cell_status_name(res->status) : res->ok ? "ok" : "error";
     v[NPR_RUNS_COL_error] = res->ok ? "" : res->error;
     v[NPR_RUNS_COL_warning] = res->warning;
+    if (res->ok && res->has_sil)
+        v[NPR_RUNS_COL_sil_scoring] = res->sil_pixels ? "pixels" : "edges";
     if (res->loaded) {
         const npr_mesh_stats *ms = &res->stats;
         NUM(NPR_RUNS_COL_vertices, "%u", res->vertices);
@@ -119,6 +125,8 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
         v[NPR_RUNS_COL_model_source] = res->model_source;
         NUM(NPR_RUNS_COL_lod_error, "%.6g", res->lod_error);
         NUM(NPR_RUNS_COL_cull, "%d", res->cull);
+        if (res->has_lod)
+            v[NPR_RUNS_COL_lod_levels] = res->lod_levels;
         v[NPR_RUNS_COL_built] = res->built;
     }
     if (res->ok) {

@@ -296,10 +296,11 @@ static int check_harness_values(const parsed *p, const char *origin,
                 return -1;
             }
             if (k == NPR_KEY_RATIO_BASE && strcmp(tmp.text, "auto") != 0 &&
+                strcmp(tmp.text, "full") != 0 &&
                 !npr_variant_find(NPR_KIND_SHADE, tmp.text) &&
                 !npr_variant_find(NPR_KIND_LINES, tmp.text)) {
                 snprintf(err, errlen, "%s: ratio_base=%s: no such variant "
-                         "(auto, or a shade= or lines= variant: `nprbench "
+                         "(auto, full, or a shade= or lines= variant: `nprbench "
                          "list variants`)", origin, tmp.text);
                 return -1;
             }
@@ -663,7 +664,9 @@ void npr_cell_opts_decode(npr_cell *c)
     o->seed = (unsigned)k[NPR_KEY_SEED].i;
     o->sync = (npr_sync)k[NPR_KEY_SYNC].i;
     o->opt = (npr_opt)k[NPR_KEY_OPT].i;
-    o->lod = k[NPR_KEY_LOD].f;
+    o->lod_mode = (npr_lod_mode)k[NPR_KEY_LOD].i;
+    o->lod = o->lod_mode == NPR_LOD_FRACTION ? k[NPR_KEY_LOD].f : 1.0;
+    o->lod_px = k[NPR_KEY_LOD_PX].f;
     o->duration = k[NPR_KEY_DURATION].f;
     o->captures = (int)k[NPR_KEY_CAPTURES].i;
     o->capture_stride = (int)k[NPR_KEY_CAPTURE_STRIDE].i;
@@ -727,7 +730,7 @@ int npr_cell_key_at_default(const npr_cell *c, npr_key k)
     case NPR_PARAM_ENUM:
         return v->i == def.i;
     case NPR_PARAM_FLOAT:
-        return v->f == def.f;
+        return v->f == def.f && v->i == def.i;
     case NPR_PARAM_SIZE:
         return v->i == def.i && v->j == def.j;
     default:

@@ -68,7 +68,8 @@ typedef enum npr_save {
     X(RATIO_BASE, "ratio_base", STRING, "auto", 0, 0, NULL,                  \
       "the variant this cell's speed ratio is taken against, in a cell of "  \
       "the same model and size (auto: the family's 2004 variant, "           \
-      "gooch.vertex, cel.texture, pencil.bins or silhouette.cached)")        \
+      "gooch.vertex, cel.texture, pencil.bins or silhouette.cached; full: "  \
+      "its own variant at lod=1)")                                           \
     X(CAMERA, "camera", ENUM, "orbit", 0, 0, NPR_CAMERA_CHOICES,             \
       "camera path: static holds the pose azimuth=, elevation= and "         \
       "distance= give; flight replays flight='s poses, one a frame")         \
@@ -116,8 +117,14 @@ typedef enum npr_save {
       "how a frame's end is waited for: glFinish or a fence")                \
     X(OPT, "opt", ENUM, "cache", 0, 0, "cache|none",                         \
       "vertex order: meshoptimizer's cache and fetch order, or the file's")   \
-    X(LOD, "lod", FLOAT, "1", 0.0001, 1, NULL,                               \
-      "level of detail: target fraction of the triangles (meshopt_simplify)") \
+    X(LOD, "lod", FLOAT, "1", 0.0001, 1, "auto|path",                        \
+      "level of detail: a target fraction of the triangles "                 \
+      "(meshopt_simplify); auto: the coarsest level whose error projects "   \
+      "to at most lod_px= pixels where the path comes closest; path: a "     \
+      "level chosen each frame by the same rule at its distance")            \
+    X(LOD_PX, "lod_px", FLOAT, "0.5", 0.001, 1000, NULL,                     \
+      "lod=auto and lod=path's tolerance: the most pixels a level's "        \
+      "geometric error may span on screen")                                  \
     X(DURATION, "duration", FLOAT, "0", 0, 86400, NULL,                      \
       "seconds of timed frames per repetition instead of frames= (0: off)")  \
     X(CAPTURES, "captures", INT, "32", 0, 100000, NULL,                      \
@@ -167,6 +174,14 @@ typedef enum npr_light {
 } npr_light;
 typedef enum npr_sync { NPR_SYNC_FINISH, NPR_SYNC_FENCE } npr_sync;
 typedef enum npr_opt { NPR_OPT_CACHE, NPR_OPT_NONE } npr_opt;
+/* lod=: a fraction of the faces, or a level chosen by pixel error once
+ * for the cell (auto) or each frame (path); the word's index + 1, as the
+ * FLOAT parser gives it. */
+typedef enum npr_lod_mode {
+    NPR_LOD_FRACTION,
+    NPR_LOD_AUTO,
+    NPR_LOD_PATH
+} npr_lod_mode;
 
 /* The numeric harness keys, decoded once from key[] when the cell is made
  * (key[].text stays the canonical text that specs and runs.csv write). */
@@ -192,7 +207,9 @@ typedef struct npr_cell_opts {
     unsigned seed;
     npr_sync sync;
     npr_opt opt;
-    double lod;
+    npr_lod_mode lod_mode;
+    double lod;       /* lod=FRACTION's fraction; 1 for auto and path */
+    double lod_px;    /* auto and path's tolerance, pixels */
     double duration;  /* seconds; 0: off */
     int captures, capture_stride;
     npr_save save;
@@ -261,7 +278,8 @@ void npr_cell_params_text(const npr_cell *c, char *buf, size_t n);
  * (runs.csv's `spec` column, `nprbench compare`'s cell matching and the
  * suite digest all read that text), and a spec without them means their
  * defaults. A harness key added from now on belongs in this list. */
-#define NPR_LATE_KEYS(X) X(AZIMUTH) X(ELEVATION) X(DISTANCE) X(FLIGHT)
+#define NPR_LATE_KEYS(X)                                                     \
+    X(AZIMUTH) X(ELEVATION) X(DISTANCE) X(FLIGHT) X(LOD_PX)
 
 /* 1 when k is in NPR_LATE_KEYS. */
 int npr_key_is_late(npr_key k);

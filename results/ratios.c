@@ -217,12 +217,16 @@ static void base_variant_of(const npr_ratio_run *run, size_t i, char *out,
 {
     char b[128];
     npr_spec_value(fld(run, i, NPR_RUNS_COL_spec), "ratio_base", b, sizeof b);
+    const char *v = row_has_lines(run, i) ? fld(run, i, NPR_RUNS_COL_lines)
+                                          : fld(run, i, NPR_RUNS_COL_shade);
+    if (strcmp(b, "full") == 0) { /* its own variant, at lod=1 */
+        snprintf(out, n, "%s", v);
+        return;
+    }
     if (b[0] && strcmp(b, "auto") != 0) {
         snprintf(out, n, "%s", b);
         return;
     }
-    const char *v = row_has_lines(run, i) ? fld(run, i, NPR_RUNS_COL_lines)
-                                          : fld(run, i, NPR_RUNS_COL_shade);
     const char *d = family_default(v);
     snprintf(out, n, "%s", d ? d : "");
 }
@@ -272,6 +276,10 @@ static int base_candidate(const npr_ratio_run *run, size_t i, size_t j,
         !same_field(run, i, j, NPR_RUNS_COL_width) || !same_field(run, i, j, NPR_RUNS_COL_height) ||
         !same_field(run, i, j, NPR_RUNS_COL_backend) || !same_field(run, i, j, NPR_RUNS_COL_samples))
         return 0;
+    char b[128];
+    npr_spec_value(fld(run, i, NPR_RUNS_COL_spec), "ratio_base", b, sizeof b);
+    if (strcmp(b, "full") == 0 && strcmp(fld(run, j, NPR_RUNS_COL_lod), "1") != 0)
+        return 0; /* the same cell drawing the full model */
     if (row_has_lines(run, i))
         return row_has_lines(run, j) && strcmp(fld(run, j, NPR_RUNS_COL_lines), v) == 0 &&
                same_field(run, i, j, NPR_RUNS_COL_shade) &&

@@ -26,7 +26,8 @@
  * cell; lines= for a line cell, which must also share C's shade= and
  * faces=); ratio_base=auto (or no ratio_base=, in runs from before the
  * key) is the 2004 variant of C's family: gooch.vertex, cel.texture,
- * pencil.bins, silhouette.cached.
+ * pencil.bins, silhouette.cached; ratio_base=full is C's own variant in
+ * a cell at lod=1 (what level of detail buys).
  * Among several, the one whose spec shares the most key=value tokens with
  * C's, then the lowest cell number; so a cell of the base variant is its
  * own base, with a ratio of exactly 1.

@@ -18,7 +18,9 @@
     X(faces) X(edges) X(border_edges) X(nonmanifold_edges)                   \
     X(degenerate_faces) X(components) X(closed) X(oriented) X(model_scale)   \
     X(model_source)                                                          \
-    X(lod_error) X(cull)                                                     \
+    X(lod_px) X(lod_error) X(lod_units) X(lod_error_px) X(lod_hausdorff)     \
+    X(lod_levels)                                                            \
+    X(lod_ms) X(faces_drawn) X(lod_switches) X(cull)                         \
     X(duration) X(captures) X(capture_stride) X(ref)                         \
     X(malloc_tuning) X(fps) X(fps_ci_lo) X(fps_ci_hi) X(rep_fps)             \
     X(ft_mean_ms) X(ft_median_ms)                                            \
@@ -28,7 +30,8 @@
     X(prep_ms) X(built)                                                      \
     X(setup_ms) X(flicker) X(static_diff) X(shower_door) X(flicker_tone)     \
     X(line_pop) X(rmse_ref) X(psnr_ref) X(maxerr_ref) X(fail_pct_ref)        \
-    X(sil_precision) X(sil_recall) X(edges_tested) X(nan_pixels)            \
+    X(sil_precision) X(sil_recall) X(sil_scoring) X(edges_tested)            \
+    X(nan_pixels)                                                            \
     X(pareto) X(spec) X(status) X(error) X(warning) X(lines_exact)
 
 typedef enum npr_runs_column {

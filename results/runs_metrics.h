@@ -9,8 +9,10 @@
  * X(column, type, format, when, merge, fields)
  *   type:   D double, L long, Z size_t
  *   when:   the cell's state the value needs: OK (timed), LOADED (model
- *           loaded), CI (>= 6 repetitions), STABILITY, LINE_POP, REF,
- *           SIL, NAN (the capture pass measured it)
+ *           loaded), LOD (loaded, with lod= other than 1; LOD_HAUSDORFF
+ *           with its distance measured, LOD_STABILITY with stability
+ *           too), CI (>= 6 repetitions), STABILITY, LINE_POP, REF, SIL,
+ *           NAN (the capture pass measured it)
  *   merge:  FINISH (computed from the frame times after merging), PREPARE
  *           (the parent's, before forking), FIRST (the first child's),
  *           MAX, MEAN (a sum and a count, each summed over repetitions;
@@ -45,6 +47,12 @@
     X(load_ms, D, "%.3f", LOADED, PREPARE, (load_ms))                        \
     X(prep_ms, D, "%.3f", LOADED, PREPARE, (prep_ms))                        \
     X(setup_ms, D, "%.3f", OK, FIRST, (setup_ms))                            \
+    X(lod_units, D, "%.6g", LOD, PREPARE, (lod_units))                       \
+    X(lod_error_px, D, "%.4f", LOD, PREPARE, (lod_px))                       \
+    X(lod_ms, D, "%.3f", LOD, PREPARE, (lod_ms))                             \
+    X(lod_hausdorff, D, "%.6g", LOD_HAUSDORFF, PREPARE, (lod_hausdorff))     \
+    X(faces_drawn, D, "%.1f", OK, MEAN, (faces_sum, faces_frames))           \
+    X(lod_switches, L, "%ld", LOD_STABILITY, CAPTURE, (lod_switches))        \
     X(flicker, D, "%.6f", STABILITY, CAPTURE, (flicker))                     \
     X(static_diff, D, "%.6f", STABILITY, CAPTURE, (static_diff))             \
     X(shower_door, D, "%.6f", STABILITY, CAPTURE, (shower_door))             \

@@ -160,12 +160,13 @@ static void default_cell_spec_text_is_what_it_was(void **state)
     }
 }
 
-static void late_keys_are_the_pose_keys_and_flight(void **state)
+static void late_keys_are_the_pose_keys_flight_and_lod_px(void **state)
 {
     for (int k = 0; k < NPR_KEY_COUNT; k++)
         assert_int_equal(npr_key_is_late((npr_key)k),
                          k == NPR_KEY_AZIMUTH || k == NPR_KEY_ELEVATION ||
-                             k == NPR_KEY_DISTANCE || k == NPR_KEY_FLIGHT);
+                             k == NPR_KEY_DISTANCE || k == NPR_KEY_FLIGHT ||
+                             k == NPR_KEY_LOD_PX);
 }
 
 /* `nprbench ab`'s CELL_SPEC, which older builds must accept, names none
@@ -515,7 +516,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(default_cell_spec_text_is_what_it_was),
-        cmocka_unit_test(late_keys_are_the_pose_keys_and_flight),
+        cmocka_unit_test(late_keys_are_the_pose_keys_flight_and_lod_px),
         cmocka_unit_test(ab_cell_spec_leaves_the_pose_keys_out),
         cmocka_unit_test(static_defaults_give_the_old_matrices),
         cmocka_unit_test(static_pose_puts_the_eye_where_the_formula_says),

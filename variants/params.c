@@ -38,7 +38,8 @@ void npr_param_describe(const npr_param_def *d, char *buf, size_t n)
                  d->choices ? ", or " : "", d->choices ? d->choices : "");
         break;
     case NPR_PARAM_FLOAT:
-        snprintf(buf, n, "a number in %g..%g", d->min, d->max);
+        snprintf(buf, n, "a number in %g..%g%s%s", d->min, d->max,
+                 d->choices ? ", or " : "", d->choices ? d->choices : "");
         break;
     case NPR_PARAM_SIZE:
         snprintf(buf, n, "WxH with each side in %.0f..%.0f", d->min, d->max);
@@ -182,6 +183,14 @@ int npr_param_parse(const npr_param_def *d, const char *text, npr_value *out,
             snprintf(out->text, sizeof out->text, "%ld", out->i);
         break;
     case NPR_PARAM_FLOAT: {
+        /* A FLOAT's choices are words it takes besides numbers (lod=auto):
+         * the k-th word is i = k + 1 with f = 0; a number has i = 0. */
+        out->i = 0;
+        if (d->choices && parse_enum(d->choices, text, &out->i) == 0) {
+            out->i += 1;
+            out->f = 0.0;
+            break;
+        }
         char *end;
         errno = 0;
         out->f = strtod(text, &end);

@@ -1,0 +1,84 @@
+/* A cell's result: its per-repetition arrays and the statistics taken
+ * over them (harness/runner.h). */
+#include "runner.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int npr_cell_result_init(npr_cell_result *res, const npr_cell *c)
+{
+    int n = npr_cell_max_reps(c);
+    res->repeats = n;
+    res->auto_capped = -1;
+    res->rep_ms = calloc((size_t)n, sizeof *res->rep_ms);
+    res->rep_frames = calloc((size_t)n, sizeof *res->rep_frames);
+    res->rep_fps = calloc((size_t)n, sizeof *res->rep_fps);
+    if (!res->rep_ms || !res->rep_frames || !res->rep_fps) {
+        snprintf(res->error, sizeof res->error, "out of memory");
+        return -1;
+    }
+    return 0;
+}
+
+int npr_cell_result_finish(const npr_cell *c, npr_cell_result *res)
+{
+    size_t n = 0;
+    for (int r = 0; r < res->repeats; r++) {
+        if (!res->rep_ms[r]) {
+            snprintf(res->error, sizeof res->error, "repetition %d did not "
+                     "run", r + 1);
+            return -1;
+        }
+        n += (size_t)res->rep_frames[r];
+    }
+    free(res->frame_ms);
+    res->frame_ms = malloc((n + 1) * sizeof *res->frame_ms);
+    double *fps = malloc(((size_t)res->repeats + 1) * sizeof *fps);
+    if (!res->frame_ms || !fps || n == 0) {
+        free(fps);
+        snprintf(res->error, sizeof res->error, "out of memory for statistics");
+        return -1;
+    }
+    size_t at = 0;
+    for (int r = 0; r < res->repeats; r++) {
+        memcpy(&res->frame_ms[at], res->rep_ms[r],
+               (size_t)res->rep_frames[r] * sizeof(double));
+        at += (size_t)res->rep_frames[r];
+    }
+    res->frame_count = n;
+    memcpy(fps, res->rep_fps, (size_t)res->repeats * sizeof *fps);
+    res->fps = npr_median(fps, (size_t)res->repeats);
+    free(fps);
+    /* The repetition is the unit: the order-statistic interval of the
+     * repetitions' fps, none below npr_median_min_n of them. */
+    npr_shift m;
+    if (npr_median_ci(res->rep_fps, (size_t)res->repeats, NPR_LEVEL, &m) != 0) {
+        snprintf(res->error, sizeof res->error, "out of memory for statistics");
+        return -1;
+    }
+    res->fps_ci_lo = m.has_ci ? m.lo : NAN;
+    res->fps_ci_hi = m.has_ci ? m.hi : NAN;
+    if (npr_ft_stats_compute(res->frame_ms, n, &res->ft) != 0) {
+        snprintf(res->error, sizeof res->error, "out of memory for statistics");
+        return -1;
+    }
+    res->ok = 1;
+    res->status = NPR_CELL_OK;
+    return 0;
+}
+
+void npr_cell_result_free(npr_cell_result *res)
+{
+    for (int r = 0; res->rep_ms && r < res->repeats; r++)
+        free(res->rep_ms[r]);
+    free(res->rep_ms);
+    free(res->rep_frames);
+    free(res->rep_fps);
+    free(res->frame_ms);
+    res->rep_ms = NULL;
+    res->rep_frames = NULL;
+    res->rep_fps = NULL;
+    res->frame_ms = NULL;
+}
