@@ -35,6 +35,18 @@ static inline npr_cell_list gl_test_expand(const char *spec)
     return l;
 }
 
+/* Opens cell c into res (zeroed first), or the test fails with its
+ * error. */
+static inline npr_cell_ctx *gl_test_open(npr_runner *r, const npr_cell *c,
+                                         npr_cell_result *res)
+{
+    memset(res, 0, sizeof *res);
+    npr_cell_ctx *x = npr_cell_open(r, c, res);
+    if (!x)
+        fail_msg("%s: %s", c->origin, res->error);
+    return x;
+}
+
 /* Runs the first cell of `spec` in this process, one timed repetition
  * first when `timed`, then its capture pass, or the test fails with the
  * cell's error. */

@@ -208,10 +208,7 @@ static void path_changes_level_where_the_rule_says(void **state)
                                      "camera=dolly:size=128x128:lod=path:"
                                      "lod_px=0.5:captures=0");
     npr_cell_result res;
-    memset(&res, 0, sizeof res);
-    npr_cell_ctx *x = npr_cell_open(*state, &l.cells[0], &res);
-    if (!x)
-        fail_msg("%s", res.error);
+    npr_cell_ctx *x = gl_test_open(*state, &l.cells[0], &res);
     npr_mesh full;
     char err[256];
     assert_int_equal(npr_model_load("sphere", &full, err, sizeof err), 0);
@@ -256,10 +253,7 @@ static unsigned char *surface_mask(npr_runner *r, const char *spec, int w,
 {
     npr_cell_list l = gl_test_expand(spec);
     npr_cell_result res;
-    memset(&res, 0, sizeof res);
-    npr_cell_ctx *x = npr_cell_open(r, &l.cells[0], &res);
-    if (!x)
-        fail_msg("%s: %s", spec, res.error);
+    npr_cell_ctx *x = gl_test_open(r, &l.cells[0], &res);
     unsigned char *rgba = malloc((size_t)w * h * 4);
     unsigned char *mask = malloc((size_t)w * h);
     assert_non_null(rgba);

@@ -25,23 +25,9 @@
 
 #include "mesh.h"
 #include "model.h"
+#include "mesh_test.h"
 
 static const double pi = 3.14159265358979323846;
-
-/* Builds m from copies of the arrays (so npr_mesh_free can own them). */
-static void mesh_from(npr_mesh *m, const float *pos, uint32_t nv,
-                      const uint32_t *idx, uint32_t nf)
-{
-    memset(m, 0, sizeof *m);
-    m->positions = malloc((size_t)nv * 3 * sizeof(float) + 1);
-    m->indices = malloc((size_t)nf * 3 * sizeof(uint32_t) + 1);
-    assert_non_null(m->positions);
-    assert_non_null(m->indices);
-    memcpy(m->positions, pos, (size_t)nv * 3 * sizeof(float));
-    memcpy(m->indices, idx, (size_t)nf * 3 * sizeof(uint32_t));
-    m->vertex_count = nv;
-    m->face_count = nf;
-}
 
 /* The unit tetrahedron, faces counter-clockwise seen from outside. */
 static const float tet_pos[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
