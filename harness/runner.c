@@ -336,6 +336,19 @@ static int open_levels(npr_cell_ctx *x, const cell_plan *p,
     return 0;
 }
 
+static cell_level *level_of(npr_cell_ctx *x, int frame);
+
+/* The path frames a cell's repetitions and capture pass draw (a duration
+ * run's are counted as they come). */
+static int path_frames(const npr_cell *c)
+{
+    int n = c->opts.duration > 0 ? 1 : c->opts.frames;
+    if (c->opts.warmup > n)
+        n = c->opts.warmup;
+    int captured = (c->opts.captures - 1) * c->opts.capture_stride + 1;
+    return captured > n ? captured : n;
+}
+
 /* The backend and its GL strings into res. Returns 0, or -1 with
  * res->error. */
 static int start_backend(npr_runner *r, const npr_cell *c,
@@ -394,6 +407,8 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
     }
     if (open_levels(x, &p, res) != 0)
         goto fail;
+    if (c->opts.lod_mode == NPR_LOD_PATH) /* the frames' levels, untimed */
+        level_of(x, path_frames(c) - 1);
     npr_cell_plan_release(&p); /* the context holds its entries now */
     for (int k = 0; k < NPR_KIND_COUNT; k++)
         x->has_cpu_stage |= c->variant[k] && c->variant[k]->cpu;

@@ -29,7 +29,6 @@
 #include "image.h"
 #include "runner.h"
 #include "spec.h"
-
 #include "gl_test.h"
 
 static const double pi = 3.14159265358979323846;
@@ -44,10 +43,7 @@ static const double fov_y = 45.0 * 3.14159265358979323846 / 180.0;
 static unsigned char *render(npr_runner *r, const npr_cell *c,
                              npr_cell_result *res)
 {
-    memset(res, 0, sizeof *res);
-    npr_cell_ctx *x = npr_cell_open(r, c, res);
-    if (!x)
-        fail_msg("%s: %s", c->origin, res->error);
+    npr_cell_ctx *x = gl_test_open(r, c, res);
     int w = (int)c->key[NPR_KEY_SIZE].i, h = (int)c->key[NPR_KEY_SIZE].j;
     unsigned char *px = malloc((size_t)w * (size_t)h * 4);
     assert_non_null(px);
