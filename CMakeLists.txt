@@ -134,6 +134,7 @@ add_library(npr_results STATIC
   results/stability.c
   results/stats.c
   results/table.c
+  results/tone_repro.c
   results/image_oiio.cpp
 )
 target_include_directories(npr_results PUBLIC results)

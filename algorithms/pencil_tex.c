@@ -223,11 +223,23 @@ int npr_tam_mip_count(int size)
     return m;
 }
 
+double npr_tam_luminance(double t)
+{
+    return (1.0 - INK) + INK * t;
+}
+
+double npr_tam_tone(double lum)
+{
+    return 1.0 - (1.0 - lum) / INK;
+}
+
 double npr_tam_target(int k, int levels)
 {
     NPR_CHECK(levels >= 1 && levels <= NPR_PENCIL_MAX_LEVELS,
               "tonal art map levels %d", levels);
     NPR_CHECK(k >= 0 && k < levels, "band %d of %d", k, levels);
+    /* npr_tam_luminance((k + 0.5) / levels), in the order of operations
+     * the maps were first built with, so that their bytes stay the same */
     return (1.0 - INK) + INK * (k + 0.5) / levels;
 }
 

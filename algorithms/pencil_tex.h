@@ -69,9 +69,15 @@ void npr_pencil_texture(const npr_pencil_tex_params *p, int level,
  * mips - 1 to be complete. */
 int npr_tam_mip_count(int size);
 
+/* The ink density a tonal art map is calibrated to: the luminance in
+ * [0, 1] that tone t in [0, 1] should read as, t mapped onto [1 - ink, 1]
+ * with ink = 0.85 (pencil on paper never reaches black): 0.15 + 0.85 t.
+ * npr_tam_tone is its inverse, (lum - 0.15) / 0.85, for any lum. */
+double npr_tam_luminance(double t);
+double npr_tam_tone(double lum);
+
 /* The mean luminance in [0, 1] that band k of L aims at in a tonal art map:
- * the tone at the band's middle, mapped onto [1 - ink, 1] with ink = 0.85
- * (pencil on paper never reaches black). */
+ * npr_tam_luminance of the tone at the band's middle, (k + 0.5) / L. */
 double npr_tam_target(int k, int levels);
 
 /* Builds tonal art map `variant` of p: every band and every mip level.

@@ -12,30 +12,41 @@
 #include "mesh.h"
 #include "sil_score.h"
 #include "stability.h"
+#include "tone_repro.h"
 
 /* The harness's own surface pass: object-space position (mode 0, into a
- * float target) or the plain diffuse tone max(n.l, 0) (mode 1). */
+ * float target), the plain diffuse tone max(n.l, 0) per vertex (mode 1)
+ * or the target tone (1 + n.l) / 2 per fragment (mode 2, into the float
+ * target; a normal that interpolates to zero gives n.l = 0). */
 static const char surface_vs[] =
     "in vec3 a_position;\n"
     "in vec3 a_normal;\n"
     "uniform mat4 u_mvp;\n"
     "uniform vec3 u_light;\n"
     "out vec3 v_position;\n"
+    "out vec3 v_normal;\n"
     "out float v_tone;\n"
     "void main() {\n"
     "    v_position = a_position;\n"
+    "    v_normal = a_normal;\n"
     "    v_tone = max(dot(a_normal, u_light), 0.0);\n"
     "    gl_Position = u_mvp * vec4(a_position, 1.0);\n"
     "}\n";
 
 static const char surface_fs[] =
     "in vec3 v_position;\n"
+    "in vec3 v_normal;\n"
     "in float v_tone;\n"
     "uniform int u_mode;\n"
+    "uniform vec3 u_light;\n"
     "out vec4 frag_color;\n"
     "void main() {\n"
+    "    float len = length(v_normal);\n"
+    "    vec3 n = len > 0.0 ? v_normal / len : vec3(0.0);\n"
+    "    float t = 0.5 * (1.0 + dot(n, u_light));\n"
     "    frag_color = u_mode == 0 ? vec4(v_position, 1.0)\n"
-    "                             : vec4(vec3(v_tone), 1.0);\n"
+    "               : u_mode == 1 ? vec4(vec3(v_tone), 1.0)\n"
+    "                             : vec4(vec3(t), 1.0);\n"
     "}\n";
 
 /* One capture's buffers. */
@@ -109,6 +120,24 @@ void npr_surface_pass_run(npr_surface_pass *p, npr_cell_ctx *x,
     gl.Uniform1i(p->u_mode, 1);
     npr_gpu_mesh_draw(npr_cell_gpu_mesh(x));
     npr_target_read_rgba(&p->target, tone); /* converted to bytes */
+}
+
+void npr_surface_pass_tone(npr_surface_pass *p, npr_cell_ctx *x,
+                           const npr_frame *f, float *rgba, float *tone)
+{
+    gl.UseProgram(p->prog);
+    gl.UniformMatrix4fv(p->u_mvp, 1, GL_FALSE, (const GLfloat *)f->mvp);
+    gl.Uniform3fv(p->u_light, 1, f->light);
+    gl.Uniform1i(p->u_mode, 2);
+    npr_target_bind(&p->target);
+    gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    npr_cell_apply_state(x);
+    npr_gpu_mesh_draw(npr_cell_gpu_mesh(x));
+    npr_target_read_rgba_float(&p->target, rgba);
+    size_t n = (size_t)npr_cell_width(x) * (size_t)npr_cell_height(x);
+    for (size_t i = 0; i < n; i++)
+        tone[i] = rgba[4 * i];
 }
 
 void npr_surface_pass_close(npr_surface_pass *p)
@@ -250,6 +279,88 @@ static void reference_close(reference *ref)
     npr_target_destroy(&ref->target);
     free(ref->big);
     free(ref->small);
+}
+
+/* Scoring a cell whose family's reference is the target tone (pencil):
+ * each capture's luminance against the target tone through
+ * results/tone_repro.h, with the one filter width of every cell. */
+typedef struct tone_score {
+    int on;
+    float *lum, *tone, *rgba;
+    unsigned char *mask;
+    double err, err_abs, slope, intercept, rank;
+    int frames, ranked;
+} tone_score;
+
+static int tone_open(tone_score *ts, npr_cell_ctx *x, char *err,
+                     size_t errlen)
+{
+    const npr_cell *c = npr_cell_of(x);
+    const npr_variant *v = c->variant[NPR_KIND_SHADE];
+    memset(ts, 0, sizeof *ts);
+    if (!v || !v->target_tone || c->variant[NPR_KIND_LINES])
+        return 0; /* no target tone: the columns stay empty */
+    size_t n = (size_t)npr_cell_width(x) * (size_t)npr_cell_height(x);
+    ts->on = 1;
+    ts->lum = malloc(n * sizeof *ts->lum);
+    ts->tone = malloc(n * sizeof *ts->tone);
+    ts->rgba = malloc(4 * n * sizeof *ts->rgba);
+    ts->mask = malloc(n);
+    if (!ts->lum || !ts->tone || !ts->rgba || !ts->mask) {
+        snprintf(err, errlen, "out of memory for the tone score");
+        return -1;
+    }
+    return 0;
+}
+
+/* After the surface pass of frame f drew b's position: the target tone,
+ * and the variant's image b->rgba scored against it. */
+static void tone_frame(tone_score *ts, npr_surface_pass *pass,
+                       npr_cell_ctx *x, const npr_frame *f,
+                       const frame_buffers *b)
+{
+    int w = npr_cell_width(x), h = npr_cell_height(x);
+    size_t n = (size_t)w * (size_t)h;
+    npr_surface_pass_tone(pass, x, f, ts->rgba, ts->tone);
+    for (size_t i = 0; i < n; i++) {
+        ts->lum[i] = (float)npr_luminance(b->rgba + 4 * i);
+        ts->mask[i] = b->position[4 * i + 3] == 1.0f;
+    }
+    npr_tone_score sc;
+    if (npr_tone_score_image(ts->lum, ts->tone, ts->mask, w, h,
+                             NPR_TONE_SIGMA_PX, &sc) != 0)
+        return; /* no surface in view, or no memory: not scored */
+    ts->err += sc.err;
+    ts->err_abs += sc.err_abs;
+    ts->slope += sc.slope;
+    ts->intercept += sc.intercept;
+    ts->frames++;
+    if (sc.has_rank) {
+        ts->rank += sc.rank;
+        ts->ranked++;
+    }
+}
+
+static void tone_finish(const tone_score *ts, npr_cell_result *res)
+{
+    if (ts->frames == 0)
+        return;
+    res->has_tone = 1;
+    res->tone_err = ts->err / ts->frames;
+    res->tone_err_abs = ts->err_abs / ts->frames;
+    res->tone_slope = ts->slope / ts->frames;
+    res->tone_intercept = ts->intercept / ts->frames;
+    res->has_tone_rank = ts->ranked > 0;
+    if (ts->ranked > 0)
+        res->tone_rank = ts->rank / ts->ranked;
+}
+
+static void tone_close(tone_score *ts)
+{
+    free(ts->lum);
+    free(ts->tone);
+    free(ts->rgba);
+    free(ts->mask);
 }
 
 /* Renders captures 0..n-1 (path frames i * stride) into a float target
@@ -492,11 +603,14 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
     memset(&ref, 0, sizeof ref);
     line_score ls;
     memset(&ls, 0, sizeof ls);
+    tone_score ts;
+    memset(&ts, 0, sizeof ts);
     int rc = -1;
     int have_pass = npr_surface_pass_open(&pass, w, h, err, sizeof err) == 0;
     if (!have_pass || alloc_frame(&fb[0], pixels) != 0 ||
         alloc_frame(&fb[1], pixels) != 0 ||
         (c->opts.ref && reference_open(&ref, x, err, sizeof err) != 0) ||
+        (c->opts.ref && tone_open(&ts, x, err, sizeof err) != 0) ||
         line_score_open(&ls, x, err, sizeof err) != 0) {
         snprintf(res->error, sizeof res->error, "capture pass: %s",
                  err[0] ? err : "out of memory");
@@ -527,6 +641,8 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
 
         /* The harness's surface: position and depth, then the tone. */
         npr_surface_pass_run(&pass, x, &f, b->position, b->depth, b->tone);
+        if (ts.on)
+            tone_frame(&ts, &pass, x, &f, b);
 
         if (save_dir && save_dir[0] && (i == 0 || save != NPR_SAVE_FIRST))
             save_frame(save_dir, i, b, w, h, save == NPR_SAVE_ALL);
@@ -582,10 +698,12 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
         res->maxerr_ref = ref.maxerr / ref.frames;
         res->fail_pct_ref = ref.fail_pct / ref.frames;
     }
+    tone_finish(&ts, res);
     npr_cell_note_bytes(x, res);
     rc = 0;
 done:
     reference_close(&ref);
+    tone_close(&ts);
     line_score_close(&ls);
     free_frame(&fb[0]);
     free_frame(&fb[1]);

@@ -6,7 +6,10 @@
  * and a plain diffuse tone image. results/stability.h turns consecutive
  * captures into flicker, static_diff, shower_door and flicker_tone; with
  * ref=on the family's reference variant is rendered along the same frames
- * at 4x4 supersampling, box-filtered down and compared (rmse_ref ...).
+ * at 4x4 supersampling, box-filtered down and compared (rmse_ref ...),
+ * or, for a family whose reference is the target tone (pencil), the
+ * target tone is rendered per fragment and the variant's image scored
+ * against it through results/tone_repro.h (tone_err ...).
  */
 #ifndef NPR_CAPTURE_H
 #define NPR_CAPTURE_H
@@ -37,6 +40,12 @@ int npr_surface_pass_open(npr_surface_pass *p, int w, int h, char *err,
 void npr_surface_pass_run(npr_surface_pass *p, npr_cell_ctx *x,
                           const npr_frame *f, float *position, float *depth,
                           unsigned char *tone);
+/* Frame f of cell x: the target tone t = (1 + n.l) / 2 per fragment
+ * (the full model's interpolated normal, normalised, under f's light),
+ * one float a pixel, bottom row first; rgba holds 4 floats a pixel of
+ * working space. The pencil family's reference (results/tone_repro.h). */
+void npr_surface_pass_tone(npr_surface_pass *p, npr_cell_ctx *x,
+                           const npr_frame *f, float *rgba, float *tone);
 void npr_surface_pass_close(npr_surface_pass *p);
 
 /* Runs the capture pass of an open cell into res (has_stability, the

@@ -224,6 +224,8 @@ static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
     cell->has_stability = u->has_stability;
     cell->has_line_pop = u->has_line_pop;
     cell->has_ref = u->has_ref;
+    cell->has_tone = u->has_tone;
+    cell->has_tone_rank = u->has_tone_rank;
     cell->has_sil = u->has_sil;
     cell->sil_pixels = u->sil_pixels;
     cell->has_nan = u->has_nan;
@@ -315,7 +317,9 @@ typedef struct summary {
     npr_cell_status status;
     char error[120];
     double fps, fps_lo, fps_hi, median_ms; /* fps_lo NaN: no interval */
-    char rmse[16], shower_door[16], recall[16]; /* "" when not measured */
+    char rmse[16], shower_door[16], recall[16]; /* "" when not measured;
+                                                   rmse: rmse_ref, or
+                                                   tone_err for pencil */
     int number;          /* the cell's number in the whole suite */
 } summary;
 
@@ -362,6 +366,8 @@ static void write_cell(run_ctx *x, size_t i)
     s->median_ms = cr->ft.median;
     if (cr->ok && cr->has_ref)
         snprintf(s->rmse, sizeof s->rmse, "%.4f", cr->rmse_ref);
+    else if (cr->ok && cr->has_tone)
+        snprintf(s->rmse, sizeof s->rmse, "%.4f", cr->tone_err);
     if (cr->ok && cr->has_sil)
         snprintf(s->recall, sizeof s->recall, "%.4f", cr->sil_recall);
     if (cr->ok && cr->has_stability)
@@ -402,7 +408,8 @@ static const char *ratio_text(const npr_ratio *q, char *out, size_t n)
 
 /* The cells as run, each labelled by what sets it apart (npr_label_cells),
  * with fps and its interval, the ratio to its base cell with that
- * interval (results/ratios.h, paired by round), and the accuracy: rmse_ref
+ * interval (results/ratios.h, paired by round), and the accuracy: the
+ * error against the family's reference (rmse_ref, tone_err for pencil)
  * of shading cells, sil_recall of line cells, shower_door where a capture
  * pass measured it. */
 static void print_table(const run_ctx *x)
@@ -427,7 +434,7 @@ static void print_table(const run_ctx *x)
         fprintf(stderr, "nprbench: no ratios to base cells: %s\n", err);
     printf("%-4s %-12s %-44s %8s %-16s %-4s %-18s %-12s %8s %6s %6s  %s\n",
            "cell", "model", "cell's variants and settings", "fps",
-           "fps 95%", "base", "speed ratio [95%]", "", "rmse_ref", "recall",
+           "fps 95%", "base", "speed ratio [95%]", "", "error", "recall",
            "shower", "status");
     for (size_t j = 0; j < n; j++) {
         const summary *r = &summaries[at[j]];

@@ -113,6 +113,10 @@ typedef struct npr_cell_result {
     int sil_pixels;      /* 1: scored on line pixels, 0: on edge sets */
     int lod_switches;    /* level changes between consecutive captures */
     double rmse_ref, psnr_ref, maxerr_ref, fail_pct_ref;
+    /* Tone reproduction (results/tone_repro.h), mean over the captures;
+     * tone_rank over those where it is defined. */
+    int has_tone, has_tone_rank;
+    double tone_err, tone_err_abs, tone_slope, tone_intercept, tone_rank;
     int captures;        /* frames captured */
 } npr_cell_result;
 

@@ -21,6 +21,8 @@ enum { FIELD = NPR_RUNS_METRIC_TEXT };
 #define WHEN_LINE_POP(r) ((r)->ok && (r)->has_line_pop)
 #define WHEN_REF(r) ((r)->ok && (r)->has_ref)
 #define WHEN_SIL(r) ((r)->ok && (r)->has_sil)
+#define WHEN_TONE(r) ((r)->ok && (r)->has_tone)
+#define WHEN_TONE_RANK(r) (WHEN_TONE(r) && (r)->has_tone_rank)
 #define WHEN_NAN(r) ((r)->ok && (r)->has_nan)
 /* A metric's value from its fields, by merge rule: the field itself, or
  * for MEAN the sum over the count (filled only while the count is > 0). */

@@ -136,7 +136,8 @@ typedef enum npr_save {
       "only (first, for a report's contact sheet), none, every capture as "  \
       "PNG (frames), or also each one's depth and position as EXR (all)")    \
     X(REF, "ref", ENUM, "off", 0, 0, "off|on",                                \
-      "render the family's reference at 4x4 supersampling and compare")      \
+      "compare with the family's reference: at 4x4 supersampling, or for "   \
+      "pencil the target tone (tone_err)")                                   \
     X(CELL_TIMEOUT, "cell_timeout", FLOAT, "120", 1, 86400, NULL,            \
       "seconds a cell's process may take before it is stopped")             \
     X(SPLIT, "split", INT, "8", 1, 64, NULL,                                 \

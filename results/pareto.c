@@ -58,12 +58,14 @@ int npr_pareto_fill(const char *dir)
         bad = 1;
     for (size_t i = 0; out && !bad && i < t->nrows; i++) {
         const char *mark = "";
-        if (m[i].has_fps && m[i].has_rmse_ref) {
+        double ei, ej;
+        if (m[i].has_fps && npr_runs_ref_error(&m[i], &ei)) {
             int dominated = 0;
             for (size_t j = 0; j < t->nrows && !dominated; j++)
-                dominated = j != i && m[j].has_fps && m[j].has_rmse_ref &&
+                dominated = j != i && m[j].has_fps &&
+                            npr_runs_ref_error(&m[j], &ej) &&
                             same_group(&d, i, j) && m[j].fps > m[i].fps &&
-                            m[j].rmse_ref < m[i].rmse_ref;
+                            ej < ei;
             mark = dominated ? "0" : "1";
         }
         char **a = t->rows[i];

@@ -1,9 +1,10 @@
 /*
  * The `pareto` column: 1 where no other cell of the same family, model,
  * backend and size is both faster (higher fps) and more accurate (lower
- * rmse_ref); results/README.md documents the column. A family is a variant
- * name's part before the dot (gooch.vertex: gooch). Cells without fps or
- * rmse_ref get an empty pareto.
+ * error against the family's reference: rmse_ref, or tone_err for pencil,
+ * npr_runs_ref_error); results/README.md documents the column. A family is
+ * a variant name's part before the dot (gooch.vertex: gooch). Cells
+ * without fps or that error get an empty pareto.
  */
 #ifndef NPR_PARETO_H
 #define NPR_PARETO_H

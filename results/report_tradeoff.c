@@ -16,12 +16,15 @@ static void family_of(const run *r, size_t i, char *out, size_t n)
     snprintf(out, n, "%.*s", (int)strcspn(v, "."), v);
 }
 
-/* The error a cell is judged by in its family: rmse_ref for shading, and
- * for lines 1 - F1 of sil_precision and sil_recall. NaN when none. */
+/* The error a cell is judged by in its family: rmse_ref for shading (for
+ * pencil, whose reference is the target tone, tone_err), and for lines
+ * 1 - F1 of sil_precision and sil_recall. NaN when none. */
 static double cell_error(const run *r, size_t i)
 {
-    if (!has_lines(r, i))
-        return num(r, i, NPR_RUNS_COL_rmse_ref);
+    if (!has_lines(r, i)) {
+        double e = num(r, i, NPR_RUNS_COL_rmse_ref);
+        return isnan(e) ? num(r, i, NPR_RUNS_COL_tone_err) : e;
+    }
     double p = num(r, i, NPR_RUNS_COL_sil_precision);
     double rc = num(r, i, NPR_RUNS_COL_sil_recall);
     if (isnan(p) || isnan(rc))
@@ -337,12 +340,14 @@ static void tradeoff_plot(report *rp, const char *fam, const size_t *idx,
         return;
     }
     int lines = has_lines(r, idx[0]);
+    int tone = !lines && isnan(num(r, idx[0], NPR_RUNS_COL_rmse_ref));
     char title[128], name[96], err[4400];
     snprintf(title, sizeof title, "%s family", fam);
     snprintf(name, sizeof name, "tradeoff-%s", fam);
     FILE *f = npr_gp_begin(rp->plots, name, title,
-                           lines ? "error: 1 - F1 of silhouette edges"
-                                 : "error: rmse_ref",
+                           lines  ? "error: 1 - F1 of silhouette edges"
+                           : tone ? "error: tone_err (against the target tone)"
+                                  : "error: rmse_ref",
                            "speed: ratio to the base cell (log scale)", err,
                            sizeof err);
     if (!f) {
@@ -385,14 +390,15 @@ void section_tradeoff(report *rp, const report_section *sec)
                  "gooch.vertex, cel.texture, pencil.bins, silhouette.cached, "
                  "in a cell of the same model, size, backend and samples), "
                  "against the error the family is judged by (rmse_ref "
-                 "against the family's reference for shading; 1 - F1 of "
-                 "sil_precision and sil_recall against silhouette.exact for "
-                 "lines). Speed is on a log scale, so a cell twice as fast "
-                 "as its base stands as far above 1 as one twice as slow "
-                 "stands below; the bars are the ratios' 95%% intervals. A "
-                 "cell is on the front when no cell of the same model, size "
-                 "and backend is at least as fast (fps) and as accurate "
-                 "(for shading, runs.csv's pareto column).");
+                 "against the family's reference for shading; for pencil, "
+                 "whose reference is the target tone (1 + n.l)/2, tone_err; "
+                 "1 - F1 of sil_precision and sil_recall against "
+                 "silhouette.exact for lines). Speed is on a log scale, so a "
+                 "cell twice as fast as its base stands as far above 1 as one "
+                 "twice as slow stands below; the bars are the ratios' 95%% "
+                 "intervals. A cell is on the front when no cell of the same "
+                 "model, size and backend is at least as fast (fps) and as "
+                 "accurate (for shading, runs.csv's pareto column).");
     explain_ratios(rp);
     const char *fams[32];
     char fambuf[32][64];

@@ -12,7 +12,8 @@
  *           loaded), LOD (loaded, with lod= other than 1; LOD_HAUSDORFF
  *           with its distance measured, LOD_STABILITY with stability
  *           too), CI (>= 6 repetitions), STABILITY, LINE_POP, REF, SIL,
- *           NAN (the capture pass measured it)
+ *           TONE (TONE_RANK: with tone_rank defined), NAN (the capture
+ *           pass measured it)
  *   merge:  FINISH (computed from the frame times after merging), PREPARE
  *           (the parent's, before forking), FIRST (the first child's),
  *           MAX, MEAN (a sum and a count, each summed over repetitions;
@@ -62,6 +63,11 @@
     X(psnr_ref, D, "%.3f", REF, CAPTURE, (psnr_ref))                         \
     X(maxerr_ref, D, "%.6f", REF, CAPTURE, (maxerr_ref))                     \
     X(fail_pct_ref, D, "%.4f", REF, CAPTURE, (fail_pct_ref))                 \
+    X(tone_err, D, "%.6f", TONE, CAPTURE, (tone_err))                        \
+    X(tone_err_abs, D, "%.6f", TONE, CAPTURE, (tone_err_abs))                \
+    X(tone_slope, D, "%.5f", TONE, CAPTURE, (tone_slope))                    \
+    X(tone_intercept, D, "%.5f", TONE, CAPTURE, (tone_intercept))            \
+    X(tone_rank, D, "%.5f", TONE_RANK, CAPTURE, (tone_rank))                 \
     X(sil_precision, D, "%.6f", SIL, CAPTURE, (sil_precision))               \
     X(sil_recall, D, "%.6f", SIL, CAPTURE, (sil_recall))                     \
     X(edges_tested, D, "%.6f", OK, MEAN, (tested_sum, tested_frames))        \
@@ -87,6 +93,11 @@ enum { NPR_RUNS_METRIC_TEXT = 64 };
 void npr_runs_metrics_format(const npr_runs_metrics *m,
                              char text[][NPR_RUNS_METRIC_TEXT],
                              const char *v[]);
+
+/* The row's error against its family's reference, the accuracy it is
+ * judged by: rmse_ref, or tone_err for a family whose reference is the
+ * target tone (pencil). Returns 1 with *err set, 0 when it has neither. */
+int npr_runs_ref_error(const npr_runs_metrics *m, double *err);
 
 /* Parses the metric columns of one row; field[col] is column col's text
  * (NULL or "" for empty). Returns 0, or -1 naming the first column whose

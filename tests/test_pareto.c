@@ -1,7 +1,8 @@
 /*
  * The pareto column: a cell is on the front unless another cell of its
  * family, model, backend and size is both faster and more accurate; cells
- * without accuracy stay empty; the file is rewritten whole.
+ * without accuracy stay empty; pencil cells are judged by tone_err; the
+ * file is rewritten whole.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -18,9 +19,10 @@
 #include "pareto.h"
 #include "runs_csv.h"
 
-/* One row: shade, model, width, fps, rmse_ref ("" for none). */
+/* One row: shade, model, width, fps, rmse_ref and tone_err (NULL or ""
+ * for none). */
 typedef struct fake {
-    const char *shade, *model, *width, *fps, *rmse;
+    const char *shade, *model, *width, *fps, *rmse, *tone;
 } fake;
 
 static void write_runs(const char *path, const fake *rows, int n)
@@ -37,6 +39,7 @@ static void write_runs(const char *path, const fake *rows, int n)
         v[NPR_RUNS_COL_height] = rows[i].width;
         v[NPR_RUNS_COL_fps] = rows[i].fps;
         v[NPR_RUNS_COL_rmse_ref] = rows[i].rmse;
+        v[NPR_RUNS_COL_tone_err] = rows[i].tone;
         v[NPR_RUNS_COL_status] = "ok";
         assert_int_equal(npr_csv_write_row(f, v, NPR_RUNS_COLUMN_COUNT), 0);
     }
@@ -49,16 +52,23 @@ static void front_is_the_cells_no_other_beats_on_both(void **state)
     assert_non_null(mkdtemp(dir));
     snprintf(path, sizeof path, "%s/runs.csv", dir);
     static const fake rows[] = {
-        {"gooch.vertex", "bunny", "512", "150", "0.020"}, /* fast, rough */
-        {"gooch.pixel", "bunny", "512", "120", "0.010"},  /* slower, better */
-        {"gooch.slow", "bunny", "512", "100", "0.030"},   /* beaten by both */
-        {"gooch.vertex", "sphere", "512", "90", "0.050"}, /* alone: front */
-        {"gooch.vertex", "bunny", "256", "80", "0.040"},  /* other size */
-        {"gooch.pixel", "bunny", "512", "110", ""},       /* no accuracy */
-        {"cel.texture", "bunny", "512", "200", "0.001"},  /* other family */
+        {"gooch.vertex", "bunny", "512", "150", "0.020", ""}, /* fast, rough */
+        {"gooch.pixel", "bunny", "512", "120", "0.010", ""},  /* slower, more */
+        {"gooch.slow", "bunny", "512", "100", "0.030", ""},   /* beaten twice */
+        {"gooch.vertex", "sphere", "512", "90", "0.050", ""}, /* alone: front */
+        {"gooch.vertex", "bunny", "256", "80", "0.040", ""},  /* other size */
+        {"gooch.pixel", "bunny", "512", "110", "", ""},       /* no accuracy */
+        {"cel.texture", "bunny", "512", "200", "0.001", ""},  /* other family */
+        /* pencil: judged by tone_err, its reference's error */
+        {"pencil.bins", "bunny", "512", "100", "", "0.13"},
+        {"pencil.shader", "bunny", "512", "150", "", "0.12"}, /* beats it */
+        {"pencil.tam", "bunny", "512", "160", "", "0.15"}, /* faster */
+        {"pencil.tam", "bunny", "512", "300", "", ""},     /* no accuracy */
     };
-    static const char *const want[] = {"1", "1", "0", "1", "1", "", "1"};
-    write_runs(path, rows, 7);
+    static const char *const want[] = {"1", "1", "0", "1", "1", "",
+                                       "1", "0", "1", "1", ""};
+    enum { ROWS = sizeof rows / sizeof rows[0] };
+    write_runs(path, rows, ROWS);
     assert_int_equal(npr_pareto_fill(dir), 0);
 
     FILE *f = fopen(path, "r");
@@ -66,7 +76,7 @@ static void front_is_the_cells_no_other_beats_on_both(void **state)
     int n = npr_csv_read_row(f, &fields);
     assert_int_equal(n, NPR_RUNS_COLUMN_COUNT);
     npr_csv_free_row(fields, n);
-    for (int i = 0; i < 7; i++) {
+    for (int i = 0; i < ROWS; i++) {
         n = npr_csv_read_row(f, &fields);
         assert_int_equal(n, NPR_RUNS_COLUMN_COUNT);
         assert_string_equal(fields[NPR_RUNS_COL_pareto], want[i]);

@@ -40,32 +40,35 @@ static char tmp[256];
 
 typedef struct cell_row {
     const char *model, *shade, *lines, *fps, *ft_median_ms, *faces;
-    const char *rmse_ref, *nan_pixels, *status, *error, *warning;
+    const char *rmse_ref, *tone_err, *nan_pixels, *status, *error, *warning;
     const char *extra_spec; /* appended to the spec */
 } cell_row;
 
 static const cell_row rows[] = {
     /* the 2004 table on the bunny: base 200 fps */
-    {"bunny", "gooch.vertex", "none", "200", "5", "69451", "0.02", "0", "ok",
-     "", "", ""},
-    {"bunny", "none", "silhouette.cached", "254", "3.9", "69451", "", "0",
+    {"bunny", "gooch.vertex", "none", "200", "5", "69451", "0.02", "", "0",
+     "ok", "", "", ""},
+    {"bunny", "none", "silhouette.cached", "254", "3.9", "69451", "", "", "0",
      "ok", "", "", ":faces=off"},
-    {"bunny", "cel.texture", "none", "100", "10", "69451", "0.03", "0", "ok",
-     "", "", ":levels=4"},
-    {"bunny", "pencil.bins", "none", "50", "20", "69451", "", "0", "ok", "",
-     "", ":textures=5"},
+    {"bunny", "cel.texture", "none", "100", "10", "69451", "0.03", "", "0",
+     "ok", "", "", ":levels=4"},
+    {"bunny", "pencil.bins", "none", "50", "20", "69451", "", "0.14", "0",
+     "ok", "", "", ":textures=5"},
     /* the front: gooch.pixel is slower and less accurate than vertex */
-    {"bunny", "gooch.pixel", "none", "150", "6.6", "69451", "0.04", "5",
+    {"bunny", "gooch.pixel", "none", "150", "6.6", "69451", "0.04", "", "5",
      "ok", "", "a warning to read", ""},
     /* cost against triangles: ms = 0.01 faces^0.5 */
-    {"s1", "cel.pixel", "none", "3162.28", "0.316228", "1000", "", "0", "ok",
-     "", "", ""},
-    {"s2", "cel.pixel", "none", "1000", "1", "10000", "", "0", "ok", "", "",
-     ""},
-    {"s3", "cel.pixel", "none", "316.228", "3.16228", "100000", "", "0", "ok",
-     "", "", ""},
-    {"bunny", "test.crash", "none", "", "", "69451", "", "", "crashed",
+    {"s1", "cel.pixel", "none", "3162.28", "0.316228", "1000", "", "", "0",
+     "ok", "", "", ""},
+    {"s2", "cel.pixel", "none", "1000", "1", "10000", "", "", "0", "ok", "",
+     "", ""},
+    {"s3", "cel.pixel", "none", "316.228", "3.16228", "100000", "", "", "0",
+     "ok", "", "", ""},
+    {"bunny", "test.crash", "none", "", "", "69451", "", "", "", "crashed",
      "signal 11 (Segmentation fault)", "", ""},
+    /* pencil, judged by tone_err: 1.5x the 2004 variant, more accurate */
+    {"bunny", "pencil.shader", "none", "75", "13.3", "69451", "", "0.12", "0",
+     "ok", "", "", ":textures=5"},
 };
 #define NROWS (sizeof rows / sizeof *rows)
 
@@ -99,6 +102,7 @@ static void write_run(const char *dir)
         v[NPR_RUNS_COL_ft_median_ms] = c->ft_median_ms;
         v[NPR_RUNS_COL_faces] = c->faces;
         v[NPR_RUNS_COL_rmse_ref] = c->rmse_ref;
+        v[NPR_RUNS_COL_tone_err] = c->tone_err;
         v[NPR_RUNS_COL_nan_pixels] = c->nan_pixels;
         v[NPR_RUNS_COL_status] = c->status;
         v[NPR_RUNS_COL_error] = c->error;
@@ -271,6 +275,13 @@ static void report_shows_ratios_with_intervals(void **state)
              "%.9g", q.ratio);
     contains(gp, want);
     free(gp);
+    /* pencil's: tone_err, against its 2004 variant */
+    gp = report_file(dir, "plots/tradeoff-pencil.gp");
+    contains(gp, "error: tone_err (against the target tone)");
+    q = ratio_of(dir, 10, 4, fig, sizeof fig);
+    snprintf(want, sizeof want, "0.12 %.9g", q.ratio);
+    contains(gp, want);
+    free(gp);
 
     /* ratios.csv, in the run directory */
     char path[512], err[600];
@@ -313,7 +324,7 @@ static void report_marks_the_front_and_lists_problems(void **state)
                  "| no reps.csv: runs.csv's fps ratio, no interval | 0.04 "
                  "|  |");
     contains(md, "NaN or infinite pixels (nan_pixels, must be 0): 5, in 1 "
-                 "of the 8 cells that counted them.");
+                 "of the 9 cells that counted them.");
     contains(md, "| 5 | bunny | gooch.pixel | none | 5 |");
     contains(md, "| 9 | bunny | test.crash | none | crashed | signal 11 "
                  "(Segmentation fault) |");

@@ -96,6 +96,10 @@ typedef struct npr_variant {
      * what this variant approximates, a variant of the same kind. It gets
      * this variant's values for the parameters they share. NULL: none. */
     const char *reference;
+    /* 1 when the family's reference is not a variant but the target tone
+     * t = (1 + n.l) / 2 its strokes are meant to convey (the pencil
+     * family; results/tone_repro.h scores it, tone_err ...). */
+    int target_tone;
     /* Line variants: 1 when the edge set it finds is exactly the
      * reference's (an exact search, not an approximation); runs.csv's
      * lines_exact. 0 otherwise. */
