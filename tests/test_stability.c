@@ -21,6 +21,8 @@
 
 #include "stability.h"
 
+#include "near_test.h"
+
 #define W 96
 #define H 96
 #define NPIX (W * H)
@@ -31,15 +33,6 @@
 /* Model rotation between consecutive frames. */
 #define STEP_DEG 3.0f
 #define PATH_FRAMES 5
-
-/* cmocka 1.1's assert_float_equal compares as float; these are doubles. */
-#define assert_near(actual, expected, eps)                                   \
-    do {                                                                     \
-        double near_a_ = (actual), near_e_ = (expected);                     \
-        if (!(fabs(near_a_ - near_e_) <= (eps)))                             \
-            fail_msg("%s = %.17g, expected %.17g", #actual, near_a_,         \
-                     near_e_);                                               \
-    } while (0)
 
 typedef enum pattern {
     PATTERN_SURFACE, /* a function of the object-space position */

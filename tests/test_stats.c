@@ -22,16 +22,9 @@
 
 #include "stats.h"
 
-#define EPS 1e-12
+#include "near_test.h"
 
-/* cmocka 1.1's assert_float_equal compares as float; these are doubles. */
-#define assert_near(actual, expected, eps)                                   \
-    do {                                                                     \
-        double near_a_ = (actual), near_e_ = (expected);                     \
-        if (!(fabs(near_a_ - near_e_) <= (eps)))                             \
-            fail_msg("%s = %.17g, expected %.17g", #actual, near_a_,         \
-                     near_e_);                                               \
-    } while (0)
+#define EPS 1e-12
 
 static void percentile_of_one_to_five_interpolates_linearly(void **state)
 {

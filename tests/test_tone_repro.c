@@ -37,18 +37,11 @@
 
 #include "gl_test.h"
 
+#include "near_test.h"
+
 #define W 64
 #define H 48
 #define N (W * H)
-
-/* cmocka 1.1's assert_float_equal compares as float; these are doubles. */
-#define assert_near(actual, expected, eps)                                   \
-    do {                                                                     \
-        double near_a_ = (actual), near_e_ = (expected);                     \
-        if (!(fabs(near_a_ - near_e_) <= (eps)))                             \
-            fail_msg("%s = %.17g, expected %.17g", #actual, near_a_,         \
-                     near_e_);                                               \
-    } while (0)
 
 /* A lit sphere of radius 20 pixels, centred off the middle so that the
  * image edge cuts it: mask and target tone (1 + n.l)/2, light towards
