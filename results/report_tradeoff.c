@@ -85,10 +85,31 @@ static void sort_by_model_fps(const run *r, size_t *idx, size_t n)
         }
 }
 
+/* Whether the word w (up to a space or the end) is a key=value that more
+ * than half of the n labels hold: the setting most cells share, which a
+ * plot label leaves out. */
+static int majority_word(const char *w, char (*lab)[LABEL_LEN], size_t n)
+{
+    size_t len = strcspn(w, " "), held = 0;
+    if (!memchr(w, '=', len))
+        return 0;
+    for (size_t j = 0; j < n; j++)
+        for (const char *p = lab[j]; *p; p += strcspn(p, " "), p += *p == ' ')
+            if (strncmp(p, w, len) == 0 && (p[len] == ' ' || !p[len])) {
+                held++;
+                break;
+            }
+    return 2 * held > n;
+}
+
 /* A point's label on a family's plot: the cell's label without the
- * family's name before its variants ("pixel levels=8" in the cel plot),
- * cut short. */
-static void plot_label(const char *lab, const char *fam, char *out, size_t n)
+ * family's name before its variants ("pixel levels=8" in the cel plot)
+ * and without the settings most of the family's n labels share (a sweep
+ * that changes one setting at a time labels each point by that one), cut
+ * short. */
+static void plot_label(const char *lab, const char *fam,
+                       char (*all)[LABEL_LEN], size_t nall, char *out,
+                       size_t n)
 {
     enum { MAX = 28 };
     size_t k = strlen(fam), o = 0;
@@ -98,8 +119,15 @@ static void plot_label(const char *lab, const char *fam, char *out, size_t n)
             p += k + 1;
             continue;
         }
+        if (p != lab && p[-1] == ' ' && majority_word(p, all, nall)) {
+            p += strcspn(p, " ");
+            p += *p == ' ';
+            continue;
+        }
         out[o++] = *p++;
     }
+    while (o > 0 && out[o - 1] == ' ')
+        o--;
     out[o] = '\0';
     if (o > MAX && n > MAX)
         snprintf(out + MAX - 2, n - (MAX - 2), "..");
@@ -240,7 +268,7 @@ static size_t tradeoff_labels(report *rp, FILE *f, const char *fam,
             double u = ((logx ? log(e) : e) - x0) / (x1 - x0);
             double v = (log(q.ratio) - log(alo)) / (log(ahi) - log(alo));
             char pl[LABEL_LEN];
-            plot_label(lab[j], fam, pl, sizeof pl);
+            plot_label(lab[j], fam, lab, n, pl, sizeof pl);
             int k = placed ? place_label(u, v, strlen(pl), placed, &nplaced)
                            : -1;
             if (k < 0) {

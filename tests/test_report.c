@@ -69,6 +69,12 @@ static const cell_row rows[] = {
     /* pencil, judged by tone_err: 1.5x the 2004 variant, more accurate */
     {"bunny", "pencil.shader", "none", "75", "13.3", "69451", "", "0.12", "0",
      "ok", "", "", ":textures=5"},
+    {"bunny", "pencil.shader", "none", "70", "14.3", "69451", "", "0.11", "0",
+     "ok", "", "", ":textures=5:levels=8"},
+    {"bunny", "pencil.shader", "none", "80", "12.5", "69451", "", "0.13", "0",
+     "ok", "", "", ":textures=5:levels=2"},
+    {"bunny", "pencil.shader", "none", "78", "12.8", "69451", "", "0.125",
+     "0", "ok", "", "", ":textures=1"},
 };
 #define NROWS (sizeof rows / sizeof *rows)
 
@@ -281,6 +287,14 @@ static void report_shows_ratios_with_intervals(void **state)
     q = ratio_of(dir, 10, 4, fig, sizeof fig);
     snprintf(want, sizeof want, "0.12 %.9g", q.ratio);
     contains(gp, want);
+    /* textures=5, which most pencil cells' labels show, is left off
+     * their plot labels; what sets each apart stays */
+    snprintf(want, sizeof want, "set label 'shader' at first 0.12, first "
+             "%.9g", q.ratio);
+    contains(gp, want);
+    contains(gp, "set label 'shader levels=8' at first 0.11,");
+    contains(gp, "set label 'shader textures=1' at first 0.125,");
+    assert_null(strstr(gp, "textures=5"));
     free(gp);
 
     /* ratios.csv, in the run directory */
@@ -324,7 +338,7 @@ static void report_marks_the_front_and_lists_problems(void **state)
                  "| no reps.csv: runs.csv's fps ratio, no interval | 0.04 "
                  "|  |");
     contains(md, "NaN or infinite pixels (nan_pixels, must be 0): 5, in 1 "
-                 "of the 9 cells that counted them.");
+                 "of the 12 cells that counted them.");
     contains(md, "| 5 | bunny | gooch.pixel | none | 5 |");
     contains(md, "| 9 | bunny | test.crash | none | crashed | signal 11 "
                  "(Segmentation fault) |");
