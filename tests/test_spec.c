@@ -572,21 +572,29 @@ static void shipped_suites_load(void **state)
             }
         }
         if (strcmp(de->d_name, "pencil.suite") == 0) {
-            /* 2 models x 2 paths x 2 texture counts x 2 swaps x 3
-             * spaces, for each pencil variant */
+            /* the shower door (ref=off): 2 models x 2 paths x 2 texture
+             * counts x 2 swaps x 3 spaces, for each pencil variant; the
+             * tone sweep (ref=on), on 2 models: 7 levels, 4 stroke counts
+             * (not for pencil.tam, which takes none), 3 texture sizes, 2
+             * more spaces, 1 texture */
             static const char *const pencils[] = {"pencil.bins",
                                                   "pencil.shader",
                                                   "pencil.tam"};
+            static const int tone_cells[] = {34, 34, 26};
             for (int i = 0; i < 3; i++) {
-                int cells = 0;
+                int door = 0, tone = 0;
                 for (size_t c = 0; c < l.count; c++) {
-                    const npr_variant *v = l.cells[c].variant[NPR_KIND_SHADE];
-                    cells += v && strcmp(v->name, pencils[i]) == 0 &&
-                             l.cells[c].key[NPR_KEY_CAPTURES].i > 0;
+                    const npr_cell *cell = &l.cells[c];
+                    const npr_variant *v = cell->variant[NPR_KIND_SHADE];
+                    if (!v || strcmp(v->name, pencils[i]) != 0 ||
+                        cell->key[NPR_KEY_CAPTURES].i <= 0)
+                        continue;
+                    door += !cell->opts.ref;
+                    tone += cell->opts.ref;
                 }
-                if (cells != 48)
-                    fail_msg("pencil.suite: %s in %d captured cells",
-                             pencils[i], cells);
+                if (door != 48 || tone != tone_cells[i])
+                    fail_msg("pencil.suite: %s in %d captured cells without "
+                             "ref=on and %d with it", pencils[i], door, tone);
             }
         }
         npr_cell_list_free(&l);
