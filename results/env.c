@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "tone_repro.h"
 
 void npr_env_format_time(time_t t, char out[NPR_ENV_TIME_LEN])
 {
@@ -233,6 +234,9 @@ int npr_env_write(const char *path, const npr_env_info *info)
     else
         fputs("null", f);
     json_field(f, "suite_digest", info->suite_digest);
+    /* the one low-pass every cell's tone_err is taken through */
+    json_key(f, "tone_sigma_px", 0);
+    fprintf(f, "%g", NPR_TONE_SIGMA_PX);
     json_field(f, "schedule", info->schedule);
     json_key(f, "schedule_seed", 0);
     if (info->schedule)

@@ -25,6 +25,9 @@
  *   suite_digest     16 hex digits: FNV-1a over every cell's full spec,
  *                    before sharding; shards of one suite share it, and
  *                    `nprbench merge` joins only those
+ *   tone_sigma_px    the width of the Gaussian tone_err is taken through
+ *                    (NPR_TONE_SIGMA_PX, results/tone_repro.h): runs of
+ *                    builds with another width have other tone_err
  *   schedule         "rounds" (each round one repetition of every cell, in
  *                    a seeded order) or "sequential" (--sequential); null
  *                    when not a run

@@ -955,6 +955,7 @@ static void env_json_parses_and_escapes_any_command_line(void **state)
           "assert d['backend'] == 'egl-surfaceless'\n"
           "assert isinstance(d['cpu_count'], int) and d['cpu_count'] >= 1\n"
           "assert d['git_dirty'] in (True, False, None)\n"
+          "assert d['tone_sigma_px'] == 1.5, d['tone_sigma_px']\n"
           "r = d['git_revision']\n"
           "assert r == 'unknown' or (len(r) == 40 and "
           "all(c in '0123456789abcdef' for c in r)), r\n",
