@@ -63,17 +63,16 @@ static int kernel(double sigma, double **g)
     return r;
 }
 
-/* out = G * (m v) and, where den is given, den = G * m. */
-static int blur_masked(const float *v, const unsigned char *mask, int w,
-                       int h, const double *g, int r, double *tmp,
-                       double *out)
+/* out = G * (m v), or G * m for v NULL; tmp is working space. */
+static void blur_masked(const float *v, const unsigned char *mask, int w,
+                        int h, const double *g, int r, double *tmp,
+                        double *out)
 {
     size_t n = (size_t)w * (size_t)h;
     for (size_t i = 0; i < n; i++)
         out[i] = mask[i] ? (v ? (double)v[i] : 1.0) : 0.0;
     blur_1d(out, tmp, w, h, 1, g, r);
     blur_1d(tmp, out, w, h, 0, g, r);
-    return 0;
 }
 
 int npr_tone_filter(const float *v, const unsigned char *mask, int w, int h,
