@@ -3,10 +3,8 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
 
 #include "camera.h"
-#include "mesh_distance.h"
 
 /* What the cell's variants need of the mesh they draw. Line cells draw it
  * into depth alone to hide lines (faces=off, and the capture pass's line
@@ -140,36 +138,12 @@ static double error_px(const npr_cell *c, const cell_plan *p, double lo)
     return most;
 }
 
-/* Samples a side for lod_hausdorff: enough that a 10^6-face mesh is
- * measured in seconds, with every vertex sampled besides. */
-enum { HAUSDORFF_SAMPLES = 100000 };
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
-
 /* The sampled Hausdorff distance of the coarsest level drawn to the full
- * model, measured once per level (kept in its entry), its time added to
- * prep_ms. */
+ * model (measured once per level by the model cache). */
 static void measure_hausdorff(cell_plan *p, npr_cell_result *res)
 {
-    model_entry *e = p->level[0];
-    if (e == p->full || e->has_hausdorff)
-        return;
-    double t0 = now_ms();
-    npr_mesh_distance d;
-    if (npr_mesh_distance_sampled(&e->mesh, &p->full->mesh,
-                                  HAUSDORFF_SAMPLES, 1, &d) != 0)
-        return; /* no memory: the column stays empty */
-    e->hausdorff = d.hausdorff;
-    e->has_hausdorff = 1;
-    res->prep_ms += now_ms() - t0;
-    size_t n = strlen(res->built);
-    snprintf(res->built + n, sizeof res->built - n, "%shausdorff",
-             n ? "," : "");
+    if (p->level[0] != p->full)
+        npr_model_cache_hausdorff(p->level[0], p->full, res);
 }
 
 /* res's model fields, of the finest level drawn, and its lod fields. */

@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "lod.h"
+#include "mesh_distance.h"
 #include "model.h"
 
 static double now_ms(void)
@@ -253,6 +254,26 @@ model_entry *npr_model_cache_level(npr_model_cache *mc, model_entry *full,
     if (e)
         build_level(e, full, k, res);
     return e;
+}
+
+/* Samples a side for lod_hausdorff: enough that a 10^6-face mesh is
+ * measured in seconds, with every vertex sampled besides. */
+enum { HAUSDORFF_SAMPLES = 100000 };
+
+void npr_model_cache_hausdorff(model_entry *e, const model_entry *full,
+                               npr_cell_result *res)
+{
+    if (e->has_hausdorff)
+        return;
+    double t0 = now_ms();
+    npr_mesh_distance d;
+    if (npr_mesh_distance_sampled(&e->mesh, &full->mesh, HAUSDORFF_SAMPLES,
+                                  1, &d) != 0)
+        return; /* no memory: the column stays empty */
+    e->hausdorff = d.hausdorff;
+    e->has_hausdorff = 1;
+    res->prep_ms += now_ms() - t0;
+    add_built(res, "hausdorff");
 }
 
 void npr_model_cache_hold(model_entry *e) { e->users++; }

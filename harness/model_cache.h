@@ -75,6 +75,13 @@ model_entry *npr_model_cache_get(npr_model_cache *mc, const npr_cell *c,
 model_entry *npr_model_cache_level(npr_model_cache *mc, model_entry *full,
                                    int k, npr_cell_result *res);
 
+/* The sampled Hausdorff distance of level e to the full model `full`
+ * (every vertex and 100,000 area-uniform points a side, seed 1), measured
+ * once into e->hausdorff, its time added to res's prep_ms and "hausdorff"
+ * to its built; e->has_hausdorff stays 0 when memory runs out. */
+void npr_model_cache_hausdorff(model_entry *e, const model_entry *full,
+                               npr_cell_result *res);
+
 /* An open cell holds e (not evicted) until it lets go. */
 void npr_model_cache_hold(model_entry *e);
 void npr_model_cache_release(model_entry *e);

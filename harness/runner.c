@@ -683,7 +683,7 @@ void npr_cell_close(npr_cell_ctx *x)
         return;
     for (int i = 0; i < x->level_count; i++)
         level_close(x->cell, &x->levels[i]);
-    if (x->full == &x->own_full)
+    if (npr_cell_simplifies(x))
         level_close(x->cell, &x->own_full);
     if (x->queries[0] && gl.DeleteQueries)
         gl.DeleteQueries(GPU_QUERIES, x->queries);
@@ -749,7 +749,7 @@ void npr_cell_note_bytes(const npr_cell_ctx *x, npr_cell_result *res)
     /* Every level's mesh and variants' buffers, and the full mesh the
      * capture pass draws when the cell draws another. */
     size_t gpu = target_bytes(&x->target), tex = 0;
-    if (x->full == &x->own_full)
+    if (npr_cell_simplifies(x))
         gpu += x->own_full.gpu.bytes;
     for (int i = 0; i < x->level_count; i++) {
         const cell_level *lv = &x->levels[i];
