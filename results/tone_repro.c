@@ -75,10 +75,13 @@ static void blur_masked(const float *v, const unsigned char *mask, int w,
     blur_1d(tmp, out, w, h, 0, g, r);
 }
 
-int npr_tone_filter(const float *v, const unsigned char *mask, int w, int h,
-                    double sigma, double *out)
+/* npr_tone_filter of count images v[i] into out[i], over one mask: the
+ * kernel and the filtered mask made once. */
+static int filter_images(const float *const *v, double *const *out,
+                         int count, const unsigned char *mask, int w, int h,
+                         double sigma)
 {
-    NPR_CHECK(v && mask && out && w > 0 && h > 0 && sigma > 0.0,
+    NPR_CHECK(mask && w > 0 && h > 0 && sigma > 0.0,
               "tone filter of a %dx%d image, sigma %g", w, h, sigma);
     size_t n = (size_t)w * (size_t)h;
     double *g, *tmp = malloc(n * sizeof *tmp), *den = malloc(n * sizeof *den);
@@ -91,14 +94,23 @@ int npr_tone_filter(const float *v, const unsigned char *mask, int w, int h,
         return -1;
     }
     blur_masked(NULL, mask, w, h, g, r, tmp, den);
-    blur_masked(v, mask, w, h, g, r, tmp, out);
-    /* den > 0 on S: the pixel's own weight is 1 */
-    for (size_t i = 0; i < n; i++)
-        out[i] = mask[i] ? out[i] / den[i] : 0.0;
+    for (int c = 0; c < count; c++) {
+        NPR_CHECK(v[c] && out[c], "tone filter of image %d", c);
+        blur_masked(v[c], mask, w, h, g, r, tmp, out[c]);
+        /* den > 0 on S: the pixel's own weight is 1 */
+        for (size_t i = 0; i < n; i++)
+            out[c][i] = mask[i] ? out[c][i] / den[i] : 0.0;
+    }
     free(g);
     free(tmp);
     free(den);
     return 0;
+}
+
+int npr_tone_filter(const float *v, const unsigned char *mask, int w, int h,
+                    double sigma, double *out)
+{
+    return filter_images(&v, &out, 1, mask, w, h, sigma);
 }
 
 typedef struct ranked {
@@ -216,8 +228,9 @@ int npr_tone_score_image(const float *lum, const float *tone,
         return 1;
     double *yf = malloc(n * sizeof *yf), *tf = malloc(n * sizeof *tf);
     int rc = -1;
-    if (!yf || !tf || npr_tone_filter(lum, mask, w, h, sigma, yf) != 0 ||
-        npr_tone_filter(tone, mask, w, h, sigma, tf) != 0)
+    const float *in[2] = {lum, tone};
+    double *filtered[2] = {yf, tf};
+    if (!yf || !tf || filter_images(in, filtered, 2, mask, w, h, sigma) != 0)
         goto done;
     /* pack S's pixels to the front, in order */
     for (size_t i = 0, j = 0; i < n; i++)
