@@ -75,25 +75,10 @@ function(npr_layer_options target)
   endif()
 endfunction()
 
-add_library(npr_algorithms STATIC
-  algorithms/cel.c
-  algorithms/gl.c
-  algorithms/gooch.c
-  algorithms/lines.c
-  algorithms/mesh.c
-  algorithms/mesh_distance.c
-  algorithms/mesh_edges.c
-  algorithms/pencil_anchor.c
-  algorithms/pencil_bins.c
-  algorithms/pencil_tex.c
-  algorithms/saito_takahashi.c
-  algorithms/silhouette.c
-  algorithms/silhouette_codes.c
-  algorithms/silhouette_gpu.c
-  algorithms/silhouette_random.c
-  algorithms/silhouette_tree.c
-  algorithms/surface.c
-)
+# Every file in algorithms/ (a new technique is its file there), as in
+# variants/ below; CONFIGURE_DEPENDS re-globs at build time.
+file(GLOB NPR_ALGORITHM_SOURCES CONFIGURE_DEPENDS algorithms/*.c)
+add_library(npr_algorithms STATIC ${NPR_ALGORITHM_SOURCES})
 target_include_directories(npr_algorithms PUBLIC algorithms
   ${GLCOREARB_INCLUDE_DIR})
 target_compile_definitions(npr_algorithms PUBLIC
