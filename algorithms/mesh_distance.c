@@ -46,6 +46,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "rng.h"
 
 #define CELLS_PER_FACE 4
 #define ITEMS_PER_FACE 12
@@ -504,21 +505,6 @@ double npr_nearest_grid_distance(const npr_nearest_grid *g, const double p[3])
 
 /* ---- sampling ------------------------------------------------------ */
 
-/* splitmix64 (Steele, Lea, Flood 2014): a small generator whose stream is
- * fixed by its seed on every platform. */
-static uint64_t next_u64(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
-static double uniform01(uint64_t *s)
-{
-    return (double)(next_u64(s) >> 11) * 0x1.0p-53;
-}
-
 typedef struct side {
     const npr_nearest_grid *target;
     double max, sum;
@@ -562,7 +548,7 @@ static int sample_vertices(const npr_mesh *m, side *s)
 static void sample_in_face(const npr_mesh *m, uint32_t f, uint64_t *rng,
                            side *s)
 {
-    double s1 = sqrt(uniform01(rng)), r2 = uniform01(rng);
+    double s1 = sqrt(npr_splitmix64_unit(rng)), r2 = npr_splitmix64_unit(rng);
     double w[3] = {1.0 - s1, s1 * (1.0 - r2), s1 * r2}, p[3] = {0, 0, 0};
     for (int k = 0; k < 3; k++) {
         const float *x = &m->positions[3 * (size_t)m->indices[3 * (size_t)f + k]];
@@ -583,7 +569,7 @@ static void sample_faces(const npr_mesh *m, unsigned long count,
         total += npr_face_cross_d(m, f, n);
     if (!(total > 0.0) || count == 0)
         return;
-    double step = total / (double)count, u = uniform01(rng), run = 0.0;
+    double step = total / (double)count, u = npr_splitmix64_unit(rng), run = 0.0;
     unsigned long i = 0;
     uint32_t last = 0; /* the last face with area, for rounding's leftovers */
     for (uint32_t f = 0; f < m->face_count && i < count; f++) {

@@ -23,6 +23,7 @@
 #include <stdlib.h>
 
 #include "check.h"
+#include "rng.h"
 
 /* One stroke at full pressure leaves 1 - INK of the paper's luminance: the
  * tone floor of npr_tam_target, so one stroke reads as the darkest tone. */
@@ -34,40 +35,26 @@
  * streams for the two kinds of texture. */
 enum { DOMAIN_2004 = 1, DOMAIN_TAM = 2 };
 
-/* splitmix64 (Steele, Lea, Flood, "Fast Splittable Pseudorandom Number
- * Generators", OOPSLA 2014): its finaliser hashes the seed, its stream
- * draws the choices. */
-static uint64_t mix64(uint64_t z)
-{
-    z += 0x9e3779b97f4a7c15u;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-    return z ^ (z >> 31);
-}
-
+/* splitmix64 (rng.h): its hash makes the seed, its stream draws the
+ * choices. */
 typedef struct rng {
     uint64_t s;
 } rng;
 
 static rng rng_for(int domain, unsigned seed, int variant, int a, int b)
 {
-    uint64_t h = mix64((uint64_t)domain);
-    h = mix64(h ^ seed);
-    h = mix64(h ^ (uint64_t)(uint32_t)variant);
-    h = mix64(h ^ (uint64_t)(uint32_t)a);
-    h = mix64(h ^ (uint64_t)(uint32_t)b);
+    uint64_t h = npr_hash64((uint64_t)domain);
+    h = npr_hash64(h ^ seed);
+    h = npr_hash64(h ^ (uint64_t)(uint32_t)variant);
+    h = npr_hash64(h ^ (uint64_t)(uint32_t)a);
+    h = npr_hash64(h ^ (uint64_t)(uint32_t)b);
     return (rng){h};
 }
 
 /* Uniform in [0, 1), 53 bits. */
 static double rng_unit(rng *r)
 {
-    r->s += 0x9e3779b97f4a7c15u;
-    uint64_t z = r->s;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-    z ^= z >> 31;
-    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
+    return npr_splitmix64_unit(&r->s);
 }
 
 /* An integer in [lo, hi]. */

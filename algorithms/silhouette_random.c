@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "rng.h"
 
 /* What testing an edge and walking on from it read, in one place: the
  * view vector's end (v0's position), both face normals with n1 negated on
@@ -52,19 +53,6 @@ struct npr_sil_random {
     int descent;          /* npr_sil_random_set_descent */
     uint32_t min_edges;   /* npr_sil_random_set_min_edges */
 };
-
-/* SplitMix64's finaliser (Steele, Lea, Flood 2014): a bijection on 64 bits
- * whose outputs for consecutive inputs are uncorrelated, so a counter run
- * through it is a random stream addressable by (seed, frame, k). */
-static uint64_t mix64(uint64_t x)
-{
-    x ^= x >> 30;
-    x *= UINT64_C(0xbf58476d1ce4e5b9);
-    x ^= x >> 27;
-    x *= UINT64_C(0x94d049bb133111eb);
-    x ^= x >> 31;
-    return x;
-}
 
 /* The second face's normal as the test sees it: negated on a FLIPPED
  * edge, so that n0 and n1 are comparable. */
@@ -341,10 +329,11 @@ uint32_t npr_sil_random_find(npr_sil_random *r, const float eye[3], int ortho,
             if (!test_edge(&q, r->prev[i]))
                 r->prev[n_lost++] = r->prev[i];
 
-        /* (2) Random edges, a pure function of (seed, frame, k). */
-        uint64_t key = mix64(((uint64_t)r->seed << 32) ^ (uint32_t)frame);
+        /* (2) Random edges, a pure function of (seed, frame, k): the
+         * counter key + (k + 1) gamma through splitmix64's finaliser. */
+        uint64_t key = npr_mix64(((uint64_t)r->seed << 32) ^ (uint32_t)frame);
         for (uint32_t k = 0; k < r->samples; k++) {
-            uint64_t x = mix64(key + (k + 1) * UINT64_C(0x9e3779b97f4a7c15));
+            uint64_t x = npr_mix64(key + (k + 1) * NPR_SPLITMIX64_GAMMA);
             /* Lemire's multiply-shift maps the top 32 bits onto [0, n). */
             uint32_t i = (uint32_t)(((x >> 32) * r->n_testable) >> 32);
             test_edge(&q, r->testable[i]);

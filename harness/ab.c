@@ -18,6 +18,7 @@
 #include "exit_codes.h"
 #include "labels.h"
 #include "params.h"
+#include "rng.h"
 #include "run_dir.h"
 #include "spec_text.h"
 #include "stats.h"
@@ -267,26 +268,6 @@ static int dir_state(const char *dir)
         any = strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
     closedir(d);
     return any;
-}
-
-static uint64_t splitmix(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9e3779b97f4a7c15u);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-    return z ^ (z >> 31);
-}
-
-/* Fisher-Yates over 0..n-1 (modulo bias is below 2^-40 for any suite). */
-static void shuffle(size_t *order, size_t n, uint64_t *state)
-{
-    for (size_t i = 0; i < n; i++)
-        order[i] = i;
-    for (size_t i = n; i > 1; i--) {
-        size_t j = (size_t)(splitmix(state) % i), t = order[i - 1];
-        order[i - 1] = order[j];
-        order[j] = t;
-    }
 }
 
 static double now_s(void)
@@ -628,7 +609,9 @@ static int ab_run_pairs(ab_main *m)
     double start = now_s();
     size_t done_runs = 0, total_runs = m->ncells * (size_t)m->pairs * 2;
     for (long r = 0; r < m->pairs; r++) {
-        shuffle(m->order, m->ncells, &rng);
+        for (size_t k = 0; k < m->ncells; k++)
+            m->order[k] = k;
+        npr_shuffle(m->order, m->ncells, &rng);
         for (size_t k = 0; k < m->ncells; k++) {
             size_t i = m->order[k];
             ab_cell *c = &m->cells[i];

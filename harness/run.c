@@ -21,6 +21,7 @@
 #include "report.h"
 #include "labels.h"
 #include "ratios.h"
+#include "rng.h"
 #include "runs_csv.h"
 #include "runs_metrics.h"
 #include "runs_row.h"
@@ -120,14 +121,6 @@ static size_t expected_units(const npr_cell *c)
     long rep = c->opts.repeat;
     return (size_t)(rep == NPR_REPEAT_AUTO ? NPR_REPEAT_AUTO_MIN : rep) +
            (c->opts.captures > 0);
-}
-
-static uint64_t splitmix64(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
 }
 
 /* Does one unit in this process: opens the cell, runs the repetition or
@@ -648,12 +641,7 @@ static void run_rounds(run_ctx *x)
                 order[m++] = i;
         if (m == 0)
             break;
-        for (size_t k = m; k > 1; k--) { /* Fisher-Yates */
-            size_t j = (size_t)(splitmix64(&seed) % k);
-            size_t t = order[k - 1];
-            order[k - 1] = order[j];
-            order[j] = t;
-        }
+        npr_shuffle(order, m, &seed);
         for (size_t k = 0; k < m; k++) {
             size_t i = order[k];
             if (!x->st[i].started)

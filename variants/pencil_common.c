@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "pencil_anchor.h"
+#include "rng.h"
 
 const npr_param_def npr_pencil_params[] = {
     {"levels", NPR_PARAM_INT, "4", 1, NPR_PENCIL_MAX_LEVELS, NULL,
@@ -316,17 +317,10 @@ int npr_pencil_setup(npr_pencil_kind kind, const npr_scene *scene,
     return 0;
 }
 
-static uint64_t mix64(uint64_t x)
-{
-    x += 0x9e3779b97f4a7c15ull;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
-}
-
 static uint64_t draw_of(unsigned seed, int band, int frame)
 {
-    return mix64(mix64(mix64(seed) ^ (uint64_t)band) ^ (uint64_t)frame);
+    return npr_hash64(npr_hash64(npr_hash64(seed) ^ (uint64_t)band) ^
+                      (uint64_t)frame);
 }
 
 /* One step of band k's chain to frame f: one of the other textures. */
