@@ -13,7 +13,7 @@
  * stream the compiler vectorises, where the literal per-edge test gathers
  * two normals and a position for each edge. (Normals packed in 16-bit
  * fixed point, 10 bytes a face, were measured no faster on the bunny and
- * cost 2e-4 of sil_recall, so they are not offered.)
+ * cost 2e-4 of line_recall, so they are not offered.)
  *
  * It cannot give npr_sil_test_d's answers (precision=double): the double
  * test measures from the edge's own v0, and a plane through the face's

@@ -393,12 +393,12 @@ static int count_nan_pixels(npr_cell_ctx *x, int n, int stride, long *out)
     return 0;
 }
 
-/* Scoring a line cell: sil_precision and sil_recall against the
+/* Scoring a line cell: line_precision and line_recall against the
  * variant's reference (silhouette.exact, which is its own), set up on the
  * cell's scene and run through the variant interface like any variant:
  * on its edge set (its report after its cpu stage for the frame) for
  * variants that report theirs, and on its line pixels with a 1-pixel
- * tolerance for those that do not (results/README.md, sil_precision),
+ * tolerance for those that do not (results/README.md, line_precision),
  * and each frame's line mask, for line_pop.
  * (edges_tested is measured on the timed frames, harness/runner.c.) */
 typedef struct line_score {
@@ -539,8 +539,10 @@ static void line_score_frame(line_score *ls, npr_cell_ctx *x,
         line_mask(x, ls->ref, ls->ref_state, NPR_SURFACE_FULL_DEPTH, f,
                   ls->rgba, ls->ref_mask);
         int w = npr_cell_width(x), h = npr_cell_height(x);
-        precision = npr_mask_near_fraction(mask, ls->ref_mask, w, h, 1);
-        recall = npr_mask_near_fraction(ls->ref_mask, mask, w, h, 1);
+        precision = npr_mask_near_fraction(mask, ls->ref_mask, w, h,
+                                           NPR_LINE_TOL_PX);
+        recall = npr_mask_near_fraction(ls->ref_mask, mask, w, h,
+                                        NPR_LINE_TOL_PX);
     }
     ls->precision += precision;
     ls->recall += recall;
@@ -686,10 +688,12 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
         res->line_pop = st.line_pop;
     }
     if (ls.frames > 0) {
-        res->has_sil = 1;
-        res->sil_pixels = !ls.edges;
-        res->sil_precision = ls.precision / ls.frames;
-        res->sil_recall = ls.recall / ls.frames;
+        res->has_line = 1;
+        res->line_pixels = !ls.edges;
+        res->line_precision = ls.precision / ls.frames;
+        res->line_recall = ls.recall / ls.frames;
+        res->line_f1 = npr_line_f1(res->line_precision, res->line_recall);
+        res->line_tol_px = ls.edges ? NAN : NPR_LINE_TOL_PX;
     }
     if (ref.frames > 0) {
         res->has_ref = 1;

@@ -219,8 +219,8 @@ static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
     cell->has_ref = u->has_ref;
     cell->has_tone = u->has_tone;
     cell->has_tone_rank = u->has_tone_rank;
-    cell->has_sil = u->has_sil;
-    cell->sil_pixels = u->sil_pixels;
+    cell->has_line = u->has_line;
+    cell->line_pixels = u->line_pixels;
     cell->has_nan = u->has_nan;
     cell->captures = u->captures;
 }
@@ -361,8 +361,8 @@ static void write_cell(run_ctx *x, size_t i)
         snprintf(s->rmse, sizeof s->rmse, "%.4f", cr->rmse_ref);
     else if (cr->ok && cr->has_tone)
         snprintf(s->rmse, sizeof s->rmse, "%.4f", cr->tone_err);
-    if (cr->ok && cr->has_sil)
-        snprintf(s->recall, sizeof s->recall, "%.4f", cr->sil_recall);
+    if (cr->ok && cr->has_line)
+        snprintf(s->recall, sizeof s->recall, "%.4f", cr->line_recall);
     if (cr->ok && cr->has_stability)
         snprintf(s->shower_door, sizeof s->shower_door, "%.3f",
                  cr->shower_door);
@@ -403,7 +403,7 @@ static const char *ratio_text(const npr_ratio *q, char *out, size_t n)
  * with fps and its interval, the ratio to its base cell with that
  * interval (results/ratios.h, paired by round), and the accuracy: the
  * error against the family's reference (rmse_ref, tone_err for pencil)
- * of shading cells, sil_recall of line cells, shower_door where a capture
+ * of shading cells, line_recall of line cells, shower_door where a capture
  * pass measured it. */
 static void print_table(const run_ctx *x)
 {

@@ -105,12 +105,15 @@ typedef struct npr_cell_result {
     npr_ft_stats ft;     /* over all timed frames */
 
     /* Filled by the capture pass; has_* say whether they are. */
-    int has_stability, has_line_pop, has_ref, has_sil, has_nan;
+    int has_stability, has_line_pop, has_ref, has_line, has_nan;
     long nan_pixels;     /* non-finite pixels over all captures, float
                             target */
     double flicker, static_diff, shower_door, flicker_tone, line_pop;
-    double sil_precision, sil_recall; /* against silhouette.exact */
-    int sil_pixels;      /* 1: scored on line pixels, 0: on edge sets */
+    double line_precision, line_recall; /* against the family's reference */
+    double line_f1;      /* of line_precision and line_recall, NaN when
+                            both are 0 */
+    double line_tol_px;  /* the pixel tolerance when line_pixels */
+    int line_pixels;     /* 1: scored on line pixels, 0: on edge sets */
     int lod_switches;    /* level changes between consecutive captures */
     double rmse_ref, psnr_ref, maxerr_ref, fail_pct_ref;
     /* Tone reproduction (results/tone_repro.h), mean over the captures;

@@ -20,7 +20,9 @@ enum { FIELD = NPR_RUNS_METRIC_TEXT };
 #define WHEN_STABILITY(r) ((r)->ok && (r)->has_stability)
 #define WHEN_LINE_POP(r) ((r)->ok && (r)->has_line_pop)
 #define WHEN_REF(r) ((r)->ok && (r)->has_ref)
-#define WHEN_SIL(r) ((r)->ok && (r)->has_sil)
+#define WHEN_LINE(r) ((r)->ok && (r)->has_line)
+#define WHEN_LINE_F1(r) (WHEN_LINE(r) && !isnan((r)->line_f1))
+#define WHEN_LINE_PIXELS(r) (WHEN_LINE(r) && (r)->line_pixels)
 #define WHEN_TONE(r) ((r)->ok && (r)->has_tone)
 #define WHEN_TONE_RANK(r) (WHEN_TONE(r) && (r)->has_tone_rank)
 #define WHEN_NAN(r) ((r)->ok && (r)->has_nan)
@@ -110,8 +112,8 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
         res->status ? npr_cell_status_name(res->status) : res->ok ? "ok" : "error";
     v[NPR_RUNS_COL_error] = res->ok ? "" : res->error;
     v[NPR_RUNS_COL_warning] = res->warning;
-    if (res->ok && res->has_sil)
-        v[NPR_RUNS_COL_sil_scoring] = res->sil_pixels ? "pixels" : "edges";
+    if (res->ok && res->has_line)
+        v[NPR_RUNS_COL_line_scoring] = res->line_pixels ? "pixels" : "edges";
     if (res->loaded) {
         const npr_mesh_stats *ms = &res->stats;
         NUM(NPR_RUNS_COL_vertices, "%u", res->vertices);

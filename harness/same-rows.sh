@@ -12,6 +12,14 @@
 # frame (frames/cell-NNN/*) must be byte for byte the same. Prints one line
 # a suite and exits 0 when all are the same, 1 otherwise.
 #
+# A base that names the line scores sil_precision, sil_recall and
+# sil_scoring compares them with the new build's line_precision,
+# line_recall and line_scoring (`renamed` below); the new build's line_f1
+# and line_tol_px, which such a base lacks, must then be what the base's
+# figures give: 2PR/(P+R) of its precision and recall to within the
+# columns' rounding (empty where P + R is 0), and a tolerance of 1 where it
+# scored on pixels (empty on edges).
+#
 # KEEP=base keeps base run directories already in OUT_DIR (run the base
 # once, check new builds against it). A base binary from an earlier
 # revision: `git worktree add /tmp/base REV
@@ -19,7 +27,7 @@
 # cmake --build /tmp/base/build -j2`, then /tmp/base/build/nprbench.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ $# -ge 3 ] || { sed -n 2,18p "$0" >&2; exit 2; }
+[ $# -ge 3 ] || { sed -n 2,27p "$0" >&2; exit 2; }
 base_bin=$(realpath "$1")
 new_bin=$(realpath "$2")
 out=$3
@@ -51,9 +59,19 @@ import csv, filecmp, os, sys
 base, new = sys.argv[1], sys.argv[2]
 clock = {'fps', 'fps_ci_lo', 'fps_ci_hi', 'rep_fps', 'cpu_ms', 'gpu_ms',
          'load_ms', 'prep_ms', 'setup_ms', 'pareto', 'model_source'}
+renamed = {'sil_precision': 'line_precision', 'sil_recall': 'line_recall',
+           'sil_scoring': 'line_scoring'}
 def rows(d):
     with open(os.path.join(d, 'runs.csv'), newline='') as f:
         return {r['cell']: r for r in csv.DictReader(f)}
+def derived(r):
+    # line_f1 and line_tol_px as the base's sil_* figures give them
+    p, rc = r.get('sil_precision', ''), r.get('sil_recall', '')
+    f1 = None
+    if p and rc and float(p) + float(rc) > 0:
+        f1 = 2 * float(p) * float(rc) / (float(p) + float(rc))
+    tol = '1' if r.get('sil_scoring') == 'pixels' else ''
+    return f1, tol
 a, b = rows(base), rows(new)
 bad = []
 if set(a) != set(b):
@@ -62,9 +80,21 @@ for cell in sorted(set(a) & set(b), key=int):
     for col in a[cell]:
         if col in clock or col.startswith('ft_'):
             continue
-        if a[cell][col] != b[cell].get(col):
-            bad.append('cell %s %s: %r != %r' % (cell, col, a[cell][col][:80],
-                                                 str(b[cell].get(col))[:80]))
+        ncol = renamed.get(col, col) if col not in b[cell] else col
+        if a[cell][col] != b[cell].get(ncol):
+            bad.append('cell %s %s: %r != %r' % (cell, ncol,
+                                                 a[cell][col][:80],
+                                                 str(b[cell].get(ncol))[:80]))
+    if 'sil_precision' in a[cell] and 'line_f1' in b[cell]:
+        f1, tol = derived(a[cell])
+        got = b[cell]['line_f1']
+        if (got == '') != (f1 is None) or (
+                f1 is not None and abs(float(got) - f1) > 2e-6):
+            bad.append('cell %s line_f1: %r, the base gives %r' %
+                       (cell, got, f1))
+        if b[cell]['line_tol_px'] != tol:
+            bad.append('cell %s line_tol_px: %r, the base gives %r' %
+                       (cell, b[cell]['line_tol_px'], tol))
 frames = 0
 for root, _, files in os.walk(os.path.join(base, 'frames')):
     for name in files:

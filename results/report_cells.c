@@ -16,7 +16,7 @@ static const npr_runs_column cell_cols[] = {
     NPR_RUNS_COL_psnr_ref,      NPR_RUNS_COL_tone_err,
     NPR_RUNS_COL_tone_rank,     NPR_RUNS_COL_flicker,
     NPR_RUNS_COL_shower_door,   NPR_RUNS_COL_line_pop,
-    NPR_RUNS_COL_sil_precision, NPR_RUNS_COL_sil_recall,
+    NPR_RUNS_COL_line_precision, NPR_RUNS_COL_line_recall,
     NPR_RUNS_COL_edges_tested,  NPR_RUNS_COL_nan_pixels,
     NPR_RUNS_COL_pareto,        NPR_RUNS_COL_status,
     NPR_RUNS_COL_params,

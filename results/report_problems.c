@@ -85,8 +85,8 @@ void section_problems(report *rp, const report_section *sec)
     for (size_t i = 0; i < r->t.nrows; i++) {
         if (!is_ok(r, i) || !exact_line_variant(r, i))
             continue;
-        double p = num(r, i, NPR_RUNS_COL_sil_precision);
-        double rc = num(r, i, NPR_RUNS_COL_sil_recall);
+        double p = num(r, i, NPR_RUNS_COL_line_precision);
+        double rc = num(r, i, NPR_RUNS_COL_line_recall);
         if (isnan(p) || isnan(rc))
             continue;
         exact++;
@@ -102,15 +102,15 @@ void section_problems(report *rp, const report_section *sec)
             "disagreements.",
             differ, exact);
         if (differ) {
-            static const char *const cols[] = {"cell",          "model",
-                                               "lines",         "precision",
-                                               "sil_precision", "sil_recall"};
+            static const char *const cols[] = {
+                "cell",      "model",          "lines",
+                "precision", "line_precision", "line_recall"};
             npr_doc_table(d, "disagree", cols, 6);
             for (size_t i = 0; i < r->t.nrows; i++) {
                 if (!is_ok(r, i) || !exact_line_variant(r, i))
                     continue;
-                double p = num(r, i, NPR_RUNS_COL_sil_precision);
-                double rc = num(r, i, NPR_RUNS_COL_sil_recall);
+                double p = num(r, i, NPR_RUNS_COL_line_precision);
+                double rc = num(r, i, NPR_RUNS_COL_line_recall);
                 if (!(p < 1 || rc < 1))
                     continue;
                 char prec[32];
@@ -120,8 +120,8 @@ void section_problems(report *rp, const report_section *sec)
                                    fld(r, i, NPR_RUNS_COL_model),
                                    fld(r, i, NPR_RUNS_COL_lines),
                                    prec,
-                                   fld(r, i, NPR_RUNS_COL_sil_precision),
-                                   fld(r, i, NPR_RUNS_COL_sil_recall)};
+                                   fld(r, i, NPR_RUNS_COL_line_precision),
+                                   fld(r, i, NPR_RUNS_COL_line_recall)};
                 npr_doc_row(d, NULL, v, 6);
             }
             npr_doc_table_end(d);

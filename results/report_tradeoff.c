@@ -18,15 +18,15 @@ static void family_of(const run *r, size_t i, char *out, size_t n)
 
 /* The error a cell is judged by in its family: rmse_ref for shading (for
  * pencil, whose reference is the target tone, tone_err), and for lines
- * 1 - F1 of sil_precision and sil_recall. NaN when none. */
+ * 1 - F1 of line_precision and line_recall. NaN when none. */
 static double cell_error(const run *r, size_t i)
 {
     if (!has_lines(r, i)) {
         double e = num(r, i, NPR_RUNS_COL_rmse_ref);
         return isnan(e) ? num(r, i, NPR_RUNS_COL_tone_err) : e;
     }
-    double p = num(r, i, NPR_RUNS_COL_sil_precision);
-    double rc = num(r, i, NPR_RUNS_COL_sil_recall);
+    double p = num(r, i, NPR_RUNS_COL_line_precision);
+    double rc = num(r, i, NPR_RUNS_COL_line_recall);
     if (isnan(p) || isnan(rc))
         return NAN;
     return p + rc > 0 ? 1.0 - 2.0 * p * rc / (p + rc) : 1.0;
@@ -420,8 +420,8 @@ void section_tradeoff(report *rp, const report_section *sec)
                  "against the error the family is judged by (rmse_ref "
                  "against the family's reference for shading; for pencil, "
                  "whose reference is the target tone (1 + n.l)/2, tone_err; "
-                 "1 - F1 of sil_precision and sil_recall against "
-                 "silhouette.exact for lines). Speed is on a log scale, so a "
+                 "1 - line_f1, the F1 of line_precision and line_recall "
+                 "against silhouette.exact, for lines). Speed is on a log scale, so a "
                  "cell twice as fast as its base stands as far above 1 as one "
                  "twice as slow stands below; the bars are the ratios' 95%% "
                  "intervals. A cell is on the front when no cell of the same "

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "csv.h"
+#include "sil_score.h"
 
 /* s as a count 0..10^9 into *out; -1 when it is not one. */
 static int parse_count(const char *s, long *out)
@@ -21,6 +22,97 @@ static int parse_count(const char *s, long *out)
     return 0;
 }
 
+/* The runs.csv schemas this reader reads: the one results/runs_csv.h
+ * writes, any earlier one less columns added since (found by name, they
+ * read as empty), and the one whose line scores were named sil_precision,
+ * sil_recall and sil_scoring. That one is read as the current: those
+ * columns renamed line_*, and line_f1 and line_tol_px added, worked out
+ * from them as the harness works them out (its pixel scoring had a
+ * tolerance of 1 pixel). Nothing after this reader sees the old names. */
+static const struct {
+    npr_runs_column now;
+    const char *before;
+} line_renamed[] = {
+    {NPR_RUNS_COL_line_precision, "sil_precision"},
+    {NPR_RUNS_COL_line_recall, "sil_recall"},
+    {NPR_RUNS_COL_line_scoring, "sil_scoring"},
+};
+
+/* Appends a column called name to t, empty in every row. Returns its
+ * index, or -1 (out of memory; t is as it was, less spare capacity). */
+static int table_add_col(npr_table *t, const char *name)
+{
+    char *h = strdup(name);
+    char **g = h ? realloc(t->header, ((size_t)t->ncols + 1) * sizeof *g)
+                 : NULL;
+    if (!g) {
+        free(h);
+        return -1;
+    }
+    t->header = g;
+    for (size_t r = 0; r < t->nrows; r++) {
+        char *e = strdup("");
+        g = e ? realloc(t->rows[r], ((size_t)t->ncols + 1) * sizeof *g)
+              : NULL;
+        if (!g) {
+            free(e);
+            for (size_t q = 0; q < r; q++)
+                free(t->rows[q][t->ncols]);
+            free(h);
+            return -1;
+        }
+        t->rows[r] = g;
+        g[t->ncols] = e;
+    }
+    t->header[t->ncols] = h;
+    return t->ncols++;
+}
+
+/* A run of the sil_* schema read as the current one (line_renamed). */
+static int upgrade_line_columns(npr_table *t)
+{
+    int col[3];
+    for (int k = 0; k < 3; k++) {
+        col[k] = npr_table_col(t, line_renamed[k].before);
+        if (npr_table_col(t, npr_runs_column_names[line_renamed[k].now]) >=
+                0 ||
+            col[k] < 0)
+            return 0; /* the current schema, or no line scores at all */
+    }
+    for (int k = 0; k < 3; k++) {
+        char *name = strdup(npr_runs_column_names[line_renamed[k].now]);
+        if (!name)
+            return -1;
+        free(t->header[col[k]]);
+        t->header[col[k]] = name;
+    }
+    int f1 = table_add_col(t, npr_runs_column_names[NPR_RUNS_COL_line_f1]);
+    int tol = f1 < 0 ? -1
+                     : table_add_col(t, npr_runs_column_names
+                                            [NPR_RUNS_COL_line_tol_px]);
+    if (tol < 0)
+        return -1;
+    for (size_t r = 0; r < t->nrows; r++) {
+        char **row = t->rows[r], *end0, *end1, text[32] = "";
+        double p = strtod(row[col[0]], &end0), rc = strtod(row[col[1]], &end1);
+        double v = npr_line_f1(p, rc);
+        if (row[col[0]][0] && !*end0 && row[col[1]][0] && !*end1 && !isnan(v))
+            snprintf(text, sizeof text, "%.6f", v);
+        char *a = strdup(text);
+        char *b = strdup(strcmp(row[col[2]], "pixels") == 0 ? "1" : "");
+        if (!a || !b) {
+            free(a);
+            free(b);
+            return -1;
+        }
+        free(row[f1]);
+        row[f1] = a;
+        free(row[tol]);
+        row[tol] = b;
+    }
+    return 0;
+}
+
 int npr_run_dir_open(const char *dir, npr_run_dir *d, char *err,
                      size_t errlen)
 {
@@ -30,6 +122,11 @@ int npr_run_dir_open(const char *dir, npr_run_dir *d, char *err,
     snprintf(path, sizeof path, "%s/runs.csv", dir);
     if (npr_table_read(path, &d->t, err, errlen) != 0)
         return -1;
+    if (upgrade_line_columns(&d->t) != 0) {
+        snprintf(err, errlen, "%s: out of memory", path);
+        npr_table_free(&d->t);
+        return -1;
+    }
     for (int c = 0; c < NPR_RUNS_COLUMN_COUNT; c++)
         d->col[c] = npr_table_col(&d->t, npr_runs_column_names[c]);
     snprintf(path, sizeof path, "%s/env.json", dir);

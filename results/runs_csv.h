@@ -32,7 +32,8 @@
     X(line_pop) X(rmse_ref) X(psnr_ref) X(maxerr_ref) X(fail_pct_ref)        \
     X(tone_err) X(tone_err_abs) X(tone_slope) X(tone_intercept)             \
     X(tone_rank)                                                             \
-    X(sil_precision) X(sil_recall) X(sil_scoring) X(edges_tested)            \
+    X(line_precision) X(line_recall) X(line_f1) X(line_scoring)              \
+    X(line_tol_px) X(edges_tested)                                           \
     X(nan_pixels)                                                            \
     X(pareto) X(spec) X(status) X(error) X(warning) X(lines_exact)
 

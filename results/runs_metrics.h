@@ -11,8 +11,9 @@
  *   when:   the cell's state the value needs: OK (timed), LOADED (model
  *           loaded), LOD (loaded, with lod= other than 1; LOD_HAUSDORFF
  *           with its distance measured, LOD_STABILITY with stability
- *           too), CI (>= 6 repetitions), STABILITY, LINE_POP, REF, SIL,
- *           TONE (TONE_RANK: with tone_rank defined), NAN (the capture
+ *           too), CI (>= 6 repetitions), STABILITY, LINE_POP, REF, LINE
+ *           (LINE_F1: with precision + recall > 0, LINE_PIXELS: scored on
+ *           pixels), TONE (TONE_RANK: with tone_rank defined), NAN (the capture
  *           pass measured it)
  *   merge:  FINISH (computed from the frame times after merging), PREPARE
  *           (the parent's, before forking), FIRST (the first child's),
@@ -68,8 +69,10 @@
     X(tone_slope, D, "%.5f", TONE, CAPTURE, (tone_slope))                    \
     X(tone_intercept, D, "%.5f", TONE, CAPTURE, (tone_intercept))            \
     X(tone_rank, D, "%.5f", TONE_RANK, CAPTURE, (tone_rank))                 \
-    X(sil_precision, D, "%.6f", SIL, CAPTURE, (sil_precision))               \
-    X(sil_recall, D, "%.6f", SIL, CAPTURE, (sil_recall))                     \
+    X(line_precision, D, "%.6f", LINE, CAPTURE, (line_precision))            \
+    X(line_recall, D, "%.6f", LINE, CAPTURE, (line_recall))                  \
+    X(line_f1, D, "%.6f", LINE_F1, CAPTURE, (line_f1))                       \
+    X(line_tol_px, D, "%g", LINE_PIXELS, CAPTURE, (line_tol_px))             \
     X(edges_tested, D, "%.6f", OK, MEAN, (tested_sum, tested_frames))        \
     X(nan_pixels, L, "%ld", NAN, CAPTURE, (nan_pixels))
 

@@ -1,5 +1,6 @@
 #include "sil_score.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 static int cmp_u32(const void *a, const void *b)
@@ -18,4 +19,11 @@ void npr_sil_score(const uint32_t *found, uint32_t n_found,
                         cmp_u32) != NULL;
     *precision = n_found ? (double)hits / n_found : 1.0;
     *recall = n_truth ? (double)hits / n_truth : 1.0;
+}
+
+double npr_line_f1(double precision, double recall)
+{
+    return precision + recall > 0 ? 2.0 * precision * recall /
+                                        (precision + recall)
+                                  : NAN;
 }

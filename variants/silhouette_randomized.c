@@ -8,7 +8,7 @@
  * off) walk from lost edges towards the silhouette and through edges seen
  * nearly edge-on, for the small loops noisy meshes keep making. Fast on
  * large meshes and not exact: loops that nothing reaches are missed, which
- * sil_recall measures. Random choices come from (seed, frame), and the
+ * line_recall measures. Random choices come from (seed, frame), and the
  * search starts afresh at every jump along the path, so the capture pass
  * replays the timed frames' choices. Borders and creases are
  * found once.

@@ -70,8 +70,8 @@ typedef struct npr_frame {
     vec3 light;            /* unit direction towards the light, object space */
 } npr_frame;
 
-/* What a line variant found in its last frame, for sil_precision,
- * sil_recall and edges_tested (the capture pass asks after each frame). */
+/* What a line variant found in its last frame, for line_precision,
+ * line_recall and edges_tested (the capture pass asks after each frame). */
 typedef struct npr_line_report {
     const uint32_t *silhouettes; /* the frame's silhouette edges (indices
                                     into the adjacency, no duplicates, any
