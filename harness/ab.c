@@ -10,9 +10,9 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
+#include "clock.h"
 #include "compare.h"
 #include "csv.h"
 #include "exit_codes.h"
@@ -268,13 +268,6 @@ static int dir_state(const char *dir)
         any = strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
     closedir(d);
     return any;
-}
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 static void fmt_duration(double s, char *out, size_t n)
@@ -606,7 +599,7 @@ static int ab_run_pairs(ab_main *m)
             m->ncells * (size_t)m->pairs * 2, m->bin_path[0], m->bin_path[1]);
 
     uint64_t rng = (uint64_t)m->seed;
-    double start = now_s();
+    double start = npr_now_s();
     size_t done_runs = 0, total_runs = m->ncells * (size_t)m->pairs * 2;
     for (long r = 0; r < m->pairs; r++) {
         for (size_t k = 0; k < m->ncells; k++)
@@ -657,7 +650,7 @@ static int ab_run_pairs(ab_main *m)
                     total_runs -= 2 * (size_t)(m->pairs - r) - (size_t)(o + 1);
                 }
             }
-            double el = now_s() - start, left = done_runs
+            double el = npr_now_s() - start, left = done_runs
                                                     ? el / (double)done_runs *
                                                           (double)(total_runs -
                                                                    done_runs)

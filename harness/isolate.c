@@ -12,17 +12,10 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
+#include "clock.h"
 #include "model.h"
-
-static double wall_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec / 1e9;
-}
 
 /* ---- one unit in a child --------------------------------------------- */
 
@@ -48,13 +41,13 @@ static int write_all(int fd, const void *p, size_t n)
     return 0;
 }
 
-/* Reads n bytes before `deadline` (wall_s). Returns 0, -1 on EOF or
+/* Reads n bytes before `deadline` (npr_now_s). Returns 0, -1 on EOF or
  * error, -2 on timeout. */
 static int read_all(int fd, void *p, size_t n, double deadline)
 {
     char *c = p;
     while (n > 0) {
-        double left = deadline - wall_s();
+        double left = deadline - npr_now_s();
         if (left <= 0)
             return -2;
         struct pollfd pfd = {fd, POLLIN, 0};
@@ -140,7 +133,7 @@ int npr_isolate_unit(npr_unit_fn fn, void *arg, double seconds,
 #endif
         _exit(0);
     }
-    double deadline = wall_s() + seconds;
+    double deadline = npr_now_s() + seconds;
     reply rp;
     int rc = read_all(fds[0], &rp, sizeof rp, deadline);
     double *ms = NULL;
@@ -208,12 +201,12 @@ int npr_isolate_probe_model(const npr_cell *c, double seconds,
         write_all(fds[1], err, strlen(err));
         _exit(1);
     }
-    double deadline = wall_s() + seconds;
+    double deadline = npr_now_s() + seconds;
     char msg[sizeof cell->error];
     size_t got = 0;
     int timed_out = 0;
     for (;;) {
-        double left = deadline - wall_s();
+        double left = deadline - npr_now_s();
         struct pollfd pfd = {fds[0], POLLIN, 0};
         int rc = left > 0 ? poll(&pfd, 1, (int)(left * 1000) + 1) : 0;
         if (rc < 0 && errno == EINTR)

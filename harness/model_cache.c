@@ -5,16 +5,10 @@
 #include <string.h>
 #include <time.h>
 
+#include "clock.h"
 #include "lod.h"
 #include "mesh_distance.h"
 #include "model.h"
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
 
 static void entry_free(model_entry *e)
 {
@@ -45,26 +39,26 @@ static void load_entry(model_entry *e, const npr_cell *c,
                        npr_cell_result *res)
 {
     const char *name = c->key[NPR_KEY_MODEL].text;
-    double t0 = now_ms();
+    double t0 = npr_now_ms();
     if (npr_model_load(name, &e->mesh, e->error, sizeof e->error) != 0) {
         e->failed = 1;
-        res->load_ms = now_ms() - t0;
+        res->load_ms = npr_now_ms() - t0;
         return;
     }
-    res->load_ms = now_ms() - t0;
+    res->load_ms = npr_now_ms() - t0;
     e->extent = npr_mesh_extent(&e->mesh);
     int oom = 0;
     if (e->lod < 1.0) {
-        t0 = now_ms();
+        t0 = npr_now_ms();
         oom |= npr_mesh_simplify(&e->mesh, e->lod, &e->lod_error) != 0;
-        e->lod_ms = now_ms() - t0;
+        e->lod_ms = npr_now_ms() - t0;
         res->prep_ms += e->lod_ms;
         add_built(res, "lod");
     }
     /* Statistics and the culling decision: always, on the mesh as drawn. */
-    t0 = now_ms();
+    t0 = npr_now_ms();
     oom |= npr_mesh_topology(&e->mesh) != 0;
-    res->load_ms += now_ms() - t0;
+    res->load_ms += npr_now_ms() - t0;
     if (!oom && e->mesh.stats.degenerate_faces == e->mesh.face_count) {
         snprintf(e->error, sizeof e->error, "%s: all %u faces are degenerate "
                  "(zero area): nothing to draw", name, e->mesh.face_count);
@@ -72,9 +66,9 @@ static void load_entry(model_entry *e, const npr_cell *c,
         return;
     }
     if (e->opt == 0) {
-        t0 = now_ms();
+        t0 = npr_now_ms();
         oom |= npr_mesh_optimise(&e->mesh) != 0;
-        res->prep_ms += now_ms() - t0;
+        res->prep_ms += npr_now_ms() - t0;
         add_built(res, "cache_order");
     }
     if (oom) {
@@ -105,11 +99,11 @@ static crease_set *get_creases(model_entry *e, double degrees,
         e->crease_sets--;
     }
     crease_set *cs = &e->creases[e->crease_sets];
-    double t0 = now_ms();
+    double t0 = npr_now_ms();
     if (npr_creases_build(&e->mesh, &e->adjacency, e->face_normals, degrees,
                           &cs->edges, &cs->count) != 0)
         return NULL;
-    res->prep_ms += now_ms() - t0;
+    res->prep_ms += npr_now_ms() - t0;
     cs->degrees = degrees;
     cs->users = 1;
     e->crease_sets++;
@@ -128,28 +122,28 @@ static int build_needs(model_entry *e, unsigned needs, npr_cell_result *res)
         needs |= NPR_NEED_ADJACENCY | NPR_NEED_FACE_NORMALS;
     double t0;
     if ((needs & NPR_NEED_NORMALS) && !e->mesh.normals) {
-        t0 = now_ms();
+        t0 = npr_now_ms();
         if (npr_mesh_vertex_normals(&e->mesh) != 0)
             return -1;
-        res->prep_ms += now_ms() - t0;
+        res->prep_ms += npr_now_ms() - t0;
         add_built(res, "normals");
     }
     if ((needs & NPR_NEED_FACE_NORMALS) && !e->face_normals) {
-        t0 = now_ms();
+        t0 = npr_now_ms();
         e->face_normals = malloc(((size_t)e->mesh.face_count * 3 + 1) *
                                  sizeof(float));
         if (!e->face_normals)
             return -1;
         npr_mesh_face_normals(&e->mesh, e->face_normals);
-        res->prep_ms += now_ms() - t0;
+        res->prep_ms += npr_now_ms() - t0;
         add_built(res, "face_normals");
     }
     if ((needs & NPR_NEED_ADJACENCY) && !e->has_adjacency) {
-        t0 = now_ms();
+        t0 = npr_now_ms();
         if (npr_adjacency_build(&e->mesh, &e->adjacency) != 0)
             return -1;
         e->has_adjacency = 1;
-        res->prep_ms += now_ms() - t0;
+        res->prep_ms += npr_now_ms() - t0;
         add_built(res, "adjacency");
     }
     return 0;
@@ -221,13 +215,13 @@ static model_entry *get_model(npr_model_cache *r, const npr_cell *c,
 static void build_level(model_entry *e, const model_entry *full, int k,
                         npr_cell_result *res)
 {
-    double t0 = now_ms();
+    double t0 = npr_now_ms();
     int oom = npr_mesh_simplify_to_error(&full->mesh, npr_lod_level_error(k),
                                          &e->mesh, &e->lod_error) != 0;
     oom |= !oom && npr_mesh_topology(&e->mesh) != 0;
     if (!oom && full->opt == 0)
         oom |= npr_mesh_optimise(&e->mesh) != 0;
-    e->lod_ms = now_ms() - t0;
+    e->lod_ms = npr_now_ms() - t0;
     e->extent = full->extent;
     res->prep_ms += e->lod_ms;
     char what[32];
@@ -265,14 +259,14 @@ void npr_model_cache_hausdorff(model_entry *e, const model_entry *full,
 {
     if (e->has_hausdorff)
         return;
-    double t0 = now_ms();
+    double t0 = npr_now_ms();
     npr_mesh_distance d;
     if (npr_mesh_distance_sampled(&e->mesh, &full->mesh, HAUSDORFF_SAMPLES,
                                   1, &d) != 0)
         return; /* no memory: the column stays empty */
     e->hausdorff = d.hausdorff;
     e->has_hausdorff = 1;
-    res->prep_ms += now_ms() - t0;
+    res->prep_ms += npr_now_ms() - t0;
     add_built(res, "hausdorff");
 }
 

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "capture.h"
+#include "clock.h"
 #include "csv.h"
 #include "env.h"
 #include "exit_codes.h"
@@ -26,13 +27,6 @@
 #include "runs_metrics.h"
 #include "runs_row.h"
 #include "stats.h"
-
-static double wall_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec / 1e9;
-}
 
 /* ---- the run's state --------------------------------------------------- */
 
@@ -90,7 +84,7 @@ static void progress(run_ctx *x, size_t i, int round, int rep)
     const npr_cell *c = &x->cells->cells[i];
     const npr_variant *s = c->variant[NPR_KIND_SHADE];
     const npr_variant *l = c->variant[NPR_KIND_LINES];
-    double elapsed = wall_s() - x->t0;
+    double elapsed = npr_now_s() - x->t0;
     char eta[32] = "?", what[64], where[32] = "";
     if (x->units_done > 0 && x->units > x->units_done)
         snprintf(eta, sizeof eta, "%.0fs",
@@ -519,13 +513,13 @@ static int run_one(run_ctx *x, size_t i, int rep, int round)
     if (c->opts.save != NPR_SAVE_NONE)
         snprintf(save_dir, sizeof save_dir, "%s/frames/cell-%03d", x->o->dir,
                  cell_number(x, i));
-    double t0 = wall_s();
+    double t0 = npr_now_s();
     double left = c->opts.cell_timeout - st->spent;
     int rc = x->o->in_process
                  ? run_unit_in_process(x->r, c, &u, save_dir, cr)
                  : run_unit_isolated(x->r, c, &u, save_dir,
                                      left > 0 ? left : 0.001, cr);
-    st->spent += wall_s() - t0;
+    st->spent += npr_now_s() - t0;
     x->units_done++;
     if (rc != 0) {
         if (cr->status == NPR_CELL_RUNNING)
@@ -771,7 +765,7 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
     sa.sa_handler = on_sigint;
     sigaction(SIGINT, &sa, &old_sa);
     interrupted = 0;
-    x.t0 = wall_s();
+    x.t0 = npr_now_s();
     if (o->interleave)
         run_rounds(&x);
     else
@@ -780,7 +774,7 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
     if (x.tty)
         fprintf(stderr, "\r\033[K");
     fprintf(stderr, "%zu of %zu cells in %.1fs\n", x.cells_done, n,
-            wall_s() - x.t0);
+            npr_now_s() - x.t0);
     if (close_outputs(&x) != 0)
         x.write_failed = 1;
     if (!x.write_failed && npr_pareto_fill(o->dir) != 0)

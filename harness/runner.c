@@ -9,6 +9,7 @@
 #include <cglm/cglm.h>
 
 #include "backend.h"
+#include "clock.h"
 #include "gl.h"
 #include "mesh_gl.h"
 #include "model.h"
@@ -82,13 +83,6 @@ static int is_software(const char *renderer)
 {
     return strstr(renderer, "llvmpipe") || strstr(renderer, "softpipe") ||
            strstr(renderer, "swrast") || strstr(renderer, "Software");
-}
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
 }
 
 
@@ -388,7 +382,7 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
     x->rule = p.rule;
     x->software = is_software(r->backend.gl_renderer);
 
-    double t0 = now_ms();
+    double t0 = npr_now_ms();
     char err[1024] = "";
     if (npr_target_create(&x->target, c->opts.width, c->opts.height,
                           c->opts.samples, err, sizeof err) != 0) {
@@ -421,7 +415,7 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
         npr_cell_close(x);
         return NULL;
     }
-    res->setup_ms = now_ms() - t0;
+    res->setup_ms = npr_now_ms() - t0;
     return x;
 fail:
     npr_cell_plan_release(&p);
@@ -584,13 +578,13 @@ static void frame(npr_cell_ctx *x, const npr_frame *fp, npr_target *t,
 {
     const npr_cell *c = x->cell;
     npr_frame f = *fp;
-    double t0 = now_ms();
+    double t0 = npr_now_ms();
     x->lv = level_of(x, f.index);
     for (int k = 0; k < NPR_KIND_COUNT; k++)
         if (c->variant[k] && c->variant[k]->cpu)
             c->variant[k]->cpu(x->lv->state[k], &f);
     if (cpu_ms)
-        *cpu_ms = now_ms() - t0;
+        *cpu_ms = npr_now_ms() - t0;
     npr_target_bind(t);
     gl.ClearColor(1.0f, 1.0f, 1.0f, 1.0f);
     gl.ClearDepth(1.0);
@@ -710,12 +704,12 @@ static double timed_frame(npr_cell_ctx *x, int index, npr_cell_result *res)
     /* The camera and light are the harness's work: outside the clock. */
     npr_frame f;
     npr_cell_frame_info(x, index, &f);
-    double t0 = now_ms(), cpu_ms = 0.0;
+    double t0 = npr_now_ms(), cpu_ms = 0.0;
     frame(x, &f, &x->target, &cpu_ms);
     if (q)
         gl.EndQuery(GL_TIME_ELAPSED);
     npr_cell_sync(x);
-    double ms = now_ms() - t0;
+    double ms = npr_now_ms() - t0;
     if (q) { /* after the clock stopped: reading the query is not timed */
         GLuint64 ns = 0;
         gl.GetQueryObjectui64v(q, GL_QUERY_RESULT, &ns);

@@ -9,9 +9,9 @@
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 #include <unistd.h>
 
+#include "clock.h"
 #include "gl.h"
 #include "variant.h"
 
@@ -279,13 +279,6 @@ typedef struct busy {
     double ms;
 } busy;
 
-static double busy_now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
-}
-
 static int busy_setup(const npr_scene *scene, void **out, char *err,
                       size_t errlen)
 {
@@ -313,8 +306,8 @@ static void busy_cpu(void *p, const npr_frame *f)
 {
     (void)f;
     const busy *s = p;
-    double end = busy_now_ms() + s->ms;
-    while (busy_now_ms() < end)
+    double end = npr_now_ms() + s->ms;
+    while (npr_now_ms() < end)
         ;
 }
 

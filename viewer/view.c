@@ -15,6 +15,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include "clock.h"
 #include "exit_codes.h"
 #include "view_int.h"
 #include "view_panel.h"
@@ -181,15 +182,15 @@ static void frame(npr_viewer *v, GLFWwindow *win)
     npr_view_render(v, &t);
     npr_view_record_frame(v);
     npr_view_stability_frame(v); /* untimed, and its cost shown */
-    double t0 = npr_view_now_ms();
+    double t0 = npr_now_ms();
     blit(v, fw, fh);
     gl.Finish();
-    double t1 = npr_view_now_ms();
+    double t1 = npr_now_ms();
     npr_panel_frame(v, v->panel);
     gl.Finish();
-    double t2 = npr_view_now_ms();
+    double t2 = npr_now_ms();
     glfwSwapBuffers(win);
-    double t3 = npr_view_now_ms();
+    double t3 = npr_now_ms();
     t.blit_ms = t1 - t0;
     t.panel_ms = t2 - t1;
     t.swap_ms = t3 - t2;
@@ -269,7 +270,7 @@ static int write_times(const char *path, const npr_view_times *t, long n,
 
 int npr_view_main(int argc, char **argv)
 {
-    double start_ms = npr_view_now_ms();
+    double start_ms = npr_now_ms();
     view_args a;
     int rc = parse_args(argc, argv, &a);
     if (rc != 0)

@@ -15,8 +15,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "clock.h"
 #include "view_int.h"
 
 /* The keys a frame reads afresh, so that changing only them needs no
@@ -26,13 +26,6 @@ static const char *const pose_keys[] = {"camera",   "azimuth",
                                         "speed",    "flight",
                                         "light",    "light_azimuth",
                                         "light_elevation"};
-
-double npr_view_now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
 
 void npr_view_say(npr_viewer *v, int is_error, const char *fmt, ...)
 {
@@ -85,7 +78,7 @@ static int finish_open(npr_viewer *v, int into)
     v->res = res;
     v->cur = into;
     if (v->first_shown_s == 0.0) {
-        v->first_shown_s = (npr_view_now_ms() - v->start_ms) / 1000.0;
+        v->first_shown_s = (npr_now_ms() - v->start_ms) / 1000.0;
         npr_view_say(v, 0, "%s: %u faces, ready %.2f s after start",
                      c->key[NPR_KEY_MODEL].text, res.faces,
                      v->first_shown_s);
@@ -115,7 +108,7 @@ static int open_slot(npr_viewer *v, int into)
     memset(&v->load_res, 0, sizeof v->load_res);
     v->load_slot = into;
     v->load_done = 0;
-    v->load_t0 = npr_view_now_ms();
+    v->load_t0 = npr_now_ms();
     if (pthread_create(&v->load_thread, NULL, load_thread, v) != 0)
         return finish_open(v, into); /* no thread: load here */
     v->loading = 1;

@@ -146,9 +146,6 @@ typedef struct npr_viewer {
     npr_cell_result load_res;
 } npr_viewer;
 
-/* Milliseconds of CLOCK_MONOTONIC (view_cell.c). */
-double npr_view_now_ms(void);
-
 /* Finishes a load that is done (the GL part of its open). Returns 1 while
  * one is still loading, 0 when none is (or it opened), -1 when it failed
  * (said in v->message; the cell shown stays). */

@@ -10,6 +10,7 @@
 
 #include "cel.h"
 #include "cel_common.h"
+#include "clock.h"
 #include "view_int.h"
 #include "view_panel.h"
 
@@ -308,7 +309,7 @@ int npr_viewp_loading(const npr_viewer *v, const char **name,
     if (!v->loading)
         return 0;
     *name = v->cells[v->load_slot].key[NPR_KEY_MODEL].text;
-    *seconds = (npr_view_now_ms() - v->load_t0) / 1000.0;
+    *seconds = (npr_now_ms() - v->load_t0) / 1000.0;
     return 1;
 }
 

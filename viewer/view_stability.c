@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "clock.h"
 #include "stability.h"
 #include "view_int.h"
 
@@ -64,7 +65,7 @@ void npr_view_stability_frame(npr_viewer *v)
     npr_view_stability *s = &v->stab;
     if (!s->on || !v->ctx || v->loading)
         return;
-    double t0 = npr_view_now_ms();
+    double t0 = npr_now_ms();
     if (ready(s, v->ctx) != 0) {
         s->on = 0;
         drop(s);
@@ -96,7 +97,7 @@ void npr_view_stability_frame(npr_viewer *v)
     s->flicker = st.flicker;
     s->static_diff = st.static_diff;
     s->shower_door = st.shower_door;
-    s->cost_ms = npr_view_now_ms() - t0;
+    s->cost_ms = npr_now_ms() - t0;
 }
 
 void npr_view_stability_free(npr_view_stability *s)
