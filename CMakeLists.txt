@@ -147,6 +147,7 @@ add_library(npr_harness STATIC
   harness/cell_result.c
   harness/cli.c
   harness/flight.c
+  harness/fs.c
   harness/isolate.c
   harness/lod.c
   harness/malloc_tuning.c

@@ -16,6 +16,7 @@
 #include "compare.h"
 #include "csv.h"
 #include "exit_codes.h"
+#include "fs.h"
 #include "labels.h"
 #include "params.h"
 #include "rng.h"
@@ -141,20 +142,6 @@ typedef struct rep_result {
     char error[512];
 } rep_result;
 
-static int mkdir_p(const char *path)
-{
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s", path);
-    for (char *p = tmp + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(tmp, 0777) != 0 && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    return mkdir(tmp, 0777) != 0 && errno != EEXIST ? -1 : 0;
-}
-
 /* Runs `BINARY run -b spec --out dir` (no shell), its stdout and stderr
  * into dir/log.txt, and reads back its runs.csv row. */
 static void run_rep(binary *bin, const char *spec, const char *dir,
@@ -164,7 +151,7 @@ static void run_rep(binary *bin, const char *spec, const char *dir,
     memset(res, 0, sizeof *res);
     res->ms = NAN;
     snprintf(log, sizeof log, "%s/log.txt", dir);
-    if (mkdir_p(dir) != 0) {
+    if (npr_mkdir_p(dir) != 0) {
         snprintf(res->error, sizeof res->error, "cannot create %s: %s", dir,
                  strerror(errno));
         return;
@@ -566,7 +553,7 @@ static int ab_open_out(ab_main *m)
         return NPR_EXIT_OUTPUT;
     }
     snprintf(path, sizeof path, "%s/runs", m->out);
-    if (mkdir_p(path) != 0) {
+    if (npr_mkdir_p(path) != 0) {
         fprintf(stderr, "nprbench ab: cannot create %s: %s\n", path,
                 strerror(errno));
         return NPR_EXIT_OUTPUT;

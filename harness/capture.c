@@ -7,6 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "fs.h"
 #include "gl.h"
 #include "image.h"
 #include "mesh.h"
@@ -572,19 +573,6 @@ static void save_frame(const char *dir, int i, const frame_buffers *b, int w,
     npr_image_write_exr(path, b->position, w, h, 4, 1, err, sizeof err);
 }
 
-static void make_dirs(const char *dir)
-{
-    char tmp[4400];
-    snprintf(tmp, sizeof tmp, "%s", dir);
-    for (char *p = tmp + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            mkdir(tmp, 0777);
-            *p = '/';
-        }
-    mkdir(tmp, 0777);
-}
-
 int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
                      npr_cell_result *res)
 {
@@ -619,7 +607,7 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
         goto done;
     }
     if (save_dir && save_dir[0])
-        make_dirs(save_dir);
+        npr_mkdir_p(save_dir);
     npr_stability_sum look = {0}, tone = {0};
     int level = -1;
     res->lod_switches = 0;

@@ -13,6 +13,7 @@
 #include "backend.h"
 #include "compare.h"
 #include "env.h"
+#include "fs.h"
 #include "malloc_tuning.h"
 #include "merge.h"
 #include "model.h"
@@ -290,20 +291,6 @@ static void suite_label(const char *arg, char *out, size_t n)
         *dot = '\0';
 }
 
-static int mkdir_p(const char *path)
-{
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s", path);
-    for (char *p = tmp + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(tmp, 0777) != 0 && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    return mkdir(tmp, 0777) != 0 && errno != EEXIST ? -1 : 0;
-}
-
 /* Creates the run directory; never reuses one that holds a run. */
 static int make_run_dir(const char *out_opt, const char *label, char *dir,
                         size_t n)
@@ -317,7 +304,7 @@ static int make_run_dir(const char *out_opt, const char *label, char *dir,
                     "choose another --out\n", dir);
             return -1;
         }
-        if (mkdir_p(dir) != 0) {
+        if (npr_mkdir_p(dir) != 0) {
             fprintf(stderr, "nprbench: cannot create %s: %s\n", dir,
                     strerror(errno));
             return -1;
@@ -327,7 +314,7 @@ static int make_run_dir(const char *out_opt, const char *label, char *dir,
     char stamp[32];
     time_t t = time(NULL);
     strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", gmtime(&t));
-    if (mkdir_p(RUNS_DIR) != 0) {
+    if (npr_mkdir_p(RUNS_DIR) != 0) {
         fprintf(stderr, "nprbench: cannot create %s: %s\n", RUNS_DIR,
                 strerror(errno));
         return -1;

@@ -11,6 +11,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "fs.h"
+
 enum { CACHE_VERSION = 1 };
 
 /* The entry's header; positions and indices follow. */
@@ -119,17 +121,6 @@ int npr_mesh_cache_load(const char *path, npr_mesh *m)
     return 0;
 }
 
-static void make_dirs(char *dir)
-{
-    for (char *p = dir + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            mkdir(dir, 0777);
-            *p = '/';
-        }
-    mkdir(dir, 0777);
-}
-
 void npr_mesh_cache_store(const char *path, const npr_mesh *m)
 {
     char real[PATH_MAX], file[PATH_MAX + 64], tmp[PATH_MAX + 96];
@@ -139,7 +130,7 @@ void npr_mesh_cache_store(const char *path, const npr_mesh *m)
         entry_path(real, file, sizeof file) != 0 ||
         cache_dir(dir, sizeof dir) != 0)
         return;
-    make_dirs(dir);
+    npr_mkdir_p(dir);
     h.vertex_count = m->vertex_count;
     h.face_count = m->face_count;
     h.model_scale = m->model_scale;
