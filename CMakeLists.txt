@@ -95,6 +95,7 @@ add_library(npr_results STATIC
   results/compare_run.c
   results/csv.c
   results/env.c
+  results/json.c
   results/labels.c
   results/merge.c
   results/pareto.c

@@ -17,6 +17,7 @@
 #include "csv.h"
 #include "exit_codes.h"
 #include "fs.h"
+#include "json.h"
 #include "labels.h"
 #include "params.h"
 #include "rng.h"
@@ -269,20 +270,6 @@ static void fmt_duration(double s, char *out, size_t n)
                  fmod(s, 3600.0) / 60.0);
 }
 
-static void json_string(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        if (*p == '"' || *p == '\\')
-            fprintf(f, "\\%c", *p);
-        else if (*p < 0x20)
-            fprintf(f, "\\u%04x", *p);
-        else
-            fputc(*p, f);
-    }
-    fputc('"', f);
-}
-
 static int write_ab_json(const char *path, const binary *bins, int pairs,
                          unsigned long seed, double noise, size_t ncells)
 {
@@ -293,10 +280,10 @@ static int write_ab_json(const char *path, const binary *bins, int pairs,
     for (int k = 0; k < 2; k++) {
         const binary *b = &bins[k];
         fprintf(f, "  \"%c\": {\"binary\": ", b->name);
-        json_string(f, b->path);
+        npr_json_string(f, b->path);
         fprintf(f, ", \"git_revision\": ");
         if (b->revision[0])
-            json_string(f, b->revision);
+            npr_json_string(f, b->revision);
         else
             fputs("null", f);
         fprintf(f, ", \"git_dirty\": %s, \"build_type\": ",
@@ -304,7 +291,7 @@ static int write_ab_json(const char *path, const binary *bins, int pairs,
                 : strcmp(b->dirty, "false") == 0 ? "false"
                                                  : "null");
         if (b->build_type[0])
-            json_string(f, b->build_type);
+            npr_json_string(f, b->build_type);
         else
             fputs("null", f);
         fprintf(f, "},\n");

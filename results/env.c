@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "json.h"
 #include "tone_repro.h"
 
 void npr_env_format_time(time_t t, char out[NPR_ENV_TIME_LEN])
@@ -18,74 +19,17 @@ void npr_env_format_time(time_t t, char out[NPR_ENV_TIME_LEN])
         snprintf(out, NPR_ENV_TIME_LEN, "unknown");
 }
 
-/* Length of the well-formed UTF-8 sequence at s (RFC 3629: no overlong
- * forms, no surrogates, nothing above U+10FFFF), or 0. */
-static int utf8_len(const unsigned char *s)
-{
-    unsigned c = s[0];
-    int n = c >= 0xf0 && c <= 0xf4 ? 4 : c >= 0xe0 ? 3 : c >= 0xc2 ? 2 : 0;
-    if (c >= 0xf5 || n == 0)
-        return 0;
-    for (int i = 1; i < n; i++)
-        if ((s[i] & 0xc0) != 0x80)
-            return 0;
-    if ((c == 0xe0 && s[1] < 0xa0) || (c == 0xed && s[1] > 0x9f) ||
-        (c == 0xf0 && s[1] < 0x90) || (c == 0xf4 && s[1] > 0x8f))
-        return 0;
-    return n;
-}
-
-/* A JSON string, or null for NULL. */
-static void json_string(FILE *f, const char *str)
-{
-    if (!str) {
-        fputs("null", f);
-        return;
-    }
-    const unsigned char *s = (const unsigned char *)str;
-    fputc('"', f);
-    while (*s) {
-        unsigned c = *s;
-        if (c == '"' || c == '\\') {
-            fputc('\\', f);
-            fputc((int)c, f);
-        } else if (c == '\n') {
-            fputs("\\n", f);
-        } else if (c == '\t') {
-            fputs("\\t", f);
-        } else if (c == '\r') {
-            fputs("\\r", f);
-        } else if (c < 0x20) {
-            fprintf(f, "\\u%04x", c);
-        } else if (c >= 0x80) {
-            int n = utf8_len(s);
-            if (n == 0) {
-                fputs("\\ufffd", f);
-                s++;
-                continue;
-            }
-            fwrite(s, 1, (size_t)n, f);
-            s += n;
-            continue;
-        } else {
-            fputc((int)c, f);
-        }
-        s++;
-    }
-    fputc('"', f);
-}
-
 static void json_key(FILE *f, const char *key, int first)
 {
     fputs(first ? "\n  " : ",\n  ", f);
-    json_string(f, key);
+    npr_json_string(f, key);
     fputs(": ", f);
 }
 
 static void json_field(FILE *f, const char *key, const char *value)
 {
     json_key(f, key, 0);
-    json_string(f, value);
+    npr_json_string(f, value);
 }
 
 /* "model name : X" from /proc/cpuinfo into out; 0 when found. */
@@ -193,13 +137,13 @@ int npr_env_write(const char *path, const npr_env_info *info)
         return -1;
     fputc('{', f);
     json_key(f, "start_time", 1);
-    json_string(f, info->start_time ? info->start_time : now);
+    npr_json_string(f, info->start_time ? info->start_time : now);
     json_key(f, "command_line", 0);
     fputc('[', f);
     for (int i = 0; i < info->argc; i++) {
         if (i)
             fputs(", ", f);
-        json_string(f, info->argv[i]);
+        npr_json_string(f, info->argv[i]);
     }
     fputc(']', f);
     json_field(f, "backend", info->backend);
@@ -216,9 +160,9 @@ int npr_env_write(const char *path, const npr_env_info *info)
         fputs("null", f);
     json_key(f, "environment", 0);
     fputs("{\"LP_NUM_THREADS\": ", f);
-    json_string(f, getenv("LP_NUM_THREADS"));
+    npr_json_string(f, getenv("LP_NUM_THREADS"));
     fputs(", \"GALLIUM_DRIVER\": ", f);
-    json_string(f, getenv("GALLIUM_DRIVER"));
+    npr_json_string(f, getenv("GALLIUM_DRIVER"));
     fputc('}', f);
     json_field(f, "build_type", NPR_BUILD_TYPE);
     json_field(f, "compiler", NPR_COMPILER);
