@@ -160,6 +160,7 @@ add_library(npr_harness STATIC
   harness/runs_row.c
   harness/shapes.c
   harness/spec.c
+  harness/spec_variants.c
 )
 target_include_directories(npr_harness PUBLIC harness)
 target_link_libraries(npr_harness PUBLIC npr_variants npr_results

@@ -9,6 +9,7 @@
 
 #include "check.h"
 #include "model.h"
+#include "spec_int.h"
 
 const npr_param_def npr_harness_params[] = {
 #define NPR_KEY_DEF(id, name, type, def, min, max, choices, help)            \
@@ -37,7 +38,7 @@ typedef struct parsed {
     int spec_text; /* the `text` of pairs the spec itself set */
 } parsed;
 
-static char *trim(char *s)
+char *npr_spec_trim(char *s)
 {
     while (isspace((unsigned char)*s))
         s++;
@@ -73,7 +74,7 @@ static int split(const char *text, parsed *p, int later_wins,
     char *save = NULL;
     for (char *tok = strtok_r(buf, ":", &save); tok;
          tok = strtok_r(NULL, ":", &save)) {
-        tok = trim(tok);
+        tok = npr_spec_trim(tok);
         if (!*tok)
             continue;
         char *eq = strchr(tok, '=');
@@ -82,7 +83,7 @@ static int split(const char *text, parsed *p, int later_wins,
             return -1;
         }
         *eq = '\0';
-        char *key = trim(tok), *val = trim(eq + 1);
+        char *key = npr_spec_trim(tok), *val = npr_spec_trim(eq + 1);
         if (!*key) {
             snprintf(err, errlen, "%s: '=%s' has no key", origin, val);
             return -1;
@@ -109,7 +110,7 @@ static int split(const char *text, parsed *p, int later_wins,
             char *comma = strchr(item, ',');
             if (comma)
                 *comma = '\0';
-            item = trim(item);
+            item = npr_spec_trim(item);
             if (!*item) {
                 snprintf(err, errlen, "%s: %s= has an empty value%s", origin,
                          key, comma || pr->nvalues ? " in its sweep" : "");
@@ -136,32 +137,12 @@ static void free_parsed(parsed *p)
     p->nbufs = 0;
 }
 
-/* "cool, warm" for a variant, or "no parameters". */
-static void list_params(const npr_variant *v, char *buf, size_t n)
-{
-    size_t used = 0;
-    buf[0] = '\0';
-    for (int i = 0; v->params && v->params[i].name && used < n; i++)
-        used += (size_t)snprintf(buf + used, n - used, "%s%s", i ? ", " : "",
-                                 v->params[i].name);
-    if (!buf[0])
-        snprintf(buf, n, "no parameters");
-}
-
-static void list_variants(npr_variant_kind kind, char *buf, size_t n)
-{
-    size_t used = (size_t)snprintf(buf, n, "none");
-    for (int i = 0; npr_variants[i] && used < n; i++)
-        if (npr_variants[i]->kind == kind)
-            used += (size_t)snprintf(buf + used, n - used, ", %s",
-                                     npr_variants[i]->name);
-}
-
 typedef struct expansion {
     const parsed *p;
     const char *origin;
-    const npr_variant *variant[NPR_KIND_COUNT];
-    int active[MAX_KEYS]; /* pair indices that apply to this variant pair */
+    const npr_variant *variant[NPR_CELL_SLOTS]; /* the cell's slots */
+    int line_count;
+    int active[MAX_KEYS]; /* pair indices that apply to these variants */
     int nactive;
     int choice[MAX_KEYS]; /* chosen value per pair index */
     npr_cell_list *out;
@@ -172,6 +153,29 @@ typedef struct expansion {
 static int is_harness_key(const char *key)
 {
     return npr_param_find(npr_harness_params, key) >= 0;
+}
+
+static int is_qualified(const char *key)
+{
+    return strchr(key, '.') != NULL;
+}
+
+/* Sets the variant key pr to val in every slot of c it applies to. */
+static int set_variant_key(expansion *x, npr_cell *c, const pair *pr,
+                           const char *val)
+{
+    char msg[1024];
+    for (int s = 0; s < npr_cell_slot_count(c); s++) {
+        const npr_variant *v = c->variant[s];
+        int i = npr_variant_key_param(v, pr->key);
+        if (i >= 0 && npr_param_parse(&v->params[i], val, &c->params[s][i],
+                                      msg, sizeof msg) != 0) {
+            snprintf(x->err, x->errlen, "%s: %s (a parameter of %s)",
+                     x->origin, msg, v->name);
+            return -1;
+        }
+    }
+    return 0;
 }
 
 static int emit(expansion *x)
@@ -200,47 +204,49 @@ static int emit(expansion *x)
         if (npr_param_parse(&npr_harness_params[k], npr_harness_params[k].def,
                             &c->key[k], msg, sizeof msg) != 0)
             abort(); /* a default that does not parse is a programmer error */
-    for (int kind = 0; kind < NPR_KIND_COUNT; kind++) {
-        const npr_variant *v = x->variant[kind];
-        /* c->params[kind] holds NPR_MAX_PARAMS values, one per entry of
-         * the variant's table (tests/test_registry.c checks every table). */
+    c->line_count = x->line_count;
+    snprintf(c->key[NPR_KEY_SHADE].text, NPR_VALUE_TEXT_MAX, "%s",
+             x->variant[0] ? x->variant[0]->name : "none");
+    snprintf(c->key[NPR_KEY_LINES].text, NPR_VALUE_TEXT_MAX, "none");
+    for (int s = 0; s < npr_cell_slot_count(c); s++) {
+        const npr_variant *v = x->variant[s];
+        /* c->params[s] holds NPR_MAX_PARAMS values, one per entry of the
+         * variant's table (tests/test_registry.c checks every table). */
         NPR_CHECK(!v || npr_param_count(v->params) <= NPR_MAX_PARAMS,
                   "variant %s declares %d parameters, more than "
                   "NPR_MAX_PARAMS (%d) in harness/spec.h", v->name,
                   npr_param_count(v->params), (int)NPR_MAX_PARAMS);
-        c->variant[kind] = v;
-        snprintf(c->key[kind == NPR_KIND_SHADE ? NPR_KEY_SHADE : NPR_KEY_LINES]
-                     .text,
-                 NPR_VALUE_TEXT_MAX, "%s", v ? v->name : "none");
+        c->variant[s] = v;
+        if (s > 0) { /* the line variants' names joined by '+' */
+            size_t used = s == 1 ? 0 : strlen(c->key[NPR_KEY_LINES].text);
+            snprintf(c->key[NPR_KEY_LINES].text + used,
+                     NPR_VALUE_TEXT_MAX - used, "%s%s", s > 1 ? "+" : "",
+                     v->name);
+        }
         for (int i = 0; v && v->params && v->params[i].name; i++)
             if (npr_param_parse(&v->params[i], v->params[i].def,
-                                &c->params[kind][i], msg, sizeof msg) != 0)
+                                &c->params[s][i], msg, sizeof msg) != 0)
                 abort();
     }
-    for (int a = 0; a < x->nactive; a++) {
-        const pair *pr = &x->p->pairs[x->active[a]];
-        const char *val = pr->values[x->choice[x->active[a]]];
-        int k = npr_param_find(npr_harness_params, pr->key);
-        if (k >= 0) {
-            if (npr_param_parse(&npr_harness_params[k], val, &c->key[k], msg,
-                                sizeof msg) != 0) {
+    /* Level by level (the defaults, then the spec itself), the plain keys
+     * and then the qualified ones, which thus win over a plain one. */
+    int ntexts = (int)(sizeof x->p->bufs / sizeof *x->p->bufs);
+    for (int pass = 0; pass < 2 * ntexts; pass++)
+        for (int a = 0; a < x->nactive; a++) {
+            const pair *pr = &x->p->pairs[x->active[a]];
+            const char *val = pr->values[x->choice[x->active[a]]];
+            if (pr->text != pass / 2 + 1 || is_qualified(pr->key) != pass % 2)
+                continue;
+            int k = npr_param_find(npr_harness_params, pr->key);
+            if (k < 0) {
+                if (set_variant_key(x, c, pr, val) != 0)
+                    return -1;
+            } else if (npr_param_parse(&npr_harness_params[k], val,
+                                       &c->key[k], msg, sizeof msg) != 0) {
                 snprintf(x->err, x->errlen, "%s: %s", x->origin, msg);
                 return -1;
             }
-            continue;
         }
-        for (int kind = 0; kind < NPR_KIND_COUNT; kind++) {
-            const npr_variant *v = x->variant[kind];
-            int i = v ? npr_param_find(v->params, pr->key) : -1;
-            if (i >= 0 && npr_param_parse(&v->params[i], val,
-                                          &c->params[kind][i], msg,
-                                          sizeof msg) != 0) {
-                snprintf(x->err, x->errlen, "%s: %s (a parameter of %s)",
-                         x->origin, msg, v->name);
-                return -1;
-            }
-        }
-    }
     npr_cell_opts_decode(c);
     if (c->opts.faces == NPR_FACES_OFF &&
         (!c->variant[NPR_KIND_LINES] || c->variant[NPR_KIND_SHADE])) {
@@ -269,12 +275,6 @@ static int product(expansion *x, int a)
             return -1;
     }
     return 0;
-}
-
-static const npr_variant *variant_named(npr_variant_kind kind,
-                                        const char *name)
-{
-    return strcmp(name, "none") == 0 ? NULL : npr_variant_find(kind, name);
 }
 
 /* Parses every value of every harness key in p (shade and lines are
@@ -309,30 +309,38 @@ static int check_harness_values(const parsed *p, const char *origin,
     return 0;
 }
 
+/* Fills ln from p's shade= and lines=, each value checked. */
+static int line_names_check(const parsed *p, npr_line_names *ln,
+                            const char *origin, char *err, size_t errlen)
+{
+    static const char *const none[1] = {"none"};
+    for (int kind = 0; kind < NPR_KIND_COUNT; kind++) {
+        const pair *pr = find_pair((parsed *)p, npr_kind_key[kind]);
+        ln->values[kind] = pr ? pr->values : none;
+        ln->counts[kind] = pr ? pr->nvalues : 1;
+        for (int i = 0; i < ln->counts[kind]; i++) {
+            const npr_variant *vs[NPR_MAX_LINE_VARIANTS];
+            char msg[2048];
+            if (npr_value_variants((npr_variant_kind)kind,
+                                   ln->values[kind][i], vs, msg,
+                                   sizeof msg) < 0) {
+                snprintf(err, errlen, "%s: %s", origin, msg);
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
 static int expand(const parsed *p, const char *origin, npr_cell_list *out,
                   char *err, size_t errlen)
 {
-    static const char *const kind_key[NPR_KIND_COUNT] = {"shade", "lines"};
-    const char *none[1] = {"none"};
-    const char *const *names[NPR_KIND_COUNT];
-    int counts[NPR_KIND_COUNT];
-    char allowed[1024];
+    npr_line_names ln;
+    char msg[8];
 
     /* Variant names first: everything else is checked against them. */
-    for (int kind = 0; kind < NPR_KIND_COUNT; kind++) {
-        const pair *pr = find_pair((parsed *)p, kind_key[kind]);
-        names[kind] = pr ? pr->values : none;
-        counts[kind] = pr ? pr->nvalues : 1;
-        for (int i = 0; i < counts[kind]; i++)
-            if (strcmp(names[kind][i], "none") != 0 &&
-                !npr_variant_find((npr_variant_kind)kind, names[kind][i])) {
-                list_variants((npr_variant_kind)kind, allowed, sizeof allowed);
-                snprintf(err, errlen, "%s: %s=%s: no such %s variant "
-                         "(allowed: %s)", origin, kind_key[kind],
-                         names[kind][i], kind_key[kind], allowed);
-                return -1;
-            }
-    }
+    if (line_names_check(p, &ln, origin, err, errlen) != 0)
+        return -1;
     /* Every key of the spec itself must be the harness's or declared by
      * some variant of the line; a default that no variant of this line
      * declares simply does not apply to it. Harness values are checked
@@ -341,52 +349,29 @@ static int expand(const parsed *p, const char *origin, npr_cell_list *out,
         return -1;
     for (int i = 0; i < p->n; i++) {
         const pair *pr = &p->pairs[i];
-        if (is_harness_key(pr->key) || pr->text != p->spec_text)
-            continue;
-        int declared = 0;
-        size_t used = 0;
-        allowed[0] = '\0';
-        for (int kind = 0; kind < NPR_KIND_COUNT; kind++)
-            for (int j = 0; j < counts[kind]; j++) {
-                const npr_variant *v =
-                    variant_named((npr_variant_kind)kind, names[kind][j]);
-                if (!v)
-                    continue;
-                declared |= npr_param_find(v->params, pr->key) >= 0;
-                char plist[512];
-                list_params(v, plist, sizeof plist);
-                if (used < sizeof allowed)
-                    used += (size_t)snprintf(allowed + used,
-                                             sizeof allowed - used,
-                                             "; %s takes %s", v->name, plist);
-            }
-        if (!declared) {
-            snprintf(err, errlen, "%s: unknown key '%s': not a harness key "
-                     "(see `nprbench list`) nor a parameter of this line's "
-                     "variants%s", origin, pr->key,
-                     allowed[0] ? allowed : " (the line names none)");
+        if (!is_harness_key(pr->key) && pr->text == p->spec_text &&
+            npr_check_variant_key(&ln, pr->key, origin, err, errlen) != 0)
             return -1;
-        }
     }
 
     expansion x = {.p = p, .origin = origin, .out = out, .err = err,
                    .errlen = errlen};
-    for (int s = 0; s < counts[NPR_KIND_SHADE]; s++)
-        for (int l = 0; l < counts[NPR_KIND_LINES]; l++) {
-            x.variant[NPR_KIND_SHADE] =
-                variant_named(NPR_KIND_SHADE, names[NPR_KIND_SHADE][s]);
-            x.variant[NPR_KIND_LINES] =
-                variant_named(NPR_KIND_LINES, names[NPR_KIND_LINES][l]);
+    for (int s = 0; s < ln.counts[NPR_KIND_SHADE]; s++)
+        for (int l = 0; l < ln.counts[NPR_KIND_LINES]; l++) {
+            memset(x.variant, 0, sizeof x.variant);
+            npr_value_variants(NPR_KIND_SHADE, ln.values[NPR_KIND_SHADE][s],
+                               x.variant, msg, sizeof msg);
+            x.line_count = npr_value_variants(
+                NPR_KIND_LINES, ln.values[NPR_KIND_LINES][l], x.variant + 1,
+                msg, sizeof msg);
             x.nactive = 0;
             for (int i = 0; i < p->n; i++) {
                 const char *key = p->pairs[i].key;
                 int applies = is_harness_key(key) &&
                               strcmp(key, "shade") != 0 &&
                               strcmp(key, "lines") != 0;
-                for (int kind = 0; kind < NPR_KIND_COUNT; kind++)
-                    applies |= x.variant[kind] &&
-                               npr_param_find(x.variant[kind]->params, key) >=
-                                   0;
+                for (int v = 0; v <= x.line_count; v++)
+                    applies |= npr_variant_key_param(x.variant[v], key) >= 0;
                 if (applies)
                     x.active[x.nactive++] = i;
             }
@@ -501,8 +486,14 @@ static int check_defaults(const char *text, const char *origin, char *err,
         const char *key = p->pairs[i].key;
         int known = is_harness_key(key) || strcmp(key, "set") == 0;
         for (int v = 0; !known && npr_variants[v]; v++)
-            known = npr_param_find(npr_variants[v]->params, key) >= 0;
-        if (!known) {
+            known = npr_variant_key_param(npr_variants[v], key) >= 0;
+        if (!known && is_qualified(key)) {
+            int qlen = (int)(strrchr(key, '.') - key);
+            snprintf(err, errlen, "%s: unknown key '%s': no variant named "
+                     "%.*s has a parameter '%s' (see `nprbench list`)",
+                     origin, key, qlen, key, key + qlen + 1);
+            rc = -1;
+        } else if (!known) {
             snprintf(err, errlen, "%s: unknown key '%s': neither a harness "
                      "key nor a parameter of any variant (see `nprbench "
                      "list`)", origin, key);
@@ -562,7 +553,7 @@ int npr_suite_parse(const char *text, size_t n, const char *name,
         line[len] = '\0';
         at += len;
         strip_comment(line);
-        char *s = trim(line);
+        char *s = npr_spec_trim(line);
         if (!*s)
             continue;
         if (*s == ':') {
@@ -686,20 +677,6 @@ void npr_cell_list_free(npr_cell_list *l)
 {
     free(l->cells);
     memset(l, 0, sizeof *l);
-}
-
-void npr_cell_params_text(const npr_cell *c, char *buf, size_t n)
-{
-    size_t used = 0;
-    buf[0] = '\0';
-    for (int kind = 0; kind < NPR_KIND_COUNT; kind++) {
-        const npr_variant *v = c->variant[kind];
-        for (int i = 0; v && v->params && v->params[i].name; i++)
-            if (used < n)
-                used += (size_t)snprintf(buf + used, n - used, "%s%s=%s",
-                                         used ? ":" : "", v->params[i].name,
-                                         c->params[kind][i].text);
-    }
 }
 
 /* The rule npr_cell_spec_text follows for NPR_LATE_KEYS (spec.h): a key

@@ -12,6 +12,15 @@
  * a variant. In a line that sweeps several variants, a variant key applies
  * to the cells whose variants declare it; a key that no variant of the line
  * declares is an error.
+ *
+ * lines= may name several line variants joined by '+'
+ * (lines=silhouette.tree+silhouette.image), drawn in that order; a comma
+ * still starts the next value of a sweep. A plain variant key (width=3)
+ * applies to every variant of the cell that declares it; one qualified
+ * with a variant's full name (silhouette.tree.width=3) to that variant
+ * alone, and over a plain one given at the same level (the defaults, or
+ * the spec itself). A qualified key of the spec must name a variant of
+ * its line and a parameter that variant has.
  */
 #ifndef NPR_SPEC_H
 #define NPR_SPEC_H
@@ -42,7 +51,8 @@ typedef enum npr_save {
       "a built-in model name or a mesh file path")                           \
     X(SHADE, "shade", STRING, "none", 0, 0, NULL,                            \
       "shading variant, or none")                                            \
-    X(LINES, "lines", STRING, "none", 0, 0, NULL, "line variant, or none")   \
+    X(LINES, "lines", STRING, "none", 0, 0, NULL,                            \
+      "line variant, or none; several joined by '+' are drawn in order")     \
     X(FACES, "faces", ENUM, "on", 0, 0, "on|off",                            \
       "off (with lines= and shade=none): the surface only hides lines, "   \
       "in a depth-only pass, as the 2004 x key; on with shade=none: lines "  \
@@ -219,15 +229,57 @@ typedef struct npr_cell_opts {
     int split;
 } npr_cell_opts;
 
+/* A cell's variants, each in a slot: slot 0 holds the shading variant
+ * (NULL: none), slots 1 .. line_count the line variants in the order
+ * lines= names them. Slot k of a cell of at most one line variant is thus
+ * its variant of kind k: variant[NPR_KIND_LINES] is the first line
+ * variant, NULL when the cell draws no lines. */
+enum { NPR_MAX_LINE_VARIANTS = 4, NPR_CELL_SLOTS = 1 + NPR_MAX_LINE_VARIANTS };
+_Static_assert(NPR_KIND_SHADE == 0 && NPR_KIND_LINES == 1,
+               "a cell's slot 0 is its shading, slot 1 its first lines");
+
 /* One cell: a suite line after sweep expansion. */
 typedef struct npr_cell {
     char origin[300];           /* "file.suite:12" or "-b #1" */
     char set[64];               /* the set= its model came from, or "" */
     npr_value key[NPR_KEY_COUNT];
     npr_cell_opts opts;         /* key[] decoded (npr_cell_opts_decode) */
-    const npr_variant *variant[NPR_KIND_COUNT]; /* NULL for none */
-    npr_value params[NPR_KIND_COUNT][NPR_MAX_PARAMS];
+    const npr_variant *variant[NPR_CELL_SLOTS]; /* by slot; NULL for none */
+    /* each slot's parameter values, one per entry of its variant's table */
+    npr_value params[NPR_CELL_SLOTS][NPR_MAX_PARAMS];
+    int line_count;             /* 0 .. NPR_MAX_LINE_VARIANTS */
 } npr_cell;
+
+/* The slots in use: loops over a cell's variants read
+ * for (s = 0; s < npr_cell_slot_count(c); s++) if (c->variant[s]) ... */
+static inline int npr_cell_slot_count(const npr_cell *c)
+{
+    return 1 + c->line_count;
+}
+
+/* The slot that holds v in c, or -1 (also for v NULL). */
+static inline int npr_cell_slot_of(const npr_cell *c, const npr_variant *v)
+{
+    for (int s = 0; v && s < npr_cell_slot_count(c); s++)
+        if (c->variant[s] == v)
+            return s;
+    return -1;
+}
+
+/* The line variants a lines= value names, in order, into out: none for
+ * "none", else up to NPR_MAX_LINE_VARIANTS names joined by '+' (white
+ * space around a name is ignored). Returns their count, or -1 with a
+ * message naming the value and the name that is unknown, repeated or one
+ * too many. */
+int npr_lines_split(const char *text,
+                    const npr_variant *out[NPR_MAX_LINE_VARIANTS], char *err,
+                    size_t errlen);
+
+/* The variant key that sets parameter `param` of slot s's variant alone,
+ * as npr_cell_params_text writes it: qualified ("silhouette.tree.width")
+ * in a cell of several line variants, plain ("width") otherwise. */
+void npr_cell_param_key(const npr_cell *c, int s, const char *param,
+                        char *out, size_t n);
 
 typedef struct npr_cell_list {
     npr_cell *cells;
@@ -270,7 +322,10 @@ int npr_suite_parse(const char *text, size_t n, const char *name,
                     size_t errlen);
 
 /* The cell's variant parameters with their effective values, in spec
- * grammar ("cool=#3045b5:warm=#f2c84b"), shade's first; "" when none. */
+ * grammar ("cool=#3045b5:warm=#f2c84b"), slot by slot; "" when none. Each
+ * key is npr_cell_param_key's: plain in a cell of at most one line
+ * variant, qualified by its variant's name in one of several
+ * ("silhouette.tree.width=2:silhouette.image.width=2:..."). */
 void npr_cell_params_text(const npr_cell *c, char *buf, size_t n);
 
 /* Keys added after runs were recorded: npr_cell_spec_text writes one only

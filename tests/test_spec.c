@@ -432,6 +432,327 @@ static void expansion_appends_to_a_list(void **state)
     assert_int_equal(l.count, 0);
 }
 
+/* ---- several line variants in a cell ---------------------------------- */
+
+/* The image variant's parameters after width and color, at their
+ * defaults. */
+#define IMAGE_REST ":depth_threshold=0.02:normal_threshold=60"
+
+/* Slot s's parameter by name. */
+static const npr_value *slot_param(const npr_cell *c, int s, const char *name)
+{
+    assert_true(s < npr_cell_slot_count(c));
+    assert_non_null(c->variant[s]);
+    int i = npr_param_find(c->variant[s]->params, name);
+    assert_true(i >= 0);
+    return &c->params[s][i];
+}
+
+static const npr_variant *line_variant(const char *name)
+{
+    const npr_variant *v = npr_variant_find(NPR_KIND_LINES, name);
+    assert_non_null(v);
+    return v;
+}
+
+static void lines_joined_by_plus_give_one_cell_drawing_them_in_order(
+    void **state)
+{
+    npr_cell_list l;
+    expand_ok("lines=silhouette.image + silhouette.tree", NULL, &l, 1);
+    const npr_cell *c = &l.cells[0];
+    assert_int_equal(c->line_count, 2);
+    assert_int_equal(npr_cell_slot_count(c), 3);
+    assert_null(c->variant[0]);
+    assert_ptr_equal(c->variant[1], line_variant("silhouette.image"));
+    assert_ptr_equal(c->variant[NPR_KIND_LINES], c->variant[1]);
+    assert_ptr_equal(c->variant[2], line_variant("silhouette.tree"));
+    assert_null(c->variant[3]);
+    assert_int_equal(npr_cell_slot_of(c, line_variant("silhouette.tree")),
+                     2);
+    assert_int_equal(npr_cell_slot_of(c, line_variant("silhouette.gpu")),
+                     -1);
+    assert_string_equal(c->key[NPR_KEY_LINES].text,
+                        "silhouette.image+silhouette.tree");
+    npr_cell_list_free(&l);
+
+    /* a cell of one line variant, or none, keeps today's slots */
+    expand_ok("shade=gooch.vertex:lines=silhouette.tree", NULL, &l, 1);
+    assert_int_equal(l.cells[0].line_count, 1);
+    assert_ptr_equal(l.cells[0].variant[NPR_KIND_SHADE], gooch());
+    assert_ptr_equal(l.cells[0].variant[NPR_KIND_LINES],
+                     line_variant("silhouette.tree"));
+    npr_cell_list_free(&l);
+    expand_ok("shade=gooch.vertex", NULL, &l, 1);
+    assert_int_equal(l.cells[0].line_count, 0);
+    assert_int_equal(npr_cell_slot_count(&l.cells[0]), 1);
+    assert_null(l.cells[0].variant[NPR_KIND_LINES]);
+    npr_cell_list_free(&l);
+}
+
+static void a_comma_still_sweeps_between_composite_line_values(void **state)
+{
+    npr_cell_list l;
+    expand_ok("lines=silhouette.tree,silhouette.tree+silhouette.image", NULL,
+              &l, 2);
+    assert_int_equal(l.cells[0].line_count, 1);
+    assert_string_equal(l.cells[0].key[NPR_KEY_LINES].text,
+                        "silhouette.tree");
+    assert_int_equal(l.cells[1].line_count, 2);
+    assert_string_equal(l.cells[1].key[NPR_KEY_LINES].text,
+                        "silhouette.tree+silhouette.image");
+    npr_cell_list_free(&l);
+
+    /* four line variants are the most, and they may be any four */
+    expand_ok("lines=silhouette.gpu+silhouette.tree+silhouette.image+"
+              "silhouette.cached",
+              NULL, &l, 1);
+    assert_int_equal(l.cells[0].line_count, NPR_MAX_LINE_VARIANTS);
+    assert_ptr_equal(l.cells[0].variant[4], line_variant("silhouette.cached"));
+    npr_cell_list_free(&l);
+}
+
+static void plain_key_sets_every_line_variant_that_declares_it(void **state)
+{
+    npr_cell_list l;
+    expand_ok("lines=silhouette.tree+silhouette.image:width=4:crease=30",
+              NULL, &l, 1);
+    const npr_cell *c = &l.cells[0];
+    assert_string_equal(slot_param(c, 1, "width")->text, "4");
+    assert_string_equal(slot_param(c, 2, "width")->text, "4");
+    /* only the tree declares crease */
+    assert_string_equal(slot_param(c, 1, "crease")->text, "30");
+    npr_cell_list_free(&l);
+}
+
+static void qualified_key_sets_only_the_variant_it_names(void **state)
+{
+    npr_cell_list l;
+    expand_ok("lines=silhouette.tree+silhouette.image:"
+              "silhouette.tree.width=3",
+              NULL, &l, 1);
+    assert_string_equal(slot_param(&l.cells[0], 1, "width")->text, "3");
+    assert_string_equal(slot_param(&l.cells[0], 2, "width")->text, "2");
+    npr_cell_list_free(&l);
+
+    /* over a plain key, whichever comes first */
+    const char *specs[] = {
+        "lines=silhouette.tree+silhouette.image:width=4:"
+        "silhouette.image.width=1",
+        "lines=silhouette.tree+silhouette.image:silhouette.image.width=1:"
+        "width=4"};
+    for (int i = 0; i < 2; i++) {
+        expand_ok(specs[i], NULL, &l, 1);
+        assert_string_equal(slot_param(&l.cells[0], 1, "width")->text, "4");
+        assert_string_equal(slot_param(&l.cells[0], 2, "width")->text, "1");
+        npr_cell_list_free(&l);
+    }
+
+    /* a shading variant's parameter too; the spec's plain key still
+     * wins over a qualified default */
+    expand_ok("shade=gooch.vertex:lines=silhouette.tree:cool=#000000",
+              "gooch.vertex.cool=#ffffff:silhouette.tree.width=5", &l, 1);
+    assert_string_equal(slot_param(&l.cells[0], 0, "cool")->text,
+                        "#000000");
+    assert_string_equal(slot_param(&l.cells[0], 1, "width")->text, "5");
+    npr_cell_list_free(&l);
+}
+
+static void qualified_key_sweeps_only_the_cells_of_its_variant(void **state)
+{
+    npr_cell_list l;
+    expand_ok("lines=silhouette.tree,silhouette.tree+silhouette.image:"
+              "silhouette.image.width=1,3",
+              NULL, &l, 3);
+    assert_int_equal(l.cells[0].line_count, 1);
+    assert_string_equal(slot_param(&l.cells[1], 2, "width")->text, "1");
+    assert_string_equal(slot_param(&l.cells[2], 2, "width")->text, "3");
+    assert_string_equal(slot_param(&l.cells[2], 1, "width")->text, "2");
+    npr_cell_list_free(&l);
+}
+
+static void suite_defaults_may_set_qualified_keys(void **state)
+{
+    const char *path = write_suite_text(
+        "qualified_defaults.suite",
+        ":silhouette.image.width=5:width=3\n"
+        "lines=silhouette.tree+silhouette.image\n"
+        "lines=silhouette.tree\n"
+        "lines=silhouette.image:silhouette.image.width=7\n");
+    npr_cell_list l;
+    load_ok(path, NULL, &l, 3);
+    assert_string_equal(slot_param(&l.cells[0], 1, "width")->text, "3");
+    assert_string_equal(slot_param(&l.cells[0], 2, "width")->text, "5");
+    assert_string_equal(slot_param(&l.cells[1], 1, "width")->text, "3");
+    assert_string_equal(slot_param(&l.cells[2], 1, "width")->text, "7");
+    npr_cell_list_free(&l);
+
+    load_fails(write_suite_text("qualified_bad_default.suite",
+                                ":silhouette.nope.width=5\nlines=none\n"),
+               "qualified_bad_default.suite:1", "silhouette.nope.width",
+               "no variant named silhouette.nope", "'width'", NULL);
+    load_fails(write_suite_text("qualified_bad_param.suite",
+                                ":silhouette.tree.cool=#ffffff\n"
+                                "lines=none\n"),
+               "qualified_bad_param.suite:1", "silhouette.tree.cool",
+               "silhouette.tree", "'cool'", NULL);
+}
+
+static void bad_composite_lines_are_errors_naming_the_variant(void **state)
+{
+    expand_fails("lines=silhouette.tree+silhouette.tree", NULL,
+                 "lines=silhouette.tree+silhouette.tree",
+                 "names silhouette.tree twice", NULL);
+    expand_fails("lines=silhouette.tree+silhouette.image+silhouette.tree",
+                 NULL, "names silhouette.tree twice", NULL);
+    expand_fails("lines=silhouette.gpu+silhouette.tree+silhouette.image+"
+                 "silhouette.cached+silhouette.perframe",
+                 NULL, "more than 4 line variants", NULL);
+    expand_fails("lines=silhouette.tree+nope", NULL,
+                 "lines=silhouette.tree+nope",
+                 "no such lines variant 'nope'", "allowed: none", NULL);
+    expand_fails("lines=silhouette.tree+none", NULL, "none stands alone",
+                 NULL);
+    expand_fails("lines=silhouette.tree+", NULL, "a name is empty", NULL);
+    expand_fails("lines=+silhouette.tree", NULL, "a name is empty", NULL);
+    /* a bad value anywhere in the sweep */
+    expand_fails("lines=silhouette.gpu,silhouette.tree+silhouette.tree",
+                 NULL, "names silhouette.tree twice", NULL);
+}
+
+static void bad_qualified_keys_are_errors_naming_variant_and_parameter(
+    void **state)
+{
+    /* a variant the line does not draw */
+    expand_fails("lines=silhouette.tree:silhouette.image.width=3", NULL,
+                 "unknown key 'silhouette.image.width'", "'width'",
+                 "of silhouette.image, which is not a variant of this line",
+                 "silhouette.tree takes width", NULL);
+    expand_fails("lines=silhouette.tree:nope.width=3", NULL,
+                 "'nope.width'", "of nope, which is not a variant", NULL);
+    /* a parameter the variant lacks, though another one has it */
+    expand_fails("lines=silhouette.tree+silhouette.image:"
+                 "silhouette.tree.depth_threshold=0.1",
+                 NULL, "silhouette.tree has no parameter 'depth_threshold'",
+                 "silhouette.image takes width, color, depth_threshold",
+                 NULL);
+    /* a good key with a bad value names its variant */
+    expand_fails("lines=silhouette.tree+silhouette.image:"
+                 "silhouette.image.width=1000",
+                 NULL, "width", "silhouette.image", NULL);
+}
+
+/* Qualified keys are told from plain ones by their dot, and line
+ * variants are joined by '+': so no parameter nor harness key may hold a
+ * dot, and no variant's name a '+' or a ':'. */
+static void names_leave_the_dot_and_the_plus_to_the_grammar(void **state)
+{
+    for (int i = 0; npr_variants[i]; i++) {
+        const npr_variant *v = npr_variants[i];
+        assert_null(strpbrk(v->name, "+:,= "));
+        for (int j = 0; v->params && v->params[j].name; j++)
+            assert_null(strpbrk(v->params[j].name, ".+:,= "));
+    }
+    for (int k = 0; k < NPR_KEY_COUNT; k++)
+        assert_null(strchr(npr_harness_params[k].name, '.'));
+}
+
+static void one_line_cells_keep_their_params_and_spec_text(void **state)
+{
+    npr_cell_list l;
+    char buf[4096];
+    expand_ok("shade=gooch.vertex:cool=#ffffff:lines=silhouette.tree:"
+              "width=3",
+              NULL, &l, 1);
+    npr_cell_params_text(&l.cells[0], buf, sizeof buf);
+    assert_string_equal(buf, "cool=#ffffff:warm=#f2c84b" GOOCH_REST
+                             ":width=3:color=#000000:crease=60");
+    npr_cell_spec_text(&l.cells[0], buf, sizeof buf);
+    assert_string_equal(
+        buf, "model=bunny:shade=gooch.vertex:lines=silhouette.tree:faces=on:"
+             "backend=egl:size=512x512:samples=0:frames=300:warmup=30:"
+             "repeat=3:target=3:repeat_max=30:ratio_base=auto:camera=orbit:"
+             "projection=perspective:near=0:far=0:speed=1:light=camera:"
+             "light_azimuth=-75:light_elevation=30:seed=1:sync=finish:"
+             "opt=cache:lod=1:duration=0:captures=32:capture_stride=1:"
+             "save=first:ref=off:cell_timeout=120:split=8:cool=#ffffff:"
+             "warm=#f2c84b" GOOCH_REST ":width=3:color=#000000:crease=60");
+    npr_cell_list_free(&l);
+
+    /* a qualified key sets a one-line cell as a plain one would */
+    expand_ok("lines=silhouette.image:silhouette.image.width=3", NULL, &l, 1);
+    npr_cell_params_text(&l.cells[0], buf, sizeof buf);
+    assert_string_equal(buf, "width=3:color=#000000" IMAGE_REST);
+    npr_cell_list_free(&l);
+}
+
+static void composite_cell_params_name_each_values_variant(void **state)
+{
+    npr_cell_list l;
+    char buf[4096];
+    expand_ok("shade=gooch.vertex:lines=silhouette.tree+silhouette.image:"
+              "silhouette.image.width=3:cool=#ffffff",
+              NULL, &l, 1);
+    npr_cell_params_text(&l.cells[0], buf, sizeof buf);
+    assert_string_equal(
+        buf, "gooch.vertex.cool=#ffffff:gooch.vertex.warm=#f2c84b:"
+             "gooch.vertex.formula=simple:gooch.vertex.kd=#ffffff:"
+             "gooch.vertex.b=0.4:gooch.vertex.y=0.4:gooch.vertex.alpha=0.2:"
+             "gooch.vertex.beta=0.6:silhouette.tree.width=2:"
+             "silhouette.tree.color=#000000:silhouette.tree.crease=60:"
+             "silhouette.image.width=3:silhouette.image.color=#000000:"
+             "silhouette.image.depth_threshold=0.02:"
+             "silhouette.image.normal_threshold=60");
+    char key[256];
+    npr_cell_param_key(&l.cells[0], 2, "width", key, sizeof key);
+    assert_string_equal(key, "silhouette.image.width");
+    npr_cell_list_free(&l);
+}
+
+/* parse(spec_text(c)) is c, for cells whose line variants share every
+ * stroke parameter's name and a shading that shares one with them. */
+static void composite_cell_spec_text_expands_back_to_the_same_cell(
+    void **state)
+{
+    static const char *const specs[] = {
+        "shade=gooch.vertex:lines=silhouette.tree+silhouette.image:"
+        "silhouette.image.width=3:silhouette.tree.color=#ff0000:"
+        "cool=#ffffff:crease=45",
+        "shade=pencil.shader:lines=silhouette.cached+silhouette.gpu:"
+        "width=5:silhouette.gpu.width=1:pencil.shader.width=4",
+        "faces=off:lines=silhouette.gpu+silhouette.tree+silhouette.image+"
+        "silhouette.cached:silhouette.cached.width=7",
+    };
+    for (size_t t = 0; t < sizeof specs / sizeof *specs; t++) {
+        npr_cell_list l, again;
+        char spec[8192], spec2[8192];
+        expand_ok(specs[t], NULL, &l, 1);
+        npr_cell_spec_text(&l.cells[0], spec, sizeof spec);
+        expand_ok(spec, NULL, &again, 1);
+        npr_cell_spec_text(&again.cells[0], spec2, sizeof spec2);
+        assert_string_equal(spec2, spec);
+        const npr_cell *a = &l.cells[0], *b = &again.cells[0];
+        assert_int_equal(b->line_count, a->line_count);
+        for (int s = 0; s < npr_cell_slot_count(a); s++) {
+            assert_ptr_equal(b->variant[s], a->variant[s]);
+            for (int i = 0; a->variant[s] && a->variant[s]->params &&
+                            a->variant[s]->params[i].name;
+                 i++)
+                assert_string_equal(b->params[s][i].text,
+                                    a->params[s][i].text);
+        }
+        npr_cell_list_free(&l);
+        npr_cell_list_free(&again);
+    }
+    /* the values as given, each in its own variant */
+    npr_cell_list l;
+    expand_ok(specs[1], NULL, &l, 1);
+    assert_string_equal(slot_param(&l.cells[0], 0, "width")->text, "4");
+    assert_string_equal(slot_param(&l.cells[0], 1, "width")->text, "5");
+    assert_string_equal(slot_param(&l.cells[0], 2, "width")->text, "1");
+    npr_cell_list_free(&l);
+}
+
 /* ---- bad specs -------------------------------------------------------- */
 
 static void unknown_key_is_an_error_naming_it(void **state)
@@ -1014,6 +1335,26 @@ int main(void)
         cmocka_unit_test(cell_spec_text_of_a_plain_cell_has_no_params),
         cmocka_unit_test(defaults_lie_under_the_spec),
         cmocka_unit_test(expansion_appends_to_a_list),
+
+        cmocka_unit_test(
+            lines_joined_by_plus_give_one_cell_drawing_them_in_order),
+        cmocka_unit_test(
+            a_comma_still_sweeps_between_composite_line_values),
+        cmocka_unit_test(
+            plain_key_sets_every_line_variant_that_declares_it),
+        cmocka_unit_test(qualified_key_sets_only_the_variant_it_names),
+        cmocka_unit_test(
+            qualified_key_sweeps_only_the_cells_of_its_variant),
+        cmocka_unit_test(suite_defaults_may_set_qualified_keys),
+        cmocka_unit_test(
+            bad_composite_lines_are_errors_naming_the_variant),
+        cmocka_unit_test(
+            bad_qualified_keys_are_errors_naming_variant_and_parameter),
+        cmocka_unit_test(names_leave_the_dot_and_the_plus_to_the_grammar),
+        cmocka_unit_test(one_line_cells_keep_their_params_and_spec_text),
+        cmocka_unit_test(composite_cell_params_name_each_values_variant),
+        cmocka_unit_test(
+            composite_cell_spec_text_expands_back_to_the_same_cell),
 
         cmocka_unit_test(unknown_key_is_an_error_naming_it),
         cmocka_unit_test(unknown_variant_error_lists_allowed_variants),
