@@ -13,8 +13,8 @@ void npr_label_variants(const char *shade, const char *lines,
     int off = strcmp(faces, "off") == 0;
     if (has_lines && strcmp(shade, "none") == 0)
         snprintf(out, n, "%s%s", lines, off ? " faces=off" : "");
-    else if (has_lines)
-        snprintf(out, n, "%s+%s", shade, lines);
+    else if (has_lines) /* not '+', which joins line variants in lines= */
+        snprintf(out, n, "%s" NPR_LABEL_JOIN "%s", shade, lines);
     else
         snprintf(out, n, "%s%s", shade, off ? " faces=off" : "");
 }

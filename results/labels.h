@@ -10,10 +10,15 @@
 
 enum { NPR_LABEL_LEN = 160 };
 
+/* What joins a cell's shading and its lines in a label: "gooch.vertex /
+ * silhouette.tree+silhouette.image". Readers of labels split on it. */
+#define NPR_LABEL_JOIN " / "
+
 /* The variants part of a label, from a cell's shade=, lines= and faces=
- * values: "shade", "shade+lines", or for lines with shade=none the line
- * variant alone, with " faces=off" when the surface only hides the lines
- * (so that it never reads like plain shade=none). */
+ * values: "shade", "shade / lines", or for lines with shade=none the line
+ * variants alone (lines= as given, several joined by '+'), with
+ * " faces=off" when the surface only hides the lines (so that it never
+ * reads like plain shade=none). */
 void npr_label_variants(const char *shade, const char *lines,
                         const char *faces, char *out, size_t n);
 

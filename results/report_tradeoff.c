@@ -114,6 +114,8 @@ static void plot_label(const char *lab, const char *fam,
     enum { MAX = 28 };
     size_t k = strlen(fam), o = 0;
     for (const char *p = lab; *p && o + 1 < n;) {
+        /* a variant's name starts the label, follows the space of
+         * NPR_LABEL_JOIN, or the '+' between line variants */
         int start = p == lab || p[-1] == ' ' || p[-1] == '+';
         if (start && strncmp(p, fam, k) == 0 && p[k] == '.') {
             p += k + 1;

@@ -21,6 +21,7 @@
 
 #include <cmocka.h>
 
+#include "labels.h"
 #include "spec.h"
 #include "spec_test.h"
 
@@ -753,6 +754,38 @@ static void composite_cell_spec_text_expands_back_to_the_same_cell(
     npr_cell_list_free(&l);
 }
 
+/* Labels join shading and lines with " / ", so that the '+' of lines=
+ * reads as one cell's line variants. */
+static void labels_tell_the_shading_join_from_the_plus_of_lines(
+    void **state)
+{
+    npr_cell_list l;
+    expand_ok("shade=gooch.vertex:lines=silhouette.tree+silhouette.image:"
+              "silhouette.image.width=1,3",
+              NULL, &l, 2);
+    char specs[2][8192];
+    const char *sp[2] = {specs[0], specs[1]};
+    for (int i = 0; i < 2; i++)
+        npr_cell_spec_text(&l.cells[i], specs[i], sizeof specs[i]);
+    char lab[2][NPR_LABEL_LEN];
+    npr_label_cells(sp, 2, 0, lab);
+    assert_string_equal(lab[0], "gooch.vertex / silhouette.tree+"
+                                "silhouette.image silhouette.image.width=1");
+    assert_string_equal(lab[1], "gooch.vertex / silhouette.tree+"
+                                "silhouette.image silhouette.image.width=3");
+    npr_cell_list_free(&l);
+
+    char out[NPR_LABEL_LEN];
+    npr_label_variants("gooch.vertex", "silhouette.tree", "on", out,
+                       sizeof out);
+    assert_string_equal(out, "gooch.vertex / silhouette.tree");
+    npr_label_variants("none", "silhouette.tree+silhouette.gpu", "off", out,
+                       sizeof out);
+    assert_string_equal(out, "silhouette.tree+silhouette.gpu faces=off");
+    npr_label_variants("cel.texture", "none", "on", out, sizeof out);
+    assert_string_equal(out, "cel.texture");
+}
+
 /* ---- bad specs -------------------------------------------------------- */
 
 static void unknown_key_is_an_error_naming_it(void **state)
@@ -1355,6 +1388,8 @@ int main(void)
         cmocka_unit_test(composite_cell_params_name_each_values_variant),
         cmocka_unit_test(
             composite_cell_spec_text_expands_back_to_the_same_cell),
+        cmocka_unit_test(
+            labels_tell_the_shading_join_from_the_plus_of_lines),
 
         cmocka_unit_test(unknown_key_is_an_error_naming_it),
         cmocka_unit_test(unknown_variant_error_lists_allowed_variants),
