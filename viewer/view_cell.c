@@ -53,11 +53,18 @@ static void without_pose(const char *spec, char *out, size_t n)
 /* Whether a variant shown after the change declares the parameter. */
 static int declared(const npr_cell *c, const char *name)
 {
-    for (int k = 0; k < NPR_KIND_COUNT; k++)
-        if (c->variant[k] && c->variant[k]->params &&
-            npr_param_find(c->variant[k]->params, name) >= 0)
+    for (int s = 0; s < npr_cell_slot_count(c); s++)
+        if (c->variant[s] && c->variant[s]->params &&
+            npr_param_find(c->variant[s]->params, name) >= 0)
             return 1;
     return 0;
+}
+
+/* spec without its key= token, in place. */
+static void drop_key(char *spec, char *tmp, size_t n, const char *key)
+{
+    npr_spec_without(spec, key, tmp, n);
+    memcpy(spec, tmp, n);
 }
 
 /* The GL part of opening slot `into`, its model prepared, in place of the
@@ -183,23 +190,28 @@ int npr_view_set_spec(npr_viewer *v, const char *changes)
         }
         memcpy(spec, next, sizeof spec);
     }
-    /* drop the parameters of a variant that is no longer shown */
+    /* drop the parameters of a variant that is no longer shown, plain
+     * and qualified by its name */
     npr_cell probe;
     memset(&probe, 0, sizeof probe);
-    for (int k = 0; k < NPR_KIND_COUNT; k++) {
-        char name[128];
-        npr_spec_value(spec, k == NPR_KIND_SHADE ? "shade" : "lines", name,
-                       sizeof name);
-        probe.variant[k] = npr_variant_find((npr_variant_kind)k, name);
-    }
-    for (int k = 0; k < NPR_KIND_COUNT; k++) {
-        const npr_variant *old = cur->variant[k];
-        for (int i = 0; old && old->params && old->params[i].name; i++)
-            if (!declared(&probe, old->params[i].name)) {
-                npr_spec_without(spec, old->params[i].name, next,
-                                 sizeof next);
-                memcpy(spec, next, sizeof spec);
-            }
+    char name[NPR_VALUE_TEXT_MAX], err[8];
+    npr_spec_value(spec, "shade", name, sizeof name);
+    probe.variant[0] = npr_variant_find(NPR_KIND_SHADE, name);
+    npr_spec_value(spec, "lines", name, sizeof name);
+    probe.line_count = npr_lines_split(name, probe.variant + 1, err,
+                                       sizeof err);
+    probe.line_count = probe.line_count < 0 ? 0 : probe.line_count;
+    for (int s = 0; s < npr_cell_slot_count(cur); s++) {
+        const npr_variant *old = cur->variant[s];
+        for (int i = 0; old && old->params && old->params[i].name; i++) {
+            char qualified[256];
+            snprintf(qualified, sizeof qualified, "%s.%s", old->name,
+                     old->params[i].name);
+            if (!declared(&probe, old->params[i].name))
+                drop_key(spec, next, sizeof next, old->params[i].name);
+            if (npr_cell_slot_of(&probe, old) < 0)
+                drop_key(spec, next, sizeof next, qualified);
+        }
     }
     int other = 1 - v->cur;
     if (expand_into(v, spec, other) != 0)

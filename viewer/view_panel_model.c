@@ -67,17 +67,17 @@ const char *npr_viewp_title(const npr_viewer *v)
     return t;
 }
 
-/* Parameter i of the variants shown, shade's first: its variant, kind and
- * index in the variant's table. */
-static const npr_param_def *param_at(const npr_viewer *v, int i, int *kind,
+/* Parameter i of the variants shown, slot by slot: its slot and index in
+ * the slot's variant's table. */
+static const npr_param_def *param_at(const npr_viewer *v, int i, int *slot,
                                      int *index)
 {
     const npr_cell *c = npr_view_cell(v);
-    for (int k = 0; k < NPR_KIND_COUNT; k++) {
-        const npr_variant *var = c->variant[k];
+    for (int s = 0; s < npr_cell_slot_count(c); s++) {
+        const npr_variant *var = c->variant[s];
         int n = var && var->params ? npr_param_count(var->params) : 0;
         if (i < n) {
-            *kind = k;
+            *slot = s;
             *index = i;
             return &var->params[i];
         }
@@ -90,9 +90,9 @@ int npr_viewp_param_count(const npr_viewer *v)
 {
     const npr_cell *c = npr_view_cell(v);
     int n = 0;
-    for (int k = 0; k < NPR_KIND_COUNT; k++)
-        if (c->variant[k] && c->variant[k]->params)
-            n += npr_param_count(c->variant[k]->params);
+    for (int s = 0; s < npr_cell_slot_count(c); s++)
+        if (c->variant[s] && c->variant[s]->params)
+            n += npr_param_count(c->variant[s]->params);
     return n;
 }
 
@@ -125,8 +125,12 @@ void npr_viewp_param_set(npr_viewer *v, int i, const char *text)
 {
     int k, j;
     const npr_param_def *d = param_at(v, i, &k, &j);
-    if (d && strcmp(npr_view_cell(v)->params[k][j].text, text) != 0)
-        npr_view_set(v, d->name, text);
+    const npr_cell *c = npr_view_cell(v);
+    if (!d || strcmp(c->params[k][j].text, text) == 0)
+        return;
+    char key[256]; /* the key the cell's spec text sets it by */
+    npr_cell_param_key(c, k, d->name, key, sizeof key);
+    npr_view_set(v, key, text);
 }
 
 /* ---- the 2004 sub-window ------------------------------------------------ */
