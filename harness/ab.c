@@ -330,12 +330,8 @@ static int judge_cells(ab_cell *cells, size_t n, int pairs, double noise,
                        npr_compare_row *rows)
 {
     double *d = malloc((size_t)pairs * sizeof *d);
-    double *s = malloc((size_t)pairs * sizeof *s);
-    if (!d || !s) {
-        free(d);
-        free(s);
+    if (!d)
         return -1;
-    }
     for (size_t i = 0; i < n; i++) {
         ab_cell *c = &cells[i];
         npr_compare_row *r = &rows[i];
@@ -349,23 +345,22 @@ static int judge_cells(ab_cell *cells, size_t n, int pairs, double noise,
             snprintf(r->note, sizeof r->note, "%s", c->why);
             continue;
         }
-        memcpy(s, c->ms[0], (size_t)pairs * sizeof *s);
-        r->base_ms = npr_median(s, (size_t)pairs);
-        memcpy(s, c->ms[1], (size_t)pairs * sizeof *s);
-        r->new_ms = npr_median(s, (size_t)pairs);
+        if (npr_median_of_copy(c->ms[0], (size_t)pairs, &r->base_ms) != 0 ||
+            npr_median_of_copy(c->ms[1], (size_t)pairs, &r->new_ms) != 0) {
+            free(d);
+            return -1;
+        }
         for (int p = 0; p < pairs; p++)
             d[p] = log(c->ms[1][p]) - log(c->ms[0][p]);
         npr_shift sh;
         if (npr_shift_paired(d, (size_t)pairs, NPR_LEVEL, &sh) != 0) {
             free(d);
-            free(s);
             return -1;
         }
         npr_compare_judge(r, &sh, sd_of(d, (size_t)pairs), 1, noise);
         r->base_reps = r->new_reps = (size_t)pairs;
     }
     free(d);
-    free(s);
     return 0;
 }
 

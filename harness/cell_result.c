@@ -35,9 +35,7 @@ int npr_cell_result_finish(const npr_cell *c, npr_cell_result *res)
     }
     free(res->frame_ms);
     res->frame_ms = malloc((n + 1) * sizeof *res->frame_ms);
-    double *fps = malloc(((size_t)res->repeats + 1) * sizeof *fps);
-    if (!res->frame_ms || !fps || n == 0) {
-        free(fps);
+    if (!res->frame_ms || n == 0) {
         snprintf(res->error, sizeof res->error, "out of memory for statistics");
         return -1;
     }
@@ -48,9 +46,11 @@ int npr_cell_result_finish(const npr_cell *c, npr_cell_result *res)
         at += (size_t)res->rep_frames[r];
     }
     res->frame_count = n;
-    memcpy(fps, res->rep_fps, (size_t)res->repeats * sizeof *fps);
-    res->fps = npr_median(fps, (size_t)res->repeats);
-    free(fps);
+    if (npr_median_of_copy(res->rep_fps, (size_t)res->repeats,
+                           &res->fps) != 0) {
+        snprintf(res->error, sizeof res->error, "out of memory for statistics");
+        return -1;
+    }
     /* The repetition is the unit: the order-statistic interval of the
      * repetitions' fps, none below npr_median_min_n of them. */
     npr_shift m;

@@ -285,12 +285,10 @@ static int write_reps(FILE *f, int index, const npr_cell_result *res,
 {
     for (int r = 0; r < res->repeats; r++) {
         int n = res->rep_frames[r];
-        double *s = malloc(((size_t)n + 1) * sizeof *s);
-        if (!s)
+        double median = 0.0;
+        if (n > 0 &&
+            npr_median_of_copy(res->rep_ms[r], (size_t)n, &median) != 0)
             return -1;
-        memcpy(s, res->rep_ms[r], (size_t)n * sizeof *s);
-        double median = n > 0 ? npr_median(s, (size_t)n) : 0.0;
-        free(s);
         char round[16] = "";
         if (st->round[r] > 0)
             snprintf(round, sizeof round, "%d", st->round[r]);
@@ -550,18 +548,12 @@ static void update_done(run_ctx *x, size_t i)
     }
     double *med = malloc(((size_t)st->reps + 1) * sizeof *med);
     npr_cell_result *cr = &x->res[i];
-    for (int r = 0; med && r < st->reps; r++) {
-        int n = cr->rep_frames[r];
-        double *s = malloc(((size_t)n + 1) * sizeof *s);
-        if (!s) {
+    for (int r = 0; med && r < st->reps; r++)
+        if (npr_median_of_copy(cr->rep_ms[r], (size_t)cr->rep_frames[r],
+                               &med[r]) != 0) {
             free(med);
             med = NULL;
-            break;
         }
-        memcpy(s, cr->rep_ms[r], (size_t)n * sizeof *s);
-        med[r] = npr_median(s, (size_t)n);
-        free(s);
-    }
     int rc = med ? npr_auto_done(med, (size_t)st->reps,
                                  c->opts.target, NPR_REPEAT_AUTO_MIN, (size_t)npr_cell_max_reps(c),
                                  &st->capped)

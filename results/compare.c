@@ -208,13 +208,15 @@ static int match_cells(const run *base, const run *new_, const cell **match,
     return 0;
 }
 
-/* The median of a cell's repetition medians, or its ft_median_ms. */
-static double cell_ms(const cell *c, double *scratch)
+/* The median of a cell's repetition medians, or its ft_median_ms, into
+ * *ms. Returns -1 on memory. */
+static int cell_ms(const cell *c, double *ms)
 {
-    if (c->nreps == 0)
-        return c->ft_median;
-    memcpy(scratch, c->rep_ms, c->nreps * sizeof *scratch);
-    return npr_median(scratch, c->nreps);
+    if (c->nreps == 0) {
+        *ms = c->ft_median;
+        return 0;
+    }
+    return npr_median_of_copy(c->rep_ms, c->nreps, ms);
 }
 
 static double sum_sq_dev(const double *v, size_t n)
@@ -254,7 +256,10 @@ static int compare_pair(result *r, double noise)
         w->verdict = b ? NPR_VERDICT_MISSING_IN_NEW
                        : NPR_VERDICT_MISSING_IN_BASE;
         if (c->ok) {
-            *(b ? &w->base_ms : &w->new_ms) = cell_ms(c, scratch);
+            if (cell_ms(c, b ? &w->base_ms : &w->new_ms) != 0) {
+                free(scratch);
+                return -1;
+            }
             *(b ? &w->base_reps : &w->new_reps) = c->nreps;
         } else {
             snprintf(w->note, sizeof w->note, "error in %s%s%s",
@@ -273,8 +278,10 @@ static int compare_pair(result *r, double noise)
         return 0;
     }
     if (b->nreps > 0 && n->nreps > 0) {
-        w->base_ms = cell_ms(b, scratch);
-        w->new_ms = cell_ms(n, scratch);
+        if (cell_ms(b, &w->base_ms) != 0 || cell_ms(n, &w->new_ms) != 0) {
+            free(scratch);
+            return -1;
+        }
         size_t m = b->nreps, k = n->nreps;
         double *lb = scratch, *ln = scratch + m;
         npr_log_values(b->rep_ms, m, lb);

@@ -31,6 +31,18 @@ double npr_median(double *v, size_t n)
     return npr_percentile_sorted(v, n, 50.0);
 }
 
+int npr_median_of_copy(const double *v, size_t n, double *median)
+{
+    NPR_CHECK(n > 0 && v && median, "median of %zu values", n);
+    double *s = malloc(n * sizeof *s);
+    if (!s)
+        return -1;
+    memcpy(s, v, n * sizeof *s);
+    *median = npr_median(s, n);
+    free(s);
+    return 0;
+}
+
 int npr_ft_stats_compute(const double *ms, size_t n, npr_ft_stats *out)
 {
     NPR_CHECK(n > 0 && ms && out, "frame-time statistics of %zu frames", n);

@@ -30,6 +30,10 @@ double npr_percentile_sorted(const double *sorted, size_t n, double p);
 /* Median of n values (n > 0); v is reordered. */
 double npr_median(double *v, size_t n);
 
+/* Median of n values (n > 0) into *median; v is not modified. Returns 0,
+ * or -1 when memory for the sorted copy is short. */
+int npr_median_of_copy(const double *v, size_t n, double *median);
+
 /* Statistics of n frame times (n > 0); ms is not modified. Returns 0, or -1
  * when memory for the sorted copy is short. */
 int npr_ft_stats_compute(const double *ms, size_t n, npr_ft_stats *out);

@@ -63,6 +63,16 @@ static void median_of_odd_count_is_middle_value(void **state)
     assert_near(npr_median(v, 3), 5.0, EPS);
 }
 
+static void median_of_copy_leaves_its_input_in_order(void **state)
+{
+    const double v[] = {4, 1, 3, 2};
+    double m = -1.0;
+    assert_int_equal(npr_median_of_copy(v, 4, &m), 0);
+    assert_near(m, 2.5, EPS);
+    assert_near(v[0], 4.0, EPS);
+    assert_near(v[3], 2.0, EPS);
+}
+
 /* 2 4 4 4 5 5 7 9: mean 5, squared deviations 9+1+1+1+0+0+4+16 = 32, so
  * sd (n - 1) = sqrt(32 / 7). Q1 at rank 1.75 = 4, Q3 at rank 5.25 = 5.5,
  * IQR 1.5, fences 1.75 .. 7.75: 9 is the one outlier. */
@@ -736,6 +746,7 @@ int main(void)
         cmocka_unit_test(percentile_between_unequal_neighbours_is_weighted),
         cmocka_unit_test(median_of_even_count_is_mean_of_middle_two),
         cmocka_unit_test(median_of_odd_count_is_middle_value),
+        cmocka_unit_test(median_of_copy_leaves_its_input_in_order),
         cmocka_unit_test(ft_stats_of_textbook_data_match_hand_computation),
         cmocka_unit_test(ft_stats_count_planted_outliers_on_both_sides),
         cmocka_unit_test(
