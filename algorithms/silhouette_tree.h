@@ -17,7 +17,8 @@
  * FLIPPED edges live in the tree with their second normal negated, as
  * npr_sil_test_d treats them. BORDER and NONE edges are never silhouettes
  * (npr_sil_test_d returns 0 for them) and are not in the tree; borders
- * are drawn from s->border as before.
+ * are drawn from s->border, as for every line variant
+ * (variants/silhouette_common.c).
  *
  * Memory: the tree holds 32 bytes per node, 2 nodes per leaf of about 3
  * edges on a closed triangle mesh (npr_sil_tree_bytes: 32 MB for

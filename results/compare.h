@@ -9,8 +9,8 @@
  *
  * Cells are matched by runs.csv's `spec` column without its save=,
  * cell_timeout=, ratio_base=, target= and repeat_max= tokens, none of which
- * changes what is timed (so runs from before the last three keys existed
- * match runs from after); the k-th occurrence of a key in BASE pairs with
+ * changes what is timed (so a spec without one of them matches a spec
+ * with it at any value); the k-th occurrence of a key in BASE pairs with
  * the k-th in NEW. For a matched pair with status ok on both sides, from
  * each run's frames.csv (`cell,repetition,frame,ms`, read by header name):
  *   repetition value  the median frame time of each repetition, logged

@@ -170,8 +170,8 @@ static int append_frames(const char *dir, FILE *out, int first)
 /* Writes out/reps.csv: every shard's repetitions, shard by shard, with a
  * last column `shard` (the shard's 1-based index), the columns of the
  * first shard's file (a column another shard lacks is left empty there).
- * Shards without reps.csv (older runs) are named on stderr, and without
- * any none is written. Returns 0 or -1 (said on stderr). */
+ * Shards without reps.csv are named on stderr, and without any none is
+ * written. Returns 0 or -1 (said on stderr). */
 static int merge_reps(shard *sh, int nshards, const char *out)
 {
     char path[4200], err[4400];

@@ -94,7 +94,7 @@ static int read_reps(npr_ratio_run *run, char *err, size_t errlen)
 {
     const npr_table *t = &run->d.reps;
     if (!run->d.has_reps)
-        return 0; /* a run from before reps.csv */
+        return 0; /* no reps.csv: no repetition medians to pair */
     int ccell = npr_table_col(t, "cell"), cround = npr_table_col(t, "round");
     int cms = npr_table_col(t, "median_ms");
     int cshard = npr_table_col(t, "shard");

@@ -8,7 +8,8 @@
 #include "spec_text.h"
 
 /* A line variant whose edge set is exact (runs.csv's lines_exact, from the
- * variant's `exact` field). A run from before the column has none. */
+ * variant's `exact` field). Where runs.csv has no such column it reads
+ * as empty (run_dir.h), and no row is exact. */
 static int exact_line_variant(const run *r, size_t i)
 {
     return strcmp(fld(r, i, NPR_RUNS_COL_lines_exact), "1") == 0;

@@ -1,10 +1,11 @@
 /*
  * A run directory read back, the one reader compare, report, merge, the
  * ratios and the tests share: runs.csv as a table with its columns found
- * by results/runs_csv.h's enum (so runs from before a column existed still
- * read), each row's metrics typed by results/runs_metrics.h's parser,
- * env.json's text, reps.csv (each repetition's median), a merged run's
- * shards.csv, and frames.csv streamed a row at a time.
+ * by name through results/runs_csv.h's enum (the schemas it reads:
+ * run_dir.c), each row's metrics typed by results/runs_metrics.h's
+ * parser, env.json's text, reps.csv (each repetition's median), a merged
+ * run's shards.csv, and frames.csv streamed a row at a time; each of the
+ * last four may be missing.
  */
 #ifndef NPR_RUN_DIR_H
 #define NPR_RUN_DIR_H
@@ -21,7 +22,7 @@ typedef struct npr_run_dir {
     int col[NPR_RUNS_COLUMN_COUNT];  /* t's column of each, or -1 */
     npr_table shards; /* a merged run's shards.csv, else empty */
     npr_table reps;   /* reps.csv, else empty */
-    int has_reps;     /* reps.csv was there (runs before it had none) */
+    int has_reps;     /* reps.csv was there */
     char *env;        /* env.json, or NULL */
 } npr_run_dir;
 
