@@ -91,6 +91,7 @@ target_link_libraries(npr_algorithms PUBLIC PkgConfig::CGLM
 npr_layer_options(npr_algorithms)
 
 add_library(npr_results STATIC
+  results/cell_family.c
   results/compare.c
   results/compare_run.c
   results/csv.c

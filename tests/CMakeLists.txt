@@ -72,6 +72,7 @@ npr_test(test_extremes)
 npr_test(test_shard)
 npr_test(test_bad_input)
 npr_test(test_registry)
+npr_test(test_family)
 npr_test(test_ab)
 
 # The viewer's tests, under a virtual X display (harness/setup.sh installs

@@ -4,9 +4,8 @@
  * Proves, for every registered variant: its table fits the NPR_MAX_PARAMS
  * values a cell keeps per kind (harness/spec.h); its name is unique (per
  * registry, whatever the kind) and it has a summary, setup, draw and
- * teardown; it names a `reference` or is scored against the target tone
- * (pencil), not both; its `reference`, when it names one, is a variant of
- * the same kind; with NPR_NEED_CREASES, its crease_param names a FLOAT parameter of
+ * teardown (its family, reference and target tone: tests/test_family.c);
+ * with NPR_NEED_CREASES, its crease_param names a FLOAT parameter of
  * its own table; parameter names are unique within the table and none is
  * also a harness key; every default parses with npr_param_parse;
  * npr_variant_param and npr_scene_param return the entry of each declared
@@ -99,38 +98,6 @@ static void names_are_unique_and_hooks_present(void **state)
         /* npr_variant_find gives this very entry back. */
         assert_ptr_equal(npr_variant_find(var->kind, var->name), var);
     }
-}
-
-static void references_resolve_within_the_kind(void **state)
-{
-    (void)state;
-    int with_reference = 0, with_tone = 0;
-    for (int v = 0; npr_variants[v]; v++) {
-        const npr_variant *var = npr_variants[v];
-        /* every family is scored against something: a variant, or (pencil)
-         * the target tone, never both (the harness's own test.* variants,
-         * variants/test_variants.c, belong to no family) */
-        int family = strncmp(var->name, "test.", 5) != 0;
-        if (family && !var->reference == !var->target_tone)
-            fail_msg("%s: %s", var->name,
-                     var->reference ? "a reference and the target tone"
-                                    : "no reference and no target tone");
-        if (var->target_tone) {
-            assert_int_equal(var->kind, NPR_KIND_SHADE);
-            assert_int_equal(strncmp(var->name, "pencil.", 7), 0);
-            with_tone++;
-        }
-        if (!var->reference)
-            continue;
-        with_reference++;
-        if (!npr_variant_find(var->kind, var->reference))
-            fail_msg("%s: reference %s is no variant of its kind", var->name,
-                     var->reference);
-    }
-    /* gooch, cel and silhouette variants name theirs; the three pencil
-     * variants are scored against the target tone. */
-    assert_true(with_reference >= 10);
-    assert_int_equal(with_tone, 3);
 }
 
 static void crease_params_name_float_parameters(void **state)
@@ -314,7 +281,6 @@ int main(void)
         cmocka_unit_test(registry_is_not_empty),
         cmocka_unit_test(every_table_fits_max_params),
         cmocka_unit_test(names_are_unique_and_hooks_present),
-        cmocka_unit_test(references_resolve_within_the_kind),
         cmocka_unit_test(crease_params_name_float_parameters),
         cmocka_unit_test(parameter_names_are_unique_and_not_harness_keys),
         cmocka_unit_test(every_default_parses),

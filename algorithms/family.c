@@ -1,0 +1,91 @@
+#include "family.h"
+
+#include <stddef.h>
+#include <string.h>
+
+const char *const npr_accuracy_names[] = {
+#define NPR_ACCURACY_NAME(id, name, axis) name,
+    NPR_ACCURACIES(NPR_ACCURACY_NAME)
+#undef NPR_ACCURACY_NAME
+};
+
+const char *const npr_accuracy_axes[] = {
+#define NPR_ACCURACY_AXIS(id, name, axis) axis,
+    NPR_ACCURACIES(NPR_ACCURACY_AXIS)
+#undef NPR_ACCURACY_AXIS
+};
+
+/* Each family's variants, in `nprbench list`'s order. */
+static const char *const silhouette_variants[] = {
+    "silhouette.perframe", "silhouette.cached", "silhouette.randomized",
+    "silhouette.tree",     "silhouette.exact",  "silhouette.gpu",
+    "silhouette.image",    NULL};
+static const char *const gooch_variants[] = {"gooch.vertex", "gooch.pixel",
+                                             NULL};
+static const char *const cel_variants[] = {"cel.texture", "cel.pixel", NULL};
+static const char *const pencil_variants[] = {"pencil.bins", "pencil.shader",
+                                              "pencil.tam", NULL};
+/* variants/test_variants.c */
+static const char *const test_variants[] = {
+    "test.screen", "test.surface", "test.random", "test.nan",
+    "test.crash",  "test.triangle", "test.busy",  "test.spin", NULL};
+
+/* The 2004 table's order; its rows' figures are the write-up's. A family
+ * added later goes before the test one. */
+const npr_family npr_families[] = {
+    {.name = "silhouette",
+     .title = "silhouettes",
+     .kind = NPR_FAMILY_LINES,
+     .variants = silhouette_variants,
+     .base = "silhouette.cached",
+     .reference = "silhouette.exact",
+     .accuracy = NPR_ACCURACY_LINE_F1,
+     .in_2004 = {"silhouettes only (faces=off)", 112, "faces=off", 0, 0}},
+    {.name = "gooch",
+     .title = "cool-to-warm",
+     .kind = NPR_FAMILY_SHADE,
+     .variants = gooch_variants,
+     .base = "gooch.vertex",
+     .reference = "gooch.pixel",
+     .accuracy = NPR_ACCURACY_RMSE_REF,
+     .in_2004 = {"cool-to-warm (Gooch)", 88, NULL, 1, 2}},
+    {.name = "cel",
+     .title = "cel",
+     .kind = NPR_FAMILY_SHADE,
+     .variants = cel_variants,
+     .base = "cel.texture",
+     .reference = "cel.pixel",
+     .accuracy = NPR_ACCURACY_RMSE_REF,
+     .in_2004 = {"cartoon, 4 levels", 80, "levels=4", 0, 3}},
+    {.name = "pencil",
+     .title = "pencil",
+     .kind = NPR_FAMILY_SHADE,
+     .variants = pencil_variants,
+     .base = "pencil.bins",
+     .target_tone = 1,
+     .accuracy = NPR_ACCURACY_TONE_ERR,
+     .in_2004 = {"pencil, 5 textures", 24, "textures=5", 0, 1}},
+    {.name = "test",
+     .title = "the harness's own tests",
+     .kind = NPR_FAMILY_SHADE,
+     .variants = test_variants,
+     .hidden = 1},
+    {0},
+};
+
+const npr_family *npr_family_find(const char *name)
+{
+    for (const npr_family *f = npr_families; name && f->name; f++)
+        if (strcmp(f->name, name) == 0)
+            return f;
+    return NULL;
+}
+
+const npr_family *npr_family_of_variant(const char *variant)
+{
+    for (const npr_family *f = npr_families; variant && f->name; f++)
+        for (const char *const *v = f->variants; *v; v++)
+            if (strcmp(*v, variant) == 0)
+                return f;
+    return NULL;
+}
