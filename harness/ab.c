@@ -312,19 +312,6 @@ static int parse_count(const char *s, long lo, long hi, long *out)
     return 0;
 }
 
-static double sd_of(const double *v, size_t n)
-{
-    if (n < 2)
-        return NAN;
-    double mean = 0.0, ss = 0.0;
-    for (size_t i = 0; i < n; i++)
-        mean += v[i];
-    mean /= (double)n;
-    for (size_t i = 0; i < n; i++)
-        ss += (v[i] - mean) * (v[i] - mean);
-    return sqrt(ss / (double)(n - 1));
-}
-
 /* The per-cell rows of compare.csv from the pairs. Returns -1 on memory. */
 static int judge_cells(ab_cell *cells, size_t n, int pairs, double noise,
                        npr_compare_row *rows)
@@ -357,7 +344,10 @@ static int judge_cells(ab_cell *cells, size_t n, int pairs, double noise,
             free(d);
             return -1;
         }
-        npr_compare_judge(r, &sh, sd_of(d, (size_t)pairs), 1, noise);
+        double sd = pairs < 2 ? NAN
+                              : sqrt(npr_sum_sq_dev(d, (size_t)pairs) /
+                                     (double)(pairs - 1));
+        npr_compare_judge(r, &sh, sd, 1, noise);
         r->base_reps = r->new_reps = (size_t)pairs;
     }
     free(d);

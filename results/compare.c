@@ -219,17 +219,6 @@ static int cell_ms(const cell *c, double *ms)
     return npr_median_of_copy(c->rep_ms, c->nreps, ms);
 }
 
-static double sum_sq_dev(const double *v, size_t n)
-{
-    double mean = 0.0, ss = 0.0;
-    for (size_t i = 0; i < n; i++)
-        mean += v[i];
-    mean /= (double)n;
-    for (size_t i = 0; i < n; i++)
-        ss += (v[i] - mean) * (v[i] - mean);
-    return ss;
-}
-
 /* A label from NEW, or from BASE where NEW lacks the column. */
 #define LABEL(r, field)                                                      \
     ((r)->new_ && ((r)->new_->field[0] || !(r)->base) ? (r)->new_->field     \
@@ -292,7 +281,7 @@ static int compare_pair(result *r, double noise)
             return -1;
         }
         if (m + k > 2)
-            r->sd = sqrt((sum_sq_dev(lb, m) + sum_sq_dev(ln, k)) /
+            r->sd = sqrt((npr_sum_sq_dev(lb, m) + npr_sum_sq_dev(ln, k)) /
                          (double)(m + k - 2));
         /* Below the minimum on either side, no interval: 3 against 10
          * could reach one, but it would rest on 3 repetitions of a side. */

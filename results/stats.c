@@ -31,26 +31,45 @@ double npr_median(double *v, size_t n)
     return npr_percentile_sorted(v, n, 50.0);
 }
 
+/* v[0..n-1] sorted into a malloc'd copy, or NULL when memory is short. */
+static double *sorted_copy(const double *v, size_t n)
+{
+    double *s = malloc(n * sizeof *s);
+    if (s) {
+        memcpy(s, v, n * sizeof *s);
+        qsort(s, n, sizeof *s, cmp_double);
+    }
+    return s;
+}
+
 int npr_median_of_copy(const double *v, size_t n, double *median)
 {
     NPR_CHECK(n > 0 && v && median, "median of %zu values", n);
-    double *s = malloc(n * sizeof *s);
+    double *s = sorted_copy(v, n);
     if (!s)
         return -1;
-    memcpy(s, v, n * sizeof *s);
-    *median = npr_median(s, n);
+    *median = npr_percentile_sorted(s, n, 50.0);
     free(s);
     return 0;
+}
+
+double npr_sum_sq_dev(const double *v, size_t n)
+{
+    double mean = 0.0, ss = 0.0;
+    for (size_t i = 0; i < n; i++)
+        mean += v[i];
+    mean /= (double)n;
+    for (size_t i = 0; i < n; i++)
+        ss += (v[i] - mean) * (v[i] - mean);
+    return ss;
 }
 
 int npr_ft_stats_compute(const double *ms, size_t n, npr_ft_stats *out)
 {
     NPR_CHECK(n > 0 && ms && out, "frame-time statistics of %zu frames", n);
-    double *s = malloc(n * sizeof *s);
+    double *s = sorted_copy(ms, n);
     if (!s)
         return -1;
-    memcpy(s, ms, n * sizeof *s);
-    qsort(s, n, sizeof *s, cmp_double);
 
     double sum = 0.0;
     for (size_t i = 0; i < n; i++)
@@ -370,11 +389,9 @@ int npr_median_ci(const double *v, size_t n, double level, npr_shift *out)
         *out = s;
         return 0;
     }
-    double *t = malloc(n * sizeof *t);
+    double *t = sorted_copy(v, n);
     if (!t)
         return -1;
-    memcpy(t, v, n * sizeof *t);
-    qsort(t, n, sizeof *t, cmp_double);
     s.est = npr_percentile_sorted(t, n, 50.0);
     binom_ctx ctx = {n};
     size_t k = interval_k(binom_cdf_fn, &ctx, n, level, &s.level);

@@ -34,6 +34,10 @@ double npr_median(double *v, size_t n);
  * or -1 when memory for the sorted copy is short. */
 int npr_median_of_copy(const double *v, size_t n, double *median);
 
+/* The sum of the squared deviations of n values (n > 0) from their mean,
+ * summed in the order given: the numerator of a sample variance. */
+double npr_sum_sq_dev(const double *v, size_t n);
+
 /* Statistics of n frame times (n > 0); ms is not modified. Returns 0, or -1
  * when memory for the sorted copy is short. */
 int npr_ft_stats_compute(const double *ms, size_t n, npr_ft_stats *out);

@@ -73,6 +73,13 @@ static void median_of_copy_leaves_its_input_in_order(void **state)
     assert_near(v[3], 2.0, EPS);
 }
 
+/* The textbook data below: mean 5, squared deviations 9+1+1+1+0+0+4+16. */
+static void sum_sq_dev_of_textbook_data_is_32(void **state)
+{
+    const double v[] = {2, 4, 4, 4, 5, 5, 7, 9};
+    assert_near(npr_sum_sq_dev(v, 8), 32.0, EPS);
+}
+
 /* 2 4 4 4 5 5 7 9: mean 5, squared deviations 9+1+1+1+0+0+4+16 = 32, so
  * sd (n - 1) = sqrt(32 / 7). Q1 at rank 1.75 = 4, Q3 at rank 5.25 = 5.5,
  * IQR 1.5, fences 1.75 .. 7.75: 9 is the one outlier. */
@@ -747,6 +754,7 @@ int main(void)
         cmocka_unit_test(median_of_even_count_is_mean_of_middle_two),
         cmocka_unit_test(median_of_odd_count_is_middle_value),
         cmocka_unit_test(median_of_copy_leaves_its_input_in_order),
+        cmocka_unit_test(sum_sq_dev_of_textbook_data_is_32),
         cmocka_unit_test(ft_stats_of_textbook_data_match_hand_computation),
         cmocka_unit_test(ft_stats_count_planted_outliers_on_both_sides),
         cmocka_unit_test(
