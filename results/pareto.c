@@ -5,30 +5,64 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cell_family.h"
 #include "csv.h"
-#include "run_dir.h"
 
-/* The group a cell is compared within: family (up to the dot of the shade
- * variant), model, backend, size. */
-static const npr_runs_column group[] = {NPR_RUNS_COL_shade, NPR_RUNS_COL_model,
+/* What a row is compared by: its group (family, then these columns) and
+ * where it stands. */
+static const npr_runs_column group[] = {NPR_RUNS_COL_model,
                                         NPR_RUNS_COL_backend,
                                         NPR_RUNS_COL_width,
                                         NPR_RUNS_COL_height};
+enum { GROUP_COLS = sizeof group / sizeof *group };
 
-static int same_group(const npr_run_dir *d, size_t i, size_t j)
+typedef struct point {
+    npr_cell_family fam;
+    int in;          /* has fps and its family's error */
+    double fps, err;
+} point;
+
+static int same_group(const npr_run_dir *d, const point *p, size_t i,
+                      size_t j)
 {
-    for (int k = 0; k < 5; k++) {
-        const char *x = npr_run_dir_get(d, i, group[k]);
-        const char *y = npr_run_dir_get(d, j, group[k]);
-        if (k == 0) {
-            size_t lx = strcspn(x, "."), ly = strcspn(y, ".");
-            if (lx != ly || strncmp(x, y, lx) != 0)
-                return 0;
-        } else if (strcmp(x, y) != 0) {
+    if (strcmp(p[i].fam.name, p[j].fam.name) != 0)
+        return 0;
+    for (int k = 0; k < GROUP_COLS; k++)
+        if (strcmp(npr_run_dir_get(d, i, group[k]),
+                   npr_run_dir_get(d, j, group[k])) != 0)
             return 0;
-        }
-    }
     return 1;
+}
+
+int npr_pareto_front(const npr_run_dir *d, signed char *front)
+{
+    size_t n = d->t.nrows;
+    memset(front, -1, n);
+    point *p = calloc(n + 1, sizeof *p);
+    if (!p)
+        return -1;
+    for (size_t i = 0; i < n; i++) {
+        npr_runs_metrics m;
+        npr_run_dir_metrics(d, i, &m);
+        npr_cell_family_of(npr_run_dir_get(d, i, NPR_RUNS_COL_shade),
+                           npr_run_dir_get(d, i, NPR_RUNS_COL_lines),
+                           &p[i].fam);
+        p[i].fps = m.fps;
+        p[i].in = m.has_fps &&
+                  npr_cell_family_error(&p[i].fam, &m, &p[i].err);
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (!p[i].in)
+            continue;
+        int dominated = 0;
+        for (size_t j = 0; j < n && !dominated; j++)
+            dominated = j != i && p[j].in && same_group(d, p, i, j) &&
+                        p[j].fps >= p[i].fps && p[j].err <= p[i].err &&
+                        (p[j].fps > p[i].fps || p[j].err < p[i].err);
+        front[i] = (signed char)!dominated;
+    }
+    free(p);
+    return 0;
 }
 
 int npr_pareto_fill(const char *dir)
@@ -38,16 +72,13 @@ int npr_pareto_fill(const char *dir)
     if (npr_run_dir_open(dir, &d, err, sizeof err) != 0)
         return -1;
     npr_table *t = &d.t;
-    int bad = 0;
-    for (int k = 0; k < 5; k++)
+    int bad = d.col[NPR_RUNS_COL_shade] < 0 || d.col[NPR_RUNS_COL_fps] < 0 ||
+              d.col[NPR_RUNS_COL_pareto] < 0;
+    for (int k = 0; k < GROUP_COLS; k++)
         bad |= d.col[group[k]] < 0;
     int c_pareto = d.col[NPR_RUNS_COL_pareto];
-    bad |= d.col[NPR_RUNS_COL_fps] < 0 || d.col[NPR_RUNS_COL_rmse_ref] < 0 ||
-           c_pareto < 0;
-    npr_runs_metrics *m = calloc(t->nrows + 1, sizeof *m);
-    bad |= !m;
-    for (size_t i = 0; !bad && i < t->nrows; i++)
-        npr_run_dir_metrics(&d, i, &m[i]);
+    signed char *front = malloc(t->nrows + 1);
+    bad = bad || !front || npr_pareto_front(&d, front) != 0;
 
     char path[4200], tmp[4300];
     snprintf(path, sizeof path, "%s/runs.csv", dir);
@@ -57,20 +88,9 @@ int npr_pareto_fill(const char *dir)
                                  t->ncols) != 0)
         bad = 1;
     for (size_t i = 0; out && !bad && i < t->nrows; i++) {
-        const char *mark = "";
-        double ei, ej;
-        if (m[i].has_fps && npr_runs_ref_error(&m[i], &ei)) {
-            int dominated = 0;
-            for (size_t j = 0; j < t->nrows && !dominated; j++)
-                dominated = j != i && m[j].has_fps &&
-                            npr_runs_ref_error(&m[j], &ej) &&
-                            same_group(&d, i, j) && m[j].fps > m[i].fps &&
-                            ej < ei;
-            mark = dominated ? "0" : "1";
-        }
         char **a = t->rows[i];
         free(a[c_pareto]);
-        a[c_pareto] = strdup(mark);
+        a[c_pareto] = strdup(front[i] < 0 ? "" : front[i] ? "1" : "0");
         if (!a[c_pareto] ||
             npr_csv_write_row(out, (const char *const *)a, t->ncols) != 0)
             bad = 1;
@@ -81,7 +101,7 @@ int npr_pareto_fill(const char *dir)
         bad = 1;
     if (bad && out)
         unlink(tmp);
-    free(m);
+    free(front);
     npr_run_dir_close(&d);
     return bad ? -1 : 0;
 }

@@ -1,18 +1,28 @@
 /*
- * The `pareto` column: 1 where no other cell of the same family, model,
- * backend and size is both faster (higher fps) and more accurate (lower
- * error against the family's reference: rmse_ref, or tone_err for pencil,
- * npr_runs_ref_error); results/README.md documents the column. A family is
- * a variant name's part before the dot (gooch.vertex: gooch). Cells
- * without fps or that error get an empty pareto.
+ * The front of speed against accuracy, one definition for runs.csv's
+ * `pareto` column and the report's trade-off plots and tables
+ * (results/README.md, "pareto"): a cell is on the front when no other
+ * cell of its group is at least as fast (fps) and at least as accurate
+ * (its family's error, results/cell_family.h) and better in one of the
+ * two. Its group: the cells of its family (a composite cell's own, see
+ * cell_family.h), model, backend and size. A cell without fps, or without
+ * the error its family is judged by (or without a family), is on no front
+ * and in no other cell's way.
  */
 #ifndef NPR_PARETO_H
 #define NPR_PARETO_H
 
+#include "run_dir.h"
+
+/* Marks each row of d in front[0 .. rows-1]: 1 on the front, 0 off it,
+ * -1 outside (no fps or no error). Returns 0, or -1 when memory is short
+ * (front is then all -1). */
+int npr_pareto_front(const npr_run_dir *d, signed char *front);
+
 /* Rewrites the runs.csv of run directory dir with the pareto column
- * filled, atomically (a temporary file renamed over it), so the file stays
- * valid if this is interrupted. Returns 0 or -1 (the file is then left as
- * it was). */
+ * filled from npr_pareto_front ("1", "0", or empty outside), atomically
+ * (a temporary file renamed over it), so the file stays valid if this is
+ * interrupted. Returns 0 or -1 (the file is then left as it was). */
 int npr_pareto_fill(const char *dir);
 
 #endif

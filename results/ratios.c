@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cell_family.h"
 #include "csv.h"
 #include "spec_text.h"
 #include "stats.h"
@@ -197,38 +198,31 @@ const char *npr_pairing_name(npr_pairing p)
 
 /* ---- the base cell ----------------------------------------------------- */
 
-/* The 2004 variant of a family (the name up to the dot), or NULL. */
-static const char *family_default(const char *variant)
-{
-    static const char *const defaults[] = {"gooch.vertex", "cel.texture",
-                                           "pencil.bins", "silhouette.cached"};
-    size_t k = strcspn(variant, ".");
-    for (size_t d = 0; d < sizeof defaults / sizeof *defaults; d++)
-        if (strncmp(defaults[d], variant, k) == 0 && defaults[d][k] == '.')
-            return defaults[d];
-    return NULL;
-}
-
-/* The variant row i's base is looked for as: ratio_base=, or for auto
- * (and runs made before the key existed) the family's 2004 variant. ""
- * when none. */
+/* The variant row i's base is looked for as, into out ("" when none),
+ * and whether as lines= (*as_lines; else as shade= without lines):
+ * ratio_base=, or for auto its family's base (results/cell_family.h; a
+ * composite cell's is its shade= without lines). */
 static void base_variant_of(const npr_ratio_run *run, size_t i, char *out,
-                            size_t n)
+                            size_t n, int *as_lines)
 {
     char b[128];
     npr_spec_value(fld(run, i, NPR_RUNS_COL_spec), "ratio_base", b, sizeof b);
-    const char *v = row_has_lines(run, i) ? fld(run, i, NPR_RUNS_COL_lines)
-                                          : fld(run, i, NPR_RUNS_COL_shade);
+    const char *shade = fld(run, i, NPR_RUNS_COL_shade);
+    const char *lines = fld(run, i, NPR_RUNS_COL_lines);
+    *as_lines = row_has_lines(run, i);
     if (strcmp(b, "full") == 0) { /* its own variant, at lod=1 */
-        snprintf(out, n, "%s", v);
+        snprintf(out, n, "%s", *as_lines ? lines : shade);
         return;
     }
     if (b[0] && strcmp(b, "auto") != 0) {
         snprintf(out, n, "%s", b);
         return;
     }
-    const char *d = family_default(v);
-    snprintf(out, n, "%s", d ? d : "");
+    npr_cell_family f;
+    const char *v;
+    npr_cell_family_of(shade, lines, &f);
+    npr_cell_family_base(&f, shade, &v, as_lines);
+    snprintf(out, n, "%s", v ? v : "");
 }
 
 /* How many of spec a's key=value tokens spec b holds too. */
@@ -268,9 +262,10 @@ static int same_spec_value(const npr_ratio_run *run, size_t i, size_t j,
     return strcmp(a, b) == 0;
 }
 
-/* Whether row j can be the base of row i, whose base variant is v. */
+/* Whether row j can be the base of row i, whose base variant is v, as
+ * lines= (as_lines) or as shade= without lines. */
 static int base_candidate(const npr_ratio_run *run, size_t i, size_t j,
-                          const char *v)
+                          const char *v, int as_lines)
 {
     if (!row_is_ok(run, j) || !same_field(run, i, j, NPR_RUNS_COL_model) ||
         !same_field(run, i, j, NPR_RUNS_COL_width) || !same_field(run, i, j, NPR_RUNS_COL_height) ||
@@ -280,7 +275,7 @@ static int base_candidate(const npr_ratio_run *run, size_t i, size_t j,
     npr_spec_value(fld(run, i, NPR_RUNS_COL_spec), "ratio_base", b, sizeof b);
     if (strcmp(b, "full") == 0 && strcmp(fld(run, j, NPR_RUNS_COL_lod), "1") != 0)
         return 0; /* the same cell drawing the full model */
-    if (row_has_lines(run, i))
+    if (as_lines)
         return row_has_lines(run, j) && strcmp(fld(run, j, NPR_RUNS_COL_lines), v) == 0 &&
                same_field(run, i, j, NPR_RUNS_COL_shade) &&
                same_spec_value(run, i, j, "faces");
@@ -293,8 +288,9 @@ long npr_ratio_base_of(const npr_ratio_run *run, long cell, char *variant,
     char v[64];
     v[0] = '\0';
     long i = row_of(run, cell), best = 0;
+    int as_lines = 0;
     if (i >= 0 && row_is_ok(run, (size_t)i))
-        base_variant_of(run, (size_t)i, v, sizeof v);
+        base_variant_of(run, (size_t)i, v, sizeof v, &as_lines);
     if (variant)
         snprintf(variant, n, "%s", v);
     if (!v[0])
@@ -302,7 +298,7 @@ long npr_ratio_base_of(const npr_ratio_run *run, long cell, char *variant,
     int best_score = -1;
     const char *spec = fld(run, (size_t)i, NPR_RUNS_COL_spec);
     for (size_t j = 0; j < run->d.t.nrows; j++) {
-        if (!base_candidate(run, (size_t)i, j, v))
+        if (!base_candidate(run, (size_t)i, j, v, as_lines))
             continue;
         int score = shared_tokens(fld(run, j, NPR_RUNS_COL_spec), spec);
         long c = cell_at(run, j);
@@ -477,14 +473,17 @@ int npr_ratio_of(const npr_ratio_run *run, long cell, npr_ratio *out)
         else if (!v[0])
             snprintf(out->note, sizeof out->note,
                      "no base: its family has no 2004 variant (set ratio_base=)");
-        else if (row_has_lines(run, (size_t)i))
+        else {
+            char w[64];
+            int as_lines;
+            base_variant_of(run, (size_t)i, w, sizeof w, &as_lines);
             snprintf(out->note, sizeof out->note,
-                     "no base: no ok %s cell of this model, size, backend, "
-                     "samples, shade= and faces=", v);
-        else
-            snprintf(out->note, sizeof out->note,
-                     "no base: no ok %s cell of this model, size, backend "
-                     "and samples", v);
+                     as_lines ? "no base: no ok %s cell of this model, size, "
+                                "backend, samples, shade= and faces="
+                              : "no base: no ok %s cell without lines of "
+                                "this model, size, backend and samples",
+                     v);
+        }
         return 0;
     }
     if (npr_ratio_between(run, cell, base, out) != 0)

@@ -1,7 +1,7 @@
 /*
  * Speed ratios between the cells of one run directory: how much faster a
- * cell is than its base cell (the spec's ratio_base=, the family's 2004 variant
- * by default), with a 95% interval, from runs.csv and reps.csv.
+ * cell is than its base cell (the spec's ratio_base=, the family's base
+ * variant by default), with a 95% interval, from runs.csv and reps.csv.
  *
  * A ratio is fps(cell) / fps(base), estimated as exp(-shift), where shift
  * is the shift of the log of the repetitions' median frame times
@@ -23,11 +23,13 @@
  *
  * The base cell of cell C: an ok cell of C's model, width, height, backend
  * and samples whose variant is C's base variant (shade= for a shading
- * cell; lines= for a line cell, which must also share C's shade= and
- * faces=); ratio_base=auto (or no ratio_base=, in runs from before the
- * key) is the 2004 variant of C's family: gooch.vertex, cel.texture,
- * pencil.bins, silhouette.cached; ratio_base=full is C's own variant in
- * a cell at lod=1 (what level of detail buys).
+ * cell, in a cell without lines; lines= for a line cell, which must also
+ * share C's shade= and faces=); ratio_base=auto (or no ratio_base=) is
+ * the base of C's family (algorithms/family.h: the family's 2004
+ * variant), and for a composite cell, whose line variants come from
+ * several families, C's own shade= in a cell without lines
+ * (results/cell_family.h); ratio_base=full is C's own variant in a cell
+ * at lod=1 (what level of detail buys).
  * Among several, the one whose spec shares the most key=value tokens with
  * C's, then the lowest cell number; so a cell of the base variant is its
  * own base, with a ratio of exactly 1.

@@ -4,26 +4,13 @@
  */
 #include "report_int.h"
 
+#include "family.h"
 #include "spec_text.h"
 
-/* The 2004 write-up's table (Radeon 9700, Stanford bunny): what each
- * technique's row matches in a run, and its fps then. */
-typedef struct seed_row {
-    const char *technique;
-    double fps_2004;
-    const char *family; /* variant name prefix, of lines= for lines */
-    const char *variant_2004;
-    const char *param; /* spec key=value the cell must have, or NULL */
-} seed_row;
-
-static const seed_row seed_rows[] = {
-    {"silhouettes only (faces=off)", 112, "silhouette.", "silhouette.cached",
-     "faces=off"},
-    {"cool-to-warm (Gooch)", 88, "gooch.", "gooch.vertex", NULL},
-    {"cartoon, 4 levels", 80, "cel.", "cel.texture", "levels=4"},
-    {"pencil, 5 textures", 24, "pencil.", "pencil.bins", "textures=5"},
-};
-#define SEED_BASE_2004 88.0 /* the table's cool-to-warm: the ratios' base */
+/* The 2004 write-up's table (Radeon 9700, Stanford bunny) is the family
+ * table's: each family the 2004 program had gives a row (its in_2004),
+ * matched in a run by its base variant, the family's 2004 one. */
+typedef npr_family seed_row;
 
 static int spec_has(const char *spec, const char *kv)
 {
@@ -36,7 +23,7 @@ static int spec_has(const char *spec, const char *kv)
 
 static int seed_lines_row(const seed_row *s)
 {
-    return strcmp(s->family, "silhouette.") == 0;
+    return s->kind == NPR_FAMILY_LINES;
 }
 
 /* The variant of cell i that technique s is about: lines= for the lines
@@ -49,7 +36,7 @@ static const char *seed_variant(const run *r, size_t i, const seed_row *s)
 
 static int seed_is_2004(const run *r, size_t i, const seed_row *s)
 {
-    return strcmp(seed_variant(r, i, s), s->variant_2004) == 0;
+    return strcmp(seed_variant(r, i, s), s->base) == 0;
 }
 
 /* Whether cell i is one of technique s's cells: on the bunny, of its
@@ -58,12 +45,13 @@ static int seed_match(const run *r, size_t i, const seed_row *s)
 {
     if (!is_ok(r, i) || strcmp(fld(r, i, NPR_RUNS_COL_model), "bunny") != 0)
         return 0;
-    if (strncmp(seed_variant(r, i, s), s->family, strlen(s->family)) != 0)
+    if (npr_family_of_variant(seed_variant(r, i, s)) != s)
         return 0;
     if (seed_lines_row(s) ? strcmp(fld(r, i, NPR_RUNS_COL_shade), "none") != 0
                           : has_lines(r, i))
         return 0;
-    return !s->param || spec_has(fld(r, i, NPR_RUNS_COL_spec), s->param);
+    const char *kv = s->in_2004.setting;
+    return !kv || spec_has(fld(r, i, NPR_RUNS_COL_spec), kv);
 }
 
 /* Where cell i goes in technique s's rows: the 2004 variant first. */
@@ -76,15 +64,16 @@ void section_seed(report *rp, const report_section *sec)
 {
     run *r = &rp->r;
     npr_doc *d = &rp->d;
-    /* the base: the first bunny gooch.vertex cell, the 2004 cool-to-warm
-     * (seed_rows[1]) */
+    /* the base: the first bunny cell of the base row's 2004 variant */
+    const seed_row *br = NULL;
+    for (const seed_row *s = npr_families; s->name; s++)
+        br = s->in_2004.is_base ? s : br;
     long base = -1;
     int any = 0;
-    for (size_t i = 0; i < r->t.nrows; i++) {
-        for (size_t s = 0; s < sizeof seed_rows / sizeof *seed_rows; s++)
-            any |= seed_match(r, i, &seed_rows[s]);
-        if (base < 0 && seed_match(r, i, &seed_rows[1]) &&
-            strcmp(fld(r, i, NPR_RUNS_COL_shade), "gooch.vertex") == 0)
+    for (size_t i = 0; br && i < r->t.nrows; i++) {
+        for (const seed_row *s = npr_families; s->name; s++)
+            any |= s->in_2004.technique && seed_match(r, i, s);
+        if (base < 0 && seed_match(r, i, br) && seed_is_2004(r, i, br))
             base = (long)i;
     }
     if (!any || base < 0)
@@ -94,21 +83,22 @@ void section_seed(report *rp, const report_section *sec)
     npr_doc_text(
         d,
         "The 2004 program's frame rates on the Stanford bunny "
-        "(Radeon 9700) beside this run's, as ratios to cool-to-warm "
-        "shading (the 2004 method, gooch.vertex: cell %s, %s fps here, "
+        "(Radeon 9700) beside this run's, as ratios to %s "
+        "shading (the 2004 method, %s: cell %s, %s fps here, "
         "%.0f fps then), since absolute fps on different hardware do "
         "not compare. Rows marked 2004 are the 2004 program's own "
         "variants; the others are later methods of the same technique. "
         "This run's ratio is shown with its 95%% interval in brackets.",
-        fld(r, (size_t)base, NPR_RUNS_COL_cell),
-        fld(r, (size_t)base, NPR_RUNS_COL_fps), SEED_BASE_2004);
+        br->title, br->base, fld(r, (size_t)base, NPR_RUNS_COL_cell),
+        fld(r, (size_t)base, NPR_RUNS_COL_fps), br->in_2004.fps);
     explain_ratios(rp);
     static const char *const cols[] = {
         "technique", "2004 fps", "2004 ratio", "cell", "variant",
         "method",    "fps",      "ratio",      "note"};
     npr_doc_table(d, "seed", cols, 9);
-    for (size_t s = 0; s < sizeof seed_rows / sizeof *seed_rows; s++) {
-        const seed_row *sr = &seed_rows[s];
+    for (const seed_row *sr = npr_families; sr->name; sr++) {
+        if (!sr->in_2004.technique)
+            continue;
         size_t *idx = malloc(r->t.nrows * sizeof *idx), n = 0;
         if (!idx)
             return;
@@ -129,10 +119,10 @@ void section_seed(report *rp, const report_section *sec)
         if (lab)
             label_cells(r, idx, n, 0, lab);
         char f04[32], q04[32];
-        snprintf(f04, sizeof f04, "%.0f", sr->fps_2004);
-        snprintf(q04, sizeof q04, "%.2f", sr->fps_2004 / SEED_BASE_2004);
+        snprintf(f04, sizeof f04, "%.0f", sr->in_2004.fps);
+        snprintf(q04, sizeof q04, "%.2f", sr->in_2004.fps / br->in_2004.fps);
         if (n == 0) {
-            const char *v[] = {sr->technique, f04, q04, "",
+            const char *v[] = {sr->in_2004.technique, f04, q04, "",
                                "not in this run", "", "", "", ""};
             npr_doc_row(d, NULL, v, 9);
         }
@@ -146,7 +136,7 @@ void section_seed(report *rp, const report_section *sec)
                 snprintf(q.note, sizeof q.note, "out of memory");
             char ratio[96], note[NPR_RATIO_NOTE_LEN + 16];
             ratio_text(&q, ratio, sizeof ratio, note, sizeof note);
-            const char *row[] = {j ? "" : sr->technique,
+            const char *row[] = {j ? "" : sr->in_2004.technique,
                                  j ? "" : f04,
                                  j ? "" : q04,
                                  fld(r, i, NPR_RUNS_COL_cell),

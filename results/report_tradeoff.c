@@ -5,61 +5,32 @@
  */
 #include "report_int.h"
 
+#include "cell_family.h"
+#include "pareto.h"
 #include "report_plot.h"
 
-/* The family a cell is judged in: its line variant's when it has one,
- * else its shading variant's; the name up to the dot. */
-static void family_of(const run *r, size_t i, char *out, size_t n)
+/* The family cell i is placed in (results/cell_family.h). */
+static npr_cell_family family_of(const run *r, size_t i)
 {
-    const char *v = has_lines(r, i) ? fld(r, i, NPR_RUNS_COL_lines)
-                                    : fld(r, i, NPR_RUNS_COL_shade);
-    snprintf(out, n, "%.*s", (int)strcspn(v, "."), v);
+    npr_cell_family f;
+    npr_cell_family_of(fld(r, i, NPR_RUNS_COL_shade),
+                       fld(r, i, NPR_RUNS_COL_lines), &f);
+    return f;
 }
 
-/* The error a cell is judged by in its family: rmse_ref for shading (for
- * pencil, whose reference is the target tone, tone_err), and for lines
- * 1 - F1 of line_precision and line_recall. NaN when none. */
+/* The error cell i is judged by in its family; NaN when none. */
 static double cell_error(const run *r, size_t i)
 {
-    if (!has_lines(r, i)) {
-        double e = num(r, i, NPR_RUNS_COL_rmse_ref);
-        return isnan(e) ? num(r, i, NPR_RUNS_COL_tone_err) : e;
-    }
-    double p = num(r, i, NPR_RUNS_COL_line_precision);
-    double rc = num(r, i, NPR_RUNS_COL_line_recall);
-    if (isnan(p) || isnan(rc))
-        return NAN;
-    return p + rc > 0 ? 1.0 - 2.0 * p * rc / (p + rc) : 1.0;
+    npr_cell_family f = family_of(r, i);
+    npr_runs_metrics m;
+    double e;
+    npr_run_dir_metrics(r, i, &m);
+    return npr_cell_family_error(&f, &m, &e) ? e : NAN;
 }
 
 static int has_error(const run *r, size_t i)
 {
     return !isnan(cell_error(r, i)) && !isnan(num(r, i, NPR_RUNS_COL_fps));
-}
-
-/* Whether cell i is on the front of the cells idx: no cell of its model
- * (and size and backend) is at least as fast and as accurate and better
- * in one. */
-static int on_front(const run *r, const size_t *idx, size_t n, size_t i)
-{
-    double f = num(r, i, NPR_RUNS_COL_fps), e = cell_error(r, i);
-    for (size_t j = 0; j < n; j++) {
-        size_t k = idx[j];
-        if (k == i ||
-            strcmp(fld(r, k, NPR_RUNS_COL_model),
-                   fld(r, i, NPR_RUNS_COL_model)) != 0 ||
-            strcmp(fld(r, k, NPR_RUNS_COL_width),
-                   fld(r, i, NPR_RUNS_COL_width)) != 0 ||
-            strcmp(fld(r, k, NPR_RUNS_COL_height),
-                   fld(r, i, NPR_RUNS_COL_height)) != 0 ||
-            strcmp(fld(r, k, NPR_RUNS_COL_backend),
-                   fld(r, i, NPR_RUNS_COL_backend)) != 0)
-            continue;
-        double fk = num(r, k, NPR_RUNS_COL_fps), ek = cell_error(r, k);
-        if (fk >= f && ek <= e && (fk > f || ek < e))
-            return 0;
-    }
-    return 1;
 }
 
 static int by_fps_desc_ctx_cmp(const run *r, size_t a, size_t b)
@@ -369,15 +340,11 @@ static void tradeoff_plot(report *rp, const char *fam, const size_t *idx,
                      fam);
         return;
     }
-    int lines = has_lines(r, idx[0]);
-    int tone = !lines && isnan(num(r, idx[0], NPR_RUNS_COL_rmse_ref));
     char title[128], name[96], err[4400];
     snprintf(title, sizeof title, "%s family", fam);
     snprintf(name, sizeof name, "tradeoff-%s", fam);
     FILE *f = npr_gp_begin(rp->plots, name, title,
-                           lines  ? "error: 1 - F1 of silhouette edges"
-                           : tone ? "error: tone_err (against the target tone)"
-                                  : "error: rmse_ref",
+                           npr_accuracy_axes[family_of(r, idx[0]).accuracy],
                            "speed: ratio to the base cell (log scale)", err,
                            sizeof err);
     if (!f) {
@@ -403,107 +370,129 @@ static void tradeoff_plot(report *rp, const char *fam, const size_t *idx,
         show_plot(rp, name, caption);
 }
 
-void section_tradeoff(report *rp, const report_section *sec)
+/* What the section says the families are judged by, from the family
+ * table: each family's base and error, then the rules for composites and
+ * the front. */
+static void tradeoff_intro(report *rp)
+{
+    char fams[1024];
+    size_t used = 0;
+    for (const npr_family *f = npr_families; f->name; f++) {
+        if (f->hidden || used >= sizeof fams)
+            continue;
+        used += (size_t)snprintf(
+            fams + used, sizeof fams - used, "%s%s: base %s, %s against %s",
+            used ? "; " : "", f->name, f->base ? f->base : "none",
+            npr_accuracy_names[f->accuracy],
+            f->target_tone ? "the target tone (1 + n.l)/2"
+            : f->reference ? f->reference
+                           : "nothing");
+    }
+    npr_doc_text(&rp->d,
+                 "Per family: speed, as each cell's ratio to its base cell "
+                 "(the spec's ratio_base=, by default the family's base "
+                 "variant, in a cell of the same model, size, backend and "
+                 "samples), against the error the family is judged by (%s). "
+                 "A cell whose line variants come from several families is "
+                 "a family of its own, named by theirs joined by '+', judged "
+                 "by 1 - line_f1 against the union of their references, "
+                 "with the cell of its shade= without lines as its base. "
+                 "Speed is on a log scale, so a cell twice as fast as its "
+                 "base stands as far above 1 as one twice as slow stands "
+                 "below; the bars are the ratios' 95%% intervals. A cell is "
+                 "on the front (runs.csv's pareto column) when no other cell "
+                 "of its family, model, size and backend is at least as fast "
+                 "(fps) and as accurate and better in one.",
+                 fams);
+}
+
+/* One family's plot and table: the cells idx[0 .. n-1] of family fam;
+ * front_all: npr_pareto_front of every row. */
+static void tradeoff_family(report *rp, const char *fam, size_t *idx,
+                            size_t n, const signed char *front_all)
 {
     run *r = &rp->r;
     npr_doc *d = &rp->d;
+    sort_by_model_fps(r, idx, n);
+    char(*lab)[LABEL_LEN] = calloc(n, sizeof *lab);
+    char *front = malloc(n);
+    if (!lab || !front) {
+        free(lab);
+        free(front);
+        return;
+    }
+    label_cells(r, idx, n, 0, lab);
+    for (size_t j = 0; j < n; j++)
+        front[j] = (char)(front_all[idx[j]] == 1);
+    char title[128];
+    snprintf(title, sizeof title, "%s family", fam);
+    npr_doc_h(d, 3, fam, title);
+    tradeoff_plot(rp, fam, idx, n, lab, front);
+    static const char *const cols[] = {
+        "cell",          "model", "cell's variant", "fps",
+        "ratio to base", "base",  "note",           "error",
+        "front"};
+    npr_doc_table(d, "tradeoff", cols, 9);
+    for (size_t j = 0; j < n; j++) {
+        char e[32], ratio[96], note[NPR_RATIO_NOTE_LEN + 16], base[64];
+        npr_ratio rq = row_ratio(rp, idx[j]);
+        fmt_g(e, sizeof e, cell_error(r, idx[j]), "%.6g");
+        ratio_text(&rq, ratio, sizeof ratio, note, sizeof note);
+        if (rq.base_cell)
+            snprintf(base, sizeof base, "%ld %s", rq.base_cell,
+                     rq.base_variant);
+        else
+            base[0] = '\0';
+        const char *v[] = {fld(r, idx[j], NPR_RUNS_COL_cell),
+                           fld(r, idx[j], NPR_RUNS_COL_model),
+                           lab[j],
+                           fld(r, idx[j], NPR_RUNS_COL_fps),
+                           ratio,
+                           base,
+                           note,
+                           e,
+                           front[j] ? "yes" : ""};
+        npr_doc_row(d, NULL, v, 9);
+    }
+    npr_doc_table_end(d);
+    free(front);
+    free(lab);
+}
+
+void section_tradeoff(report *rp, const report_section *sec)
+{
+    run *r = &rp->r;
     size_t *all;
     size_t nall = select_cells(r, has_error, &all);
-    if (!nall) {
+    signed char *front_all = malloc(r->t.nrows + 1);
+    if (!nall || !front_all || npr_pareto_front(r, front_all) != 0) {
+        free(front_all);
         free(all);
         return;
     }
-    npr_doc_h(d, 2, sec->id, sec->title);
-    npr_doc_text(d,
-                 "Per family: speed, as each cell's ratio to its base cell "
-                 "(the spec's ratio_base=, by default the family's 2004 variant: "
-                 "gooch.vertex, cel.texture, pencil.bins, silhouette.cached, "
-                 "in a cell of the same model, size, backend and samples), "
-                 "against the error the family is judged by (rmse_ref "
-                 "against the family's reference for shading; for pencil, "
-                 "whose reference is the target tone (1 + n.l)/2, tone_err; "
-                 "1 - line_f1, the F1 of line_precision and line_recall "
-                 "against silhouette.exact, for lines). Speed is on a log scale, so a "
-                 "cell twice as fast as its base stands as far above 1 as one "
-                 "twice as slow stands below; the bars are the ratios' 95%% "
-                 "intervals. A cell is on the front when no cell of the same "
-                 "model, size and backend is at least as fast (fps) and as "
-                 "accurate (for shading, runs.csv's pareto column).");
+    npr_doc_h(&rp->d, 2, sec->id, sec->title);
+    tradeoff_intro(rp);
     explain_ratios(rp);
-    const char *fams[32];
-    char fambuf[32][64];
+    /* the families in the order their first cells come */
+    char fams[32][NPR_CELL_FAMILY_NAME];
     size_t nf = 0;
     for (size_t j = 0; j < nall; j++) {
-        char f[64];
-        family_of(r, all[j], f, sizeof f);
+        npr_cell_family f = family_of(r, all[j]);
         size_t q = 0;
-        while (q < nf && strcmp(fams[q], f) != 0)
+        while (q < nf && strcmp(fams[q], f.name) != 0)
             q++;
-        if (q == nf && nf < 32) {
-            snprintf(fambuf[nf], sizeof fambuf[nf], "%s", f);
-            fams[nf] = fambuf[nf];
-            nf++;
-        }
+        if (q == nf && nf < 32)
+            snprintf(fams[nf++], sizeof fams[0], "%s", f.name);
     }
-    for (size_t q = 0; q < nf; q++) {
-        size_t *idx = malloc(nall * sizeof *idx), n = 0;
-        if (!idx)
-            break;
-        for (size_t j = 0; j < nall; j++) {
-            char f[64];
-            family_of(r, all[j], f, sizeof f);
-            if (strcmp(f, fams[q]) == 0)
+    size_t *idx = malloc(nall * sizeof *idx);
+    for (size_t q = 0; idx && q < nf; q++) {
+        size_t n = 0;
+        for (size_t j = 0; j < nall; j++)
+            if (strcmp(family_of(r, all[j]).name, fams[q]) == 0)
                 idx[n++] = all[j];
-        }
-        sort_by_model_fps(r, idx, n);
-        char(*lab)[LABEL_LEN] = calloc(n, sizeof *lab);
-        if (!lab) {
-            free(idx);
-            break;
-        }
-        label_cells(r, idx, n, 0, lab);
-        char *front = malloc(n);
-        if (!front) {
-            free(lab);
-            free(idx);
-            break;
-        }
-        for (size_t j = 0; j < n; j++)
-            front[j] = (char)on_front(r, idx, n, idx[j]);
-        char title[128];
-        snprintf(title, sizeof title, "%s family", fams[q]);
-        npr_doc_h(d, 3, fams[q], title);
-        tradeoff_plot(rp, fams[q], idx, n, lab, front);
-        static const char *const cols[] = {
-            "cell",          "model", "cell's variant", "fps",
-            "ratio to base", "base",  "note",           "error",
-            "front"};
-        npr_doc_table(d, "tradeoff", cols, 9);
-        for (size_t j = 0; j < n; j++) {
-            char e[32], ratio[96], note[NPR_RATIO_NOTE_LEN + 16], base[64];
-            npr_ratio rq = row_ratio(rp, idx[j]);
-            fmt_g(e, sizeof e, cell_error(r, idx[j]), "%.6g");
-            ratio_text(&rq, ratio, sizeof ratio, note, sizeof note);
-            if (rq.base_cell)
-                snprintf(base, sizeof base, "%ld %s", rq.base_cell,
-                         rq.base_variant);
-            else
-                base[0] = '\0';
-            const char *v[] = {fld(r, idx[j], NPR_RUNS_COL_cell),
-                               fld(r, idx[j], NPR_RUNS_COL_model),
-                               lab[j],
-                               fld(r, idx[j], NPR_RUNS_COL_fps),
-                               ratio,
-                               base,
-                               note,
-                               e,
-                               front[j] ? "yes" : ""};
-            npr_doc_row(d, NULL, v, 9);
-        }
-        npr_doc_table_end(d);
-        free(front);
-        free(lab);
-        free(idx);
+        tradeoff_family(rp, fams[q], idx, n, front_all);
     }
+    free(idx);
+    free(front_all);
     free(all);
 }

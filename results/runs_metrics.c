@@ -62,14 +62,3 @@ int npr_runs_metrics_parse(const char *const field[], npr_runs_metrics *m,
 #undef NPR_RUNS_METRIC_PARSE
     return 0;
 }
-
-int npr_runs_ref_error(const npr_runs_metrics *m, double *err)
-{
-    if (m->has_rmse_ref)
-        *err = m->rmse_ref;
-    else if (m->has_tone_err)
-        *err = m->tone_err;
-    else
-        return 0;
-    return 1;
-}

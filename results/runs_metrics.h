@@ -97,11 +97,6 @@ void npr_runs_metrics_format(const npr_runs_metrics *m,
                              char text[][NPR_RUNS_METRIC_TEXT],
                              const char *v[]);
 
-/* The row's error against its family's reference, the accuracy it is
- * judged by: rmse_ref, or tone_err for a family whose reference is the
- * target tone (pencil). Returns 1 with *err set, 0 when it has neither. */
-int npr_runs_ref_error(const npr_runs_metrics *m, double *err);
-
 /* Parses the metric columns of one row; field[col] is column col's text
  * (NULL or "" for empty). Returns 0, or -1 naming the first column whose
  * text is not a number of its type in *bad (m is then filled as far as it

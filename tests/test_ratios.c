@@ -10,7 +10,9 @@
  * includes it (within noise); too few rounds or repetitions give the
  * ratio without an interval and a note of how many are needed; the base
  * is the family's 2004 variant of the same model and size by default
- * (lines: the same shade= and faces= too), ratio_base= names another, the spec
+ * (lines: the same shade= and faces= too; a composite of line variants of
+ * several families: its shade= without lines), ratio_base= names another,
+ * the spec
  * sharing most tokens wins a tie, a cell of the base variant is its own
  * base with ratio exactly 1, and a run without the base says so; cells of
  * different shards are never paired; a run without reps.csv gives the
@@ -359,6 +361,41 @@ static void the_base_is_chosen_by_the_rules(void **state)
     npr_ratio_run_free(run);
 }
 
+/* A composite's families: silhouette and, standing in for a second lines
+ * family (results/ does not check kinds), the test family. */
+static void a_composite_is_timed_against_its_shading_alone(void **state)
+{
+    (void)state;
+    static const fcell cells[] = {
+        {1, "bunny", "gooch.vertex", "none", "on", "512x512", "", "200", NULL},
+        {2, "bunny", "gooch.vertex", "silhouette.cached", "on", "512x512", "",
+         "150", NULL},
+        {3, "bunny", "gooch.vertex", "silhouette.tree+test.screen", "on",
+         "512x512", "", "120", NULL},
+        /* lines only: no cell without lines draws its shading */
+        {4, "bunny", "none", "silhouette.tree+test.screen", "off", "512x512",
+         "", "300", NULL},
+        /* two line variants of one family: that family's base */
+        {5, "bunny", "gooch.vertex", "silhouette.tree+silhouette.image", "on",
+         "512x512", "", "130", NULL},
+    };
+    char dir[400];
+    make_dir(dir, sizeof dir, "composite");
+    write_runs(dir, cells, sizeof cells / sizeof *cells);
+    npr_ratio_run *run = open_run(dir);
+    char v[64];
+    assert_int_equal(npr_ratio_base_of(run, 3, v, sizeof v), 1);
+    assert_string_equal(v, "gooch.vertex");
+    assert_int_equal(npr_ratio_base_of(run, 4, v, sizeof v), 0);
+    assert_string_equal(v, "");
+    assert_int_equal(npr_ratio_base_of(run, 5, v, sizeof v), 2);
+    assert_string_equal(v, "silhouette.cached");
+    npr_ratio r;
+    assert_int_equal(npr_ratio_of(run, 3, &r), 0);
+    assert_true(fabs(r.ratio - 120.0 / 200.0) < 1e-12);
+    npr_ratio_run_free(run);
+}
+
 static void shards_are_never_paired(void **state)
 {
     (void)state;
@@ -367,7 +404,8 @@ static void shards_are_never_paired(void **state)
     static const fcell cells[] = {
         {1, "bunny", "gooch.vertex", "none", "on", "512x512", "", "100", NULL},
         {2, "bunny", "gooch.pixel", "none", "on", "512x512", "", "90", NULL},
-        {3, "bunny", "gooch.flat", "none", "on", "512x512", "", "90", NULL},
+        {3, "bunny", "gooch.pixel", "none", "on", "512x512", ":light=fixed",
+         "90", NULL},
     };
     write_runs(dir, cells, 3);
     FILE *f = reps_open(dir, 1);
@@ -469,6 +507,7 @@ int main(void)
         cmocka_unit_test(cells_alike_are_within_noise),
         cmocka_unit_test(too_few_repetitions_give_no_interval),
         cmocka_unit_test(the_base_is_chosen_by_the_rules),
+        cmocka_unit_test(a_composite_is_timed_against_its_shading_alone),
         cmocka_unit_test(shards_are_never_paired),
         cmocka_unit_test(every_row_gets_a_ratio_and_ratios_csv_holds_them),
     };
