@@ -13,6 +13,7 @@
 #include "backend.h"
 #include "compare.h"
 #include "env.h"
+#include "family.h"
 #include "fs.h"
 #include "malloc_tuning.h"
 #include "merge.h"
@@ -92,16 +93,17 @@ static const char usage_run[] =
     "3 the output could not be written.\n";
 
 static const char usage_list[] =
-    "usage: nprbench list [--all] [keys|variants|models|suites]\n"
+    "usage: nprbench list [--all] [keys|variants|families|models|suites]\n"
     "\n"
     "With no argument: the harness keys, every variant with its parameters\n"
-    "(type, range, default), the model sets with their models, and the\n"
-    "suites. `list models` also loads every built-in model and prints its\n"
-    "counts (vertices, faces, edges, border, non-manifold and degenerate,\n"
-    "components, closed, oriented).\n"
+    "(type, range, default), the families with their base variants (what\n"
+    "ratio_base=auto takes), references and accuracy measures, the model\n"
+    "sets with their models, and the suites. `list models` also loads\n"
+    "every built-in model and prints its counts (vertices, faces, edges,\n"
+    "border, non-manifold and degenerate, components, closed, oriented).\n"
     "\n"
-    "  --all   also the test.* variants, which exist for the harness's own\n"
-    "          tests (hidden otherwise; specs may still name them)\n";
+    "  --all   also the harness's own test variants and their families\n"
+    "          (hidden otherwise; specs may still name them)\n";
 
 static void list_keys(void)
 {
@@ -116,7 +118,14 @@ static void list_keys(void)
            "set");
 }
 
-/* Variants named test.* are the harness's own (variants/test_variants.c). */
+/* Whether `list` leaves variant v out without --all: a hidden family's,
+ * the harness's own tests' (algorithms/family.h). */
+static int hidden_variant(const npr_variant *v)
+{
+    const npr_family *f = npr_family_of_variant(v->name);
+    return f && f->hidden;
+}
+
 static void list_variants(int all)
 {
     char allowed[256];
@@ -127,8 +136,7 @@ static void list_variants(int all)
         int any = 0;
         for (int i = 0; npr_variants[i]; i++) {
             const npr_variant *v = npr_variants[i];
-            if ((int)v->kind != kind ||
-                (!all && strncmp(v->name, "test.", 5) == 0))
+            if ((int)v->kind != kind || (!all && hidden_variant(v)))
                 continue;
             any = 1;
             printf("  %s: %s [%s]\n", v->name, v->summary, v->cite);
@@ -140,6 +148,28 @@ static void list_variants(int all)
         }
         if (!any)
             printf("  (none yet)\n");
+    }
+}
+
+/* The family table (algorithms/family.c), as results/ reads it. */
+static void list_families(int all)
+{
+    printf("families (ratio_base=auto: the base; the report judges a "
+           "family's cells by its error):\n");
+    for (const npr_family *f = npr_families; f->name; f++) {
+        if (f->hidden && !all)
+            continue;
+        printf("  %s (%s, %s): base %s; %s against %s\n    variants:",
+               f->name, f->title,
+               f->kind == NPR_FAMILY_LINES ? "lines=" : "shade=",
+               f->base ? f->base : "none",
+               f->accuracy ? npr_accuracy_names[f->accuracy] : "no error",
+               f->target_tone ? "the target tone (1 + n.l)/2"
+               : f->reference ? f->reference
+                              : "nothing");
+        for (const char *const *v = f->variants; *v; v++)
+            printf(" %s", *v);
+        printf("\n");
     }
 }
 
@@ -262,6 +292,8 @@ static int cmd_list(int argc, char **argv)
         printf("\n");
         list_variants(all);
         printf("\n");
+        list_families(all);
+        printf("\n");
         list_models(0);
         printf("\n");
         list_suites();
@@ -269,6 +301,8 @@ static int cmd_list(int argc, char **argv)
         list_keys();
     } else if (strcmp(what, "variants") == 0) {
         list_variants(all);
+    } else if (strcmp(what, "families") == 0) {
+        list_families(all);
     } else if (strcmp(what, "models") == 0) {
         list_models(1);
     } else if (strcmp(what, "suites") == 0) {

@@ -77,9 +77,9 @@ typedef enum npr_save {
       "repeat=auto's cap on repetitions")                                    \
     X(RATIO_BASE, "ratio_base", STRING, "auto", 0, 0, NULL,                  \
       "the variant this cell's speed ratio is taken against, in a cell of "  \
-      "the same model and size (auto: the family's 2004 variant, "           \
-      "gooch.vertex, cel.texture, pencil.bins or silhouette.cached; full: "  \
-      "its own variant at lod=1)")                                           \
+      "the same model and size (auto: its family's base, which `nprbench "   \
+      "list families` shows, or for line variants of several families its "  \
+      "shade= without lines; full: its own variant at lod=1)")               \
     X(CAMERA, "camera", ENUM, "orbit", 0, 0, NPR_CAMERA_CHOICES,             \
       "camera path: static holds the pose azimuth=, elevation= and "         \
       "distance= give; flight replays flight='s poses, one a frame")         \

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "family.h"
 #include "image.h"
 #include "view_int.h"
 
@@ -56,10 +57,17 @@ static void toggle_faces(npr_viewer *v)
     const npr_cell *c = npr_view_cell(v);
     if (!v->faces_only) {
         npr_cell_spec_text(c, v->saved_spec, sizeof v->saved_spec);
-        int no_lines = c->variant[NPR_KIND_LINES] == NULL;
-        if (npr_view_set_spec(v, no_lines ? "faces=off:shade=none:lines="
-                                            "silhouette.cached"
-                                          : "faces=off:shade=none") == 0)
+        /* without lines of its own: the 2004 program's, the base of the
+         * lines family it had */
+        const npr_family *f = npr_families;
+        while (f->name &&
+               (f->kind != NPR_FAMILY_LINES || !f->in_2004.technique))
+            f++;
+        char change[160] = "faces=off:shade=none";
+        if (c->variant[NPR_KIND_LINES] == NULL && f->name)
+            snprintf(change, sizeof change, "faces=off:shade=none:lines=%s",
+                     f->base);
+        if (npr_view_set_spec(v, change) == 0)
             v->faces_only = 1;
         return;
     }
@@ -102,7 +110,8 @@ static void toggle_swap(npr_viewer *v)
 }
 
 /* c and v: the next variant of a kind after the one shown, none after
- * the last; test.* variants are left out, as `nprbench list` does. */
+ * the last; the harness's own test variants (a hidden family's) are left
+ * out, as `nprbench list` does. */
 static void cycle(npr_viewer *v, npr_variant_kind kind)
 {
     const npr_variant *cur = npr_view_cell(v)->variant[kind];
@@ -110,7 +119,8 @@ static void cycle(npr_viewer *v, npr_variant_kind kind)
     int passed = cur == NULL;
     for (int i = 0; npr_variants[i]; i++) {
         const npr_variant *x = npr_variants[i];
-        if (x->kind != kind || strncmp(x->name, "test.", 5) == 0)
+        const npr_family *f = npr_family_of_variant(x->name);
+        if (x->kind != kind || (f && f->hidden))
             continue;
         if (passed) {
             next = x;

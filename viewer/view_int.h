@@ -32,9 +32,9 @@
     X(FARTHER, "s", "move away from the model")                             \
     X(UP, "q", "move up")                                                    \
     X(DOWN, "r", "move down")                                                \
-    X(FACES, "x", "faces off, lines only (faces=off, shade=none; "          \
-                  "silhouette.cached when no line variant is on); again: "  \
-                  "back")                                                    \
+    X(FACES, "x", "faces off, lines only (faces=off, shade=none; the "      \
+                  "2004 program's lines family's base when no line "         \
+                  "variant is on); again: back")                             \
     X(SWAP, "z", "the shower-door fix on or off (pencil swap=random/none)")  \
     X(PANEL, "h", "hide or show the panel")                                  \
     X(SHADE, "c", "next shading variant (none after the last)")             \

@@ -11,6 +11,7 @@
 #include "cel.h"
 #include "cel_common.h"
 #include "clock.h"
+#include "family.h"
 #include "view_int.h"
 #include "view_panel.h"
 
@@ -135,30 +136,59 @@ void npr_viewp_param_set(npr_viewer *v, int i, const char *text)
 
 /* ---- the 2004 sub-window ------------------------------------------------ */
 
-/* The slider's places: 0 pencil.bins, 1 gooch.vertex, 2.. cel.texture with
- * 1, 2, ... SLIDER_LEVELS levels (more through the levels widget). */
+/* The slider is the 2004 program's: the shading families that have a
+ * place on it (their in_2004.slider, algorithms/family.c), in that order,
+ * each by its base variant; a base with cel's ramp (levels= and colors=)
+ * takes one place a level, 1 to SLIDER_LEVELS (more through the levels
+ * widget). */
 enum { SLIDER_LEVELS = 16 };
+
+/* Whether shading variant s draws cel's ramp of colours. */
+static int has_ramp(const npr_variant *s)
+{
+    return s && s->params && npr_param_find(s->params, "levels") >= 0 &&
+           npr_param_find(s->params, "colors") >= 0;
+}
+
+/* The family at slider place `place` (from 1), or NULL. */
+static const npr_family *slider_family(int place)
+{
+    for (const npr_family *f = npr_families; f->name; f++)
+        if (f->in_2004.slider == place && f->base)
+            return f;
+    return NULL;
+}
+
+/* How many of the slider's positions family f's base takes. */
+static int slider_span(const npr_family *f)
+{
+    return has_ramp(npr_variant_find(NPR_KIND_SHADE, f->base)) ? SLIDER_LEVELS
+                                                                : 1;
+}
 
 int npr_viewp_shading(const npr_viewer *v, int *max, char *label, size_t n)
 {
     const npr_cell *c = npr_view_cell(v);
     const npr_variant *s = c->variant[NPR_KIND_SHADE];
-    *max = 1 + SLIDER_LEVELS;
-    int pos = -1;
-    if (s && strcmp(s->name, "pencil.bins") == 0)
-        pos = 0;
-    else if (s && strcmp(s->name, "gooch.vertex") == 0)
-        pos = 1;
-    else if (s && strcmp(s->name, "cel.texture") == 0)
-        pos = 1 + (int)npr_variant_param(s, c->params[NPR_KIND_SHADE],
-                                         "levels")->i;
-    if (pos == 0)
-        snprintf(label, n, "pencil");
-    else if (pos == 1)
-        snprintf(label, n, "cool to warm");
-    else if (pos > 1)
-        snprintf(label, n, "cel, %d levels", pos - 1);
-    else
+    int pos = -1, first = 0;
+    for (int place = 1; slider_family(place); place++) {
+        const npr_family *f = slider_family(place);
+        int span = slider_span(f);
+        if (s && pos < 0 && strcmp(s->name, f->base) == 0) {
+            int level = span > 1 ? (int)npr_variant_param(
+                                       s, c->params[NPR_KIND_SHADE],
+                                       "levels")->i
+                                 : 1;
+            pos = first + level - 1;
+            if (span > 1)
+                snprintf(label, n, "%s, %d levels", f->title, level);
+            else
+                snprintf(label, n, "%s", f->title);
+        }
+        first += span;
+    }
+    *max = first - 1;
+    if (pos < 0)
         snprintf(label, n, "%s (not on the slider)", s ? s->name : "none");
     return pos;
 }
@@ -166,14 +196,23 @@ int npr_viewp_shading(const npr_viewer *v, int *max, char *label, size_t n)
 void npr_viewp_set_shading(npr_viewer *v, int pos)
 {
     char change[128];
-    if (pos <= 0)
-        snprintf(change, sizeof change, "shade=pencil.bins:faces=on");
-    else if (pos == 1)
-        snprintf(change, sizeof change, "shade=gooch.vertex:faces=on");
-    else
-        snprintf(change, sizeof change, "shade=cel.texture:faces=on:"
-                 "levels=%d", pos - 1);
-    npr_view_set_spec(v, change);
+    int first = 0;
+    pos = pos < 0 ? 0 : pos;
+    for (int place = 1; slider_family(place); place++) {
+        const npr_family *f = slider_family(place);
+        int span = slider_span(f);
+        if (pos < first + span || !slider_family(place + 1)) {
+            int level = pos - first + 1;
+            if (span > 1)
+                snprintf(change, sizeof change, "shade=%s:faces=on:levels=%d",
+                         f->base, level < span ? level : span);
+            else
+                snprintf(change, sizeof change, "shade=%s:faces=on", f->base);
+            npr_view_set_spec(v, change);
+            return;
+        }
+        first += span;
+    }
 }
 
 /* The names of the shading's two ends, or 0. */
@@ -237,7 +276,7 @@ int npr_viewp_ramp(const npr_viewer *v, float out[][3], int max)
 {
     const npr_cell *c = npr_view_cell(v);
     const npr_variant *s = c->variant[NPR_KIND_SHADE];
-    if (!s || strncmp(s->name, "cel.", 4) != 0 || max < NPR_CEL_MAX_LEVELS)
+    if (!has_ramp(s) || max < NPR_CEL_MAX_LEVELS)
         return 0;
     char err[256];
     int n = npr_cel_params_palette(s, c->params[NPR_KIND_SHADE], out, err,
