@@ -139,8 +139,12 @@ npr_layer_options(npr_variants)
 # Every backend file (a new backend is harness/backend_NAME.c and its line
 # in NPR_BACKEND_KINDS, harness/backend.h).
 file(GLOB NPR_BACKEND_SOURCES CONFIGURE_DEPENDS harness/backend_*.c)
+# Every capture scorer (a new one is harness/score_NAME.c and its line in
+# harness/scorer_list.h).
+file(GLOB NPR_SCORER_SOURCES CONFIGURE_DEPENDS harness/score_*.c)
 add_library(npr_harness STATIC
   ${NPR_BACKEND_SOURCES}
+  ${NPR_SCORER_SOURCES}
   harness/ab.c
   harness/backend.c
   harness/camera.c

@@ -29,9 +29,10 @@ static const char *const pencil_variants[] = {"pencil.bins", "pencil.shader",
 static const char *const test_variants[] = {
     "test.screen", "test.surface", "test.random", "test.nan",
     "test.crash",  "test.triangle", "test.busy",  "test.spin", NULL};
+static const char *const test_line_variants[] = {"test.segments", NULL};
 
 /* The 2004 table's order; its rows' figures are the write-up's. A family
- * added later goes before the test one. */
+ * added later goes before the test ones. */
 const npr_family npr_families[] = {
     {.name = "silhouette",
      .title = "silhouettes",
@@ -69,6 +70,12 @@ const npr_family npr_families[] = {
      .title = "the harness's own tests",
      .kind = NPR_FAMILY_SHADE,
      .variants = test_variants,
+     .hidden = 1},
+    {.name = "test_lines",
+     .title = "the harness's own line tests",
+     .kind = NPR_FAMILY_LINES,
+     .variants = test_line_variants,
+     .reference = "test.segments",
      .hidden = 1},
     {0},
 };

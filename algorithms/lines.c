@@ -23,6 +23,22 @@ static const char lines_vs[] =
     "                                  u_width);\n"
     "}\n";
 
+/* Segments inside faces: quad q runs from texel 2q to texel 2q + 1 of
+ * u_points (object space), with the same corners as an edge's. */
+static const char segments_vs[] =
+    "uniform samplerBuffer u_points;\n"
+    "uniform mat4 u_mvp;\n"
+    "uniform vec2 u_viewport;\n"
+    "uniform float u_width;\n"
+    NPR_LINES_GLSL_CORNER
+    "void main() {\n"
+    "    int q = gl_VertexID / 4;\n"
+    "    vec4 c0 = u_mvp * vec4(texelFetch(u_points, 2 * q).xyz, 1.0);\n"
+    "    vec4 c1 = u_mvp * vec4(texelFetch(u_points, 2 * q + 1).xyz, 1.0);\n"
+    "    gl_Position = npr_line_corner(c0, c1, gl_VertexID % 4, u_viewport,\n"
+    "                                  u_width);\n"
+    "}\n";
+
 static const char lines_fs[] =
     "uniform vec3 u_color;\n"
     "out vec4 frag_color;\n"
@@ -45,12 +61,24 @@ static void buffer_texture(GLuint *buffer, GLuint *texture, GLenum format,
     gl.TexBuffer(GL_TEXTURE_BUFFER, format, *buffer);
 }
 
+/* A program's uniforms, found by name. */
+static npr_line_program locate(GLuint p)
+{
+    return (npr_line_program){
+        .program = p,
+        .u_mvp = gl.GetUniformLocation(p, "u_mvp"),
+        .u_viewport = gl.GetUniformLocation(p, "u_viewport"),
+        .u_width = gl.GetUniformLocation(p, "u_width"),
+        .u_color = gl.GetUniformLocation(p, "u_color"),
+    };
+}
+
 int npr_line_mesh_create(npr_line_mesh *lm, const npr_mesh *m,
                          const npr_adjacency *a, char *err, size_t errlen)
 {
     static const char *const attribs[] = {NULL};
     memset(lm, 0, sizeof *lm);
-    size_t nv = m->vertex_count, ne = a->edge_count;
+    size_t nv = m->vertex_count, ne = a ? a->edge_count : 0;
     float *pos = malloc((nv + 1) * 4 * sizeof *pos);
     uint32_t *edges = malloc((ne + 1) * 2 * sizeof *edges);
     if (!pos || !edges) {
@@ -69,6 +97,13 @@ int npr_line_mesh_create(npr_line_mesh *lm, const npr_mesh *m,
     }
     lm->program = npr_gl_program("lines", lines_vs, lines_fs, attribs, err,
                                  errlen);
+    if (lm->program)
+        lm->segments.program = npr_gl_program("segments", segments_vs,
+                                              lines_fs, attribs, err, errlen);
+    if (lm->program && !lm->segments.program) {
+        gl.DeleteProgram(lm->program);
+        lm->program = 0;
+    }
     if (lm->program) {
         buffer_texture(&lm->pos_buffer, &lm->pos_texture, GL_RGBA32F, pos,
                        nv * 4 * sizeof *pos, GL_STATIC_DRAW);
@@ -85,14 +120,15 @@ int npr_line_mesh_create(npr_line_mesh *lm, const npr_mesh *m,
             return -1;
         }
         GLuint p = lm->program;
-        lm->u_mvp = gl.GetUniformLocation(p, "u_mvp");
-        lm->u_viewport = gl.GetUniformLocation(p, "u_viewport");
-        lm->u_width = gl.GetUniformLocation(p, "u_width");
-        lm->u_color = gl.GetUniformLocation(p, "u_color");
+        lm->edges = locate(p);
         gl.UseProgram(p);
         gl.Uniform1i(gl.GetUniformLocation(p, "u_positions"), 0);
         gl.Uniform1i(gl.GetUniformLocation(p, "u_edges"), 1);
         gl.Uniform1i(gl.GetUniformLocation(p, "u_list"), 2);
+        p = lm->segments.program;
+        lm->segments = locate(p);
+        gl.UseProgram(p);
+        gl.Uniform1i(gl.GetUniformLocation(p, "u_points"), 0);
     }
     free(pos);
     free(edges);
@@ -113,6 +149,8 @@ void npr_line_mesh_destroy(npr_line_mesh *lm)
         gl.DeleteVertexArrays(1, &lm->vao);
     if (lm->program)
         gl.DeleteProgram(lm->program);
+    if (lm->segments.program)
+        gl.DeleteProgram(lm->segments.program);
     memset(lm, 0, sizeof *lm);
 }
 
@@ -127,32 +165,12 @@ void npr_lines_destroy(npr_lines *l)
     memset(l, 0, sizeof *l);
 }
 
+static int set_fill(npr_lines *l, GLenum format, size_t bytes,
+                    const void *data, uint32_t n);
+
 int npr_lines_set(npr_lines *l, const uint32_t *edges, uint32_t n)
 {
-    if (n > l->capacity || !l->buffer) {
-        uint32_t cap = l->capacity ? l->capacity : 1024;
-        while (cap < n)
-            cap *= 2;
-        if (!l->buffer)
-            buffer_texture(&l->buffer, &l->texture, GL_R32UI, NULL,
-                           (size_t)cap * sizeof *edges, GL_DYNAMIC_DRAW);
-        gl.BindBuffer(GL_TEXTURE_BUFFER, l->buffer);
-        gl.BufferData(GL_TEXTURE_BUFFER, (GLsizeiptr)cap * sizeof *edges,
-                      NULL, GL_DYNAMIC_DRAW);
-        if (gl.GetError() == GL_OUT_OF_MEMORY) {
-            l->count = 0;
-            return -1;
-        }
-        l->capacity = cap;
-        l->bytes = (size_t)cap * sizeof *edges;
-    }
-    if (n) {
-        gl.BindBuffer(GL_TEXTURE_BUFFER, l->buffer);
-        gl.BufferSubData(GL_TEXTURE_BUFFER, 0, (GLsizeiptr)n * sizeof *edges,
-                         edges);
-    }
-    l->count = n;
-    return 0;
+    return set_fill(l, GL_R32UI, sizeof *edges, edges, n);
 }
 
 /* Makes the index buffer hold the pattern for `quads` quads. Returns 0 or
@@ -183,33 +201,115 @@ static int reserve_quads(npr_line_mesh *lm, uint32_t quads)
     return 0;
 }
 
-void npr_lines_draw(npr_line_mesh *lm, const npr_lines *const *sets,
-                    int count, const float mvp[16], int width, int height,
-                    float line_width, const float color[3])
+/* Binds program lp of lm with the frame's uniforms for quads of up to
+ * `most` sets' elements. Returns 0, or -1 (memory: no lines). */
+static int begin_draw(npr_line_mesh *lm, const npr_line_program *lp,
+                      uint32_t most, const float mvp[16], int width,
+                      int height, float line_width, const float color[3])
+{
+    if (reserve_quads(lm, most) != 0)
+        return -1;
+    gl.Disable(GL_CULL_FACE);
+    gl.UseProgram(lp->program);
+    gl.UniformMatrix4fv(lp->u_mvp, 1, GL_FALSE, mvp);
+    gl.Uniform2f(lp->u_viewport, (float)width, (float)height);
+    gl.Uniform1f(lp->u_width, line_width);
+    gl.Uniform3fv(lp->u_color, 1, color);
+    gl.BindVertexArray(lm->vao);
+    return 0;
+}
+
+/* One quad an element of the set in texture unit `unit`. */
+static void draw_set(GLenum unit, const npr_lines *set)
+{
+    if (!set->count)
+        return;
+    gl.ActiveTexture(unit);
+    gl.BindTexture(GL_TEXTURE_BUFFER, set->texture);
+    gl.DrawElements(GL_TRIANGLES, (GLsizei)(6 * set->count), GL_UNSIGNED_INT,
+                    NULL);
+}
+
+static uint32_t most_of(const npr_lines *const *sets, int count)
 {
     uint32_t most = 0;
     for (int i = 0; i < count; i++)
         most = sets[i]->count > most ? sets[i]->count : most;
-    if (reserve_quads(lm, most) != 0)
+    return most;
+}
+
+void npr_lines_draw(npr_line_mesh *lm, const npr_lines *const *sets,
+                    int count, const float mvp[16], int width, int height,
+                    float line_width, const float color[3])
+{
+    if (begin_draw(lm, &lm->edges, most_of(sets, count), mvp, width, height,
+                   line_width, color) != 0)
         return; /* out of memory: no lines this frame */
-    gl.Disable(GL_CULL_FACE);
-    gl.UseProgram(lm->program);
-    gl.UniformMatrix4fv(lm->u_mvp, 1, GL_FALSE, mvp);
-    gl.Uniform2f(lm->u_viewport, (float)width, (float)height);
-    gl.Uniform1f(lm->u_width, line_width);
-    gl.Uniform3fv(lm->u_color, 1, color);
-    gl.BindVertexArray(lm->vao);
     gl.ActiveTexture(GL_TEXTURE0);
     gl.BindTexture(GL_TEXTURE_BUFFER, lm->pos_texture);
     gl.ActiveTexture(GL_TEXTURE1);
     gl.BindTexture(GL_TEXTURE_BUFFER, lm->edge_texture);
-    gl.ActiveTexture(GL_TEXTURE2);
-    for (int i = 0; i < count; i++) {
-        if (!sets[i]->count)
-            continue;
-        gl.BindTexture(GL_TEXTURE_BUFFER, sets[i]->texture);
-        gl.DrawElements(GL_TRIANGLES, (GLsizei)(6 * sets[i]->count),
-                        GL_UNSIGNED_INT, NULL);
-    }
+    for (int i = 0; i < count; i++)
+        draw_set(GL_TEXTURE2, sets[i]);
     gl.ActiveTexture(GL_TEXTURE0);
+}
+
+/* A set's buffer holding n elements of `bytes` each (grown by doubling
+ * from 1024), then data's first n. Returns 0, or -1 (memory: the set is
+ * then empty). */
+static int set_fill(npr_lines *l, GLenum format, size_t bytes,
+                    const void *data, uint32_t n)
+{
+    if (n > l->capacity || !l->buffer) {
+        uint32_t cap = l->capacity ? l->capacity : 1024;
+        while (cap < n)
+            cap *= 2;
+        if (!l->buffer)
+            buffer_texture(&l->buffer, &l->texture, format, NULL,
+                           (size_t)cap * bytes, GL_DYNAMIC_DRAW);
+        gl.BindBuffer(GL_TEXTURE_BUFFER, l->buffer);
+        gl.BufferData(GL_TEXTURE_BUFFER, (GLsizeiptr)((size_t)cap * bytes),
+                      NULL, GL_DYNAMIC_DRAW);
+        if (gl.GetError() == GL_OUT_OF_MEMORY) {
+            l->count = 0;
+            return -1;
+        }
+        l->capacity = cap;
+        l->bytes = (size_t)cap * bytes;
+    }
+    if (n) {
+        gl.BindBuffer(GL_TEXTURE_BUFFER, l->buffer);
+        gl.BufferSubData(GL_TEXTURE_BUFFER, 0, (GLsizeiptr)((size_t)n * bytes),
+                         data);
+    }
+    l->count = n;
+    return 0;
+}
+
+int npr_segments_set(npr_lines *s, const float *points, uint32_t n)
+{
+    /* two RGBA32F texels a segment, w = 1 */
+    float *packed = malloc(((size_t)n * 8 + 1) * sizeof *packed);
+    if (!packed) {
+        s->count = 0;
+        return -1;
+    }
+    for (uint32_t i = 0; i < 2 * n; i++) {
+        memcpy(&packed[4 * i], &points[3 * i], 3 * sizeof *packed);
+        packed[4 * i + 3] = 1.0f;
+    }
+    int rc = set_fill(s, GL_RGBA32F, 8 * sizeof *packed, packed, n);
+    free(packed);
+    return rc;
+}
+
+void npr_segments_draw(npr_line_mesh *lm, const npr_lines *const *sets,
+                       int count, const float mvp[16], int width, int height,
+                       float line_width, const float color[3])
+{
+    if (begin_draw(lm, &lm->segments, most_of(sets, count), mvp, width,
+                   height, line_width, color) != 0)
+        return; /* out of memory: no lines this frame */
+    for (int i = 0; i < count; i++)
+        draw_set(GL_TEXTURE0, sets[i]);
 }

@@ -59,24 +59,33 @@
 
 /* The per-cell part: positions and edges as buffer textures, and the
  * program. */
+/* A line program and its uniforms. */
+typedef struct npr_line_program {
+    GLuint program;
+    GLint u_mvp, u_viewport, u_width, u_color;
+} npr_line_program;
+
 typedef struct npr_line_mesh {
     GLuint program, vao;
     GLuint pos_buffer, pos_texture;   /* RGBA32F, one texel a vertex */
     GLuint edge_buffer, edge_texture; /* RG32UI (v0, v1), one an edge */
     GLuint index_buffer;              /* 0 1 2, 2 1 3 per quad */
     uint32_t quads;                   /* quads the index buffer holds */
-    GLint u_mvp, u_viewport, u_width, u_color;
+    npr_line_program edges;           /* edges (program is `program`) */
+    npr_line_program segments;        /* segments inside faces */
     size_t bytes;     /* grows with the index buffer, which starts at
                          1024 quads and doubles when a set needs more */
 } npr_line_mesh;
 
-/* Uploads m's positions and a's edges and compiles the program. Returns
+/* Uploads m's positions and a's edges (a may be NULL: no edges, for
+ * variants that draw segments only) and compiles the programs. Returns
  * 0, or -1 with a message. */
 int npr_line_mesh_create(npr_line_mesh *lm, const npr_mesh *m,
                          const npr_adjacency *a, char *err, size_t errlen);
 void npr_line_mesh_destroy(npr_line_mesh *lm);
 
-/* A set of lines: edge indices, uploaded as a buffer texture (R32UI). */
+/* A set of lines: edge indices, uploaded as a buffer texture (R32UI), or
+ * segments (npr_segments_set). */
 typedef struct npr_lines {
     GLuint buffer, texture;
     uint32_t capacity; /* edges the buffer holds */
@@ -97,5 +106,17 @@ int npr_lines_set(npr_lines *l, const uint32_t *edges, uint32_t n);
 void npr_lines_draw(npr_line_mesh *lm, const npr_lines *const *sets,
                     int count, const float mvp[16], int width, int height,
                     float line_width, const float color[3]);
+
+/* Lines inside faces: segments between two object-space points each (a
+ * zero set found per face), in a set of their own (npr_lines_create,
+ * npr_lines_destroy; two RGBA32F texels a segment) drawn as edges are:
+ * the same quads, width and hidden-line rule. Replaces the set by n
+ * segments, points[6i .. 6i+5] the two ends of segment i. Returns 0, or
+ * -1 (memory: the set is then empty). */
+int npr_segments_set(npr_lines *s, const float *points, uint32_t n);
+/* npr_lines_draw for sets of segments. */
+void npr_segments_draw(npr_line_mesh *lm, const npr_lines *const *sets,
+                       int count, const float mvp[16], int width, int height,
+                       float line_width, const float color[3]);
 
 #endif

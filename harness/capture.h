@@ -3,13 +3,12 @@
  * replayed untimed for captures= frames (every capture_stride-th path
  * frame), reading back the variant's colour and, from a pass the harness
  * draws itself, the depth and object-space position of the visible surface
- * and a plain diffuse tone image. results/stability.h turns consecutive
- * captures into flicker, static_diff, shower_door and flicker_tone; with
- * ref=on the family's reference variant is rendered along the same frames
- * at 4x4 supersampling, box-filtered down and compared (rmse_ref ...),
- * or, for a family whose reference is the target tone (pencil), the
- * target tone is rendered per fragment and the variant's image scored
- * against it through results/tone_repro.h (tone_err ...).
+ * and a plain diffuse tone image. Each capture then goes through the
+ * scorers that apply to the cell (harness/scorer.h, in the order of
+ * harness/scorer_list.h): the family's reference (rmse_ref ...), the
+ * target tone (tone_err ...), the lines against their references
+ * (line_precision ..., lines.csv), stability over consecutive captures
+ * (flicker, shower_door, line_pop ...) and the NaN count.
  */
 #ifndef NPR_CAPTURE_H
 #define NPR_CAPTURE_H
@@ -48,8 +47,8 @@ void npr_surface_pass_tone(npr_surface_pass *p, npr_cell_ctx *x,
                            const npr_frame *f, float *rgba, float *tone);
 void npr_surface_pass_close(npr_surface_pass *p);
 
-/* Runs the capture pass of an open cell into res (has_stability, the
- * stability columns, has_ref and the accuracy columns, captures). With
+/* Runs the capture pass of an open cell into res (the scorers' columns in
+ * res->scored, their tidy rows, captures). With
  * save_dir non-empty (any save= but none) captured frames are written
  * there as capture-NNNN.png: the first only with save=first, every one
  * with frames and all, and with all depth-NNNN.exr and position-NNNN.exr

@@ -12,7 +12,7 @@
 static unsigned variant_needs(const npr_cell *c)
 {
     unsigned needs = 0;
-    for (int k = 0; k < NPR_KIND_COUNT; k++)
+    for (int k = 0; k < NPR_CELL_SLOTS; k++)
         if (c->variant[k])
             needs |= c->variant[k]->needs;
     if (c->variant[NPR_KIND_LINES] &&
@@ -21,17 +21,80 @@ static unsigned variant_needs(const npr_cell *c)
     return needs;
 }
 
+/* The reference variant of slot k's variant with the parameters it
+ * shares with it, for the capture pass, or NULL (none, or the cell is not
+ * captured). */
+static const npr_variant *reference_of(const npr_cell *c, int k,
+                                       npr_value *params)
+{
+    const npr_variant *v = c->variant[k];
+    if (c->opts.captures <= 0 || !v || !v->reference)
+        return NULL;
+    const npr_variant *ref = npr_variant_find(v->kind, v->reference);
+    char err[256];
+    if (!ref || npr_variant_shared_params(v, c->params[k], ref, params, err,
+                                          sizeof err) != 0)
+        return NULL; /* the capture pass reports it */
+    return ref;
+}
+
 /* What the capture pass needs of the full model: it draws it itself
- * (positions, depth, a tone image, the reference), and scores lines
- * against its exact edge set. */
+ * (positions, depth, a tone image), and sets up the references of the
+ * cell's variants on it. */
 static unsigned capture_needs(const npr_cell *c)
 {
     if (c->opts.captures <= 0)
         return 0;
     unsigned needs = NPR_NEED_GPU_MESH;
-    if (c->variant[NPR_KIND_LINES])
-        needs |= NPR_NEED_ADJACENCY | NPR_NEED_FACE_NORMALS;
+    npr_value params[NPR_MAX_PARAMS];
+    for (int k = 0; k < NPR_CELL_SLOTS; k++) {
+        const npr_variant *ref = reference_of(c, k, params);
+        if (ref)
+            needs |= ref->needs;
+    }
     return needs;
+}
+
+/* Adds variant v's parametrised items, at its values, to n. */
+static void add_param_items(npr_item_needs *n, const npr_variant *v,
+                            const npr_value *params)
+{
+    unsigned bits = npr_derived_closure(v->needs);
+    for (int id = 0; id < NPR_ITEM_COUNT; id++) {
+        const char *name = npr_derived_items[id]->param;
+        if (!(bits & (1u << id)) || !name ||
+            n->count == NPR_ITEM_NEEDS_MAX)
+            continue;
+        double value = npr_variant_param(v, params, name)->f;
+        int known = 0;
+        for (int i = 0; i < n->count; i++)
+            known |= n->param[i].id == id && n->param[i].value == value;
+        if (!known)
+            n->param[n->count++] = (npr_item_param){id, value};
+    }
+}
+
+/* What entry e of the plan is built with: the items without a parameter
+ * (and the GPU mesh's normals) of npr_cell_plan_needs, then each
+ * variant's parametrised ones on a level drawn, and on the full model
+ * each reference's, at their values. */
+static void entry_needs(const npr_cell *c, const cell_plan *p,
+                        const model_entry *e, npr_item_needs *n)
+{
+    memset(n, 0, sizeof *n);
+    n->bits = npr_cell_plan_needs(c, p, e);
+    int drawn = 0;
+    for (int i = 0; i < p->count; i++)
+        drawn |= p->level[i] == e;
+    for (int k = 0; k < NPR_CELL_SLOTS; k++) {
+        if (drawn && c->variant[k])
+            add_param_items(n, c->variant[k], c->params[k]);
+        npr_value params[NPR_MAX_PARAMS];
+        const npr_variant *ref = e == p->full ? reference_of(c, k, params)
+                                              : NULL;
+        if (ref)
+            add_param_items(n, ref, params);
+    }
 }
 
 double npr_cell_path_distance(const npr_cell *c, int frame)
@@ -61,12 +124,9 @@ static int hold(model_entry *e, npr_cell_result *res)
  * its path can reach for lod=path (finest kept). */
 static void choose_levels(const npr_cell *c, cell_plan *p)
 {
-    double lo, hi;
-    npr_camera cam = npr_cell_camera(c);
-    npr_camera_distance_range(&cam, &lo, &hi);
-    int fine = npr_lod_level_at(&p->rule, lo);
+    int fine = npr_lod_level_at(&p->rule, p->near);
     int coarse = c->opts.lod_mode == NPR_LOD_PATH
-                     ? npr_lod_level_at(&p->rule, hi)
+                     ? npr_lod_level_at(&p->rule, p->far)
                      : fine;
     if (fine - coarse + 1 > MAX_CELL_LEVELS)
         coarse = fine - MAX_CELL_LEVELS + 1;
@@ -117,8 +177,9 @@ static int get_entries(npr_model_cache *mc, const npr_cell *c,
 /* The most pixels the reached error of the levels drawn spans along the
  * path: at the nearest distance for one level, frame by frame through
  * the timed frames for lod=path (as npr_cell_frame picks them). */
-static double error_px(const npr_cell *c, const cell_plan *p, double lo)
+static double error_px(const npr_cell *c, const cell_plan *p)
 {
+    double lo = p->near;
     int ortho = c->opts.projection, h = c->opts.height;
     const model_entry *coarse = p->level[0];
     if (c->opts.lod_mode != NPR_LOD_PATH)
@@ -127,7 +188,9 @@ static double error_px(const npr_cell *c, const cell_plan *p, double lo)
     int frames = c->opts.duration > 0 ? 3600 : c->opts.frames;
     double most = 0.0;
     for (int f = 0, k = -1; f < frames; f++) {
-        double d = npr_cell_path_distance(c, f);
+        npr_pose pose;
+        npr_camera_pose(&p->camera, f, &pose);
+        double d = pose.distance;
         k = npr_lod_path_step(&p->rule, k, d);
         int slot = k - p->k[0] < 0 ? 0 : k - p->k[0];
         const model_entry *e = p->level[slot];
@@ -161,15 +224,12 @@ static void fill_result(const npr_cell *c, const cell_plan *p,
     res->has_lod = c->opts.lod_mode != NPR_LOD_FRACTION || c->opts.lod < 1.0;
     if (!res->has_lod)
         return;
-    double lo, hi;
-    npr_camera cam = npr_cell_camera(c);
-    npr_camera_distance_range(&cam, &lo, &hi);
     res->lod_hausdorff = p->level[0] == p->full ? 0.0
                          : p->level[0]->has_hausdorff ? p->level[0]->hausdorff
                                                       : NAN;
     res->lod_error = p->level[0]->lod_error;
     res->lod_units = res->lod_error * p->level[0]->extent;
-    res->lod_px = error_px(c, p, lo);
+    res->lod_px = error_px(c, p);
     res->lod_ms = 0.0;
     size_t used = 0;
     res->lod_levels[0] = '\0';
@@ -197,25 +257,27 @@ int npr_cell_plan_make(npr_model_cache *mc, const npr_cell *c,
                        npr_cell_result *res, cell_plan *p)
 {
     memset(p, 0, sizeof *p);
+    /* the path's camera and its range of distances, once */
+    p->camera = npr_cell_camera(c);
+    npr_camera_distance_range(&p->camera, &p->near, &p->far);
     if (get_entries(mc, c, res, p) != 0) {
         npr_cell_plan_release(p);
         return -1;
     }
-    for (int i = 0; i < p->count; i++)
-        if (npr_model_cache_build(p->level[i],
-                                  npr_cell_plan_needs(c, p, p->level[i]),
-                                  res) != 0)
-            goto oom;
-    if (npr_cell_plan_simplifies(p) &&
-        npr_model_cache_build(p->full, npr_cell_plan_needs(c, p, p->full),
-                              res) != 0)
-        goto oom;
+    /* what each entry needs, then one build of it */
+    for (int i = 0; i <= p->count; i++) {
+        model_entry *e = i < p->count ? p->level[i] : p->full;
+        if (i == p->count && !npr_cell_plan_simplifies(p))
+            break; /* the full model is one of the levels */
+        npr_item_needs needs;
+        entry_needs(c, p, e, &needs);
+        if (npr_model_cache_build(e, &needs, res) != 0)
+            goto fail;
+    }
     measure_hausdorff(p, res);
     fill_result(c, p, res);
     return 0;
-oom:
-    snprintf(res->error, sizeof res->error, "%s: out of memory building "
-             "derived data", p->full->name);
+fail:
     npr_cell_plan_release(p);
     return -1;
 }

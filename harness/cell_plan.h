@@ -7,6 +7,7 @@
 #ifndef NPR_CELL_PLAN_H
 #define NPR_CELL_PLAN_H
 
+#include "camera.h"
 #include "lod.h"
 #include "model_cache.h"
 
@@ -23,11 +24,17 @@ typedef struct cell_plan {
     int count;
     model_entry *full;
     npr_lod_rule rule;      /* lod=auto and path's */
+    npr_camera camera;      /* the cell's path */
+    double near, far;       /* the eye's least and greatest distance on it */
 } cell_plan;
 
-/* Loads and simplifies what cell c draws, builds the derived data its
- * variants and its capture pass need, and fills res's model and lod
- * fields. Returns 0, or -1 with res->error (nothing held). */
+/* Opens a cell's model data in one direction: the plan (the camera
+ * path's range of distances, then the levels it draws and the full
+ * model, loaded or simplified and held), then what each entry needs (its
+ * variants' derived items, with their parameters, and on the full model
+ * the capture pass's references'), then one build of each entry's needs,
+ * then res's model and lod fields. Returns 0, or -1 with res->error
+ * (nothing held). */
 int npr_cell_plan_make(npr_model_cache *mc, const npr_cell *c,
                        npr_cell_result *res, cell_plan *p);
 

@@ -12,11 +12,8 @@
 
 static void entry_free(model_entry *e)
 {
+    npr_derived_free(&e->derived); /* before the mesh some items borrow */
     npr_mesh_free(&e->mesh);
-    free(e->face_normals);
-    npr_adjacency_free(&e->adjacency);
-    for (int i = 0; i < e->crease_sets; i++)
-        free(e->creases[i].edges);
     memset(e, 0, sizeof *e);
 }
 
@@ -78,75 +75,103 @@ static void load_entry(model_entry *e, const npr_cell *c,
     }
 }
 
-/* The crease set of e at `degrees`, built if missing; NULL on OOM. */
-static crease_set *get_creases(model_entry *e, double degrees,
-                               npr_cell_result *res)
+/* The log that building e's derived items writes into res. */
+static npr_derived_log log_of(npr_cell_result *res)
 {
-    for (int i = 0; i < e->crease_sets; i++)
-        if (e->creases[i].degrees == degrees) {
-            e->creases[i].users++;
-            return &e->creases[i];
-        }
-    if (e->crease_sets == MAX_CREASE_SETS) { /* forget the oldest unheld */
-        int old = 0;
-        while (old < MAX_CREASE_SETS && e->creases[old].users > 0)
-            old++;
-        if (old == MAX_CREASE_SETS)
-            return NULL; /* every set is held by an open cell */
-        free(e->creases[old].edges);
-        memmove(&e->creases[old], &e->creases[old + 1],
-                (size_t)(MAX_CREASE_SETS - 1 - old) * sizeof e->creases[0]);
-        e->crease_sets--;
-    }
-    crease_set *cs = &e->creases[e->crease_sets];
-    double t0 = npr_now_ms();
-    if (npr_creases_build(&e->mesh, &e->adjacency, e->face_normals, degrees,
-                          &cs->edges, &cs->count) != 0)
-        return NULL;
-    res->prep_ms += npr_now_ms() - t0;
-    cs->degrees = degrees;
-    cs->users = 1;
-    e->crease_sets++;
-    char what[48];
-    snprintf(what, sizeof what, "creases(%g)", degrees);
-    add_built(res, what);
-    return cs;
+    return (npr_derived_log){.built = res->built,
+                             .built_len = sizeof res->built};
 }
 
-/* Builds what `needs` asks for and e lacks. Returns 0, or -1 (memory). */
+/* Builds what `needs` asks for and e lacks (the GPU mesh is drawn with
+ * normals). Returns 0, or -1 with res->error. */
 static int build_needs(model_entry *e, unsigned needs, npr_cell_result *res)
 {
     if (needs & NPR_NEED_GPU_MESH)
         needs |= NPR_NEED_NORMALS;
-    if (needs & NPR_NEED_CREASES)
-        needs |= NPR_NEED_ADJACENCY | NPR_NEED_FACE_NORMALS;
-    double t0;
-    if ((needs & NPR_NEED_NORMALS) && !e->mesh.normals) {
-        t0 = npr_now_ms();
-        if (npr_mesh_vertex_normals(&e->mesh) != 0)
-            return -1;
-        res->prep_ms += npr_now_ms() - t0;
-        add_built(res, "normals");
+    npr_derived_log log = log_of(res);
+    char err[256];
+    int rc = npr_derived_build(&e->derived, &e->mesh,
+                               needs & ~NPR_NEED_GPU_MESH, &log, err,
+                               sizeof err);
+    res->prep_ms += log.ms;
+    if (rc != 0)
+        snprintf(res->error, sizeof res->error, "%s: %s", e->name, err);
+    return rc;
+}
+
+/* The value of the parameter item `id` takes from variant v. */
+static double item_param(const npr_variant *v, const npr_value *params,
+                         int id)
+{
+    const char *name = npr_derived_items[id]->param;
+    return name ? npr_variant_param(v, params, name)->f : 0.0;
+}
+
+int npr_model_cache_scene(model_entry *e, const npr_variant *v,
+                          const npr_value *params, const npr_gpu_mesh *gpu,
+                          npr_scene *out, npr_cell_result *res)
+{
+    *out = (npr_scene){.variant = v, .mesh = &e->mesh, .params = params};
+    if (v->needs & NPR_NEED_GPU_MESH)
+        out->gpu = gpu;
+    npr_derived_log log = log_of(res);
+    char err[256];
+    /* the items it names and those they are built from (crease edges
+     * index the adjacency) */
+    unsigned needs = npr_derived_closure(v->needs);
+    int id = 0;
+    for (; id < NPR_ITEM_COUNT; id++) {
+        if (!(needs & (1u << id)))
+            continue;
+        out->item[id] = npr_derived_get(&e->derived, &e->mesh, id,
+                                        item_param(v, params, id), &log, err,
+                                        sizeof err);
+        if (!out->item[id])
+            break;
     }
-    if ((needs & NPR_NEED_FACE_NORMALS) && !e->face_normals) {
-        t0 = npr_now_ms();
-        e->face_normals = malloc(((size_t)e->mesh.face_count * 3 + 1) *
-                                 sizeof(float));
-        if (!e->face_normals)
-            return -1;
-        npr_mesh_face_normals(&e->mesh, e->face_normals);
-        res->prep_ms += npr_now_ms() - t0;
-        add_built(res, "face_normals");
+    res->prep_ms += log.ms;
+    if (id < NPR_ITEM_COUNT) {
+        snprintf(res->error, sizeof res->error, "%s: %s, which %s needs",
+                 e->name, err, v->name);
+        npr_model_cache_scene_release(e, out);
+        return -1;
     }
-    if ((needs & NPR_NEED_ADJACENCY) && !e->has_adjacency) {
-        t0 = npr_now_ms();
-        if (npr_adjacency_build(&e->mesh, &e->adjacency) != 0)
-            return -1;
-        e->has_adjacency = 1;
-        res->prep_ms += npr_now_ms() - t0;
-        add_built(res, "adjacency");
+    out->face_normals = out->item[NPR_ITEM_face_normals];
+    out->adjacency = out->item[NPR_ITEM_adjacency];
+    const npr_crease_set *cs = out->item[NPR_ITEM_creases];
+    if (cs) {
+        out->creases = cs->edges;
+        out->crease_count = cs->count;
     }
     return 0;
+}
+
+void npr_model_cache_scene_release(model_entry *e, npr_scene *s)
+{
+    for (int id = 0; id < NPR_ITEM_COUNT; id++)
+        if (s->item[id]) {
+            npr_derived_release(&e->derived, id,
+                                item_param(s->variant, s->params, id));
+            s->item[id] = NULL;
+        }
+}
+
+const void *npr_model_cache_item(model_entry *e, int id, double param,
+                                 npr_cell_result *res)
+{
+    npr_derived_log log = log_of(res);
+    char err[256];
+    const void *data = npr_derived_get(&e->derived, &e->mesh, id, param,
+                                       &log, err, sizeof err);
+    res->prep_ms += log.ms;
+    if (!data)
+        snprintf(res->error, sizeof res->error, "%s: %s", e->name, err);
+    return data;
+}
+
+void npr_model_cache_item_release(model_entry *e, int id, double param)
+{
+    npr_derived_release(&e->derived, id, param);
 }
 
 /* A slot for a new entry: a free one, a new one, or the oldest entry no
@@ -284,16 +309,18 @@ model_entry *npr_model_cache_get(npr_model_cache *mc, const npr_cell *c,
     return get_model(mc, c, lod, res);
 }
 
-crease_set *npr_model_cache_creases(model_entry *e, double degrees,
-                                    npr_cell_result *res)
-{
-    return get_creases(e, degrees, res);
-}
-
-int npr_model_cache_build(model_entry *e, unsigned needs,
+int npr_model_cache_build(model_entry *e, const npr_item_needs *needs,
                           npr_cell_result *res)
 {
-    return build_needs(e, needs, res);
+    if (build_needs(e, needs->bits, res) != 0)
+        return -1;
+    for (int i = 0; i < needs->count; i++) {
+        const npr_item_param *p = &needs->param[i];
+        if (!npr_model_cache_item(e, p->id, p->value, res))
+            return -1;
+        npr_model_cache_item_release(e, p->id, p->value);
+    }
+    return 0;
 }
 
 int npr_model_cache_has(const npr_model_cache *r, const char *name)
@@ -303,13 +330,6 @@ int npr_model_cache_has(const npr_model_cache *r, const char *name)
             !r->models[i].error[0])
             return 1;
     return 0;
-}
-
-void npr_model_cache_release_creases(model_entry *e, const uint32_t *edges)
-{
-    for (int i = 0; i < e->crease_sets; i++)
-        if (e->creases[i].edges == edges && e->creases[i].users > 0)
-            e->creases[i].users--;
 }
 
 /* In place, without moving the other entries (an open cell points at its

@@ -1,7 +1,7 @@
 /*
  * The runner's model cache: each model loaded once per run (per opt= and
- * lod=) and the derived data (normals, face normals, adjacency, crease
- * sets) built once per model, as cells first ask for it. Private to
+ * lod=) and its derived items (algorithms/derived.h) built once per
+ * model, as cells first ask for them. Private to
  * harness/runner.c; not the on-disk cache of welded meshes (mesh_cache.h).
  */
 #ifndef NPR_MODEL_CACHE_H
@@ -9,20 +9,11 @@
 
 #include <stdint.h>
 
+#include "derived.h"
 #include "mesh.h"
 #include "runner.h"
 
 enum { MAX_MODELS = 64 };
-
-/* A crease set built for one threshold. */
-typedef struct crease_set {
-    double degrees;
-    uint32_t *edges;
-    uint32_t count;
-    int users; /* open cells holding it: it is not evicted while any is */
-} crease_set;
-
-enum { MAX_CREASE_SETS = 8 };
 
 /* A loaded model, as drawn (after level of detail and vertex order), and
  * the derived data built for it so far. */
@@ -43,11 +34,7 @@ typedef struct model_entry {
     unsigned long stamp; /* load order: the oldest unheld is evicted */
     int failed;
     char error[1024];
-    float *face_normals;
-    npr_adjacency adjacency;
-    int has_adjacency;
-    crease_set creases[MAX_CREASE_SETS];
-    int crease_sets;
+    npr_derived_set derived; /* the derived items built for it so far */
 } model_entry;
 
 /* The models loaded so far. Entries never move (an open cell points at
@@ -89,21 +76,48 @@ void npr_model_cache_release(model_entry *e);
 /* Drops the entries of models that failed to load. */
 void npr_model_cache_forget_failed(npr_model_cache *mc);
 
-/* Lets go of a crease set npr_model_cache_creases gave (by its edges). */
-void npr_model_cache_release_creases(model_entry *e, const uint32_t *edges);
-
 /* Whether a model of that name loaded without error. */
 int npr_model_cache_has(const npr_model_cache *mc, const char *name);
 
-/* The crease set of e at `degrees`, built if missing; NULL on OOM. */
-/* The caller holds the set until npr_model_cache_release_creases: the
- * oldest set no cell holds is evicted when MAX_CREASE_SETS are built. */
-crease_set *npr_model_cache_creases(model_entry *e, double degrees,
-                                    npr_cell_result *res);
+/* What an entry is built with: NPR_NEED bits of items without a
+ * parameter (NPR_NEED_GPU_MESH: normals), and parametrised items at
+ * their values. */
+enum { NPR_ITEM_NEEDS_MAX = 16 };
+typedef struct npr_item_param {
+    int id;
+    double value;
+} npr_item_param;
+typedef struct npr_item_needs {
+    unsigned bits;
+    npr_item_param param[NPR_ITEM_NEEDS_MAX];
+    int count;
+} npr_item_needs;
 
-/* Builds what `needs` (NPR_NEED_ bits) asks for and e lacks. Returns 0,
- * or -1 (memory). */
-int npr_model_cache_build(model_entry *e, unsigned needs,
+/* Builds what `needs` names and e lacks (the items without a parameter in
+ * table order, then the parametrised ones in order), their time and
+ * names into res's prep_ms and built. Nothing is held. Returns 0, or -1
+ * with res->error naming the item. */
+int npr_model_cache_build(model_entry *e, const npr_item_needs *needs,
                           npr_cell_result *res);
+
+/* The scene of variant v with parameter values `params` on entry e: the
+ * mesh, gpu when v needs the GPU mesh, and every derived item v's needs
+ * name (with a parameter: at the value of v's parameter the item names),
+ * built if e lacks it and held until npr_model_cache_scene_release. The
+ * one place a scene is made: the cell's variants and the capture pass's
+ * references alike. width, height and seed are the caller's to set.
+ * Returns 0, or -1 with res->error naming the item that could not be had
+ * (nothing held). */
+int npr_model_cache_scene(model_entry *e, const npr_variant *v,
+                          const npr_value *params, const npr_gpu_mesh *gpu,
+                          npr_scene *out, npr_cell_result *res);
+void npr_model_cache_scene_release(model_entry *e, npr_scene *s);
+
+/* One derived item of e, built if missing and held until
+ * npr_model_cache_item_release (for the capture pass's scorers). NULL
+ * with res->error. */
+const void *npr_model_cache_item(model_entry *e, int id, double param,
+                                 npr_cell_result *res);
+void npr_model_cache_item_release(model_entry *e, int id, double param);
 
 #endif

@@ -26,6 +26,7 @@
 #include "runs_csv.h"
 #include "runs_metrics.h"
 #include "runs_row.h"
+#include "scorer.h"
 #include "stats.h"
 
 /* ---- the run's state --------------------------------------------------- */
@@ -180,16 +181,21 @@ static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
 #define MEAN_FIELDS(sum, count) sum, count
 #define MERGE_MEAN_(sum, count) cell->sum += u->sum, cell->count += u->count
 #define MERGE_MEAN_OF(...) MERGE_MEAN_(__VA_ARGS__)
-#define MERGE_FINISH(f) (void)0
-#define MERGE_PREPARE(f) (void)0
-#define MERGE_FIRST(f) (void)(first ? cell->ONE_FIELD f = u->ONE_FIELD f : 0)
-#define MERGE_MAX(f)                                                         \
+#define MERGE_FINISH(col, f) (void)0
+#define MERGE_PREPARE(col, f) (void)0
+#define MERGE_FIRST(col, f)                                                  \
+    (void)(first ? cell->ONE_FIELD f = u->ONE_FIELD f : 0)
+#define MERGE_MAX(col, f)                                                    \
     (void)(u->ONE_FIELD f > cell->ONE_FIELD f ? cell->ONE_FIELD f =          \
                                                      u->ONE_FIELD f : 0)
-#define MERGE_MEAN(f) (void)(un->rep >= 0 ? (MERGE_MEAN_OF(MEAN_FIELDS f), 0) : 0)
-#define MERGE_CAPTURE(f)                                                     \
-    (void)(un->rep < 0 ? cell->ONE_FIELD f = u->ONE_FIELD f : 0)
-#define MERGE_METRIC(col, type, fmt, when, merge, fields) MERGE_##merge(fields);
+#define MERGE_MEAN(col, f)                                                   \
+    (void)(un->rep >= 0 ? (MERGE_MEAN_OF(MEAN_FIELDS f), 0) : 0)
+#define MERGE_CAPTURE(col, f)                                                \
+    (void)(un->rep < 0 ? (cell->scored.col = u->scored.col,                  \
+                          cell->scored.has_##col = u->scored.has_##col)      \
+                       : 0)
+#define MERGE_METRIC(col, type, fmt, when, merge, fields)                    \
+    MERGE_##merge(col, fields);
     NPR_RUNS_METRICS(MERGE_METRIC)
 #undef MERGE_METRIC
 #undef MERGE_CAPTURE
@@ -208,14 +214,7 @@ static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
         cell->rep_frames[un->rep] = frames;
         return;
     }
-    cell->has_stability = u->has_stability;
-    cell->has_line_pop = u->has_line_pop;
-    cell->has_ref = u->has_ref;
-    cell->has_tone = u->has_tone;
-    cell->has_tone_rank = u->has_tone_rank;
-    cell->has_line = u->has_line;
-    cell->line_pixels = u->line_pixels;
-    cell->has_nan = u->has_nan;
+    cell->tidy = u->tidy;
     cell->captures = u->captures;
 }
 
@@ -310,8 +309,44 @@ typedef struct summary {
 
 static summary *summaries; /* one per cell, for the closing table */
 
-/* Writes cell i's row (and its frames and repetitions), then frees its
- * result. */
+/* Appends the scorers' tidy rows of a cell (npr_tidy_add) to their files
+ * in dir, each "cell,ROW", a file's header first when it is new. Returns 0
+ * or -1 (I/O). */
+static int write_tidy(const char *dir, int index, const npr_cell_result *res)
+{
+    if (res->tidy.dropped)
+        fprintf(stderr, "nprbench: cell %d: %d rows of its scorers' tidy "
+                "files did not fit in %d bytes and were left out\n", index,
+                res->tidy.dropped, NPR_TIDY_BYTES);
+    const char *p = res->tidy.text;
+    while (*p) {
+        const char *tab = strchr(p, '\t'), *end = strchr(p, '\n');
+        if (!tab || !end || tab > end)
+            return -1;
+        char name[128], path[4400];
+        snprintf(name, sizeof name, "%.*s", (int)(tab - p), p);
+        const char *header = NULL;
+        for (int i = 0; npr_scorers[i]; i++)
+            if (npr_scorers[i]->tidy_file &&
+                strcmp(npr_scorers[i]->tidy_file, name) == 0)
+                header = npr_scorers[i]->tidy_header;
+        snprintf(path, sizeof path, "%s/%s", dir, name);
+        int fresh = access(path, F_OK) != 0;
+        FILE *f = fopen(path, "a");
+        if (!f)
+            return -1;
+        if (fresh && header)
+            fprintf(f, "cell,%s\n", header);
+        fprintf(f, "%d,%.*s\n", index, (int)(end - tab - 1), tab + 1);
+        if (fclose(f) != 0)
+            return -1;
+        p = end + 1;
+    }
+    return 0;
+}
+
+/* Writes cell i's row (and its frames, repetitions and tidy rows), then
+ * frees its result. */
 static void write_cell(run_ctx *x, size_t i)
 {
     const npr_cell *c = &x->cells->cells[i];
@@ -326,7 +361,8 @@ static void write_cell(run_ctx *x, size_t i)
     }
     if (npr_runs_csv_row(x->csv, number, c, cr, x->o->malloc_tuning) != 0 ||
         (cr->ok && (write_frames(x->frames, number, cr) != 0 ||
-                    write_reps(x->reps, number, cr, st) != 0)))
+                    write_reps(x->reps, number, cr, st) != 0 ||
+                    write_tidy(x->o->dir, number, cr) != 0)))
         x->write_failed = 1;
     if (cr->ok && !x->env.gl_renderer) {
         snprintf(x->gl_strings[0], sizeof x->gl_strings[0], "%s", cr->backend);
@@ -349,15 +385,16 @@ static void write_cell(run_ctx *x, size_t i)
     s->fps_lo = cr->ok ? cr->fps_ci_lo : NAN;
     s->fps_hi = cr->ok ? cr->fps_ci_hi : NAN;
     s->median_ms = cr->ft.median;
-    if (cr->ok && cr->has_ref)
-        snprintf(s->rmse, sizeof s->rmse, "%.4f", cr->rmse_ref);
-    else if (cr->ok && cr->has_tone)
-        snprintf(s->rmse, sizeof s->rmse, "%.4f", cr->tone_err);
-    if (cr->ok && cr->has_line)
-        snprintf(s->recall, sizeof s->recall, "%.4f", cr->line_recall);
-    if (cr->ok && cr->has_stability)
+    const npr_runs_metrics *m = &cr->scored;
+    if (cr->ok && m->has_rmse_ref)
+        snprintf(s->rmse, sizeof s->rmse, "%.4f", m->rmse_ref);
+    else if (cr->ok && m->has_tone_err)
+        snprintf(s->rmse, sizeof s->rmse, "%.4f", m->tone_err);
+    if (cr->ok && m->has_line_recall)
+        snprintf(s->recall, sizeof s->recall, "%.4f", m->line_recall);
+    if (cr->ok && m->has_shower_door)
         snprintf(s->shower_door, sizeof s->shower_door, "%.3f",
-                 cr->shower_door);
+                 m->shower_door);
     char spec[8192];
     npr_cell_spec_text(c, spec, sizeof spec);
     x->row_spec[i] = strdup(spec);

@@ -36,12 +36,11 @@ typedef struct cell_level {
     model_entry *entry;
     int k;                        /* chain level (harness/lod.h), or -1 */
     npr_gpu_mesh gpu;
-    void *state[NPR_KIND_COUNT];
+    void *state[NPR_CELL_SLOTS];  /* the cell's variants', by slot */
+    npr_scene scene[NPR_CELL_SLOTS]; /* what each was set up with (its
+                                        derived items held) */
     int cull;
     GLenum front_face;
-    const uint32_t *creases;      /* the crease set it holds (the model
-                                     cache keeps it while held) */
-    uint32_t crease_count;
 } cell_level;
 
 struct npr_cell_ctx {
@@ -243,47 +242,19 @@ static void level_init(cell_level *lv, model_entry *e, int k)
 static int setup_level(npr_cell_ctx *x, cell_level *lv, npr_cell_result *res)
 {
     const npr_cell *c = x->cell;
-    model_entry *e = lv->entry;
     char err[1024] = "";
-    for (int k = 0; k < NPR_KIND_COUNT; k++) {
+    for (int k = 0; k < NPR_CELL_SLOTS; k++) {
         const npr_variant *v = c->variant[k];
         if (!v)
             continue;
-        npr_scene scene = {
-            .variant = v,
-            .mesh = &e->mesh,
-            .gpu = (v->needs & NPR_NEED_GPU_MESH) ? &lv->gpu : NULL,
-            .face_normals = (v->needs & (NPR_NEED_FACE_NORMALS |
-                                         NPR_NEED_CREASES))
-                                ? e->face_normals
-                                : NULL,
-            .adjacency = (v->needs & (NPR_NEED_ADJACENCY | NPR_NEED_CREASES))
-                             ? &e->adjacency
-                             : NULL,
-            .params = c->params[k],
-            .width = c->opts.width,
-            .height = c->opts.height,
-            .seed = c->opts.seed,
-        };
-        if (v->needs & NPR_NEED_CREASES) {
-            double deg = npr_variant_param(v, c->params[k],
-                                           v->crease_param)->f;
-            crease_set *cs = npr_model_cache_creases(e, deg, res);
-            if (!cs) {
-                snprintf(res->error, sizeof res->error, "%s: out of memory "
-                         "building creases", e->name);
-                return -1;
-            }
-            scene.creases = cs->edges;
-            scene.crease_count = cs->count;
-            if (!lv->creases) { /* one variant asks: lines' only */
-                lv->creases = cs->edges;
-                lv->crease_count = cs->count;
-            } else {
-                npr_model_cache_release_creases(e, cs->edges);
-            }
-        }
-        if (v->setup(&scene, &lv->state[k], err, sizeof err) != 0) {
+        npr_scene *scene = &lv->scene[k];
+        if (npr_model_cache_scene(lv->entry, v, c->params[k], &lv->gpu, scene,
+                                  res) != 0)
+            return -1;
+        scene->width = c->opts.width;
+        scene->height = c->opts.height;
+        scene->seed = c->opts.seed;
+        if (v->setup(scene, &lv->state[k], err, sizeof err) != 0) {
             snprintf(res->error, sizeof res->error, "%s", err);
             return -1;
         }
@@ -404,7 +375,7 @@ npr_cell_ctx *npr_cell_open(npr_runner *r, const npr_cell *c,
     if (c->opts.lod_mode == NPR_LOD_PATH) /* the frames' levels, untimed */
         level_of(x, path_frames(c) - 1);
     npr_cell_plan_release(&p); /* the context holds its entries now */
-    for (int k = 0; k < NPR_KIND_COUNT; k++)
+    for (int k = 0; k < NPR_CELL_SLOTS; k++)
         x->has_cpu_stage |= c->variant[k] && c->variant[k]->cpu;
     npr_cell_note_bytes(x, res);
     gl.Finish();
@@ -580,7 +551,7 @@ static void frame(npr_cell_ctx *x, const npr_frame *fp, npr_target *t,
     npr_frame f = *fp;
     double t0 = npr_now_ms();
     x->lv = level_of(x, f.index);
-    for (int k = 0; k < NPR_KIND_COUNT; k++)
+    for (int k = 0; k < NPR_CELL_SLOTS; k++)
         if (c->variant[k] && c->variant[k]->cpu)
             c->variant[k]->cpu(x->lv->state[k], &f);
     if (cpu_ms)
@@ -590,8 +561,10 @@ static void frame(npr_cell_ctx *x, const npr_frame *fp, npr_target *t,
     gl.ClearDepth(1.0);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     npr_cell_draw_surface(x, &f, NPR_SURFACE_SHADED);
-    if (c->variant[NPR_KIND_LINES])
-        c->variant[NPR_KIND_LINES]->draw(x->lv->state[NPR_KIND_LINES], &f);
+    /* the line variants in the order lines= gives them */
+    for (int k = NPR_KIND_LINES; k < NPR_CELL_SLOTS; k++)
+        if (c->variant[k])
+            c->variant[k]->draw(x->lv->state[k], &f);
 }
 
 void npr_cell_frame(npr_cell_ctx *x, int index)
@@ -642,31 +615,57 @@ const npr_mesh *npr_cell_mesh(const npr_cell_ctx *x)
 }
 const npr_adjacency *npr_cell_adjacency(const npr_cell_ctx *x)
 {
-    const model_entry *e = x->full->entry;
-    return e->has_adjacency ? &e->adjacency : NULL;
+    return npr_derived_find(&x->full->entry->derived, NPR_ITEM_adjacency, 0);
 }
-const float *npr_cell_face_normals(const npr_cell_ctx *x)
+
+int npr_cell_scene(npr_cell_ctx *x, const npr_variant *v,
+                   const npr_value *params, npr_scene *out,
+                   npr_cell_result *res)
 {
-    return x->full->entry->face_normals;
+    const npr_cell *c = x->cell;
+    if (npr_model_cache_scene(x->full->entry, v, params, &x->full->gpu, out,
+                              res) != 0)
+        return -1;
+    out->width = c->opts.width;
+    out->height = c->opts.height;
+    out->seed = c->opts.seed;
+    return 0;
+}
+
+void npr_cell_scene_release(npr_cell_ctx *x, npr_scene *s)
+{
+    npr_model_cache_scene_release(x->full->entry, s);
+}
+
+const void *npr_cell_item(npr_cell_ctx *x, npr_item_id id, double param,
+                          npr_cell_result *res)
+{
+    return npr_model_cache_item(x->full->entry, id, param, res);
+}
+
+void npr_cell_item_release(npr_cell_ctx *x, npr_item_id id, double param)
+{
+    npr_model_cache_item_release(x->full->entry, id, param);
 }
 int npr_cell_simplifies(const npr_cell_ctx *x)
 {
     return x->full == &x->own_full;
 }
 int npr_cell_level(const npr_cell_ctx *x) { return x->lv->k; }
-void *npr_cell_state(const npr_cell_ctx *x, npr_variant_kind kind)
+void *npr_cell_state(const npr_cell_ctx *x, int slot)
 {
-    return x->lv->state[kind];
+    return slot >= 0 && slot < NPR_CELL_SLOTS ? x->lv->state[slot] : NULL;
 }
 void npr_cell_bind_target(npr_cell_ctx *x) { npr_target_bind(&x->target); }
 
 static void level_close(const npr_cell *c, cell_level *lv)
 {
-    for (int k = 0; k < NPR_KIND_COUNT; k++)
+    for (int k = 0; k < NPR_CELL_SLOTS; k++) {
         if (lv->state[k])
             c->variant[k]->teardown(lv->state[k]);
-    if (lv->creases)
-        npr_model_cache_release_creases(lv->entry, lv->creases);
+        if (lv->scene[k].variant)
+            npr_model_cache_scene_release(lv->entry, &lv->scene[k]);
+    }
     npr_gpu_mesh_destroy(&lv->gpu);
     npr_model_cache_release(lv->entry);
 }
@@ -686,6 +685,35 @@ void npr_cell_close(npr_cell_ctx *x)
     npr_target_destroy(&x->target);
     free(x->path_slot);
     free(x);
+}
+
+/* What the cell's line variants report of the last frame: into *tested
+ * the fractions of edges they examined, added up (each examines its
+ * own), and into *drawn the edges drawn by those that know them (-1 when
+ * none does). Returns 1 when some variant examined edges. */
+static int lines_report(const npr_cell_ctx *x, double *tested, long *drawn)
+{
+    int examined = 0;
+    double sum = 0.0;
+    long edges = -1;
+    for (int k = NPR_KIND_LINES; k < NPR_CELL_SLOTS; k++) {
+        const npr_variant *v = x->cell->variant[k];
+        if (!v || !v->report)
+            continue;
+        npr_line_report r = {.tested = -1.0};
+        v->report(x->lv->state[k], &r);
+        if (r.tested >= 0.0) {
+            sum += r.tested;
+            examined = 1;
+        }
+        if (r.edges)
+            edges = (edges < 0 ? 0 : edges) + (long)r.count;
+    }
+    if (tested)
+        *tested = sum;
+    if (drawn)
+        *drawn = edges;
+    return examined;
 }
 
 /* One timed frame: the variant's work and its sync, and the GPU time of
@@ -726,14 +754,10 @@ static double timed_frame(npr_cell_ctx *x, int index, npr_cell_result *res)
      * replays only a few frames from a fresh start, where a search that
      * carries state, like silhouette.randomized, tests every edge on the
      * first.) */
-    const npr_variant *lines = x->cell->variant[NPR_KIND_LINES];
-    if (lines && lines->report) {
-        npr_line_report r = {.tested = -1.0};
-        lines->report(x->lv->state[NPR_KIND_LINES], &r);
-        if (r.tested >= 0.0) {
-            res->tested_sum += r.tested;
-            res->tested_frames++;
-        }
+    double tested;
+    if (lines_report(x, &tested, NULL)) {
+        res->tested_sum += tested;
+        res->tested_frames++;
     }
     return ms;
 }
@@ -748,7 +772,7 @@ void npr_cell_note_bytes(const npr_cell_ctx *x, npr_cell_result *res)
     for (int i = 0; i < x->level_count; i++) {
         const cell_level *lv = &x->levels[i];
         gpu += lv->gpu.bytes;
-        for (int k = 0; k < NPR_KIND_COUNT; k++) {
+        for (int k = 0; k < NPR_CELL_SLOTS; k++) {
             const npr_variant *v = x->cell->variant[k];
             if (v && v->gpu_bytes)
                 gpu += v->gpu_bytes(lv->state[k]);
@@ -862,15 +886,12 @@ unsigned npr_cell_color_fbo(npr_cell_ctx *x)
 
 uint32_t npr_cell_crease_count(const npr_cell_ctx *x)
 {
-    return x->lv->crease_count;
+    return x->lv->scene[NPR_KIND_LINES].crease_count;
 }
 
 long npr_cell_lines_drawn(const npr_cell_ctx *x)
 {
-    const npr_variant *lines = x->cell->variant[NPR_KIND_LINES];
-    if (!lines || !lines->report)
-        return -1;
-    npr_line_report r = {.tested = -1.0};
-    lines->report(x->lv->state[NPR_KIND_LINES], &r);
-    return r.silhouettes ? (long)r.count : -1;
+    long drawn;
+    lines_report(x, NULL, &drawn);
+    return drawn;
 }

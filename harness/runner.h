@@ -11,6 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "runs_metrics.h"
 #include "spec.h"
 #include "stats.h"
 #include "variant.h"
@@ -46,6 +47,16 @@ static inline const char *npr_cell_status_name(npr_cell_status s)
     };
     return (unsigned)s < NPR_CELL_STATUS_COUNT ? names[s] : "";
 }
+
+/* Rows of the scorers' tidy files (lines.csv ...), as "FILE\tROW\n"
+ * lines: plain bytes, so that they come back from a cell's child process
+ * inside its result. */
+enum { NPR_TIDY_BYTES = 8192 };
+typedef struct npr_tidy_rows {
+    char text[NPR_TIDY_BYTES];
+    size_t used;
+    int dropped; /* rows that did not fit */
+} npr_tidy_rows;
 
 typedef struct npr_cell_result {
     int ok;
@@ -104,22 +115,10 @@ typedef struct npr_cell_result {
     size_t frame_count;
     npr_ft_stats ft;     /* over all timed frames */
 
-    /* Filled by the capture pass; has_* say whether they are. */
-    int has_stability, has_line_pop, has_ref, has_line, has_nan;
-    long nan_pixels;     /* non-finite pixels over all captures, float
-                            target */
-    double flicker, static_diff, shower_door, flicker_tone, line_pop;
-    double line_precision, line_recall; /* against the family's reference */
-    double line_f1;      /* of line_precision and line_recall, NaN when
-                            both are 0 */
-    double line_tol_px;  /* the pixel tolerance when line_pixels */
-    int line_pixels;     /* 1: scored on line pixels, 0: on edge sets */
-    int lod_switches;    /* level changes between consecutive captures */
-    double rmse_ref, psnr_ref, maxerr_ref, fail_pct_ref;
-    /* Tone reproduction (results/tone_repro.h), mean over the captures;
-     * tone_rank over those where it is defined. */
-    int has_tone, has_tone_rank;
-    double tone_err, tone_err_abs, tone_slope, tone_intercept, tone_rank;
+    /* Filled by the capture pass's scorers (harness/scorer.h): their
+     * runs.csv columns, each with its has_ flag, and their tidy rows. */
+    npr_runs_metrics scored;
+    npr_tidy_rows tidy;
     int captures;        /* frames captured */
 } npr_cell_result;
 
@@ -228,13 +227,28 @@ void npr_cell_draw_surface(npr_cell_ctx *x, const npr_frame *f,
 int npr_cell_hides_lines(const npr_cell_ctx *x);
 /* The mesh drawn into depth only (line cells; colour writes off). */
 void npr_cell_depth_pass(const npr_cell_ctx *x, const npr_frame *f);
-/* The model data of the open cell: adjacency and face normals are NULL
- * unless the cell's variants or its capture pass asked for them. */
+/* The full model of the open cell, and its adjacency when something
+ * built it (NULL otherwise). */
 const npr_mesh *npr_cell_mesh(const npr_cell_ctx *x);
 const npr_adjacency *npr_cell_adjacency(const npr_cell_ctx *x);
-const float *npr_cell_face_normals(const npr_cell_ctx *x);
-/* A variant's state (NULL when the cell has no variant of that kind). */
-void *npr_cell_state(const npr_cell_ctx *x, npr_variant_kind kind);
+/* The scene of variant v with parameter values `params` on the cell's
+ * full model (its GPU mesh, the cell's size and seed), made as the cell's
+ * own variants' scenes are (npr_model_cache_scene: every derived item v
+ * needs, built if missing, held until npr_cell_scene_release). For the
+ * capture pass's references. Returns 0, or -1 with res->error. */
+int npr_cell_scene(npr_cell_ctx *x, const npr_variant *v,
+                   const npr_value *params, npr_scene *out,
+                   npr_cell_result *res);
+void npr_cell_scene_release(npr_cell_ctx *x, npr_scene *s);
+/* Derived item `id` of the full model at `param`, built if missing and
+ * held until npr_cell_item_release (for scorers). NULL with res->error. */
+const void *npr_cell_item(npr_cell_ctx *x, npr_item_id id, double param,
+                          npr_cell_result *res);
+void npr_cell_item_release(npr_cell_ctx *x, npr_item_id id, double param);
+/* The state of the cell's variant in `slot` (npr_cell's slots: 0 the
+ * shading, NPR_KIND_LINES the first line variant) at the level of the
+ * last frame drawn; NULL when the slot is empty. */
+void *npr_cell_state(const npr_cell_ctx *x, int slot);
 /* Binds the cell's target for drawing. */
 void npr_cell_bind_target(npr_cell_ctx *x);
 

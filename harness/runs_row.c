@@ -15,47 +15,39 @@ enum { FIELD = NPR_RUNS_METRIC_TEXT };
 #define WHEN_LOADED(r) ((r)->loaded)
 #define WHEN_LOD(r) ((r)->loaded && (r)->has_lod)
 #define WHEN_LOD_HAUSDORFF(r) (WHEN_LOD(r) && !isnan((r)->lod_hausdorff))
-#define WHEN_LOD_STABILITY(r) (WHEN_LOD(r) && WHEN_STABILITY(r))
 #define WHEN_CI(r) ((r)->ok && !isnan((r)->fps_ci_lo)) /* >= 6 reps */
-#define WHEN_STABILITY(r) ((r)->ok && (r)->has_stability)
-#define WHEN_LINE_POP(r) ((r)->ok && (r)->has_line_pop)
-#define WHEN_REF(r) ((r)->ok && (r)->has_ref)
-#define WHEN_LINE(r) ((r)->ok && (r)->has_line)
-#define WHEN_LINE_F1(r) (WHEN_LINE(r) && !isnan((r)->line_f1))
-#define WHEN_LINE_PIXELS(r) (WHEN_LINE(r) && (r)->line_pixels)
-#define WHEN_TONE(r) ((r)->ok && (r)->has_tone)
-#define WHEN_TONE_RANK(r) (WHEN_TONE(r) && (r)->has_tone_rank)
-#define WHEN_NAN(r) ((r)->ok && (r)->has_nan)
-/* A metric's value from its fields, by merge rule: the field itself, or
- * for MEAN the sum over the count (filled only while the count is > 0). */
+#define WHEN_SCORED(r) ((r)->ok)
+/* A metric's value from its fields, by merge rule: the field itself, for
+ * MEAN the sum over the count (filled only while the count is > 0), for
+ * CAPTURE what its scorer set in r->scored. */
 #define ONE_FIELD(a) a
-#define VALUE_ONE(r, f) ((r)->ONE_FIELD f)
+#define VALUE_ONE(r, col, f) ((r)->ONE_FIELD f)
 #define VALUE_FINISH VALUE_ONE
 #define VALUE_PREPARE VALUE_ONE
 #define VALUE_FIRST VALUE_ONE
 #define VALUE_MAX VALUE_ONE
-#define VALUE_CAPTURE VALUE_ONE
+#define VALUE_CAPTURE(r, col, f) ((r)->scored.col)
 #define MEAN_FIELDS(sum, count) sum, count
 #define MEAN_OF(...) MEAN_OF_(__VA_ARGS__)
 #define MEAN_OF_(r, sum, count) ((r)->sum / (double)(r)->count)
 #define MEAN_HAS(...) MEAN_HAS_(__VA_ARGS__)
 #define MEAN_HAS_(r, sum, count) ((r)->count > 0)
-#define VALUE_MEAN(r, f) MEAN_OF(r, MEAN_FIELDS f)
-#define HAS_ONE(r, f) 1
+#define VALUE_MEAN(r, col, f) MEAN_OF(r, MEAN_FIELDS f)
+#define HAS_ONE(r, col, f) 1
 #define HAS_FINISH HAS_ONE
 #define HAS_PREPARE HAS_ONE
 #define HAS_FIRST HAS_ONE
 #define HAS_MAX HAS_ONE
-#define HAS_CAPTURE HAS_ONE
-#define HAS_MEAN(r, f) MEAN_HAS(r, MEAN_FIELDS f)
+#define HAS_CAPTURE(r, col, f) ((r)->scored.has_##col)
+#define HAS_MEAN(r, col, f) MEAN_HAS(r, MEAN_FIELDS f)
 
 /* The row's metrics from the cell's result, by the table. */
 static void npr_runs_row_metrics(const npr_cell_result *res,
                                  npr_runs_metrics *m)
 {
 #define METRIC(col, type, fmt, when, merge, fields)                          \
-    m->has_##col = WHEN_##when(res) && HAS_##merge(res, fields);             \
-    m->col = m->has_##col ? VALUE_##merge(res, fields) : 0;
+    m->has_##col = WHEN_##when(res) && HAS_##merge(res, col, fields);        \
+    m->col = m->has_##col ? VALUE_##merge(res, col, fields) : 0;
     NPR_RUNS_METRICS(METRIC)
 #undef METRIC
 }
@@ -78,8 +70,20 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
     v[NPR_RUNS_COL_set] = c->set[0] ? c->set : "";
     v[NPR_RUNS_COL_model] = c->key[NPR_KEY_MODEL].text;
     v[NPR_RUNS_COL_shade] = shade ? shade->name : "none";
-    v[NPR_RUNS_COL_lines] = lines ? lines->name : "none";
-    v[NPR_RUNS_COL_lines_exact] = lines ? lines->exact ? "1" : "0" : "";
+    /* the line variants in order, joined by '+' as lines= names them */
+    static char line_names[NPR_CELL_SLOTS * 64];
+    size_t used = 0;
+    line_names[0] = '\0';
+    for (int k = NPR_KIND_LINES; k < NPR_CELL_SLOTS; k++)
+        if (c->variant[k] && used < sizeof line_names)
+            used += (size_t)snprintf(line_names + used,
+                                     sizeof line_names - used, "%s%s",
+                                     used ? "+" : "", c->variant[k]->name);
+    v[NPR_RUNS_COL_lines] = lines ? line_names : "none";
+    int exact = 1; /* a composite drawing is exact when each part is */
+    for (int k = NPR_KIND_LINES; k < NPR_CELL_SLOTS; k++)
+        exact &= !c->variant[k] || c->variant[k]->exact;
+    v[NPR_RUNS_COL_lines_exact] = lines ? exact ? "1" : "0" : "";
     v[NPR_RUNS_COL_params] = params;
     /* The backend that started, or the one asked for if none did. */
     v[NPR_RUNS_COL_backend] =
@@ -112,8 +116,9 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
         res->status ? npr_cell_status_name(res->status) : res->ok ? "ok" : "error";
     v[NPR_RUNS_COL_error] = res->ok ? "" : res->error;
     v[NPR_RUNS_COL_warning] = res->warning;
-    if (res->ok && res->has_line)
-        v[NPR_RUNS_COL_line_scoring] = res->line_pixels ? "pixels" : "edges";
+    if (res->ok && res->scored.has_line_precision)
+        v[NPR_RUNS_COL_line_scoring] =
+            res->scored.has_line_tol_px ? "pixels" : "edges";
     if (res->loaded) {
         const npr_mesh_stats *ms = &res->stats;
         NUM(NPR_RUNS_COL_vertices, "%u", res->vertices);
@@ -134,7 +139,7 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
         v[NPR_RUNS_COL_built] = res->built;
     }
     if (res->ok) {
-        size_t used = 0;
+        used = 0;
         rep_fps[0] = '\0';
         for (int i = 0; i < res->repeats && used < sizeof rep_fps; i++)
             used += (size_t)snprintf(rep_fps + used, sizeof rep_fps - used,

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Checks that a restructuring changed no behaviour: runs the nine named
+# Checks that a restructuring changed no behaviour: runs the ten named
 # suites, cut down to frames=2, warmup=0 and repeat=1 (captures do not
 # depend on them), with two builds, and compares them cell by cell.
 #
@@ -8,9 +8,10 @@
 # Every runs.csv column must be equal except those derived from a clock
 # (the fps, frame-time and *_ms columns, pareto which is derived from fps,
 # reps-level timing) and model_source (file or cache, which depends on the
-# cache's state: each side gets a fresh NPR_CACHE_DIR anyway). Every saved
-# frame (frames/cell-NNN/*) must be byte for byte the same. Prints one line
-# a suite and exits 0 when all are the same, 1 otherwise.
+# cache's state: each side gets a fresh NPR_CACHE_DIR anyway), and in
+# `built` the crease sets a newer build records and the base did not.
+# Every saved frame (frames/cell-NNN/*) must be byte for byte the same.
+# Prints one line a suite and exits 0 when all are the same, 1 otherwise.
 #
 # A base that names the line scores sil_precision, sil_recall and
 # sil_scoring compares them with the new build's line_precision,
@@ -34,7 +35,8 @@ out=$3
 shift 3
 suites=("$@")
 [ ${#suites[@]} -gt 0 ] ||
-    suites=(default seed tradeoff stability scaling extremes tone lines pencil)
+    suites=(default seed tradeoff stability scaling extremes tone lines pencil
+            lod)
 mkdir -p "$out"
 status=0
 for s in "${suites[@]}"; do
@@ -81,7 +83,15 @@ for cell in sorted(set(a) & set(b), key=int):
         if col in clock or col.startswith('ft_'):
             continue
         ncol = renamed.get(col, col) if col not in b[cell] else col
-        if a[cell][col] != b[cell].get(ncol):
+        want, got = a[cell][col], b[cell].get(ncol)
+        if col == 'built' and got is not None:
+            # Crease sets are derived items built once by the parent since
+            # the derived-data registry; older builds made them in each
+            # cell's child, which `built` never recorded.
+            extra = [i for i in got.split(',') if i.startswith('creases(')
+                     and i not in want.split(',')]
+            got = ','.join(i for i in got.split(',') if i not in extra)
+        if want != got:
             bad.append('cell %s %s: %r != %r' % (cell, ncol,
                                                  a[cell][col][:80],
                                                  str(b[cell].get(ncol))[:80]))

@@ -10,17 +10,18 @@
  *   type:   D double, L long, Z size_t
  *   when:   the cell's state the value needs: OK (timed), LOADED (model
  *           loaded), LOD (loaded, with lod= other than 1; LOD_HAUSDORFF
- *           with its distance measured, LOD_STABILITY with stability
- *           too), CI (>= 6 repetitions), STABILITY, LINE_POP, REF, LINE
- *           (LINE_F1: with precision + recall > 0, LINE_PIXELS: scored on
- *           pixels), TONE (TONE_RANK: with tone_rank defined), NAN (the capture
- *           pass measured it)
+ *           with its distance measured), CI (>= 6 repetitions); SCORED:
+ *           filled by a capture scorer (harness/scorer.h), which sets the
+ *           value and its has_ flag itself
  *   merge:  FINISH (computed from the frame times after merging), PREPARE
  *           (the parent's, before forking), FIRST (the first child's),
  *           MAX, MEAN (a sum and a count, each summed over repetitions;
  *           empty while the count is 0), CAPTURE (the capture child's)
  *   fields: the npr_cell_result member, in parentheses; (sum, count) for
- *           MEAN
+ *           MEAN; for CAPTURE the scorer that fills it (harness/
+ *           scorer_list.h), which lists the column among its own: each
+ *           column names the stage or scorer that fills it, and
+ *           tests/test_scorers.c fails on one that nothing claims
  */
 #ifndef NPR_RUNS_METRICS_H
 #define NPR_RUNS_METRICS_H
@@ -54,27 +55,27 @@
     X(lod_ms, D, "%.3f", LOD, PREPARE, (lod_ms))                             \
     X(lod_hausdorff, D, "%.6g", LOD_HAUSDORFF, PREPARE, (lod_hausdorff))     \
     X(faces_drawn, D, "%.1f", OK, MEAN, (faces_sum, faces_frames))           \
-    X(lod_switches, L, "%ld", LOD_STABILITY, CAPTURE, (lod_switches))        \
-    X(flicker, D, "%.6f", STABILITY, CAPTURE, (flicker))                     \
-    X(static_diff, D, "%.6f", STABILITY, CAPTURE, (static_diff))             \
-    X(shower_door, D, "%.6f", STABILITY, CAPTURE, (shower_door))             \
-    X(flicker_tone, D, "%.6f", STABILITY, CAPTURE, (flicker_tone))           \
-    X(line_pop, D, "%.6f", LINE_POP, CAPTURE, (line_pop))                    \
-    X(rmse_ref, D, "%.6f", REF, CAPTURE, (rmse_ref))                         \
-    X(psnr_ref, D, "%.3f", REF, CAPTURE, (psnr_ref))                         \
-    X(maxerr_ref, D, "%.6f", REF, CAPTURE, (maxerr_ref))                     \
-    X(fail_pct_ref, D, "%.4f", REF, CAPTURE, (fail_pct_ref))                 \
-    X(tone_err, D, "%.6f", TONE, CAPTURE, (tone_err))                        \
-    X(tone_err_abs, D, "%.6f", TONE, CAPTURE, (tone_err_abs))                \
-    X(tone_slope, D, "%.5f", TONE, CAPTURE, (tone_slope))                    \
-    X(tone_intercept, D, "%.5f", TONE, CAPTURE, (tone_intercept))            \
-    X(tone_rank, D, "%.5f", TONE_RANK, CAPTURE, (tone_rank))                 \
-    X(line_precision, D, "%.6f", LINE, CAPTURE, (line_precision))            \
-    X(line_recall, D, "%.6f", LINE, CAPTURE, (line_recall))                  \
-    X(line_f1, D, "%.6f", LINE_F1, CAPTURE, (line_f1))                       \
-    X(line_tol_px, D, "%g", LINE_PIXELS, CAPTURE, (line_tol_px))             \
+    X(lod_switches, L, "%ld", SCORED, CAPTURE, (stability))                  \
+    X(flicker, D, "%.6f", SCORED, CAPTURE, (stability))                      \
+    X(static_diff, D, "%.6f", SCORED, CAPTURE, (stability))                  \
+    X(shower_door, D, "%.6f", SCORED, CAPTURE, (stability))                  \
+    X(flicker_tone, D, "%.6f", SCORED, CAPTURE, (stability))                 \
+    X(line_pop, D, "%.6f", SCORED, CAPTURE, (stability))                     \
+    X(rmse_ref, D, "%.6f", SCORED, CAPTURE, (reference))                     \
+    X(psnr_ref, D, "%.3f", SCORED, CAPTURE, (reference))                     \
+    X(maxerr_ref, D, "%.6f", SCORED, CAPTURE, (reference))                   \
+    X(fail_pct_ref, D, "%.4f", SCORED, CAPTURE, (reference))                 \
+    X(tone_err, D, "%.6f", SCORED, CAPTURE, (tone))                          \
+    X(tone_err_abs, D, "%.6f", SCORED, CAPTURE, (tone))                      \
+    X(tone_slope, D, "%.5f", SCORED, CAPTURE, (tone))                        \
+    X(tone_intercept, D, "%.5f", SCORED, CAPTURE, (tone))                    \
+    X(tone_rank, D, "%.5f", SCORED, CAPTURE, (tone))                         \
+    X(line_precision, D, "%.6f", SCORED, CAPTURE, (lines))                   \
+    X(line_recall, D, "%.6f", SCORED, CAPTURE, (lines))                      \
+    X(line_f1, D, "%.6f", SCORED, CAPTURE, (lines))                          \
+    X(line_tol_px, D, "%g", SCORED, CAPTURE, (lines))                        \
     X(edges_tested, D, "%.6f", OK, MEAN, (tested_sum, tested_frames))        \
-    X(nan_pixels, L, "%ld", NAN, CAPTURE, (nan_pixels))
+    X(nan_pixels, L, "%ld", SCORED, CAPTURE, (nan))
 
 #define NPR_RUNS_CTYPE_D double
 #define NPR_RUNS_CTYPE_L long

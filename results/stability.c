@@ -43,6 +43,8 @@
 #include "stability.h"
 
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 #include <stdbool.h>
 
 #include "check.h"
@@ -248,4 +250,102 @@ double npr_mask_near_fraction(const unsigned char *a, const unsigned char *b,
             near += found;
         }
     return lines ? (double)near / (double)lines : 1.0;
+}
+
+/* "No line pixel" in a distance transform: finite, so that the
+ * envelope's intersections stay finite, and far beyond any image. */
+#define FAR_SQ 1e20
+
+/* The squared distance transform of one row or column (Felzenszwalb and
+ * Huttenlocher 2012, "Distance transforms of sampled functions"): d[i] =
+ * min_j (i - j)^2 + f[j], through the lower envelope of parabolas. v and
+ * z are scratch of n and n + 1. */
+static void dt_1d(const double *f, double *d, int n, int *v, double *z)
+{
+    int k = 0;
+    v[0] = 0;
+    z[0] = -HUGE_VAL;
+    z[1] = HUGE_VAL;
+    for (int q = 1; q < n; q++) {
+        double s;
+        for (;;) {
+            s = ((f[q] + (double)q * q) - (f[v[k]] + (double)v[k] * v[k])) /
+                (2.0 * q - 2.0 * v[k]);
+            if (s > z[k])
+                break;
+            k--;
+        }
+        k++;
+        v[k] = q;
+        z[k] = s;
+        z[k + 1] = HUGE_VAL;
+    }
+    k = 0;
+    for (int q = 0; q < n; q++) {
+        while (z[k + 1] < q)
+            k++;
+        d[q] = (double)(q - v[k]) * (q - v[k]) + f[v[k]];
+    }
+}
+
+/* Squared Euclidean distance of every pixel to b's nearest line pixel. */
+static int distance_sq(const unsigned char *b, int w, int h, double *out)
+{
+    int n = w > h ? w : h;
+    double *f = calloc((size_t)n, sizeof *f);
+    double *d = calloc((size_t)n, sizeof *d);
+    double *z = malloc(((size_t)n + 1) * sizeof *z);
+    int *v = malloc((size_t)n * sizeof *v);
+    if (!f || !d || !z || !v) {
+        free(f), free(d), free(z), free(v);
+        return -1;
+    }
+    for (int x = 0; x < w; x++) { /* columns */
+        for (int y = 0; y < h; y++)
+            f[y] = b[(size_t)y * w + x] ? 0.0 : FAR_SQ;
+        dt_1d(f, d, h, v, z);
+        for (int y = 0; y < h; y++)
+            out[(size_t)y * w + x] = d[y];
+    }
+    for (int y = 0; y < h; y++) { /* rows */
+        memcpy(f, out + (size_t)y * w, (size_t)w * sizeof *f);
+        dt_1d(f, d, w, v, z);
+        memcpy(out + (size_t)y * w, d, (size_t)w * sizeof *d);
+    }
+    free(f), free(d), free(z), free(v);
+    return 0;
+}
+
+/* Mean over a's line pixels of the distance to b's (dist: b's squared
+ * distance transform); NaN when a has none. */
+static double mean_distance(const unsigned char *a, const double *dist,
+                            size_t n)
+{
+    double sum = 0.0;
+    size_t count = 0;
+    for (size_t i = 0; i < n; i++)
+        if (a[i]) {
+            if (dist[i] >= 0.5 * FAR_SQ)
+                return NAN; /* b has no line pixel */
+            sum += sqrt(dist[i]);
+            count++;
+        }
+    return count ? sum / (double)count : NAN;
+}
+
+double npr_mask_chamfer(const unsigned char *a, const unsigned char *b,
+                        int width, int height)
+{
+    size_t n = (size_t)width * height;
+    double *da = malloc(n * sizeof *da), *db = malloc(n * sizeof *db);
+    double out = NAN;
+    if (da && db && distance_sq(a, width, height, da) == 0 &&
+        distance_sq(b, width, height, db) == 0) {
+        double ab = mean_distance(a, db, n), ba = mean_distance(b, da, n);
+        if (!isnan(ab) && !isnan(ba))
+            out = 0.5 * (ab + ba);
+    }
+    free(da);
+    free(db);
+    return out;
 }

@@ -102,6 +102,13 @@ void npr_stability_add(npr_stability_sum *s, const npr_pair_errors *e);
  * the other way round. 1 when a has no line pixel. */
 double npr_mask_near_fraction(const unsigned char *a, const unsigned char *b,
                               int width, int height, int radius);
+
+/* The mean symmetric chamfer distance between two line masks, in pixels:
+ * the mean over a's line pixels of the Euclidean distance to b's nearest,
+ * and the same from b to a, averaged (lines.csv's chamfer_px). NaN when
+ * either mask has no line pixel. */
+double npr_mask_chamfer(const unsigned char *a, const unsigned char *b,
+                        int width, int height);
 void npr_stability_finish(const npr_stability_sum *s, npr_stability *out);
 
 #endif

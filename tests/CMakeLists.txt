@@ -50,6 +50,8 @@ npr_test(test_backend)
 npr_test(test_render)
 npr_test(test_capture)
 npr_test(test_derive)
+npr_test(test_derived)
+npr_test(test_scorers)
 npr_test(test_lod)
 npr_test(test_cli)
 npr_test(test_stability)
@@ -111,6 +113,11 @@ add_dependencies(test_shard nprbench)
 target_compile_definitions(test_bad_input PRIVATE
   NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_bad_input nprbench)
+# test_extension runs a cell of the test-only extensions with it.
+npr_test(test_extension)
+target_compile_definitions(test_extension PRIVATE
+  NPR_BINARY="$<TARGET_FILE:nprbench>")
+add_dependencies(test_extension nprbench)
 # test_ab times the binary against itself.
 target_compile_definitions(test_ab PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_ab nprbench)

@@ -38,10 +38,10 @@ static int group_teardown(void **state)
 static void capture(const char *spec, npr_cell_result *res)
 {
     gl_test_capture(runner, spec, res);
-    assert_true(res->has_stability);
+    assert_true(res->scored.has_flicker);
     printf("%-60s flicker %.5f static %.5f shower_door %.3f tone %.5f\n",
-           spec, res->flicker, res->static_diff, res->shower_door,
-           res->flicker_tone);
+           spec, res->scored.flicker, res->scored.static_diff, res->scored.shower_door,
+           res->scored.flicker_tone);
 }
 
 #define TURNING "model=sphere:size=128x128:camera=orbit:speed=3:light=object:" \
@@ -53,41 +53,41 @@ static void still_camera_changes_nothing(void **state)
     capture("model=bunny:shade=gooch.vertex:size=128x128:camera=static:"
             "light=object:captures=6",
             &r);
-    assert_true(r.flicker == 0.0);
-    assert_true(r.static_diff == 0.0);
-    assert_true(r.shower_door == 0.0);
-    assert_true(r.flicker_tone == 0.0);
+    assert_true(r.scored.flicker == 0.0);
+    assert_true(r.scored.static_diff == 0.0);
+    assert_true(r.scored.shower_door == 0.0);
+    assert_true(r.scored.flicker_tone == 0.0);
 }
 
 static void screen_pattern_on_a_turning_model_is_shower_door(void **state)
 {
     npr_cell_result r;
     capture(TURNING ":shade=test.screen", &r);
-    assert_true(r.shower_door >= 0.9);
+    assert_true(r.scored.shower_door >= 0.9);
 }
 
 static void surface_pattern_sticks_and_flickers_like_the_tone(void **state)
 {
     npr_cell_result r;
     capture(TURNING ":shade=test.surface", &r);
-    assert_true(r.shower_door <= 0.1);
+    assert_true(r.scored.shower_door <= 0.1);
     /* Both are resampling only: the pattern's and the tone's. */
-    assert_true(r.flicker <= 2.0 * r.flicker_tone);
-    assert_true(r.flicker >= 0.5 * r.flicker_tone);
+    assert_true(r.scored.flicker <= 2.0 * r.scored.flicker_tone);
+    assert_true(r.scored.flicker >= 0.5 * r.scored.flicker_tone);
 }
 
 static void random_pattern_is_half_and_half(void **state)
 {
     npr_cell_result r;
     capture(TURNING ":shade=test.random", &r);
-    assert_true(r.shower_door >= 0.4 && r.shower_door <= 0.6);
+    assert_true(r.scored.shower_door >= 0.4 && r.scored.shower_door <= 0.6);
 }
 
 static void object_light_gooch_sticks_to_the_surface(void **state)
 {
     npr_cell_result r;
     capture(TURNING ":shade=gooch.vertex", &r);
-    assert_true(r.shower_door <= 0.1);
+    assert_true(r.scored.shower_door <= 0.1);
 }
 
 static void gooch_against_its_reference_is_close_but_not_equal(void **state)
@@ -99,14 +99,14 @@ static void gooch_against_its_reference_is_close_but_not_equal(void **state)
     capture("model=sphere-16:shade=gooch.vertex:size=128x128:captures=3:"
             "ref=on",
             &vertex);
-    assert_true(pixel.has_ref && vertex.has_ref);
+    assert_true(pixel.scored.has_rmse_ref && vertex.scored.has_rmse_ref);
     /* Against itself supersampled, only edge pixels differ. */
-    assert_true(pixel.rmse_ref > 0.0 && pixel.rmse_ref < 0.05);
-    assert_true(pixel.psnr_ref > 25.0);
+    assert_true(pixel.scored.rmse_ref > 0.0 && pixel.scored.rmse_ref < 0.05);
+    assert_true(pixel.scored.psnr_ref > 25.0);
     /* Per-vertex shading on a coarse sphere adds interpolation error. */
-    assert_true(vertex.rmse_ref > pixel.rmse_ref);
-    printf("rmse_ref: gooch.pixel %.5f gooch.vertex %.5f\n", pixel.rmse_ref,
-           vertex.rmse_ref);
+    assert_true(vertex.scored.rmse_ref > pixel.scored.rmse_ref);
+    printf("rmse_ref: gooch.pixel %.5f gooch.vertex %.5f\n", pixel.scored.rmse_ref,
+           vertex.scored.rmse_ref);
 }
 
 static void nan_pixels_count_what_the_shader_made_not_a_finite_number(
@@ -131,12 +131,12 @@ static void nan_pixels_count_what_the_shader_made_not_a_finite_number(
 
     npr_cell_result r;
     gl_test_capture(runner, spec, &r);
-    assert_true(r.has_nan);
-    assert_int_equal(r.nan_pixels, 0);
+    assert_true(r.scored.has_nan_pixels);
+    assert_int_equal(r.scored.nan_pixels, 0);
     snprintf(spec, sizeof spec, "%s:shade=test.nan", cell);
     gl_test_capture(runner, spec, &r);
-    assert_true(r.has_nan);
-    assert_int_equal(r.nan_pixels, 3 * even); /* three captures */
+    assert_true(r.scored.has_nan_pixels);
+    assert_int_equal(r.scored.nan_pixels, 3 * even); /* three captures */
 }
 
 int main(void)

@@ -49,7 +49,6 @@ static const npr_variant probe = {
     .cite = "none",
     .params = probe_params,
     .needs = NPR_NEED_CREASES,
-    .crease_param = "crease",
     .setup = probe_setup,
     .draw = probe_draw,
     .teardown = probe_teardown,

@@ -101,9 +101,9 @@ static void no_variant_makes_a_nan_pixel_on_the_extremes_set(void **state)
                      models[m], looks[li].spec);
             npr_cell_result r;
             gl_test_capture(*state, spec, &r);
-            assert_true(r.has_nan);
-            if (r.nan_pixels != 0)
-                fail_msg("%s: %ld NaN pixels", spec, r.nan_pixels);
+            assert_true(r.scored.has_nan_pixels);
+            if (r.scored.nan_pixels != 0)
+                fail_msg("%s: %ld NaN pixels", spec, r.scored.nan_pixels);
         }
 }
 
@@ -124,12 +124,12 @@ static void pencil_levels_and_textures_work_at_their_ends(void **state)
             gl_test_capture(*state, spec, &r);
             /* The count ran, over both captures, before its 0 means
              * anything. */
-            if (!r.has_nan || r.captures != 2)
+            if (!r.scored.has_nan_pixels || r.captures != 2)
                 fail_msg("%s: NaN count %s over %d captures", spec,
-                         r.has_nan ? "ran" : "did not run", r.captures);
-            if (r.nan_pixels != 0)
-                fail_msg("%s: %ld NaN pixels", spec, r.nan_pixels);
-            assert_true(r.has_stability);
+                         r.scored.has_nan_pixels ? "ran" : "did not run", r.captures);
+            if (r.scored.nan_pixels != 0)
+                fail_msg("%s: %ld NaN pixels", spec, r.scored.nan_pixels);
+            assert_true(r.scored.has_flicker);
         }
 }
 

@@ -186,16 +186,16 @@ static void capture_scores_cpu_line_variants_against_exact(void **state)
             npr_cell_result res;
             gl_test_time_and_capture(*state, spec, &res);
             printf("%-60s precision %.6f recall %.6f pop %.4f\n", spec,
-                   res.line_precision, res.line_recall, res.line_pop);
-            assert_true(res.has_line && res.has_line_pop);
+                   res.scored.line_precision, res.scored.line_recall, res.scored.line_pop);
+            assert_true(res.scored.has_line_precision && res.scored.has_line_pop);
             /* The bunny has no grazing edge along these paths: the float
              * tests agree with the double reference edge for edge. */
-            assert_true(res.line_precision == 1.0);
-            assert_true(res.line_recall == 1.0);
+            assert_true(res.scored.line_precision == 1.0);
+            assert_true(res.scored.line_recall == 1.0);
             /* Brute force: every edge, every timed frame. */
             assert_int_equal(res.tested_frames, 4);
             assert_true(res.tested_sum == 4.0);
-            assert_true(res.line_pop >= 0.0 && res.line_pop < 0.5);
+            assert_true(res.scored.line_pop >= 0.0 && res.scored.line_pop < 0.5);
         }
 }
 
@@ -209,7 +209,7 @@ static void flipped_faces_give_exact_silhouettes_and_a_warning(void **st)
                  "shade=gooch.vertex:lines=%s:captures=6", lines[i]);
         npr_cell_result res;
         gl_test_capture(*st, spec, &res);
-        assert_true(res.line_precision == 1.0 && res.line_recall == 1.0);
+        assert_true(res.scored.line_precision == 1.0 && res.scored.line_recall == 1.0);
         assert_non_null(strstr(res.warning, "533 edges join faces wound "
                                             "opposite ways"));
     }
@@ -280,9 +280,9 @@ static void cells_without_lines_leave_line_columns_empty(void **state)
                              "model=sphere:size=64x64:shade=gooch.vertex:"
                              "captures=3:frames=2:warmup=0",
                              &res);
-    assert_false(res.has_line);
+    assert_false(res.scored.has_line_precision);
     assert_int_equal(res.tested_frames, 0);
-    assert_false(res.has_line_pop);
+    assert_false(res.scored.has_line_pop);
 }
 
 int main(void)

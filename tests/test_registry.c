@@ -5,8 +5,8 @@
  * values a cell keeps per kind (harness/spec.h); its name is unique (per
  * registry, whatever the kind) and it has a summary, setup, draw and
  * teardown (its family, reference and target tone: tests/test_family.c);
- * with NPR_NEED_CREASES, its crease_param names a FLOAT parameter of
- * its own table; parameter names are unique within the table and none is
+ * a parametrised derived item it needs names a FLOAT
+ * parameter of its own table; parameter names are unique within the table and none is
  * also a harness key; every default parses with npr_param_parse;
  * npr_variant_param and npr_scene_param return the entry of each declared
  * name. And for variants/variant_list.h: the registry holds each listed
@@ -100,26 +100,29 @@ static void names_are_unique_and_hooks_present(void **state)
     }
 }
 
-static void crease_params_name_float_parameters(void **state)
+/* A parametrised derived item (creases) takes its parameter from the
+ * asking variant's FLOAT parameter of the name the item gives. */
+static void item_params_name_float_parameters(void **state)
 {
     (void)state;
-    int with_creases = 0;
+    int with_param = 0;
     for (int v = 0; npr_variants[v]; v++) {
         const npr_variant *var = npr_variants[v];
-        if (!(var->needs & NPR_NEED_CREASES))
-            continue;
-        with_creases++;
-        if (!var->crease_param)
-            fail_msg("%s needs creases and names no crease_param", var->name);
-        int i = npr_param_find(var->params, var->crease_param);
-        if (i < 0)
-            fail_msg("%s: crease_param %s is not in its table", var->name,
-                     var->crease_param);
-        if (var->params[i].type != NPR_PARAM_FLOAT)
-            fail_msg("%s: crease_param %s is not a FLOAT parameter",
-                     var->name, var->crease_param);
+        for (int id = 0; id < NPR_ITEM_COUNT; id++) {
+            const npr_derived_item *it = npr_derived_items[id];
+            if (!(var->needs & (1u << id)) || !it->param)
+                continue;
+            with_param++;
+            int i = npr_param_find(var->params, it->param);
+            if (i < 0)
+                fail_msg("%s needs %s, but declares no parameter %s",
+                         var->name, it->name, it->param);
+            if (var->params[i].type != NPR_PARAM_FLOAT)
+                fail_msg("%s: parameter %s (for %s) is not FLOAT", var->name,
+                         it->param, it->name);
+        }
     }
-    assert_true(with_creases >= 1);
+    assert_true(with_param >= 4); /* the silhouette searches' creases */
 }
 
 static void parameter_names_are_unique_and_not_harness_keys(void **state)
@@ -281,7 +284,7 @@ int main(void)
         cmocka_unit_test(registry_is_not_empty),
         cmocka_unit_test(every_table_fits_max_params),
         cmocka_unit_test(names_are_unique_and_hooks_present),
-        cmocka_unit_test(crease_params_name_float_parameters),
+        cmocka_unit_test(item_params_name_float_parameters),
         cmocka_unit_test(parameter_names_are_unique_and_not_harness_keys),
         cmocka_unit_test(every_default_parses),
         cmocka_unit_test(variant_param_returns_each_declared_entry),

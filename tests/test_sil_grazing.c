@@ -362,14 +362,14 @@ static uint32_t variant_misses(npr_runner *r, const char *spec,
         uint32_t n = npr_sil_exact(&e->s, &view, truth);
         int same = rep.count == n;
         for (uint32_t k = 0; k < rep.count; k++) {
-            assert_true(rep.silhouettes[k] < e->a.edge_count);
-            assert_int_equal(mark[rep.silhouettes[k]], 0); /* no repeats */
-            mark[rep.silhouettes[k]] = 1;
+            assert_true(rep.edges[k] < e->a.edge_count);
+            assert_int_equal(mark[rep.edges[k]], 0); /* no repeats */
+            mark[rep.edges[k]] = 1;
         }
         for (uint32_t k = 0; k < n; k++)
             same &= mark[truth[k]];
         for (uint32_t k = 0; k < rep.count; k++)
-            mark[rep.silhouettes[k]] = 0;
+            mark[rep.edges[k]] = 0;
         misses += !same;
     }
     free(truth);

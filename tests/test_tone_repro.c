@@ -343,7 +343,7 @@ static void tone_of(npr_runner *r, const char *variant, int levels,
              "camera=orbit:frames=1:warmup=0:repeat=1:captures=4:ref=on",
              variant, levels);
     gl_test_capture(r, spec, res);
-    if (!res->has_tone)
+    if (!res->scored.has_tone_err)
         fail_msg("%s: no tone score", spec);
 }
 
@@ -355,10 +355,10 @@ static void test_more_levels_lower_tone_err(void **state)
         npr_cell_result two, eight;
         tone_of(*state, variants[v], 2, &two);
         tone_of(*state, variants[v], 8, &eight);
-        if (!(eight.tone_err < two.tone_err))
+        if (!(eight.scored.tone_err < two.scored.tone_err))
             fail_msg("%s: tone_err %.6f at levels=8, %.6f at levels=2",
-                     variants[v], eight.tone_err, two.tone_err);
-        assert_true(eight.tone_err <= eight.tone_err_abs);
+                     variants[v], eight.scored.tone_err, two.scored.tone_err);
+        assert_true(eight.scored.tone_err <= eight.scored.tone_err_abs);
     }
 }
 
@@ -368,10 +368,10 @@ static void test_shader_orders_the_tone(void **state)
     for (int k = 0; k < 3; k++) {
         npr_cell_result res;
         tone_of(*state, "pencil.shader", levels[k], &res);
-        assert_true(res.has_tone_rank);
-        if (!(res.tone_rank > 0.5))
-            fail_msg("levels=%d: tone_rank %.4f", levels[k], res.tone_rank);
-        assert_true(res.tone_slope > 0.0);
+        assert_true(res.scored.has_tone_rank);
+        if (!(res.scored.tone_rank > 0.5))
+            fail_msg("levels=%d: tone_rank %.4f", levels[k], res.scored.tone_rank);
+        assert_true(res.scored.tone_slope > 0.0);
     }
 }
 
@@ -389,8 +389,8 @@ static void test_no_target_tone_no_columns(void **state)
         npr_cell_result res;
         gl_test_capture(*state, spec, &res);
         assert_int_equal(res.captures, 2);
-        assert_false(res.has_tone);
-        assert_false(res.has_tone_rank);
+        assert_false(res.scored.has_tone_err);
+        assert_false(res.scored.has_tone_rank);
     }
 }
 

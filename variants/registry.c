@@ -1,3 +1,4 @@
+#include <stdio.h>
 #include <string.h>
 
 #include "check.h"
@@ -38,4 +39,32 @@ const npr_value *npr_scene_param(const npr_scene *scene, const char *name)
 {
     NPR_CHECK(scene, "npr_scene_param(NULL, %s)", name ? name : "NULL");
     return npr_variant_param(scene->variant, scene->params, name);
+}
+
+const void *npr_scene_item(const npr_scene *scene, npr_item_id id)
+{
+    NPR_CHECK(scene && (unsigned)id < NPR_ITEM_COUNT, "npr_scene_item(%d)",
+              (int)id);
+    NPR_CHECK(npr_derived_closure(scene->variant->needs) & (1u << id),
+              "variant %s reads "
+              "derived item %s, which its needs do not name",
+              scene->variant->name, npr_derived_items[id]->name);
+    return scene->item[id];
+}
+
+int npr_variant_shared_params(const npr_variant *from,
+                              const npr_value *values, const npr_variant *to,
+                              npr_value *out, char *err, size_t errlen)
+{
+    const npr_param_def *defs = to->params;
+    char msg[512];
+    for (int i = 0; defs && defs[i].name; i++) {
+        int j = npr_param_find(from->params, defs[i].name);
+        const char *text = j >= 0 ? values[j].text : defs[i].def;
+        if (npr_param_parse(&defs[i], text, &out[i], msg, sizeof msg) != 0) {
+            snprintf(err, errlen, "reference %s: %s", to->name, msg);
+            return -1;
+        }
+    }
+    return 0;
 }

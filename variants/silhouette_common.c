@@ -100,7 +100,7 @@ void npr_sil_draw(void *state, const npr_frame *frame)
 void npr_sil_report(const void *state, npr_line_report *out)
 {
     const npr_sil_state *s = state;
-    out->silhouettes = s->found;
+    out->edges = s->found;
     out->count = s->found_count;
     out->tested = s->tested;
 }

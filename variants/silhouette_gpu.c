@@ -178,7 +178,7 @@ static size_t gpu_bytes(const void *state)
 
 static void report(const void *state, npr_line_report *out)
 {
-    out->silhouettes = NULL;
+    out->edges = NULL;
     out->count = 0;
     out->tested = 1.0;
 }

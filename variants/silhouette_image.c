@@ -215,7 +215,7 @@ static size_t texture_bytes(const void *state)
 
 static void report(const void *state, npr_line_report *out)
 {
-    out->silhouettes = NULL;
+    out->edges = NULL;
     out->count = 0;
     out->tested = -1.0;
 }

@@ -19,6 +19,7 @@
 
 #include <cglm/cglm.h>
 
+#include "derived.h"
 #include "mesh.h"
 #include "mesh_gl.h"
 #include "params.h"
@@ -29,25 +30,31 @@ typedef enum npr_variant_kind {
     NPR_KIND_COUNT
 } npr_variant_kind;
 
-/* Derived model data a variant may ask for (bit set). The harness builds
- * each at most once per model per run, and only for cells that ask. */
-typedef enum npr_need {
-    NPR_NEED_NORMALS = 1u << 0,      /* area-weighted vertex normals */
-    NPR_NEED_GPU_MESH = 1u << 1,     /* the mesh as npr_gpu_mesh (implies
-                                        normals) */
-    NPR_NEED_FACE_NORMALS = 1u << 2, /* unit face normals */
-    NPR_NEED_ADJACENCY = 1u << 3,    /* npr_adjacency */
-    NPR_NEED_CREASES = 1u << 4,      /* crease edges at the threshold in the
-                                        variant's `crease_param` (implies
-                                        adjacency and face normals) */
-} npr_need;
+/* Derived model data a variant may ask for (bit set): NPR_NEED(id) for
+ * any item of algorithms/derived_list.h, built at most once per model per
+ * run and only for cells that ask; the names below for the mesh's own.
+ * NPR_NEED_GPU_MESH is no derived item but the mesh uploaded (the
+ * harness's, with normals). A parametrised item (creases) takes its
+ * parameter from the variant's FLOAT parameter the item names ("crease"). */
+#define NPR_NEED_NORMALS NPR_NEED(normals)
+#define NPR_NEED_FACE_NORMALS NPR_NEED(face_normals)
+#define NPR_NEED_ADJACENCY NPR_NEED(adjacency)
+#define NPR_NEED_CREASES NPR_NEED(creases) /* implies adjacency and face
+                                              normals */
+#define NPR_NEED_GPU_MESH (1u << 31)
+_Static_assert(NPR_ITEM_COUNT < 31, "derived items fit below the GPU bit");
 
 /* What setup receives. Everything is owned by the harness and outlives the
- * variant's state; what the variant did not ask for is NULL. */
+ * variant's state; what the variant did not ask for is NULL. The harness
+ * builds it in one place (npr_cell_scene, harness/runner.h) for the
+ * cell's variants and the capture pass's references alike. */
 typedef struct npr_scene {
     const struct npr_variant *variant; /* the variant being set up */
     const npr_mesh *mesh;
     const npr_gpu_mesh *gpu;
+    /* Every derived item the variant's needs name, by id (npr_scene_item);
+     * the mesh's own are also given typed below. */
+    const void *item[NPR_ITEM_COUNT];
     const float *face_normals;       /* 3 per face */
     const npr_adjacency *adjacency;
     const uint32_t *creases;         /* edge indices into adjacency */
@@ -70,17 +77,25 @@ typedef struct npr_frame {
     vec3 light;            /* unit direction towards the light, object space */
 } npr_frame;
 
-/* What a line variant found in its last frame, for line_precision,
- * line_recall and edges_tested (the capture pass asks after each frame). */
+/* What a line variant drew in its last frame, for the line scores and
+ * edges_tested (the capture pass asks after each frame). Either mesh
+ * edges (the silhouette family) or segments inside faces (lines where a
+ * function on the surface crosses zero), or neither when the variant
+ * does not know its lines on the CPU: its lines are then scored on
+ * pixels. */
 typedef struct npr_line_report {
-    const uint32_t *silhouettes; /* the frame's silhouette edges (indices
-                                    into the adjacency, no duplicates, any
-                                    order); NULL when the variant does not
-                                    know them on the CPU: its lines are
-                                    then scored on pixels */
+    const uint32_t *edges; /* indices into the adjacency, no duplicates,
+                              any order; NULL when it draws no edges */
     uint32_t count;
-    double tested; /* fraction of the adjacency's edges the frame examined;
-                      < 0 when the variant examines none (image space) */
+    /* Segments inside faces: segment i runs from segments[6i .. 6i+2] to
+     * segments[6i+3 .. 6i+5] (object space) and lies on face
+     * segment_faces[i]. NULL when it draws none. */
+    const float *segments;
+    const uint32_t *segment_faces;
+    uint32_t segment_count;
+    double tested; /* fraction of the adjacency's edges (or faces, for
+                      segments) the frame examined; < 0 when the variant
+                      examines none (image space) */
 } npr_line_report;
 
 typedef struct npr_variant {
@@ -89,9 +104,7 @@ typedef struct npr_variant {
     const char *summary;  /* one line for `nprbench list` */
     const char *cite;     /* the paper or program it follows */
     const npr_param_def *params; /* NULL-terminated; may be NULL */
-    unsigned needs;       /* npr_need bits */
-    const char *crease_param; /* FLOAT parameter, degrees, for
-                                 NPR_NEED_CREASES */
+    unsigned needs;       /* NPR_NEED bits */
     /* The family's reference: the most accurate way the harness renders
      * what this variant approximates, a variant of the same kind. It gets
      * this variant's values for the parameters they share. NULL: none. */
@@ -144,7 +157,19 @@ const npr_variant *npr_variant_find(npr_variant_kind kind, const char *name);
 const npr_value *npr_variant_param(const npr_variant *v,
                                    const npr_value *params, const char *name);
 
+/* Values for the parameters of `to` (out: one per entry of its table):
+ * those of `from` (values) where the two share a name, else to's
+ * defaults, as a family's reference gets them. Returns 0, or -1 with a
+ * message. */
+int npr_variant_shared_params(const npr_variant *from,
+                              const npr_value *values, const npr_variant *to,
+                              npr_value *out, char *err, size_t errlen);
+
 /* npr_variant_param of the scene's variant and parameters. */
 const npr_value *npr_scene_param(const npr_scene *scene, const char *name);
+
+/* Derived item `id` of the scene. An item the variant's needs do not name
+ * (nor the items they are built from) aborts with the variant's and the item's names, in every build. */
+const void *npr_scene_item(const npr_scene *scene, npr_item_id id);
 
 #endif

@@ -309,9 +309,10 @@ double npr_view_crease(const npr_viewer *v, long *count)
     const npr_cell *c = npr_view_cell(v);
     const npr_variant *l = c->variant[NPR_KIND_LINES];
     *count = v->ctx ? (long)npr_cell_crease_count(v->ctx) : 0;
-    if (!l || !l->crease_param)
+    if (!l || !(l->needs & NPR_NEED_CREASES))
         return -1.0;
-    return npr_variant_param(l, c->params[NPR_KIND_LINES], l->crease_param)
+    return npr_variant_param(l, c->params[NPR_KIND_LINES],
+                             npr_derived_items[NPR_ITEM_creases]->param)
         ->f;
 }
 

@@ -314,8 +314,8 @@ void npr_viewp_set_crease(npr_viewer *v, double degrees)
     const npr_variant *l = npr_view_cell(v)->variant[NPR_KIND_LINES];
     char deg[32];
     snprintf(deg, sizeof deg, "%.4g", degrees);
-    if (l && l->crease_param)
-        npr_view_set(v, l->crease_param, deg);
+    if (l && (l->needs & NPR_NEED_CREASES))
+        npr_view_set(v, npr_derived_items[NPR_ITEM_creases]->param, deg);
 }
 
 char *npr_viewp_file_box(npr_viewer *v, size_t *n)

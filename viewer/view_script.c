@@ -131,8 +131,8 @@ static void run_step(npr_viewer *v, const npr_view_step *st)
         npr_view_set_spec(v, a);
     } else if (strcmp(st->cmd, "crease") == 0) {
         const npr_variant *l = npr_view_cell(v)->variant[NPR_KIND_LINES];
-        if (l && l->crease_param)
-            npr_view_set(v, l->crease_param, a);
+        if (l && (l->needs & NPR_NEED_CREASES))
+            npr_view_set(v, npr_derived_items[NPR_ITEM_creases]->param, a);
         else
             npr_view_say(v, 1, "crease: no line variant with creases shown");
     } else if (strcmp(st->cmd, "open") == 0) {

@@ -1,0 +1,113 @@
+/*
+ * The capture pass's scorers against runs.csv's metrics table: every
+ * column a scorer fills (merge rule CAPTURE) names a registered scorer,
+ * which lists it among its columns; every column a scorer lists names it
+ * back; every other column is filled by a stage of the harness (its merge
+ * rule); scorers' names are unique and each has its whole lifecycle. A
+ * column that nothing claims fails here.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <string.h>
+
+#include "runs_metrics.h"
+#include "scorer.h"
+
+typedef struct metric_row {
+    const char *column, *merge, *filler;
+} metric_row;
+
+#define STR_(...) #__VA_ARGS__
+#define STR(x) STR_ x
+static const metric_row metrics[] = {
+#define ROW(col, type, fmt, when, merge, fields) {#col, #merge, STR(fields)},
+    NPR_RUNS_METRICS(ROW)
+#undef ROW
+};
+enum { METRIC_COUNT = sizeof metrics / sizeof metrics[0] };
+
+static const npr_scorer *scorer_named(const char *name)
+{
+    for (int i = 0; npr_scorers[i]; i++)
+        if (strcmp(npr_scorers[i]->name, name) == 0)
+            return npr_scorers[i];
+    return NULL;
+}
+
+static int lists(const npr_scorer *s, const char *column)
+{
+    for (int i = 0; s->columns[i]; i++)
+        if (strcmp(s->columns[i], column) == 0)
+            return 1;
+    return 0;
+}
+
+static void every_column_is_claimed(void **state)
+{
+    (void)state;
+    static const char *const stages[] = {"FINISH", "PREPARE", "FIRST",
+                                         "MAX", "MEAN", NULL};
+    int scored = 0;
+    for (int i = 0; i < METRIC_COUNT; i++) {
+        const metric_row *m = &metrics[i];
+        if (strcmp(m->merge, "CAPTURE") != 0) {
+            int stage = 0;
+            for (int k = 0; stages[k]; k++)
+                stage |= strcmp(m->merge, stages[k]) == 0;
+            if (!stage)
+                fail_msg("%s: merge rule %s is neither a stage nor CAPTURE",
+                         m->column, m->merge);
+            continue;
+        }
+        scored++;
+        const npr_scorer *s = scorer_named(m->filler);
+        if (!s)
+            fail_msg("%s names scorer %s, which is not registered",
+                     m->column, m->filler);
+        if (!lists(s, m->column))
+            fail_msg("%s names scorer %s, which does not list it",
+                     m->column, m->filler);
+    }
+    assert_true(scored >= 20);
+}
+
+static void every_scorer_column_names_its_scorer(void **state)
+{
+    (void)state;
+    for (int i = 0; npr_scorers[i]; i++) {
+        const npr_scorer *s = npr_scorers[i];
+        assert_non_null(s->name);
+        assert_non_null(s->columns);
+        assert_true(s->applies && s->open && s->frame && s->finish &&
+                    s->close);
+        assert_true(!s->tidy_file == !s->tidy_header);
+        for (int j = i + 1; npr_scorers[j]; j++)
+            assert_string_not_equal(s->name, npr_scorers[j]->name);
+        for (int c = 0; s->columns[c]; c++) {
+            int found = 0;
+            for (int k = 0; k < METRIC_COUNT; k++)
+                if (strcmp(metrics[k].column, s->columns[c]) == 0) {
+                    found = 1;
+                    if (strcmp(metrics[k].filler, s->name) != 0)
+                        fail_msg("%s lists %s, whose filler is %s",
+                                 s->name, s->columns[c], metrics[k].filler);
+                }
+            if (!found)
+                fail_msg("%s lists %s, which is no metric column", s->name,
+                         s->columns[c]);
+        }
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(every_column_is_claimed),
+        cmocka_unit_test(every_scorer_column_names_its_scorer),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
