@@ -27,6 +27,7 @@
 #include "spec.h"
 #include "stats.h"
 #include "table.h"
+#include "tmp_test.h"
 
 #define TINY "model=cube:shade=test.triangle:size=64x64:frames=20:warmup=2"
 
@@ -344,12 +345,7 @@ static void bad_command_lines_and_occupied_output_run_nothing(void **unused)
 
 static int setup(void **unused)
 {
-    snprintf(tmpdir, sizeof tmpdir, "%s/ab-XXXXXX", NPR_TEST_TMP);
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "mkdir -p '%s'", NPR_TEST_TMP);
-    if (system(cmd) != 0 || !mkdtemp(tmpdir))
-        return -1;
-    return 0;
+    return tmp_test_make(tmpdir, sizeof tmpdir, NPR_TEST_TMP, "ab");
 }
 
 static int teardown(void **unused)

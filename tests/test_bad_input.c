@@ -34,6 +34,7 @@
 #include "cli.h"
 #include "runs_csv.h"
 #include "runs_test.h"
+#include "tmp_test.h"
 
 static char tmpdir[256];
 
@@ -486,8 +487,7 @@ static void bad_suites_specs_and_command_lines_exit_and_say_why(
 
 int main(void)
 {
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/nprbench-test-bad-XXXXXX");
-    if (!mkdtemp(tmpdir))
+    if (tmp_test_make(tmpdir, sizeof tmpdir, "/tmp", "nprbench-test-bad"))
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(
@@ -495,10 +495,5 @@ int main(void)
         cmocka_unit_test(unreadable_model_file_fails_its_row_as_any_user),
         cmocka_unit_test(bad_suites_specs_and_command_lines_exit_and_say_why),
     };
-    int failed = cmocka_run_group_tests(tests, NULL, NULL);
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    if (failed == 0 && system(cmd) != 0)
-        return 1;
-    return failed;
+    return tmp_test_done(tmpdir, cmocka_run_group_tests(tests, NULL, NULL));
 }

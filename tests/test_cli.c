@@ -30,6 +30,7 @@
 #include "runs_csv.h"
 #include "spec.h"
 #include "runs_test.h"
+#include "tmp_test.h"
 
 static char tmpdir[256];
 
@@ -719,8 +720,7 @@ static void every_suite_parses_into_its_stated_cells(void **unused)
 
 int main(void)
 {
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/nprbench-test-cli-XXXXXX");
-    if (!mkdtemp(tmpdir))
+    if (tmp_test_make(tmpdir, sizeof tmpdir, "/tmp", "nprbench-test-cli"))
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(run_writes_a_row_per_cell_that_parses_back),
@@ -744,10 +744,5 @@ int main(void)
         cmocka_unit_test(tex_bytes_are_the_textures_part_of_gpu_bytes),
         cmocka_unit_test(every_suite_parses_into_its_stated_cells),
     };
-    int failed = cmocka_run_group_tests(tests, NULL, NULL);
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    if (failed == 0 && system(cmd) != 0)
-        return 1;
-    return failed;
+    return tmp_test_done(tmpdir, cmocka_run_group_tests(tests, NULL, NULL));
 }

@@ -37,6 +37,7 @@
 #include "env.h"
 #include "runs_csv.h"
 #include "stats.h"
+#include "tmp_test.h"
 
 static char root[64];
 
@@ -242,8 +243,7 @@ static void build_runs(void)
 
 static int setup(void **state)
 {
-    snprintf(root, sizeof root, "/tmp/nprbench-test-compare-XXXXXX");
-    if (!mkdtemp(root))
+    if (tmp_test_make(root, sizeof root, "/tmp", "nprbench-test-compare"))
         return -1;
     build_runs();
     return 0;

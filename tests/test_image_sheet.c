@@ -18,6 +18,7 @@
 #include <sys/stat.h>
 
 #include "image.h"
+#include "tmp_test.h"
 
 enum { TILE = 64 };
 
@@ -303,12 +304,8 @@ static void read_rgba_gives_back_what_write_png_wrote(void **state)
 
 int main(void)
 {
-    mkdir(NPR_TEST_TMP, 0777);
-    snprintf(tmp, sizeof tmp, "%s/sheet-XXXXXX", NPR_TEST_TMP);
-    if (!mkdtemp(tmp)) {
-        perror(tmp);
+    if (tmp_test_make(tmp, sizeof tmp, NPR_TEST_TMP, "sheet"))
         return 1;
-    }
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(
             tiles_hold_their_frames_grey_where_none_and_labels_where_given),
@@ -319,10 +316,5 @@ int main(void)
         cmocka_unit_test(without_a_font_the_sheet_is_written_unlabelled),
         cmocka_unit_test(read_rgba_gives_back_what_write_png_wrote),
     };
-    int failed = cmocka_run_group_tests(tests, NULL, NULL);
-    char cmd[600];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
-    if (failed == 0 && system(cmd) != 0)
-        return 1;
-    return failed;
+    return tmp_test_done(tmp, cmocka_run_group_tests(tests, NULL, NULL));
 }

@@ -28,8 +28,16 @@
 #include "run_dir.h"
 #include "runs_csv.h"
 #include "table.h"
+#include "tmp_test.h"
 
 static char tmp[256];
+
+/* The group setup: the directory that this file's tests write in. */
+static int make_tmp(void **state)
+{
+    (void)state;
+    return tmp_test_make(tmp, sizeof tmp, NPR_TEST_TMP, "old-runs");
+}
 
 typedef struct line_row {
     const char *shade, *lines, *fps, *precision, *recall, *f1, *scoring;
@@ -223,15 +231,11 @@ static void compare_pairs_every_cell_of_an_old_run_with_a_new_one(
 
 int main(void)
 {
-    mkdir(NPR_TEST_TMP, 0777);
-    snprintf(tmp, sizeof tmp, "%s/old-runs-XXXXXX", NPR_TEST_TMP);
-    if (!mkdtemp(tmp))
-        return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(old_sil_columns_read_as_the_line_columns),
         cmocka_unit_test(an_old_run_reports_as_the_same_run_written_now),
         cmocka_unit_test(
             compare_pairs_every_cell_of_an_old_run_with_a_new_one),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, make_tmp, NULL);
 }

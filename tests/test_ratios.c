@@ -35,8 +35,16 @@
 #include "ratios.h"
 #include "runs_csv.h"
 #include "table.h"
+#include "tmp_test.h"
 
 static char tmp[256];
+
+/* The group setup: the directory that this file's tests write in. */
+static int make_tmp(void **state)
+{
+    (void)state;
+    return tmp_test_make(tmp, sizeof tmp, NPR_TEST_TMP, "ratios");
+}
 
 typedef struct fcell {
     long cell;
@@ -497,10 +505,6 @@ static void every_row_gets_a_ratio_and_ratios_csv_holds_them(void **state)
 
 int main(void)
 {
-    mkdir(NPR_TEST_TMP, 0777);
-    snprintf(tmp, sizeof tmp, "%s/ratios-XXXXXX", NPR_TEST_TMP);
-    if (!mkdtemp(tmp))
-        return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(pairing_by_round_narrows_the_interval),
         cmocka_unit_test(a_cell_30_percent_slower_excludes_1),
@@ -511,5 +515,5 @@ int main(void)
         cmocka_unit_test(shards_are_never_paired),
         cmocka_unit_test(every_row_gets_a_ratio_and_ratios_csv_holds_them),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, make_tmp, NULL);
 }

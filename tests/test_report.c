@@ -35,8 +35,16 @@
 #include "report.h"
 #include "runs_csv.h"
 #include "table.h"
+#include "tmp_test.h"
 
 static char tmp[256];
+
+/* The group setup: the directory that this file's tests write in. */
+static int make_tmp(void **state)
+{
+    (void)state;
+    return tmp_test_make(tmp, sizeof tmp, NPR_TEST_TMP, "report");
+}
 
 typedef struct cell_row {
     const char *model, *shade, *lines, *fps, *ft_median_ms, *faces;
@@ -419,10 +427,6 @@ static void report_refuses_a_directory_without_runs(void **state)
 
 int main(void)
 {
-    mkdir(NPR_TEST_TMP, 0777);
-    snprintf(tmp, sizeof tmp, "%s/report-XXXXXX", NPR_TEST_TMP);
-    if (!mkdtemp(tmp))
-        return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(report_holds_the_2004_table_as_ratios),
         cmocka_unit_test(report_shows_ratios_with_intervals),
@@ -432,5 +436,5 @@ int main(void)
         cmocka_unit_test(report_without_gnuplot_keeps_its_tables),
         cmocka_unit_test(report_refuses_a_directory_without_runs),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, make_tmp, NULL);
 }

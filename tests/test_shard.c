@@ -29,8 +29,16 @@
 #include "cli.h"
 #include "runs_test.h"
 #include "table.h"
+#include "tmp_test.h"
 
 static char tmp[256];
+
+/* The group setup: the directory that this file's tests write in. */
+static int make_tmp(void **state)
+{
+    (void)state;
+    return tmp_test_make(tmp, sizeof tmp, NPR_TEST_TMP, "shard");
+}
 
 #define CLI(...)                                                             \
     npr_cli_main((int)(sizeof((const char *[]){"nprbench", __VA_ARGS__}) /  \
@@ -316,17 +324,11 @@ static void bad_shard_values_exit_2(void **unused)
 
 int main(void)
 {
-    snprintf(tmp, sizeof tmp, "%s/shard-XXXXXX", NPR_TEST_TMP);
-    mkdir(NPR_TEST_TMP, 0777);
-    if (!mkdtemp(tmp)) {
-        perror(tmp);
-        return 1;
-    }
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(parallel_shards_merge_into_the_unsharded_run),
         cmocka_unit_test(merged_report_survives_a_moved_tree),
         cmocka_unit_test(merge_refuses_what_is_not_one_suite),
         cmocka_unit_test(bad_shard_values_exit_2),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, make_tmp, NULL);
 }

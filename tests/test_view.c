@@ -36,8 +36,16 @@
 #include "spec.h"
 #include "spec_text.h"
 #include "view.h"
+#include "tmp_test.h"
 
 static char tmpdir[256];
+
+/* The group setup: the directory that this file's tests write in. */
+static int make_tmp(void **state)
+{
+    (void)state;
+    return tmp_test_make(tmpdir, sizeof tmpdir, "/tmp", "nprbench-test-view");
+}
 
 static void path_in(char *out, size_t n, const char *name)
 {
@@ -400,9 +408,6 @@ static void without_a_display_it_cannot_start(void **unused)
 
 int main(void)
 {
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/nprbench-test-view-XXXXXX");
-    if (!mkdtemp(tmpdir))
-        return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(a_turns_the_camera_and_changes_the_image),
         cmocka_unit_test(x_leaves_only_lines_and_brings_the_faces_back),
@@ -417,5 +422,5 @@ int main(void)
         cmocka_unit_test(a_script_out_of_frame_order_is_refused),
         cmocka_unit_test(without_a_display_it_cannot_start),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, make_tmp, NULL);
 }
