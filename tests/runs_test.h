@@ -2,7 +2,8 @@
  * What the tests that read a run back share, through the one reader of a
  * run directory (results/run_dir.h): its runs.csv as an npr_table
  * (results/table.h), checked to have this build's columns, a row's field
- * by column, and its reps.csv and shards.csv. Include after <cmocka.h>.
+ * by column, and its reps.csv and shards.csv; and a runs.csv written by
+ * hand, row by row. Include after <cmocka.h>.
  */
 #ifndef NPR_RUNS_TEST_H
 #define NPR_RUNS_TEST_H
@@ -58,6 +59,35 @@ static inline void runs_test_read_aux(const char *dir, int shards,
     *t = *from;
     memset(from, 0, sizeof *from);
     npr_run_dir_close(&d);
+}
+
+/* dir/runs.csv, opened to write a run by hand, with this build's header.
+ * The caller closes it. */
+static inline FILE *runs_test_create(const char *dir)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/runs.csv", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    assert_int_equal(npr_runs_csv_header(f), 0);
+    return f;
+}
+
+/* Starts v, a runs.csv row written by hand: a cell of model, shade and
+ * lines on egl-surfaceless at width x height, every other field empty
+ * (NULL, which npr_csv_write_row writes as ""). */
+static inline void runs_test_row(const char **v, const char *model,
+                                 const char *shade, const char *lines,
+                                 const char *width, const char *height)
+{
+    for (int i = 0; i < NPR_RUNS_COLUMN_COUNT; i++)
+        v[i] = NULL;
+    v[NPR_RUNS_COL_model] = model;
+    v[NPR_RUNS_COL_shade] = shade;
+    v[NPR_RUNS_COL_lines] = lines;
+    v[NPR_RUNS_COL_backend] = "egl-surfaceless";
+    v[NPR_RUNS_COL_width] = width;
+    v[NPR_RUNS_COL_height] = height;
 }
 
 /* Row `row`'s field in column c; the row must exist. */

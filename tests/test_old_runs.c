@@ -28,6 +28,7 @@
 #include "run_dir.h"
 #include "runs_csv.h"
 #include "table.h"
+#include "runs_test.h"
 #include "tmp_test.h"
 
 static char tmp[256];
@@ -97,19 +98,12 @@ static void write_run(const char *dir, int old)
     for (size_t k = 0; k < NROWS; k++) {
         const line_row *r = &rows[k];
         const char *v[NPR_RUNS_COLUMN_COUNT], *w[NPR_RUNS_COLUMN_COUNT];
-        for (int c = 0; c < NPR_RUNS_COLUMN_COUNT; c++)
-            v[c] = "";
+        runs_test_row(v, "bunny", r->shade, r->lines, "512", "512");
         char cell[16], spec[256];
         snprintf(cell, sizeof cell, "%zu", k + 1);
         snprintf(spec, sizeof spec, "model=bunny:shade=%s:lines=%s:size="
                  "512x512:faces=off", r->shade, r->lines);
         v[NPR_RUNS_COL_cell] = cell;
-        v[NPR_RUNS_COL_model] = "bunny";
-        v[NPR_RUNS_COL_shade] = r->shade;
-        v[NPR_RUNS_COL_lines] = r->lines;
-        v[NPR_RUNS_COL_backend] = "egl-surfaceless";
-        v[NPR_RUNS_COL_width] = "512";
-        v[NPR_RUNS_COL_height] = "512";
         v[NPR_RUNS_COL_fps] = r->fps;
         v[NPR_RUNS_COL_ft_median_ms] = "4";
         v[NPR_RUNS_COL_rmse_ref] = r->lines[0] == 'n' ? "0.02" : "";

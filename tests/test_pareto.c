@@ -22,6 +22,7 @@
 #include "csv.h"
 #include "pareto.h"
 #include "runs_csv.h"
+#include "runs_test.h"
 
 /* One row: shade, model, width, fps, rmse_ref and tone_err (NULL or ""
  * for none). */
@@ -29,18 +30,13 @@ typedef struct fake {
     const char *shade, *model, *width, *fps, *rmse, *tone;
 } fake;
 
-static void write_runs(const char *path, const fake *rows, int n)
+static void write_runs(const char *dir, const fake *rows, int n)
 {
-    FILE *f = fopen(path, "w");
-    assert_non_null(f);
-    assert_int_equal(npr_runs_csv_header(f), 0);
+    FILE *f = runs_test_create(dir);
     for (int i = 0; i < n; i++) {
-        const char *v[NPR_RUNS_COLUMN_COUNT] = {0};
-        v[NPR_RUNS_COL_shade] = rows[i].shade;
-        v[NPR_RUNS_COL_model] = rows[i].model;
-        v[NPR_RUNS_COL_backend] = "egl-surfaceless";
-        v[NPR_RUNS_COL_width] = rows[i].width;
-        v[NPR_RUNS_COL_height] = rows[i].width;
+        const char *v[NPR_RUNS_COLUMN_COUNT];
+        runs_test_row(v, rows[i].model, rows[i].shade, NULL, rows[i].width,
+                      rows[i].width);
         v[NPR_RUNS_COL_fps] = rows[i].fps;
         v[NPR_RUNS_COL_rmse_ref] = rows[i].rmse;
         v[NPR_RUNS_COL_tone_err] = rows[i].tone;
@@ -72,7 +68,7 @@ static void front_is_the_cells_no_other_beats_on_both(void **state)
     static const char *const want[] = {"1", "1", "0", "1", "1", "",
                                        "1", "0", "1", "1", ""};
     enum { ROWS = sizeof rows / sizeof rows[0] };
-    write_runs(path, rows, ROWS);
+    write_runs(dir, rows, ROWS);
     assert_int_equal(npr_pareto_fill(dir), 0);
 
     FILE *f = fopen(path, "r");
@@ -121,17 +117,10 @@ static void lines_share_the_front_by_family_and_ties_are_off_it(
     static const char *const want[] = {"1", "0", "0", "0", "1",
                                        "1", "", "0"};
     enum { ROWS = sizeof rows / sizeof rows[0] };
-    FILE *f = fopen(path, "w");
-    assert_non_null(f);
-    assert_int_equal(npr_runs_csv_header(f), 0);
+    FILE *f = runs_test_create(dir);
     for (int i = 0; i < ROWS; i++) {
-        const char *v[NPR_RUNS_COLUMN_COUNT] = {0};
-        v[NPR_RUNS_COL_shade] = rows[i].shade;
-        v[NPR_RUNS_COL_lines] = rows[i].lines;
-        v[NPR_RUNS_COL_model] = "bunny";
-        v[NPR_RUNS_COL_backend] = "egl-surfaceless";
-        v[NPR_RUNS_COL_width] = "512";
-        v[NPR_RUNS_COL_height] = "512";
+        const char *v[NPR_RUNS_COLUMN_COUNT];
+        runs_test_row(v, "bunny", rows[i].shade, rows[i].lines, "512", "512");
         v[NPR_RUNS_COL_fps] = rows[i].fps;
         v[NPR_RUNS_COL_line_precision] = rows[i].precision;
         v[NPR_RUNS_COL_line_recall] = rows[i].recall;

@@ -35,6 +35,7 @@
 #include "ratios.h"
 #include "runs_csv.h"
 #include "table.h"
+#include "runs_test.h"
 #include "tmp_test.h"
 
 static char tmp[256];
@@ -63,16 +64,9 @@ static void make_dir(char *dir, size_t n, const char *name)
 
 static void write_runs(const char *dir, const fcell *c, size_t n)
 {
-    char path[600];
-    snprintf(path, sizeof path, "%s/runs.csv", dir);
-    FILE *f = fopen(path, "w");
-    assert_non_null(f);
-    assert_int_equal(npr_csv_write_row(f, npr_runs_column_names,
-                                       NPR_RUNS_COLUMN_COUNT), 0);
+    FILE *f = runs_test_create(dir);
     for (size_t k = 0; k < n; k++) {
         const char *v[NPR_RUNS_COLUMN_COUNT];
-        for (int i = 0; i < NPR_RUNS_COLUMN_COUNT; i++)
-            v[i] = "";
         char cell[16], spec[600], w[16], h[16];
         snprintf(cell, sizeof cell, "%ld", c[k].cell);
         snprintf(w, sizeof w, "%.*s", (int)strcspn(c[k].size, "x"),
@@ -83,13 +77,8 @@ static void write_runs(const char *dir, const fcell *c, size_t n)
                  "samples=0:frames=40%s",
                  c[k].model, c[k].shade, c[k].lines, c[k].faces, c[k].size,
                  c[k].extra);
+        runs_test_row(v, c[k].model, c[k].shade, c[k].lines, w, h);
         v[NPR_RUNS_COL_cell] = cell;
-        v[NPR_RUNS_COL_model] = c[k].model;
-        v[NPR_RUNS_COL_shade] = c[k].shade;
-        v[NPR_RUNS_COL_lines] = c[k].lines;
-        v[NPR_RUNS_COL_backend] = "egl-surfaceless";
-        v[NPR_RUNS_COL_width] = w;
-        v[NPR_RUNS_COL_height] = h;
         v[NPR_RUNS_COL_samples] = "0";
         v[NPR_RUNS_COL_fps] = c[k].fps;
         v[NPR_RUNS_COL_spec] = spec;

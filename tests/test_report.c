@@ -35,6 +35,7 @@
 #include "report.h"
 #include "runs_csv.h"
 #include "table.h"
+#include "runs_test.h"
 #include "tmp_test.h"
 
 static char tmp[256];
@@ -89,29 +90,17 @@ static const cell_row rows[] = {
 static void write_run(const char *dir)
 {
     mkdir(dir, 0777);
-    char path[512];
-    snprintf(path, sizeof path, "%s/runs.csv", dir);
-    FILE *f = fopen(path, "w");
-    assert_non_null(f);
-    assert_int_equal(npr_csv_write_row(f, npr_runs_column_names,
-                                       NPR_RUNS_COLUMN_COUNT), 0);
+    FILE *f = runs_test_create(dir);
     for (size_t k = 0; k < NROWS; k++) {
         const cell_row *c = &rows[k];
         const char *v[NPR_RUNS_COLUMN_COUNT];
-        for (int i = 0; i < NPR_RUNS_COLUMN_COUNT; i++)
-            v[i] = "";
+        runs_test_row(v, c->model, c->shade, c->lines, "512", "512");
         char cell[16], spec[512];
         snprintf(cell, sizeof cell, "%zu", k + 1);
         snprintf(spec, sizeof spec, "model=%s:shade=%s:lines=%s:size=512x512"
                  ":light=camera%s", c->model, c->shade, c->lines,
                  c->extra_spec);
         v[NPR_RUNS_COL_cell] = cell;
-        v[NPR_RUNS_COL_model] = c->model;
-        v[NPR_RUNS_COL_shade] = c->shade;
-        v[NPR_RUNS_COL_lines] = c->lines;
-        v[NPR_RUNS_COL_backend] = "egl-surfaceless";
-        v[NPR_RUNS_COL_width] = "512";
-        v[NPR_RUNS_COL_height] = "512";
         v[NPR_RUNS_COL_fps] = c->fps;
         v[NPR_RUNS_COL_ft_median_ms] = c->ft_median_ms;
         v[NPR_RUNS_COL_faces] = c->faces;
@@ -126,6 +115,7 @@ static void write_run(const char *dir)
     }
     fclose(f);
     /* frames.csv: cells 1 and 2, two repetitions of three frames */
+    char path[512];
     snprintf(path, sizeof path, "%s/frames.csv", dir);
     f = fopen(path, "w");
     assert_non_null(f);
@@ -135,54 +125,6 @@ static void write_run(const char *dir)
             for (int k = 0; k < 3; k++)
                 fprintf(f, "%d,%d,%d,%g\n", c, r, k, 4.0 + c + 0.1 * k);
     fclose(f);
-}
-
-static char *report_file(const char *dir, const char *name)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/report/%s", dir, name);
-    char *s = npr_file_slurp(path);
-    assert_non_null(s);
-    return s;
-}
-
-static int exists(const char *dir, const char *name)
-{
-    char path[512];
-    struct stat st;
-    snprintf(path, sizeof path, "%s/report/%s", dir, name);
-    return stat(path, &st) == 0 && st.st_size > 0;
-}
-
-static void contains(const char *text, const char *what)
-{
-    if (!strstr(text, what))
-        fail_msg("the report lacks: %s", what);
-}
-
-static void report_holds_the_2004_table_as_ratios(void **state)
-{
-    (void)state;
-    char dir[300];
-    snprintf(dir, sizeof dir, "%s/seed", tmp);
-    write_run(dir);
-    assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
-    char *md = report_file(dir, "summary.md");
-    /* technique, 2004 fps, 2004 ratio, cell, variant, method, fps, ratio */
-    /* ..., ratio, note: no reps.csv, so no interval */
-    contains(md, "| silhouettes only (faces=off) | 112 | 1.27 | 2 | "
-                 "silhouette.cached faces=off | 2004 | 254 | 1.27 | no "
-                 "reps.csv: runs.csv's fps ratio, no interval |");
-    contains(md, "| cool-to-warm (Gooch) | 88 | 1.00 | 1 | gooch.vertex | "
-                 "2004 | 200 | 1.00 | the base cell |");
-    contains(md, "|  |  |  | 5 | gooch.pixel | later | 150 | 0.75 | no "
-                 "reps.csv");
-    contains(md, "| cartoon, 4 levels | 80 | 0.91 | 3 | cel.texture | 2004 "
-                 "| 100 | 0.50 | no reps.csv");
-    contains(md, "| pencil, 5 textures | 24 | 0.27 | 4 | pencil.bins | 2004 "
-                 "| 50 | 0.25 | no reps.csv");
-    contains(md, "This run has no reps.csv");
-    free(md);
 }
 
 /* The machine's speed in round r: 30% slower by round 8. */
@@ -220,6 +162,63 @@ static void write_reps(const char *dir)
     fclose(f);
 }
 
+static char *report_file(const char *dir, const char *name)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/report/%s", dir, name);
+    char *s = npr_file_slurp(path);
+    assert_non_null(s);
+    return s;
+}
+
+static int exists(const char *dir, const char *name)
+{
+    char path[512];
+    struct stat st;
+    snprintf(path, sizeof path, "%s/report/%s", dir, name);
+    return stat(path, &st) == 0 && st.st_size > 0;
+}
+
+static void contains(const char *text, const char *what)
+{
+    if (!strstr(text, what))
+        fail_msg("the report lacks: %s", what);
+}
+
+/* The run (with reps.csv where asked) written in tmp/name, whose path goes
+ * to dir (n bytes), and reported; its summary.md, for the caller to free. */
+static char *report_run(char *dir, size_t n, const char *name, int reps)
+{
+    snprintf(dir, n, "%s/%s", tmp, name);
+    write_run(dir);
+    if (reps)
+        write_reps(dir);
+    assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
+    return report_file(dir, "summary.md");
+}
+
+static void report_holds_the_2004_table_as_ratios(void **state)
+{
+    (void)state;
+    char dir[300];
+    char *md = report_run(dir, sizeof dir, "seed", 0);
+    /* technique, 2004 fps, 2004 ratio, cell, variant, method, fps, ratio */
+    /* ..., ratio, note: no reps.csv, so no interval */
+    contains(md, "| silhouettes only (faces=off) | 112 | 1.27 | 2 | "
+                 "silhouette.cached faces=off | 2004 | 254 | 1.27 | no "
+                 "reps.csv: runs.csv's fps ratio, no interval |");
+    contains(md, "| cool-to-warm (Gooch) | 88 | 1.00 | 1 | gooch.vertex | "
+                 "2004 | 200 | 1.00 | the base cell |");
+    contains(md, "|  |  |  | 5 | gooch.pixel | later | 150 | 0.75 | no "
+                 "reps.csv");
+    contains(md, "| cartoon, 4 levels | 80 | 0.91 | 3 | cel.texture | 2004 "
+                 "| 100 | 0.50 | no reps.csv");
+    contains(md, "| pencil, 5 textures | 24 | 0.27 | 4 | pencil.bins | 2004 "
+                 "| 50 | 0.25 | no reps.csv");
+    contains(md, "This run has no reps.csv");
+    free(md);
+}
+
 /* The ratio of cell to base as results/ratios.c computes it for dir,
  * formatted as the report's tables show it. */
 static npr_ratio ratio_of(const char *dir, long cell, long base, char *fig,
@@ -244,11 +243,7 @@ static void report_shows_ratios_with_intervals(void **state)
 {
     (void)state;
     char dir[300];
-    snprintf(dir, sizeof dir, "%s/reps", tmp);
-    write_run(dir);
-    write_reps(dir);
-    assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
-    char *md = report_file(dir, "summary.md");
+    char *md = report_run(dir, sizeof dir, "reps", 1);
     char fig[96], want[512];
     /* cell 5 runs as fast as the base in reps.csv, whatever runs.csv's
      * fps say: its interval holds 1 */
@@ -322,10 +317,7 @@ static void report_fits_cost_against_triangles(void **state)
 {
     (void)state;
     char dir[300];
-    snprintf(dir, sizeof dir, "%s/scaling", tmp);
-    write_run(dir);
-    assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
-    char *md = report_file(dir, "summary.md");
+    char *md = report_run(dir, sizeof dir, "scaling", 0);
     /* group, cells, x from, x to, b, r2, b (cpu_ms), r2 (cpu_ms) */
     contains(md, "| cel.pixel | 3 | 1000 | 100000 | 0.500 | 1.000 |  |  |");
     free(md);
@@ -335,10 +327,7 @@ static void report_marks_the_front_and_lists_problems(void **state)
 {
     (void)state;
     char dir[300];
-    snprintf(dir, sizeof dir, "%s/front", tmp);
-    write_run(dir);
-    assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
-    char *md = report_file(dir, "summary.md");
+    char *md = report_run(dir, sizeof dir, "front", 0);
     /* cell, model, variant, fps, ratio, base, note, error, front */
     contains(md, "| 1 | bunny | gooch.vertex | 200 | 1.00 | 1 gooch.vertex "
                  "| the base cell | 0.02 | yes |");
@@ -358,9 +347,7 @@ static void report_table_holds_every_cell(void **state)
 {
     (void)state;
     char dir[300];
-    snprintf(dir, sizeof dir, "%s/cells", tmp);
-    write_run(dir);
-    assert_int_equal(npr_report_write(dir, NULL, stderr), 0);
+    free(report_run(dir, sizeof dir, "cells", 0));
     char *html = report_file(dir, "index.html");
     contains(html, "<table class=\"cells\">");
     for (size_t k = 0; k < NROWS; k++) {
