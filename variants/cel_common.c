@@ -5,6 +5,7 @@
 
 #include "cel.h"
 #include "gl.h"
+#include "lit_program.h"
 
 const npr_param_def npr_cel_params[] = {
     {"levels", NPR_PARAM_INT, "4", 1, NPR_CEL_MAX_LEVELS, NULL,
@@ -23,8 +24,8 @@ const npr_param_def npr_cel_params[] = {
 
 typedef struct state {
     const npr_gpu_mesh *gpu;
-    GLuint program, texture;
-    GLint u_mvp, u_light;
+    npr_lit_program lit;
+    GLuint texture;
     int levels;
 } state;
 
@@ -59,7 +60,6 @@ int npr_cel_setup(const npr_scene *scene, void **out, char *err,
 {
     const npr_variant *v = scene->variant;
     const npr_cel_impl *impl = v->impl;
-    static const char *const attribs[] = {"a_position", "a_normal", NULL};
     float palette[NPR_CEL_MAX_LEVELS][3];
     unsigned char texels[NPR_CEL_MAX_LEVELS * 4];
     int levels = npr_cel_params_palette(v, scene->params, palette, err,
@@ -79,17 +79,14 @@ int npr_cel_setup(const npr_scene *scene, void **out, char *err,
     }
     s->gpu = scene->gpu;
     s->levels = levels;
-    s->program = npr_gl_program(v->name, impl->vs, impl->fs, attribs, err,
-                                errlen);
-    if (!s->program) {
+    if (npr_lit_program_create(&s->lit, v->name, impl->vs, impl->fs, err,
+                               errlen) != 0) {
         free(s);
         return -1;
     }
-    gl.UseProgram(s->program);
-    s->u_mvp = gl.GetUniformLocation(s->program, "u_mvp");
-    s->u_light = gl.GetUniformLocation(s->program, "u_light");
-    gl.Uniform1i(gl.GetUniformLocation(s->program, "u_ramp"), 0);
-    gl.Uniform1i(gl.GetUniformLocation(s->program, "u_levels"), levels);
+    GLuint prog = s->lit.program;
+    gl.Uniform1i(gl.GetUniformLocation(prog, "u_ramp"), 0);
+    gl.Uniform1i(gl.GetUniformLocation(prog, "u_levels"), levels);
 
     gl.GenTextures(1, &s->texture);
     gl.ActiveTexture(GL_TEXTURE0);
@@ -109,11 +106,9 @@ int npr_cel_setup(const npr_scene *scene, void **out, char *err,
 void npr_cel_draw(void *p, const npr_frame *f)
 {
     state *s = p;
-    gl.UseProgram(s->program);
+    npr_lit_program_use(&s->lit, f);
     gl.ActiveTexture(GL_TEXTURE0);
     gl.BindTexture(GL_TEXTURE_1D, s->texture);
-    gl.UniformMatrix4fv(s->u_mvp, 1, GL_FALSE, (const GLfloat *)f->mvp);
-    gl.Uniform3fv(s->u_light, 1, f->light);
     npr_gpu_mesh_draw(s->gpu);
 }
 
@@ -128,7 +123,6 @@ void npr_cel_teardown(void *p)
     state *s = p;
     if (gl.DeleteTextures)
         gl.DeleteTextures(1, &s->texture);
-    if (gl.DeleteProgram)
-        gl.DeleteProgram(s->program);
+    npr_lit_program_destroy(&s->lit);
     free(s);
 }

@@ -5,6 +5,7 @@
 
 #include "gl.h"
 #include "gooch.h"
+#include "lit_program.h"
 
 const npr_param_def npr_gooch_params[] = {
     {"cool", NPR_PARAM_COLOR, "#3045b5", 0, 0, NULL,
@@ -30,8 +31,7 @@ const npr_param_def npr_gooch_params[] = {
 
 typedef struct state {
     const npr_gpu_mesh *gpu;
-    GLuint program;
-    GLint u_mvp, u_light;
+    npr_lit_program lit;
 } state;
 
 void npr_gooch_params_colors(const npr_variant *v, const npr_value *params,
@@ -57,26 +57,22 @@ int npr_gooch_setup(const npr_scene *scene, void **out, char *err,
 {
     const npr_variant *v = scene->variant;
     const npr_gooch_impl *impl = v->impl;
-    static const char *const attribs[] = {"a_position", "a_normal", NULL};
     state *s = calloc(1, sizeof *s);
     if (!s) {
         snprintf(err, errlen, "out of memory");
         return -1;
     }
     s->gpu = scene->gpu;
-    s->program = npr_gl_program(v->name, impl->vs, impl->fs, attribs, err,
-                                errlen);
-    if (!s->program) {
+    if (npr_lit_program_create(&s->lit, v->name, impl->vs, impl->fs, err,
+                               errlen) != 0) {
         free(s);
         return -1;
     }
-    gl.UseProgram(s->program);
-    s->u_mvp = gl.GetUniformLocation(s->program, "u_mvp");
-    s->u_light = gl.GetUniformLocation(s->program, "u_light");
+    GLuint prog = s->lit.program;
     float cool[3], warm[3];
     npr_gooch_params_colors(v, scene->params, cool, warm);
-    gl.Uniform3fv(gl.GetUniformLocation(s->program, "u_cool"), 1, cool);
-    gl.Uniform3fv(gl.GetUniformLocation(s->program, "u_warm"), 1, warm);
+    gl.Uniform3fv(gl.GetUniformLocation(prog, "u_cool"), 1, cool);
+    gl.Uniform3fv(gl.GetUniformLocation(prog, "u_warm"), 1, warm);
     *out = s;
     return 0;
 }
@@ -84,16 +80,13 @@ int npr_gooch_setup(const npr_scene *scene, void **out, char *err,
 void npr_gooch_draw(void *p, const npr_frame *f)
 {
     state *s = p;
-    gl.UseProgram(s->program);
-    gl.UniformMatrix4fv(s->u_mvp, 1, GL_FALSE, (const GLfloat *)f->mvp);
-    gl.Uniform3fv(s->u_light, 1, f->light);
+    npr_lit_program_use(&s->lit, f);
     npr_gpu_mesh_draw(s->gpu);
 }
 
 void npr_gooch_teardown(void *p)
 {
     state *s = p;
-    if (gl.DeleteProgram)
-        gl.DeleteProgram(s->program);
+    npr_lit_program_destroy(&s->lit);
     free(s);
 }

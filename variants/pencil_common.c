@@ -292,23 +292,20 @@ int npr_pencil_setup(npr_pencil_kind kind, const npr_scene *scene,
     }
     snprintf(vs, vl, "%s%s", head, vs_body);
     snprintf(fs, fl, "%s%s", head, fs_body);
-    static const char *const attribs[] = {"a_position", "a_normal", NULL};
-    p->program = npr_gl_program(v->name, vs, fs, attribs, err, errlen);
+    int rc = npr_lit_program_create(&p->lit, v->name, vs, fs, err, errlen);
     free(vs);
     free(fs);
-    if (!p->program) {
+    if (rc != 0) {
         npr_pencil_teardown(p);
         return -1;
     }
-    gl.UseProgram(p->program);
-    p->u_mvp = gl.GetUniformLocation(p->program, "u_mvp");
-    p->u_light = gl.GetUniformLocation(p->program, "u_light");
-    p->u_layer = gl.GetUniformLocation(p->program, "u_layer");
-    p->u_anchor = gl.GetUniformLocation(p->program, "u_anchor");
-    p->u_inv_tile = gl.GetUniformLocation(p->program, "u_inv_tile");
-    p->u_bin_level = gl.GetUniformLocation(p->program, "u_bin_level");
-    gl.Uniform1i(gl.GetUniformLocation(p->program, "u_tex"), 0);
-    gl.Uniform1i(gl.GetUniformLocation(p->program, "u_levels"), p->levels);
+    GLuint prog = p->lit.program;
+    p->u_layer = gl.GetUniformLocation(prog, "u_layer");
+    p->u_anchor = gl.GetUniformLocation(prog, "u_anchor");
+    p->u_inv_tile = gl.GetUniformLocation(prog, "u_inv_tile");
+    p->u_bin_level = gl.GetUniformLocation(prog, "u_bin_level");
+    gl.Uniform1i(gl.GetUniformLocation(prog, "u_tex"), 0);
+    gl.Uniform1i(gl.GetUniformLocation(prog, "u_levels"), p->levels);
     gl.Uniform1f(p->u_inv_tile, 1.0f / p->tile);
     if (make_textures(p, &tp, err, errlen) != 0) {
         npr_pencil_teardown(p);
@@ -380,11 +377,9 @@ void npr_pencil_frame(npr_pencil *p, const npr_frame *f)
 
 void npr_pencil_bind(const npr_pencil *p, const npr_frame *f)
 {
-    gl.UseProgram(p->program);
+    npr_lit_program_use(&p->lit, f);
     gl.ActiveTexture(GL_TEXTURE0);
     gl.BindTexture(GL_TEXTURE_2D_ARRAY, p->texture);
-    gl.UniformMatrix4fv(p->u_mvp, 1, GL_FALSE, (const GLfloat *)f->mvp);
-    gl.Uniform3fv(p->u_light, 1, f->light);
     GLint layer[NPR_PENCIL_MAX_LEVELS];
     for (int k = 0; k < p->levels; k++)
         layer[k] = k * p->textures + p->choice[k];
@@ -409,11 +404,10 @@ void npr_pencil_teardown(npr_pencil *p)
 {
     if (p->texture && gl.DeleteTextures)
         gl.DeleteTextures(1, &p->texture);
-    if (p->program && gl.DeleteProgram)
-        gl.DeleteProgram(p->program);
+    npr_lit_program_destroy(&p->lit);
     free(p->samples);
     p->samples = NULL;
-    p->texture = p->program = 0;
+    p->texture = 0;
 }
 
 int npr_pencil_create(const npr_scene *scene, void **state, char *err,

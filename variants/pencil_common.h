@@ -32,6 +32,7 @@
 #define NPR_PENCIL_COMMON_H
 
 #include "gl.h"
+#include "lit_program.h"
 #include "pencil_tex.h"
 #include "variant.h"
 
@@ -58,9 +59,10 @@ typedef struct npr_pencil {
     const npr_gpu_mesh *gpu;
     int levels, textures, swap, space, show, texsize;
     float tile;                 /* object-space units per tile */
-    GLuint texture, program;
+    npr_lit_program lit;
+    GLuint texture;
     size_t texture_bytes;
-    GLint u_mvp, u_light, u_layer, u_anchor, u_inv_tile, u_bin_level;
+    GLint u_layer, u_anchor, u_inv_tile, u_bin_level;
     /* swap=random: the chain's state */
     unsigned seed;
     int last_frame;            /* -1: none yet */
