@@ -74,9 +74,7 @@ int npr_ft_stats_compute(const double *ms, size_t n, npr_ft_stats *out)
     double sum = 0.0;
     for (size_t i = 0; i < n; i++)
         sum += s[i];
-    double mean = sum / (double)n, ss = 0.0;
-    for (size_t i = 0; i < n; i++)
-        ss += (s[i] - mean) * (s[i] - mean);
+    double mean = sum / (double)n, ss = npr_sum_sq_dev(s, n);
 
     out->n = n;
     out->mean = mean;
@@ -100,14 +98,37 @@ int npr_ft_stats_compute(const double *ms, size_t n, npr_ft_stats *out)
 
 /* ---- Mann-Whitney U ---------------------------------------------------- */
 
+/* A value to rank, marked when its rank counts towards the sum: a value of
+ * the first sample (Mann-Whitney), a positive difference (signed rank). */
 typedef struct ranked {
     double v;
-    int from_a;
+    int marked;
 } ranked;
 
 static int cmp_ranked(const void *x, const void *y)
 {
     return cmp_double(&((const ranked *)x)->v, &((const ranked *)y)->v);
+}
+
+/* Sorts r and returns the sum of its marked values' ranks, 1-based, a
+ * group of t tied values sharing the mean of the ranks it spans; *ties
+ * gets the sum of t^3 - t over the groups, for the variance's correction. */
+static double marked_rank_sum(ranked *r, size_t n, double *ties)
+{
+    qsort(r, n, sizeof *r, cmp_ranked);
+    double sum = 0.0;
+    *ties = 0.0;
+    for (size_t i = 0; i < n;) {
+        size_t j = i + 1;
+        while (j < n && r[j].v == r[i].v)
+            j++;
+        double t = (double)(j - i), rank = 0.5 * (double)(i + 1 + j);
+        for (size_t k = i; k < j; k++)
+            sum += r[k].marked ? rank : 0.0;
+        *ties += t * t * t - t;
+        i = j;
+    }
+    return sum;
 }
 
 /* P(U <= k) for tie-free samples of sizes m and n: the number of
@@ -172,21 +193,8 @@ int npr_mann_whitney_u(const double *a, size_t na, const double *b,
         r[i] = (ranked){a[i], 1};
     for (size_t i = 0; i < nb; i++)
         r[na + i] = (ranked){b[i], 0};
-    qsort(r, n, sizeof *r, cmp_ranked);
-
-    /* Ranks are 1-based; a group of t tied values shares the mean of the
-     * ranks it spans. */
-    double rank_sum_a = 0.0, ties = 0.0;
-    for (size_t i = 0; i < n;) {
-        size_t j = i + 1;
-        while (j < n && r[j].v == r[i].v)
-            j++;
-        double t = (double)(j - i), rank = 0.5 * (double)(i + 1 + j);
-        for (size_t k = i; k < j; k++)
-            rank_sum_a += r[k].from_a ? rank : 0.0;
-        ties += t * t * t - t;
-        i = j;
-    }
+    double ties;
+    double rank_sum_a = marked_rank_sum(r, n, &ties);
     free(r);
 
     double m = (double)na, nn = (double)nb, big_n = (double)n;
@@ -449,41 +457,21 @@ int npr_shift_unpaired(const double *x, size_t m, const double *y, size_t n,
     return 0;
 }
 
-typedef struct absrank {
-    double a;
-    int positive;
-} absrank;
-
-static int cmp_absrank(const void *x, const void *y)
-{
-    return cmp_double(&((const absrank *)x)->a, &((const absrank *)y)->a);
-}
-
 double npr_signed_rank_p(const double *d, size_t n)
 {
-    absrank *r = malloc((n ? n : 1) * sizeof *r);
+    ranked *r = malloc((n ? n : 1) * sizeof *r);
     if (!r)
         return NAN;
     size_t nz = 0;
     for (size_t i = 0; i < n; i++)
         if (d[i] != 0.0)
-            r[nz++] = (absrank){fabs(d[i]), d[i] > 0.0};
+            r[nz++] = (ranked){fabs(d[i]), d[i] > 0.0};
     if (nz == 0) {
         free(r);
         return 1.0;
     }
-    qsort(r, nz, sizeof *r, cmp_absrank);
-    double tplus = 0.0, ties = 0.0;
-    for (size_t i = 0; i < nz;) {
-        size_t j = i + 1;
-        while (j < nz && r[j].a == r[i].a)
-            j++;
-        double t = (double)(j - i), rank = 0.5 * (double)(i + 1 + j);
-        for (size_t k = i; k < j; k++)
-            tplus += r[k].positive ? rank : 0.0;
-        ties += t * t * t - t;
-        i = j;
-    }
+    double ties;
+    double tplus = marked_rank_sum(r, nz, &ties);
     free(r);
     dist dd;
     if (sr_dist(nz, &dd) != 0)
