@@ -209,7 +209,8 @@ static int open_scorers(scorer_set *set, npr_cell_ctx *x,
             set->s[set->count++] = npr_scorers[i];
     while (set->opened < set->count) {
         int i = set->opened++; /* a failed open's close frees its part */
-        if (set->s[i]->open(x, &set->state[i], res, err, errlen) != 0)
+        if (set->s[i]->open &&
+            set->s[i]->open(x, &set->state[i], res, err, errlen) != 0)
             return -1;
     }
     return 0;
@@ -218,7 +219,8 @@ static int open_scorers(scorer_set *set, npr_cell_ctx *x,
 static void close_scorers(scorer_set *set, npr_cell_ctx *x)
 {
     for (int i = set->opened - 1; i >= 0; i--)
-        set->s[i]->close(set->state[i], x);
+        if (set->s[i]->close)
+            set->s[i]->close(set->state[i], x);
 }
 
 int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
@@ -273,7 +275,8 @@ int npr_cell_capture(npr_cell_ctx *x, const char *save_dir,
         memcpy(cur->view_proj, fi->mvp, sizeof cur->view_proj);
         npr_surface_pass_run(&pass, x, fi, b->position, b->depth, b->tone);
         for (int k = 0; k < set.count; k++)
-            set.s[k]->frame(set.state[k], x, cur);
+            if (set.s[k]->frame)
+                set.s[k]->frame(set.state[k], x, cur);
 
         if (save_dir && save_dir[0] && (i == 0 || save != NPR_SAVE_FIRST))
             save_frame(save_dir, i, b, w, h, save == NPR_SAVE_ALL);

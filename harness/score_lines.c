@@ -367,12 +367,8 @@ static void lines_finish(void *state, npr_cell_ctx *x, int captures,
     m->line_tol_px = pixels ? NPR_LINE_TOL_PX : 0;
 }
 
-static const char *const columns[] = {"line_precision", "line_recall",
-                                      "line_f1", "line_tol_px", NULL};
-
 const npr_scorer npr_scorer_lines = {
     .name = "lines",
-    .columns = columns,
     .tidy_file = "lines.csv",
     .tidy_header = "family,variant,precision,recall,f1,chamfer_px,"
                    "tol_px,scoring",

@@ -14,19 +14,6 @@
 
 static int applies(const npr_cell *c) { return c->opts.captures > 0; }
 
-static int nan_open(npr_cell_ctx *x, void **state, npr_cell_result *res,
-                    char *err, size_t errlen)
-{
-    (void)x, (void)res, (void)err, (void)errlen;
-    *state = NULL;
-    return 0;
-}
-
-static void nan_frame(void *state, npr_cell_ctx *x, npr_capture_frame *cf)
-{
-    (void)state, (void)x, (void)cf;
-}
-
 /* The target or the memory cannot be had: the column stays empty. */
 static void nan_finish(void *state, npr_cell_ctx *x, int captures,
                        npr_cell_result *res)
@@ -58,16 +45,8 @@ static void nan_finish(void *state, npr_cell_ctx *x, int captures,
     res->scored.has_nan_pixels = 1;
 }
 
-static void nan_close(void *state, npr_cell_ctx *x) { (void)state, (void)x; }
-
-static const char *const columns[] = {"nan_pixels", NULL};
-
 const npr_scorer npr_scorer_nan = {
     .name = "nan",
-    .columns = columns,
     .applies = applies,
-    .open = nan_open,
-    .frame = nan_frame,
     .finish = nan_finish,
-    .close = nan_close,
 };

@@ -138,12 +138,8 @@ static void ref_finish(void *state, npr_cell_ctx *x, int captures,
         m->has_fail_pct_ref = 1;
 }
 
-static const char *const columns[] = {"rmse_ref", "psnr_ref", "maxerr_ref",
-                                      "fail_pct_ref", NULL};
-
 const npr_scorer npr_scorer_reference = {
     .name = "reference",
-    .columns = columns,
     .applies = applies,
     .open = ref_open,
     .frame = ref_frame,

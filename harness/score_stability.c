@@ -85,13 +85,8 @@ static void stab_close(void *state, npr_cell_ctx *x)
     free(state);
 }
 
-static const char *const columns[] = {"flicker", "static_diff",
-                                      "shower_door", "flicker_tone",
-                                      "line_pop", "lod_switches", NULL};
-
 const npr_scorer npr_scorer_stability = {
     .name = "stability",
-    .columns = columns,
     .applies = applies,
     .open = stab_open,
     .frame = stab_frame,

@@ -21,19 +21,6 @@ static int applies(const npr_cell *c)
     return 0;
 }
 
-static int test_open(npr_cell_ctx *x, void **state, npr_cell_result *res,
-                     char *err, size_t errlen)
-{
-    (void)x, (void)res, (void)err, (void)errlen;
-    *state = NULL;
-    return 0;
-}
-
-static void test_frame(void *state, npr_cell_ctx *x, npr_capture_frame *cf)
-{
-    (void)state, (void)x, (void)cf;
-}
-
 static void test_finish(void *state, npr_cell_ctx *x, int captures,
                         npr_cell_result *res)
 {
@@ -50,18 +37,10 @@ static void test_finish(void *state, npr_cell_ctx *x, int captures,
     npr_cell_item_release(x, NPR_ITEM_test_centre_distance, 0);
 }
 
-static void test_close(void *state, npr_cell_ctx *x) { (void)state, (void)x; }
-
-static const char *const columns[] = {NULL};
-
 const npr_scorer npr_scorer_test_centre = {
     .name = "test_centre",
-    .columns = columns,
     .tidy_file = "test_centre.csv",
     .tidy_header = "vertices,mean_centre_distance",
     .applies = applies,
-    .open = test_open,
-    .frame = test_frame,
     .finish = test_finish,
-    .close = test_close,
 };

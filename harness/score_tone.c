@@ -106,13 +106,8 @@ static void tone_finish(void *state, npr_cell_ctx *x, int captures,
     }
 }
 
-static const char *const columns[] = {"tone_err", "tone_err_abs",
-                                      "tone_slope", "tone_intercept",
-                                      "tone_rank", NULL};
-
 const npr_scorer npr_scorer_tone = {
     .name = "tone",
-    .columns = columns,
     .applies = applies,
     .open = tone_open,
     .frame = tone_frame,

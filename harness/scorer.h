@@ -8,7 +8,8 @@
  * open (untimed setup, after the timed repetitions), frame (once a
  * capture, in capture order, after the cell drew it and the harness's
  * surface pass read its positions), finish (its columns into the result)
- * and close. The capture pass (harness/capture.c) is a loop over the
+ * and close. The columns a scorer fills are those the metrics table
+ * names it for, the one list of them. The capture pass (harness/capture.c) is a loop over the
  * scorers that apply, in the order of harness/scorer_list.h.
  *
  * Adding a scorer is one file harness/score_<name>.c defining
@@ -46,24 +47,26 @@ typedef struct npr_capture_frame {
 } npr_capture_frame;
 
 typedef struct npr_scorer {
+    /* As results/runs_metrics.h names it for each column it fills (a
+     * scorer sets those columns and no other). */
     const char *name;
-    /* The runs.csv columns it fills, NULL-terminated: each must name it
-     * as its filler in results/runs_metrics.h. */
-    const char *const *columns;
     /* Its tidy file (name, header; one row a call of npr_tidy_add), or
      * NULL for none. */
     const char *tidy_file, *tidy_header;
     /* 1 when the cell gets its columns. */
     int (*applies)(const npr_cell *c);
-    /* Sets up its state (references, buffers). Returns 0, or -1 with a
-     * message (the cell's capture pass then fails). */
+    /* Optional: sets up its state (references, buffers). Returns 0, or
+     * -1 with a message (the cell's capture pass then fails). NULL: no
+     * state. */
     int (*open)(npr_cell_ctx *x, void **state, npr_cell_result *res,
                 char *err, size_t errlen);
+    /* Optional: one capture. */
     void (*frame)(void *state, npr_cell_ctx *x, npr_capture_frame *cf);
     /* After the last capture: its columns into res->scored (value and
      * has_ flag), its tidy rows through npr_tidy_add. */
     void (*finish)(void *state, npr_cell_ctx *x, int captures,
                    npr_cell_result *res);
+    /* Optional: frees the state (also after a failed open). */
     void (*close)(void *state, npr_cell_ctx *x);
 } npr_scorer;
 

@@ -19,9 +19,10 @@
  *           empty while the count is 0), CAPTURE (the capture child's)
  *   fields: the npr_cell_result member, in parentheses; (sum, count) for
  *           MEAN; for CAPTURE the scorer that fills it (harness/
- *           scorer_list.h), which lists the column among its own: each
- *           column names the stage or scorer that fills it, and
- *           tests/test_scorers.c fails on one that nothing claims
+ *           scorer_list.h): each column names the stage (its merge rule)
+ *           or the scorer that fills it, the one list of a scorer's
+ *           columns, and tests/test_scorers.c fails on one that names no
+ *           registered scorer
  */
 #ifndef NPR_RUNS_METRICS_H
 #define NPR_RUNS_METRICS_H

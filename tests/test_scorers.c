@@ -1,10 +1,9 @@
 /*
  * The capture pass's scorers against runs.csv's metrics table: every
- * column a scorer fills (merge rule CAPTURE) names a registered scorer,
- * which lists it among its columns; every column a scorer lists names it
- * back; every other column is filled by a stage of the harness (its merge
- * rule); scorers' names are unique and each has its whole lifecycle. A
- * column that nothing claims fails here.
+ * column a scorer fills (merge rule CAPTURE) names a registered scorer;
+ * every other column is filled by a stage of the harness (its merge
+ * rule); scorers' names are unique, each applies and finishes and fills a
+ * column or a tidy file. A column that nothing claims fails here.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -38,14 +37,6 @@ static const npr_scorer *scorer_named(const char *name)
     return NULL;
 }
 
-static int lists(const npr_scorer *s, const char *column)
-{
-    for (int i = 0; s->columns[i]; i++)
-        if (strcmp(s->columns[i], column) == 0)
-            return 1;
-    return 0;
-}
-
 static void every_column_is_claimed(void **state)
 {
     (void)state;
@@ -68,38 +59,28 @@ static void every_column_is_claimed(void **state)
         if (!s)
             fail_msg("%s names scorer %s, which is not registered",
                      m->column, m->filler);
-        if (!lists(s, m->column))
-            fail_msg("%s names scorer %s, which does not list it",
-                     m->column, m->filler);
     }
     assert_true(scored >= 20);
 }
 
-static void every_scorer_column_names_its_scorer(void **state)
+/* Every scorer has a unique name, applies and finishes, and fills some
+ * column of the table or a tidy file of its own. */
+static void every_scorer_fills_something(void **state)
 {
     (void)state;
     for (int i = 0; npr_scorers[i]; i++) {
         const npr_scorer *s = npr_scorers[i];
         assert_non_null(s->name);
-        assert_non_null(s->columns);
-        assert_true(s->applies && s->open && s->frame && s->finish &&
-                    s->close);
+        assert_true(s->applies && s->finish); /* the others are optional */
         assert_true(!s->tidy_file == !s->tidy_header);
         for (int j = i + 1; npr_scorers[j]; j++)
             assert_string_not_equal(s->name, npr_scorers[j]->name);
-        for (int c = 0; s->columns[c]; c++) {
-            int found = 0;
-            for (int k = 0; k < METRIC_COUNT; k++)
-                if (strcmp(metrics[k].column, s->columns[c]) == 0) {
-                    found = 1;
-                    if (strcmp(metrics[k].filler, s->name) != 0)
-                        fail_msg("%s lists %s, whose filler is %s",
-                                 s->name, s->columns[c], metrics[k].filler);
-                }
-            if (!found)
-                fail_msg("%s lists %s, which is no metric column", s->name,
-                         s->columns[c]);
-        }
+        int columns = 0;
+        for (int k = 0; k < METRIC_COUNT; k++)
+            columns += strcmp(metrics[k].merge, "CAPTURE") == 0 &&
+                       strcmp(metrics[k].filler, s->name) == 0;
+        if (!columns && !s->tidy_file)
+            fail_msg("scorer %s fills no column and no tidy file", s->name);
     }
 }
 
@@ -107,7 +88,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_column_is_claimed),
-        cmocka_unit_test(every_scorer_column_names_its_scorer),
+        cmocka_unit_test(every_scorer_fills_something),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
