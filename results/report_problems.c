@@ -5,6 +5,7 @@
  */
 #include "report_int.h"
 
+#include "check.h"
 #include "spec_text.h"
 
 /* A line variant whose edge set is exact (runs.csv's lines_exact, from the
@@ -15,6 +16,53 @@ static int exact_line_variant(const run *r, size_t i)
     return strcmp(fld(r, i, NPR_RUNS_COL_lines_exact), "1") == 0;
 }
 
+static int failed_cell(const run *r, size_t i)
+{
+    return !is_ok(r, i);
+}
+
+static int nan_cell(const run *r, size_t i)
+{
+    return num(r, i, NPR_RUNS_COL_nan_pixels) > 0;
+}
+
+static int warned_cell(const run *r, size_t i)
+{
+    return fld(r, i, NPR_RUNS_COL_warning)[0] != '\0';
+}
+
+/* A table (class cls) of the cells that pick selects: their cell, model,
+ * shade and lines, then the n runs.csv columns in more, headed by their
+ * runs.csv names. */
+static void cell_table(npr_doc *d, const run *r, const char *cls,
+                       int (*pick)(const run *, size_t),
+                       const npr_runs_column *more, int n)
+{
+    enum { FIRST = 4, MAX = 8 };
+    static const npr_runs_column first[FIRST] = {
+        NPR_RUNS_COL_cell, NPR_RUNS_COL_model, NPR_RUNS_COL_shade,
+        NPR_RUNS_COL_lines};
+    NPR_CHECK(n >= 0 && n <= MAX - FIRST, "a cell table of %d more columns",
+              n);
+    npr_runs_column c[MAX];
+    const char *head[MAX];
+    int nc = FIRST + n;
+    for (int k = 0; k < nc; k++) {
+        c[k] = k < FIRST ? first[k] : more[k - FIRST];
+        head[k] = npr_runs_column_names[c[k]];
+    }
+    npr_doc_table(d, cls, head, nc);
+    for (size_t i = 0; i < r->t.nrows; i++) {
+        if (!pick(r, i))
+            continue;
+        const char *v[MAX];
+        for (int k = 0; k < nc; k++)
+            v[k] = fld(r, i, c[k]);
+        npr_doc_row(d, NULL, v, nc);
+    }
+    npr_doc_table_end(d);
+}
+
 void section_problems(report *rp, const report_section *sec)
 {
     run *r = &rp->r;
@@ -23,25 +71,15 @@ void section_problems(report *rp, const report_section *sec)
 
     size_t failed = 0;
     for (size_t i = 0; i < r->t.nrows; i++)
-        failed += !is_ok(r, i);
+        failed += failed_cell(r, i);
     if (failed) {
         npr_doc_text(d,
                      "%zu cell%s did not run to the end (status error, "
                      "crashed or timeout):",
                      failed, failed == 1 ? "" : "s");
-        static const char *const cols[] = {"cell",  "model",  "shade",
-                                           "lines", "status", "error"};
-        npr_doc_table(d, "failed", cols, 6);
-        for (size_t i = 0; i < r->t.nrows; i++) {
-            if (is_ok(r, i))
-                continue;
-            const char *v[] = {
-                fld(r, i, NPR_RUNS_COL_cell),   fld(r, i, NPR_RUNS_COL_model),
-                fld(r, i, NPR_RUNS_COL_shade),  fld(r, i, NPR_RUNS_COL_lines),
-                fld(r, i, NPR_RUNS_COL_status), fld(r, i, NPR_RUNS_COL_error)};
-            npr_doc_row(d, NULL, v, 6);
-        }
-        npr_doc_table_end(d);
+        static const npr_runs_column more[] = {NPR_RUNS_COL_status,
+                                               NPR_RUNS_COL_error};
+        cell_table(d, r, "failed", failed_cell, more, 2);
     } else {
         npr_doc_text(d, "Every cell ran: no errors, crashes or timeouts.");
     }
@@ -66,19 +104,8 @@ void section_problems(report *rp, const report_section *sec)
         npr_doc_text(d, "No cell counted NaN pixels (no captures, or a run "
                         "from before the nan_pixels column).");
     if (with_nan) {
-        static const char *const cols[] = {"cell", "model", "shade", "lines",
-                                           "nan_pixels"};
-        npr_doc_table(d, "nan", cols, 5);
-        for (size_t i = 0; i < r->t.nrows; i++)
-            if (num(r, i, NPR_RUNS_COL_nan_pixels) > 0) {
-                const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
-                                   fld(r, i, NPR_RUNS_COL_model),
-                                   fld(r, i, NPR_RUNS_COL_shade),
-                                   fld(r, i, NPR_RUNS_COL_lines),
-                                   fld(r, i, NPR_RUNS_COL_nan_pixels)};
-                npr_doc_row(d, NULL, v, 5);
-            }
-        npr_doc_table_end(d);
+        static const npr_runs_column more[] = {NPR_RUNS_COL_nan_pixels};
+        cell_table(d, r, "nan", nan_cell, more, 1);
     }
 
     /* exact line variants against the double-precision edge set */
@@ -138,23 +165,12 @@ void section_problems(report *rp, const report_section *sec)
 
     size_t warned = 0;
     for (size_t i = 0; i < r->t.nrows; i++)
-        warned += fld(r, i, NPR_RUNS_COL_warning)[0] != '\0';
+        warned += warned_cell(r, i);
     if (warned) {
         npr_doc_text(d,
                      "%zu cell%s a warning to read the numbers with:", warned,
                      warned == 1 ? " carries" : "s carry");
-        static const char *const cols[] = {"cell", "model", "shade", "lines",
-                                           "warning"};
-        npr_doc_table(d, "warnings", cols, 5);
-        for (size_t i = 0; i < r->t.nrows; i++)
-            if (fld(r, i, NPR_RUNS_COL_warning)[0]) {
-                const char *v[] = {fld(r, i, NPR_RUNS_COL_cell),
-                                   fld(r, i, NPR_RUNS_COL_model),
-                                   fld(r, i, NPR_RUNS_COL_shade),
-                                   fld(r, i, NPR_RUNS_COL_lines),
-                                   fld(r, i, NPR_RUNS_COL_warning)};
-                npr_doc_row(d, NULL, v, 5);
-            }
-        npr_doc_table_end(d);
+        static const npr_runs_column more[] = {NPR_RUNS_COL_warning};
+        cell_table(d, r, "warnings", warned_cell, more, 1);
     }
 }
