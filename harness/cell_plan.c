@@ -28,9 +28,9 @@ static const npr_variant *reference_of(const npr_cell *c, int k,
                                        npr_value *params)
 {
     const npr_variant *v = c->variant[k];
-    if (c->opts.captures <= 0 || !v || !v->reference)
+    if (c->opts.captures <= 0 || !v)
         return NULL;
-    const npr_variant *ref = npr_variant_find(v->kind, v->reference);
+    const npr_variant *ref = npr_variant_reference(v);
     char err[256];
     if (!ref || npr_variant_shared_params(v, c->params[k], ref, params, err,
                                           sizeof err) != 0)

@@ -100,16 +100,11 @@ static int part_open(line_part *p, npr_cell_ctx *x, int k,
     size_t n = (size_t)npr_cell_width(x) * npr_cell_height(x);
     p->slot = k;
     p->variant = c->variant[k];
-    if (!p->variant->reference)
+    p->ref = npr_variant_reference(p->variant);
+    if (!p->ref)
         return 0;
     npr_line_report r = report_of(p->variant, npr_cell_state(x, k));
     p->edges = r.edges != NULL && !npr_cell_simplifies(x);
-    p->ref = npr_variant_find(NPR_KIND_LINES, p->variant->reference);
-    if (!p->ref) {
-        snprintf(err, errlen, "%s names reference %s, which is not "
-                 "registered", p->variant->name, p->variant->reference);
-        return -1;
-    }
     if (npr_variant_shared_params(p->variant, c->params[k], p->ref,
                                   p->ref_params, err, errlen) != 0)
         return -1;

@@ -28,7 +28,8 @@ typedef struct reference {
 static int applies(const npr_cell *c)
 {
     const npr_variant *v = c->variant[NPR_KIND_SHADE];
-    return c->opts.ref && v && v->reference && !c->variant[NPR_KIND_LINES];
+    return c->opts.ref && v && npr_variant_reference(v) &&
+           !c->variant[NPR_KIND_LINES];
 }
 
 static void ref_close(void *state, npr_cell_ctx *x)
@@ -57,12 +58,7 @@ static int ref_open(npr_cell_ctx *x, void **state, npr_cell_result *res,
         return -1;
     }
     *state = ref;
-    ref->variant = npr_variant_find(NPR_KIND_SHADE, v->reference);
-    if (!ref->variant) {
-        snprintf(err, errlen, "%s names reference %s, which is not "
-                 "registered", v->name, v->reference);
-        return -1;
-    }
+    ref->variant = npr_variant_reference(v); /* applies: not NULL */
     if (npr_variant_shared_params(v, c->params[NPR_KIND_SHADE], ref->variant,
                                   ref->params, err, errlen) != 0)
         return -1;

@@ -23,7 +23,8 @@ typedef struct tone_score {
 static int applies(const npr_cell *c)
 {
     const npr_variant *v = c->variant[NPR_KIND_SHADE];
-    return c->opts.ref && v && v->target_tone && !c->variant[NPR_KIND_LINES];
+    return c->opts.ref && v && npr_variant_target_tone(v) &&
+           !c->variant[NPR_KIND_LINES];
 }
 
 static void tone_close(void *state, npr_cell_ctx *x)

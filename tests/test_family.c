@@ -116,20 +116,17 @@ static void bases_and_references_are_the_familys_own(void **state)
         assert_int_equal(f->accuracy, want);
         if (f->target_tone)
             assert_int_equal(f->kind, NPR_FAMILY_SHADE);
-        /* the capture pass reads the variants' own copies */
+        /* what the capture pass asks of a variant is its family's */
         for (const char *const *n = f->variants; *n; n++) {
             const npr_variant *v = npr_variant_find(
                 f->kind == NPR_FAMILY_LINES ? NPR_KIND_LINES : NPR_KIND_SHADE,
                 *n);
-            if (!v->reference != !f->reference ||
-                (v->reference && strcmp(v->reference, f->reference) != 0) ||
-                v->target_tone != f->target_tone)
-                fail_msg("%s: reference %s, target tone %d; its family %s "
-                         "says %s, %d", v->name,
-                         v->reference ? v->reference : "none",
-                         v->target_tone, f->name,
-                         f->reference ? f->reference : "none",
-                         f->target_tone);
+            const npr_variant *r = npr_variant_reference(v);
+            if (!r != !f->reference ||
+                (r && strcmp(r->name, f->reference) != 0) ||
+                npr_variant_target_tone(v) != f->target_tone)
+                fail_msg("%s: its reference or target tone is not its "
+                         "family %s's", v->name, f->name);
         }
     }
     assert_true(judged >= 4); /* gooch, cel, pencil, silhouette */

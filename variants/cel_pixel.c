@@ -18,6 +18,5 @@ const npr_variant npr_variant_cel_pixel = {
     NPR_CEL_VARIANT,
     .name = "cel.pixel",
     .summary = "cartoon bands chosen per fragment, renormalised normals",
-    .reference = "cel.pixel",
     .impl = &impl,
 };

@@ -18,6 +18,5 @@ const npr_variant npr_variant_cel_texture = {
     .name = "cel.texture",
     .summary = "cartoon bands: per-vertex tone into a 1-D texture, nearest "
                "(2004)",
-    .reference = "cel.pixel",
     .impl = &impl,
 };

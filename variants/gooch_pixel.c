@@ -18,6 +18,5 @@ const npr_variant npr_variant_gooch_pixel = {
     NPR_GOOCH_VARIANT,
     .name = "gooch.pixel",
     .summary = "cool-to-warm per fragment, renormalised normals",
-    .reference = "gooch.pixel",
     .impl = &impl,
 };

@@ -12,6 +12,5 @@ const npr_variant npr_variant_gooch_vertex = {
     NPR_GOOCH_VARIANT,
     .name = "gooch.vertex",
     .summary = "cool-to-warm per vertex, Gouraud-interpolated (2004)",
-    .reference = "gooch.pixel",
     .impl = &impl,
 };

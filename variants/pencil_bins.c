@@ -181,7 +181,6 @@ const npr_variant npr_variant_pencil_bins = {
     .cite = "the 2004 program's pencil shading",
     .params = npr_pencil_params,
     .needs = NPR_NEED_NORMALS,
-    .target_tone = 1,
     .setup = setup,
     .cpu = cpu,
     .draw = draw,

@@ -116,7 +116,6 @@ void npr_pencil_destroy(void *state);
  * summary, cite and impl (an npr_pencil_impl). */
 #define NPR_PENCIL_ONE_DRAW_VARIANT                                          \
     .kind = NPR_KIND_SHADE, .params = npr_pencil_params,                     \
-    .target_tone = 1,                                                        \
     .needs = NPR_NEED_NORMALS | NPR_NEED_GPU_MESH,                           \
     .setup = npr_pencil_create, .cpu = npr_pencil_cpu,                       \
     .draw = npr_pencil_draw, .gpu_bytes = npr_pencil_gpu_bytes,              \

@@ -2,6 +2,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "family.h"
 #include "variant.h"
 
 #define X(id) extern const npr_variant npr_variant_##id;
@@ -67,4 +68,16 @@ int npr_variant_shared_params(const npr_variant *from,
         }
     }
     return 0;
+}
+
+const npr_variant *npr_variant_reference(const npr_variant *v)
+{
+    const npr_family *f = npr_family_of_variant(v->name);
+    return f && f->reference ? npr_variant_find(v->kind, f->reference) : NULL;
+}
+
+int npr_variant_target_tone(const npr_variant *v)
+{
+    const npr_family *f = npr_family_of_variant(v->name);
+    return f && f->target_tone;
 }

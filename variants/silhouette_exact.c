@@ -36,7 +36,6 @@ const npr_variant npr_variant_silhouette_exact = {
     .cite = "Markosian et al. 1997, SIGGRAPH (the silhouette test)",
     .params = npr_sil_params,
     .needs = NPR_SIL_NEEDS | NPR_NEED_CREASES,
-    .reference = "silhouette.exact", /* its own, as gooch.pixel's */
     .exact = 1,
     .setup = setup,
     .cpu = cpu,

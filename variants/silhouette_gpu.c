@@ -192,7 +192,6 @@ const npr_variant npr_variant_silhouette_gpu = {
             "edges)",
     .params = npr_sil_params,
     .needs = NPR_NEED_ADJACENCY | NPR_NEED_FACE_NORMALS | NPR_NEED_GPU_MESH,
-    .reference = "silhouette.exact",
     .setup = setup,
     .draw = draw,
     .gpu_bytes = gpu_bytes,

@@ -229,7 +229,6 @@ const npr_variant npr_variant_silhouette_image = {
             "of 3-D shapes)",
     .params = image_params,
     .needs = NPR_NEED_GPU_MESH,
-    .reference = "silhouette.exact",
     .setup = setup,
     .draw = draw,
     .gpu_bytes = gpu_bytes,

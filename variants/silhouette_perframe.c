@@ -83,7 +83,6 @@ const npr_variant npr_variant_silhouette_perframe = {
     .cite = "Markosian et al. 1997, SIGGRAPH (the silhouette test)",
     .params = npr_sil_precision_params,
     .needs = NPR_SIL_NEEDS,
-    .reference = "silhouette.exact",
     .exact = 1,
     .setup = setup,
     .cpu = cpu,

@@ -84,7 +84,6 @@ const npr_variant npr_variant_silhouette_randomized = {
     .cite = "Markosian et al. 1997, SIGGRAPH",
     .params = params,
     .needs = NPR_SIL_NEEDS | NPR_NEED_CREASES,
-    .reference = "silhouette.exact",
     .setup = setup,
     .cpu = cpu,
 };

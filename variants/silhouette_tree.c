@@ -50,7 +50,6 @@ const npr_variant npr_variant_silhouette_tree = {
     .cite = "Sander et al. 2000, SIGGRAPH (silhouette clipping, sec. 4)",
     .params = npr_sil_params,
     .needs = NPR_SIL_NEEDS | NPR_NEED_CREASES,
-    .reference = "silhouette.exact",
     .exact = 1,
     .setup = setup,
     .cpu = cpu,

@@ -127,7 +127,6 @@ const npr_variant npr_variant_test_segments = {
     .cite = "none (a harness test)",
     .params = seg_params,
     .needs = NPR_NEED(test_centre_distance),
-    .reference = "test.segments",
     .exact = 1,
     .setup = seg_setup,
     .draw = seg_draw,

@@ -105,14 +105,6 @@ typedef struct npr_variant {
     const char *cite;     /* the paper or program it follows */
     const npr_param_def *params; /* NULL-terminated; may be NULL */
     unsigned needs;       /* NPR_NEED bits */
-    /* The family's reference: the most accurate way the harness renders
-     * what this variant approximates, a variant of the same kind. It gets
-     * this variant's values for the parameters they share. NULL: none. */
-    const char *reference;
-    /* 1 when the family's reference is not a variant but the target tone
-     * t = (1 + n.l) / 2 its strokes are meant to convey (the pencil
-     * family; results/tone_repro.h scores it, tone_err ...). */
-    int target_tone;
     /* Line variants: 1 when the edge set it finds is exactly the
      * reference's (an exact search, not an approximation); runs.csv's
      * lines_exact. 0 otherwise. */
@@ -164,6 +156,16 @@ const npr_value *npr_variant_param(const npr_variant *v,
 int npr_variant_shared_params(const npr_variant *from,
                               const npr_value *values, const npr_variant *to,
                               npr_value *out, char *err, size_t errlen);
+
+/* The reference of v's family (algorithms/family.h: the most accurate
+ * way the harness renders what v approximates), a registered variant of
+ * v's kind that gets v's values for the parameters they share; NULL when
+ * the family has none (or is judged against the target tone). */
+const npr_variant *npr_variant_reference(const npr_variant *v);
+
+/* 1 when v's family is judged against the target tone t = (1 + n.l) / 2
+ * its strokes are meant to convey (pencil; results/tone_repro.h). */
+int npr_variant_target_tone(const npr_variant *v);
 
 /* npr_variant_param of the scene's variant and parameters. */
 const npr_value *npr_scene_param(const npr_scene *scene, const char *name);
