@@ -9,8 +9,9 @@
  * the mesh allows it, and times and syncs each frame. A variant never
  * writes files, reads the clock or parses options itself.
  *
- * Adding a variant is one file in variants/ and one line in
- * variants/variant_list.h.
+ * Adding a variant is one file in variants/, one line in
+ * variants/variant_list.h and its name in its family's list
+ * (algorithms/family.c), which also gives its reference.
  */
 #ifndef NPR_VARIANT_H
 #define NPR_VARIANT_H
