@@ -6,7 +6,8 @@
  * (shard by shard), reps.csv with every repetition and a shard column
  * (so ratios pair two cells' rounds only when one shard ran both: rounds
  * of different shards ran at different times, often on other machines),
- * env.json (the first shard's, with shard null), and shards.csv naming
+ * the scorers' tidy files such as lines.csv (shard by shard), env.json
+ * (the first shard's, with shard null), and shards.csv naming
  * where each shard ran; then the report of the whole
  * (report.h), whose contact sheets find the frames in the shards'
  * directories. shards.csv names each shard's directory relative to the
@@ -25,11 +26,13 @@
 
 #include "merge.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <sys/stat.h>
 
 #include "csv.h"
@@ -147,11 +150,13 @@ static int read_runs(shard *s, char ***header, int *nheader, row **rows,
     return 0;
 }
 
-/* Appends dir/frames.csv's rows, without its header, to out. */
-static int append_frames(const char *dir, FILE *out, int first)
+/* Appends dir/name's rows, without its header, to out (with it when
+ * first). */
+static int append_csv(const char *dir, const char *name, FILE *out,
+                      int first)
 {
     char path[4200], line[4096];
-    snprintf(path, sizeof path, "%s/frames.csv", dir);
+    snprintf(path, sizeof path, "%s/%s", dir, name);
     FILE *f = fopen(path, "rb");
     if (!f) {
         fprintf(stderr, "nprbench merge: %s: %s\n", path, strerror(errno));
@@ -165,6 +170,57 @@ static int append_frames(const char *dir, FILE *out, int first)
     }
     fclose(f);
     return ferror(out) ? -1 : 0;
+}
+
+/* The run directory's own files, which merge writes by their own rules;
+ * every other .csv a shard holds is a scorer's tidy file (lines.csv ...):
+ * rows that start with the cell's suite-wide number, merged by
+ * appending. */
+static int is_tidy(const char *name)
+{
+    static const char *const own[] = {"runs.csv", "frames.csv", "reps.csv",
+                                      "ratios.csv", "compare.csv",
+                                      "shards.csv", NULL};
+    size_t n = strlen(name);
+    if (n < 5 || strcmp(name + n - 4, ".csv") != 0)
+        return 0;
+    for (int i = 0; own[i]; i++)
+        if (strcmp(name, own[i]) == 0)
+            return 0;
+    return 1;
+}
+
+/* Writes each tidy file any shard holds into out: the shards' rows, shard
+ * by shard, under the first one's header. Returns 0 or -1 (I/O). */
+static int merge_tidy(shard *sh, int nshards, const char *out)
+{
+    for (int s = 0; s < nshards; s++) {
+        DIR *d = opendir(sh[s].dir);
+        for (struct dirent *de; d && (de = readdir(d));) {
+            char path[4200];
+            snprintf(path, sizeof path, "%s/%s", out, de->d_name);
+            if (!is_tidy(de->d_name) || access(path, F_OK) == 0)
+                continue; /* done with an earlier shard */
+            FILE *f = fopen(path, "wb");
+            int bad = !f, first = 1;
+            for (int t = s; !bad && t < nshards; t++) {
+                char in[4200];
+                snprintf(in, sizeof in, "%s/%s", sh[t].dir, de->d_name);
+                if (access(in, F_OK) != 0)
+                    continue; /* a shard whose cells wrote none */
+                bad = append_csv(sh[t].dir, de->d_name, f, first) != 0;
+                first = 0;
+            }
+            if (!f || fclose(f) != 0 || bad) {
+                fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+                closedir(d);
+                return -1;
+            }
+        }
+        if (d)
+            closedir(d);
+    }
+    return 0;
 }
 
 /* Writes out/reps.csv: every shard's repetitions, shard by shard, with a
@@ -465,12 +521,13 @@ int npr_merge_main(int argc, char **argv)
     FILE *f = fopen(path, "wb");
     int bad = 0;
     for (int s = 0; !bad && f && s < nshards; s++)
-        bad = append_frames(sh[s].dir, f, s == 0) != 0;
+        bad = append_csv(sh[s].dir, "frames.csv", f, s == 0) != 0;
     if (!f || fclose(f) != 0 || bad) {
         fprintf(stderr, "nprbench merge: cannot write %s\n", path);
         goto done;
     }
-    if (merge_reps(sh, nshards, out) != 0)
+    if (merge_reps(sh, nshards, out) != 0 ||
+        merge_tidy(sh, nshards, out) != 0)
         goto done;
     if (write_shards_csv(sh, nshards, out) != 0 || write_env(sh, out) != 0)
         goto done;
