@@ -90,10 +90,7 @@ static inline unsigned char *gl_test_render(npr_runner *r, const npr_cell *c,
                                             int frame)
 {
     npr_cell_result res;
-    memset(&res, 0, sizeof res);
-    npr_cell_ctx *x = npr_cell_open(r, c, &res);
-    if (!x)
-        fail_msg("%s: %s", c->origin, res.error);
+    npr_cell_ctx *x = gl_test_open(r, c, &res);
     int w = (int)c->key[NPR_KEY_SIZE].i, h = (int)c->key[NPR_KEY_SIZE].j;
     unsigned char *px = malloc((size_t)w * (size_t)h * 4);
     assert_non_null(px);

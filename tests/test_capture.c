@@ -20,24 +20,10 @@
 
 #include "gl_test.h"
 
-static npr_runner *runner;
-
-static int group_setup(void **state)
-{
-    runner = npr_runner_create();
-    return runner ? 0 : -1;
-}
-
-static int group_teardown(void **state)
-{
-    npr_runner_destroy(runner);
-    return 0;
-}
-
 /* Runs the capture pass of the cell `spec` in this process. */
-static void capture(const char *spec, npr_cell_result *res)
+static void capture(npr_runner *r, const char *spec, npr_cell_result *res)
 {
-    gl_test_capture(runner, spec, res);
+    gl_test_capture(r, spec, res);
     assert_true(res->scored.has_flicker);
     printf("%-60s flicker %.5f static %.5f shower_door %.3f tone %.5f\n",
            spec, res->scored.flicker, res->scored.static_diff, res->scored.shower_door,
@@ -50,7 +36,8 @@ static void capture(const char *spec, npr_cell_result *res)
 static void still_camera_changes_nothing(void **state)
 {
     npr_cell_result r;
-    capture("model=bunny:shade=gooch.vertex:size=128x128:camera=static:"
+    capture(*state,
+            "model=bunny:shade=gooch.vertex:size=128x128:camera=static:"
             "light=object:captures=6",
             &r);
     assert_true(r.scored.flicker == 0.0);
@@ -62,14 +49,14 @@ static void still_camera_changes_nothing(void **state)
 static void screen_pattern_on_a_turning_model_is_shower_door(void **state)
 {
     npr_cell_result r;
-    capture(TURNING ":shade=test.screen", &r);
+    capture(*state, TURNING ":shade=test.screen", &r);
     assert_true(r.scored.shower_door >= 0.9);
 }
 
 static void surface_pattern_sticks_and_flickers_like_the_tone(void **state)
 {
     npr_cell_result r;
-    capture(TURNING ":shade=test.surface", &r);
+    capture(*state, TURNING ":shade=test.surface", &r);
     assert_true(r.scored.shower_door <= 0.1);
     /* Both are resampling only: the pattern's and the tone's. */
     assert_true(r.scored.flicker <= 2.0 * r.scored.flicker_tone);
@@ -79,25 +66,25 @@ static void surface_pattern_sticks_and_flickers_like_the_tone(void **state)
 static void random_pattern_is_half_and_half(void **state)
 {
     npr_cell_result r;
-    capture(TURNING ":shade=test.random", &r);
+    capture(*state, TURNING ":shade=test.random", &r);
     assert_true(r.scored.shower_door >= 0.4 && r.scored.shower_door <= 0.6);
 }
 
 static void object_light_gooch_sticks_to_the_surface(void **state)
 {
     npr_cell_result r;
-    capture(TURNING ":shade=gooch.vertex", &r);
+    capture(*state, TURNING ":shade=gooch.vertex", &r);
     assert_true(r.scored.shower_door <= 0.1);
 }
 
 static void gooch_against_its_reference_is_close_but_not_equal(void **state)
 {
     npr_cell_result pixel, vertex;
-    capture("model=sphere-16:shade=gooch.pixel:size=128x128:captures=3:"
-            "ref=on",
+    capture(*state,
+            "model=sphere-16:shade=gooch.pixel:size=128x128:captures=3:ref=on",
             &pixel);
-    capture("model=sphere-16:shade=gooch.vertex:size=128x128:captures=3:"
-            "ref=on",
+    capture(*state,
+            "model=sphere-16:shade=gooch.vertex:size=128x128:captures=3:ref=on",
             &vertex);
     assert_true(pixel.scored.has_rmse_ref && vertex.scored.has_rmse_ref);
     /* Against itself supersampled, only edge pixels differ. */
@@ -118,7 +105,7 @@ static void nan_pixels_count_what_the_shader_made_not_a_finite_number(
     char spec[256];
     snprintf(spec, sizeof spec, "%s:shade=gooch.vertex", cell);
     npr_cell_list l = gl_test_expand(spec);
-    unsigned char *px = gl_test_render(runner, &l.cells[0], 0);
+    unsigned char *px = gl_test_render(*state, &l.cells[0], 0);
     long even = 0;
     for (int y = 0; y < 96; y++)
         for (int x = 0; x < 96; x += 2) {
@@ -130,11 +117,11 @@ static void nan_pixels_count_what_the_shader_made_not_a_finite_number(
     assert_true(even > 500);
 
     npr_cell_result r;
-    gl_test_capture(runner, spec, &r);
+    gl_test_capture(*state, spec, &r);
     assert_true(r.scored.has_nan_pixels);
     assert_int_equal(r.scored.nan_pixels, 0);
     snprintf(spec, sizeof spec, "%s:shade=test.nan", cell);
-    gl_test_capture(runner, spec, &r);
+    gl_test_capture(*state, spec, &r);
     assert_true(r.scored.has_nan_pixels);
     assert_int_equal(r.scored.nan_pixels, 3 * even); /* three captures */
 }
@@ -151,5 +138,6 @@ int main(void)
         cmocka_unit_test(
             nan_pixels_count_what_the_shader_made_not_a_finite_number),
     };
-    return cmocka_run_group_tests(tests, group_setup, group_teardown);
+    return cmocka_run_group_tests(tests, gl_test_group_setup,
+                                  gl_test_group_teardown);
 }

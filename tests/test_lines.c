@@ -35,10 +35,7 @@ static unsigned char *render(npr_runner *r, const char *spec, int frame)
 {
     npr_cell_list l = gl_test_expand(spec);
     npr_cell_result res;
-    memset(&res, 0, sizeof res);
-    npr_cell_ctx *x = npr_cell_open(r, &l.cells[0], &res);
-    if (!x)
-        fail_msg("%s: %s", spec, res.error);
+    npr_cell_ctx *x = gl_test_open(r, &l.cells[0], &res);
     int w = npr_cell_width(x), h = npr_cell_height(x);
     unsigned char *px = malloc((size_t)w * h * 4);
     assert_non_null(px);

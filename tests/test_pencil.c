@@ -111,10 +111,7 @@ static npr_cell_ctx *open_pencil(npr_runner *r, const char *spec,
 {
     *l = gl_test_expand(spec);
     npr_cell_result res;
-    memset(&res, 0, sizeof res);
-    npr_cell_ctx *x = npr_cell_open(r, &l->cells[0], &res);
-    if (!x)
-        fail_msg("%s: %s", spec, res.error);
+    npr_cell_ctx *x = gl_test_open(r, &l->cells[0], &res);
     /* pencil.shader's state is the npr_pencil itself. */
     *p = npr_cell_state(x, NPR_KIND_SHADE);
     return x;

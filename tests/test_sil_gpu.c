@@ -289,10 +289,7 @@ static unsigned char *line_mask(npr_runner *r, const char *spec,
     npr_cell_list l = gl_test_expand(spec);
     const npr_cell *c = &l.cells[0];
     npr_cell_result res;
-    memset(&res, 0, sizeof res);
-    npr_cell_ctx *x = npr_cell_open(r, c, &res);
-    if (!x)
-        fail_msg("%s: %s", spec, res.error);
+    npr_cell_ctx *x = gl_test_open(r, c, &res);
     *w = npr_cell_width(x);
     *h = npr_cell_height(x);
     size_t n = (size_t)*w * (size_t)*h;

@@ -332,10 +332,7 @@ static uint32_t variant_misses(npr_runner *r, const char *spec,
     const npr_cell *c = &l.cells[0];
     const npr_variant *v = c->variant[NPR_KIND_LINES];
     npr_cell_result res;
-    memset(&res, 0, sizeof res);
-    npr_cell_ctx *x = npr_cell_open(r, c, &res);
-    if (!x)
-        fail_msg("%s: %s", spec, res.error);
+    npr_cell_ctx *x = gl_test_open(r, c, &res);
     npr_scene scene = {.variant = v, .mesh = &e->m, .face_normals = e->fn,
                        .adjacency = &e->a,
                        .params = c->params[NPR_KIND_LINES],

@@ -367,10 +367,7 @@ static void light_along_and_across_a_cube_face_gives_the_expected_band(
             const npr_cell *c = &l.cells[0];
             const npr_variant *v = c->variant[NPR_KIND_SHADE];
             npr_cell_result res;
-            memset(&res, 0, sizeof res);
-            npr_cell_ctx *x = npr_cell_open(*state, c, &res);
-            if (!x)
-                fail_msg("%s: %s", spec, res.error);
+            npr_cell_ctx *x = gl_test_open(*state, c, &res);
             npr_frame f;
             npr_cell_frame_info(x, 0, &f);
             /* The face's centre (0, 0, 1/sqrt 3) in pixels. */
@@ -469,10 +466,7 @@ static void zero_vertex_normals_shade_as_perpendicular(void **state)
         const npr_cell *c = &l.cells[0];
         const npr_variant *v = c->variant[NPR_KIND_SHADE];
         npr_cell_result res;
-        memset(&res, 0, sizeof res);
-        npr_cell_ctx *x = npr_cell_open(*state, c, &res);
-        if (!x)
-            fail_msg("%s: %s", spec, res.error);
+        npr_cell_ctx *x = gl_test_open(*state, c, &res);
         npr_gpu_mesh g;
         assert_int_equal(npr_gpu_mesh_create(&g, &m, 1), 0);
         npr_scene scene = {.variant = v, .gpu = &g,
@@ -533,10 +527,7 @@ static void sphere_band_errors(npr_runner *r, const char *model,
     npr_cell_list l = gl_test_expand(spec);
     const npr_cell *c = &l.cells[0];
     npr_cell_result res;
-    memset(&res, 0, sizeof res);
-    npr_cell_ctx *x = npr_cell_open(r, c, &res);
-    if (!x)
-        fail_msg("%s: %s", spec, res.error);
+    npr_cell_ctx *x = gl_test_open(r, c, &res);
     npr_frame f;
     npr_cell_frame_info(x, 0, &f);
     unsigned char *px = malloc(W * W * 4);
