@@ -30,20 +30,10 @@
 #include "runs_csv.h"
 #include "spec.h"
 #include "runs_test.h"
+#include "cli_test.h"
 #include "tmp_test.h"
 
 static char tmpdir[256];
-
-static int cli(int argc, const char **argv)
-{
-    /* npr_cli_main takes argv as main() does; it never writes to it. */
-    return npr_cli_main(argc, (char **)argv);
-}
-
-#define CLI(...)                                                             \
-    cli((int)(sizeof((const char *[]){"nprbench", __VA_ARGS__}) /           \
-              sizeof(const char *)),                                         \
-        (const char *[]){"nprbench", __VA_ARGS__})
 
 static void path_in(char *out, size_t n, const char *name)
 {

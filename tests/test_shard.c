@@ -29,6 +29,7 @@
 #include "cli.h"
 #include "runs_test.h"
 #include "table.h"
+#include "cli_test.h"
 #include "tmp_test.h"
 
 static char tmp[256];
@@ -39,11 +40,6 @@ static int make_tmp(void **state)
     (void)state;
     return tmp_test_make(tmp, sizeof tmp, NPR_TEST_TMP, "shard");
 }
-
-#define CLI(...)                                                             \
-    npr_cli_main((int)(sizeof((const char *[]){"nprbench", __VA_ARGS__}) /  \
-                       sizeof(const char *)),                                \
-                 (char **)(const char *[]){"nprbench", __VA_ARGS__})
 
 static void path_in(char *out, size_t n, const char *name)
 {
