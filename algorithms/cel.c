@@ -7,6 +7,7 @@
 #include <math.h>
 
 #include "check.h"
+#include "lit_glsl.h"
 
 int npr_cel_level_of_tone(double t, int levels)
 {
@@ -47,10 +48,7 @@ void npr_cel_palette(const float shadow[3], const float base[3], int levels,
 /* `t > 0.0 ? min(t, 1.0) : 0.0` rather than clamp(): it sends a NaN to 0
  * where clamp's result would be undefined. A zero normal gives n.l = 0. */
 const char npr_cel_texture_vs[] =
-    "in vec3 a_position;\n"
-    "in vec3 a_normal;\n"
-    "uniform mat4 u_mvp;\n"
-    "uniform vec3 u_light;\n"
+    NPR_LIT_VS_INPUTS
     "out float v_tone;\n"
     "void main() {\n"
     "    float t = 0.5 * (1.0 + dot(a_normal, u_light));\n"

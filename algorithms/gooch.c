@@ -4,6 +4,8 @@
  */
 #include "gooch.h"
 
+#include "lit_glsl.h"
+
 double npr_gooch_tone(double n_dot_l)
 {
     double d = n_dot_l < -1.0 ? -1.0 : n_dot_l > 1.0 ? 1.0 : n_dot_l;
@@ -34,10 +36,7 @@ void npr_gooch98_colors(const float kd[3], double b, double y, double alpha,
  * t and mixing per fragment gives exactly the Gouraud-interpolated colour,
  * with one interpolant instead of three for llvmpipe's triangle setup. */
 const char npr_gooch_vertex_vs[] =
-    "in vec3 a_position;\n"
-    "in vec3 a_normal;\n"
-    "uniform mat4 u_mvp;\n"
-    "uniform vec3 u_light;\n"
+    NPR_LIT_VS_INPUTS
     "out float v_tone;\n"
     "void main() {\n"
     "    v_tone = 0.5 * (1.0 + clamp(dot(a_normal, u_light), -1.0, 1.0));\n"

@@ -1,8 +1,9 @@
 /*
  * The program of a shading variant (gooch, cel, pencil): a vertex and a
  * fragment stage over an npr_gpu_mesh's position and normal, and the two
- * uniforms each of them takes per frame, u_mvp and u_light. The variant
- * keeps its own uniforms and textures beside it.
+ * uniforms each of them takes per frame, u_mvp and u_light, as its vertex
+ * stage declares them (NPR_LIT_VS_INPUTS, algorithms/lit_glsl.h). The
+ * variant keeps its own uniforms and textures beside it.
  */
 #ifndef NPR_LIT_PROGRAM_H
 #define NPR_LIT_PROGRAM_H

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lit_glsl.h"
 #include "pencil_anchor.h"
 #include "rng.h"
 
@@ -40,10 +41,7 @@ const npr_param_def npr_pencil_params[] = {
 /* The vertex stage of every kind: the tone (1+n.l)/2 per vertex, and the
  * object-space position and normal where the space needs them. */
 static const char vs_body[] =
-    "in vec3 a_position;\n"
-    "in vec3 a_normal;\n"
-    "uniform mat4 u_mvp;\n"
-    "uniform vec3 u_light;\n"
+    NPR_LIT_VS_INPUTS
     "out float v_tone;\n"
     "#if SPACE == 1\n"
     "out vec3 v_pos;\n"
