@@ -311,17 +311,17 @@ static void busy_cpu(void *p, const npr_frame *f)
         ;
 }
 
+/* What test.busy is, and test.spin with it. */
+#define BUSY_VARIANT                                                         \
+    .kind = NPR_KIND_SHADE, .cite = "test only", .params = busy_params,      \
+    .setup = busy_setup, .cpu = busy_cpu, .draw = triangle_draw,             \
+    .teardown = triangle_teardown
+
 const npr_variant npr_variant_test_busy = {
     .name = "test.busy",
-    .kind = NPR_KIND_SHADE,
     .summary = "test only: ms= of CPU busy-waiting, then one triangle "
                "(known cost ratios)",
-    .cite = "test only",
-    .params = busy_params,
-    .setup = busy_setup,
-    .cpu = busy_cpu,
-    .draw = triangle_draw,
-    .teardown = triangle_teardown,
+    BUSY_VARIANT,
 };
 
 /* test.busy under another name: the base cell of a run whose cells all
@@ -330,13 +330,7 @@ const npr_variant npr_variant_test_busy = {
  * is test.busy's. */
 const npr_variant npr_variant_test_spin = {
     .name = "test.spin",
-    .kind = NPR_KIND_SHADE,
     .summary = "test only: test.busy under another name, as the base cell "
                "of a run of test.busy cells",
-    .cite = "test only",
-    .params = busy_params,
-    .setup = busy_setup,
-    .cpu = busy_cpu,
-    .draw = triangle_draw,
-    .teardown = triangle_teardown,
+    BUSY_VARIANT,
 };
