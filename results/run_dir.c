@@ -134,25 +134,34 @@ int npr_run_dir_open(const char *dir, npr_run_dir *d, char *err,
     return 0;
 }
 
+/* d's file name into *t, its path into path: 1, 0 when there is no such
+ * file (t untouched), or -1 with a message. */
+static int read_optional(const npr_run_dir *d, const char *name,
+                         npr_table *t, char *path, size_t n, char *err,
+                         size_t errlen)
+{
+    struct stat st;
+    snprintf(path, n, "%s/%s", d->dir, name);
+    if (stat(path, &st) != 0)
+        return 0;
+    return npr_table_read(path, t, err, errlen) != 0 ? -1 : 1;
+}
+
 int npr_run_dir_read_shards(npr_run_dir *d, char *err, size_t errlen)
 {
     char path[4400];
-    struct stat st;
-    snprintf(path, sizeof path, "%s/shards.csv", d->dir);
-    if (stat(path, &st) != 0)
-        return 0;
-    return npr_table_read(path, &d->shards, err, errlen);
+    int rc = read_optional(d, "shards.csv", &d->shards, path, sizeof path,
+                           err, errlen);
+    return rc < 0 ? -1 : 0;
 }
 
 int npr_run_dir_read_reps(npr_run_dir *d, char *err, size_t errlen)
 {
     char path[4400];
-    struct stat st;
-    snprintf(path, sizeof path, "%s/reps.csv", d->dir);
-    if (stat(path, &st) != 0)
-        return 0;
-    if (npr_table_read(path, &d->reps, err, errlen) != 0)
-        return -1;
+    int rc = read_optional(d, "reps.csv", &d->reps, path, sizeof path, err,
+                           errlen);
+    if (rc <= 0)
+        return rc;
     if (npr_table_col(&d->reps, "cell") < 0 ||
         npr_table_col(&d->reps, "round") < 0 ||
         npr_table_col(&d->reps, "median_ms") < 0) {
