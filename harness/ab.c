@@ -40,10 +40,11 @@ static const char usage[] =
     "Each repetition is its own process: BINARY run -b CELL_SPEC --out\n"
     "DIR/runs/<a|b>-cell-NNN-rep-RR (its output in log.txt there), where\n"
     "CELL_SPEC is the cell's full spec with repeat=1 and captures=0 put in\n"
-    "place of its own, and ratio_base=, target= and repeat_max= left out\n"
-    "where they hold their defaults (auto, 3, 30), so that a build from before\n"
-    "those keys existed accepts it. The time of a repetition is its median\n"
-    "frame time (runs.csv's ft_median_ms).\n"
+    "place of its own, and the keys added after runs were recorded left out\n"
+    "where they hold a default that older builds implied too (ratio_base=,\n"
+    "target= and repeat_max= at auto, 3 and 30), so that a build from\n"
+    "before those keys existed accepts it. The time of a repetition is its\n"
+    "median frame time (runs.csv's ft_median_ms).\n"
     "\n"
     "Order: --pairs N rounds; in round r the cells go in a shuffled order\n"
     "(--seed), and each cell runs A then B in even rounds, B then A in odd\n"
@@ -83,16 +84,6 @@ static const char usage[] =
 
 /* ---- CELL_SPEC ---------------------------------------------------------- */
 
-/* Whether cell c holds its default for the harness key called name
- * (npr_cell_key_at_default). 0 when this build has no such key. */
-static int holds_default(const npr_cell *c, const char *name)
-{
-    for (int k = 0; k < NPR_KEY_COUNT; k++)
-        if (strcmp(npr_harness_params[k].name, name) == 0)
-            return npr_cell_key_at_default(c, (npr_key)k);
-    return 0;
-}
-
 int npr_ab_cell_spec(const npr_cell *c, char *out, size_t n)
 {
     char *a = malloc(SPEC_MAX), *b = malloc(SPEC_MAX);
@@ -104,23 +95,20 @@ int npr_ab_cell_spec(const npr_cell *c, char *out, size_t n)
     if (npr_spec_with(a, "repeat", "1", b, SPEC_MAX) != 0 ||
         npr_spec_with(b, "captures", "0", a, SPEC_MAX) != 0)
         goto done;
-    /* The keys newer builds added, by name: left out at their
-     * defaults. NPR_LATE_KEYS (the pose keys, flight=) are not among
-     * them: npr_cell_spec_text already leaves those out at their
-     * defaults. */
-    static const char *const newer[] = {"ratio_base", "target",
-                                        "repeat_max"};
-    for (size_t i = 0; i < sizeof newer / sizeof *newer; i++) {
-        if (!holds_default(c, newer[i]))
-            continue;
-        npr_spec_without(a, newer[i], b, SPEC_MAX);
-        char *t = a;
-        a = b;
-        b = t;
-    }
-    if (strlen(a) + 1 > n)
+    /* The late keys at a default older builds implied too: left out, so
+     * that a build without them accepts the spec and runs it as this one
+     * does (npr_cell_spec_text leaves out all but the NPR_ATTR_WRITTEN
+     * ones already). */
+    const char *late[NPR_KEY_COUNT];
+    size_t nlate = 0;
+    for (int k = 0; k < NPR_KEY_COUNT; k++)
+        if (npr_key_default_is_implied((npr_key)k) &&
+            npr_cell_key_at_default(c, (npr_key)k))
+            late[nlate++] = npr_harness_params[k].name;
+    npr_spec_without_keys(a, late, nlate, b, SPEC_MAX);
+    if (strlen(b) + 1 > n)
         goto done;
-    memcpy(out, a, strlen(a) + 1);
+    memcpy(out, b, strlen(b) + 1);
     rc = 0;
 done:
     free(a);

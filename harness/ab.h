@@ -29,11 +29,11 @@
 /* The spec each binary is given for one repetition of cell c (CELL_SPEC):
  * c's full spec (npr_cell_spec_text) with repeat=1 and captures=0 put in
  * place of its repeat= and captures= (the parser rejects a key given
- * twice), and without ratio_base=, target= and repeat_max= where they hold
- * their defaults (auto, 3, 30), so that a build from before those keys
- * existed accepts it; NPR_LATE_KEYS at their defaults (the pose keys,
- * flight=) are never in a spec text to begin with. Returns 0, or -1 when
- * it does not fit in n bytes. */
+ * twice), and without the late keys that hold a default builds without
+ * them implied too (npr_key_default_is_implied: ratio_base=, target= and
+ * repeat_max= at auto, 3 and 30; the spec text leaves out the others
+ * already), so that a build from before those keys existed accepts it.
+ * Returns 0, or -1 when it does not fit in n bytes. */
 int npr_ab_cell_spec(const npr_cell *c, char *out, size_t n);
 
 /* `nprbench ab`: argv[0..argc-1] are the arguments after the word `ab`.

@@ -2,6 +2,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,7 +13,8 @@
 #include "spec_int.h"
 
 const npr_param_def npr_harness_params[] = {
-#define NPR_KEY_DEF(id, name, type, def, min, max, choices, help)            \
+#define NPR_KEY_DEF(id, name, type, def, min, max, choices, attrs, implied,  \
+                    tol, help)                                               \
     {name, NPR_PARAM_##type, def, min, max, choices, help},
     NPR_HARNESS_KEYS(NPR_KEY_DEF)
 #undef NPR_KEY_DEF
@@ -679,29 +681,55 @@ void npr_cell_list_free(npr_cell_list *l)
     memset(l, 0, sizeof *l);
 }
 
-/* The rule npr_cell_spec_text follows for NPR_LATE_KEYS (spec.h): a key
- * added after runs were recorded is written only away from its default. */
-int npr_key_is_late(npr_key k)
+/* text parsed as key k's value; the table's own texts (defaults, implied
+ * values) must parse. */
+static npr_value table_value(npr_key k, const char *text)
 {
-    static const npr_key late[] = {
-#define NPR_LATE_KEY_ID(id) NPR_KEY_##id,
-        NPR_LATE_KEYS(NPR_LATE_KEY_ID)
-#undef NPR_LATE_KEY_ID
-    };
-    for (size_t i = 0; i < sizeof late / sizeof *late; i++)
-        if (late[i] == k)
-            return 1;
-    return 0;
+    npr_value v;
+    char err[256];
+    if (npr_param_parse(&npr_harness_params[k], text, &v, err, sizeof err))
+        abort(); /* a bad text in NPR_HARNESS_KEYS is a programmer error */
+    return v;
+}
+
+/* Whether v is the value builds without late key k implied: numbers
+ * within k's tolerance, the rest as parsed. */
+static int value_is_implied(npr_key k, const npr_value *v)
+{
+    const npr_spec_key *a = &npr_spec_keys[k];
+    if (!(a->attrs & NPR_ATTR_LATE))
+        return 0;
+    npr_value imp = table_value(k, a->implied);
+    switch (npr_harness_params[k].type) {
+    case NPR_PARAM_INT:
+        return fabs((double)(v->i - imp.i)) <= a->tol;
+    case NPR_PARAM_FLOAT:
+        return v->i == imp.i && fabs(v->f - imp.f) <= a->tol;
+    case NPR_PARAM_ENUM:
+        return v->i == imp.i;
+    case NPR_PARAM_SIZE:
+        return v->i == imp.i && v->j == imp.j;
+    default:
+        return strcmp(v->text, imp.text) == 0;
+    }
+}
+
+int npr_key_default_is_implied(npr_key k)
+{
+    npr_value def = table_value(k, npr_harness_params[k].def);
+    return value_is_implied(k, &def);
+}
+
+int npr_cell_key_is_implied(const npr_cell *c, npr_key k)
+{
+    return value_is_implied(k, &c->key[k]);
 }
 
 int npr_cell_key_at_default(const npr_cell *c, npr_key k)
 {
     const npr_param_def *d = &npr_harness_params[k];
     const npr_value *v = &c->key[k];
-    npr_value def;
-    char err[256];
-    if (npr_param_parse(d, d->def, &def, err, sizeof err) != 0)
-        abort(); /* a default that does not parse is a programmer error */
+    npr_value def = table_value(k, d->def);
     switch (d->type) {
     case NPR_PARAM_INT:
     case NPR_PARAM_ENUM:
@@ -715,13 +743,19 @@ int npr_cell_key_at_default(const npr_cell *c, npr_key k)
     }
 }
 
+/* Whether npr_cell_spec_text leaves key k out of c's spec. */
+static int spec_text_omits(const npr_cell *c, npr_key k)
+{
+    return !(npr_spec_keys[k].attrs & NPR_ATTR_WRITTEN) &&
+           npr_key_default_is_implied(k) && npr_cell_key_at_default(c, k);
+}
+
 void npr_cell_spec_text(const npr_cell *c, char *buf, size_t n)
 {
     size_t used = 0;
     buf[0] = '\0';
     for (int k = 0; k < NPR_KEY_COUNT && used < n; k++)
-        if (!npr_key_is_late((npr_key)k) ||
-            !npr_cell_key_at_default(c, (npr_key)k))
+        if (!spec_text_omits(c, (npr_key)k))
             used += (size_t)snprintf(buf + used, n - used, "%s%s=%s",
                                      used ? ":" : "",
                                      npr_harness_params[k].name,

@@ -8,10 +8,11 @@
  * (so colours such as cool=#3045b5 need no escaping); a line starting with
  * ':' sets defaults for the lines after it.
  *
- * The harness owns the keys in NPR_HARNESS_KEYS; every other key belongs to
- * a variant. In a line that sweeps several variants, a variant key applies
- * to the cells whose variants declare it; a key that no variant of the line
- * declares is an error.
+ * The harness owns the keys in NPR_HARNESS_KEYS (results/spec_keys.h, the
+ * table with their attributes); every other key belongs to a variant. In a
+ * line that sweeps several variants, a variant key applies to the cells
+ * whose variants declare it; a key that no variant of the line declares is
+ * an error.
  *
  * lines= may name several line variants joined by '+'
  * (lines=silhouette.tree+silhouette.image), drawn in that order; a comma
@@ -44,115 +45,6 @@ typedef enum npr_save {
 } npr_save;
 
 #define NPR_SAVE_CHOICES "first|none|frames|all"
-
-/* X(id, name, type, default, min, max, choices, help) */
-#define NPR_HARNESS_KEYS(X)                                                  \
-    X(MODEL, "model", STRING, "bunny", 0, 0, NULL,                           \
-      "a built-in model name or a mesh file path")                           \
-    X(SHADE, "shade", STRING, "none", 0, 0, NULL,                            \
-      "shading variant, or none")                                            \
-    X(LINES, "lines", STRING, "none", 0, 0, NULL,                            \
-      "line variant, or none; several joined by '+' are drawn in order")     \
-    X(FACES, "faces", ENUM, "on", 0, 0, "on|off",                            \
-      "off (with lines= and shade=none): the surface only hides lines, "   \
-      "in a depth-only pass, as the 2004 x key; on with shade=none: lines "  \
-      "with nothing hiding them")                                            \
-    X(BACKEND, "backend", ENUM, "egl", 0, 0,                                 \
-      "egl|egl-device|egl-surfaceless|osmesa", "GL backend")                 \
-    X(SIZE, "size", SIZE, "512x512", 1, 16384, NULL,                         \
-      "render target size in pixels")                                        \
-    X(SAMPLES, "samples", INT, "0", 0, 64, NULL,                             \
-      "MSAA samples (0: none)")                                              \
-    X(FRAMES, "frames", INT, "300", 1, 10000000, NULL,                       \
-      "timed frames per repetition")                                         \
-    X(WARMUP, "warmup", INT, "30", 0, 1000000, NULL,                         \
-      "untimed frames before each repetition")                               \
-    X(REPEAT, "repeat", INT, "3", 1, 1000, "auto",                           \
-      "repetitions of the cell; auto: until the 95% interval of its median "  \
-      "frame time is within target= of it (at least 6, at most repeat_max=)") \
-    X(TARGET, "target", FLOAT, "3", 0.1, 1000, NULL,                         \
-      "repeat=auto's goal: the interval's half-width, in percent of the "    \
-      "median")                                                              \
-    X(REPEAT_MAX, "repeat_max", INT, "30", 6, 1000, NULL,                    \
-      "repeat=auto's cap on repetitions")                                    \
-    X(RATIO_BASE, "ratio_base", STRING, "auto", 0, 0, NULL,                  \
-      "the variant this cell's speed ratio is taken against, in a cell of "  \
-      "the same model and size (auto: its family's base, which `nprbench "   \
-      "list families` shows, or for line variants of several families its "  \
-      "shade= without lines; full: its own variant at lod=1)")               \
-    X(CAMERA, "camera", ENUM, "orbit", 0, 0, NPR_CAMERA_CHOICES,             \
-      "camera path: static holds the pose azimuth=, elevation= and "         \
-      "distance= give; flight replays flight='s poses, one a frame")         \
-    X(AZIMUTH, "azimuth", FLOAT, "30", -NPR_POSE_AZIMUTH_MAX,                \
-      NPR_POSE_AZIMUTH_MAX, NULL,                                            \
-      "camera=static's eye: degrees about +y, measured from +z")             \
-    X(ELEVATION, "elevation", FLOAT, "10", -NPR_POSE_ELEVATION_MAX,          \
-      NPR_POSE_ELEVATION_MAX, NULL,                                          \
-      "camera=static's eye: degrees above the xz plane")                     \
-    X(DISTANCE, "distance", FLOAT, "3", NPR_POSE_DISTANCE_MIN,               \
-      NPR_POSE_DISTANCE_MAX, NULL,                                           \
-      "camera=static's eye: distance from the model's centre in model "      \
-      "units (the model fills the unit sphere)")                             \
-    X(FLIGHT, "flight", STRING, "", 0, 0, NULL,                              \
-      "camera=flight's file (none by default; a path without ':' or "        \
-      "','): '"                                                              \
-      NPR_FLIGHT_HEADER "', then one 'AZIMUTH ELEVATION DISTANCE' line a "   \
-      "frame; frames past its last pose wrap round to its first")            \
-    X(PROJECTION, "projection", ENUM, "perspective", 0, 0,                   \
-      "perspective|ortho", "camera projection (ortho: the same view height "\
-      "at the origin as perspective's 45 degrees)")                          \
-    X(NEAR, "near", FLOAT, "0", 0, 1e9, NULL,                                \
-      "near plane's distance from the eye, in model units (the model fills " \
-      "the unit sphere; 0: automatic, the path's distance - 1.05)")         \
-    X(FAR, "far", FLOAT, "0", 0, 1e9, NULL,                                  \
-      "far plane's distance from the eye, in model units (0: automatic, "   \
-      "distance + 1.05); must exceed near= when both are set; a 24-bit "    \
-      "depth buffer too coarse for the pair is reported in `warning`")      \
-    X(SPEED, "speed", FLOAT, "1", -360, 360, NULL,                           \
-      "camera path rate (1: one degree of orbit per frame; static and "      \
-      "flight do not move by it)")                                           \
-    X(LIGHT, "light", ENUM, "camera", 0, 0, "camera|world|object",           \
-      "frame the light is fixed in (world and object coincide: the model "  \
-      "does not move in the world)")                                         \
-    X(LIGHT_AZIMUTH, "light_azimuth", FLOAT, "-75", -3600, 3600, NULL,       \
-      "the light's direction in light='s frame: degrees about its up axis "  \
-      "from its +z (towards the viewer for light=camera), negative to the "  \
-      "left; the default lights from well to the left, so that "             \
-      "cool-to-warm shading shows both its ends")                            \
-    X(LIGHT_ELEVATION, "light_elevation", FLOAT, "30", -90, 90, NULL,        \
-      "the light's degrees above the horizontal plane of light='s frame")    \
-    X(SEED, "seed", INT, "1", 0, 4294967295.0, NULL,                         \
-      "seed of every random choice")                                         \
-    X(SYNC, "sync", ENUM, "finish", 0, 0, "finish|fence",                    \
-      "how a frame's end is waited for: glFinish or a fence")                \
-    X(OPT, "opt", ENUM, "cache", 0, 0, "cache|none",                         \
-      "vertex order: meshoptimizer's cache and fetch order, or the file's")   \
-    X(LOD, "lod", FLOAT, "1", 0.0001, 1, "auto|path",                        \
-      "level of detail: a target fraction of the triangles "                 \
-      "(meshopt_simplify); auto: the coarsest level whose error projects "   \
-      "to at most lod_px= pixels where the path comes closest; path: a "     \
-      "level chosen each frame by the same rule at its distance")            \
-    X(LOD_PX, "lod_px", FLOAT, "0.5", 0.001, 1000, NULL,                     \
-      "lod=auto and lod=path's tolerance: the most pixels a level's "        \
-      "geometric error may span on screen")                                  \
-    X(DURATION, "duration", FLOAT, "0", 0, 86400, NULL,                      \
-      "seconds of timed frames per repetition instead of frames= (0: off)")  \
-    X(CAPTURES, "captures", INT, "32", 0, 100000, NULL,                      \
-      "frames replayed untimed for the stability and accuracy metrics")      \
-    X(CAPTURE_STRIDE, "capture_stride", INT, "1", 1, 10000, NULL,            \
-      "path frames between captures")                                        \
-    X(SAVE, "save", ENUM, "first", 0, 0, NPR_SAVE_CHOICES,                   \
-      "captured frames kept in RUN_DIR/frames/cell-NNN/: capture-0000.png "  \
-      "only (first, for a report's contact sheet), none, every capture as "  \
-      "PNG (frames), or also each one's depth and position as EXR (all)")    \
-    X(REF, "ref", ENUM, "off", 0, 0, "off|on",                                \
-      "compare with the family's reference: at 4x4 supersampling, or for "   \
-      "pencil the target tone (tone_err)")                                   \
-    X(CELL_TIMEOUT, "cell_timeout", FLOAT, "120", 1, 86400, NULL,            \
-      "seconds a cell's process may take before it is stopped")             \
-    X(SPLIT, "split", INT, "8", 1, 64, NULL,                                 \
-      "draw the mesh in N parts with a glFlush between (llvmpipe overlaps "  \
-      "rasterizing a part with transforming the next)")
 
 typedef enum npr_key {
 #define NPR_KEY_ENUM(id, ...) NPR_KEY_##id,
@@ -328,24 +220,25 @@ int npr_suite_parse(const char *text, size_t n, const char *name,
  * ("silhouette.tree.width=2:silhouette.image.width=2:..."). */
 void npr_cell_params_text(const npr_cell *c, char *buf, size_t n);
 
-/* Keys added after runs were recorded: npr_cell_spec_text writes one only
- * where the cell holds another value than its default, so that a cell
- * that leaves them alone keeps the spec text it had before they existed
- * (runs.csv's `spec` column, `nprbench compare`'s cell matching and the
- * suite digest all read that text), and a spec without them means their
- * defaults. A harness key added from now on belongs in this list. */
-#define NPR_LATE_KEYS(X)                                                     \
-    X(AZIMUTH) X(ELEVATION) X(DISTANCE) X(FLIGHT) X(LOD_PX)
+/* 1 when late key k's default is the value builds without k implied
+ * (within k's tolerance): where a cell holds that default, a spec without
+ * k means the same to this build and to those. 0 for a key that is not
+ * NPR_ATTR_LATE (results/spec_keys.h). */
+int npr_key_default_is_implied(npr_key k);
 
-/* 1 when k is in NPR_LATE_KEYS. */
-int npr_key_is_late(npr_key k);
+/* 1 when the cell holds the value builds without late key k implied,
+ * numbers within k's tolerance: such a build runs the cell as this one
+ * does with k left out. 0 for a key that is not NPR_ATTR_LATE. */
+int npr_cell_key_is_implied(const npr_cell *c, npr_key k);
 
 /* 1 when the cell holds key k's default, the values compared as parsed
  * (target=3.0 holds the default 3). */
 int npr_cell_key_at_default(const npr_cell *c, npr_key k);
 
-/* The cell's full spec: every harness key (but NPR_LATE_KEYS at their
- * defaults), then the params. Running it with -b reproduces the cell. */
+/* The cell's full spec: every harness key, then the params; a late key
+ * that holds a default builds without it implied is left out, unless it
+ * is NPR_ATTR_WRITTEN (results/spec_keys.h says why). Running it with -b
+ * reproduces the cell. */
 void npr_cell_spec_text(const npr_cell *c, char *buf, size_t n);
 
 /* Checks the cell's camera keys against its path and loads camera=flight's

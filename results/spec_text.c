@@ -3,6 +3,23 @@
 #include <stdio.h>
 #include <string.h>
 
+const npr_spec_key npr_spec_keys[] = {
+#define NPR_SPEC_KEY(id, name, type, def, min, max, choices, attrs, implied, \
+                     tol, help)                                              \
+    {name, attrs, implied, tol},
+    NPR_HARNESS_KEYS(NPR_SPEC_KEY)
+#undef NPR_SPEC_KEY
+    {NULL, 0, NULL, 0},
+};
+
+const npr_spec_key *npr_spec_key_find(const char *name)
+{
+    for (const npr_spec_key *k = npr_spec_keys; k->name; k++)
+        if (strcmp(k->name, name) == 0)
+            return k;
+    return NULL;
+}
+
 static int token_is(const char *p, size_t len, const char *key, size_t k)
 {
     return len > k && strncmp(p, key, k) == 0 && p[k] == '=';
@@ -55,6 +72,17 @@ void npr_spec_without_keys(const char *spec, const char *const *keys,
         if (*p == ':')
             p++;
     }
+}
+
+void npr_spec_without_attrs(const char *spec, unsigned attrs, char *out,
+                            size_t n)
+{
+    const char *keys[sizeof npr_spec_keys / sizeof *npr_spec_keys];
+    size_t nkeys = 0;
+    for (const npr_spec_key *k = npr_spec_keys; k->name; k++)
+        if (k->attrs & attrs)
+            keys[nkeys++] = k->name;
+    npr_spec_without_keys(spec, keys, nkeys, out, n);
 }
 
 int npr_spec_with(const char *spec, const char *key, const char *value,

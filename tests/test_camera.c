@@ -160,13 +160,53 @@ static void default_cell_spec_text_is_what_it_was(void **state)
     }
 }
 
-static void late_keys_are_the_pose_keys_flight_and_lod_px(void **state)
+/* The late keys are the ten that builds from before ratio_base= lack
+ * (b43fd55 knows none of them). Each one's default is what those builds
+ * implied, but the light's, whose default light is new: the spec text
+ * leaves out the others at their defaults, but the three NPR_ATTR_WRITTEN
+ * ones that runs.csv has always named. */
+static void late_keys_are_the_keys_older_builds_lack(void **state)
 {
-    for (int k = 0; k < NPR_KEY_COUNT; k++)
-        assert_int_equal(npr_key_is_late((npr_key)k),
-                         k == NPR_KEY_AZIMUTH || k == NPR_KEY_ELEVATION ||
-                             k == NPR_KEY_DISTANCE || k == NPR_KEY_FLIGHT ||
-                             k == NPR_KEY_LOD_PX);
+    for (int k = 0; k < NPR_KEY_COUNT; k++) {
+        int pose = k == NPR_KEY_AZIMUTH || k == NPR_KEY_ELEVATION ||
+                   k == NPR_KEY_DISTANCE || k == NPR_KEY_FLIGHT ||
+                   k == NPR_KEY_LOD_PX;
+        int stats = k == NPR_KEY_RATIO_BASE || k == NPR_KEY_TARGET ||
+                    k == NPR_KEY_REPEAT_MAX;
+        int light = k == NPR_KEY_LIGHT_AZIMUTH || k == NPR_KEY_LIGHT_ELEVATION;
+        unsigned attrs = npr_spec_keys[k].attrs;
+        assert_int_equal(!!(attrs & NPR_ATTR_LATE), pose || stats || light);
+        assert_int_equal(!!(attrs & NPR_ATTR_WRITTEN), stats);
+        assert_int_equal(npr_key_default_is_implied((npr_key)k),
+                         pose || stats);
+    }
+}
+
+/* The light before the light keys, (-0.3, 0.5, 1), is what they imply,
+ * within their tolerance (npr_cell_key_is_implied): written as the builds
+ * of the light keys' first default wrote it, and rounded to two places. */
+static void the_light_keys_imply_the_old_light(void **state)
+{
+    static const char *const old[] = {
+        "model=sphere:light_azimuth=-16.699244:light_elevation=25.590373",
+        "model=sphere:light_azimuth=-16.70:light_elevation=25.59",
+    };
+    npr_cell_list l;
+    for (size_t i = 0; i < sizeof old / sizeof *old; i++) {
+        expand_one(old[i], &l);
+        const npr_cell *c = &l.cells[0];
+        assert_true(npr_cell_key_is_implied(c, NPR_KEY_LIGHT_AZIMUTH));
+        assert_true(npr_cell_key_is_implied(c, NPR_KEY_LIGHT_ELEVATION));
+        npr_cell_list_free(&l);
+    }
+    expand_one("model=sphere:light_azimuth=-16.75", &l);
+    assert_false(npr_cell_key_is_implied(&l.cells[0], NPR_KEY_LIGHT_AZIMUTH));
+    /* the default light is not the old one */
+    assert_false(
+        npr_cell_key_is_implied(&l.cells[0], NPR_KEY_LIGHT_ELEVATION));
+    /* a key that is not late implies nothing */
+    assert_false(npr_cell_key_is_implied(&l.cells[0], NPR_KEY_LIGHT));
+    npr_cell_list_free(&l);
 }
 
 /* `nprbench ab`'s CELL_SPEC, which older builds must accept, names none
@@ -516,7 +556,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(default_cell_spec_text_is_what_it_was),
-        cmocka_unit_test(late_keys_are_the_pose_keys_flight_and_lod_px),
+        cmocka_unit_test(late_keys_are_the_keys_older_builds_lack),
+        cmocka_unit_test(the_light_keys_imply_the_old_light),
         cmocka_unit_test(ab_cell_spec_leaves_the_pose_keys_out),
         cmocka_unit_test(static_defaults_give_the_old_matrices),
         cmocka_unit_test(static_pose_puts_the_eye_where_the_formula_says),

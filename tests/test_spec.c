@@ -1347,10 +1347,64 @@ static void spec_tokens_are_found_and_left_out_by_key(void **state)
     assert_string_equal(v, "");
 }
 
+/* The key table's two expansions (npr_harness_params for parsing,
+ * npr_spec_keys for results/) are the same keys in npr_key's order, and
+ * every key's attributes hang together: an implied value exactly where a
+ * key is late, one that parses as the key's type, and NPR_ATTR_WRITTEN
+ * only on late keys. */
+static void key_table_attributes_agree_with_its_keys(void **state)
+{
+    (void)state;
+    int k = 0;
+    for (; npr_harness_params[k].name; k++) {
+        const npr_param_def *d = &npr_harness_params[k];
+        const npr_spec_key *a = &npr_spec_keys[k];
+        assert_non_null(a->name);
+        assert_string_equal(a->name, d->name);
+        assert_ptr_equal(npr_spec_key_find(d->name), a);
+        int late = (a->attrs & NPR_ATTR_LATE) != 0;
+        assert_int_equal(a->implied != NULL, late);
+        if (a->attrs & NPR_ATTR_WRITTEN)
+            assert_true(late);
+        assert_true(a->tol >= 0);
+        if (!late)
+            assert_true(a->tol == 0);
+        npr_value v;
+        char err[256];
+        if (late && npr_param_parse(d, a->implied, &v, err, sizeof err))
+            fail_msg("%s's implied value: %s", d->name, err);
+    }
+    assert_int_equal(k, NPR_KEY_COUNT);
+    assert_null(npr_spec_keys[k].name);
+    assert_null(npr_spec_key_find("width")); /* a variant's key */
+    assert_null(npr_spec_key_find("set"));
+}
+
+/* What compare matches cells by and labels leave out, read from the
+ * table: the untimed keys go, every other token stays. */
+static void spec_without_attrs_leaves_out_the_keys_that_have_them(
+    void **state)
+{
+    (void)state;
+    const char *spec = "model=cube:save=none:target=5:width=2:"
+                       "cell_timeout=9:ratio_base=auto:repeat_max=7:seed=3";
+    char out[256];
+    npr_spec_without_attrs(spec, NPR_ATTR_UNTIMED, out, sizeof out);
+    assert_string_equal(out, "model=cube:width=2:seed=3");
+    npr_spec_without_attrs(spec, NPR_ATTR_HIDDEN, out, sizeof out);
+    assert_string_equal(out, "model=cube:target=5:width=2:ratio_base=auto:"
+                             "repeat_max=7:seed=3");
+    npr_spec_without_attrs(spec, 0, out, sizeof out);
+    assert_string_equal(out, spec);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(spec_tokens_are_found_and_left_out_by_key),
+        cmocka_unit_test(key_table_attributes_agree_with_its_keys),
+        cmocka_unit_test(
+            spec_without_attrs_leaves_out_the_keys_that_have_them),
         cmocka_unit_test(
             plain_spec_gives_one_cell_with_its_values_over_defaults),
         cmocka_unit_test(empty_spec_is_one_cell_of_defaults),
