@@ -13,23 +13,16 @@
 #include "spec_text.h"
 #include "stats.h"
 
-/* What cells are matched by: the spec without the keys that change
- * nothing timed: save= (which frames the untimed capture pass keeps),
- * cell_timeout= (how long a cell may take), ratio_base= (which cell a
- * speed ratio is taken against), target= and repeat_max= (when
- * repeat=auto stops). Runs that differ only there still compare, and so
- * do runs from before ratio_base=, target= and repeat_max= existed.
+/* What cells are matched by: the spec without its untimed keys
+ * (NPR_ATTR_UNTIMED, spec_keys.h), so that runs that differ only there
+ * still compare, and so do runs whose spec text lacks one of them.
  * malloc'd. */
 static char *match_key(const char *spec)
 {
-    static const char *const untimed[] = {"save", "cell_timeout",
-                                          "ratio_base", "target",
-                                          "repeat_max"};
     size_t n = strlen(spec) + 1;
     char *a = malloc(n);
     if (a)
-        npr_spec_without_keys(spec, untimed,
-                              sizeof untimed / sizeof *untimed, a, n);
+        npr_spec_without_attrs(spec, NPR_ATTR_UNTIMED, a, n);
     return a;
 }
 

@@ -28,15 +28,13 @@ static void variants_of_spec(const char *spec, char *out, size_t n)
     npr_label_variants(shade[0] ? shade : "none", lines, faces, out, n);
 }
 
-/* Keys a label never shows: the variants (shown first), and keys that
- * change nothing timed or drawn. */
+/* Whether a label may show key: not a hidden key (NPR_ATTR_HIDDEN,
+ * spec_keys.h), nor model= unless show_model. */
 static int label_key(const char *key, int show_model)
 {
-    static const char *const hidden[] = {"shade", "lines", "faces", "save",
-                                         "cell_timeout"};
-    for (size_t i = 0; i < sizeof hidden / sizeof *hidden; i++)
-        if (strcmp(key, hidden[i]) == 0)
-            return 0;
+    const npr_spec_key *k = npr_spec_key_find(key);
+    if (k && (k->attrs & NPR_ATTR_HIDDEN))
+        return 0;
     return show_model || strcmp(key, "model") != 0;
 }
 

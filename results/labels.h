@@ -25,8 +25,7 @@ void npr_label_variants(const char *shade, const char *lines,
 /* Labels for n cells given by their full specs (key=value joined by ':',
  * as runs.csv's spec column): each cell's variants, then every key=value
  * of its spec that some other of these cells with the same variants has
- * otherwise (save=, cell_timeout= and faces=
- * aside, and model= unless
+ * otherwise (the hidden keys of spec_keys.h aside, and model= unless
  * show_model): "pencil.shader space=object textures=1". out holds n
  * labels. */
 void npr_label_cells(const char *const *specs, size_t n, int show_model,
