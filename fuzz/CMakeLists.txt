@@ -11,7 +11,25 @@ function(npr_fuzz name seconds_long)
     ${NPR_FUZZ_COMPILE})
   target_link_options(fuzz_${name} PRIVATE ${NPR_FUZZ_LINK})
   set(dict)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_dict.c)
+    # The dictionary is <name>.dict's tokens and the names the build's
+    # tables hold, which <name>_dict.c appends, so that a new key or
+    # variant needs no edit to a list here.
+    add_executable(${name}_dict ${name}_dict.c)
+    target_link_libraries(${name}_dict PRIVATE npr)
+    target_compile_options(${name}_dict PRIVATE ${NPR_WARNINGS}
+      ${NPR_FUZZ_COMPILE})
+    # The library is built for fuzzing; the sanitizers' runtimes stand in
+    # for libFuzzer's coverage hooks.
+    target_link_options(${name}_dict PRIVATE -fsanitize=address,undefined)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/${name}.dict)
+    add_custom_command(OUTPUT ${out}
+      COMMAND ${name}_dict ${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict > ${out}
+      DEPENDS ${name}_dict ${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict
+      VERBATIM)
+    add_custom_target(${name}_dict_file ALL DEPENDS ${out})
+    set(dict -dict=${out})
+  elseif(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict)
     set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict)
   endif()
   set(run ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:fuzz_${name}>
