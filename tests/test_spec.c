@@ -22,6 +22,7 @@
 #include <cmocka.h>
 
 #include "labels.h"
+#include "family.h"
 #include "spec.h"
 #include "spec_test.h"
 
@@ -915,8 +916,9 @@ static void shipped_suites_load(void **state)
         if (strcmp(de->d_name, "lines.suite") == 0) {
             for (int i = 0; npr_variants[i]; i++) {
                 const npr_variant *v = npr_variants[i];
-                if (v->kind != NPR_KIND_LINES)
-                    continue;
+                const npr_family *f = npr_family_of_variant(v->name);
+                if (v->kind != NPR_KIND_LINES || (f && f->hidden))
+                    continue; /* the harness's own test variants */
                 int cells = 0;
                 for (size_t c = 0; c < l.count; c++)
                     cells += l.cells[c].variant[NPR_KIND_LINES] == v;
