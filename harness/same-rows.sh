@@ -80,7 +80,7 @@ if set(a) != set(b):
     bad.append('cells differ: %s' % sorted(set(a) ^ set(b))[:10])
 for cell in sorted(set(a) & set(b), key=int):
     for col in a[cell]:
-        if col in clock or col.startswith('ft_'):
+        if col in clock or col.startswith('ft_') or col.endswith('_ms'):
             continue
         ncol = renamed.get(col, col) if col not in b[cell] else col
         want, got = a[cell][col], b[cell].get(ncol)
