@@ -1,22 +1,14 @@
 #include "capture.h"
 
 #include <stdarg.h>
-
-#include <errno.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "fs.h"
 #include "gl.h"
 #include "image.h"
-#include "mesh.h"
-#include "sil_score.h"
-#include "stability.h"
 #include "scorer.h"
-#include "tone_repro.h"
 
 /* The harness's own surface pass: object-space position (mode 0, into a
  * float target), the plain diffuse tone max(n.l, 0) per vertex (mode 1)
