@@ -126,6 +126,17 @@ add_library(npr_results STATIC
 )
 target_include_directories(npr_results PUBLIC results)
 target_link_libraries(npr_results PUBLIC npr_algorithms PkgConfig::OIIO)
+# The revision the binary is built from (env.json's binary_revision): a
+# C file rewritten at every build when the revision changed
+# (cmake/revision.cmake), so only it recompiles.
+set(NPR_REVISION_C ${CMAKE_BINARY_DIR}/generated/npr_revision.c)
+add_custom_target(npr_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${NPR_REVISION_C}
+          -P ${CMAKE_SOURCE_DIR}/cmake/revision.cmake
+  BYPRODUCTS ${NPR_REVISION_C}
+  COMMENT "binary revision")
+target_sources(npr_results PRIVATE ${NPR_REVISION_C})
+add_dependencies(npr_results npr_revision)
 npr_layer_options(npr_results)
 
 # Every file in variants/ (a new variant is its file there and its line in
@@ -160,13 +171,16 @@ add_library(npr_harness STATIC
   harness/mesh_cache.c
   harness/model.c
   harness/model_cache.c
+  harness/resume.c
   harness/run.c
   harness/runner.c
+  harness/run_table.c
   harness/runs_row.c
   harness/shapes.c
   harness/spec.c
   harness/spec_variants.c
   harness/spec_truth.c
+  harness/unit_merge.c
 )
 target_include_directories(npr_harness PUBLIC harness)
 target_link_libraries(npr_harness PUBLIC npr_variants npr_results

@@ -15,12 +15,15 @@
 #include "env.h"
 #include "family.h"
 #include "fs.h"
+#include "json.h"
 #include "malloc_tuning.h"
 #include "merge.h"
 #include "model.h"
 #include "report.h"
+#include "resume.h"
 #include "run.h"
 #include "spec.h"
+#include "table.h"
 
 #define RUNS_DIR NPR_SOURCE_DIR "/results/runs"
 
@@ -59,8 +62,11 @@ static const char usage_run[] =
     "a fresh seeded order, so that the machine's drift from minute to minute\n"
     "lands on every cell alike and a cell's repetitions pair with its base\n"
     "cell's round by round. Ctrl-C stops at the end of the current round\n"
-    "(with --sequential, after the current cell); cells with 2 or more\n"
-    "repetitions by then get their rows, marked interrupted.\n"
+    "(with --sequential, after the current cell), and so do SIGTERM and\n"
+    "SIGHUP; cells with 2 or more repetitions by then get their rows,\n"
+    "marked interrupted. A second signal stops at once. Each repetition's\n"
+    "lines are written as it ends, so `--resume DIR` continues a run that\n"
+    "was interrupted, stopped or killed, running only what is missing.\n"
     "\n"
     "A spec is key=value pairs joined by ':', e.g.\n"
     "  model=bunny:shade=gooch.vertex:frames=300\n"
@@ -86,6 +92,16 @@ static const char usage_run[] =
     "                       whose number in the whole suite is I modulo N,\n"
     "                       keeping those numbers; join the shards' run\n"
     "                       directories with `nprbench merge`\n"
+    "  --resume DIR         continue the run in DIR: keep its rows (but those\n"
+    "                       marked interrupted) and every repetition it\n"
+    "                       wrote whole, run the rest in the same rounds,\n"
+    "                       and mark the cells continued in runs.csv's\n"
+    "                       `resumed`. Without a SUITE or -b, the run's own\n"
+    "                       command line (env.json) is used; the suite, the\n"
+    "                       schedule, the shard, this binary's revision and\n"
+    "                       the machine must match env.json's\n"
+    "  --force              with --resume: continue even where they do not\n"
+    "                       match (env.json's resume_forced says what)\n"
     "  -h, --help           this text\n"
     "\n"
     "exit status: 0 every cell ran; 1 some cells failed (their rows say\n"
@@ -389,8 +405,8 @@ static int make_run_dir(const char *out_opt, const char *label, char *dir,
 
 /* `nprbench run`'s options. */
 typedef struct run_args {
-    const char *out, *backend;
-    int tuning_on, nspecs, nsuites, interleave;
+    const char *out, *backend, *resume;
+    int tuning_on, nspecs, nsuites, interleave, force;
     int in_process, shard_i, shard_n;
     unsigned interleave_seed;
     const char **specs, **suites; /* argc entries each */
@@ -407,7 +423,8 @@ static int parse_run_args(int argc, char **argv, run_args *ra)
             fputs(usage_run, stdout);
             return 1;
         } else if (strcmp(a, "-b") == 0 || strcmp(a, "--bench") == 0 ||
-                   strcmp(a, "--out") == 0 || strcmp(a, "--backend") == 0) {
+                   strcmp(a, "--out") == 0 || strcmp(a, "--backend") == 0 ||
+                   strcmp(a, "--resume") == 0) {
             if (!has_next) {
                 fprintf(stderr, "nprbench run: %s needs an argument\n%s", a,
                         usage_run);
@@ -418,8 +435,12 @@ static int parse_run_args(int argc, char **argv, run_args *ra)
                 ra->specs[ra->nspecs++] = v;
             else if (strcmp(a, "--out") == 0)
                 ra->out = v;
+            else if (strcmp(a, "--resume") == 0)
+                ra->resume = v;
             else
                 ra->backend = v;
+        } else if (strcmp(a, "--force") == 0) {
+            ra->force = 1;
         } else if (strcmp(a, "--no-malloc-tuning") == 0) {
             ra->tuning_on = 0;
         } else if (strcmp(a, "--interleave") == 0) {
@@ -469,7 +490,16 @@ static int parse_run_args(int argc, char **argv, run_args *ra)
             ra->suites[ra->nsuites++] = a;
         }
     }
-    if (ra->nspecs == 0 && ra->nsuites == 0) {
+    if (ra->resume && ra->out) {
+        fprintf(stderr, "nprbench run: --resume %s continues the run in %s; "
+                "leave out --out\n", ra->resume, ra->resume);
+        return -1;
+    }
+    if (ra->force && !ra->resume) {
+        fprintf(stderr, "nprbench run: --force goes with --resume DIR\n");
+        return -1;
+    }
+    if (ra->nspecs == 0 && ra->nsuites == 0 && !ra->resume) {
         fprintf(stderr, "nprbench run: name a suite or give -b SPEC\n%s",
                 usage_run);
         return -1;
@@ -508,6 +538,102 @@ static void shard_cells(npr_cell_list *cells, int shard_i, int shard_n,
         snprintf(shard, 32, "%d/%d", shard_i, shard_n);
 }
 
+/* --resume DIR: reads DIR/env.json into *env and, when the command line
+ * names no suite or spec, parses the run's own (env.json's command_line,
+ * less --out, --resume and --force) into ra, its specs and suites
+ * reallocated to fit; *old holds that command line. Returns 0, or -1
+ * after a message. */
+static int resume_args(run_args *ra, char **env, char ***old)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/env.json", ra->resume);
+    if (!(*env = npr_file_slurp(path))) {
+        fprintf(stderr, "nprbench run: --resume %s: cannot read %s: %s; it "
+                "is not a run directory, or its run stopped before it "
+                "began: start it again with --out\n", ra->resume, path,
+                strerror(errno));
+        return -1;
+    }
+    if (ra->nspecs || ra->nsuites)
+        return 0;
+    int n = npr_json_strings(*env, "command_line", old);
+    if (n < 2 || strcmp((*old)[1], "run") != 0) {
+        fprintf(stderr, "nprbench run: --resume %s: %s holds no `nprbench "
+                "run` command line; give the run's suites or -b specs "
+                "again\n", ra->resume, path);
+        return -1;
+    }
+    char **args = calloc((size_t)n + 1, sizeof *args);
+    const char **specs = calloc((size_t)n + 1, sizeof *specs);
+    const char **suites = calloc((size_t)n + 1, sizeof *suites);
+    int k = 0, rc = -1;
+    if (!args || !specs || !suites) {
+        fprintf(stderr, "nprbench: out of memory\n");
+        goto done;
+    }
+    for (int i = 2; i < n; i++) {
+        const char *a = (*old)[i];
+        if (strcmp(a, "--out") == 0 || strcmp(a, "--resume") == 0)
+            i++; /* and its directory */
+        else if (strcmp(a, "--force") != 0)
+            args[k++] = (*old)[i];
+    }
+    run_args again = {.tuning_on = 1, .interleave = 1, .interleave_seed = 1,
+                      .specs = specs, .suites = suites};
+    if (parse_run_args(k, args, &again) != 0) {
+        fprintf(stderr, "nprbench run: --resume %s: the run's command line "
+                "in %s does not parse (above)\n", ra->resume, path);
+        goto done;
+    }
+    again.resume = ra->resume;
+    again.force = ra->force;
+    free(ra->specs);
+    free(ra->suites);
+    *ra = again;
+    specs = suites = NULL;
+    rc = 0;
+done:
+    free(args);
+    free(specs);
+    free(suites);
+    return rc;
+}
+
+/* --resume: what of env.json does not match this run; refuses unless
+ * --force. Fills the resume's fields of o (their text in forced and
+ * start, which must outlive o). Returns 0, or -1 after a message. */
+static int resume_check(const run_args *ra, const char *env,
+                        const char *digest, long total, const char *shard,
+                        npr_run_opts *o, char *forced, size_t nforced,
+                        char start[NPR_ENV_TIME_LEN])
+{
+    char what[2048], was[1024], count[32];
+    int bad = npr_resume_mismatch(env, digest, total, shard,
+                                  ra->interleave ? "rounds" : "sequential",
+                                  ra->interleave_seed, what, sizeof what);
+    if (bad && !ra->force) {
+        fprintf(stderr, "nprbench run: --resume %s: the run cannot be "
+                "continued as it began: %s. Give the same suites, specs and "
+                "options with the build that began it, on its machine; or "
+                "add --force to continue anyway (env.json records it)\n",
+                ra->resume, what);
+        return -1;
+    }
+    npr_json_flat_value(env, "resume_forced", was, sizeof was);
+    snprintf(forced, nforced, "%s%s%s", was, *was && bad ? "; " : "",
+             bad ? what : "");
+    npr_json_flat_value(env, "start_time", start, NPR_ENV_TIME_LEN);
+    npr_json_flat_value(env, "resumes", count, sizeof count);
+    o->resume = 1;
+    o->start_time = start;
+    o->resumes = strtol(count, NULL, 10) + 1;
+    o->resume_forced = *forced ? forced : NULL;
+    if (bad)
+        fprintf(stderr, "nprbench run: --resume %s --force: continuing "
+                "although %s\n", ra->resume, what);
+    return 0;
+}
+
 static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
 {
     run_args ra = {.tuning_on = 1, .interleave = 1, .interleave_seed = 1};
@@ -518,6 +644,8 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
     npr_cell_list cells = {0};
     int rc = NPR_EXIT_USAGE;
     char err[2048];
+    char *env = NULL;  /* --resume: the run's env.json */
+    char **old = NULL; /* ... and its command line, when it gives it */
 
     if (!specs || !suites) {
         fprintf(stderr, "nprbench: out of memory\n");
@@ -529,6 +657,18 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
     if (parsed != 0) {
         rc = parsed > 0 ? NPR_EXIT_OK : NPR_EXIT_USAGE;
         goto done;
+    }
+    if (ra.resume) {
+        int got = resume_args(&ra, &env, &old);
+        specs = ra.specs; /* reallocated when env.json gave them */
+        suites = ra.suites;
+        if (got != 0)
+            goto done;
+        if (old) { /* env.json keeps the run's own command line */
+            for (full_argc = 0; old[full_argc]; full_argc++)
+                ;
+            full_argv = old;
+        }
     }
     char base[64] = "";
     if (ra.backend)
@@ -574,10 +714,6 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
     char tuning[256], dir[4096];
     /* Before any GL context exists: llvmpipe's allocations follow. */
     npr_malloc_tune(ra.tuning_on, tuning, sizeof tuning);
-    if (make_run_dir(ra.out, label, dir, sizeof dir) != 0) {
-        rc = NPR_EXIT_OUTPUT;
-        goto done;
-    }
     npr_run_opts opts = {.dir = dir, .malloc_tuning = tuning,
                          .interleave = ra.interleave,
                          .interleave_seed = ra.interleave_seed,
@@ -585,8 +721,22 @@ static int cmd_run(int argc, char **argv, int full_argc, char **full_argv)
                          .argv = full_argv, .numbers = numbers,
                          .shard = ra.shard_n ? shard : NULL,
                          .cells_total = total, .suite_digest = digest};
+    char forced[4096], start[NPR_ENV_TIME_LEN];
+    if (ra.resume) {
+        if (resume_check(&ra, env, digest, total, opts.shard, &opts, forced,
+                         sizeof forced, start) != 0)
+            goto done;
+        snprintf(dir, sizeof dir, "%s", ra.resume);
+    } else if (make_run_dir(ra.out, label, dir, sizeof dir) != 0) {
+        rc = NPR_EXIT_OUTPUT;
+        goto done;
+    }
     rc = npr_run_cells(&cells, &opts);
 done:
+    for (int i = 0; old && old[i]; i++)
+        free(old[i]);
+    free(old);
+    free(env);
     free(spec);
     free(numbers);
     npr_cell_list_free(&cells);

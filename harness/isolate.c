@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -73,6 +74,10 @@ static const char *signal_name(int sig)
     return s ? s : "unknown signal";
 }
 
+/* The child the parent waits for, for npr_isolate_kill_in_flight (0:
+ * none). One at a time: units run one after another. */
+static volatile sig_atomic_t in_flight;
+
 /* Forks a child with a pipe to the parent: fds[1] is the child's end,
  * fds[0] the parent's (each closes the other). In the child, Ctrl-C is
  * the parent's to act on, a fault kills it whatever handlers the parent
@@ -85,7 +90,7 @@ static pid_t fork_child(int fds[2], npr_cell_result *cell)
         return -1;
     }
     fflush(NULL);
-    pid_t pid = fork();
+    pid_t parent = getpid(), pid = fork();
     if (pid < 0) {
         snprintf(cell->error, sizeof cell->error, "fork: %s", strerror(errno));
         close(fds[0]);
@@ -93,7 +98,17 @@ static pid_t fork_child(int fds[2], npr_cell_result *cell)
         return -1;
     }
     if (pid == 0) {
+        /* Ctrl-C, SIGTERM and SIGHUP are the parent's to act on: the
+         * terminal sends the first and last to the whole process group,
+         * and a first one lets the unit finish (harness/run.c). */
         signal(SIGINT, SIG_IGN);
+        signal(SIGTERM, SIG_IGN);
+        signal(SIGHUP, SIG_IGN);
+        /* A parent that is killed takes its child along: an orphan would
+         * go on writing frames into a run being resumed. */
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() != parent)
+            _exit(1);
         static const int faults[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL,
                                      SIGABRT};
         for (size_t i = 0; i < sizeof faults / sizeof faults[0]; i++)
@@ -103,8 +118,16 @@ static pid_t fork_child(int fds[2], npr_cell_result *cell)
         close(fds[0]);
     } else {
         close(fds[1]);
+        in_flight = pid;
     }
     return pid;
+}
+
+void npr_isolate_kill_in_flight(void)
+{
+    pid_t pid = in_flight;
+    if (pid > 0)
+        kill(pid, SIGKILL);
 }
 
 int npr_isolate_unit(npr_unit_fn fn, void *arg, double seconds,
@@ -149,6 +172,7 @@ int npr_isolate_unit(npr_unit_fn fn, void *arg, double seconds,
     int wstatus = 0;
     while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR)
         ;
+    in_flight = 0;
     if (rc == -2) {
         free(ms);
         cell->status = NPR_CELL_TIMEOUT;
@@ -231,6 +255,7 @@ int npr_isolate_probe_model(const npr_cell *c, double seconds,
     int wstatus = 0;
     while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR)
         ;
+    in_flight = 0;
     if (timed_out) {
         snprintf(cell->error, sizeof cell->error, "%s: reading the model "
                  "took longer than cell_timeout=%gs; its process was killed",

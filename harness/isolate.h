@@ -33,4 +33,8 @@ int npr_isolate_unit(npr_unit_fn fn, void *arg, double seconds,
 int npr_isolate_probe_model(const npr_cell *c, double seconds,
                             npr_cell_result *cell);
 
+/* Kills the child the parent is waiting for, if any, with SIGKILL.
+ * Async-signal-safe: for a signal handler that stops the run at once. */
+void npr_isolate_kill_in_flight(void);
+
 #endif

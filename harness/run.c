@@ -20,12 +20,15 @@
 #include "pareto.h"
 #include "runner.h"
 #include "report.h"
+#include "resume.h"
 #include "labels.h"
 #include "ratios.h"
 #include "rng.h"
 #include "runs_csv.h"
 #include "runs_metrics.h"
 #include "runs_row.h"
+#include "run_table.h"
+#include "unit_merge.h"
 #include "scorer.h"
 #include "stats.h"
 
@@ -51,6 +54,9 @@ typedef struct cell_state {
     double spent; /* seconds its units took, against cell_timeout */
     int *round;   /* per repetition: 1-based round, 0 with --sequential */
     double *start_s; /* per repetition: seconds since the run started */
+    int kept;      /* --resume: its row from before stands (resume.h) */
+    int recovered; /* --resume: repetitions kept from before */
+    npr_runs_metrics rep_m; /* the last repetition's own metrics */
 } cell_state;
 
 typedef struct run_ctx {
@@ -70,6 +76,7 @@ typedef struct run_ctx {
     char write_error[1024]; /* the first failed write: "FILE failed: " and
                              * errno's text */
     size_t cells_done;
+    npr_resumed_cell *resumed; /* --resume: what the directory held */
 } run_ctx;
 
 static int cell_number(const run_ctx *x, size_t i)
@@ -146,79 +153,6 @@ static int do_unit(npr_runner *r, const npr_cell *c, const unit *u,
     return rc;
 }
 
-static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
-                         const unit *un, double *ms, int frames);
-
-/* Merges a unit's result into the cell's. */
-static void merge(npr_cell_result *cell, const npr_cell_result *u,
-                  const unit *un, double *ms, int frames)
-{
-    /* A repetition's fps from its frame times: the child's rep_fps array
-     * lived in the child's memory. */
-    double total = 0.0;
-    for (int i = 0; i < frames; i++)
-        total += ms[i];
-    if (un->rep >= 0)
-        cell->rep_fps[un->rep] = total > 0.0 ? frames / (total / 1e3) : 0.0;
-    merge_fields(cell, u, un, ms, frames);
-}
-
-static void merge_fields(npr_cell_result *cell, const npr_cell_result *u,
-                         const unit *un, double *ms, int frames)
-{
-    int first = !cell->backend[0];
-    if (first) {
-        memcpy(cell->backend, u->backend, sizeof cell->backend);
-        memcpy(cell->gl_vendor, u->gl_vendor, sizeof cell->gl_vendor);
-        memcpy(cell->gl_renderer, u->gl_renderer, sizeof cell->gl_renderer);
-        memcpy(cell->gl_version, u->gl_version, sizeof cell->gl_version);
-    }
-    /* The metrics by their merge rule (results/runs_metrics.h): FINISH
-     * and PREPARE are the parent's; FIRST from the first unit; MAX the
-     * most any unit's process held (buffers grow with the frames); MEAN's
-     * sum and count add over repetitions; CAPTURE from the capture unit. */
-#define ONE_FIELD(a) a
-#define MEAN_FIELDS(sum, count) sum, count
-#define MERGE_MEAN_(sum, count) cell->sum += u->sum, cell->count += u->count
-#define MERGE_MEAN_OF(...) MERGE_MEAN_(__VA_ARGS__)
-#define MERGE_FINISH(col, f) (void)0
-#define MERGE_PREPARE(col, f) (void)0
-#define MERGE_FIRST(col, f)                                                  \
-    (void)(first ? cell->ONE_FIELD f = u->ONE_FIELD f : 0)
-#define MERGE_MAX(col, f)                                                    \
-    (void)(u->ONE_FIELD f > cell->ONE_FIELD f ? cell->ONE_FIELD f =          \
-                                                     u->ONE_FIELD f : 0)
-#define MERGE_MEAN(col, f)                                                   \
-    (void)(un->rep >= 0 ? (MERGE_MEAN_OF(MEAN_FIELDS f), 0) : 0)
-#define MERGE_CAPTURE(col, f)                                                \
-    (void)(un->rep < 0 ? (cell->scored.col = u->scored.col,                  \
-                          cell->scored.has_##col = u->scored.has_##col)      \
-                       : 0)
-#define MERGE_METRIC(col, type, fmt, when, merge, fields)                    \
-    MERGE_##merge(col, fields);
-    NPR_RUNS_METRICS(MERGE_METRIC)
-#undef MERGE_METRIC
-#undef MERGE_CAPTURE
-#undef MERGE_MEAN
-#undef MERGE_MAX
-#undef MERGE_FIRST
-#undef MERGE_PREPARE
-#undef MERGE_FINISH
-#undef MERGE_MEAN_OF
-#undef MERGE_MEAN_
-#undef MEAN_FIELDS
-#undef ONE_FIELD
-    if (un->rep >= 0) {
-        free(cell->rep_ms[un->rep]);
-        cell->rep_ms[un->rep] = ms;
-        cell->rep_frames[un->rep] = frames;
-        return;
-    }
-    /* the capture unit's tidy rows after the parent's (built.csv) */
-    npr_tidy_append(&cell->tidy, &u->tidy);
-    cell->captures = u->captures;
-}
-
 typedef struct unit_call {
     npr_runner *r;
     const npr_cell *c;
@@ -237,7 +171,7 @@ static int call_unit(void *arg, npr_cell_result *out, double **ms,
  * reply is merged into cell; otherwise cell gets status and error. */
 static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
                              const char *save_dir, double seconds,
-                             npr_cell_result *cell)
+                             npr_cell_result *cell, npr_runs_metrics *rep_m)
 {
     unit_call k = {r, c, u, save_dir};
     npr_cell_result res;
@@ -246,13 +180,13 @@ static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
     if (npr_isolate_unit(call_unit, &k, seconds, cell, &res, &ms, &frames) !=
         0)
         return -1;
-    merge(cell, &res, u, ms, frames);
+    npr_unit_merge(cell, &res, u->rep, ms, frames, rep_m);
     return 0;
 }
 
 static int run_unit_in_process(npr_runner *r, const npr_cell *c,
                                const unit *u, const char *save_dir,
-                               npr_cell_result *cell)
+                               npr_cell_result *cell, npr_runs_metrics *rep_m)
 {
     npr_cell_result res;
     double *ms;
@@ -261,56 +195,60 @@ static int run_unit_in_process(npr_runner *r, const npr_cell *c,
     if (rc != 0)
         snprintf(cell->error, sizeof cell->error, "%s", res.error);
     else
-        merge(cell, &res, u, ms, frames);
+        npr_unit_merge(cell, &res, u->rep, ms, frames, rep_m);
     npr_cell_result_free(&res);
     return rc;
 }
 
 /* ---- writing --------------------------------------------------------- */
 
-static int write_frames(FILE *f, int index, const npr_cell_result *res)
+static npr_run_summary *summaries; /* one per cell, for the closing table */
+
+/* Repetition r of a cell, as it ends: its frames into frames.csv, then
+ * its line in reps.csv (round, start time, median frame time and fps,
+ * what every statistic about speed takes as its unit, and its own
+ * metrics), each file's lines in one write. A kill leaves at most this
+ * repetition half-recorded, which --resume runs again (resume.h). */
+static int write_frames(FILE *f, int index, const npr_cell_result *res, int r)
 {
     long start = ftell(f);
-    for (int r = 0; r < res->repeats; r++)
-        for (int i = 0; i < res->rep_frames[r]; i++)
-            /* Plain numbers: no quoting needed; one flush a cell. */
-            fprintf(f, "%d,%d,%d,%.6f\n", index, r + 1, i, res->rep_ms[r][i]);
+    for (int i = 0; i < res->rep_frames[r]; i++)
+        /* Plain numbers: no quoting needed. */
+        fprintf(f, "%d,%d,%d,%.6f\n", index, r + 1, i, res->rep_ms[r][i]);
     return npr_csv_commit(f, start);
 }
 
-/* reps.csv: one row per repetition, with its round and start time, its
- * median frame time and fps (what every statistic about speed takes as
- * its unit). */
-static int write_reps(FILE *f, int index, const npr_cell_result *res,
-                      const cell_state *st)
+static int write_rep(FILE *f, int index, const npr_cell_result *res,
+                     const cell_state *st, int r)
 {
     long start = ftell(f);
-    for (int r = 0; r < res->repeats; r++) {
-        int n = res->rep_frames[r];
-        double median = 0.0;
-        if (n > 0 &&
-            npr_median_of_copy(res->rep_ms[r], (size_t)n, &median) != 0)
-            return -1;
-        char round[16] = "";
-        if (st->round[r] > 0)
-            snprintf(round, sizeof round, "%d", st->round[r]);
-        fprintf(f, "%d,%d,%s,%.3f,%d,%.6f,%.3f\n", index, r + 1, round,
-                st->start_s[r], n, median, res->rep_fps[r]);
-    }
+    int n = res->rep_frames[r];
+    double median = 0.0;
+    if (n > 0 && npr_median_of_copy(res->rep_ms[r], (size_t)n, &median) != 0)
+        return -1;
+    char round[16] = "";
+    if (st->round[r] > 0)
+        snprintf(round, sizeof round, "%d", st->round[r]);
+    fprintf(f, "%d,%d,%s,%.3f,%d,%.6f,%.3f", index, r + 1, round,
+            st->start_s[r], n, median, res->rep_fps[r]);
+    /* Ten digits: a resumed cell's means, merged back from these, print
+     * in runs.csv as the uninterrupted run's do. */
+    const npr_runs_metrics *m = &st->rep_m;
+#define REP_FMT_D "%.10g"
+#define REP_FMT_Z "%zu"
+#define REP_FMT_L "%ld"
+#define NPR_REP_METRIC(col, type, merge, fields)                             \
+    fputc(',', f);                                                           \
+    if (m->has_##col)                                                        \
+        fprintf(f, REP_FMT_##type, m->col);
+    NPR_REP_METRICS
+#undef NPR_REP_METRIC
+#undef REP_FMT_L
+#undef REP_FMT_Z
+#undef REP_FMT_D
+    fputc('\n', f);
     return npr_csv_commit(f, start);
 }
-
-typedef struct summary {
-    npr_cell_status status;
-    char error[120];
-    double fps, fps_lo, fps_hi, median_ms; /* fps_lo NaN: no interval */
-    char rmse[16], shower_door[16], recall[16]; /* "" when not measured;
-                                                   rmse: rmse_ref, or
-                                                   tone_err for pencil */
-    int number;          /* the cell's number in the whole suite */
-} summary;
-
-static summary *summaries; /* one per cell, for the closing table */
 
 /* Appends the scorers' tidy rows of a cell (npr_tidy_add) to their files
  * in dir, each "cell,ROW", a file's header first when it is new. Returns 0
@@ -360,8 +298,7 @@ static void write_fail(run_ctx *x, const char *file)
     x->write_failed = 1;
 }
 
-/* Writes cell i's row (and its frames, repetitions and tidy rows), then
- * frees its result. */
+/* Writes cell i's tidy rows and then its row, and frees its result. */
 static void write_cell(run_ctx *x, size_t i)
 {
     const npr_cell *c = &x->cells->cells[i];
@@ -374,14 +311,13 @@ static void write_cell(run_ctx *x, size_t i)
                 x->tty ? "\n" : "", number, c->origin,
                 npr_cell_status_name(cr->status), cr->error);
     }
-    if (npr_runs_csv_row(x->csv, number, c, cr, x->o->malloc_tuning) != 0)
-        write_fail(x, "runs.csv");
-    else if (cr->ok && write_frames(x->frames, number, cr) != 0)
-        write_fail(x, "frames.csv");
-    else if (cr->ok && write_reps(x->reps, number, cr, st) != 0)
-        write_fail(x, "reps.csv");
-    else if (cr->ok && write_tidy(x->o->dir, number, cr) != 0)
+    /* The row last: once it is in runs.csv the cell is done, for --resume
+     * too (its repetitions went out as they ended: write_rep). */
+    if (cr->ok && write_tidy(x->o->dir, number, cr) != 0)
         write_fail(x, "a scorer's file (lines.csv, built.csv, ...)");
+    else if (npr_runs_csv_row(x->csv, number, c, cr, x->o->malloc_tuning) !=
+             0)
+        write_fail(x, "runs.csv");
     if (cr->ok && !x->env.gl_renderer) {
         snprintf(x->gl_strings[0], sizeof x->gl_strings[0], "%s", cr->backend);
         snprintf(x->gl_strings[1], sizeof x->gl_strings[1], "%s",
@@ -395,7 +331,7 @@ static void write_cell(run_ctx *x, size_t i)
         x->env.gl_renderer = x->gl_strings[2];
         x->env.gl_version = x->gl_strings[3];
     }
-    summary *s = &summaries[i];
+    npr_run_summary *s = &summaries[i];
     s->number = number;
     s->status = cr->status;
     snprintf(s->error, sizeof s->error, "%s", cr->error);
@@ -421,106 +357,48 @@ static void write_cell(run_ctx *x, size_t i)
     x->cells_done++;
 }
 
-/* ---- the closing table ------------------------------------------------ */
-
-/* A ratio as the table shows it, "0.58 [0.55, 0.61]", into out; returns
- * what it says: "within noise" when the interval includes 1, "faster" or
- * "slower" when it excludes it, "no interval" when the cell has too few
- * repetitions or rounds for one, "" for the base itself or no ratio. */
-static const char *ratio_text(const npr_ratio *q, char *out, size_t n)
-{
-    out[0] = '\0';
-    if (!q || !q->has_ratio)
-        return "";
-    if (q->base_cell == q->cell) {
-        snprintf(out, n, "1 (base)");
-        return "";
-    }
-    if (!q->has_ci) {
-        snprintf(out, n, "%.2f", q->ratio);
-        return "no interval";
-    }
-    snprintf(out, n, "%.2f [%.2f, %.2f]", q->ratio, q->lo, q->hi);
-    return npr_ratio_within_noise(q) ? "within noise"
-           : q->lo > 1.0             ? "faster"
-                                     : "slower";
-}
-
-/* The cells as run, each labelled by what sets it apart (npr_label_cells),
- * with fps and its interval, the ratio to its base cell with that
- * interval (results/ratios.h, paired by round), and the accuracy: the
- * error against the family's reference (rmse_ref, tone_err for pencil)
- * of shading cells, line_recall of line cells, shower_door where a capture
- * pass measured it. */
-static void print_table(const run_ctx *x)
-{
-    size_t n = 0, count = x->cells->count;
-    const char **specs = malloc((count + 1) * sizeof *specs);
-    size_t *at = malloc((count + 1) * sizeof *at);
-    char(*lab)[NPR_LABEL_LEN] = malloc((count + 1) * sizeof *lab);
-    npr_ratio *ratios = NULL;
-    size_t nratios = 0;
-    char err[512];
-    if (!specs || !at || !lab)
-        goto done;
-    for (size_t i = 0; i < count; i++)
-        if (x->row_spec[i]) {
-            specs[n] = x->row_spec[i];
-            at[n++] = i;
-        }
-    npr_label_cells(specs, n, 0, lab);
-    if (npr_ratios_compute(x->o->dir, &ratios, &nratios, err, sizeof err) !=
-        0)
-        fprintf(stderr, "nprbench: no ratios to base cells: %s\n", err);
-    printf("%-4s %-12s %-44s %8s %-16s %-4s %-18s %-12s %8s %6s %6s  %s\n",
-           "cell", "model", "cell's variants and settings", "fps",
-           "fps 95%", "base", "speed ratio [95%]", "", "error", "recall",
-           "shower", "status");
-    for (size_t j = 0; j < n; j++) {
-        const summary *r = &summaries[at[j]];
-        const npr_cell *c = &x->cells->cells[at[j]];
-        if (r->status == NPR_CELL_NONE || !r->number)
-            continue;
-        if (!(r->status == NPR_CELL_OK ||
-              r->status == NPR_CELL_INTERRUPTED)) {
-            printf("%-4d %-12.12s %-44.44s %8s %-16s %-4s %-18s %-12s %8s %6s "
-                   "%6s  %s: %s\n", r->number, c->key[NPR_KEY_MODEL].text,
-                   lab[j], "-", "", "", "", "", "", "", "",
-                   npr_cell_status_name(r->status),
-                   r->error);
-            continue;
-        }
-        char ci[40] = "(too few reps)", ratio[48] = "";
-        const npr_ratio *q = NULL;
-        for (size_t k = 0; k < nratios && !q; k++)
-            if (ratios[k].cell == r->number)
-                q = &ratios[k];
-        const char *says = ratio_text(q, ratio, sizeof ratio);
-        if (!isnan(r->fps_lo))
-            snprintf(ci, sizeof ci, "[%.1f, %.1f]", r->fps_lo, r->fps_hi);
-        char base[16] = "";
-        if (q && q->base_cell > 0 && q->base_cell != r->number)
-            snprintf(base, sizeof base, "%ld", q->base_cell);
-        printf("%-4d %-12.12s %-44.44s %8.1f %-16s %-4s %-18s %-12s %8s %6s "
-               "%6s  %s\n", r->number, c->key[NPR_KEY_MODEL].text, lab[j],
-               r->fps, ci, base, ratio, says, r->rmse, r->recall,
-               r->shower_door, npr_cell_status_name(r->status));
-    }
-done:
-    free(ratios);
-    free(specs);
-    free(at);
-    free(lab);
-}
-
 /* ---- running the units -------------------------------------------------- */
 
+/* Ctrl-C, SIGTERM and SIGHUP end the run at the end of the round (with
+ * --sequential, before the next cell), its rows written; a second one of
+ * any stops it at once: the child in flight is killed and the process
+ * exits, leaving what was written, every line whole, for --resume. Only
+ * async-signal-safe calls here. */
 static volatile sig_atomic_t interrupted;
+static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
+static char stop_now_msg[4400]; /* set before the handler is installed */
 
-static void on_sigint(int sig)
+static void say(const char *s) { (void)!write(STDERR_FILENO, s, strlen(s)); }
+
+static void on_stop_signal(int sig)
 {
-    (void)sig;
+    if (interrupted) {
+        npr_isolate_kill_in_flight();
+        say(stop_now_msg);
+        _exit(NPR_EXIT_CELLS);
+    }
     interrupted = 1;
+    say(sig == SIGINT    ? "\nnprbench: interrupt"
+        : sig == SIGTERM ? "\nnprbench: SIGTERM"
+                         : "\nnprbench: SIGHUP");
+    say(": stopping after this round (or cell); send it again to stop at "
+        "once\n");
+}
+
+/* --resume: cell i's repetitions from before, taken as done (run_one
+ * skips them) and merged into its result. */
+static void resume_reps(run_ctx *x, size_t i)
+{
+    cell_state *st = &x->st[i];
+    npr_resumed_cell *rc = x->resumed ? &x->resumed[i] : NULL;
+    int max = npr_cell_max_reps(&x->cells->cells[i]);
+    for (int r = 0; rc && r < rc->nreps && r < max; r++) {
+        npr_unit_merge_resumed(&x->res[i], r, &rc->rep[r]);
+        st->round[r] = rc->rep[r].round;
+        st->start_s[r] = rc->rep[r].start_s;
+        st->recovered = r + 1;
+    }
+    x->res[i].resumed_reps = st->recovered;
 }
 
 /* Prepares cell i before its first unit: result arrays, the model (read
@@ -539,14 +417,17 @@ static void start_cell(run_ctx *x, size_t i)
     if (!st->round || !st->start_s) {
         snprintf(cr->error, sizeof cr->error, "out of memory");
         st->failed = 1;
-    } else if (npr_cell_result_init(cr, c) != 0 ||
-               (!x->o->in_process &&
-                !npr_runner_has_model(x->r, c->key[NPR_KEY_MODEL].text) &&
-                npr_isolate_probe_model(c, c->opts.cell_timeout,
-                                        cr) != 0) ||
-               npr_cell_prepare(x->r, c, cr) != 0) {
+    } else if (npr_cell_result_init(cr, c) != 0) {
         st->failed = 1;
     }
+    if (!st->failed)
+        resume_reps(x, i);
+    if (!st->failed &&
+        ((!x->o->in_process &&
+          !npr_runner_has_model(x->r, c->key[NPR_KEY_MODEL].text) &&
+          npr_isolate_probe_model(c, c->opts.cell_timeout, cr) != 0) ||
+         npr_cell_prepare(x->r, c, cr) != 0))
+        st->failed = 1;
     if (st->failed) {
         cr->status = NPR_CELL_ERROR;
         st->done = 1;
@@ -561,6 +442,10 @@ static int run_one(run_ctx *x, size_t i, int rep, int round)
     npr_cell_result *cr = &x->res[i];
     cell_state *st = &x->st[i];
     unit u = {i, rep};
+    if (rep >= 0 && rep < st->recovered) { /* done before the resume */
+        st->reps = rep + 1;
+        return 0;
+    }
     progress(x, i, round, rep);
     char save_dir[4300] = "";
     if (c->opts.save != NPR_SAVE_NONE)
@@ -569,9 +454,10 @@ static int run_one(run_ctx *x, size_t i, int rep, int round)
     double t0 = npr_now_s();
     double left = c->opts.cell_timeout - st->spent;
     int rc = x->o->in_process
-                 ? run_unit_in_process(x->r, c, &u, save_dir, cr)
+                 ? run_unit_in_process(x->r, c, &u, save_dir, cr, &st->rep_m)
                  : run_unit_isolated(x->r, c, &u, save_dir,
-                                     left > 0 ? left : 0.001, cr);
+                                     left > 0 ? left : 0.001, cr,
+                                     &st->rep_m);
     st->spent += npr_now_s() - t0;
     x->units_done++;
     if (rc != 0) {
@@ -584,6 +470,11 @@ static int run_one(run_ctx *x, size_t i, int rep, int round)
         st->round[rep] = round;
         st->start_s[rep] = t0 - x->t0;
         st->reps = rep + 1;
+        int number = cell_number(x, i);
+        if (write_frames(x->frames, number, cr, rep) != 0)
+            write_fail(x, "frames.csv");
+        else if (write_rep(x->reps, number, cr, st, rep) != 0)
+            write_fail(x, "reps.csv");
     }
     return 0;
 }
@@ -651,6 +542,8 @@ static void finish_cell(run_ctx *x, size_t i, int cut_short)
 static void run_sequential(run_ctx *x)
 {
     for (size_t i = 0; i < x->cells->count && !interrupted; i++) {
+        if (x->st[i].kept)
+            continue; /* --resume: its row stands */
         start_cell(x, i);
         while (!x->st[i].done) {
             run_one(x, i, x->st[i].reps, 0);
@@ -658,6 +551,25 @@ static void run_sequential(run_ctx *x)
         }
         finish_cell(x, i, 0);
     }
+}
+
+/* --resume: a round's visit to cell i, whose row from before stands. It
+ * takes the round the cell took then, so that the rounds' orders are the
+ * ones the seed gave: a repetition it had, or the failure its row
+ * records; it wants no more once it has all it had (its row written at
+ * the end of that round). */
+static void keep_step(run_ctx *x, size_t i)
+{
+    const npr_cell *c = &x->cells->cells[i];
+    cell_state *st = &x->st[i];
+    if (st->reps < st->recovered)
+        st->reps++;
+    else
+        st->done = 1; /* it failed here */
+    if (c->opts.repeat != NPR_REPEAT_AUTO ? st->reps >= c->opts.repeat
+                                          : x->resumed[i].kept_ok &&
+                                                st->reps >= st->recovered)
+        st->done = 1;
 }
 
 /* Rounds: each round runs one repetition of every cell that wants one, in
@@ -688,6 +600,10 @@ static void run_rounds(run_ctx *x)
         npr_shuffle(order, m, &seed);
         for (size_t k = 0; k < m; k++) {
             size_t i = order[k];
+            if (x->st[i].kept) {
+                keep_step(x, i);
+                continue;
+            }
             if (!x->st[i].started)
                 start_cell(x, i);
             if (x->st[i].failed || run_one(x, i, x->st[i].reps, round) != 0) {
@@ -712,28 +628,34 @@ static void run_rounds(run_ctx *x)
     free(order);
 }
 
-/* Opens runs.csv, frames.csv and reps.csv with their headers. */
+/* Opens runs.csv, frames.csv and reps.csv with their headers; with
+ * --resume, after what npr_resume_load kept of them. */
 static int open_outputs(run_ctx *x)
 {
     char path[4200];
-    const char *dir = x->o->dir;
+    const char *dir = x->o->dir, *mode = x->o->resume ? "a" : "w";
     snprintf(path, sizeof path, "%s/runs.csv", dir);
-    x->csv = fopen(path, "w");
+    x->csv = fopen(path, mode);
     snprintf(path, sizeof path, "%s/frames.csv", dir);
-    x->frames = fopen(path, "w");
+    x->frames = fopen(path, mode);
     snprintf(path, sizeof path, "%s/reps.csv", dir);
-    x->reps = fopen(path, "w");
+    x->reps = fopen(path, mode);
+    FILE *f[3] = {x->csv, x->frames, x->reps};
+    for (int k = 0; x->o->resume && k < 3; k++)
+        if (f[k] && fseek(f[k], 0, SEEK_END) != 0) /* npr_csv_commit's start */
+            f[k] = NULL;
+    if (x->o->resume && f[0] && f[1] && f[2])
+        return 0;
     /* Big buffers: each row reaches the file in one write at its flush, so
      * even kill -9 leaves whole rows. */
     if (x->csv)
         setvbuf(x->csv, NULL, _IOFBF, 1 << 16);
     if (x->frames)
         setvbuf(x->frames, NULL, _IOFBF, 1 << 20);
-    if (!x->csv || !x->frames || !x->reps ||
+    if (x->o->resume || !x->csv || !x->frames || !x->reps ||
         npr_runs_csv_header(x->csv) != 0 ||
         fprintf(x->frames, "cell,repetition,frame,ms\n") < 0 ||
-        fprintf(x->reps, "cell,repetition,round,start_s,frames,median_ms,"
-                "fps\n") < 0 ||
+        fprintf(x->reps, "%s\n", npr_reps_csv_header) < 0 ||
         fflush(x->frames) != 0 || fflush(x->reps) != 0) {
         fprintf(stderr, "nprbench: cannot write into %s: %s\n", dir,
                 strerror(errno));
@@ -770,6 +692,7 @@ static void free_ctx(run_ctx *x)
             free(x->row_spec[i]);
     }
     npr_runner_destroy(x->r);
+    npr_resume_free(x->resumed, x->cells->count);
     free(x->res);
     free(x->st);
     free(x->row_spec);
@@ -783,17 +706,27 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
     char runs_path[4200], env_path[4200];
     snprintf(runs_path, sizeof runs_path, "%s/runs.csv", o->dir);
     snprintf(env_path, sizeof env_path, "%s/env.json", o->dir);
+    char err[4600];
+    if (o->resume && npr_resume_load(o->dir, o->numbers, cells->count,
+                                     &x.resumed, err, sizeof err) != 0) {
+        fprintf(stderr, "nprbench: cannot resume: %s\n", err);
+        return NPR_EXIT_OUTPUT;
+    }
     if (open_outputs(&x) != 0) {
         close_outputs(&x);
         return NPR_EXIT_OUTPUT;
     }
     /* env.json now, so that even an interrupted run has it, and again at
      * the end with the GL strings of the first cell that ran. */
-    char start[NPR_ENV_TIME_LEN];
-    npr_env_format_time(time(NULL), start);
+    char now[NPR_ENV_TIME_LEN];
+    npr_env_format_time(time(NULL), now);
     x.env = (npr_env_info){.argc = o->argc, .argv = o->argv,
                            .malloc_tuning = o->malloc_tuning,
-                           .start_time = start, .shard = o->shard,
+                           .start_time = o->resume ? o->start_time : now,
+                           .resumes = o->resumes,
+                           .resume_time = o->resume ? now : NULL,
+                           .resume_forced = o->resume_forced,
+                           .shard = o->shard,
                            .cells_total = o->cells_total,
                            .suite_digest = o->suite_digest,
                            .schedule = o->interleave ? "rounds" : "sequential",
@@ -812,19 +745,44 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
         free_ctx(&x);
         return NPR_EXIT_OUTPUT;
     }
-    for (size_t i = 0; i < n; i++)
-        x.units += expected_units(&cells->cells[i]);
+    for (size_t i = 0; i < n; i++) {
+        size_t want = expected_units(&cells->cells[i]);
+        const npr_resumed_cell *rc = x.resumed ? &x.resumed[i] : NULL;
+        if (rc && rc->kept) { /* its row stands: nothing of it runs */
+            x.st[i].kept = x.st[i].started = x.st[i].written = 1;
+            x.st[i].recovered = rc->nreps;
+            x.cells_done++;
+            x.failed += !rc->kept_ok;
+            want = 0;
+        } else if (rc) { /* the repetitions it has are not to run again */
+            size_t reps = want - (cells->cells[i].opts.captures > 0);
+            size_t had = (size_t)rc->nreps;
+            want -= had < reps ? had : reps;
+        }
+        x.units += want;
+    }
 
-    struct sigaction sa = {0}, old_sa;
-    sa.sa_handler = on_sigint;
-    sigaction(SIGINT, &sa, &old_sa);
+    /* The message a second signal leaves, made now: the handler may only
+     * write it (on_stop_signal). */
+    snprintf(stop_now_msg, sizeof stop_now_msg, "nprbench: stopped at once; "
+             "every line written is whole: continue with nprbench run "
+             "--resume %s\n", o->dir);
+    struct sigaction sa = {0}, old_sa[3];
+    sa.sa_handler = on_stop_signal;
+    sa.sa_flags = SA_RESTART; /* a write is finished, not failed (EINTR) */
+    sigemptyset(&sa.sa_mask);
+    for (int k = 0; k < 3; k++)
+        sigaddset(&sa.sa_mask, stop_signals[k]);
     interrupted = 0;
+    for (int k = 0; k < 3; k++)
+        sigaction(stop_signals[k], &sa, &old_sa[k]);
     x.t0 = npr_now_s();
     if (o->interleave)
         run_rounds(&x);
     else
         run_sequential(&x);
-    sigaction(SIGINT, &old_sa, NULL);
+    for (int k = 0; k < 3; k++)
+        sigaction(stop_signals[k], &old_sa[k], NULL);
     if (x.tty)
         fprintf(stderr, "\r\033[K");
     fprintf(stderr, "%zu of %zu cells in %.1fs\n", x.cells_done, n,
@@ -834,7 +792,7 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
         fprintf(stderr, "nprbench: could not fill the pareto column of %s\n",
                 runs_path);
     npr_env_write(env_path, &x.env);
-    print_table(&x);
+    npr_run_table(cells, x.row_spec, summaries, o->dir);
     printf("\nresults: %s\n", runs_path);
     /* the report reads back what was written; it failing loses nothing */
     if (!x.write_failed && npr_report_write(o->dir, NULL, stderr) == 0)

@@ -30,6 +30,13 @@ typedef struct npr_run_opts {
     const char *shard;
     long cells_total;
     const char *suite_digest;
+    /* --resume: continue the run in dir (harness/resume.h), whose env.json
+     * gave its first start_time, how many resumes came before this one
+     * (resumes counts this one) and the forced ones' mismatches. */
+    int resume;
+    const char *start_time;
+    long resumes;
+    const char *resume_forced;
 } npr_run_opts;
 
 /* Runs every cell, writing runs.csv, frames.csv and env.json into o->dir,

@@ -125,6 +125,8 @@ typedef struct npr_cell_result {
     npr_runs_metrics scored;
     npr_tidy_rows tidy;
     int captures;        /* frames captured */
+    int resumed_reps;    /* --resume: repetitions kept from before
+                            (harness/resume.h), 0 otherwise */
 } npr_cell_result;
 
 /* Appends one row (text after the cell's index, without a newline) to

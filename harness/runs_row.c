@@ -116,6 +116,8 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
         res->status ? npr_cell_status_name(res->status) : res->ok ? "ok" : "error";
     v[NPR_RUNS_COL_error] = res->ok ? "" : res->error;
     v[NPR_RUNS_COL_warning] = res->warning;
+    if (res->resumed_reps > 0)
+        NUM(NPR_RUNS_COL_resumed, "%d", res->resumed_reps);
     if (res->ok && res->scored.has_line_precision)
         v[NPR_RUNS_COL_line_scoring] =
             res->scored.has_line_tol_px ? "pixels" : "edges";

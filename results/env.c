@@ -32,8 +32,7 @@ static void json_field(FILE *f, const char *key, const char *value)
     npr_json_string(f, value);
 }
 
-/* "model name : X" from /proc/cpuinfo into out; 0 when found. */
-static int cpu_model(char *out, size_t n)
+int npr_env_cpu_model(char *out, size_t n)
 {
     FILE *f = fopen("/proc/cpuinfo", "r");
     if (!f)
@@ -110,6 +109,12 @@ void npr_env_digest_format(unsigned long long h, char out[17])
     snprintf(out, 17, "%016llx", h);
 }
 
+/* Defined in the build tree's generated/npr_revision.c (cmake/
+ * revision.cmake). */
+extern const char npr_binary_revision[];
+
+const char *npr_env_binary_revision(void) { return npr_binary_revision; }
+
 int npr_env_write(const char *path, const npr_env_info *info)
 {
     NPR_CHECK(path, "no path for env.json");
@@ -118,7 +123,7 @@ int npr_env_write(const char *path, const npr_env_info *info)
         info = &none;
     char now[NPR_ENV_TIME_LEN], cpu[256], rev[128] = "", host[256];
     npr_env_format_time(time(NULL), now);
-    int have_cpu = cpu_model(cpu, sizeof cpu) == 0;
+    int have_cpu = npr_env_cpu_model(cpu, sizeof cpu) == 0;
     int have_rev = git("rev-parse HEAD", rev, sizeof rev) > 0 && rev[0];
     /* --no-optional-locks: status must not rewrite the index under a
      * concurrent git command. */
@@ -167,6 +172,7 @@ int npr_env_write(const char *path, const npr_env_info *info)
     json_field(f, "build_type", NPR_BUILD_TYPE);
     json_field(f, "compiler", NPR_COMPILER);
     json_field(f, "git_revision", have_rev ? rev : "unknown");
+    json_field(f, "binary_revision", npr_binary_revision);
     json_key(f, "git_dirty", 0);
     fputs(dirty < 0 ? "null" : dirty > 0 ? "true" : "false", f);
     json_field(f, "hostname", have_host ? host : NULL);
@@ -187,6 +193,10 @@ int npr_env_write(const char *path, const npr_env_info *info)
         fprintf(f, "%lu", info->schedule_seed);
     else
         fputs("null", f);
+    json_key(f, "resumes", 0);
+    fprintf(f, "%ld", info->resumes);
+    json_field(f, "resume_time", info->resume_time);
+    json_field(f, "resume_forced", info->resume_forced);
     fputs("\n}\n", f);
 
     int err = ferror(f) ? EIO : 0;

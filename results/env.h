@@ -15,8 +15,14 @@
  *   build_type, compiler
  *                    of the npr library (CMAKE_BUILD_TYPE, compiler id and
  *                    version)
- *   git_revision     `git rev-parse HEAD` of the source tree, "unknown"
- *                    when git or the repository is not there
+ *   git_revision     `git rev-parse HEAD` of the source tree at run time,
+ *                    "unknown" when git or the repository is not there
+ *   binary_revision  the commit the binary was built from, compiled in
+ *                    (cmake/revision.cmake): "-dirty-" and a hash of the
+ *                    uncommitted diff follow it for a build of a changed
+ *                    tree; "unknown" for a build without git. Unlike
+ *                    git_revision it names what was timed, whatever the
+ *                    source tree holds now
  *   git_dirty        true when `git status --porcelain` lists anything
  *                    (untracked files included), null when unknown
  *   hostname, os     gethostname; uname's sysname, release and machine
@@ -32,6 +38,12 @@
  *                    a seeded order) or "sequential" (--sequential); null
  *                    when not a run
  *   schedule_seed    the seed of the rounds' orders (--interleave-seed)
+ *   resumes          how many times `nprbench run --resume` continued the
+ *                    run (0 for a run that ran in one go)
+ *   resume_time      UTC ISO 8601 of the last resume, null if none
+ *   resume_forced    what did not match env.json when a resume went ahead
+ *                    with --force (every forced resume's, joined with
+ *                    "; "), null when none was forced
  *
  * Strings are escaped per RFC 8259; bytes that are not valid UTF-8 are
  * written as U+FFFD, so the file always parses.
@@ -57,7 +69,17 @@ typedef struct npr_env_info {
     const char *suite_digest;  /* NULL: not written */
     const char *schedule;      /* "rounds", "sequential", or NULL */
     unsigned long schedule_seed;
+    long resumes;              /* times resumed (--resume) */
+    const char *resume_time;   /* the last resume's, or NULL */
+    const char *resume_forced; /* see resume_forced above, or NULL */
 } npr_env_info;
+
+/* "model name : X" from /proc/cpuinfo into out (env.json's cpu_model);
+ * 0 when found, -1 when not. */
+int npr_env_cpu_model(char *out, size_t n);
+
+/* The binary's own revision, as env.json's binary_revision. */
+const char *npr_env_binary_revision(void);
 
 /* Room for "YYYY-MM-DDTHH:MM:SSZ" and its NUL. */
 #define NPR_ENV_TIME_LEN 21

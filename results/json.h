@@ -1,5 +1,6 @@
 /*
- * Writing JSON strings (RFC 8259), for env.json and ab.json.
+ * Writing JSON strings (RFC 8259), for env.json and ab.json, and reading
+ * back env.json's one array of strings.
  */
 #ifndef NPR_JSON_H
 #define NPR_JSON_H
@@ -10,5 +11,11 @@
  * and control characters are escaped; bytes that are not well-formed
  * UTF-8 are written as U+FFFD, so that the file always parses. */
 void npr_json_string(FILE *f, const char *str);
+
+/* The array of strings "key": [...] in json (as env.json writes its
+ * command_line), decoded, into *items: a NULL-terminated malloc'd array
+ * of malloc'd strings. Returns their count, or -1 (*items NULL) when the
+ * key is absent or its array is not one of strings. */
+int npr_json_strings(const char *json, const char *key, char ***items);
 
 #endif

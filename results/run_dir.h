@@ -29,7 +29,7 @@ typedef struct npr_run_dir {
 /* One timed frame, a row of frames.csv. */
 typedef struct npr_run_frame {
     long cell; /* runs.csv's `cell` */
-    int rep;   /* the repetition, from 0 */
+    int rep;   /* the repetition, as frames.csv numbers it (from 1) */
     double ms;
 } npr_run_frame;
 

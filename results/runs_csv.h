@@ -35,7 +35,8 @@
     X(line_precision) X(line_recall) X(line_f1) X(line_scoring)              \
     X(line_tol_px) X(line_chamfer_px) X(edges_tested)                        \
     X(nan_pixels)                                                            \
-    X(pareto) X(spec) X(status) X(error) X(warning) X(lines_exact)
+    X(pareto) X(spec) X(status) X(error) X(warning) X(lines_exact)  \
+    X(resumed)
 
 typedef enum npr_runs_column {
 #define NPR_RUNS_ENUM(name) NPR_RUNS_COL_##name,

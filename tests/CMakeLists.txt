@@ -129,6 +129,11 @@ npr_test(test_extension)
 target_compile_definitions(test_extension PRIVATE
   NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_extension nprbench)
+# test_resume kills the binary and resumes its runs.
+npr_test(test_resume)
+target_compile_definitions(test_resume PRIVATE
+  NPR_BINARY="$<TARGET_FILE:nprbench>")
+add_dependencies(test_resume nprbench)
 # test_ab times the binary against itself.
 target_compile_definitions(test_ab PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_ab nprbench)
