@@ -196,8 +196,13 @@ int npr_isolate_probe_model(const npr_cell *c, double seconds,
     if (pid == 0) {
         npr_mesh m;
         char err[sizeof cell->error];
-        if (npr_model_load(name, &m, err, sizeof err) == 0)
+        if (npr_model_load(name, &m, err, sizeof err) == 0) {
+            /* The parent's load reads the entry this one wrote: it says
+             * where the mesh came from. */
+            if (strcmp(m.source, "file") == 0)
+                write_all(fds[1], "file", 4);
             _exit(0);
+        }
         write_all(fds[1], err, strlen(err));
         _exit(1);
     }
@@ -249,5 +254,7 @@ int npr_isolate_probe_model(const npr_cell *c, double seconds,
                  got ? msg : "the model's process failed without a message");
         return -1;
     }
+    if (strcmp(msg, "file") == 0)
+        cell->model_source = "file";
     return 0;
 }

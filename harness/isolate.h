@@ -28,8 +28,10 @@ int npr_isolate_unit(npr_unit_fn fn, void *arg, double seconds,
  * file that makes assimp abort (an ai_assert on a PLY cut short in its
  * vertex list) or loop would otherwise end or hang the whole run. A load
  * that succeeds fills the mesh cache, so the parent's own load that
- * follows reads the cache. Generated models are not probed. Returns 0, or
- * -1 with cell's error set. */
+ * follows reads the cache; when the child read the file, cell's
+ * model_source is set to "file", for the parent's load to keep (it reads
+ * the cache the child filled). Generated models are not probed. Returns 0,
+ * or -1 with cell's error set. */
 int npr_isolate_probe_model(const npr_cell *c, double seconds,
                             npr_cell_result *cell);
 

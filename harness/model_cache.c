@@ -42,6 +42,10 @@ static void load_entry(model_entry *e, const npr_cell *c,
         return;
     }
     res->load_ms = npr_now_ms() - t0;
+    /* The probe read the file in a child (npr_isolate_probe_model) and
+     * filled the cache that this load read. */
+    if (res->model_source && strcmp(res->model_source, "file") == 0)
+        e->mesh.source = "file";
     e->extent = npr_mesh_extent(&e->mesh);
     int oom = 0;
     if (e->lod < 1.0) {
