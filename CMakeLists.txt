@@ -26,6 +26,8 @@ pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
 pkg_check_modules(CGLM REQUIRED IMPORTED_TARGET cglm)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+# The mesh cache's checksums (harness/mesh_cache.h).
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(meshoptimizer REQUIRED)
 # pkg-config, not find_package: Debian 12's OpenImageIOConfig.cmake requires the
 # command-line tools of openimageio-tools, which the project does not need.
@@ -171,6 +173,7 @@ add_library(npr_harness STATIC
 target_include_directories(npr_harness PUBLIC harness)
 target_link_libraries(npr_harness PUBLIC npr_variants npr_results
   npr_algorithms PkgConfig::EGL PkgConfig::ASSIMP)
+target_link_libraries(npr_harness PRIVATE PkgConfig::XXHASH)
 if(OSMESA_FOUND)
   target_link_libraries(npr_harness PUBLIC PkgConfig::OSMESA)
   target_compile_definitions(npr_harness PUBLIC NPR_HAVE_OSMESA=1)

@@ -569,13 +569,14 @@ int npr_model_load(const char *name, npr_mesh *m, char *err, size_t errlen)
     err[0] = '\0';
     const npr_model_info *info = npr_model_find(name);
     const char *path = info && info->path ? info->path : name;
+    char corrupt[PATH_MAX + 512] = "";
     int rc;
     if (info && info->generate) {
         rc = info->generate(m);
         if (rc != 0)
             snprintf(err, errlen, "%s: out of memory generating it", name);
         m->source = "generated";
-    } else if (npr_mesh_cache_load(path, m) == 0) {
+    } else if (npr_mesh_cache_load(path, m, corrupt, sizeof corrupt) == 0) {
         m->source = "cache";
         return 0; /* stored checked, welded and normalised */
     } else {
@@ -596,8 +597,16 @@ int npr_model_load(const char *name, npr_mesh *m, char *err, size_t errlen)
         return -1;
     }
     npr_mesh_normalise(m);
-    if (strcmp(m->source, "file") == 0)
-        npr_mesh_cache_store(path, m);
+    if (strcmp(m->source, "file") == 0) {
+        int stored = npr_mesh_cache_store(path, m);
+        /* Said here, once the entry is rewritten, so that one corrupt
+         * entry gives one message. */
+        if (corrupt[0])
+            fprintf(stderr, "nprbench: %s: %s\n", corrupt,
+                    stored == 0 ? "rebuilt it from the model file"
+                                : "read the model file instead (the entry "
+                                  "could not be rewritten)");
+    }
     return 0;
 }
 

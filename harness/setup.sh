@@ -23,6 +23,7 @@ packages=(
     libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev
     libopenimageio-dev libassimp-dev libcglm-dev libmeshoptimizer-dev
     libcmocka-dev glmark2-data assimp-testmodels
+    libxxhash-dev  # the mesh cache's checksums
     python3  # the tests check env.json with its json module
     parallel  # the shard test runs two shards at once with GNU parallel
     clang libclang-rt-14-dev  # the libFuzzer build in build-fuzz/ (fuzz/)
