@@ -94,6 +94,7 @@ add_library(npr_results STATIC
   results/cell_family.c
   results/compare.c
   results/compare_run.c
+  results/atomic_file.c
   results/csv.c
   results/env.c
   results/json.c

@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "atomic_file.h"
 #include "clock.h"
 #include "compare.h"
 #include "csv.h"
@@ -261,9 +262,10 @@ static void fmt_duration(double s, char *out, size_t n)
 static int write_ab_json(const char *path, const binary *bins, int pairs,
                          unsigned long seed, double noise, size_t ncells)
 {
-    FILE *f = fopen(path, "w");
-    if (!f)
+    npr_atomic out;
+    if (npr_atomic_open(&out, path) != 0)
         return -1;
+    FILE *f = out.f;
     fprintf(f, "{\n");
     for (int k = 0; k < 2; k++) {
         const binary *b = &bins[k];
@@ -286,7 +288,7 @@ static int write_ab_json(const char *path, const binary *bins, int pairs,
     }
     fprintf(f, "  \"pairs\": %d,\n  \"seed\": %lu,\n  \"noise\": %g,\n"
                "  \"cells\": %zu\n}\n", pairs, seed, noise, ncells);
-    return fclose(f) == 0 ? 0 : -1;
+    return npr_atomic_close(&out);
 }
 
 static int parse_count(const char *s, long lo, long hi, long *out)
@@ -631,9 +633,7 @@ static int ab_judge_write(ab_main *m)
         return NPR_EXIT_OUTPUT;
     }
     snprintf(path, sizeof path, "%s/compare.csv", m->out);
-    FILE *f = fopen(path, "w");
-    if (!f || npr_compare_write_csv(f, m->rows, m->ncells) != 0 ||
-        fclose(f) != 0) {
+    if (npr_compare_save_csv(path, m->rows, m->ncells) != 0) {
         fprintf(stderr, "nprbench ab: cannot write %s: %s\n", path,
                 strerror(errno));
         return NPR_EXIT_OUTPUT;

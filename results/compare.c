@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "atomic_file.h"
 #include "compare_int.h"
 #include "csv.h"
 #include "labels.h"
@@ -457,6 +458,16 @@ int npr_compare_write_csv(FILE *f, const npr_compare_row *rows, size_t n)
     return 0;
 }
 
+int npr_compare_save_csv(const char *path, const npr_compare_row *rows,
+                         size_t n)
+{
+    npr_atomic out;
+    if (npr_atomic_open(&out, path) != 0)
+        return -1;
+    npr_compare_write_csv(out.f, rows, n); /* a failure fails out */
+    return npr_atomic_close(&out);
+}
+
 void npr_compare_print_table(FILE *f, const npr_compare_row *rows, size_t n,
                              const char *base_name, const char *new_name)
 {
@@ -731,16 +742,7 @@ int npr_compare_main(int argc, char **argv)
     npr_compare_print_table(stdout, rows, n, "base", "new");
     say_env_differences(&base, &new_);
     say_common_shift(rs, n, noise, sh.k > 0);
-    FILE *f = fopen(out, "w");
-    if (!f || npr_compare_write_csv(f, rows, n) != 0) {
-        fprintf(stderr, "nprbench compare: cannot write %s: %s\n", out,
-                strerror(errno));
-        if (f)
-            fclose(f);
-        rc = NPR_EXIT_OUTPUT;
-        goto done;
-    }
-    if (fclose(f) != 0) {
+    if (npr_compare_save_csv(out, rows, n) != 0) {
         fprintf(stderr, "nprbench compare: cannot write %s: %s\n", out,
                 strerror(errno));
         rc = NPR_EXIT_OUTPUT;

@@ -1,12 +1,12 @@
 #include "env.h"
 
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/utsname.h>
 #include <unistd.h>
 
+#include "atomic_file.h"
 #include "check.h"
 #include "json.h"
 #include "tone_repro.h"
@@ -132,9 +132,10 @@ int npr_env_write(const char *path, const npr_env_info *info)
         snprintf(os, sizeof os, "%s %s %s", un.sysname, un.release,
                  un.machine);
 
-    FILE *f = fopen(path, "w");
-    if (!f)
+    npr_atomic out;
+    if (npr_atomic_open(&out, path) != 0)
         return -1;
+    FILE *f = out.f;
     fputc('{', f);
     json_key(f, "start_time", 1);
     npr_json_string(f, info->start_time ? info->start_time : now);
@@ -188,13 +189,5 @@ int npr_env_write(const char *path, const npr_env_info *info)
     else
         fputs("null", f);
     fputs("\n}\n", f);
-
-    int err = ferror(f) ? EIO : 0;
-    if (fclose(f) != 0 && !err)
-        err = errno;
-    if (err) {
-        errno = err;
-        return -1;
-    }
-    return 0;
+    return npr_atomic_close(&out);
 }

@@ -1,10 +1,11 @@
 #include "pareto.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
+#include "atomic_file.h"
 #include "cell_family.h"
 #include "csv.h"
 
@@ -76,32 +77,32 @@ int npr_pareto_fill(const char *dir)
               d.col[NPR_RUNS_COL_pareto] < 0;
     for (int k = 0; k < GROUP_COLS; k++)
         bad |= d.col[group[k]] < 0;
+    if (bad)
+        errno = EINVAL;
     int c_pareto = d.col[NPR_RUNS_COL_pareto];
     signed char *front = malloc(t->nrows + 1);
     bad = bad || !front || npr_pareto_front(&d, front) != 0;
 
-    char path[4200], tmp[4300];
+    char path[4200];
     snprintf(path, sizeof path, "%s/runs.csv", dir);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *out = bad ? NULL : fopen(tmp, "w");
-    if (out && npr_csv_write_row(out, (const char *const *)t->header,
-                                 t->ncols) != 0)
-        bad = 1;
-    for (size_t i = 0; out && !bad && i < t->nrows; i++) {
+    npr_atomic out;
+    int opened = !bad && npr_atomic_open(&out, path) == 0;
+    bad = !opened || npr_csv_write_row(out.f, (const char *const *)t->header,
+                                       t->ncols) != 0;
+    for (size_t i = 0; !bad && i < t->nrows; i++) {
         char **a = t->rows[i];
         free(a[c_pareto]);
         a[c_pareto] = strdup(front[i] < 0 ? "" : front[i] ? "1" : "0");
-        if (!a[c_pareto] ||
-            npr_csv_write_row(out, (const char *const *)a, t->ncols) != 0)
-            bad = 1;
+        bad = !a[c_pareto] ||
+              npr_csv_write_row(out.f, (const char *const *)a, t->ncols) != 0;
     }
-    if (out && fclose(out) != 0)
-        bad = 1;
-    if (!bad && out && rename(tmp, path) != 0)
-        bad = 1;
-    if (bad && out)
-        unlink(tmp);
+    if (opened && bad && !out.err)
+        npr_atomic_discard(&out);
+    else if (opened)
+        bad = npr_atomic_close(&out) != 0 || bad; /* errno: out.err */
+    int e = errno;
     free(front);
     npr_run_dir_close(&d);
+    errno = e;
     return bad ? -1 : 0;
 }

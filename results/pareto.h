@@ -20,9 +20,10 @@
 int npr_pareto_front(const npr_run_dir *d, signed char *front);
 
 /* Rewrites the runs.csv of run directory dir with the pareto column
- * filled from npr_pareto_front ("1", "0", or empty outside), atomically
- * (a temporary file renamed over it), so the file stays valid if this is
- * interrupted. Returns 0 or -1 (the file is then left as it was). */
+ * filled from npr_pareto_front ("1", "0", or empty outside), whole or not
+ * at all (atomic_file.h), so the file stays valid if this is interrupted
+ * or the disk is full. Returns 0, or -1 with errno (EINVAL: runs.csv lacks
+ * a column the front needs) and the file left as it was. */
 int npr_pareto_fill(const char *dir);
 
 #endif

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "atomic_file.h"
 #include "cell_family.h"
 #include "csv.h"
 #include "spec_text.h"
@@ -532,14 +533,14 @@ static void fmt_num(char *out, size_t n, double v, const char *fmt)
 int npr_ratios_write(const char *run_dir, const npr_ratio *r, size_t n,
                      char *err, size_t errlen)
 {
-    char path[4200], tmp[4300];
+    char path[4200];
     snprintf(path, sizeof path, "%s/ratios.csv", run_dir);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "wb");
-    if (!f) {
-        snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
+    npr_atomic out;
+    if (npr_atomic_open(&out, path) != 0) {
+        snprintf(err, errlen, "cannot write %s: %s", path, strerror(errno));
         return -1;
     }
+    FILE *f = out.f;
     static const char *const cols[] = {
         "cell",  "base_cell",   "base_variant", "pairing",      "n",
         "ratio", "ratio_ci_lo", "ratio_ci_hi",  "within_noise", "note"};
@@ -567,10 +568,9 @@ int npr_ratios_write(const char *run_dir, const npr_ratio *r, size_t n,
                            q->note};
         bad = npr_csv_write_row(f, v, 10) != 0;
     }
-    bad |= ferror(f);
-    if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
+    /* a row that failed has failed the file (out.err) */
+    if (npr_atomic_close(&out) != 0) {
         snprintf(err, errlen, "cannot write %s: %s", path, strerror(errno));
-        remove(tmp);
         return -1;
     }
     return 0;
