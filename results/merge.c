@@ -35,6 +35,7 @@
 #include <unistd.h>
 #include <sys/stat.h>
 
+#include "atomic_file.h"
 #include "csv.h"
 #include "exit_codes.h"
 #include "pareto.h"
@@ -172,6 +173,32 @@ static int append_csv(const char *dir, const char *name, FILE *out,
     return ferror(out) ? -1 : 0;
 }
 
+/* Ends out: renamed into place when ok, removed when not. A failed write
+ * is said here, with its error; anything else that made ok 0 was said
+ * where it happened. Returns 0, or -1. */
+static int finish(npr_atomic *out, int ok)
+{
+    if (!ok && !out->err) {
+        npr_atomic_discard(out);
+        return -1;
+    }
+    if (npr_atomic_close(out) == 0 && ok)
+        return 0;
+    fprintf(stderr, "nprbench merge: cannot write %s: %s\n", out->path,
+            strerror(errno));
+    return -1;
+}
+
+/* Opens out for path, or says why not. Returns 0 or -1. */
+static int start(npr_atomic *out, const char *path)
+{
+    if (npr_atomic_open(out, path) == 0)
+        return 0;
+    fprintf(stderr, "nprbench merge: cannot write %s: %s\n", path,
+            strerror(errno));
+    return -1;
+}
+
 /* The run directory's own files, which merge writes by their own rules;
  * every other .csv a shard holds is a scorer's tidy file (lines.csv ...):
  * rows that start with the cell's suite-wide number, merged by
@@ -201,18 +228,21 @@ static int merge_tidy(shard *sh, int nshards, const char *out)
             snprintf(path, sizeof path, "%s/%s", out, de->d_name);
             if (!is_tidy(de->d_name) || access(path, F_OK) == 0)
                 continue; /* done with an earlier shard */
-            FILE *f = fopen(path, "wb");
-            int bad = !f, first = 1;
+            npr_atomic f;
+            if (start(&f, path) != 0) {
+                closedir(d);
+                return -1;
+            }
+            int bad = 0, first = 1;
             for (int t = s; !bad && t < nshards; t++) {
                 char in[4200];
                 snprintf(in, sizeof in, "%s/%s", sh[t].dir, de->d_name);
                 if (access(in, F_OK) != 0)
                     continue; /* a shard whose cells wrote none */
-                bad = append_csv(sh[t].dir, de->d_name, f, first) != 0;
+                bad = append_csv(sh[t].dir, de->d_name, f.f, first) != 0;
                 first = 0;
             }
-            if (!f || fclose(f) != 0 || bad) {
-                fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+            if (finish(&f, !bad) != 0) {
                 closedir(d);
                 return -1;
             }
@@ -231,7 +261,7 @@ static int merge_tidy(shard *sh, int nshards, const char *out)
 static int merge_reps(shard *sh, int nshards, const char *out)
 {
     char path[4200], err[4400];
-    FILE *f = NULL;
+    npr_atomic f = {.f = NULL};
     int rc = -1, ncols = 0, *map = NULL;
     char **names = NULL; /* the output's columns but shard */
     snprintf(path, sizeof path, "%s/reps.csv", out);
@@ -248,19 +278,20 @@ static int merge_reps(shard *sh, int nshards, const char *out)
         }
         const npr_table *t = &sh[s].d.reps;
         int bad = 0;
-        if (!f) {
+        if (!f.f) {
             /* the first shard's columns, less any shard column of its own */
-            f = fopen(path, "wb");
+            if (start(&f, path) != 0)
+                goto done;
             names = calloc((size_t)t->ncols + 1, sizeof *names);
             map = malloc(((size_t)t->ncols + 1) * sizeof *map);
-            bad = !f || !names || !map;
+            bad = !names || !map;
             for (int c = 0; !bad && c < t->ncols; c++)
                 if (strcmp(t->header[c], "shard") != 0 &&
                     !(names[ncols++] = strdup(t->header[c])))
                     bad = 1;
             if (!bad) {
                 names[ncols] = "shard";
-                bad = npr_csv_write_row(f, (const char *const *)names,
+                bad = npr_csv_write_row(f.f, (const char *const *)names,
                                         ncols + 1) != 0;
                 names[ncols] = NULL;
             }
@@ -276,21 +307,20 @@ static int merge_reps(shard *sh, int nshards, const char *out)
             for (int o = 0; o < ncols; o++)
                 v[o] = npr_table_get(t, r, map[o]);
             v[ncols] = idx;
-            bad = npr_csv_write_row(f, v, ncols + 1) != 0;
+            bad = npr_csv_write_row(f.f, v, ncols + 1) != 0;
         }
         free(v);
         npr_table_free(&sh[s].d.reps);
         if (bad) {
-            fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+            if (!f.err) /* else said by finish */
+                fprintf(stderr, "nprbench merge: out of memory\n");
             goto done;
         }
     }
     rc = 0;
 done:
-    if (f && fclose(f) != 0 && rc == 0) {
-        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+    if (f.f && finish(&f, rc == 0) != 0)
         rc = -1;
-    }
     for (int c = 0; names && c < ncols; c++)
         free(names[c]);
     free(names);
@@ -374,23 +404,26 @@ static int write_runs(const char *out, char **header, int nheader,
 {
     char path[4200];
     snprintf(path, sizeof path, "%s/runs.csv", out);
-    FILE *f = fopen(path, "wb");
-    int bad = !f || npr_csv_write_row(f, (const char *const *)header,
-                                      nheader) != 0;
+    npr_atomic f;
+    if (start(&f, path) != 0)
+        return -1;
+    int bad = npr_csv_write_row(f.f, (const char *const *)header,
+                                nheader) != 0;
     int status_col = -1;
     for (int i = 0; i < nheader; i++)
         if (strcmp(header[i], "status") == 0)
             status_col = i;
     long ok = 0;
     for (size_t i = 0; !bad && i < nrows; i++) {
-        bad = npr_csv_write_row(f, (const char *const *)rows[i].f,
+        bad = npr_csv_write_row(f.f, (const char *const *)rows[i].f,
                                 rows[i].n) != 0;
         ok += status_col >= 0 && strcmp(rows[i].f[status_col], "ok") == 0;
     }
-    if (f && fclose(f) != 0)
-        bad = 1;
-    if (bad || npr_pareto_fill(out) != 0) {
-        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+    if (finish(&f, !bad) != 0)
+        return -1;
+    if (npr_pareto_fill(out) != 0) {
+        fprintf(stderr, "nprbench merge: cannot fill the pareto column of "
+                "%s: %s\n", path, strerror(errno));
         return -1;
     }
     *ok_rows = ok;
@@ -403,10 +436,12 @@ static int write_shards_csv(const shard *sh, int nshards, const char *out)
 {
     char path[4200];
     snprintf(path, sizeof path, "%s/shards.csv", out);
-    FILE *f = fopen(path, "wb");
+    npr_atomic f;
+    if (start(&f, path) != 0)
+        return -1;
     static const char *const cols[] = {"shard", "dir", "hostname",
                                        "gl_renderer", "start_time"};
-    int bad = !f || npr_csv_write_row(f, cols, 5) != 0;
+    int bad = npr_csv_write_row(f.f, cols, 5) != 0;
     for (int s = 0; !bad && s < nshards; s++) {
         char v[4][512], idx[32], rel[PATH_MAX];
         snprintf(idx, sizeof idx, "%d/%d", sh[s].index, sh[s].count);
@@ -415,13 +450,9 @@ static int write_shards_csv(const shard *sh, int nshards, const char *out)
         npr_json_flat_value(sh[s].d.env, "gl_renderer", v[2], sizeof v[2]);
         npr_json_flat_value(sh[s].d.env, "start_time", v[3], sizeof v[3]);
         const char *fields[] = {idx, rel, v[1], v[2], v[3]};
-        bad = npr_csv_write_row(f, fields, 5) != 0;
+        bad = npr_csv_write_row(f.f, fields, 5) != 0;
     }
-    if (!f || fclose(f) != 0 || bad) {
-        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
-        return -1;
-    }
-    return 0;
+    return finish(&f, !bad);
 }
 
 /* env.json: the first shard's, as the whole is of its suite and build;
@@ -431,25 +462,19 @@ static int write_env(const shard *sh, const char *out)
 {
     char path[4200];
     snprintf(path, sizeof path, "%s/env.json", out);
-    FILE *f = fopen(path, "wb");
-    int bad = !f;
-    if (f) {
-        char *shard_at = strstr(sh[0].d.env, "\"shard\": ");
-        if (shard_at) {
-            const char *after = shard_at + strlen("\"shard\": ");
-            after += strcspn(after, ",\n}");
-            fprintf(f, "%.*s\"shard\": null%s", (int)(shard_at - sh[0].d.env),
-                    sh[0].d.env, after);
-        } else {
-            fputs(sh[0].d.env, f);
-        }
-        bad = fclose(f) != 0;
-    }
-    if (bad) {
-        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+    npr_atomic f;
+    if (start(&f, path) != 0)
         return -1;
+    char *shard_at = strstr(sh[0].d.env, "\"shard\": ");
+    if (shard_at) {
+        const char *after = shard_at + strlen("\"shard\": ");
+        after += strcspn(after, ",\n}");
+        fprintf(f.f, "%.*s\"shard\": null%s", (int)(shard_at - sh[0].d.env),
+                sh[0].d.env, after);
+    } else {
+        fputs(sh[0].d.env, f.f);
     }
-    return 0;
+    return finish(&f, 1);
 }
 
 int npr_merge_main(int argc, char **argv)
@@ -518,14 +543,14 @@ int npr_merge_main(int argc, char **argv)
         goto done;
     char path[4200];
     snprintf(path, sizeof path, "%s/frames.csv", out);
-    FILE *f = fopen(path, "wb");
-    int bad = 0;
-    for (int s = 0; !bad && f && s < nshards; s++)
-        bad = append_csv(sh[s].dir, "frames.csv", f, s == 0) != 0;
-    if (!f || fclose(f) != 0 || bad) {
-        fprintf(stderr, "nprbench merge: cannot write %s\n", path);
+    npr_atomic f;
+    if (start(&f, path) != 0)
         goto done;
-    }
+    int bad = 0;
+    for (int s = 0; !bad && s < nshards; s++)
+        bad = append_csv(sh[s].dir, "frames.csv", f.f, s == 0) != 0;
+    if (finish(&f, !bad) != 0)
+        goto done;
     if (merge_reps(sh, nshards, out) != 0 ||
         merge_tidy(sh, nshards, out) != 0)
         goto done;
