@@ -1,18 +1,44 @@
 // The C face of OpenImageIO for nprbench (see image.h).
 #include "image.h"
+#include "atomic_file.h"
 #include "check.h"
 
 #include <cassert>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <string>
+#include <vector>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 using namespace OIIO;
+
+// Encodes img as `format` in memory and writes the bytes to path whole or
+// not at all (atomic_file.h), so a full disk leaves no part of an image
+// and its message names the error.
+static bool write_whole(ImageBuf &img, const char *path, TypeDesc type,
+                        const char *format, char *err, size_t errlen)
+{
+    std::vector<unsigned char> bytes;
+    Filesystem::IOVecOutput mem(bytes);
+    img.set_write_ioproxy(&mem); // path then only names the image
+    if (!img.write(path, type, format)) {
+        std::snprintf(err, errlen, "%s: %s", path, img.geterror().c_str());
+        return false;
+    }
+    if (npr_atomic_write(path, bytes.data(), bytes.size()) != 0) {
+        std::snprintf(err, errlen, "cannot write %s: %s", path,
+                      std::strerror(errno));
+        return false;
+    }
+    return true;
+}
 
 extern "C" int npr_image_write_png(const char *path, const unsigned char *rgba,
                                    int w, int h, int bottom_up, char *err,
@@ -27,11 +53,8 @@ extern "C" int npr_image_write_png(const char *path, const unsigned char *rgba,
     const unsigned char *first = bottom_up ? rgba + (size_t)(h - 1) * row : rgba;
     img.set_pixels(ROI(0, w, 0, h), TypeDesc::UINT8, first, AutoStride,
                    bottom_up ? -row : row);
-    if (!img.write(path, TypeDesc::UINT8, "png")) {
-        std::snprintf(err, errlen, "%s: %s", path, img.geterror().c_str());
-        return -1;
-    }
-    return 0;
+    return write_whole(img, path, TypeDesc::UINT8, "png", err, errlen) ? 0
+                                                                       : -1;
 }
 
 extern "C" int npr_image_write_exr(const char *path, const float *pixels,
@@ -46,11 +69,9 @@ extern "C" int npr_image_write_exr(const char *path, const float *pixels,
         first += (size_t)(h - 1) * (size_t)row;
     img.set_pixels(ROI(0, w, 0, h), TypeDesc::FLOAT, first, AutoStride,
                    bottom_up ? -row : row);
-    if (!img.write(path, TypeDesc::FLOAT, "openexr")) {
-        std::snprintf(err, errlen, "%s: %s", path, img.geterror().c_str());
-        return -1;
-    }
-    return 0;
+    return write_whole(img, path, TypeDesc::FLOAT, "openexr", err, errlen)
+               ? 0
+               : -1;
 }
 
 extern "C" int npr_image_compare(const unsigned char *a, const unsigned char *b,
@@ -373,11 +394,8 @@ int write_sheet(const char *out_path, const char *const *paths,
             !draw_text(sheet, label, size, band, font))
             text_failed = true;
     }
-    if (!sheet.write(out_path, TypeDesc::UINT8, "png")) {
-        std::snprintf(err, errlen, "%s: %s", out_path,
-                      sheet.geterror().c_str());
+    if (!write_whole(sheet, out_path, TypeDesc::UINT8, "png", err, errlen))
         return -1;
-    }
     if (!text_failed)
         return 0;
     if (have_font)

@@ -19,6 +19,7 @@
 #include <errno.h>
 #include <sys/stat.h>
 
+#include "atomic_file.h"
 #include "exit_codes.h"
 #include "report_int.h"
 #include "report_plot.h"
@@ -60,11 +61,18 @@ void label_cells(const run *r, const size_t *idx, size_t n, int show_model,
     free(specs);
 }
 
-/* Renders plots/name.gp and puts the image on the page, or says why not. */
-void show_plot(report *rp, const char *name, const char *caption)
+/* Ends plots/name.gp (gp, npr_gp_begin), renders it and puts the image on
+ * the page, or says why not. */
+void show_plot(report *rp, npr_atomic *gp, const char *name,
+               const char *caption)
 {
     char src[300], err[4600];
     snprintf(src, sizeof src, "plots/%s.svg", name);
+    if (npr_gp_end(gp, err, sizeof err) != 0) {
+        fprintf(rp->log, "nprbench report: %s\n", err);
+        npr_doc_text(&rp->d, "Plot %s could not be written: %s", name, err);
+        return;
+    }
     if (!rp->gnuplot)
         return; /* said once, at the top */
     if (npr_gp_render(rp->plots, name, err, sizeof err) != 0) {
@@ -274,6 +282,7 @@ int npr_report_write(const char *run_dir, const char *out_dir, FILE *log)
 {
     report rp;
     memset(&rp, 0, sizeof rp);
+    npr_atomic doc[2] = {{.f = NULL}, {.f = NULL}}; /* the page, the md */
     rp.log = log;
     rp.r.dir = run_dir;
     char err[4600];
@@ -321,13 +330,14 @@ int npr_report_write(const char *run_dir, const char *out_dir, FILE *log)
     char html_path[4400], md_path[4400];
     snprintf(html_path, sizeof html_path, "%s/index.html", rp.out);
     snprintf(md_path, sizeof md_path, "%s/summary.md", rp.out);
-    rp.d.html = fopen(html_path, "w");
-    rp.d.md = fopen(md_path, "w");
-    if (!rp.d.html || !rp.d.md) {
+    if (npr_atomic_open(&doc[0], html_path) != 0 ||
+        npr_atomic_open(&doc[1], md_path) != 0) {
         fprintf(log, "nprbench report: cannot write %s: %s\n",
-                rp.d.html ? md_path : html_path, strerror(errno));
+                doc[0].f ? md_path : html_path, strerror(errno));
         goto done;
     }
+    rp.d.html = doc[0].f;
+    rp.d.md = doc[1].f;
     fputs(npr_doc_page_head, rp.d.html);
     rp.gnuplot = npr_gp_available();
     for (size_t k = 0; k < sizeof sections / sizeof *sections; k++)
@@ -335,13 +345,13 @@ int npr_report_write(const char *run_dir, const char *out_dir, FILE *log)
     fputs("</body></html>\n", rp.d.html);
     rc = 0;
 done:
-    if (rp.d.html && (ferror(rp.d.html) | fclose(rp.d.html)) && rc == 0) {
-        fprintf(log, "nprbench report: writing %s failed\n", html_path);
-        rc = -1;
-    }
-    if (rp.d.md && (ferror(rp.d.md) | fclose(rp.d.md)) && rc == 0) {
-        fprintf(log, "nprbench report: writing %s failed\n", md_path);
-        rc = -1;
+    for (int k = 0; k < 2; k++) {
+        if (rc == 0 && npr_atomic_close(&doc[k]) != 0) {
+            fprintf(log, "nprbench report: cannot write %s: %s\n",
+                    doc[k].path, strerror(errno));
+            rc = -1;
+        }
+        npr_atomic_discard(&doc[k]); /* one not closed: a failed report */
     }
     npr_run_dir_close(&rp.r);
     npr_ratio_run_free(rp.rr);

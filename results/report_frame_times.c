@@ -97,7 +97,8 @@ void section_frame_times(report *rp, const report_section *sec)
         snprintf(name, sizeof name, "frametimes-%d", ++part);
         snprintf(title, sizeof title, "frame times, cells %ld to %ld", cells[0],
                  cells[nplot - 1]);
-        FILE *f = npr_gp_begin(rp->plots, name, title, "cell",
+        npr_atomic gp;
+        FILE *f = npr_gp_begin(&gp, rp->plots, name, title, "cell",
                                "frame time (ms)", err, sizeof err);
         if (!f) {
             fprintf(rp->log, "nprbench report: %s\n", err);
@@ -132,8 +133,7 @@ void section_frame_times(report *rp, const report_section *sec)
               "lc 1, $q using 1:5:5:5:5 with candlesticks lc rgb 'black', "
               "$q using 1:8 with points pt 2 lc rgb '#a00000'\n",
               f);
-        if (npr_gp_end(f, name) == 0)
-            show_plot(rp, name, title);
+        show_plot(rp, &gp, name, title);
         nplot = 0;
     }
 done:

@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "atomic_file.h"
 #include "labels.h"
 #include "ratios.h"
 #include "report_doc.h"
@@ -92,8 +93,10 @@ typedef struct report {
     int explained;      /* the page has said how a ratio is computed */
 } report;
 
-/* Renders plots/name.gp and puts the image on the page, or says why not. */
-void show_plot(report *rp, const char *name, const char *caption);
+/* Ends plots/name.gp (gp, npr_gp_begin), renders it and puts the image on
+ * the page, or says why not. */
+void show_plot(report *rp, npr_atomic *gp, const char *name,
+               const char *caption);
 
 /* v with fmt, "" when NaN. */
 void fmt_g(char *out, size_t n, double v, const char *fmt);

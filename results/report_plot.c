@@ -1,30 +1,36 @@
+/* pipe2 is GNU (and POSIX 2024) */
+#define _GNU_SOURCE
 #include "report_plot.h"
 
 #include <errno.h>
 #include <math.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-FILE *npr_gp_begin(const char *dir, const char *name, const char *title,
-                   const char *xlabel, const char *ylabel, char *err,
-                   size_t errlen)
+FILE *npr_gp_begin(npr_atomic *gp, const char *dir, const char *name,
+                   const char *title, const char *xlabel, const char *ylabel,
+                   char *err, size_t errlen)
 {
     char path[4200];
     snprintf(path, sizeof path, "%s/%s.gp", dir, name);
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+    if (npr_atomic_open(gp, path) != 0) {
+        snprintf(err, errlen, "cannot write %s: %s", path, strerror(errno));
         return NULL;
     }
+    FILE *f = gp->f;
     fprintf(f, "# nprbench report plot; run `gnuplot %s.gp` in this "
             "directory to draw it again.\n", name);
+    /* svg_out, png_out: set on gnuplot's command line by npr_gp_render */
+    fprintf(f, "if (!exists('svg_out')) svg_out = '%s.svg'\n"
+            "if (!exists('png_out')) png_out = '%s.png'\n", name, name);
     fprintf(f, "set terminal svg size 800,500 enhanced "
             "font 'sans,11' background rgb 'white'\n");
-    fprintf(f, "set output '%s.svg'\nset encoding utf8\nset title ", name);
+    fprintf(f, "set output svg_out\nset encoding utf8\nset title ");
     npr_gp_quote(f, title);
     fprintf(f, " noenhanced\nset xlabel ");
     npr_gp_quote(f, xlabel);
@@ -35,14 +41,16 @@ FILE *npr_gp_begin(const char *dir, const char *name, const char *title,
     return f;
 }
 
-int npr_gp_end(FILE *f, const char *name)
+int npr_gp_end(npr_atomic *gp, char *err, size_t errlen)
 {
-    fprintf(f, "unset output\n"
+    fprintf(gp->f, "unset output\n"
             "set terminal pngcairo size 800,500 enhanced font 'sans,10' "
             "background rgb 'white'\n"
-            "set output '%s.png'\nreplot\nunset output\n", name);
-    int bad = ferror(f);
-    return fclose(f) != 0 || bad ? -1 : 0;
+            "set output png_out\nreplot\nunset output\n");
+    if (npr_atomic_close(gp) == 0)
+        return 0;
+    snprintf(err, errlen, "cannot write %s: %s", gp->path, strerror(errno));
+    return -1;
 }
 
 void npr_gp_ratio_axis(FILE *f, double lo, double hi, double *axis_lo,
@@ -136,49 +144,123 @@ static int nonempty(const char *path)
     return stat(path, &st) == 0 && st.st_size > 0;
 }
 
+/* Copies what gnuplot draws into the pipes from[0] (the SVG) and from[1]
+ * (the PNG) into to[0] and to[1], until it closes both; closes them.
+ * got[k]: bytes from from[k]. Returns 0, or -1 when reading failed. */
+static int drain(int from[2], npr_atomic to[2], size_t got[2])
+{
+    struct pollfd p[2] = {{.fd = from[0], .events = POLLIN},
+                          {.fd = from[1], .events = POLLIN}};
+    char buf[1 << 15];
+    int rc = 0;
+    for (int left = 2; left > 0 && rc == 0;) {
+        if (poll(p, 2, -1) < 0) {
+            rc = errno == EINTR ? 0 : -1;
+            continue;
+        }
+        for (int k = 0; k < 2; k++) {
+            if (p[k].fd < 0 || !p[k].revents)
+                continue;
+            ssize_t n = read(p[k].fd, buf, sizeof buf);
+            if (n < 0 && errno == EINTR)
+                continue;
+            if (n > 0) {
+                fwrite(buf, 1, (size_t)n, to[k].f); /* to[k] keeps a failure */
+                got[k] += (size_t)n;
+                continue;
+            }
+            rc = n < 0 ? -1 : rc;
+            close(p[k].fd);
+            p[k].fd = -1;
+            left--;
+        }
+    }
+    for (int k = 0; k < 2; k++)
+        if (p[k].fd >= 0)
+            close(p[k].fd); /* gnuplot, if still writing, ends on EPIPE */
+    return rc;
+}
+
 int npr_gp_render(const char *dir, const char *name, char *err,
                   size_t errlen)
 {
-    char script[300], log[4200], out[4200];
+    static const char *const ext[2] = {"svg", "png"};
+    char script[300], log[4200], path[4200];
+    npr_atomic out[2] = {{.f = NULL}, {.f = NULL}};
+    /* gnuplot draws into pipes, [k][1] its end, and the images are written
+     * here whole (atomic_file.h), so a full disk leaves no part of one and
+     * is said with its error: gnuplot itself exits 0 after a failed
+     * write. */
+    int fd[2][2] = {{-1, -1}, {-1, -1}};
     snprintf(script, sizeof script, "%s.gp", name);
     snprintf(log, sizeof log, "%s/%s.log", dir, name);
-    for (const char *ext = "svg"; ext; ext = *ext == 's' ? "png" : NULL) {
-        snprintf(out, sizeof out, "%s/%s.%s", dir, name, ext);
-        unlink(out);
+    for (int k = 0; k < 2; k++) {
+        snprintf(path, sizeof path, "%s/%s.%s", dir, name, ext[k]);
+        unlink(path); /* no older report's image in this one's place */
+        if (npr_atomic_open(&out[k], path) != 0 ||
+            pipe2(fd[k], O_CLOEXEC) != 0) {
+            snprintf(err, errlen, "cannot write %s: %s", path,
+                     strerror(errno));
+            goto fail;
+        }
     }
     fflush(NULL);
     pid_t pid = fork();
     if (pid < 0) {
         snprintf(err, errlen, "cannot start gnuplot: %s", strerror(errno));
-        return -1;
+        goto fail;
     }
     if (pid == 0) {
-        int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-        if (fd >= 0) {
-            dup2(fd, 1);
-            dup2(fd, 2);
+        /* the pipes as fds 3 and 4, which svg_out and png_out name;
+         * through 10 and up, as the pipes may be 3 or 4 themselves */
+        int w0 = fcntl(fd[0][1], F_DUPFD_CLOEXEC, 10);
+        int w1 = fcntl(fd[1][1], F_DUPFD_CLOEXEC, 10);
+        if (w0 < 0 || w1 < 0 || dup2(w0, 3) < 0 || dup2(w1, 4) < 0)
+            _exit(126);
+        int lf = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+        if (lf >= 0) {
+            dup2(lf, 1);
+            dup2(lf, 2);
         }
         if (chdir(dir) != 0)
             _exit(126);
-        execlp("gnuplot", "gnuplot", script, (char *)NULL);
+        execlp("gnuplot", "gnuplot", "-e",
+               "svg_out = '/dev/fd/3'; png_out = '/dev/fd/4'", script,
+               (char *)NULL);
         _exit(127);
     }
+    int from[2] = {fd[0][0], fd[1][0]};
+    for (int k = 0; k < 2; k++) {
+        close(fd[k][1]);
+        fd[k][0] = fd[k][1] = -1;
+    }
+    size_t got[2] = {0, 0};
+    int drained = drain(from, out, got) == 0;
     int status = 0;
     while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
         ;
-    int ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    for (const char *ext = "svg"; ok && ext;
-         ext = *ext == 's' ? "png" : NULL) {
-        snprintf(out, sizeof out, "%s/%s.%s", dir, name, ext);
-        ok = nonempty(out);
-    }
     if (!nonempty(log))
         unlink(log);
-    if (!ok) {
+    if (!drained || !WIFEXITED(status) || WEXITSTATUS(status) != 0 ||
+        !got[0] || !got[1]) {
         snprintf(err, errlen, "gnuplot failed on %s/%s (exit status %d): "
                  "see %s", dir, script,
                  WIFEXITED(status) ? WEXITSTATUS(status) : -1, log);
-        return -1;
+        goto fail;
     }
+    for (int k = 0; k < 2; k++)
+        if (npr_atomic_close(&out[k]) != 0) {
+            snprintf(err, errlen, "cannot write %s: %s", out[k].path,
+                     strerror(errno));
+            goto fail;
+        }
     return 0;
+fail:
+    for (int k = 0; k < 2; k++) {
+        npr_atomic_discard(&out[k]);
+        for (int e = 0; e < 2; e++)
+            if (fd[k][e] >= 0)
+                close(fd[k][e]);
+    }
+    return -1;
 }

@@ -9,17 +9,20 @@
 #include <stddef.h>
 #include <stdio.h>
 
-/* Opens dir/name.gp and writes its preamble: SVG output to name.svg, the
- * title and axis labels (gnuplot-quoted here). The caller writes
- * datablocks and one `plot` command, then calls npr_gp_end. Returns the
- * file, or NULL with a message in err. */
-FILE *npr_gp_begin(const char *dir, const char *name, const char *title,
-                   const char *xlabel, const char *ylabel, char *err,
-                   size_t errlen);
+#include "atomic_file.h"
 
-/* Ends the script: draws the plot again as name.png. Returns 0, or -1 on
- * a write error. Closes f either way. */
-int npr_gp_end(FILE *f, const char *name);
+/* Opens dir/name.gp in gp (whole or not at all, atomic_file.h) and
+ * writes its preamble: SVG output to name.svg, the title and axis labels
+ * (gnuplot-quoted here). The caller writes datablocks and one `plot`
+ * command, then calls npr_gp_end. Returns the file (gp->f), or NULL with
+ * a message in err. */
+FILE *npr_gp_begin(npr_atomic *gp, const char *dir, const char *name,
+                   const char *title, const char *xlabel, const char *ylabel,
+                   char *err, size_t errlen);
+
+/* Ends the script: draws the plot again as name.png, and closes gp.
+ * Returns 0, or -1 with a message naming the file and the error in err. */
+int npr_gp_end(npr_atomic *gp, char *err, size_t errlen);
 
 /* A log y axis for speed ratios whose points and error bars span lo..hi
  * (> 0): a range a little beyond them and 1, tics at round ratios (0.5,
@@ -37,8 +40,8 @@ void npr_gp_quote(FILE *f, const char *s);
 int npr_gp_available(void);
 
 /* Runs gnuplot on dir/name.gp inside dir, its messages into dir/name.log
- * (removed when empty). Returns 0 when name.svg and name.png came out, or
- * -1 with the reason in err. */
+ * (removed when empty). name.svg and name.png are written whole or not at
+ * all. Returns 0 when both came out, or -1 with the reason in err. */
 int npr_gp_render(const char *dir, const char *name, char *err,
                   size_t errlen);
 

@@ -152,7 +152,8 @@ static void section_scaling_axis(report *rp, const report_section *sec,
         first[q] = g[q].idx[0];
     label_cells(r, first, ng, pixels, lab);
     snprintf(name, sizeof name, "scaling-%s", axis);
-    FILE *f = npr_gp_begin(rp->plots, name, title,
+    npr_atomic gp;
+    FILE *f = npr_gp_begin(&gp, rp->plots, name, title,
                            pixels ? "pixels (width x height)" : "triangles",
                            "median frame time (ms)", err, sizeof err);
     static const char *const cols[] = {
@@ -212,8 +213,7 @@ static void section_scaling_axis(report *rp, const report_section *sec,
     npr_doc_table_end(d);
     if (f) {
         fputs("\n", f);
-        if (npr_gp_end(f, name) == 0)
-            show_plot(rp, name, "log-log, fitted power laws as lines");
+        show_plot(rp, &gp, name, "log-log, fitted power laws as lines");
     } else {
         fprintf(rp->log, "nprbench report: %s\n", err);
     }

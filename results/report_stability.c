@@ -78,7 +78,8 @@ void section_stability(report *rp, const report_section *sec)
         maxb = b > maxb ? b : maxb;
     }
     char err[4400];
-    FILE *f = npr_gp_begin(rp->plots, "stability", "image stability",
+    npr_atomic gp;
+    FILE *f = npr_gp_begin(&gp, rp->plots, "stability", "image stability",
                            "shower_door", "flicker", err, sizeof err);
     if (f) {
         const char *models[64];
@@ -118,10 +119,9 @@ void section_stability(report *rp, const report_section *sec)
                         m);
         }
         fputs("\n", f);
-        if (npr_gp_end(f, "stability") == 0)
-            show_plot(rp, "stability",
-                      "flicker against shower_door; marker "
-                      "area grows with tex_bytes; labels are cell numbers");
+        show_plot(rp, &gp, "stability",
+                  "flicker against shower_door; marker area grows with "
+                  "tex_bytes; labels are cell numbers");
     } else {
         fprintf(rp->log, "nprbench report: %s\n", err);
     }

@@ -343,7 +343,8 @@ static void tradeoff_plot(report *rp, const char *fam, const size_t *idx,
     char title[128], name[96], err[4400];
     snprintf(title, sizeof title, "%s family", fam);
     snprintf(name, sizeof name, "tradeoff-%s", fam);
-    FILE *f = npr_gp_begin(rp->plots, name, title,
+    npr_atomic gp;
+    FILE *f = npr_gp_begin(&gp, rp->plots, name, title,
                            npr_accuracy_axes[family_of(r, idx[0]).accuracy],
                            "speed: ratio to the base cell (log scale)", err,
                            sizeof err);
@@ -366,8 +367,7 @@ static void tradeoff_plot(report *rp, const char *fam, const size_t *idx,
              "setting%s",
              unlabelled ? " where the label fits (the table has every cell)"
                         : "");
-    if (npr_gp_end(f, name) == 0)
-        show_plot(rp, name, caption);
+    show_plot(rp, &gp, name, caption);
 }
 
 /* What the section says the families are judged by, from the family
