@@ -798,7 +798,8 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
                            .suite_digest = o->suite_digest,
                            .schedule = o->interleave ? "rounds" : "sequential",
                            .schedule_seed = o->interleave_seed};
-    npr_env_write(env_path, &x.env);
+    if (npr_env_write(env_path, &x.env) != 0)
+        write_fail(&x, "env.json");
 
     size_t n = cells->count;
     x.r = npr_runner_create();
@@ -833,7 +834,8 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
     if (!x.write_failed && npr_pareto_fill(o->dir) != 0)
         fprintf(stderr, "nprbench: could not fill the pareto column of %s\n",
                 runs_path);
-    npr_env_write(env_path, &x.env);
+    if (npr_env_write(env_path, &x.env) != 0)
+        write_fail(&x, "env.json");
     print_table(&x);
     printf("\nresults: %s\n", runs_path);
     /* the report reads back what was written; it failing loses nothing */
