@@ -196,7 +196,6 @@ int npr_gp_render(const char *dir, const char *name, char *err,
     snprintf(log, sizeof log, "%s/%s.log", dir, name);
     for (int k = 0; k < 2; k++) {
         snprintf(path, sizeof path, "%s/%s.%s", dir, name, ext[k]);
-        unlink(path); /* no older report's image in this one's place */
         if (npr_atomic_open(&out[k], path) != 0 ||
             pipe2(fd[k], O_CLOEXEC) != 0) {
             snprintf(err, errlen, "cannot write %s: %s", path,
