@@ -87,6 +87,7 @@ npr_test(test_ridges)
 npr_test(test_ridge_variants)
 npr_test(test_ridges_gpu)
 npr_test(test_apparent)
+npr_test(test_disk_full)
 
 # The viewer's tests, under a virtual X display (harness/setup.sh installs
 # xvfb, xdotool and imagemagick with the viewer's packages).
@@ -129,6 +130,10 @@ npr_test(test_extension)
 target_compile_definitions(test_extension PRIVATE
   NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_extension nprbench)
+# test_disk_full runs it under a file size limit.
+target_compile_definitions(test_disk_full PRIVATE
+  NPR_BINARY="$<TARGET_FILE:nprbench>")
+add_dependencies(test_disk_full nprbench)
 # test_ab times the binary against itself.
 target_compile_definitions(test_ab PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_ab nprbench)
