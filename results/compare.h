@@ -131,8 +131,8 @@ void npr_compare_judge(npr_compare_row *row, const npr_shift *s, double sd,
 /* Writes compare.csv's header and rows. Returns 0 or -1 (I/O). */
 int npr_compare_write_csv(FILE *f, const npr_compare_row *rows, size_t n);
 
-/* Writes them to path whole or not at all (atomic_file.h). Returns 0, or
- * -1 with errno. */
+/* Writes compare.csv's header and rows to path, whole or not at all
+ * (atomic_file.h). Returns 0, or -1 with errno. */
 int npr_compare_save_csv(const char *path, const npr_compare_row *rows,
                          size_t n);
 

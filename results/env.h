@@ -74,8 +74,8 @@ void npr_env_digest_format(unsigned long long h, char out[17]);
 
 /* Gathers the machine's details, writes env.json to path (whole or not
  * at all, atomic_file.h) and returns 0; -1 with errno set when the file
- * cannot be written. info may be NULL (as if zero-initialised). Runs git twice
- * through popen (tens of ms). */
+ * cannot be written. info may be NULL (as if zero-initialised). Runs git
+ * twice through popen (tens of ms). */
 int npr_env_write(const char *path, const npr_env_info *info);
 
 #endif
