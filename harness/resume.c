@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "atomic_file.h"
 #include "csv.h"
 #include "env.h"
 #include "run_dir.h"
@@ -84,46 +85,44 @@ static int header_is(const npr_table *t, const char *want)
     return t->ncols > 0;
 }
 
-/* Opens path's temporary twin for writing; commit_file renames it over
- * path, so a kill during a rewrite leaves the old file whole. */
-static FILE *open_tmp(const char *path, char *tmp, size_t n)
+/* Opens path's temporary twin (results/atomic_file.h): a kill during a
+ * rewrite leaves the old file whole. */
+static int open_tmp(npr_atomic *a, const char *path, char *err,
+                    size_t errlen)
 {
-    snprintf(tmp, n, "%s.tmp.%ld", path, (long)getpid());
-    return fopen(tmp, "wb");
+    if (npr_atomic_open(a, path) == 0)
+        return 0;
+    snprintf(err, errlen, "rewriting %s failed: %s", path, strerror(errno));
+    return -1;
 }
 
-static int commit_file(FILE *f, int bad, const char *tmp, const char *path,
-                       char *err, size_t errlen)
+/* Renames it over path unless bad (a write failed, or memory ran out)
+ * or a write failed unseen. */
+static int commit_file(npr_atomic *a, int bad, char *err, size_t errlen)
 {
-    bad = bad || ferror(f) || fflush(f) != 0;
-    int e = bad ? (errno ? errno : EIO) : 0;
-    if (fclose(f) != 0 && !bad) {
-        bad = 1;
-        e = errno;
-    }
-    if (!bad && rename(tmp, path) != 0) {
-        bad = 1;
-        e = errno;
-    }
     if (bad) {
-        unlink(tmp);
-        snprintf(err, errlen, "rewriting %s failed: %s", path, strerror(e));
+        int e = a->err ? a->err : ENOMEM;
+        npr_atomic_discard(a);
+        snprintf(err, errlen, "rewriting %s failed: %s", a->path,
+                 strerror(e));
         return -1;
     }
-    return 0;
+    if (npr_atomic_close(a) == 0)
+        return 0;
+    snprintf(err, errlen, "rewriting %s failed: %s", a->path, strerror(errno));
+    return -1;
 }
 
 /* The kept runs.csv rows (the table read back, its header this build's). */
 static int rewrite_runs(const char *dir, const npr_run_dir *d,
                         const loader *l, char *err, size_t errlen)
 {
-    char path[4200], tmp[4300];
+    char path[4200];
+    npr_atomic a;
     snprintf(path, sizeof path, "%s/runs.csv", dir);
-    FILE *f = open_tmp(path, tmp, sizeof tmp);
-    if (!f) {
-        snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
+    if (open_tmp(&a, path, err, errlen) != 0)
         return -1;
-    }
+    FILE *f = a.f;
     int bad = npr_runs_csv_header(f) != 0;
     for (size_t r = 0; !bad && r < d->t.nrows; r++) {
         long i = index_of(l, npr_run_dir_cell(d, r));
@@ -131,7 +130,7 @@ static int rewrite_runs(const char *dir, const npr_run_dir *d,
             bad = npr_csv_write_row(f, (const char *const *)d->t.rows[r],
                                     d->t.ncols) != 0;
     }
-    return commit_file(f, bad, tmp, path, err, errlen);
+    return commit_file(&a, bad, err, errlen);
 }
 
 /* The kept repetitions' lines of reps.csv and frames.csv. */
@@ -139,19 +138,18 @@ static int rewrite_reps(const char *dir, const npr_table *t, const int *row,
                         size_t nrows, const loader *l, char *err,
                         size_t errlen)
 {
-    char path[4200], tmp[4300];
+    char path[4200];
+    npr_atomic a;
     snprintf(path, sizeof path, "%s/reps.csv", dir);
-    FILE *f = open_tmp(path, tmp, sizeof tmp);
-    if (!f) {
-        snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
+    if (open_tmp(&a, path, err, errlen) != 0)
         return -1;
-    }
+    FILE *f = a.f;
     int bad = fprintf(f, "%s\n", npr_reps_csv_header) < 0;
     for (size_t r = 0; !bad && r < nrows; r++)
         if (row[r])
             bad = npr_csv_write_row(f, (const char *const *)t->rows[r],
                                     t->ncols) != 0;
-    if (commit_file(f, bad, tmp, path, err, errlen) != 0)
+    if (commit_file(&a, bad, err, errlen) != 0)
         return -1;
 
     /* frames.csv line by line, as written: the kept repetitions' first
@@ -160,11 +158,11 @@ static int rewrite_reps(const char *dir, const npr_table *t, const int *row,
     FILE *in = fopen(path, "rb");
     if (!in)
         return 0; /* none: every repetition runs again */
-    if (!(f = open_tmp(path, tmp, sizeof tmp))) {
-        snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
+    if (open_tmp(&a, path, err, errlen) != 0) {
         fclose(in);
         return -1;
     }
+    f = a.f;
     size_t *seen = calloc(l->total + 1, sizeof *seen), cap = 0;
     char *line = NULL;
     ssize_t len;
@@ -187,7 +185,7 @@ static int rewrite_reps(const char *dir, const npr_table *t, const int *row,
     free(line);
     free(seen);
     fclose(in);
-    return commit_file(f, bad, tmp, path, err, errlen);
+    return commit_file(&a, bad, err, errlen);
 }
 
 /* A tidy file (built.csv, a scorer's): its header and the lines of cells
@@ -195,26 +193,25 @@ static int rewrite_reps(const char *dir, const npr_table *t, const int *row,
 static int rewrite_tidy(const char *dir, const char *name, const loader *l,
                         char *err, size_t errlen)
 {
-    char path[4200], tmp[4300];
+    char path[4200];
+    npr_atomic a;
     snprintf(path, sizeof path, "%s/%s", dir, name);
     char *text = npr_file_slurp(path);
     if (!text)
         return 0; /* the run wrote none */
-    FILE *f = open_tmp(path, tmp, sizeof tmp);
-    if (!f) {
+    if (open_tmp(&a, path, err, errlen) != 0) {
         free(text);
-        snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
         return -1;
     }
     int first = 1;
     for (char *p = text, *end; (end = strchr(p, '\n')); p = end + 1) {
         long i = index_of(l, strtol(p, NULL, 10));
         if (first || i < 0 || l->cell[i].kept)
-            fwrite(p, 1, (size_t)(end - p + 1), f);
+            fwrite(p, 1, (size_t)(end - p + 1), a.f);
         first = 0;
     }
     free(text);
-    return commit_file(f, 0, tmp, path, err, errlen);
+    return commit_file(&a, 0, err, errlen);
 }
 
 /* The tidy files a run can write: built.csv and the scorers'. */
