@@ -57,7 +57,7 @@ static int take_frame(void *ctx, const npr_run_frame *fr)
     npr_resumed_rep *r = &l->cell[i].rep[rep];
     size_t k = l->first[i] + (size_t)rep;
     if (l->got[k] >= (size_t)r->frames)
-        return 0; /* more than reps.csv says: the repetition is dropped */
+        return 0; /* more than reps.csv says: its first ones are the ones */
     if (l->got[k] == l->cap[k]) {
         size_t cap = l->cap[k] ? 2 * l->cap[k] : 64;
         double *ms = realloc(r->ms, cap * sizeof *ms);

@@ -79,6 +79,10 @@ typedef struct run_ctx {
     npr_resumed_cell *resumed; /* --resume: what the directory held */
 } run_ctx;
 
+/* Set by a signal (on_stop_signal) or a failed write: the run ends at the
+ * end of the round. */
+static volatile sig_atomic_t interrupted;
+
 static int cell_number(const run_ctx *x, size_t i)
 {
     /* Shards number their cells as the whole suite does. */
@@ -289,13 +293,15 @@ static int write_tidy(const char *dir, int index, const npr_cell_result *res)
 
 /* Notes a failed write into the run directory's `file` with errno's text,
  * as it is right after the call that failed; the first one is what the
- * run reports at its end (a later failure is usually that one's echo). */
+ * run reports at its end (a later failure is usually that one's echo).
+ * The run then stops at the end of the round, as if interrupted. */
 static void write_fail(run_ctx *x, const char *file)
 {
     if (!x->write_failed)
         snprintf(x->write_error, sizeof x->write_error, "%s/%s failed: %s",
                  x->o->dir, file, strerror(errno));
     x->write_failed = 1;
+    interrupted = 1; /* nothing more it measures could be kept */
 }
 
 /* Writes cell i's tidy rows and then its row, and frees its result. */
@@ -364,7 +370,6 @@ static void write_cell(run_ctx *x, size_t i)
  * any stops it at once: the child in flight is killed and the process
  * exits, leaving what was written, every line whole, for --resume. Only
  * async-signal-safe calls here. */
-static volatile sig_atomic_t interrupted;
 static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
 static char stop_now_msg[4400]; /* set before the handler is installed */
 
@@ -703,6 +708,7 @@ static void free_ctx(run_ctx *x)
 int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
 {
     run_ctx x = {.cells = cells, .o = o, .tty = isatty(STDERR_FILENO)};
+    interrupted = 0;
     char runs_path[4200], env_path[4200];
     snprintf(runs_path, sizeof runs_path, "%s/runs.csv", o->dir);
     snprintf(env_path, sizeof env_path, "%s/env.json", o->dir);
@@ -774,7 +780,6 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
     sigemptyset(&sa.sa_mask);
     for (int k = 0; k < 3; k++)
         sigaddset(&sa.sa_mask, stop_signals[k]);
-    interrupted = 0;
     for (int k = 0; k < 3; k++)
         sigaction(stop_signals[k], &sa, &old_sa[k]);
     x.t0 = npr_now_s();

@@ -534,8 +534,8 @@ static void say_env_differences(const run *base, const run *new_)
     static const char *const keys[] = {
         "backend",     "gl_renderer",    "gl_version",     "cpu_model",
         "cpu_count",   "LP_NUM_THREADS", "GALLIUM_DRIVER", "malloc_tuning",
-        "build_type",  "compiler",       "git_revision",   "hostname",
-        "os"};
+        "build_type",  "compiler",       "git_revision",   "binary_revision",
+        "hostname",    "os"};
     const run *runs[2] = {base, new_};
     const char *env[2];
     for (int k = 0; k < 2; k++) {

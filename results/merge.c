@@ -16,7 +16,8 @@
  *
  * The shards must be of one suite and one build: their env.json files
  * agree on suite_digest (every cell's full spec), cells_total,
- * git_revision, build_type and compiler, and their runs.csv headers are
+ * binary_revision (git_revision for runs made before it), build_type and
+ * compiler, and their runs.csv headers are
  * the same. Machines may differ; shards.csv records each one's host, GL
  * renderer and start time, and a reader comparing fps across shards must
  * look there first.
@@ -51,7 +52,7 @@ static const char usage[] =
     "pareto over all rows, frames.csv, reps.csv (with a shard column),\n"
     "env.json and shards.csv.\n"
     "The shards must come from one suite and one build (env.json's\n"
-    "suite_digest, cells_total, git_revision, build_type, compiler).\n"
+    "suite_digest, cells_total, binary_revision, build_type, compiler).\n"
     "\n"
     "  --out DIR   the merged run directory (created; must not exist)\n"
     "  --partial   allow shards to be missing (their cells have no row)\n"
@@ -352,7 +353,14 @@ static int check_shards(shard *sh, int nshards, int partial,
             return -1;
         }
         for (int k = 0; k < 5; k++) {
-            npr_json_flat_value(sh[s].d.env, same[k], v, sizeof v);
+            /* the build: the revision the binary was built from where the
+             * runs say it (a shard resumed after a commit keeps it), else
+             * the source tree's when the run began */
+            const char *key = k == 2 && strstr(sh[0].d.env,
+                                               "\"binary_revision\"")
+                                  ? "binary_revision"
+                                  : same[k];
+            npr_json_flat_value(sh[s].d.env, key, v, sizeof v);
             if (k < 2 && !v[0]) {
                 fprintf(stderr, "nprbench merge: %s has no %s: made by an "
                         "older nprbench, it cannot be matched\n", path,
@@ -364,7 +372,7 @@ static int check_shards(shard *sh, int nshards, int partial,
             } else if (strcmp(v, first[k]) != 0) {
                 fprintf(stderr, "nprbench merge: %s: %s is %s, but %s/env.json "
                         "says %s: not shards of one suite and build\n", path,
-                        same[k], v[0] ? v : "null", sh[0].dir, first[k]);
+                        key, v[0] ? v : "null", sh[0].dir, first[k]);
                 return -1;
             }
         }
