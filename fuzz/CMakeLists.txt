@@ -1,10 +1,13 @@
-# libFuzzer targets (NPR_FUZZ=ON, clang only): the suite/spec parser and
-# mesh import plus preparation, from bytes. fuzz_<name>_60s is the bounded
-# run that the test suite includes (through tests/' fuzz_smoke); the
-# fuzz-long target runs each for 30 minutes.
+# libFuzzer targets (NPR_FUZZ=ON, clang only): the suite/spec parser,
+# mesh import plus preparation, and the run-directory readers, from
+# bytes. fuzz_<name>_60s is the bounded run that the test suite includes
+# (through tests/' fuzz_smoke); the fuzz-long target runs each for 30
+# minutes.
 set(NPR_FUZZ_LINK -fsanitize=fuzzer,address,undefined)
 
-function(npr_fuzz name seconds_long)
+# npr_fuzz(NAME LONG_SECONDS RUNS [FLAG...]): fuzz_NAME from fuzz_NAME.c,
+# RUNS inputs in the bounded run; FLAGs go to libFuzzer in both runs.
+function(npr_fuzz name seconds_long runs)
   add_executable(fuzz_${name} fuzz_${name}.c)
   target_link_libraries(fuzz_${name} PRIVATE npr)
   target_compile_options(fuzz_${name} PRIVATE ${NPR_WARNINGS}
@@ -38,14 +41,9 @@ function(npr_fuzz name seconds_long)
   # machine; 120 s at most), so that CI tries the same inputs every time on
   # any machine: a find there is a bug to fix, not the luck of the draw.
   # fuzz-long draws afresh.
-  if(name STREQUAL "mesh")
-    set(runs 1000)
-  else()
-    set(runs 6000)
-  endif()
   add_test(NAME fuzz_${name}_60s
     COMMAND ${run} ${CMAKE_CURRENT_BINARY_DIR}/${name}-60s 120 -seed=1
-      -runs=${runs} ${dict})
+      -runs=${runs} ${dict} ${ARGN})
   set_tests_properties(fuzz_${name}_60s PROPERTIES TIMEOUT 180)
   # Inputs that once crashed, replayed: each must now run clean.
   file(GLOB crashes ${CMAKE_SOURCE_DIR}/tests/data/fuzz-crashes/${name}/*)
@@ -56,11 +54,17 @@ function(npr_fuzz name seconds_long)
       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   endif()
   set(long_${name} ${run} ${CMAKE_CURRENT_BINARY_DIR}/${name}-long
-      ${seconds_long} ${dict} PARENT_SCOPE)
+      ${seconds_long} ${dict} ${ARGN} PARENT_SCOPE)
 endfunction()
 
-npr_fuzz(spec 1800)
-npr_fuzz(mesh 1800)
+# The third argument: the inputs of the bounded run (fuzz/README.md).
+npr_fuzz(spec 1800 6000)
+npr_fuzz(mesh 1800 1000)
+# The readers warn on stderr (a torn last line, no env.json) at every
+# input: -close_fd_mask=2 drops the program's stderr, not libFuzzer's or
+# a sanitizer's report (fuzz/README.md).
+npr_fuzz(rundir 1800 2000 -close_fd_mask=2)
 # One after the other: each run uses every core libFuzzer is given (one).
 add_custom_target(fuzz-long COMMAND ${long_spec} COMMAND ${long_mesh}
-  DEPENDS fuzz_spec fuzz_mesh USES_TERMINAL VERBATIM)
+  COMMAND ${long_rundir}
+  DEPENDS fuzz_spec fuzz_mesh fuzz_rundir USES_TERMINAL VERBATIM)
