@@ -499,7 +499,8 @@ int npr_merge_main(int argc, char **argv)
     for (int s = 0; s < nshards; s++)
         if (read_runs(&sh[s], &header, &nheader, &rows, &nrows, &cap) != 0)
             goto done;
-    qsort(rows, nrows, sizeof *rows, by_cell);
+    if (nrows) /* no shard may have a whole row: rows is then NULL */
+        qsort(rows, nrows, sizeof *rows, by_cell);
     for (size_t i = 1; i < nrows; i++)
         if (rows[i].cell == rows[i - 1].cell) {
             fprintf(stderr, "nprbench merge: cell %ld has two rows\n",
