@@ -25,12 +25,20 @@ typedef struct rep_set {
     char shard[16];  /* reps.csv's shard field (merged runs), or "" */
 } rep_set;
 
+/* A cell number and the runs.csv row that holds it. */
+typedef struct cell_row {
+    long cell;
+    size_t row;
+} cell_row;
+
 struct npr_ratio_run {
     npr_run_dir d; /* runs.csv, reps.csv */
-    long maxcell;
-    size_t *row_of; /* cell number -> runs.csv row + 1; 0: no row */
+    /* each cell number's first row, by cell number: looked up, not
+     * indexed, as the numbers (a shard's, or any) can be far apart */
+    cell_row *cells;
+    size_t ncells;
     int has_reps;
-    rep_set *reps;  /* indexed by cell number, maxcell + 1 of them */
+    rep_set *reps;  /* indexed by runs.csv row, one per row */
 };
 
 static const char *fld(const npr_ratio_run *run, size_t i,
@@ -55,12 +63,29 @@ static int row_has_lines(const npr_ratio_run *run, size_t i)
     return *l && strcmp(l, "none") != 0;
 }
 
+static int by_cell_number(const void *a, const void *b)
+{
+    long x = ((const cell_row *)a)->cell, y = ((const cell_row *)b)->cell;
+    return (x > y) - (x < y);
+}
+
+/* By cell number, then row: a cell's first row first. */
+static int by_cell(const void *a, const void *b)
+{
+    const cell_row *x = a, *y = b;
+    if (x->cell != y->cell)
+        return (x->cell > y->cell) - (x->cell < y->cell);
+    return (x->row > y->row) - (x->row < y->row);
+}
+
 /* The row of cell number c, or -1. */
 static long row_of(const npr_ratio_run *run, long c)
 {
-    if (c < 1 || c > run->maxcell || !run->row_of[c])
-        return -1;
-    return (long)run->row_of[c] - 1;
+    cell_row key = {c, 0};
+    const cell_row *at = c < 1 ? NULL
+                               : bsearch(&key, run->cells, run->ncells,
+                                         sizeof key, by_cell_number);
+    return at ? (long)at->row : -1;
 }
 
 static double parse_num(const char *s)
@@ -100,14 +125,14 @@ static int read_reps(npr_ratio_run *run, char *err, size_t errlen)
     int cms = npr_table_col(t, "median_ms");
     int cshard = npr_table_col(t, "shard");
     run->has_reps = 1;
-    for (long c = 0; c <= run->maxcell; c++)
-        run->reps[c].all_rounds = 1;
+    for (size_t i = 0; i < run->d.t.nrows; i++)
+        run->reps[i].all_rounds = 1;
     for (size_t r = 0; r < t->nrows; r++) {
-        long c = strtol(t->rows[r][ccell], NULL, 10);
+        long i = row_of(run, strtol(t->rows[r][ccell], NULL, 10));
         double ms = parse_num(t->rows[r][cms]);
-        if (c < 1 || c > run->maxcell || !(ms > 0) || !isfinite(ms))
+        if (i < 0 || !(ms > 0) || !isfinite(ms))
             continue; /* no cell of runs.csv, or a repetition without time */
-        rep_set *s = &run->reps[c];
+        rep_set *s = &run->reps[i];
         const char *rs = t->rows[r][cround];
         long round = *rs ? strtol(rs, NULL, 10) : 0;
         if (round < 1) {
@@ -128,12 +153,12 @@ void npr_ratio_run_free(npr_ratio_run *run)
 {
     if (!run)
         return;
-    for (long c = 0; run->reps && c <= run->maxcell; c++) {
-        free(run->reps[c].logm);
-        free(run->reps[c].round);
+    for (size_t i = 0; run->reps && i < run->d.t.nrows; i++) {
+        free(run->reps[i].logm);
+        free(run->reps[i].round);
     }
     free(run->reps);
-    free(run->row_of);
+    free(run->cells);
     npr_run_dir_close(&run->d);
     free(run);
 }
@@ -156,21 +181,23 @@ int npr_ratio_run_read(const char *run_dir, npr_ratio_run **out, char *err,
         free(run);
         return -1;
     }
-    for (size_t i = 0; i < run->d.t.nrows; i++)
-        run->maxcell = cell_at(run, i) > run->maxcell ? cell_at(run, i)
-                                                      : run->maxcell;
-    run->row_of = calloc((size_t)run->maxcell + 1, sizeof *run->row_of);
-    run->reps = calloc((size_t)run->maxcell + 1, sizeof *run->reps);
-    if (!run->row_of || !run->reps) {
+    size_t n = run->d.t.nrows ? run->d.t.nrows : 1;
+    run->cells = malloc(n * sizeof *run->cells);
+    run->reps = calloc(n, sizeof *run->reps);
+    if (!run->cells || !run->reps) {
         snprintf(err, errlen, "out of memory");
         npr_ratio_run_free(run);
         return -1;
     }
-    for (size_t i = 0; i < run->d.t.nrows; i++) {
-        long c = cell_at(run, i);
-        if (c >= 1 && !run->row_of[c]) /* a cell's first row counts */
-            run->row_of[c] = i + 1;
-    }
+    for (size_t i = 0; i < run->d.t.nrows; i++)
+        if (cell_at(run, i) >= 1)
+            run->cells[run->ncells++] = (cell_row){cell_at(run, i), i};
+    qsort(run->cells, run->ncells, sizeof *run->cells, by_cell);
+    size_t k = 0; /* a cell's first row counts */
+    for (size_t j = 0; j < run->ncells; j++)
+        if (k == 0 || run->cells[j].cell != run->cells[k - 1].cell)
+            run->cells[k++] = run->cells[j];
+    run->ncells = k;
     if (read_reps(run, err, errlen) != 0) {
         npr_ratio_run_free(run);
         return -1;
@@ -439,7 +466,7 @@ int npr_ratio_between(const npr_ratio_run *run, long cell, long base,
         fps_ratio(run, (size_t)i, (size_t)b, out, "no reps.csv");
         return 0;
     }
-    const rep_set *rc = &run->reps[cell], *rb = &run->reps[base];
+    const rep_set *rc = &run->reps[i], *rb = &run->reps[b];
     if (rc->n == 0 || rb->n == 0) {
         char why[64];
         snprintf(why, sizeof why, "no repetitions of cell %ld in reps.csv",
