@@ -47,8 +47,8 @@ static int read_cells(run *r, char *err)
                                            NPR_RUNS_COL_status};
     for (size_t k = 0; k < sizeof need / sizeof *need; k++)
         if (d->col[need[k]] < 0) {
-            snprintf(err, ERR, "%s/runs.csv: no '%s' column in the header",
-                     d->dir, npr_runs_column_names[need[k]]);
+            snprintf(err, ERR, "%s/runs.csv: line 1: no '%s' column in "
+                     "the header", d->dir, npr_runs_column_names[need[k]]);
             return -1;
         }
     r->cells = calloc(d->t.nrows ? d->t.nrows : 1, sizeof *r->cells);
@@ -60,8 +60,8 @@ static int read_cells(run *r, char *err)
         cell *c = &r->cells[r->n++];
         c->number = npr_run_dir_cell(d, i);
         if (c->number < 0) {
-            snprintf(err, ERR, "%s/runs.csv: row %zu: cell '%s' is not a "
-                     "number", d->dir, i + 2,
+            snprintf(err, ERR, "%s/runs.csv: line %ld: cell '%s' is not "
+                     "a count", d->dir, d->t.line[i],
                      npr_run_dir_get(d, i, NPR_RUNS_COL_cell));
             return -1;
         }

@@ -65,60 +65,96 @@ static int put(buf *b, char c)
     return 0;
 }
 
-static int push_field(char ***fields, int *n, buf *b)
+/* Appends b's text to *fields as its next field; *cap: room for fields. */
+static int push_field(char ***fields, int *n, int *cap, buf *b)
 {
-    char **f = realloc(*fields, (size_t)(*n + 1) * sizeof *f);
-    if (!f)
+    if (*n == *cap) {
+        int c = *cap ? 2 * *cap : 16;
+        char **f = realloc(*fields, (size_t)c * sizeof *f);
+        if (!f)
+            return -1;
+        *fields = f;
+        *cap = c;
+    }
+    char *s = b->s ? b->s : strdup("");
+    if (!s)
         return -1;
-    *fields = f;
-    f[(*n)++] = b->s ? b->s : strdup("");
+    (*fields)[(*n)++] = s;
     memset(b, 0, sizeof *b);
-    return f[*n - 1] ? 0 : -1;
+    return 0;
 }
 
-int npr_csv_read_row(FILE *f, char ***fields)
+const char npr_csv_open_quote[] =
+    "a quoted field is not closed before the end of the file";
+
+int npr_csv_read_row_at(FILE *f, char ***fields, npr_csv_pos *pos)
 {
-    int c = fgetc(f), n = 0, quoted = 0, bad = 0;
+    int c = fgetc(f), n = 0, cap = 0, quoted = 0, closed = 0;
+    const char *why = NULL;
     buf b = {0};
     *fields = NULL;
     if (c == EOF)
         return 0;
     for (;; c = fgetc(f)) {
+        if (c == '\n')
+            pos->line++;
         if (quoted) {
             if (c == EOF) {
-                bad = 1;
+                why = npr_csv_open_quote;
                 break;
             }
             if (c == '"') {
                 int d = fgetc(f);
                 if (d != '"') {
                     quoted = 0;
+                    closed = 1;
                     ungetc(d, f);
                     continue;
                 }
             }
-            bad = put(&b, (char)c);
-        } else if (c == '"' && b.n == 0) {
-            quoted = 1;
+            if (put(&b, (char)c) != 0)
+                why = "out of memory";
         } else if (c == ',') {
-            bad = push_field(fields, &n, &b);
+            closed = 0;
+            if (push_field(fields, &n, &cap, &b) != 0)
+                why = "out of memory";
         } else if (c == '\n' || c == EOF) {
             break;
-        } else if (c != '\r') {
-            bad = put(&b, (char)c);
+        } else if (c == '\r') {
+            continue; /* CR LF reads as LF; a CR elsewhere is dropped */
+        } else if (closed) {
+            why = "text after a field's closing quote";
+        } else if (c == '"') {
+            if (b.n == 0)
+                quoted = 1;
+            else
+                why = "a quote inside a field that does not start with one";
+        } else if (put(&b, (char)c) != 0) {
+            why = "out of memory";
         }
-        if (bad)
+        if (why)
             break;
     }
-    if (!bad)
-        bad = push_field(fields, &n, &b);
-    if (bad) {
+    if (!why && push_field(fields, &n, &cap, &b) != 0)
+        why = "out of memory";
+    if (why) {
+        /* the rest of a bad row's line is no row of its own */
+        while (why != npr_csv_open_quote && c != '\n' && c != EOF)
+            if ((c = fgetc(f)) == '\n')
+                pos->line++;
+        pos->why = why;
         free(b.s);
         npr_csv_free_row(*fields, n);
         *fields = NULL;
         return -1;
     }
     return n;
+}
+
+int npr_csv_read_row(FILE *f, char ***fields)
+{
+    npr_csv_pos pos = {1, NULL};
+    return npr_csv_read_row_at(f, fields, &pos);
 }
 
 void npr_csv_free_row(char **fields, int n)

@@ -7,80 +7,139 @@
 
 #include "csv.h"
 
-int npr_table_read(const char *path, npr_table *t, char *err, size_t errlen)
+int npr_table_rows_open(npr_table_rows *s, const char *path, char *err,
+                        size_t errlen)
 {
-    memset(t, 0, sizeof *t);
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+    memset(s, 0, sizeof *s);
+    s->path = path;
+    s->pos.line = 1;
+    if (!(s->f = fopen(path, "rb"))) {
+        int e = errno;
+        snprintf(err, errlen, "%s: %s", path, strerror(e));
+        return e == ENOENT ? 1 : -1;
+    }
+    int n = npr_csv_read_row_at(s->f, &s->header, &s->pos);
+    if (n < 0) {
+        snprintf(err, errlen, "%s: line 1: the header is malformed: %s",
+                 path, s->pos.why);
+        fclose(s->f);
         return -1;
     }
-    size_t cap = 0;
-    int n = npr_csv_read_row(f, &t->header);
-    if (n <= 0) {
-        snprintf(err, errlen, "%s: no header row", path);
-        goto fail;
-    }
-    t->ncols = n;
-    for (size_t line = 2;; line++) {
-        char **fields;
-        n = npr_csv_read_row(f, &fields);
+    s->ncols = n;
+    return 0;
+}
+
+int npr_table_rows_next(npr_table_rows *s, char ***fields, long *line,
+                        char *err, size_t errlen)
+{
+    for (;;) {
+        *line = s->pos.line;
+        int n = s->ncols ? npr_csv_read_row_at(s->f, fields, &s->pos) : 0;
         if (n == 0)
-            break;
-        if (n == 1 && t->ncols > 1 && fields[0][0] == '\0') {
-            npr_csv_free_row(fields, n); /* a blank line */
+            return 0;
+        if (n == 1 && s->ncols > 1 && (*fields)[0][0] == '\0') {
+            npr_csv_free_row(*fields, n); /* a blank line */
             continue;
+        }
+        if (n == s->ncols && !feof(s->f)) {
+            s->nread++;
+            return 1;
         }
         /* A torn last line, as a killed or full-disk writer leaves it: one
          * that ends without its newline (the read met EOF), or the file's
          * last line with too few fields. It is left out with a warning, so
-         * that the whole rows before it stay readable; a bad line anywhere
-         * else is an error. */
-        int at_eof = feof(f) != 0;
-        if (!at_eof && n >= 0 && n < t->ncols) {
-            int c = fgetc(f);
-            at_eof = c == EOF;
+         * that the whole rows before it stay readable. A quote the file
+         * ends inside tears only its own line: one that takes in the lines
+         * after it is a stray quote, as is any other malformed line. */
+        int last = feof(s->f) != 0;
+        if (!last && n > 0 && n < s->ncols) {
+            int c = fgetc(s->f);
+            last = c == EOF;
             if (c != EOF)
-                ungetc(c, f);
+                ungetc(c, s->f);
         }
-        if (at_eof && (n < 0 || n < t->ncols || feof(f))) {
-            if (n > 0)
-                npr_csv_free_row(fields, n);
-            fprintf(stderr, "nprbench: %s: line %zu, the last, is cut "
+        const char *torn =
+            !last                               ? NULL
+            : n == s->ncols                     ? "no newline at its end"
+            : n > 0 && n < s->ncols             ? "fewer fields than the header"
+            : n < 0 && s->pos.why == npr_csv_open_quote &&
+                      s->pos.line == *line      ? "a quote left open"
+                                                : NULL;
+        if (n > 0)
+            npr_csv_free_row(*fields, n);
+        *fields = NULL;
+        if (torn) {
+            fprintf(stderr, "nprbench: %s: line %ld, the last, is cut "
                     "short (%s): left out; the %zu rows before it are "
-                    "read\n", path, line,
-                    n == t->ncols ? "no newline at its end"
-                    : n < 0       ? "a quote left open"
-                                  : "fewer fields than the header",
-                    t->nrows);
-            break;
+                    "read\n", s->path, *line, torn, s->nread);
+            return 0;
         }
-        if (n != t->ncols) {
-            if (n > 0)
-                npr_csv_free_row(fields, n);
-            snprintf(err, errlen, "%s: row %zu is malformed or has not %d "
-                     "fields", path, line, t->ncols);
-            goto fail;
-        }
+        if (n < 0)
+            snprintf(err, errlen, "%s: line %ld: %s", s->path, *line,
+                     s->pos.why);
+        else
+            snprintf(err, errlen, "%s: line %ld: %d field%s, but the "
+                     "header has %d", s->path, *line, n, n == 1 ? "" : "s",
+                     s->ncols);
+        return -1;
+    }
+}
+
+void npr_table_rows_close(npr_table_rows *s)
+{
+    if (s->header)
+        npr_csv_free_row(s->header, s->ncols);
+    if (s->f)
+        fclose(s->f);
+    memset(s, 0, sizeof *s);
+}
+
+int npr_table_read(const char *path, npr_table *t, char *err, size_t errlen)
+{
+    memset(t, 0, sizeof *t);
+    npr_table_rows s;
+    if (npr_table_rows_open(&s, path, err, errlen) != 0)
+        return -1;
+    if (s.ncols == 0) {
+        snprintf(err, errlen, "%s: line 1: no header row (the file is "
+                 "empty)", path);
+        npr_table_rows_close(&s);
+        return -1;
+    }
+    size_t cap = 0;
+    int rc;
+    char **fields;
+    long line;
+    while ((rc = npr_table_rows_next(&s, &fields, &line, err, errlen)) > 0) {
         if (t->nrows == cap) {
             size_t c = cap ? 2 * cap : 256;
             char ***g = realloc(t->rows, c * sizeof *g);
-            if (!g) {
-                npr_csv_free_row(fields, n);
-                snprintf(err, errlen, "%s: out of memory", path);
-                goto fail;
+            if (g)
+                t->rows = g;
+            long *l = g ? realloc(t->line, c * sizeof *l) : NULL;
+            if (!l) {
+                npr_csv_free_row(fields, s.ncols);
+                snprintf(err, errlen, "%s: line %ld: out of memory", path,
+                         line);
+                rc = -1;
+                break;
             }
-            t->rows = g;
+            t->line = l;
             cap = c;
         }
+        t->line[t->nrows] = line;
         t->rows[t->nrows++] = fields;
     }
-    fclose(f);
+    /* the header is the table's now */
+    t->header = s.header;
+    t->ncols = s.ncols;
+    s.header = NULL;
+    npr_table_rows_close(&s);
+    if (rc < 0) {
+        npr_table_free(t);
+        return -1;
+    }
     return 0;
-fail:
-    fclose(f);
-    npr_table_free(t);
-    return -1;
 }
 
 int npr_table_col(const npr_table *t, const char *name)
@@ -101,12 +160,18 @@ void npr_table_free(npr_table *t)
     for (size_t r = 0; r < t->nrows; r++)
         npr_csv_free_row(t->rows[r], t->ncols);
     free(t->rows);
+    free(t->line);
     if (t->header)
         npr_csv_free_row(t->header, t->ncols);
     memset(t, 0, sizeof *t);
 }
 
 char *npr_file_slurp(const char *path)
+{
+    return npr_file_slurp_n(path, NULL);
+}
+
+char *npr_file_slurp_n(const char *path, size_t *len)
 {
     FILE *f = fopen(path, "rb");
     if (!f)
@@ -125,19 +190,39 @@ char *npr_file_slurp(const char *path)
     fclose(f);
     if (s)
         s[n] = '\0';
+    if (len)
+        *len = n;
     return s;
+}
+
+/* Where "key": is in json, or NULL. */
+static const char *flat_key(const char *json, const char *key, size_t *len)
+{
+    char pat[64];
+    snprintf(pat, sizeof pat, "\"%s\": ", key);
+    *len = strlen(pat);
+    return json ? strstr(json, pat) : NULL;
+}
+
+long npr_json_flat_line(const char *json, const char *key)
+{
+    size_t len;
+    const char *at = flat_key(json, key, &len);
+    long line = 1;
+    for (const char *p = json; at && p < at; p++)
+        line += *p == '\n';
+    return at ? line : 0;
 }
 
 void npr_json_flat_value(const char *json, const char *key, char *out,
                          size_t n)
 {
-    char pat[64];
-    snprintf(pat, sizeof pat, "\"%s\": ", key);
-    const char *p = json ? strstr(json, pat) : NULL;
+    size_t len;
+    const char *p = flat_key(json, key, &len);
     out[0] = '\0';
     if (!p)
         return;
-    p += strlen(pat);
+    p += len;
     if (*p == '[') { /* an array of strings: its items, space-separated */
         size_t i = 0;
         int in_str = 0;
@@ -162,7 +247,7 @@ void npr_json_flat_value(const char *json, const char *key, char *out,
         }
         out[i] = '\0';
     } else if (strncmp(p, "null", 4) != 0) {
-        size_t len = strcspn(p, ",\n}");
-        snprintf(out, n, "%.*s", (int)len, p);
+        size_t end = strcspn(p, ",\n}");
+        snprintf(out, n, "%.*s", (int)end, p);
     }
 }

@@ -939,11 +939,12 @@ static void a_torn_last_line_is_left_out_and_the_rest_kept(void **state)
     /* a short line in the middle is an error */
     assert_int_equal(read_text("f.csv", "a,b,c\n1,2\n4,5,6\n", &rows, err,
                                sizeof err), -1);
-    assert_non_null(strstr(err, "f.csv: row 2 is malformed"));
+    assert_non_null(
+        strstr(err, "f.csv: line 2: 2 fields, but the header has 3"));
     /* too many fields at the end is no tear */
     assert_int_equal(read_text("g.csv", "a,b,c\n1,2,3\n4,5,6,7\n", &rows,
                                err, sizeof err), -1);
-    assert_non_null(strstr(err, "g.csv: row 3"));
+    assert_non_null(strstr(err, "g.csv: line 3: 4 fields"));
 }
 
 static void verdict_needs_the_test_and_the_whole_interval(void **state)
