@@ -155,6 +155,78 @@ int npr_run_dir_read_shards(npr_run_dir *d, char *err, size_t errlen)
     return rc < 0 ? -1 : 0;
 }
 
+/* s as a number >= 0 (a repetition's median_ms; 0 when it timed no
+ * frame). */
+static int parse_ms(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end || errno || !isfinite(v) || v < 0.0)
+        return -1;
+    *out = v;
+    return 0;
+}
+
+typedef struct cell_row {
+    long cell;
+    size_t row;
+} cell_row;
+
+static int by_cell_row(const void *a, const void *b)
+{
+    const cell_row *x = a, *y = b;
+    if (x->cell != y->cell)
+        return (x->cell > y->cell) - (x->cell < y->cell);
+    return (x->row > y->row) - (x->row < y->row);
+}
+
+/* reps.csv's rows checked: the fields its readers use well-formed, and no
+ * cell with more repetitions than a run makes. 0, or -1 with a message. */
+static int check_reps(const npr_table *t, const char *path, char *err,
+                      size_t errlen)
+{
+    int col[3] = {npr_table_col(t, "cell"), npr_table_col(t, "round"),
+                  npr_table_col(t, "median_ms")};
+    cell_row *cr = malloc((t->nrows ? t->nrows : 1) * sizeof *cr);
+    if (!cr) {
+        snprintf(err, errlen, "%s: out of memory", path);
+        return -1;
+    }
+    for (size_t r = 0; r < t->nrows; r++) {
+        const char *v[3] = {t->rows[r][col[0]], t->rows[r][col[1]],
+                            t->rows[r][col[2]]};
+        long round;
+        double ms;
+        int bad = parse_count(v[0], &cr[r].cell) != 0          ? 0
+                  : v[1][0] && parse_count(v[1], &round) != 0 ? 1
+                  : parse_ms(v[2], &ms) != 0                  ? 2
+                                                              : -1;
+        if (bad >= 0) {
+            static const char *const name[3] = {"cell", "round",
+                                                "median_ms"};
+            snprintf(err, errlen, "%s: line %ld: %s '%s' is not %s", path,
+                     t->line[r], name[bad], v[bad],
+                     bad == 2 ? "a number >= 0" : "a count");
+            free(cr);
+            return -1;
+        }
+        cr[r].row = r;
+    }
+    qsort(cr, t->nrows, sizeof *cr, by_cell_row);
+    for (size_t r = NPR_RUN_REPS_MAX; r < t->nrows; r++)
+        if (cr[r].cell == cr[r - NPR_RUN_REPS_MAX].cell) {
+            snprintf(err, errlen, "%s: line %ld: cell %ld's repetition "
+                     "%d: no run makes more than %d (repeat='s largest)",
+                     path, t->line[cr[r].row], cr[r].cell,
+                     NPR_RUN_REPS_MAX + 1, NPR_RUN_REPS_MAX);
+            free(cr);
+            return -1;
+        }
+    free(cr);
+    return 0;
+}
+
 int npr_run_dir_read_reps(npr_run_dir *d, char *err, size_t errlen)
 {
     char path[4400];
@@ -165,8 +237,12 @@ int npr_run_dir_read_reps(npr_run_dir *d, char *err, size_t errlen)
     if (npr_table_col(&d->reps, "cell") < 0 ||
         npr_table_col(&d->reps, "round") < 0 ||
         npr_table_col(&d->reps, "median_ms") < 0) {
-        snprintf(err, errlen, "%s: no cell, round and median_ms columns",
-                 path);
+        snprintf(err, errlen, "%s: line 1: no cell, round and median_ms "
+                 "columns in the header", path);
+        npr_table_free(&d->reps);
+        return -1;
+    }
+    if (check_reps(&d->reps, path, err, errlen) != 0) {
         npr_table_free(&d->reps);
         return -1;
     }
@@ -175,27 +251,30 @@ int npr_run_dir_read_reps(npr_run_dir *d, char *err, size_t errlen)
 }
 
 /* One row of frames.csv into *fr; -1 with a message naming it. */
-static int frame_of(char **row, int n, const int col[3], const char *path,
+static int frame_of(char **row, const int col[3], const char *path,
                     long line, npr_run_frame *fr, char *err, size_t errlen)
 {
     static const char *const name[3] = {"cell", "repetition", "ms"};
-    const char *v[3];
-    for (int k = 0; k < 3; k++)
-        v[k] = col[k] < n ? row[col[k]] : "";
+    const char *v[3] = {row[col[0]], row[col[1]], row[col[2]]};
     long rep;
     char *end;
     errno = 0;
     fr->ms = strtod(v[2], &end);
     int bad = parse_count(v[0], &fr->cell) != 0 ? 0
-              : parse_count(v[1], &rep) != 0    ? 1
+              : parse_count(v[1], &rep) != 0 || rep > NPR_RUN_REPS_MAX
+                  ? 1
               : end == v[2] || *end || errno || !isfinite(fr->ms) ||
                       fr->ms <= 0.0
                   ? 2
                   : -1;
     if (bad >= 0) {
-        snprintf(err, errlen, "%s: row %ld: %s '%s' is not a %s", path, line,
-                 name[bad], v[bad],
-                 bad == 2 ? "positive number" : "number");
+        char bound[48] = "";
+        if (bad == 1)
+            snprintf(bound, sizeof bound, " up to repeat='s largest, %d",
+                     NPR_RUN_REPS_MAX);
+        snprintf(err, errlen, "%s: line %ld: %s '%s' is not %s%s", path,
+                 line, name[bad], v[bad],
+                 bad == 2 ? "a positive number" : "a count", bound);
         return -1;
     }
     fr->rep = (int)rep;
@@ -207,44 +286,33 @@ int npr_run_dir_frames(const npr_run_dir *d, npr_run_frame_fn fn, void *ctx,
 {
     char path[4400];
     snprintf(path, sizeof path, "%s/frames.csv", d->dir);
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        if (errno == ENOENT)
-            return 1;
-        snprintf(err, errlen, "cannot read %s: %s", path, strerror(errno));
-        return -1;
-    }
-    char **h = NULL, **row = NULL;
-    int nh = npr_csv_read_row(f, &h), n = 0, rc = 0, col[3] = {-1, -1, -1};
+    npr_table_rows s;
+    int rc = npr_table_rows_open(&s, path, err, errlen);
+    if (rc != 0)
+        return rc == 1 ? 1 : -1;
     static const char *const need[3] = {"cell", "repetition", "ms"};
-    for (int c = 0; c < nh; c++)
+    int col[3] = {-1, -1, -1};
+    for (int c = 0; c < s.ncols; c++)
         for (int k = 0; k < 3; k++)
-            col[k] = strcmp(h[c], need[k]) == 0 ? c : col[k];
-    if (nh < 0 || (nh > 0 && (col[0] < 0 || col[1] < 0 || col[2] < 0))) {
-        snprintf(err, errlen, "%s: %s", path,
-                 nh < 0 ? "malformed header"
-                        : "no cell, repetition and ms columns in the header");
+            col[k] = col[k] < 0 && strcmp(s.header[c], need[k]) == 0
+                         ? c
+                         : col[k];
+    if (s.ncols > 0 && (col[0] < 0 || col[1] < 0 || col[2] < 0)) {
+        snprintf(err, errlen, "%s: line 1: no cell, repetition and ms "
+                 "columns in the header", path);
         rc = -1;
     }
-    for (long line = 2; rc == 0 && nh > 0 &&
-                        (n = npr_csv_read_row(f, &row)) != 0;
-         line++) {
+    char **row;
+    long line;
+    while (rc == 0 &&
+           (rc = npr_table_rows_next(&s, &row, &line, err, errlen)) > 0) {
         npr_run_frame fr;
-        if (n < 0) {
-            snprintf(err, errlen, "%s: row %ld is malformed", path, line);
-            rc = -1;
-            break;
-        }
-        if (!(n == 1 && row[0][0] == '\0')) /* a blank line */
-            rc = frame_of(row, n, col, path, line, &fr, err, errlen) != 0
-                     ? -1
-                     : fn(ctx, &fr);
-        npr_csv_free_row(row, n);
-        row = NULL;
+        rc = frame_of(row, col, path, line, &fr, err, errlen) != 0
+                 ? -1
+                 : fn(ctx, &fr);
+        npr_csv_free_row(row, s.ncols);
     }
-    if (nh > 0)
-        npr_csv_free_row(h, nh);
-    fclose(f);
+    npr_table_rows_close(&s);
     return rc;
 }
 

@@ -16,6 +16,12 @@
 #include "runs_metrics.h"
 #include "table.h"
 
+/* The most repetitions a run makes of a cell: repeat='s and repeat_max='s
+ * largest (results/spec_keys.h). reps.csv and frames.csv with more are
+ * refused, so that what is worked out from them (every pair of
+ * repetitions of two cells) stays bounded. */
+#define NPR_RUN_REPS_MAX 1000
+
 typedef struct npr_run_dir {
     const char *dir;
     npr_table t;                     /* runs.csv */
@@ -47,16 +53,19 @@ int npr_run_dir_open(const char *dir, npr_run_dir *d, char *err,
 int npr_run_dir_read_shards(npr_run_dir *d, char *err, size_t errlen);
 
 /* Reads dir/reps.csv when there is one, setting has_reps. Returns 0 (read
- * or absent), or -1 with a message in err (a malformed file, or no cell,
- * round and median_ms columns). */
+ * or absent), or -1 with a message in err naming the file and the line: a
+ * malformed file, no cell, round and median_ms columns, a cell that is not
+ * a count, a round that is neither empty nor a count, a median_ms that is
+ * not a number >= 0, or a cell's NPR_RUN_REPS_MAX + 1-th repetition. */
 int npr_run_dir_read_reps(npr_run_dir *d, char *err, size_t errlen);
 
 /* Streams dir/frames.csv to fn a row at a time (a large suite's holds
- * millions of rows). Returns 1 when the run has no frames.csv, 0 when every
- * row was passed, fn's value when it stopped, or -1 with a message in err
- * naming the file and the row: a malformed row, no cell, repetition and ms
- * columns, a cell or repetition that is not a count, or an ms that is not
- * a positive number. Blank lines are skipped. */
+ * millions of rows), by npr_table_read's rules (a torn last line is left
+ * out). Returns 1 when the run has no frames.csv, 0 when every row was
+ * passed, fn's value when it stopped, or -1 with a message in err naming
+ * the file and the line: a malformed row, no cell, repetition and ms
+ * columns, a cell that is not a count, a repetition that is not one up to
+ * NPR_RUN_REPS_MAX, or an ms that is not a positive number. */
 int npr_run_dir_frames(const npr_run_dir *d, npr_run_frame_fn fn, void *ctx,
                        char *err, size_t errlen);
 

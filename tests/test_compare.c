@@ -882,7 +882,7 @@ static void a_malformed_frames_csv_exits_2_naming_the_row(void **state)
     dir_path(d, sizeof d, "bad");
     dir_path(b, sizeof b, "base");
     assert_int_equal(compare(err, sizeof err, b, d, NULL), 2);
-    assert_non_null(strstr(err, "frames.csv: row 3"));
+    assert_non_null(strstr(err, "frames.csv: line 3"));
     assert_non_null(strstr(err, "'fast'"));
 }
 

@@ -210,7 +210,7 @@ static void run_dir_reads_rows_and_streams_frames(void **state)
     s.n = 0;
     assert_int_equal(npr_run_dir_frames(&d, see_frame, &s, err, sizeof err),
                      -1);
-    assert_non_null(strstr(err, "frames.csv: row 3: ms '-2' is not a "
+    assert_non_null(strstr(err, "frames.csv: line 3: ms '-2' is not a "
                                 "positive number"));
     assert_int_equal(s.n, 1);
     npr_run_dir_close(&d);
