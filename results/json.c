@@ -1,5 +1,7 @@
 #include "json.h"
 
+#include <string.h>
+
 /* Length of the well-formed UTF-8 sequence at s (RFC 3629: no overlong
  * forms, no surrogates, nothing above U+10FFFF), or 0. */
 static int utf8_len(const unsigned char *s)
@@ -54,4 +56,200 @@ void npr_json_string(FILE *f, const char *str)
         s++;
     }
     fputc('"', f);
+}
+
+/* ---- checking ------------------------------------------------------------ */
+
+typedef struct json_in {
+    const unsigned char *p, *end;
+    long line;
+    const char *why; /* the first fault; NULL while there is none */
+} json_in;
+
+static int fault(json_in *in, const char *why)
+{
+    if (!in->why)
+        in->why = why;
+    return -1;
+}
+
+static void skip_space(json_in *in)
+{
+    for (; in->p < in->end; in->p++) {
+        if (*in->p == '\n')
+            in->line++;
+        else if (*in->p != ' ' && *in->p != '\t' && *in->p != '\r')
+            return;
+    }
+}
+
+/* Whether the next byte is c; takes it when it is. */
+static int take(json_in *in, char c)
+{
+    if (in->p < in->end && *in->p == (unsigned char)c) {
+        in->p++;
+        return 1;
+    }
+    return 0;
+}
+
+static int is_digit(json_in *in)
+{
+    return in->p < in->end && *in->p >= '0' && *in->p <= '9';
+}
+
+static int check_string(json_in *in)
+{
+    in->p++; /* the opening quote */
+    while (in->p < in->end) {
+        unsigned c = *in->p;
+        if (c == '"') {
+            in->p++;
+            return 0;
+        }
+        if (c < 0x20)
+            return fault(in, c == '\n' ? "a string not closed on its line"
+                                        : "a control character in a string");
+        if (c == '\\') {
+            if (in->end - in->p < 2)
+                break;
+            unsigned e = in->p[1];
+            in->p += 2;
+            if (e == 'u') {
+                for (int k = 0; k < 4; k++, in->p++)
+                    if (in->p >= in->end || !strchr("0123456789abcdefABCDEF",
+                                                    *in->p) || !*in->p)
+                        return fault(in, "a \\u escape without 4 hex "
+                                         "digits");
+            } else if (!strchr("\"\\/bfnrt", (int)e) || !e) {
+                return fault(in, "an unknown escape in a string");
+            }
+            continue;
+        }
+        int n = c < 0x80 ? 1 : 0;
+        if (!n && in->end - in->p >= 4)
+            n = utf8_len(in->p);
+        else if (!n) { /* near the end: utf8_len may look 3 bytes on */
+            unsigned char tail[4] = {0};
+            memcpy(tail, in->p, (size_t)(in->end - in->p));
+            n = utf8_len(tail);
+        }
+        if (!n)
+            return fault(in, "a string that is not UTF-8");
+        in->p += n;
+    }
+    return fault(in, "the file ends inside a string");
+}
+
+static int check_number(json_in *in)
+{
+    take(in, '-');
+    if (!is_digit(in))
+        return fault(in, "a number without digits");
+    if (!take(in, '0'))
+        while (is_digit(in))
+            in->p++;
+    if (take(in, '.')) {
+        if (!is_digit(in))
+            return fault(in, "a number without digits after its point");
+        while (is_digit(in))
+            in->p++;
+    }
+    if (take(in, 'e') || take(in, 'E')) {
+        if (!take(in, '+'))
+            take(in, '-');
+        if (!is_digit(in))
+            return fault(in, "a number without digits in its exponent");
+        while (is_digit(in))
+            in->p++;
+    }
+    return 0;
+}
+
+static int check_value(json_in *in, int depth);
+
+/* An array or object, from its opening bracket; close is ']' or '}'. */
+static int check_container(json_in *in, int depth, char close)
+{
+    if (depth >= NPR_JSON_DEPTH_MAX)
+        return fault(in, "arrays or objects nested too deep");
+    in->p++;
+    skip_space(in);
+    if (take(in, close))
+        return 0;
+    for (;;) {
+        if (close == '}') {
+            if (in->p >= in->end || *in->p != '"')
+                return fault(in, in->p >= in->end
+                                     ? "the file ends inside an object"
+                                     : "a key that is not a string");
+            if (check_string(in) != 0)
+                return -1;
+            skip_space(in);
+            if (!take(in, ':'))
+                return fault(in, in->p >= in->end
+                                     ? "the file ends inside an object"
+                                     : "no ':' after a key");
+        }
+        if (check_value(in, depth + 1) != 0)
+            return -1;
+        skip_space(in);
+        if (take(in, close))
+            return 0;
+        if (!take(in, ','))
+            return fault(in, in->p >= in->end
+                                 ? (close == '}'
+                                        ? "the file ends inside an object"
+                                        : "the file ends inside an array")
+                             : close == '}' ? "no ',' or '}' after a value"
+                                            : "no ',' or ']' after a value");
+        skip_space(in);
+    }
+}
+
+static int check_value(json_in *in, int depth)
+{
+    skip_space(in);
+    if (in->p >= in->end)
+        return fault(in, "the file ends where a value should be");
+    static const char *const words[] = {"true", "false", "null"};
+    switch (*in->p) {
+    case '{':
+        return check_container(in, depth, '}');
+    case '[':
+        return check_container(in, depth, ']');
+    case '"':
+        return check_string(in);
+    case 't':
+    case 'f':
+    case 'n':
+        for (int k = 0; k < 3; k++) {
+            size_t n = strlen(words[k]);
+            if ((size_t)(in->end - in->p) >= n &&
+                memcmp(in->p, words[k], n) == 0) {
+                in->p += n;
+                return 0;
+            }
+        }
+        return fault(in, "a word that is not true, false or null");
+    default:
+        if (*in->p == '-' || (*in->p >= '0' && *in->p <= '9'))
+            return check_number(in);
+        return fault(in, "no value where one should be");
+    }
+}
+
+int npr_json_check(const char *text, size_t len, long *line,
+                   const char **why)
+{
+    json_in in = {(const unsigned char *)text,
+                  (const unsigned char *)text + len, 1, NULL};
+    if (check_value(&in, 0) == 0) {
+        skip_space(&in);
+        if (in.p < in.end)
+            fault(&in, "more after the end of the value");
+    }
+    *line = in.line;
+    *why = in.why;
+    return in.why ? -1 : 0;
 }

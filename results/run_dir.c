@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "csv.h"
+#include "json.h"
 #include "sil_score.h"
 
 /* s as a count 0..10^9 into *out; -1 when it is not one. */
@@ -130,7 +131,20 @@ int npr_run_dir_open(const char *dir, npr_run_dir *d, char *err,
     for (int c = 0; c < NPR_RUNS_COLUMN_COUNT; c++)
         d->col[c] = npr_table_col(&d->t, npr_runs_column_names[c]);
     snprintf(path, sizeof path, "%s/env.json", dir);
-    d->env = npr_file_slurp(path);
+    size_t len;
+    long line;
+    const char *why;
+    d->env = npr_file_slurp_n(path, &len);
+    if (d->env && (npr_json_check(d->env, len, &line, &why) != 0 ||
+                   d->env[strspn(d->env, " \t\r\n")] != '{')) {
+        /* never appended to, so one that is not JSON is damage (a
+         * truncated copy, another file), and none of its values can be
+         * trusted */
+        snprintf(err, errlen, "%s: line %ld: %s", path, why ? line : 1L,
+                 why ? why : "not a JSON object");
+        npr_run_dir_close(d);
+        return -1;
+    }
     return 0;
 }
 

@@ -43,8 +43,10 @@ typedef struct npr_run_frame {
 typedef int (*npr_run_frame_fn)(void *ctx, const npr_run_frame *fr);
 
 /* Reads dir/runs.csv and dir/env.json (which may be missing) into d,
- * keeping the pointer dir. Returns 0, or -1 with a message in err (runs.csv
- * missing or malformed); d is then empty. Free with npr_run_dir_close. */
+ * keeping the pointer dir. Returns 0, or -1 with a message in err naming
+ * the file and the line: runs.csv missing or malformed (npr_table_read),
+ * or an env.json that is no JSON object (npr_json_check); d is then
+ * empty. Free with npr_run_dir_close. */
 int npr_run_dir_open(const char *dir, npr_run_dir *d, char *err,
                      size_t errlen);
 
