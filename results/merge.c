@@ -102,21 +102,36 @@ typedef struct row {
     char **f;
     int n;
     long cell;
+    const char *dir; /* the shard's, and the line of its runs.csv */
+    long line;
+    size_t order;    /* rows read before it */
 } row;
 
+/* By cell number, then in the order read, so that of two rows of a cell
+ * the message names the later one first. */
 static int by_cell(const void *a, const void *b)
 {
-    long x = ((const row *)a)->cell, y = ((const row *)b)->cell;
-    return (x > y) - (x < y);
+    const row *x = a, *y = b;
+    if (x->cell != y->cell)
+        return (x->cell > y->cell) - (x->cell < y->cell);
+    return (x->order > y->order) - (x->order < y->order);
 }
 
 /* Moves shard s's runs.csv rows onto *rows (growing it; the rows' fields
  * are theirs now), checking its header against *header (taken from the
- * first shard's). Returns 0, or -1 with a message. */
-static int read_runs(shard *s, char ***header, int *nheader, row **rows,
-                     size_t *nrows, size_t *cap)
+ * first shard's, first0) and that each row has a cell number. Returns 0,
+ * or -1 with a message. */
+static int read_runs(shard *s, const shard *first0, char ***header,
+                     int *nheader, row **rows, size_t *nrows, size_t *cap)
 {
     npr_table *t = &s->d.t;
+    for (size_t r = 0; r < t->nrows; r++)
+        if (npr_run_dir_cell(&s->d, r) < 0) {
+            fprintf(stderr, "nprbench merge: %s/runs.csv: line %ld: cell "
+                    "'%s' is not a count\n", s->dir, t->line[r],
+                    npr_run_dir_get(&s->d, r, NPR_RUNS_COL_cell));
+            return -1;
+        }
     if (!*header) {
         *header = t->header;
         *nheader = t->ncols;
@@ -127,8 +142,9 @@ static int read_runs(shard *s, char ***header, int *nheader, row **rows,
         for (int i = 0; same && i < t->ncols; i++)
             same = strcmp(t->header[i], (*header)[i]) == 0;
         if (!same) {
-            fprintf(stderr, "nprbench merge: %s/runs.csv: its columns differ "
-                    "from the first shard's: not the same build\n", s->dir);
+            fprintf(stderr, "nprbench merge: %s/runs.csv: line 1: its "
+                    "columns differ from %s/runs.csv's: not the same "
+                    "build\n", s->dir, first0->dir);
             return -1;
         }
     }
@@ -143,9 +159,10 @@ static int read_runs(shard *s, char ***header, int *nheader, row **rows,
         *rows = g;
         *cap = c;
     }
-    for (size_t r = 0; r < t->nrows; r++)
-        (*rows)[(*nrows)++] = (row){t->rows[r], *nheader,
-                                    npr_run_dir_cell(&s->d, r)};
+    for (size_t r = 0; r < t->nrows; r++, (*nrows)++)
+        (*rows)[*nrows] = (row){t->rows[r], *nheader,
+                                npr_run_dir_cell(&s->d, r), s->dir,
+                                t->line[r], *nrows};
     t->nrows = 0; /* the rows are *rows' now */
     return 0;
 }
@@ -332,9 +349,12 @@ static int check_shards(shard *sh, int nshards, int partial,
             if (s == 0) {
                 snprintf(first[k], sizeof first[k], "%s", v);
             } else if (strcmp(v, first[k]) != 0) {
-                fprintf(stderr, "nprbench merge: %s: %s is %s, but %s/env.json "
-                        "says %s: not shards of one suite and build\n", path,
-                        same[k], v[0] ? v : "null", sh[0].dir, first[k]);
+                fprintf(stderr, "nprbench merge: %s: line %ld: %s is %s, but "
+                        "%s/env.json (line %ld) says %s: not shards of one "
+                        "suite and build\n", path,
+                        npr_json_flat_line(sh[s].d.env, same[k]), same[k],
+                        v[0] ? v : "null", sh[0].dir,
+                        npr_json_flat_line(sh[0].d.env, same[k]), first[k]);
                 return -1;
             }
         }
@@ -343,17 +363,19 @@ static int check_shards(shard *sh, int nshards, int partial,
             sh[s].index = 1; /* an unsharded run: the one shard of one */
             sh[s].count = 1;
         }
+        long at = npr_json_flat_line(sh[s].d.env, "shard");
         if (sh[s].count != sh[0].count) {
-            fprintf(stderr, "nprbench merge: %s is shard %d/%d but %s is "
-                    "of %d shards\n", sh[s].dir, sh[s].index, sh[s].count,
-                    sh[0].dir, sh[0].count);
+            fprintf(stderr, "nprbench merge: %s: line %ld: shard %d/%d, but "
+                    "%s/env.json (line %ld) is of %d shards\n", path, at,
+                    sh[s].index, sh[s].count, sh[0].dir,
+                    npr_json_flat_line(sh[0].d.env, "shard"), sh[0].count);
             return -1;
         }
         for (int t = 0; t < s; t++)
             if (sh[t].index == sh[s].index) {
-                fprintf(stderr, "nprbench merge: %s and %s are both shard "
-                        "%d/%d\n", sh[t].dir, sh[s].dir, sh[s].index,
-                        sh[s].count);
+                fprintf(stderr, "nprbench merge: %s: line %ld: shard %d/%d, "
+                        "as is %s's\n", path, at, sh[s].index, sh[s].count,
+                        sh[t].dir);
                 return -1;
             }
     }
@@ -497,14 +519,17 @@ int npr_merge_main(int argc, char **argv)
     if (check_shards(sh, nshards, partial, first) != 0)
         goto done;
     for (int s = 0; s < nshards; s++)
-        if (read_runs(&sh[s], &header, &nheader, &rows, &nrows, &cap) != 0)
+        if (read_runs(&sh[s], &sh[0], &header, &nheader, &rows, &nrows,
+                      &cap) != 0)
             goto done;
     if (nrows) /* no shard may have a whole row: rows is then NULL */
         qsort(rows, nrows, sizeof *rows, by_cell);
     for (size_t i = 1; i < nrows; i++)
         if (rows[i].cell == rows[i - 1].cell) {
-            fprintf(stderr, "nprbench merge: cell %ld has two rows\n",
-                    rows[i].cell);
+            fprintf(stderr, "nprbench merge: %s/runs.csv: line %ld: cell %ld "
+                    "has a row already, %s/runs.csv's line %ld\n",
+                    rows[i].dir, rows[i].line, rows[i].cell,
+                    rows[i - 1].dir, rows[i - 1].line);
             goto done;
         }
 
