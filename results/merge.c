@@ -240,23 +240,19 @@ static int merge_tidy(shard *sh, int nshards, const char *out)
     return 0;
 }
 
-/* Writes out/reps.csv: every shard's repetitions, shard by shard, with a
- * last column `shard` (the shard's 1-based index), the columns of the
- * first shard's file (a column another shard lacks is left empty there).
- * Shards without reps.csv are named on stderr, and without any none is
- * written. Returns 0 or -1 (said on stderr). */
+/* Writes out/reps.csv: every shard's repetitions (read by check_shards),
+ * shard by shard, with a last column `shard` (the shard's 1-based index),
+ * the columns of the first shard's file (a column another shard lacks is
+ * left empty there). Shards without reps.csv are named on stderr, and
+ * without any none is written. Returns 0 or -1 (said on stderr). */
 static int merge_reps(shard *sh, int nshards, const char *out)
 {
-    char path[4200], err[4400];
+    char path[4200];
     FILE *f = NULL;
     int rc = -1, ncols = 0, *map = NULL;
     char **names = NULL; /* the output's columns but shard */
     snprintf(path, sizeof path, "%s/reps.csv", out);
     for (int s = 0; s < nshards; s++) {
-        if (npr_run_dir_read_reps(&sh[s].d, err, sizeof err) != 0) {
-            fprintf(stderr, "nprbench merge: %s\n", err);
-            goto done;
-        }
         if (!sh[s].d.has_reps) {
             fprintf(stderr, "nprbench merge: %s has no reps.csv (made by an "
                     "older nprbench): its cells' ratios have no interval\n",
@@ -316,9 +312,10 @@ done:
 }
 
 /* One suite, one build, each shard once, and all of them unless partial:
- * reads each shard's env.json into sh[s].d.env and its place in the suite,
- * and first[k] the first shard's value of the k-th key that must agree.
- * Returns 0, or -1 said on stderr. */
+ * reads each shard's runs.csv, env.json and reps.csv into sh[s].d, its
+ * place in the suite, and first[k] the first shard's value of the k-th
+ * key that must agree; so that a bad file is refused before anything is
+ * written. Returns 0, or -1 said on stderr. */
 static int check_shards(shard *sh, int nshards, int partial,
                         char first[5][256])
 {
@@ -330,6 +327,10 @@ static int check_shards(shard *sh, int nshards, int partial,
         if (npr_run_dir_open(sh[s].dir, &sh[s].d, err, sizeof err) != 0) {
             fprintf(stderr, "nprbench merge: %s (not a run directory?)\n",
                     err);
+            return -1;
+        }
+        if (npr_run_dir_read_reps(&sh[s].d, err, sizeof err) != 0) {
+            fprintf(stderr, "nprbench merge: %s\n", err);
             return -1;
         }
         snprintf(path, sizeof path, "%s/env.json", sh[s].dir);
