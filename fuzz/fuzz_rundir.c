@@ -16,9 +16,14 @@
  * the directory), and merge of it as the one shard given (--partial, into
  * a directory that already exists, so that merge stops after reading
  * everything and before writing the merged run and its report).
+ *
+ * Every input a reader refuses must get a message naming the file and the
+ * line ("DIR/reps.csv: line 3: ..."): one that does not abort()s, so that
+ * the fuzzer reports it as a crash.
  */
 #define _GNU_SOURCE /* memmem */
 
+#include <ctype.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -28,6 +33,7 @@
 #include <unistd.h>
 
 #include "compare.h"
+#include "compare_int.h"
 #include "merge.h"
 #include "ratios.h"
 #include "run_dir.h"
@@ -115,6 +121,21 @@ static void write_files(const uint8_t *data, size_t size)
     }
 }
 
+/* A reader's refusal: its message must name one of the files and a line. */
+static void refused(const char *err)
+{
+    for (int k = 0; k < NFILES; k++) {
+        char at[160];
+        int n = snprintf(at, sizeof at, "%s: line ", path[k]);
+        const char *p = strstr(err, at);
+        if (p && isdigit((unsigned char)p[n]))
+            return;
+    }
+    fprintf(stderr, "fuzz_rundir: a refusal that names no file and line: "
+            "%s\n", err);
+    abort();
+}
+
 static int count_frame(void *ctx, const npr_run_frame *fr)
 {
     (void)fr;
@@ -130,17 +151,22 @@ static void read_run_dir(void)
         "command_line", "environment", "LP_NUM_THREADS", "hostname"};
     char err[4600], v[256];
     npr_run_dir d;
-    if (npr_run_dir_open(dir, &d, err, sizeof err) != 0)
+    if (npr_run_dir_open(dir, &d, err, sizeof err) != 0) {
+        refused(err);
         return;
-    npr_run_dir_read_shards(&d, err, sizeof err);
-    npr_run_dir_read_reps(&d, err, sizeof err);
+    }
+    if (npr_run_dir_read_shards(&d, err, sizeof err) != 0)
+        refused(err);
+    if (npr_run_dir_read_reps(&d, err, sizeof err) != 0)
+        refused(err);
     for (size_t i = 0; i < d.t.nrows; i++) {
         npr_runs_metrics m;
         npr_run_dir_metrics(&d, i, &m);
         (void)npr_run_dir_cell(&d, i);
     }
     size_t frames = 0;
-    npr_run_dir_frames(&d, count_frame, &frames, err, sizeof err);
+    if (npr_run_dir_frames(&d, count_frame, &frames, err, sizeof err) < 0)
+        refused(err);
     for (size_t k = 0; k < sizeof env_keys / sizeof *env_keys; k++)
         npr_json_flat_value(d.env, env_keys[k], v, sizeof v);
     npr_run_dir_close(&d);
@@ -156,6 +182,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     size_t n;
     if (npr_ratios_compute(dir, &r, &n, err, sizeof err) == 0)
         free(r);
+    else
+        refused(err);
+    /* compare's own reading, whose refusals its command prints */
+    run cr;
+    if (compare_run_load(&cr, dir, err) == 0)
+        compare_run_free(&cr);
+    else
+        refused(err);
 
     char *cmp[] = {dir, dir, "--normalize", "--out", compare_csv};
     npr_compare_main(5, cmp);
