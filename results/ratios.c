@@ -258,23 +258,50 @@ static void base_variant_of(const npr_ratio_run *run, size_t i, char *out,
     snprintf(out, n, "%s", v ? v : "");
 }
 
-/* How many of spec a's key=value tokens spec b holds too. */
-static int shared_tokens(const char *a, const char *b)
+/* A key=value token of a spec: len bytes at p. */
+typedef struct token {
+    const char *p;
+    size_t len;
+} token;
+
+static int cmp_token(const void *a, const void *b)
+{
+    const token *x = a, *y = b;
+    int c = memcmp(x->p, y->p, x->len < y->len ? x->len : y->len);
+    return c ? c : (x->len > y->len) - (x->len < y->len);
+}
+
+/* spec's tokens, sorted, into a malloc'd array of *n; NULL (and *n 0)
+ * when memory is short. Sorted once for the cell whose base is looked
+ * for, so that scoring each candidate is t log t, not the t^2 of
+ * comparing token by token (a damaged spec may hold thousands). */
+static token *sorted_tokens(const char *spec, size_t *n)
+{
+    size_t cap = 1;
+    for (const char *p = spec; *p; p++)
+        cap += *p == ':';
+    token *t = malloc(cap * sizeof *t);
+    *n = 0;
+    for (const char *p = spec; t && *p;) {
+        size_t len = strcspn(p, ":");
+        t[(*n)++] = (token){p, len};
+        p += len;
+        if (*p == ':')
+            p++;
+    }
+    if (t)
+        qsort(t, *n, sizeof *t, cmp_token);
+    return t;
+}
+
+/* How many of spec a's key=value tokens are among b[0..n-1] (sorted). */
+static int shared_tokens(const char *a, const token *b, size_t n)
 {
     int count = 0;
     for (const char *p = a; *p;) {
-        size_t len = strcspn(p, ":");
-        for (const char *q = b; *q;) {
-            size_t l = strcspn(q, ":");
-            if (l == len && strncmp(p, q, len) == 0) {
-                count++;
-                break;
-            }
-            q += l;
-            if (*q == ':')
-                q++;
-        }
-        p += len;
+        token key = {p, strcspn(p, ":")};
+        count += n && bsearch(&key, b, n, sizeof *b, cmp_token) != NULL;
+        p += key.len;
         if (*p == ':')
             p++;
     }
@@ -329,17 +356,19 @@ long npr_ratio_base_of(const npr_ratio_run *run, long cell, char *variant,
     if (!v[0])
         return 0;
     int best_score = -1;
-    const char *spec = fld(run, (size_t)i, NPR_RUNS_COL_spec);
+    size_t ntok; /* short of memory, every score is 0: the lowest cell */
+    token *tok = sorted_tokens(fld(run, (size_t)i, NPR_RUNS_COL_spec), &ntok);
     for (size_t j = 0; j < run->d.t.nrows; j++) {
         if (!base_candidate(run, (size_t)i, j, v, as_lines))
             continue;
-        int score = shared_tokens(fld(run, j, NPR_RUNS_COL_spec), spec);
+        int score = shared_tokens(fld(run, j, NPR_RUNS_COL_spec), tok, ntok);
         long c = cell_at(run, j);
         if (score > best_score || (score == best_score && c < best)) {
             best_score = score;
             best = c;
         }
     }
+    free(tok);
     return best;
 }
 
