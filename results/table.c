@@ -58,13 +58,14 @@ int npr_table_rows_next(npr_table_rows *s, char ***fields, long *line,
             if (c != EOF)
                 ungetc(c, s->f);
         }
-        const char *torn =
-            !last                               ? NULL
-            : n == s->ncols                     ? "no newline at its end"
-            : n > 0 && n < s->ncols             ? "fewer fields than the header"
-            : n < 0 && s->pos.why == npr_csv_open_quote &&
-                      s->pos.line == *line      ? "a quote left open"
-                                                : NULL;
+        const char *torn = NULL;
+        if (last && n == s->ncols)
+            torn = "no newline at its end";
+        else if (last && n > 0 && n < s->ncols)
+            torn = "fewer fields than the header";
+        else if (last && n < 0 && s->pos.why == npr_csv_open_quote &&
+                 s->pos.line == *line)
+            torn = "a quote left open";
         if (n > 0)
             npr_csv_free_row(*fields, n);
         *fields = NULL;
