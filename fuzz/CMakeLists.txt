@@ -63,7 +63,7 @@ npr_fuzz(mesh 1800 1000)
 # The readers warn on stderr (a torn last line, no env.json) at every
 # input: -close_fd_mask=2 drops the program's stderr, not libFuzzer's or
 # a sanitizer's report (fuzz/README.md).
-npr_fuzz(rundir 1800 2000 -close_fd_mask=2)
+npr_fuzz(rundir 1800 30000 -close_fd_mask=2)
 # One after the other: each run uses every core libFuzzer is given (one).
 add_custom_target(fuzz-long COMMAND ${long_spec} COMMAND ${long_mesh}
   COMMAND ${long_rundir}

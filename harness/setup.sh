@@ -59,7 +59,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 # With clang, first the libFuzzer build (fuzz/): only the library and the
-# two targets. The main build's CTest runs its bounded fuzz runs as
+# fuzz targets. The main build's CTest runs its bounded fuzz runs as
 # fuzz_smoke when this tree exists (tests/CMakeLists.txt). The sanitizer
 # build does not repeat them.
 fuzz_args=()
