@@ -1,6 +1,7 @@
 /*
- * Writing JSON strings (RFC 8259), for env.json and ab.json, and checking
- * that a file read back (env.json from another machine) is JSON.
+ * Writing JSON strings (RFC 8259), for env.json and ab.json, reading
+ * back env.json's one array of strings, and checking that a file read
+ * back (env.json from another machine) is JSON.
  */
 #ifndef NPR_JSON_H
 #define NPR_JSON_H
@@ -23,5 +24,11 @@ void npr_json_string(FILE *f, const char *str);
  * in *why (a static string). */
 int npr_json_check(const char *text, size_t len, long *line,
                    const char **why);
+
+/* The array of strings "key": [...] in json (as env.json writes its
+ * command_line), decoded, into *items: a NULL-terminated malloc'd array
+ * of malloc'd strings. Returns their count, or -1 (*items NULL) when the
+ * key is absent or its array is not one of strings. */
+int npr_json_strings(const char *json, const char *key, char ***items);
 
 #endif

@@ -53,6 +53,9 @@ npr_test(test_backend)
 npr_test(test_render)
 npr_test(test_capture)
 npr_test(test_derive)
+npr_test(test_mesh_cache)
+# It forges checksums, to show what they are and what they catch.
+target_link_libraries(test_mesh_cache PRIVATE PkgConfig::XXHASH)
 npr_test(test_derived)
 npr_test(test_scorers)
 npr_test(test_lod)
@@ -88,6 +91,7 @@ npr_test(test_ridges)
 npr_test(test_ridge_variants)
 npr_test(test_ridges_gpu)
 npr_test(test_apparent)
+npr_test(test_disk_full)
 
 # The viewer's tests, under a virtual X display (harness/setup.sh installs
 # xvfb, xdotool and imagemagick with the viewer's packages).
@@ -130,6 +134,15 @@ npr_test(test_extension)
 target_compile_definitions(test_extension PRIVATE
   NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_extension nprbench)
+# test_resume kills the binary and resumes its runs.
+npr_test(test_resume)
+target_compile_definitions(test_resume PRIVATE
+  NPR_BINARY="$<TARGET_FILE:nprbench>")
+add_dependencies(test_resume nprbench)
+# test_disk_full runs it under a file size limit.
+target_compile_definitions(test_disk_full PRIVATE
+  NPR_BINARY="$<TARGET_FILE:nprbench>")
+add_dependencies(test_disk_full nprbench)
 # test_ab times the binary against itself.
 target_compile_definitions(test_ab PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_ab nprbench)
