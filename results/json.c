@@ -59,10 +59,21 @@ void npr_json_string(FILE *f, const char *str)
     fputc('"', f);
 }
 
+/* The length of the JSON string at p (just past its opening quote) as
+ * written, up to its closing quote or the end of the text. */
+static size_t written_len(const char *p)
+{
+    const char *s = p;
+    for (; *s && *s != '"'; s++)
+        if (*s == '\\' && s[1])
+            s++;
+    return (size_t)(s - p);
+}
+
 /* The JSON string at *p (just past its opening quote) decoded into out
- * (room for strlen(*p) + 1 bytes: no escape decodes longer than it is
- * written), *p left past its closing quote. Returns 0, or -1 for a string
- * that ends too early or a malformed escape. */
+ * (room for written_len(*p) + 1 bytes: no escape decodes longer than it
+ * is written), *p left past its closing quote. Returns 0, or -1 for a
+ * string that ends too early or a malformed escape. */
 static int read_string(const char **p, char *out)
 {
     const char *s = *p;
@@ -125,7 +136,10 @@ int npr_json_strings(const char *json, const char *key, char ***items)
     char **v = calloc(room / 2 + 2, sizeof *v); /* each item takes >= 2 */
     for (p += strspn(p, " \n"); v && *p == '"'; p += strspn(p, " ,\n")) {
         p++;
-        if (!(v[n] = malloc(room)) || read_string(&p, v[n]) != 0)
+        /* each item its own length: room for all of them, each, made
+         * thousands of empty items cost thousands of copies of the text */
+        if (!(v[n] = malloc(written_len(p) + 1)) ||
+            read_string(&p, v[n]) != 0)
             goto bad;
         n++;
     }
