@@ -333,15 +333,16 @@ int npr_resume_load(const char *dir, const int *numbers, size_t n,
         snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
                  c ? "," : "", npr_runs_column_names[c]);
     if (!header_is(&d.t, names)) {
-        snprintf(err, errlen, "%s/runs.csv: its columns are not this "
-                 "build's, so its rows cannot be continued", dir);
+        snprintf(err, errlen, "%s/runs.csv: line 1: its columns are not "
+                 "this build's, so its rows cannot be continued", dir);
         goto done;
     }
     if (npr_run_dir_read_reps(&d, err, errlen) != 0)
         goto done;
     if (d.has_reps && !header_is(&d.reps, npr_reps_csv_header)) {
-        snprintf(err, errlen, "%s/reps.csv: its columns are not this "
-                 "build's, so its repetitions cannot be continued", dir);
+        snprintf(err, errlen, "%s/reps.csv: line 1: its columns are not "
+                 "this build's, so its repetitions cannot be continued",
+                 dir);
         goto done;
     }
     for (size_t i = 0; i < n; i++) {
