@@ -11,11 +11,13 @@
  * The files are written into one directory per process under /tmp, then
  * read by what the commands call: the run-directory reader (runs.csv,
  * env.json, shards.csv, reps.csv, each row's metrics, frames.csv
- * streamed), the speed ratios report takes (npr_ratios_compute), compare
- * of the run against itself (its table to /dev/null, compare.csv into
- * the directory), and merge of it as the one shard given (--partial, into
- * a directory that already exists, so that merge stops after reading
- * everything and before writing the merged run and its report).
+ * streamed, env.json's command line), the speed ratios report takes
+ * (npr_ratios_compute), compare of the run against itself (its table to
+ * /dev/null, compare.csv into the directory), merge of it as the one
+ * shard given (--partial, into a directory that already exists, so that
+ * merge stops after reading everything and before writing the merged run
+ * and its report), and last run --resume's reading, which rewrites the
+ * files with what it keeps.
  *
  * Every input a reader refuses must get a message naming the file and the
  * line ("DIR/reps.csv: line 3: ..."): one that does not abort()s, so that
@@ -24,6 +26,7 @@
 #define _GNU_SOURCE /* memmem */
 
 #include <ctype.h>
+#include <dirent.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -34,8 +37,10 @@
 
 #include "compare.h"
 #include "compare_int.h"
+#include "json.h"
 #include "merge.h"
 #include "ratios.h"
+#include "resume.h"
 #include "run_dir.h"
 
 int LLVMFuzzerInitialize(int *argc, char ***argv);
@@ -48,11 +53,18 @@ static const char *const files[NFILES] = {"runs.csv", "reps.csv",
 
 static char dir[64], path[NFILES][128], compare_csv[128], merged[128];
 
+/* The directory and whatever the readers left in it. */
 static void cleanup(void)
 {
-    for (int k = 0; k < NFILES; k++)
-        unlink(path[k]);
-    unlink(compare_csv);
+    DIR *d = opendir(dir);
+    for (struct dirent *e; d && (e = readdir(d));) {
+        char p[256];
+        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+        if (e->d_name[0] != '.')
+            unlink(p);
+    }
+    if (d)
+        closedir(d);
     rmdir(merged);
     rmdir(dir);
 }
@@ -169,7 +181,32 @@ static void read_run_dir(void)
         refused(err);
     for (size_t k = 0; k < sizeof env_keys / sizeof *env_keys; k++)
         npr_json_flat_value(d.env, env_keys[k], v, sizeof v);
+    char **argv; /* what run --resume takes the run's command line from */
+    int argc = npr_json_strings(d.env, "command_line", &argv);
+    for (int i = 0; i < argc; i++)
+        free(argv[i]);
+    free(argv);
     npr_run_dir_close(&d);
+}
+
+/* run --resume's reading, for the suite's cells 1..cells_total (env.json;
+ * 1..64 at most, as the harness gives the numbers and not the files). */
+static void resume(void)
+{
+    char err[4600];
+    npr_run_dir d;
+    if (npr_run_dir_open(dir, &d, err, sizeof err) != 0)
+        return; /* refused above */
+    char v[64];
+    npr_json_flat_value(d.env, "cells_total", v, sizeof v);
+    npr_run_dir_close(&d);
+    long n = strtol(v, NULL, 10);
+    n = n < 1 ? 1 : n > 64 ? 64 : n;
+    npr_resumed_cell *cells;
+    if (npr_resume_load(dir, NULL, (size_t)n, &cells, err, sizeof err) == 0)
+        npr_resume_free(cells, (size_t)n);
+    else
+        refused(err);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -195,5 +232,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     npr_compare_main(5, cmp);
     char *mrg[] = {dir, "--partial", "--out", merged};
     npr_merge_main(4, mrg);
+    resume();
     return 0;
 }
