@@ -12,7 +12,8 @@ void section_run(report *rp, const report_section *sec)
         "start_time",    "command_line", "shard",     "backend",
         "gl_renderer",   "gl_version",   "cpu_model", "cpu_count",
         "malloc_tuning", "build_type",   "compiler",  "git_revision",
-        "git_dirty",     "hostname",     "os"};
+        "git_dirty",     "binary_revision", "hostname", "os",
+        "resume_time",   "resume_forced"};
     npr_doc_h(d, 1, sec->id, sec->title);
     size_t ok = 0, failed = 0;
     for (size_t i = 0; i < r->t.nrows; i++)
@@ -30,7 +31,7 @@ void section_run(report *rp, const report_section *sec)
         char v[2048];
         npr_json_flat_value(r->env, keys[k], v, sizeof v);
         if (!v[0])
-            continue;
+            continue; /* absent or null: resume_time for a run never resumed */
         const char *row[] = {keys[k], v};
         npr_doc_row(d, NULL, row, 2);
     }

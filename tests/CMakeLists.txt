@@ -139,6 +139,8 @@ npr_test(test_resume)
 target_compile_definitions(test_resume PRIVATE
   NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_resume nprbench)
+# about 45 s in Release; several times that under ASan on a loaded machine
+set_tests_properties(test_resume PROPERTIES TIMEOUT 1500)
 # test_disk_full runs it under a file size limit.
 target_compile_definitions(test_disk_full PRIVATE
   NPR_BINARY="$<TARGET_FILE:nprbench>")

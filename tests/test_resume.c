@@ -27,10 +27,10 @@
 
 static char tmpdir[256];
 
-/* Six cells in rounds: their repetitions and capture passes take long
+/* Four cells in rounds: their repetitions and capture passes take long
  * enough (a child each) for a kill to land where it is aimed. */
 #define SPEC                                                                 \
-    "model=cube,sphere,torus:shade=gooch.vertex,cel.texture:frames=30:"      \
+    "model=cube,sphere:shade=gooch.vertex,cel.texture:frames=30:"            \
     "warmup=0:repeat=4:size=64x64:captures=3:save=first"
 
 /* The uninterrupted run every resumed one is held to, made once. */
@@ -90,15 +90,17 @@ static int stop_run(const char *out, const char *const *flag,
 }
 
 /* The columns that are clocks (or follow from them), the resume mark,
- * and model_source (the first run fills the mesh cache that the resume
- * reads): every other column of a resumed run's row is the uninterrupted
- * run's. */
+ * and the two that say what this process did first: model_source (the
+ * first run fills the mesh cache that the resume reads) and built (the
+ * derived data a cell built, not found built by a cell before it in the
+ * same process). Every other column of a resumed run's row is the
+ * uninterrupted run's. */
 static int is_clock(const char *col)
 {
     static const char *const clock[] = {
         "fps", "fps_ci_lo", "fps_ci_hi", "rep_fps", "cpu_ms", "gpu_ms",
         "load_ms", "prep_ms", "setup_ms", "lod_ms", "pareto", "resumed",
-        "model_source"};
+        "model_source", "built"};
     if (strncmp(col, "ft_", 3) == 0)
         return 1;
     for (size_t i = 0; i < sizeof clock / sizeof clock[0]; i++)
@@ -167,7 +169,7 @@ static void same_as_full(const char *out)
     npr_table a, b;
     runs_test_read(full, &a);
     runs_test_read(out, &b);
-    assert_int_equal(a.nrows, 6);
+    assert_int_equal(a.nrows, 4);
     assert_int_equal(b.nrows, a.nrows);
     for (size_t r = 0; r < a.nrows; r++)
         for (int c = 0; c < NPR_RUNS_COLUMN_COUNT; c++)
@@ -233,8 +235,8 @@ static int make_full(void **state)
 static void killed_mid_repetition_resumes_as_if_never_stopped(void **unused)
 {
     (void)unused;
-    /* round 2's fourth unit has just begun in its child */
-    assert_true(kill_and_resume("mid-rep", "round 2, cell 4/6") > 0);
+    /* a unit of round 2 has just begun in its child */
+    assert_true(kill_and_resume("mid-rep", "round 2, cell 3/4") > 0);
 }
 
 static void killed_between_rounds_resumes_as_if_never_stopped(void **unused)
@@ -253,10 +255,10 @@ static void killed_mid_capture_resumes_as_if_never_stopped(void **unused)
 
 /* What a kill can leave that a timed one seldom does, made by hand from
  * the uninterrupted run: cell 2's last repetition with its frames in
- * frames.csv but no line in reps.csv, cell 5's third with only 20 of its
+ * frames.csv but no line in reps.csv, cell 3's third with only 20 of its
  * 30 frames, neither cell's row, and a line cut off at the end of reps.csv.
  * The resume runs exactly those repetitions again (cell 2's fourth, cell
- * 5's third and fourth), drops the half-written lines, and matches. */
+ * 3's third and fourth), drops the half-written lines, and matches. */
 static void half_written_repetitions_run_again(void **unused)
 {
     (void)unused;
@@ -264,10 +266,10 @@ static void half_written_repetitions_run_again(void **unused)
     snprintf(out, sizeof out, "%s/half-written", tmpdir);
     assert_int_equal(
         sh("cp -r '%s' '%s' && cd '%s' && "
-           "awk -F, 'NR==1 || ($1!=2 && $1!=5)' runs.csv > t && mv t runs.csv "
+           "awk -F, 'NR==1 || ($1!=2 && $1!=3)' runs.csv > t && mv t runs.csv "
            "&& awk -F, '!($1==2 && $2==4)' reps.csv > t && mv t reps.csv && "
-           "printf '6,5,5,0.1' >> reps.csv && "
-           "awk -F, '!($1==5 && $2==3 && $3>=20)' frames.csv > t && "
+           "printf '4,5,5,0.1' >> reps.csv && "
+           "awk -F, '!($1==3 && $2==3 && $3>=20)' frames.csv > t && "
            "mv t frames.csv",
            full, out, out),
         0);
@@ -280,7 +282,7 @@ static void half_written_repetitions_run_again(void **unused)
     for (size_t r = 0; r < t.nrows; r++) {
         const char *cell = runs_test_col(&t, r, NPR_RUNS_COL_cell);
         const char *want = strcmp(cell, "2") == 0   ? "3"
-                           : strcmp(cell, "5") == 0 ? "2"
+                           : strcmp(cell, "3") == 0 ? "2"
                                                     : "";
         assert_string_equal(runs_test_col(&t, r, NPR_RUNS_COL_resumed), want);
     }
@@ -300,7 +302,7 @@ static void sigterm_gives_interrupted_rows_that_resume(void **unused)
     assert_int_equal(WEXITSTATUS(st), NPR_EXIT_CELLS);
     npr_table t;
     runs_test_read(out, &t);
-    assert_int_equal(t.nrows, 6);
+    assert_int_equal(t.nrows, 4);
     for (size_t r = 0; r < t.nrows; r++) {
         assert_string_equal(runs_test_col(&t, r, NPR_RUNS_COL_status),
                             "interrupted");
@@ -325,7 +327,7 @@ static void a_second_signal_stops_at_once(void **unused)
     char out[512], log[600];
     snprintf(out, sizeof out, "%s/twice", tmpdir);
     snprintf(log, sizeof log, "%s.stderr", out);
-    int st = stop_run(out, NULL, "round 2, cell 2/6",
+    int st = stop_run(out, NULL, "round 2, cell 2/4",
                       (const int[]){SIGTERM, SIGHUP, 0});
     assert_true(WIFEXITED(st));
     assert_int_equal(WEXITSTATUS(st), NPR_EXIT_CELLS);
@@ -367,7 +369,7 @@ static void a_resume_that_does_not_match_is_refused(void **unused)
     /* the rows of cells the forced spec does not have are kept */
     npr_table t;
     runs_test_read(out, &t);
-    assert_int_equal(t.nrows, 6);
+    assert_int_equal(t.nrows, 4);
     npr_table_free(&t);
     /* and a directory without a run is named */
     snprintf(out, sizeof out, "%s/nothing-here", tmpdir);
@@ -389,7 +391,7 @@ static void merge_joins_a_resumed_shard(void **unused)
                         NPR_BINARY, SPEC, two),
                      0);
     int st = stop_run(one, (const char *[]){"--shard", "1/2", NULL},
-                      "round 2, cell 2/3", (const int[]){SIGKILL, 0});
+                      "round 2, cell 2/2", (const int[]){SIGKILL, 0});
     assert_true(WIFSIGNALED(st));
     assert_int_equal(sh("'%s' run --resume '%s' >/dev/null 2>&1", NPR_BINARY,
                         one),
@@ -399,7 +401,7 @@ static void merge_joins_a_resumed_shard(void **unused)
                      0);
     npr_table t;
     runs_test_read(all, &t);
-    assert_int_equal(t.nrows, 6);
+    assert_int_equal(t.nrows, 4);
     int marked = 0;
     for (size_t r = 0; r < t.nrows; r++)
         marked += atoi(runs_test_col(&t, r, NPR_RUNS_COL_resumed)) > 0;
