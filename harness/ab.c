@@ -117,6 +117,186 @@ done:
     return rc;
 }
 
+/* ---- what each binary knows ---------------------------------------------- */
+
+/* The line at p, up to its newline, as a length. */
+static size_t line_len(const char *p)
+{
+    return strcspn(p, "\n");
+}
+
+int npr_ab_parse_keys(const char *text, unsigned char known[NPR_KEY_COUNT])
+{
+    memset(known, 0, NPR_KEY_COUNT);
+    const char *p = text;
+    /* the section's first line */
+    while (*p && strncmp(p, "harness keys", 12) != 0) {
+        p += line_len(p);
+        if (*p)
+            p++;
+    }
+    if (!*p)
+        return -1;
+    p += line_len(p);
+    while (*p == '\n') {
+        p++;
+        size_t len = line_len(p);
+        if (len == 0 || p[0] != ' ')
+            break; /* the section ends at a blank or unindented line */
+        if (len > 2 && p[1] == ' ' && p[2] != ' ') {
+            size_t w = strcspn(p + 2, " \t\n");
+            for (int k = 0; k < NPR_KEY_COUNT; k++) {
+                const char *name = npr_harness_params[k].name;
+                if (strlen(name) == w && strncmp(p + 2, name, w) == 0)
+                    known[k] = 1;
+            }
+        }
+        p += len;
+    }
+    return 0;
+}
+
+int npr_ab_binary_spec(const npr_cell *c, const unsigned char *known,
+                       const char *binary, char *out, size_t n, char *why,
+                       size_t nwhy)
+{
+    char *a = malloc(SPEC_MAX), *b = malloc(SPEC_MAX);
+    int rc = -1;
+    why[0] = '\0';
+    if (!a || !b || npr_ab_cell_spec(c, a, SPEC_MAX) != 0)
+        goto done;
+    const char *drop[NPR_KEY_COUNT];
+    size_t ndrop = 0, used = 0;
+    int refused = 0;
+    /* Every key that stops the binary, in one message, so that one change
+     * of the spec can answer them all. */
+    for (int k = 0; known && k < NPR_KEY_COUNT; k++) {
+        if (known[k])
+            continue;
+        const npr_spec_key *sk = &npr_spec_keys[k];
+        const char *name = npr_harness_params[k].name;
+        if (npr_cell_key_is_implied(c, (npr_key)k)) {
+            drop[ndrop++] = name;
+            continue;
+        }
+        if (!refused++)
+            used = (size_t)snprintf(why, nwhy, "%s does not know", binary);
+        if (used >= nwhy)
+            continue;
+        if (sk->attrs & NPR_ATTR_LATE)
+            used += (size_t)snprintf(why + used, nwhy - used,
+                                     "%s %s (the cell's %s=%s; builds without "
+                                     "it implied %s, within %g)",
+                                     refused > 1 ? "," : "", name, name,
+                                     c->key[k].text, sk->implied, sk->tol);
+        else
+            used += (size_t)snprintf(why + used, nwhy - used,
+                                     "%s %s (the cell's %s=%s; not a late key "
+                                     "in results/spec_keys.h, so no value is "
+                                     "known that builds without it implied)",
+                                     refused > 1 ? "," : "", name, name,
+                                     c->key[k].text);
+    }
+    if (refused) {
+        if (used < nwhy)
+            snprintf(why + used, nwhy - used, ": it cannot run the cell as "
+                     "this build does; give the cell the implied values to "
+                     "time both builds alike");
+        rc = 1;
+        goto done;
+    }
+    npr_spec_without_keys(a, drop, ndrop, b, SPEC_MAX);
+    if (strlen(b) + 1 > n)
+        goto done;
+    memcpy(out, b, strlen(b) + 1);
+    rc = 0;
+done:
+    free(a);
+    free(b);
+    return rc;
+}
+
+/* The stdout of `path list keys` (no shell; stderr and stdin on
+ * /dev/null) as a malloc'd string, or NULL when it could not run or
+ * exited otherwise than with 0. */
+static char *list_output(const char *path, const char *topic)
+{
+    int fd[2];
+    if (pipe(fd) != 0)
+        return NULL;
+    fflush(stdout);
+    fflush(stderr);
+    pid_t pid = fork();
+    if (pid < 0) {
+        close(fd[0]);
+        close(fd[1]);
+        return NULL;
+    }
+    if (pid == 0) {
+        int nul = open("/dev/null", O_RDWR);
+        dup2(fd[1], 1);
+        if (nul >= 0) {
+            dup2(nul, 0);
+            dup2(nul, 2);
+        }
+        close(fd[0]);
+        close(fd[1]);
+        char *argv[] = {(char *)path, "list", (char *)topic, NULL};
+        execvp(path, argv);
+        _exit(127);
+    }
+    close(fd[1]);
+    size_t len = 0, cap = 65536;
+    char *buf = malloc(cap);
+    for (ssize_t got; buf;) {
+        if (len + 1 == cap) {
+            char *more = realloc(buf, cap * 2);
+            if (!more) {
+                free(buf);
+                buf = NULL;
+                break;
+            }
+            buf = more;
+            cap *= 2;
+        }
+        got = read(fd[0], buf + len, cap - 1 - len);
+        if (got < 0 && errno == EINTR)
+            continue;
+        if (got <= 0)
+            break;
+        len += (size_t)got;
+    }
+    close(fd[0]);
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
+        ;
+    if (buf && !(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {
+        free(buf);
+        buf = NULL;
+    }
+    if (buf)
+        buf[len] = '\0';
+    return buf;
+}
+
+/* Which keys the binary at path knows: its `list keys`, or its whole
+ * `list` where it takes no topic. Returns 0, or -1 when neither shows a
+ * key section (known is then all 1: the binary is taken to know every
+ * key, and a key it lacks fails its repetitions by name). */
+static int query_keys(const char *path, unsigned char known[NPR_KEY_COUNT])
+{
+    static const char *const topics[] = {"keys", NULL};
+    for (int t = 0; t < 2; t++) {
+        char *text = list_output(path, topics[t]);
+        int rc = text ? npr_ab_parse_keys(text, known) : -1;
+        free(text);
+        if (rc == 0)
+            return 0;
+    }
+    memset(known, 1, NPR_KEY_COUNT);
+    return -1;
+}
+
 /* ---- one repetition ------------------------------------------------------ */
 
 typedef struct binary {
@@ -221,7 +401,8 @@ static void run_rep(binary *bin, const char *spec, const char *dir,
 /* ---- the command ---------------------------------------------------------- */
 
 typedef struct ab_cell {
-    char *spec; /* CELL_SPEC */
+    char *spec;    /* CELL_SPEC */
+    char *bspec[2]; /* what each binary runs (npr_ab_binary_spec) */
     char model[256], shade[128], lines[128];
     double *ms[2]; /* [binary][pair] */
     int failed;
@@ -358,6 +539,7 @@ typedef struct ab_main {
     char (*label)[NPR_LABEL_LEN];
     FILE *csv;
     binary bins[2];
+    unsigned char known[2][NPR_KEY_COUNT]; /* the keys each binary knows */
 } ab_main;
 
 /* Parses the command line into m. Returns 0, 1 after --help, or -1 after
@@ -443,6 +625,12 @@ static int ab_parse(int argc, char **argv, ab_main *m)
 static int ab_plan(ab_main *m)
 {
     char err[2048];
+    for (int b = 0; b < 2; b++)
+        if (query_keys(m->bin_path[b], m->known[b]) != 0)
+            fprintf(stderr, "nprbench ab: BINARY_%c %s: `list keys` and "
+                    "`list` show no \"harness keys\" section; taking it to "
+                    "know every key this build does\n", 'A' + b,
+                    m->bin_path[b]);
     for (int i = 0; i < m->nsuites; i++) {
         char sp[4096];
         npr_suite_path(m->suites[i], sp, sizeof sp);
@@ -478,9 +666,12 @@ static int ab_plan(ab_main *m)
     for (size_t i = 0; i < m->ncells; i++) {
         ab_cell *c = &m->cells[i];
         c->spec = malloc(SPEC_MAX);
+        c->bspec[0] = malloc(SPEC_MAX);
+        c->bspec[1] = malloc(SPEC_MAX);
         c->ms[0] = calloc((size_t)m->pairs, sizeof *c->ms[0]);
         c->ms[1] = calloc((size_t)m->pairs, sizeof *c->ms[1]);
-        if (!c->spec || !c->ms[0] || !c->ms[1]) {
+        if (!c->spec || !c->bspec[0] || !c->bspec[1] || !c->ms[0] ||
+            !c->ms[1]) {
             free(cspecs);
             fprintf(stderr, "nprbench ab: out of memory\n");
             return -1;
@@ -491,6 +682,21 @@ static int ab_plan(ab_main *m)
                     "than %d bytes\n", m->list.cells[i].origin, SPEC_MAX);
             return -1;
         }
+        /* A cell a binary cannot run as this build would is refused
+         * before anything runs: its row is not compared. */
+        for (int b = 0; b < 2 && !c->failed; b++) {
+            int r = npr_ab_binary_spec(&m->list.cells[i], m->known[b],
+                                       m->bin_path[b], c->bspec[b], SPEC_MAX,
+                                       c->why, sizeof c->why);
+            if (r < 0) {
+                free(cspecs);
+                fprintf(stderr, "nprbench ab: %s: the cell's spec is longer "
+                        "than %d bytes\n", m->list.cells[i].origin,
+                        SPEC_MAX);
+                return -1;
+            }
+            c->failed = r > 0;
+        }
         npr_spec_value(c->spec, "model", c->model, sizeof c->model);
         npr_spec_value(c->spec, "shade", c->shade, sizeof c->shade);
         npr_spec_value(c->spec, "lines", c->lines, sizeof c->lines);
@@ -498,6 +704,10 @@ static int ab_plan(ab_main *m)
     }
     npr_label_cells(cspecs, m->ncells, 1, m->label);
     free(cspecs);
+    for (size_t i = 0; i < m->ncells; i++)
+        if (m->cells[i].failed)
+            fprintf(stderr, "nprbench ab: cell %zu (%s) refused: %s\n", i + 1,
+                    m->label[i], m->cells[i].why);
 
     return 0;
 }
@@ -543,13 +753,16 @@ static int ab_run_pairs(ab_main *m)
         fprintf(stderr, "nprbench ab: --pairs %ld: fewer than %zu pairs give "
                 "no 95%% interval, so no cell can get a verdict\n", m->pairs,
                 npr_paired_min_n(NPR_LEVEL));
+    size_t nrun = 0;
+    for (size_t i = 0; i < m->ncells; i++)
+        nrun += !m->cells[i].failed;
     fprintf(stderr, "nprbench ab: %zu cell%s x %ld pairs = %zu runs, A %s, "
-            "B %s\n", m->ncells, m->ncells == 1 ? "" : "s", m->pairs,
-            m->ncells * (size_t)m->pairs * 2, m->bin_path[0], m->bin_path[1]);
+            "B %s\n", nrun, nrun == 1 ? "" : "s", m->pairs,
+            nrun * (size_t)m->pairs * 2, m->bin_path[0], m->bin_path[1]);
 
     uint64_t rng = (uint64_t)m->seed;
     double start = npr_now_s();
-    size_t done_runs = 0, total_runs = m->ncells * (size_t)m->pairs * 2;
+    size_t done_runs = 0, total_runs = nrun * (size_t)m->pairs * 2;
     for (long r = 0; r < m->pairs; r++) {
         for (size_t k = 0; k < m->ncells; k++)
             m->order[k] = k;
@@ -569,7 +782,7 @@ static int ab_run_pairs(ab_main *m)
                 snprintf(dir, sizeof dir, "%s/runs/%c-cell-%03zu-rep-%02ld",
                          m->out, bin->name, i + 1, r + 1);
                 rep_result res;
-                run_rep(bin, c->spec, dir, &res);
+                run_rep(bin, c->bspec[which], dir, &res);
                 done_runs++;
                 snprintf(cellno, sizeof cellno, "%zu", i + 1);
                 snprintf(pairno, sizeof pairno, "%ld", r + 1);
@@ -708,6 +921,8 @@ done:
         fclose(m.csv);
     for (size_t i = 0; m.cells && i < m.ncells; i++) {
         free(m.cells[i].spec);
+        free(m.cells[i].bspec[0]);
+        free(m.cells[i].bspec[1]);
         free(m.cells[i].ms[0]);
         free(m.cells[i].ms[1]);
     }

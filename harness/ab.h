@@ -36,6 +36,29 @@
  * Returns 0, or -1 when it does not fit in n bytes. */
 int npr_ab_cell_spec(const npr_cell *c, char *out, size_t n);
 
+/* Which of this build's harness keys a binary knows, read from its
+ * `nprbench list keys` output in text: the section that opens with a line
+ * starting "harness keys" and runs to the next blank or unindented line,
+ * where each key is a line indented by exactly two spaces, its name the
+ * first word (deeper-indented lines are help text; names this build does
+ * not have are ignored). known[k] is set to 1 for each key found, 0 for
+ * the others. Returns 0, or -1 when text holds no such section (known is
+ * then all 0). */
+int npr_ab_parse_keys(const char *text, unsigned char known[NPR_KEY_COUNT]);
+
+/* The spec binary (named in messages only) gets for cell c, from its
+ * CELL_SPEC (npr_ab_cell_spec): each key the binary lacks (known[k] == 0)
+ * is left out where c holds the value builds without it implied
+ * (npr_cell_key_is_implied: a late key's implied value within its
+ * tolerance, results/spec_keys.h). known NULL: the binary knows every
+ * key. Returns 0; 1 when a key the binary lacks holds another value, or
+ * is not a late key at all, so that the binary cannot run the cell as
+ * this build would (why says which key, value and binary); -1 when the
+ * spec does not fit in n bytes. */
+int npr_ab_binary_spec(const npr_cell *c, const unsigned char *known,
+                       const char *binary, char *out, size_t n, char *why,
+                       size_t nwhy);
+
 /* `nprbench ab`: argv[0..argc-1] are the arguments after the word `ab`.
  * Returns 0 when every cell ran, 1 when a cell failed (stderr names it),
  * 2 for bad arguments, 3 when the output could not be written (cli.h's

@@ -6,7 +6,11 @@
  * with an interval that holds its estimate, and ab.csv with every
  * repetition in the A B, B A order; too few pairs give no interval and
  * say so; a failing cell is not compared and exits 1; bad command lines
- * exit 2 and an occupied --out 3, before anything runs.
+ * exit 2 and an occupied --out 3, before anything runs. Against a binary
+ * that lacks a key (a wrapper script standing in for an older build), ab
+ * reads the keys from its `list keys`, leaves the key out where the cell
+ * holds the implied value within the tolerance, and refuses the cell,
+ * naming binary, key and value, where it does not.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -126,6 +130,129 @@ static void cell_spec_keeps_newer_keys_that_are_not_defaults(void **unused)
     assert_string_equal(v, "5");
     npr_spec_value(s, base_key(), v, sizeof v);
     assert_string_equal(v, "gooch.pixel");
+}
+
+/* An excerpt of `nprbench list keys` as b43fd55 prints it, help lines
+ * and all, followed by a variant's parameters: the keys are the lines
+ * indented by two spaces in the first section only. */
+static const char old_list[] =
+    "harness keys (any spec):\n"
+    "  model    text; default bunny\n"
+    "           a built-in model name or a mesh file path\n"
+    "  repeat   an integer in 1..1000; default 3\n"
+    "           repetitions of the cell\n"
+    "  light    one of camera|world|object; default camera\n"
+    "  capture_stride an integer in 1..10000; default 1\n"
+    "  set      a model set (below); sweeps model= over its models\n"
+    "\n"
+    "shading (shade=) variants:\n"
+    "  gooch.vertex: cool-to-warm per vertex\n"
+    "    light_azimuth  a number; default 0\n";
+
+static int key_index(const char *name)
+{
+    for (int k = 0; k < NPR_KEY_COUNT; k++)
+        if (strcmp(npr_harness_params[k].name, name) == 0)
+            return k;
+    fail_msg("no key %s", name);
+    return -1;
+}
+
+static void keys_are_read_from_the_list_section_only(void **unused)
+{
+    unsigned char known[NPR_KEY_COUNT];
+    assert_int_equal(npr_ab_parse_keys(old_list, known), 0);
+    int n = 0;
+    for (int k = 0; k < NPR_KEY_COUNT; k++)
+        n += known[k];
+    assert_int_equal(n, 4); /* model, repeat, light, capture_stride */
+    assert_true(known[key_index("model")]);
+    assert_true(known[key_index("capture_stride")]);
+    assert_false(known[key_index("light_azimuth")]);
+    assert_false(known[key_index("captures")]);
+
+    /* this build's own `list keys` names every key */
+    FILE *p = popen("'" NPR_BINARY "' list keys", "r");
+    assert_non_null(p);
+    static char text[1 << 17];
+    size_t len = fread(text, 1, sizeof text - 1, p);
+    text[len] = '\0';
+    assert_int_equal(pclose(p), 0);
+    assert_int_equal(npr_ab_parse_keys(text, known), 0);
+    for (int k = 0; k < NPR_KEY_COUNT; k++)
+        if (!known[k])
+            fail_msg("list keys does not name %s", npr_harness_params[k].name);
+
+    /* a text without the section is not taken for an empty one */
+    assert_int_equal(npr_ab_parse_keys("usage: nprbench list\n", known), -1);
+}
+
+/* The spec for a binary that knows old_list's keys and this build's
+ * others except the light's direction. */
+static int spec_without_light_keys(const char *spec, char *out, size_t n,
+                                   char *why, size_t nwhy)
+{
+    unsigned char known[NPR_KEY_COUNT];
+    memset(known, 1, sizeof known);
+    known[key_index("light_azimuth")] = 0;
+    known[key_index("light_elevation")] = 0;
+    npr_cell_list l = {0};
+    char err[1024];
+    if (npr_spec_expand(spec, NULL, "test", &l, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_int_equal(l.count, 1);
+    int rc = npr_ab_binary_spec(&l.cells[0], known, "old-nprbench", out, n,
+                                why, nwhy);
+    npr_cell_list_free(&l);
+    return rc;
+}
+
+static void a_lacking_key_is_left_out_only_at_the_implied_value(void **unused)
+{
+    char s[8192], why[2048];
+    /* (-0.3, 0.5, 1), the light before the keys, within 0.01 degrees */
+    assert_int_equal(spec_without_light_keys(TINY ":light_azimuth=-16.695:"
+                                             "light_elevation=25.59", s,
+                                             sizeof s, why, sizeof why),
+                     0);
+    assert_int_equal(count_key(s, "light_azimuth"), 0);
+    assert_int_equal(count_key(s, "light_elevation"), 0);
+    assert_int_equal(count_key(s, "light"), 1);
+    assert_int_equal(count_key(s, "repeat"), 1);
+
+    /* 0.02 degrees off, and the default: refused, every such key named
+     * with its value */
+    assert_int_equal(spec_without_light_keys(TINY ":light_azimuth=-16.72", s,
+                                             sizeof s, why, sizeof why),
+                     1);
+    assert_non_null(strstr(why, "old-nprbench does not know"));
+    assert_non_null(strstr(why, "light_azimuth=-16.72"));
+    assert_non_null(strstr(why, "light_elevation=30"));
+    assert_non_null(strstr(why, "implied -16.70, within 0.01"));
+}
+
+static void a_lacking_key_that_is_not_late_is_refused(void **unused)
+{
+    unsigned char known[NPR_KEY_COUNT];
+    memset(known, 1, sizeof known);
+    known[key_index("split")] = 0;
+    npr_cell_list l = {0};
+    char err[1024], s[8192], why[2048];
+    if (npr_spec_expand(TINY, NULL, "test", &l, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_int_equal(npr_ab_binary_spec(&l.cells[0], known, "old", s,
+                                        sizeof s, why, sizeof why),
+                     1);
+    assert_non_null(strstr(why, "split=8"));
+    assert_non_null(strstr(why, "not a late key"));
+    /* known NULL: every key known, the spec is CELL_SPEC */
+    char want[8192];
+    assert_int_equal(npr_ab_binary_spec(&l.cells[0], NULL, "new", s,
+                                        sizeof s, why, sizeof why),
+                     0);
+    assert_int_equal(npr_ab_cell_spec(&l.cells[0], want, sizeof want), 0);
+    assert_string_equal(s, want);
+    npr_cell_list_free(&l);
 }
 
 static void read_table(const char *dir, const char *file, npr_table *t)
@@ -333,6 +460,88 @@ static void bad_command_lines_and_occupied_output_run_nothing(void **unused)
     assert_int_not_equal(access(p, F_OK), 0);
 }
 
+/* A stand-in for a build from before light_elevation=: its `list` lacks
+ * the key, it refuses a spec that names it as such a build does, it logs
+ * the arguments of each run, and otherwise it is this build. */
+static void write_old_binary(const char *path, const char *args_log)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f,
+            "#!/bin/sh\n"
+            "if [ \"$1\" = list ]; then\n"
+            "    '%s' \"$@\" | grep -v '^  light_elevation '\n"
+            "    exit 0\n"
+            "fi\n"
+            "echo \"$*\" >> '%s'\n"
+            "case \"$*\" in *light_elevation=*)\n"
+            "    echo \"nprbench: unknown key 'light_elevation'\" >&2\n"
+            "    exit 2;;\n"
+            "esac\n"
+            "exec '%s' \"$@\"\n",
+            NPR_BINARY, args_log, NPR_BINARY);
+    fclose(f);
+    assert_int_equal(chmod(path, 0755), 0);
+}
+
+static void against_a_binary_without_a_key(void **unused)
+{
+    char out[512], old[512], args[512];
+    path_in(out, sizeof out, "older");
+    path_in(old, sizeof old, "old-nprbench.sh");
+    path_in(args, sizeof args, "old-args.txt");
+    write_old_binary(old, args);
+    /* cell 1 at the implied 25.59 within 0.01: runs on both; cell 2 at
+     * the default 30: refused before anything runs */
+    assert_int_equal(CLI("ab", old, NPR_BINARY, "-b",
+                         TINY ":light_elevation=25.595", "-b", TINY,
+                         "--pairs", "2", "--out", out),
+                     NPR_EXIT_CELLS);
+    npr_table cmp, ab;
+    read_table(out, "compare.csv", &cmp);
+    assert_int_equal(cmp.nrows, 2);
+    int c_v = npr_table_col(&cmp, "verdict"), c_n = npr_table_col(&cmp,
+                                                                  "note");
+    assert_string_equal(npr_table_get(&cmp, 0, c_v), "no-change");
+    assert_string_equal(npr_table_get(&cmp, 1, c_v), "not-compared");
+    const char *note = npr_table_get(&cmp, 1, c_n);
+    assert_non_null(strstr(note, old));
+    assert_non_null(strstr(note, "light_elevation=30"));
+    assert_non_null(strstr(note, "implied 25.59"));
+
+    /* only cell 1 ran: two pairs, all ok; A never saw the key, B did */
+    read_table(out, "ab.csv", &ab);
+    assert_int_equal(ab.nrows, 4);
+    int c_cell = npr_table_col(&ab, "cell"), c_bin = npr_table_col(&ab,
+                                                                   "binary");
+    for (size_t r = 0; r < ab.nrows; r++) {
+        assert_string_equal(npr_table_get(&ab, r, c_cell), "1");
+        assert_string_equal(npr_table_get(&ab, r, npr_table_col(&ab,
+                                                                "status")),
+                            "ok");
+        if (strcmp(npr_table_get(&ab, r, c_bin), "b") == 0) {
+            char p[1200];
+            snprintf(p, sizeof p, "%s/runs.csv",
+                     npr_table_get(&ab, r, npr_table_col(&ab, "run_dir")));
+            char *runs = npr_file_slurp(p);
+            assert_non_null(runs);
+            assert_non_null(strstr(runs, "light_elevation=25.595"));
+            free(runs);
+        }
+    }
+    char *seen = npr_file_slurp(args);
+    assert_non_null(seen);
+    int runs = 0;
+    for (const char *p = seen; (p = strstr(p, "run -b ")); p++)
+        runs++;
+    assert_int_equal(runs, 2);
+    assert_null(strstr(seen, "light_elevation"));
+    assert_non_null(strstr(seen, "light_azimuth=-75"));
+    free(seen);
+    npr_table_free(&cmp);
+    npr_table_free(&ab);
+}
+
 static int setup(void **unused)
 {
     return tmp_test_make(tmpdir, sizeof tmpdir, NPR_TEST_TMP, "ab");
@@ -354,6 +563,10 @@ int main(void)
         cmocka_unit_test(too_few_pairs_give_no_interval_and_say_so),
         cmocka_unit_test(a_failing_cell_is_not_compared_and_exits_1),
         cmocka_unit_test(bad_command_lines_and_occupied_output_run_nothing),
+        cmocka_unit_test(keys_are_read_from_the_list_section_only),
+        cmocka_unit_test(a_lacking_key_is_left_out_only_at_the_implied_value),
+        cmocka_unit_test(a_lacking_key_that_is_not_late_is_refused),
+        cmocka_unit_test(against_a_binary_without_a_key),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
