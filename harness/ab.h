@@ -18,6 +18,12 @@
  * DIR/ab.csv with every repetition, DIR/ab.json naming both binaries'
  * paths, git revisions and build types, and DIR/runs/<a|b>-cell-NNN-rep-RR/
  * with each repetition's own run directory and log.txt.
+ *
+ * Older builds: each binary's `list keys` says which keys it knows; a key
+ * it lacks is left out of its spec where the cell holds the value builds
+ * without the key implied (results/spec_keys.h's implied and tol), and a
+ * cell holding anything else is refused before anything runs
+ * (npr_ab_binary_spec).
  */
 #ifndef NPR_AB_H
 #define NPR_AB_H

@@ -23,6 +23,7 @@
 #include "resume.h"
 #include "run.h"
 #include "spec.h"
+#include "spec_text.h"
 #include "table.h"
 
 #define RUNS_DIR NPR_SOURCE_DIR "/results/runs"
@@ -127,8 +128,16 @@ static void list_keys(void)
     printf("harness keys (any spec):\n");
     for (const npr_param_def *d = npr_harness_params; d->name; d++) {
         npr_param_describe(d, allowed, sizeof allowed);
-        printf("  %-8s %s; default %s\n           %s\n", d->name, allowed,
-               d->def, d->help);
+        printf("  %-8s %s; default %s", d->name, allowed, d->def);
+        /* what `nprbench ab` gives a build from before the key */
+        const npr_spec_key *k = &npr_spec_keys[d - npr_harness_params];
+        if (k->attrs & NPR_ATTR_LATE) {
+            printf("; builds before it implied %s",
+                   k->implied[0] ? k->implied : "''");
+            if (k->tol > 0)
+                printf(" (within %g)", k->tol);
+        }
+        printf("\n           %s\n", d->help);
     }
     printf("  %-8s a model set (below); sweeps model= over its models\n",
            "set");
