@@ -160,6 +160,7 @@ add_library(npr_harness STATIC
   ${NPR_BACKEND_SOURCES}
   ${NPR_SCORER_SOURCES}
   harness/ab.c
+  harness/ab_keys.c
   harness/backend.c
   harness/camera.c
   harness/capture.c

@@ -65,6 +65,13 @@ int npr_ab_binary_spec(const npr_cell *c, const unsigned char *known,
                        const char *binary, char *out, size_t n, char *why,
                        size_t nwhy);
 
+/* Which keys the binary at path (a bare name is looked up on PATH) knows:
+ * npr_ab_parse_keys of its `list keys`, or of its whole `list` where it
+ * takes no topic. Returns 0, or -1 when neither shows a key section:
+ * known is then all 1, the binary taken to know every key (a key it lacks
+ * then fails its repetitions, by name, in their logs). */
+int npr_ab_query_keys(const char *path, unsigned char known[NPR_KEY_COUNT]);
+
 /* `nprbench ab`: argv[0..argc-1] are the arguments after the word `ab`.
  * Returns 0 when every cell ran, 1 when a cell failed (stderr names it),
  * 2 for bad arguments, 3 when the output could not be written (cli.h's

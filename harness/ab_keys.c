@@ -1,0 +1,195 @@
+/*
+ * What `nprbench ab` gives a binary that may be older than this build:
+ * the keys it knows, read from its `list keys`, and each cell's spec
+ * without the late keys it lacks where the cell holds the value builds
+ * without them implied (results/spec_keys.h), or the reason it cannot
+ * run the cell as this build would. ab.h states the contracts.
+ */
+#include "ab.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "params.h"
+#include "spec_text.h"
+
+enum { SPEC_MAX = 8192 };
+
+/* The line at p, up to its newline, as a length. */
+static size_t line_len(const char *p)
+{
+    return strcspn(p, "\n");
+}
+
+int npr_ab_parse_keys(const char *text, unsigned char known[NPR_KEY_COUNT])
+{
+    memset(known, 0, NPR_KEY_COUNT);
+    const char *p = text;
+    /* the section's first line */
+    while (*p && strncmp(p, "harness keys", 12) != 0) {
+        p += line_len(p);
+        if (*p)
+            p++;
+    }
+    if (!*p)
+        return -1;
+    p += line_len(p);
+    while (*p == '\n') {
+        p++;
+        size_t len = line_len(p);
+        if (len == 0 || p[0] != ' ')
+            break; /* the section ends at a blank or unindented line */
+        if (len > 2 && p[1] == ' ' && p[2] != ' ') {
+            size_t w = strcspn(p + 2, " \t\n");
+            for (int k = 0; k < NPR_KEY_COUNT; k++) {
+                const char *name = npr_harness_params[k].name;
+                if (strlen(name) == w && strncmp(p + 2, name, w) == 0)
+                    known[k] = 1;
+            }
+        }
+        p += len;
+    }
+    return 0;
+}
+
+int npr_ab_binary_spec(const npr_cell *c, const unsigned char *known,
+                       const char *binary, char *out, size_t n, char *why,
+                       size_t nwhy)
+{
+    char *a = malloc(SPEC_MAX), *b = malloc(SPEC_MAX);
+    int rc = -1;
+    why[0] = '\0';
+    if (!a || !b || npr_ab_cell_spec(c, a, SPEC_MAX) != 0)
+        goto done;
+    const char *drop[NPR_KEY_COUNT];
+    size_t ndrop = 0, used = 0;
+    int refused = 0;
+    /* Every key that stops the binary, in one message, so that one change
+     * of the spec can answer them all. */
+    for (int k = 0; known && k < NPR_KEY_COUNT; k++) {
+        if (known[k])
+            continue;
+        const npr_spec_key *sk = &npr_spec_keys[k];
+        const char *name = npr_harness_params[k].name;
+        if (npr_cell_key_is_implied(c, (npr_key)k)) {
+            drop[ndrop++] = name;
+            continue;
+        }
+        if (!refused++)
+            used = (size_t)snprintf(why, nwhy, "%s does not know", binary);
+        if (used >= nwhy)
+            continue;
+        if (sk->attrs & NPR_ATTR_LATE)
+            used += (size_t)snprintf(why + used, nwhy - used,
+                                     "%s %s (the cell's %s=%s; builds without "
+                                     "it implied %s, within %g)",
+                                     refused > 1 ? "," : "", name, name,
+                                     c->key[k].text, sk->implied, sk->tol);
+        else
+            used += (size_t)snprintf(why + used, nwhy - used,
+                                     "%s %s (the cell's %s=%s; not a late key "
+                                     "in results/spec_keys.h, so no value is "
+                                     "known that builds without it implied)",
+                                     refused > 1 ? "," : "", name, name,
+                                     c->key[k].text);
+    }
+    if (refused) {
+        if (used < nwhy)
+            snprintf(why + used, nwhy - used, ": it cannot run the cell as "
+                     "this build does; give the cell the implied values to "
+                     "time both builds alike");
+        rc = 1;
+        goto done;
+    }
+    npr_spec_without_keys(a, drop, ndrop, b, SPEC_MAX);
+    if (strlen(b) + 1 > n)
+        goto done;
+    memcpy(out, b, strlen(b) + 1);
+    rc = 0;
+done:
+    free(a);
+    free(b);
+    return rc;
+}
+
+/* The stdout of `path list TOPIC` (`path list` where topic is NULL; no
+ * shell, stderr and stdin on /dev/null) as a malloc'd string, or NULL
+ * when it could not run or exited otherwise than with 0. */
+static char *list_output(const char *path, const char *topic)
+{
+    int fd[2];
+    if (pipe(fd) != 0)
+        return NULL;
+    fflush(stdout);
+    fflush(stderr);
+    pid_t pid = fork();
+    if (pid < 0) {
+        close(fd[0]);
+        close(fd[1]);
+        return NULL;
+    }
+    if (pid == 0) {
+        int nul = open("/dev/null", O_RDWR);
+        dup2(fd[1], 1);
+        if (nul >= 0) {
+            dup2(nul, 0);
+            dup2(nul, 2);
+        }
+        close(fd[0]);
+        close(fd[1]);
+        char *argv[] = {(char *)path, "list", (char *)topic, NULL};
+        execvp(path, argv);
+        _exit(127);
+    }
+    close(fd[1]);
+    size_t len = 0, cap = 65536;
+    char *buf = malloc(cap);
+    for (ssize_t got; buf;) {
+        if (len + 1 == cap) {
+            char *more = realloc(buf, cap * 2);
+            if (!more) {
+                free(buf);
+                buf = NULL;
+                break;
+            }
+            buf = more;
+            cap *= 2;
+        }
+        got = read(fd[0], buf + len, cap - 1 - len);
+        if (got < 0 && errno == EINTR)
+            continue;
+        if (got <= 0)
+            break;
+        len += (size_t)got;
+    }
+    close(fd[0]);
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
+        ;
+    if (buf && !(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {
+        free(buf);
+        buf = NULL;
+    }
+    if (buf)
+        buf[len] = '\0';
+    return buf;
+}
+
+int npr_ab_query_keys(const char *path, unsigned char known[NPR_KEY_COUNT])
+{
+    static const char *const topics[] = {"keys", NULL};
+    for (int t = 0; t < 2; t++) {
+        char *text = list_output(path, topics[t]);
+        int rc = text ? npr_ab_parse_keys(text, known) : -1;
+        free(text);
+        if (rc == 0)
+            return 0;
+    }
+    memset(known, 1, NPR_KEY_COUNT);
+    return -1;
+}
