@@ -182,7 +182,7 @@ static void keys_are_read_from_the_list_section_only(void **unused)
     for (int k = 0; k < NPR_KEY_COUNT; k++)
         if (!known[k])
             fail_msg("list keys does not name %s", npr_harness_params[k].name);
-    /* and shows the value older builds implied: what ab counts on */
+    /* and shows what ab gives older builds: the late keys' implied values */
     assert_non_null(strstr(text, "\n  light_azimuth a number in -3600..3600; "
                                  "default -75; builds before it implied "
                                  "-16.70 (within 0.01)\n"));
