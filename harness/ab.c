@@ -47,6 +47,18 @@ static const char usage[] =
     "before those keys existed accepts it. The time of a repetition is its\n"
     "median frame time (runs.csv's ft_median_ms).\n"
     "\n"
+    "Older builds: before anything runs, ab reads the keys each binary\n"
+    "knows from its `list keys` (or `list`). A key a binary lacks is left\n"
+    "out of its spec where the cell holds the value builds without the key\n"
+    "implied, within the key's tolerance (`implied` and `tol` in\n"
+    "results/spec_keys.h: light_azimuth=-16.70 and light_elevation=25.59\n"
+    "within 0.01, the light (-0.3, 0.5, 1) of builds before those keys;\n"
+    "lod_px=0.5, ...). Otherwise ab refuses the cell: its row is\n"
+    "not-compared, the note names the binary, the keys, the cell's values\n"
+    "and the implied ones, and the exit status is 1. To time a build from\n"
+    "before the light keys, give the cells\n"
+    "light_azimuth=-16.70:light_elevation=25.59.\n"
+    "\n"
     "Order: --pairs N rounds; in round r the cells go in a shuffled order\n"
     "(--seed), and each cell runs A then B in even rounds, B then A in odd\n"
     "ones (A B, B A, A B, ...), so that a trend inside a pair cancels too.\n"
@@ -221,7 +233,8 @@ static void run_rep(binary *bin, const char *spec, const char *dir,
 /* ---- the command ---------------------------------------------------------- */
 
 typedef struct ab_cell {
-    char *spec; /* CELL_SPEC */
+    char *spec;    /* CELL_SPEC */
+    char *bspec[2]; /* what each binary runs (npr_ab_binary_spec) */
     char model[256], shade[128], lines[128];
     double *ms[2]; /* [binary][pair] */
     int failed;
@@ -358,6 +371,7 @@ typedef struct ab_main {
     char (*label)[NPR_LABEL_LEN];
     FILE *csv;
     binary bins[2];
+    unsigned char known[2][NPR_KEY_COUNT]; /* the keys each binary knows */
 } ab_main;
 
 /* Parses the command line into m. Returns 0, 1 after --help, or -1 after
@@ -443,6 +457,12 @@ static int ab_parse(int argc, char **argv, ab_main *m)
 static int ab_plan(ab_main *m)
 {
     char err[2048];
+    for (int b = 0; b < 2; b++)
+        if (npr_ab_query_keys(m->bin_path[b], m->known[b]) != 0)
+            fprintf(stderr, "nprbench ab: BINARY_%c %s: `list keys` and "
+                    "`list` show no \"harness keys\" section; taking it to "
+                    "know every key this build does\n", 'A' + b,
+                    m->bin_path[b]);
     for (int i = 0; i < m->nsuites; i++) {
         char sp[4096];
         npr_suite_path(m->suites[i], sp, sizeof sp);
@@ -478,9 +498,12 @@ static int ab_plan(ab_main *m)
     for (size_t i = 0; i < m->ncells; i++) {
         ab_cell *c = &m->cells[i];
         c->spec = malloc(SPEC_MAX);
+        c->bspec[0] = malloc(SPEC_MAX);
+        c->bspec[1] = malloc(SPEC_MAX);
         c->ms[0] = calloc((size_t)m->pairs, sizeof *c->ms[0]);
         c->ms[1] = calloc((size_t)m->pairs, sizeof *c->ms[1]);
-        if (!c->spec || !c->ms[0] || !c->ms[1]) {
+        if (!c->spec || !c->bspec[0] || !c->bspec[1] || !c->ms[0] ||
+            !c->ms[1]) {
             free(cspecs);
             fprintf(stderr, "nprbench ab: out of memory\n");
             return -1;
@@ -491,6 +514,21 @@ static int ab_plan(ab_main *m)
                     "than %d bytes\n", m->list.cells[i].origin, SPEC_MAX);
             return -1;
         }
+        /* A cell a binary cannot run as this build would is refused
+         * before anything runs: its row is not compared. */
+        for (int b = 0; b < 2 && !c->failed; b++) {
+            int r = npr_ab_binary_spec(&m->list.cells[i], m->known[b],
+                                       m->bin_path[b], c->bspec[b], SPEC_MAX,
+                                       c->why, sizeof c->why);
+            if (r < 0) {
+                free(cspecs);
+                fprintf(stderr, "nprbench ab: %s: the cell's spec is longer "
+                        "than %d bytes\n", m->list.cells[i].origin,
+                        SPEC_MAX);
+                return -1;
+            }
+            c->failed = r > 0;
+        }
         npr_spec_value(c->spec, "model", c->model, sizeof c->model);
         npr_spec_value(c->spec, "shade", c->shade, sizeof c->shade);
         npr_spec_value(c->spec, "lines", c->lines, sizeof c->lines);
@@ -498,6 +536,10 @@ static int ab_plan(ab_main *m)
     }
     npr_label_cells(cspecs, m->ncells, 1, m->label);
     free(cspecs);
+    for (size_t i = 0; i < m->ncells; i++)
+        if (m->cells[i].failed)
+            fprintf(stderr, "nprbench ab: cell %zu (%s) refused: %s\n", i + 1,
+                    m->label[i], m->cells[i].why);
 
     return 0;
 }
@@ -543,13 +585,16 @@ static int ab_run_pairs(ab_main *m)
         fprintf(stderr, "nprbench ab: --pairs %ld: fewer than %zu pairs give "
                 "no 95%% interval, so no cell can get a verdict\n", m->pairs,
                 npr_paired_min_n(NPR_LEVEL));
+    size_t nrun = 0;
+    for (size_t i = 0; i < m->ncells; i++)
+        nrun += !m->cells[i].failed;
     fprintf(stderr, "nprbench ab: %zu cell%s x %ld pairs = %zu runs, A %s, "
-            "B %s\n", m->ncells, m->ncells == 1 ? "" : "s", m->pairs,
-            m->ncells * (size_t)m->pairs * 2, m->bin_path[0], m->bin_path[1]);
+            "B %s\n", nrun, nrun == 1 ? "" : "s", m->pairs,
+            nrun * (size_t)m->pairs * 2, m->bin_path[0], m->bin_path[1]);
 
     uint64_t rng = (uint64_t)m->seed;
     double start = npr_now_s();
-    size_t done_runs = 0, total_runs = m->ncells * (size_t)m->pairs * 2;
+    size_t done_runs = 0, total_runs = nrun * (size_t)m->pairs * 2;
     for (long r = 0; r < m->pairs; r++) {
         for (size_t k = 0; k < m->ncells; k++)
             m->order[k] = k;
@@ -569,7 +614,7 @@ static int ab_run_pairs(ab_main *m)
                 snprintf(dir, sizeof dir, "%s/runs/%c-cell-%03zu-rep-%02ld",
                          m->out, bin->name, i + 1, r + 1);
                 rep_result res;
-                run_rep(bin, c->spec, dir, &res);
+                run_rep(bin, c->bspec[which], dir, &res);
                 done_runs++;
                 snprintf(cellno, sizeof cellno, "%zu", i + 1);
                 snprintf(pairno, sizeof pairno, "%ld", r + 1);
@@ -708,6 +753,8 @@ done:
         fclose(m.csv);
     for (size_t i = 0; m.cells && i < m.ncells; i++) {
         free(m.cells[i].spec);
+        free(m.cells[i].bspec[0]);
+        free(m.cells[i].bspec[1]);
         free(m.cells[i].ms[0]);
         free(m.cells[i].ms[1]);
     }
