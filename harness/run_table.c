@@ -32,7 +32,8 @@ static const char *ratio_text(const npr_ratio *q, char *out, size_t n)
 
 /* The cells as run, each labelled by what sets it apart (npr_label_cells),
  * with fps and its interval, the ratio to its base cell with that
- * interval (results/ratios.h, paired by round), and the accuracy: the
+ * interval (results/ratios.h, paired by round), the same for cpu_ms
+ * (the CPU stage alone), and the accuracy: the
  * error against the family's reference (rmse_ref, tone_err for pencil)
  * of shading cells, line_recall of line cells, shower_door where a capture
  * pass measured it. */
@@ -57,10 +58,11 @@ void npr_run_table(const npr_cell_list *cells, char *const *row_spec,
     if (npr_ratios_compute(dir, &ratios, &nratios, err, sizeof err) !=
         0)
         fprintf(stderr, "nprbench: no ratios to base cells: %s\n", err);
-    printf("%-4s %-12s %-44s %8s %-16s %-4s %-18s %-12s %8s %6s %6s  %s\n",
+    printf("%-4s %-12s %-44s %8s %-16s %-4s %-18s %-12s %-18s %8s %6s %6s  "
+           "%s\n",
            "cell", "model", "cell's variants and settings", "fps",
-           "fps 95%", "base", "speed ratio [95%]", "", "error", "recall",
-           "shower", "status");
+           "fps 95%", "base", "speed ratio [95%]", "", "cpu ratio [95%]",
+           "error", "recall", "shower", "status");
     for (size_t j = 0; j < n; j++) {
         const npr_run_summary *r = &summaries[at[j]];
         const npr_cell *c = &cells->cells[at[j]];
@@ -68,9 +70,10 @@ void npr_run_table(const npr_cell_list *cells, char *const *row_spec,
             continue;
         if (!(r->status == NPR_CELL_OK ||
               r->status == NPR_CELL_INTERRUPTED)) {
-            printf("%-4d %-12.12s %-44.44s %8s %-16s %-4s %-18s %-12s %8s %6s "
-                   "%6s  %s: %s\n", r->number, c->key[NPR_KEY_MODEL].text,
-                   lab[j], "-", "", "", "", "", "", "", "",
+            printf("%-4d %-12.12s %-44.44s %8s %-16s %-4s %-18s %-12s %-18s "
+                   "%8s %6s %6s  %s: %s\n", r->number,
+                   c->key[NPR_KEY_MODEL].text, lab[j], "-", "", "", "", "",
+                   "", "", "", "",
                    npr_cell_status_name(r->status),
                    r->error);
             continue;
@@ -81,14 +84,17 @@ void npr_run_table(const npr_cell_list *cells, char *const *row_spec,
             if (ratios[k].cell == r->number)
                 q = &ratios[k];
         const char *says = ratio_text(q, ratio, sizeof ratio);
+        char cpu[48] = "";
+        if (q && q->base_cell != q->cell)
+            npr_ratio_cpu_text(q, cpu, sizeof cpu);
         if (!isnan(r->fps_lo))
             snprintf(ci, sizeof ci, "[%.1f, %.1f]", r->fps_lo, r->fps_hi);
         char base[16] = "";
         if (q && q->base_cell > 0 && q->base_cell != r->number)
             snprintf(base, sizeof base, "%ld", q->base_cell);
-        printf("%-4d %-12.12s %-44.44s %8.1f %-16s %-4s %-18s %-12s %8s %6s "
-               "%6s  %s\n", r->number, c->key[NPR_KEY_MODEL].text, lab[j],
-               r->fps, ci, base, ratio, says, r->rmse, r->recall,
+        printf("%-4d %-12.12s %-44.44s %8.1f %-16s %-4s %-18s %-12s %-18s "
+               "%8s %6s %6s  %s\n", r->number, c->key[NPR_KEY_MODEL].text,
+               lab[j], r->fps, ci, base, ratio, says, cpu, r->rmse, r->recall,
                r->shower_door, npr_cell_status_name(r->status));
     }
 done:

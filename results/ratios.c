@@ -20,6 +20,7 @@
 /* One cell's repetitions as reps.csv gives them. */
 typedef struct rep_set {
     double *logm; /* log of each repetition's median_ms */
+    double *logc; /* log of its cpu_ms; NaN where it has none */
     long *round;  /* its round; 0 when the field is empty */
     size_t n, cap;
     int all_rounds;  /* every repetition has a round number */
@@ -96,7 +97,7 @@ static double parse_num(const char *s)
     return *s && !*end ? v : NAN;
 }
 
-static int rep_push(rep_set *s, double logm, long round)
+static int rep_push(rep_set *s, double logm, double logc, long round)
 {
     if (s->n == s->cap) {
         size_t cap = s->cap ? 2 * s->cap : 8;
@@ -104,6 +105,10 @@ static int rep_push(rep_set *s, double logm, long round)
         if (!l)
             return -1;
         s->logm = l;
+        l = realloc(s->logc, cap * sizeof *l);
+        if (!l)
+            return -1;
+        s->logc = l;
         long *r = realloc(s->round, cap * sizeof *r);
         if (!r)
             return -1;
@@ -111,6 +116,7 @@ static int rep_push(rep_set *s, double logm, long round)
         s->cap = cap;
     }
     s->logm[s->n] = logm;
+    s->logc[s->n] = logc;
     s->round[s->n] = round;
     s->n++;
     return 0;
@@ -124,6 +130,7 @@ static int read_reps(npr_ratio_run *run, char *err, size_t errlen)
         return 0; /* no reps.csv: no repetition medians to pair */
     int ccell = npr_table_col(t, "cell"), cround = npr_table_col(t, "round");
     int cms = npr_table_col(t, "median_ms");
+    int ccpu = npr_table_col(t, "cpu_ms"); /* -1 in an older reps.csv */
     int cshard = npr_table_col(t, "shard");
     run->has_reps = 1;
     for (size_t i = 0; i < run->d.t.nrows; i++)
@@ -142,7 +149,9 @@ static int read_reps(npr_ratio_run *run, char *err, size_t errlen)
         }
         if (cshard >= 0)
             snprintf(s->shard, sizeof s->shard, "%s", t->rows[r][cshard]);
-        if (rep_push(s, log(ms), round) != 0) {
+        double cpu = ccpu >= 0 ? parse_num(t->rows[r][ccpu]) : NAN;
+        double logc = cpu > 0 && isfinite(cpu) ? log(cpu) : NAN;
+        if (rep_push(s, log(ms), logc, round) != 0) {
             snprintf(err, errlen, "%s/reps.csv: out of memory", run->d.dir);
             return -1;
         }
@@ -156,6 +165,7 @@ void npr_ratio_run_free(npr_ratio_run *run)
         return;
     for (size_t i = 0; run->reps && i < run->d.t.nrows; i++) {
         free(run->reps[i].logm);
+        free(run->reps[i].logc);
         free(run->reps[i].round);
     }
     free(run->reps);
@@ -215,6 +225,17 @@ int npr_ratio_run_has_reps(const npr_ratio_run *run)
 int npr_ratio_within_noise(const npr_ratio *r)
 {
     return r->has_ci && r->lo <= 1.0 && r->hi >= 1.0;
+}
+
+void npr_ratio_cpu_text(const npr_ratio *r, char *out, size_t n)
+{
+    if (!r->has_cpu)
+        snprintf(out, n, "%s", "");
+    else if (r->has_cpu_ci)
+        snprintf(out, n, "%.2f [%.2f, %.2f]", r->cpu_ratio, r->cpu_lo,
+                 r->cpu_hi);
+    else
+        snprintf(out, n, "%.2f", r->cpu_ratio);
 }
 
 const char *npr_pairing_name(npr_pairing p)
@@ -381,6 +402,7 @@ static void ratio_empty(npr_ratio *out, long cell, long base)
     out->cell = cell;
     out->base_cell = base;
     out->ratio = out->lo = out->hi = out->p = NAN;
+    out->cpu_ratio = out->cpu_lo = out->cpu_hi = NAN;
 }
 
 /* runs.csv's fps of the cell over the base's: the ratio without reps. */
@@ -414,30 +436,100 @@ static void from_shift(npr_ratio *out, const npr_shift *s)
     }
 }
 
-static int paired_ratio(const rep_set *a, const rep_set *b, npr_ratio *out)
+/* Sets the cpu ratio from a shift of log cpu_ms over n values. */
+static void cpu_from_shift(npr_ratio *out, const npr_shift *s, size_t n)
 {
+    out->cpu_n = n;
+    out->has_cpu = !isnan(s->est);
+    out->cpu_ratio = exp(-s->est);
+    if (s->has_ci) {
+        out->has_cpu_ci = 1;
+        out->cpu_lo = exp(-s->hi);
+        out->cpu_hi = exp(-s->lo);
+    }
+}
+
+/* The log values a repetition set is compared on: median_ms, or cpu_ms. */
+static const double *values(const rep_set *s, int cpu)
+{
+    return cpu ? s->logc : s->logm;
+}
+
+/* The paired shift of a against b on their rounds in common (a round
+ * counts once, with its first repetition), over the values that both
+ * sides of a round have: into *s, with the count in *k. Returns 0, 1
+ * when no round has both, -1 when memory is short. */
+static int paired_shift(const rep_set *a, const rep_set *b, int cpu,
+                        npr_shift *s, size_t *k)
+{
+    const double *va = values(a, cpu), *vb = values(b, cpu);
     double *d = malloc((a->n ? a->n : 1) * sizeof *d);
     if (!d)
         return -1;
-    size_t k = 0;
+    *k = 0;
     for (size_t x = 0; x < a->n; x++) {
-        int dup = 0; /* a round counts once, with its first repetition */
+        int dup = 0;
         for (size_t y = 0; y < x && !dup; y++)
             dup = a->round[y] == a->round[x];
         for (size_t y = 0; !dup && y < b->n; y++)
             if (b->round[y] == a->round[x]) {
-                d[k++] = a->logm[x] - b->logm[y];
+                if (!isnan(va[x]) && !isnan(vb[y]))
+                    d[(*k)++] = va[x] - vb[y];
                 break;
             }
     }
-    if (k == 0) {
-        free(d);
-        return 1; /* no round in common */
-    }
-    npr_shift s;
-    int rc = npr_shift_paired(d, k, NPR_LEVEL, &s);
+    int rc = *k == 0 ? 1 : npr_shift_paired(d, *k, NPR_LEVEL, s) != 0 ? -1 : 0;
     free(d);
+    return rc;
+}
+
+/* The cpu ratio, paired (or unpaired) as the fps ratio was. */
+static int cpu_paired(const rep_set *a, const rep_set *b, npr_ratio *out)
+{
+    npr_shift s;
+    size_t k;
+    int rc = paired_shift(a, b, 1, &s, &k);
+    if (rc == 0)
+        cpu_from_shift(out, &s, k);
+    return rc < 0 ? -1 : 0;
+}
+
+/* s's values that are set (not NaN), into a malloc'd array of *n. */
+static double *finite_values(const rep_set *s, int cpu, size_t *n)
+{
+    const double *v = values(s, cpu);
+    double *o = malloc((s->n ? s->n : 1) * sizeof *o);
+    *n = 0;
+    for (size_t i = 0; o && i < s->n; i++)
+        if (!isnan(v[i]))
+            o[(*n)++] = v[i];
+    return o;
+}
+
+static int cpu_unpaired(const rep_set *a, const rep_set *b, npr_ratio *out)
+{
+    size_t na, nb;
+    double *va = finite_values(a, 1, &na), *vb = finite_values(b, 1, &nb);
+    int rc = va && vb ? 0 : -1;
+    npr_shift s;
+    if (rc == 0 && na > 0 && nb > 0) {
+        rc = npr_shift_unpaired(vb, nb, va, na, NPR_LEVEL, &s) != 0 ? -1 : 0;
+        if (rc == 0)
+            cpu_from_shift(out, &s, na < nb ? na : nb);
+    }
+    free(va);
+    free(vb);
+    return rc;
+}
+
+static int paired_ratio(const rep_set *a, const rep_set *b, npr_ratio *out)
+{
+    npr_shift s;
+    size_t k;
+    int rc = paired_shift(a, b, 0, &s, &k);
     if (rc != 0)
+        return rc; /* 1: no round in common */
+    if (cpu_paired(a, b, out) != 0)
         return -1;
     out->pairing = NPR_PAIRING_ROUNDS;
     out->n = k;
@@ -454,7 +546,8 @@ static int unpaired_ratio(const rep_set *a, const rep_set *b, npr_ratio *out,
                           const char *why)
 {
     npr_shift s;
-    if (npr_shift_unpaired(b->logm, b->n, a->logm, a->n, NPR_LEVEL, &s) != 0)
+    if (npr_shift_unpaired(b->logm, b->n, a->logm, a->n, NPR_LEVEL, &s) != 0 ||
+        cpu_unpaired(a, b, out) != 0)
         return -1;
     out->pairing = NPR_PAIRING_UNPAIRED;
     out->n = a->n < b->n ? a->n : b->n;
@@ -489,6 +582,12 @@ int npr_ratio_between(const npr_ratio_run *run, long cell, long base,
     if (cell == base) {
         out->has_ratio = 1;
         out->ratio = 1.0; /* exactly: the same repetitions */
+        const rep_set *self = run->has_reps ? &run->reps[i] : NULL;
+        for (size_t k = 0; self && k < self->n && !out->has_cpu; k++)
+            if (!isnan(self->logc[k])) {
+                out->has_cpu = 1;
+                out->cpu_ratio = 1.0;
+            }
         snprintf(out->note, sizeof out->note, "the base cell");
         return 0;
     }
@@ -599,11 +698,14 @@ int npr_ratios_write(const char *run_dir, const npr_ratio *r, size_t n,
     FILE *f = out.f;
     static const char *const cols[] = {
         "cell",  "base_cell",   "base_variant", "pairing",      "n",
-        "ratio", "ratio_ci_lo", "ratio_ci_hi",  "within_noise", "note"};
-    int bad = npr_csv_write_row(f, cols, 10) != 0;
+        "ratio", "ratio_ci_lo", "ratio_ci_hi",  "within_noise", "note",
+        "cpu_n", "cpu_ratio",   "cpu_ratio_ci_lo", "cpu_ratio_ci_hi"};
+    enum { NCOLS = sizeof cols / sizeof *cols };
+    int bad = npr_csv_write_row(f, cols, NCOLS) != 0;
     for (size_t k = 0; !bad && k < n; k++) {
         const npr_ratio *q = &r[k];
         char cell[24], base[24], cnt[24], ratio[32], lo[32], hi[32];
+        char ccnt[24], cratio[32], clo[32], chi[32];
         snprintf(cell, sizeof cell, "%ld", q->cell);
         fmt_num(base, sizeof base, q->base_cell ? (double)q->base_cell : NAN,
                 "%.0f");
@@ -611,6 +713,14 @@ int npr_ratios_write(const char *run_dir, const npr_ratio *r, size_t n,
         fmt_num(ratio, sizeof ratio, q->has_ratio ? q->ratio : NAN, "%.4f");
         fmt_num(lo, sizeof lo, q->has_ci ? q->lo : NAN, "%.4f");
         fmt_num(hi, sizeof hi, q->has_ci ? q->hi : NAN, "%.4f");
+        fmt_num(ccnt, sizeof ccnt,
+                q->has_cpu && q->cell != q->base_cell ? (double)q->cpu_n
+                                                      : NAN,
+                "%.0f");
+        fmt_num(cratio, sizeof cratio, q->has_cpu ? q->cpu_ratio : NAN,
+                "%.4f");
+        fmt_num(clo, sizeof clo, q->has_cpu_ci ? q->cpu_lo : NAN, "%.4f");
+        fmt_num(chi, sizeof chi, q->has_cpu_ci ? q->cpu_hi : NAN, "%.4f");
         const char *v[] = {cell,
                            base,
                            q->base_variant,
@@ -621,8 +731,12 @@ int npr_ratios_write(const char *run_dir, const npr_ratio *r, size_t n,
                            hi,
                            q->has_ci ? (npr_ratio_within_noise(q) ? "1" : "0")
                                      : "",
-                           q->note};
-        bad = npr_csv_write_row(f, v, 10) != 0;
+                           q->note,
+                           ccnt,
+                           cratio,
+                           clo,
+                           chi};
+        bad = npr_csv_write_row(f, v, NCOLS) != 0;
     }
     /* a row that failed has failed the file (out.err) */
     if (npr_atomic_close(&out) != 0) {

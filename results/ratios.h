@@ -66,11 +66,20 @@ typedef struct npr_ratio {
                                   there is no test */
     char note[NPR_RATIO_NOTE_LEN]; /* why no ratio or interval, why
                                       unpaired; "" otherwise */
+    /* The cpu ratio (above), paired as `pairing` says: */
+    size_t cpu_n;              /* rounds (repetitions) it is over */
+    int has_cpu;               /* cpu_ratio is set */
+    int has_cpu_ci;            /* cpu_lo, cpu_hi are set (95%) */
+    double cpu_ratio, cpu_lo, cpu_hi; /* NaN when not set */
 } npr_ratio;
 
 /* 1 when the ratio has an interval and it includes 1: the two cells'
  * speeds do not tell apart at 95%. */
 int npr_ratio_within_noise(const npr_ratio *r);
+
+/* The cpu ratio as the tables show it, into out: "2.71 [2.60, 2.83]"
+ * with its interval, "2.71" without one, "" without a cpu ratio. */
+void npr_ratio_cpu_text(const npr_ratio *r, char *out, size_t n);
 
 /* "rounds", "unpaired" or "" (ratios.csv's pairing column). */
 const char *npr_pairing_name(npr_pairing p);
@@ -114,7 +123,8 @@ int npr_ratios_compute(const char *run_dir, npr_ratio **out, size_t *n,
 
 /* Writes run_dir/ratios.csv from r[0..n-1]: cell, base_cell,
  * base_variant, pairing, n, ratio, ratio_ci_lo, ratio_ci_hi, within_noise,
- * note (results/README.md). Replaced atomically. Returns 0, or -1 with a
+ * note, cpu_n, cpu_ratio, cpu_ratio_ci_lo, cpu_ratio_ci_hi
+ * (results/README.md). Replaced atomically. Returns 0, or -1 with a
  * message in err. */
 int npr_ratios_write(const char *run_dir, const npr_ratio *r, size_t n,
                      char *err, size_t errlen);

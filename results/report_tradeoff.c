@@ -430,14 +430,17 @@ static void tradeoff_family(report *rp, const char *fam, size_t *idx,
     tradeoff_plot(rp, fam, idx, n, lab, front);
     static const char *const cols[] = {
         "cell",          "model", "cell's variant", "fps",
-        "ratio to base", "base",  "note",           "error",
-        "front"};
-    npr_doc_table(d, "tradeoff", cols, 9);
+        "ratio to base", "base",  "note",           "cpu ratio",
+        "error",         "front"};
+    npr_doc_table(d, "tradeoff", cols, 10);
     for (size_t j = 0; j < n; j++) {
         char e[32], ratio[96], note[NPR_RATIO_NOTE_LEN + 16], base[64];
+        char cpu[96] = "";
         npr_ratio rq = row_ratio(rp, idx[j]);
         fmt_g(e, sizeof e, cell_error(r, idx[j]), "%.6g");
         ratio_text(&rq, ratio, sizeof ratio, note, sizeof note);
+        if (rq.base_cell != rq.cell)
+            npr_ratio_cpu_text(&rq, cpu, sizeof cpu);
         if (rq.base_cell)
             snprintf(base, sizeof base, "%ld %s", rq.base_cell,
                      rq.base_variant);
@@ -450,9 +453,10 @@ static void tradeoff_family(report *rp, const char *fam, size_t *idx,
                            ratio,
                            base,
                            note,
+                           cpu,
                            e,
                            front[j] ? "yes" : ""};
-        npr_doc_row(d, NULL, v, 9);
+        npr_doc_row(d, NULL, v, 10);
     }
     npr_doc_table_end(d);
     free(front);

@@ -17,7 +17,10 @@
  * base with ratio exactly 1, and a run without the base says so; cells of
  * different shards are never paired; a run without reps.csv gives the
  * fps ratio without an interval; npr_ratios_compute gives one entry per
- * runs.csv row in row order, and ratios.csv holds them.
+ * runs.csv row in row order, and ratios.csv holds them; the cpu ratio
+ * (reps.csv's cpu_ms) is paired or unpaired as the fps ratio is, leaves
+ * out repetitions without cpu_ms, tells apart cells whose frame times do
+ * not differ, and is absent where reps.csv has no cpu_ms.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -472,9 +475,10 @@ static void every_row_gets_a_ratio_and_ratios_csv_holds_them(void **state)
     assert_int_equal(npr_table_read(path, &t, err, sizeof err), 0);
     static const char *const cols[] = {
         "cell",  "base_cell",   "base_variant", "pairing",      "n",
-        "ratio", "ratio_ci_lo", "ratio_ci_hi",  "within_noise", "note"};
-    assert_int_equal(t.ncols, 10);
-    for (int c = 0; c < 10; c++)
+        "ratio", "ratio_ci_lo", "ratio_ci_hi",  "within_noise", "note",
+        "cpu_n", "cpu_ratio",   "cpu_ratio_ci_lo", "cpu_ratio_ci_hi"};
+    assert_int_equal(t.ncols, 14);
+    for (int c = 0; c < 14; c++)
         assert_string_equal(t.header[c], cols[c]);
     assert_int_equal(t.nrows, 3);
     char want[64];
@@ -496,8 +500,140 @@ static void every_row_gets_a_ratio_and_ratios_csv_holds_them(void **state)
     assert_string_equal(t.rows[1][8], "");
     assert_string_equal(t.rows[1][9], r[1].note);
     assert_string_equal(t.rows[2][5], "1.0000");
+    /* a reps.csv without cpu_ms: no cpu ratio, its fields empty */
+    assert_false(r[0].has_cpu);
+    assert_string_equal(t.rows[0][10], "");
+    assert_string_equal(t.rows[0][11], "");
     npr_table_free(&t);
     free(r);
+}
+
+/* reps.csv with the cpu_ms column, as nprbench writes it. */
+static FILE *reps_cpu_open(const char *dir)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/reps.csv", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "cell,repetition,round,start_s,frames,median_ms,fps,cpu_ms\n");
+    return f;
+}
+
+/* One repetition with its cpu_ms; cpu <= 0 writes the field empty. */
+static void rep_cpu(FILE *f, long cell, int r, int round, double ms,
+                    double cpu)
+{
+    char rs[16] = "", cs[32] = "";
+    if (round)
+        snprintf(rs, sizeof rs, "%d", round);
+    if (cpu > 0)
+        snprintf(cs, sizeof cs, "%.9g", cpu);
+    fprintf(f, "%ld,%d,%s,%d,40,%.9g,%.9g,%s\n", cell, r, rs, r, ms,
+            1000.0 / ms, cs);
+}
+
+/* Two line cells: silhouette.cached (1, the base) and silhouette.tree
+ * (2), whose frame times are alike (the frame is mostly drawing) but
+ * whose CPU stage is 3 times faster; the machine drifts by 40%. */
+static const fcell line_cells[] = {
+    {1, "bumpy", "none", "silhouette.cached", "off", "512x512", "", "100",
+     NULL},
+    {2, "bumpy", "none", "silhouette.tree", "off", "512x512", "", "100",
+     NULL},
+};
+
+static void write_cpu_pair(const char *dir, int sequential, int gap)
+{
+    write_runs(dir, line_cells, 2);
+    FILE *f = reps_cpu_open(dir);
+    for (int r = 1; r <= 8; r++) {
+        int round = sequential ? 0 : r;
+        rep_cpu(f, 1, r, round, 10.0 * drift(r) * wobble(r),
+                1.5 * drift(r));
+        /* gap: round 3's tree repetition has no cpu_ms */
+        rep_cpu(f, 2, r, round, 10.0 * drift(r) * wobble(9 - r),
+                gap && r == 3 ? 0.0 : 0.5 * drift(r) * wobble(r));
+    }
+    fclose(f);
+}
+
+static void the_cpu_ratio_is_paired_as_the_fps_ratio_is(void **state)
+{
+    (void)state;
+    char dir[400], seq[400], gap[400];
+    make_dir(dir, sizeof dir, "cpu-rounds");
+    make_dir(seq, sizeof seq, "cpu-sequential");
+    make_dir(gap, sizeof gap, "cpu-gap");
+    write_cpu_pair(dir, 0, 0);
+    write_cpu_pair(seq, 1, 0);
+    write_cpu_pair(gap, 0, 1);
+    npr_ratio_run *a = open_run(dir), *b = open_run(seq), *c = open_run(gap);
+    npr_ratio rp, ru, rg, base;
+    assert_int_equal(npr_ratio_of(a, 2, &rp), 0);
+    assert_int_equal(npr_ratio_of(b, 2, &ru), 0);
+    assert_int_equal(npr_ratio_of(c, 2, &rg), 0);
+    assert_int_equal(rp.base_cell, 1);
+    /* the frame times tell nothing apart; the CPU stage does */
+    assert_true(npr_ratio_within_noise(&rp));
+    assert_true(rp.has_cpu && rp.has_cpu_ci);
+    assert_int_equal(rp.cpu_n, 8);
+    assert_true(fabs(rp.cpu_ratio - 3.0) < 0.05);
+    assert_true(rp.cpu_lo <= rp.cpu_ratio && rp.cpu_ratio <= rp.cpu_hi);
+    assert_true(rp.cpu_lo > 2.8 && rp.cpu_hi < 3.2);
+    /* unpaired, the 40% drift is in the interval: wider, still above 1 */
+    assert_int_equal(ru.pairing, NPR_PAIRING_UNPAIRED);
+    assert_true(ru.has_cpu && ru.has_cpu_ci);
+    assert_int_equal(ru.cpu_n, 8);
+    assert_true(ru.cpu_hi / ru.cpu_lo > rp.cpu_hi / rp.cpu_lo);
+    assert_true(ru.cpu_lo > 1.0);
+    /* a round whose repetition has no cpu_ms is left out of the cpu
+     * ratio only */
+    assert_int_equal(rg.n, 8);
+    assert_int_equal(rg.cpu_n, 7);
+    assert_true(rg.has_cpu_ci);
+    assert_true(fabs(rg.cpu_ratio - 3.0) < 0.05);
+    /* the base's own: exactly 1, no interval */
+    assert_int_equal(npr_ratio_of(a, 1, &base), 0);
+    assert_true(base.has_cpu && base.cpu_ratio == 1.0);
+    assert_false(base.has_cpu_ci);
+    char fig[64];
+    npr_ratio_cpu_text(&rp, fig, sizeof fig);
+    char want[64];
+    snprintf(want, sizeof want, "%.2f [%.2f, %.2f]", rp.cpu_ratio,
+             rp.cpu_lo, rp.cpu_hi);
+    assert_string_equal(fig, want);
+    npr_ratio_run_free(a);
+    npr_ratio_run_free(b);
+    npr_ratio_run_free(c);
+}
+
+static void too_few_cpu_values_give_no_cpu_interval(void **state)
+{
+    (void)state;
+    char dir[400];
+    make_dir(dir, sizeof dir, "cpu-few");
+    write_runs(dir, line_cells, 2);
+    FILE *f = reps_cpu_open(dir);
+    for (int r = 1; r <= 8; r++) {
+        /* the tree's cpu_ms in 5 rounds only: the fps ratio has its
+         * interval, the cpu ratio has none */
+        rep_cpu(f, 1, r, r, 10.0 * drift(r), 1.5 * drift(r));
+        rep_cpu(f, 2, r, r, 12.0 * drift(r), r <= 5 ? 0.5 * drift(r) : 0.0);
+    }
+    fclose(f);
+    npr_ratio_run *run = open_run(dir);
+    npr_ratio q;
+    assert_int_equal(npr_ratio_of(run, 2, &q), 0);
+    assert_true(q.has_ci);
+    assert_int_equal(q.cpu_n, 5);
+    assert_true(q.has_cpu);
+    assert_false(q.has_cpu_ci);
+    assert_true(fabs(q.cpu_ratio - 3.0) < 1e-9);
+    assert_true(isnan(q.cpu_lo) && isnan(q.cpu_hi));
+    char fig[64];
+    npr_ratio_cpu_text(&q, fig, sizeof fig);
+    assert_string_equal(fig, "3.00");
+    npr_ratio_run_free(run);
 }
 
 int main(void)
@@ -511,6 +647,8 @@ int main(void)
         cmocka_unit_test(a_composite_is_timed_against_its_shading_alone),
         cmocka_unit_test(shards_are_never_paired),
         cmocka_unit_test(every_row_gets_a_ratio_and_ratios_csv_holds_them),
+        cmocka_unit_test(the_cpu_ratio_is_paired_as_the_fps_ratio_is),
+        cmocka_unit_test(too_few_cpu_values_give_no_cpu_interval),
     };
     return cmocka_run_group_tests(tests, make_tmp, NULL);
 }

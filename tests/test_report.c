@@ -253,7 +253,7 @@ static void report_shows_ratios_with_intervals(void **state)
              "%s | within noise |", fig);
     contains(md, want);
     snprintf(want, sizeof want, "| 5 | bunny | gooch.pixel | 150 | %s | 1 "
-             "gooch.vertex | within noise | 0.04 |  |", fig);
+             "gooch.vertex | within noise |  | 0.04 |  |", fig);
     contains(md, want);
     /* cel.texture: half the base's speed, an interval without 1 */
     q = ratio_of(dir, 3, 1, fig, sizeof fig);
@@ -328,12 +328,13 @@ static void report_marks_the_front_and_lists_problems(void **state)
     (void)state;
     char dir[300];
     char *md = report_run(dir, sizeof dir, "front", 0);
-    /* cell, model, variant, fps, ratio, base, note, error, front */
+    /* cell, model, variant, fps, ratio, base, note, cpu ratio, error,
+     * front (no cpu_ms in this reps.csv: no cpu ratio) */
     contains(md, "| 1 | bunny | gooch.vertex | 200 | 1.00 | 1 gooch.vertex "
-                 "| the base cell | 0.02 | yes |");
+                 "| the base cell |  | 0.02 | yes |");
     contains(md, "| 5 | bunny | gooch.pixel | 150 | 0.75 | 1 gooch.vertex "
-                 "| no reps.csv: runs.csv's fps ratio, no interval | 0.04 "
-                 "|  |");
+                 "| no reps.csv: runs.csv's fps ratio, no interval |  | "
+                 "0.04 |  |");
     contains(md, "NaN or infinite pixels (nan_pixels, must be 0): 5, in 1 "
                  "of the 12 cells that counted them.");
     contains(md, "| 5 | bunny | gooch.pixel | none | 5 |");
