@@ -91,6 +91,11 @@ target_compile_definitions(npr_algorithms PUBLIC
 target_link_libraries(npr_algorithms PUBLIC PkgConfig::CGLM
   meshoptimizer::meshoptimizer ${MATH_LIBRARY})
 npr_layer_options(npr_algorithms)
+# silhouette.tree decides its edges with a copy of npr_sil_test_d's
+# arithmetic: without fused multiply-adds in either (as -march= could
+# allow), their signs are the same bit for bit.
+set_source_files_properties(algorithms/silhouette.c
+  algorithms/silhouette_tree.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 add_library(npr_results STATIC
   results/cell_family.c

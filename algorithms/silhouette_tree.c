@@ -19,7 +19,18 @@
  *     apex.
  *   - Siblings are stored together and tested at once; the search is
  *     depth first with a few nodes asked for from memory ahead, then
- *     decides its candidates with npr_sil_test_d, prefetching ahead.
+ *     decides its candidates, prefetching ahead.
+ *   - A leaf's edges are decided from the tree's own copy of what
+ *     npr_sil_test_d reads of them (leaf_edge: v0, and the two faces'
+ *     double normals, the second negated on a FLIPPED edge), one cache
+ *     line an edge, the leaves' edges one after another in the order the
+ *     search meets the leaves. npr_sil_test_d reads six arrays for an
+ *     edge, three of them at random; that, not the nodes, was most of a
+ *     search's memory traffic. edge_test below is npr_sil_test_d's
+ *     arithmetic, operation for operation (negating a normal negates the
+ *     dot product exactly, and its sign), and both files are compiled
+ *     without contraction into fused multiply-adds (CMakeLists.txt), so
+ *     that its signs are npr_sil_test_d's, bit for bit.
  *   - The node test is the paper's, made conservative for floating point.
  *
  * The node test. A node stands for the pairs (m, p) of its edges: for
@@ -102,9 +113,18 @@ typedef struct node {
     uint16_t cos_a; /* TRIG_SCALE * cos, rounded down; 0: never skipped */
     uint16_t sin_a; /* TRIG_SCALE * sin, rounded up */
     uint16_t count; /* leaf: its edge count; INNER for an inner node */
-    uint32_t link;  /* leaf: its first edge; inner: the left child, the
-                       right is link + 1 */
+    uint32_t link;  /* leaf: its first leaf_edge; inner: the left child,
+                       the right is link + 1 */
 } node;
+
+/* What npr_sil_test_d reads of one edge of the tree: one cache line. */
+typedef struct leaf_edge {
+    double n0[3]; /* normals_d of its first face */
+    double n1[3]; /* of its second, negated on a FLIPPED edge */
+    float p[3];   /* its v0, as the mesh holds it */
+    uint32_t edge;
+} leaf_edge;
+_Static_assert(sizeof(leaf_edge) == 64, "a leaf edge is one cache line");
 
 /* Two siblings as the search reads them, member by member so that both
  * are tested at once: 64 bytes, one cache line (the array is aligned). */
@@ -113,14 +133,16 @@ typedef struct pair {
     int16_t ax[2], ay[2], az[2];
     uint16_t cos_a[2], sin_a[2];
     uint16_t count[2];
-    uint32_t link[2]; /* leaf: its first edge; inner: the pair below */
+    uint32_t link[2]; /* leaf: its first leaf_edge; inner: the pair
+                         below */
 } pair;
 _Static_assert(sizeof(pair) == 64, "a pair is one cache line");
 
 struct npr_sil_tree {
     const npr_sil_mesh *s;
     pair *pairs;         /* pairs[0] holds the root and an empty leaf */
-    uint32_t node_count;
+    leaf_edge *edges;    /* the leaves' edges, leaf after leaf */
+    uint32_t node_count, edge_count;
     double r;            /* >= R + |o|_1 in every node (R: |p - o| +
                             |dt| there), for the margin */
 };
@@ -149,6 +171,8 @@ typedef struct builder {
     run *runs;
     node *nodes;
     uint32_t count, cap; /* nodes used, allocated */
+    leaf_edge *edges;    /* the tree's, filled leaf by leaf */
+    uint32_t nedges;
     double r;
 } builder;
 
@@ -373,6 +397,20 @@ static void select_mid(run *it, uint32_t lo, uint32_t hi, uint32_t mid,
     }
 }
 
+/* The copy of edge e (TESTED or FLIPPED) that the search decides it on. */
+static void leaf_edge_fill(const npr_sil_mesh *s, uint32_t e, leaf_edge *x)
+{
+    const double *n0 = &s->normals_d[3 * s->faces[2 * e]];
+    const double *n1 = &s->normals_d[3 * s->faces[2 * e + 1]];
+    double flip = s->cls[e] == NPR_EDGE_FLIPPED ? -1.0 : 1.0;
+    for (int k = 0; k < 3; k++) {
+        x->n0[k] = n0[k];
+        x->n1[k] = flip * n1[k];
+        x->p[k] = s->mesh->positions[3 * s->adj->edges[e].v0 + k];
+    }
+    x->edge = e;
+}
+
 /* Two consecutive nodes, from the array sized for them in advance. */
 static uint32_t new_pair(builder *b)
 {
@@ -412,8 +450,10 @@ static void build(builder *b, uint32_t self, uint32_t lo, uint32_t hi,
             }
         }
         g->edges = r->count;
-        nd.link = r->first;
+        nd.link = b->nedges;
         nd.count = (uint16_t)r->count;
+        for (uint32_t e = r->first; e < r->first + r->count; e++)
+            leaf_edge_fill(b->s, e, &b->edges[b->nedges++]);
     } else {
         float kmin[6], kmax[6];
         for (int k = 0; k < 6; k++) {
@@ -509,16 +549,21 @@ npr_sil_tree *npr_sil_tree_create(const npr_sil_mesh *s)
         b.cap = 2 * runs;
         b.nodes = malloc((size_t)b.cap * sizeof *b.nodes);
         t->pairs = aligned_alloc(64, (size_t)runs * sizeof *t->pairs);
-        if (!b.nodes || !t->pairs)
+        b.edges = t->edges =
+            aligned_alloc(64, (size_t)s->tested * sizeof *t->edges);
+        if (!b.nodes || !t->pairs || !t->edges)
             goto fail;
         agg g;
         uint32_t root = new_pair(&b);
         build(&b, root, 0, runs, 0, &g);
         memset(&b.nodes[root + 1], 0, sizeof *b.nodes); /* empty leaf */
         assert(b.count == b.cap);
+        NPR_CHECK(b.nedges <= s->tested, "%u leaf edges of %u",
+                  (unsigned)b.nedges, (unsigned)s->tested);
         store_pairs(b.nodes, b.count, t->pairs);
     }
     t->node_count = b.count;
+    t->edge_count = b.nedges;
     t->r = b.r;
     free(b.nodes);
     free(b.runs);
@@ -537,12 +582,14 @@ void npr_sil_tree_destroy(npr_sil_tree *t)
     if (!t)
         return;
     free(t->pairs);
+    free(t->edges);
     free(t);
 }
 
 size_t npr_sil_tree_bytes(const npr_sil_tree *t)
 {
-    return sizeof *t + (size_t)t->node_count / 2 * sizeof *t->pairs;
+    return sizeof *t + (size_t)t->node_count / 2 * sizeof *t->pairs +
+           (size_t)t->edge_count * sizeof *t->edges;
 }
 
 /* EPS (|q|_1 + R) of the file's comment, scaled as node_skipped's LB and
@@ -566,14 +613,12 @@ static double frame_margin(const npr_sil_tree *t, const npr_sil_view *v)
  * bounds the search. Past STACK_SOFT pending pairs it takes the newest
  * at once, a plain depth-first step, which grows the stack by at most one
  * per level of the tree (and the tree has fewer than MAX_DEPTH): so
- * STACK_CAP is never passed. The second pass asks for the edge records
- * of the candidate FAR ahead and, those arrived, for the positions and
- * normals of the one NEAR ahead. */
+ * STACK_CAP is never passed. The second pass asks for the leaf_edge of
+ * the candidate AHEAD. */
 #define LAG 16
 #define STACK_SOFT 256
 #define STACK_CAP (STACK_SOFT + 2 * MAX_DEPTH + 2)
-#define FAR 32
-#define NEAR 16
+#define AHEAD 16
 
 /* With GCC or Clang the two siblings are tested in one pass of two-wide
  * vectors; the scalar loop below is the same arithmetic (and is what
@@ -655,6 +700,19 @@ static unsigned pair_skipped(const pair *p, const double e[3], double persp,
 }
 #endif
 
+/* npr_sil_test_d on the edge x copies, operation for operation: 1 when
+ * its faces' signs differ or one is 0. */
+static int edge_test(const leaf_edge *x, const npr_sil_view *v)
+{
+    double d[3];
+    for (int k = 0; k < 3; k++)
+        d[k] = v->ortho ? v->eye[k] : v->eye[k] - (double)x->p[k];
+    double a = d[0] * x->n0[0] + d[1] * x->n0[1] + d[2] * x->n0[2];
+    double b = d[0] * x->n1[0] + d[1] * x->n1[1] + d[2] * x->n1[2];
+    int s0 = (a > 0.0) - (a < 0.0), s1 = (b > 0.0) - (b < 0.0);
+    return s0 * s1 <= 0;
+}
+
 /* Tests the sibling pair at p: pushes the pairs below nodes that are not
  * skipped, appends the edges of leaves that are not. */
 static void visit_pair(const npr_sil_tree *t, const npr_sil_view *v,
@@ -681,7 +739,6 @@ static void visit_pair(const npr_sil_tree *t, const npr_sil_view *v,
 uint32_t npr_sil_tree_find(const npr_sil_tree *t, const npr_sil_view *v,
                            uint32_t *out, uint32_t *tested)
 {
-    const npr_sil_mesh *s = t->s;
     double margin = frame_margin(t, v), persp = v->ortho ? 0.0 : 1.0;
     uint32_t cand = 0;
     /* First the tree: the edges of the leaves that are not skipped go to
@@ -709,25 +766,15 @@ uint32_t npr_sil_tree_find(const npr_sil_tree *t, const npr_sil_view *v,
             visit_pair(t, v, persp, margin, p, stack, &sp, out, &cand);
         }
     }
-    /* Then npr_sil_test_d on each, kept in place (n <= j). */
+    /* Then npr_sil_test_d's test on each, the edges found kept in place
+     * (n <= j). */
     uint32_t n = 0;
     for (uint32_t j = 0; j < cand; j++) {
-        if (j + FAR < cand) {
-            uint32_t e = out[j + FAR];
-            PREFETCH(&s->adj->edges[e]);
-            PREFETCH(&s->faces[2 * e]);
-            PREFETCH(&s->cls[e]);
-        }
-        if (j + NEAR < cand) {
-            uint32_t e = out[j + NEAR];
-            const uint32_t *f = &s->faces[2 * e];
-            PREFETCH(&s->mesh->positions[3 * s->adj->edges[e].v0]);
-            PREFETCH(&s->normals_d[3 * f[0]]);
-            PREFETCH(&s->normals_d[3 * f[1]]);
-        }
-        uint32_t e = out[j];
-        if (npr_sil_test_d(s, e, v))
-            out[n++] = e;
+        if (j + AHEAD < cand)
+            PREFETCH(&t->edges[out[j + AHEAD]]);
+        const leaf_edge *x = &t->edges[out[j]];
+        if (edge_test(x, v))
+            out[n++] = x->edge;
     }
     if (tested)
         *tested = cand;

@@ -9,7 +9,8 @@
  * on its axis) inside which every one of those faces is strictly
  * front-facing, or strictly back-facing. For an eye inside either, no
  * edge below the node can be a silhouette and the node is skipped. Every
- * edge of a leaf that is not skipped is decided by npr_sil_test_d itself,
+ * edge of a leaf that is not skipped is decided by npr_sil_test_d's
+ * arithmetic on the tree's copy of its data (bit for bit the same signs),
  * and the skips carry a margin that covers the rounding of both this test
  * and npr_sil_test_d (silhouette_tree.c states the bound): the result is
  * npr_sil_exact's set for every view, perspective or orthographic.
@@ -21,8 +22,10 @@
  * (variants/silhouette_common.c).
  *
  * Memory: the tree holds 32 bytes per node, 2 nodes per leaf of about 3
- * edges on a closed triangle mesh (npr_sil_tree_bytes: 32 MB for
- * bumpy-1m's 1.5 million edges); building it needs 36 bytes per
+ * edges on a closed triangle mesh, and a 64-byte copy of each edge's
+ * position and normals, so that a leaf's edges are decided from
+ * consecutive cache lines (npr_sil_tree_bytes: 128 MB for bumpy-1m's 1.5
+ * million edges, 32 MB of it nodes); building it needs 36 bytes per
  * adjacency edge more, and 32 per leaf, for the time of
  * npr_sil_tree_create.
  *

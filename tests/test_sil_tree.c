@@ -3,8 +3,10 @@
  *
  * Proves: the tree's silhouette set is npr_sil_exact's, compared sorted
  * edge by edge, on the sphere, torus, cube, cylinder (borders), bunny,
- * horse, bumpy-10k and the flipped, slivers and fan extremes, along 60
- * orbit and 60 tour eyes, perspective and orthographic, and from random
+ * horse, bumpy-10k, the models read through assimp (cat, wuson,
+ * wuson-off, cube-ply) and the flipped, slivers and fan extremes, along
+ * 60 orbit, 60 dolly and 60 tour eyes, perspective and orthographic, on
+ * bumpy-1m along 30 orbit, dolly and tour eyes, and from random
  * eyes inside and around the model; that the ties are kept: an eye (or an
  * orthographic direction) exactly in the plane of a cube face, taken from
  * the mesh itself, makes that face's edges silhouettes in both; that it
@@ -109,31 +111,41 @@ static uint32_t expect_same_set(fixture *x, const char *what,
     return n;
 }
 
-/* 60 orbit and 60 tour eyes (3 degrees apart), perspective and ortho. */
-static void expect_exact_along_paths(const char *name)
+/* `frames` eyes of each of the orbit, the dolly and the tour (`step`
+ * frames of the path apart), perspective, and orthographic unless
+ * persp_only. */
+static void expect_exact_along(const char *name, int frames, int step,
+                               int persp_only)
 {
+    static const npr_camera_path paths[] = {
+        NPR_CAMERA_ORBIT, NPR_CAMERA_DOLLY, NPR_CAMERA_TOUR};
     fixture x;
     fixture_load(&x, name);
-    uint64_t found = 0, tested = 0, frames = 0;
-    for (int path = 0; path < 2; path++)
-        for (int ortho = 0; ortho < 2; ortho++)
-            for (int f = 0; f < 60; f++) {
+    uint64_t found = 0, tested = 0, count = 0;
+    for (int path = 0; path < 3; path++)
+        for (int ortho = 0; ortho < 2 - persp_only; ortho++)
+            for (int f = 0; f < frames; f++) {
                 npr_view view;
-                npr_camera cam = npr_camera_on(
-                    path ? NPR_CAMERA_TOUR : NPR_CAMERA_ORBIT, 1.0);
-                npr_camera_eval(&cam, 3 * f, 1.0, 0, &view);
+                npr_camera cam = npr_camera_on(paths[path], 1.0);
+                npr_camera_eval(&cam, step * f, 1.0, 0, &view);
                 npr_sil_view v;
                 npr_sil_view_set(&v, view.eye, ortho);
                 uint32_t t;
                 found += expect_same_set(&x, name, &v, &t);
                 tested += t;
-                frames++;
+                count++;
             }
     print_message("%-10s %7u edges, %6.0f silhouette and %7.0f tested a "
                   "frame, tree %zu bytes\n",
-                  name, x.adj.edge_count, (double)found / frames,
-                  (double)tested / frames, npr_sil_tree_bytes(x.tree));
+                  name, x.adj.edge_count, (double)found / count,
+                  (double)tested / count, npr_sil_tree_bytes(x.tree));
     fixture_free(&x);
+}
+
+/* 60 eyes of each path, 3 frames apart, perspective and orthographic. */
+static void expect_exact_along_paths(const char *name)
+{
+    expect_exact_along(name, 60, 3, 0);
 }
 
 static void tree_equals_exact_on_sphere_torus_cube_cylinder(void **st)
@@ -151,6 +163,24 @@ static void tree_equals_exact_on_bunny_horse_bumpy_10k(void **st)
     expect_exact_along_paths("bunny");
     expect_exact_along_paths("horse");
     expect_exact_along_paths("bumpy-10k");
+}
+
+/* The models read through assimp (PLY, OBJ, OFF, STL files). */
+static void tree_equals_exact_on_cat_wuson_off_ply(void **st)
+{
+    (void)st;
+    expect_exact_along_paths("cat");
+    expect_exact_along_paths("wuson");
+    expect_exact_along_paths("wuson-off");
+    expect_exact_along_paths("cube-ply");
+}
+
+/* The size the tree is for: 10^6 faces, 30 eyes each of the orbit, the
+ * dolly and the tour, 12 frames apart, perspective. */
+static void tree_equals_exact_on_bumpy_1m_orbit_and_dolly(void **st)
+{
+    (void)st;
+    expect_exact_along("bumpy-1m", 30, 12, 1);
 }
 
 /* Flipped faces (FLIPPED edges, second normal negated), zero-area faces
@@ -369,6 +399,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(tree_equals_exact_on_sphere_torus_cube_cylinder),
         cmocka_unit_test(tree_equals_exact_on_bunny_horse_bumpy_10k),
+        cmocka_unit_test(tree_equals_exact_on_cat_wuson_off_ply),
+        cmocka_unit_test(tree_equals_exact_on_bumpy_1m_orbit_and_dolly),
         cmocka_unit_test(tree_equals_exact_on_flipped_slivers_fan),
         cmocka_unit_test(tree_equals_exact_from_random_and_far_eyes),
         cmocka_unit_test(eye_in_a_face_plane_keeps_the_ties_of_exact),
