@@ -24,13 +24,13 @@
  *     npr_sil_test_d reads of them (leaf_edge: v0, and the two faces'
  *     double normals, the second negated on a FLIPPED edge), one cache
  *     line an edge, the leaves' edges one after another in the order the
- *     search meets the leaves. npr_sil_test_d reads six arrays for an
- *     edge, three of them at random; that, not the nodes, was most of a
- *     search's memory traffic. edge_test below is npr_sil_test_d's
- *     arithmetic, operation for operation (negating a normal negates the
- *     dot product exactly, and its sign), and both files are compiled
- *     without contraction into fused multiply-adds (CMakeLists.txt), so
- *     that its signs are npr_sil_test_d's, bit for bit.
+ *     search meets the leaves, where npr_sil_test_d reads six arrays for
+ *     an edge, three of them at random. edge_test below is
+ *     npr_sil_test_d's arithmetic, operation for operation (negating a
+ *     normal negates the dot product exactly, and its sign), and both
+ *     files are compiled without contraction into fused multiply-adds
+ *     (CMakeLists.txt), so that its signs are npr_sil_test_d's, bit for
+ *     bit.
  *   - The node test is the paper's, made conservative for floating point.
  *
  * The node test. A node stands for the pairs (m, p) of its edges: for
@@ -172,7 +172,7 @@ typedef struct builder {
     node *nodes;
     uint32_t count, cap; /* nodes used, allocated */
     leaf_edge *edges;    /* the tree's, filled leaf by leaf */
-    uint32_t nedges;
+    uint32_t nedges, edge_cap; /* used, allocated */
     double r;
 } builder;
 
@@ -450,6 +450,9 @@ static void build(builder *b, uint32_t self, uint32_t lo, uint32_t hi,
             }
         }
         g->edges = r->count;
+        NPR_CHECK(r->count <= b->edge_cap - b->nedges,
+                  "leaf edges full (%u of %u)", (unsigned)b->nedges,
+                  (unsigned)b->edge_cap);
         nd.link = b->nedges;
         nd.count = (uint16_t)r->count;
         for (uint32_t e = r->first; e < r->first + r->count; e++)
@@ -551,6 +554,7 @@ npr_sil_tree *npr_sil_tree_create(const npr_sil_mesh *s)
         t->pairs = aligned_alloc(64, (size_t)runs * sizeof *t->pairs);
         b.edges = t->edges =
             aligned_alloc(64, (size_t)s->tested * sizeof *t->edges);
+        b.edge_cap = s->tested;
         if (!b.nodes || !t->pairs || !t->edges)
             goto fail;
         agg g;
@@ -558,8 +562,6 @@ npr_sil_tree *npr_sil_tree_create(const npr_sil_mesh *s)
         build(&b, root, 0, runs, 0, &g);
         memset(&b.nodes[root + 1], 0, sizeof *b.nodes); /* empty leaf */
         assert(b.count == b.cap);
-        NPR_CHECK(b.nedges <= s->tested, "%u leaf edges of %u",
-                  (unsigned)b.nedges, (unsigned)s->tested);
         store_pairs(b.nodes, b.count, t->pairs);
     }
     t->node_count = b.count;
