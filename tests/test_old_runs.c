@@ -179,15 +179,16 @@ static void an_old_run_reports_as_the_same_run_written_now(void **state)
     assert_non_null(a);
     assert_non_null(b);
     /* the exact variant that missed an edge is listed from the old names,
-     * and the trade-off judges it by 1 - F1 */
+     * and the trade-off judges it by 1 - F1 (no cpu ratio without
+     * reps.csv) */
     static const char *const want[] = {
         "| 2 | bunny | silhouette.perframe |  | 0.999000 | 0.998000 |",
         "| 2 | bunny | silhouette.perframe faces=off | 200 | 0.79 | 1 "
         "silhouette.cached | no reps.csv: runs.csv's fps ratio, no interval "
-        "| 0.00150025 |  |",
+        "|  | 0.00150025 |  |",
         "| 4 | bunny | silhouette.image faces=off | 500 | 1.97 | 1 "
         "silhouette.cached | no reps.csv: runs.csv's fps ratio, no interval "
-        "| 1 | yes |",
+        "|  | 1 | yes |",
     };
     for (size_t k = 0; k < sizeof want / sizeof *want; k++)
         if (!strstr(a, want[k]))
