@@ -32,10 +32,11 @@ static const char *const gooch_variants[] = {"gooch.vertex", "gooch.pixel",
 static const char *const cel_variants[] = {"cel.texture", "cel.pixel", NULL};
 static const char *const pencil_variants[] = {"pencil.bins", "pencil.shader",
                                               "pencil.tam", NULL};
-/* variants/test_variants.c */
+/* variants/test_variants.c, and test_pencil_2004.c */
 static const char *const test_variants[] = {
     "test.screen", "test.surface", "test.random", "test.nan",
-    "test.crash",  "test.triangle", "test.busy",  "test.spin", NULL};
+    "test.crash",  "test.triangle", "test.busy",  "test.spin",
+    "test.pencil_2004", NULL};
 static const char *const test_line_variants[] = {"test.segments", NULL};
 /* variants/suggestive_truth.c, ridges_truth.c, apparent_truth.c: what
  * ref=analytic scores against. */

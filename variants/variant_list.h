@@ -1,7 +1,8 @@
 /*
  * Every variant, one line each, in the order `nprbench list` shows them:
  * X(id) for the const npr_variant npr_variant_<id> that variants/<id>.c
- * defines (the test.* variants share variants/test_variants.c). No include
+ * defines (the test.* variants share variants/test_variants.c, but for
+ * test.pencil_2004, in its own file). No include
  * guard: variants/registry.c and tests/test_registry.c include it with
  * their own X.
  */
@@ -45,3 +46,4 @@ X(test_triangle)
 X(test_busy)
 X(test_spin)
 X(test_segments)
+X(test_pencil_2004)
