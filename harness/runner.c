@@ -253,7 +253,6 @@ static int setup_level(npr_cell_ctx *x, cell_level *lv, npr_cell_result *res)
         scene->width = c->opts.width;
         scene->height = c->opts.height;
         scene->seed = c->opts.seed;
-        scene->split = c->opts.split;
         if (v->setup(scene, &lv->state[k], err, sizeof err) != 0) {
             snprintf(res->error, sizeof res->error, "%s", err);
             return -1;

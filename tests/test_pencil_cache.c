@@ -2,15 +2,14 @@
  * pencil.bins against test.pencil_2004, the variant as it was before it
  * kept its bins between frames (variants/pencil_bins.c says what changed:
  * the bins re-made only when the light moves in object space, one
- * interleaved vertex buffer, 16-bit indices where they fit, the draws cut
- * into split= parts with flushes between).
+ * interleaved vertex buffer, 16-bit indices where they fit).
  *
  * Proves: every frame pencil.bins draws is byte-identical to the old
  * code's, along an orbit and a dolly, at 2, 4 and 8 levels, with the light
  * fixed to the model (light=object: binned once, never again) and to the
  * camera (light=camera: re-binned each frame), frame after frame in one
- * cell and after jumps back and forward along the path, at split=8 (the
- * default) and split=1. Levels 2 keep the bunny's vertices under 65536
+ * cell and after jumps back and forward along the path, on the bunny and
+ * (a second mesh) the torus. Levels 2 keep the bunny's vertices under 65536
  * (16-bit indices); levels 8 cut enough faces to go over (32-bit).
  *
  * The reference is the old code itself, kept as a test-only variant,
@@ -67,14 +66,13 @@ static long surface_pixels(const unsigned char *px)
     return n;
 }
 
-static void check(npr_runner *r, const char *camera, const char *light,
-                  int levels, int split)
+static void check(npr_runner *r, const char *model, const char *camera,
+                  const char *light, int levels)
 {
     char common[256], a[320], b[320];
     snprintf(common, sizeof common,
-             "model=bunny:size=%dx%d:camera=%s:speed=3:light=%s:levels=%d:"
-             "split=%d",
-             SIDE, SIDE, camera, light, levels, split);
+             "model=%s:size=%dx%d:camera=%s:speed=3:light=%s:levels=%d",
+             model, SIDE, SIDE, camera, light, levels);
     snprintf(a, sizeof a, "%s:shade=test.pencil_2004", common);
     snprintf(b, sizeof b, "%s:shade=pencil.bins", common);
     unsigned char *old = draw_frames(r, a);
@@ -87,16 +85,16 @@ static void check(npr_runner *r, const char *camera, const char *light,
         for (size_t j = 0; j < frame_bytes; j++)
             differ += po[j] != pn[j];
         if (differ)
-            fail_msg("camera=%s light=%s levels=%d split=%d: frame %d "
-                     "(path frame %d) differs in %ld bytes", camera, light,
-                     levels, split, i, path_frames[i], differ);
+            fail_msg("%s camera=%s light=%s levels=%d: frame %d (path "
+                     "frame %d) differs in %ld bytes", model, camera, light,
+                     levels, i, path_frames[i], differ);
         /* Not a blank frame that any two variants would agree on. */
         assert_true(surface_pixels(pn) > SIDE * SIDE / 20);
     }
     /* The path moves: the frames compared are not one frame repeated. */
     assert_true(memcmp(now, now + frame_bytes * 7, frame_bytes) != 0);
-    print_message("camera=%s light=%s levels=%d split=%d: %d frames "
-                  "byte-identical\n", camera, light, levels, split,
+    print_message("%s camera=%s light=%s levels=%d: %d frames "
+                  "byte-identical\n", model, camera, light, levels,
                   PATH_FRAMES);
     free(old);
     free(now);
@@ -107,8 +105,8 @@ static void frames_match_the_old_code_with_the_light_on_the_model(
 {
     static const int levels[] = {2, 4, 8};
     for (int i = 0; i < 3; i++) {
-        check(*state, "orbit", "object", levels[i], 8);
-        check(*state, "dolly", "object", levels[i], 8);
+        check(*state, "bunny", "orbit", "object", levels[i]);
+        check(*state, "bunny", "dolly", "object", levels[i]);
     }
 }
 
@@ -117,15 +115,15 @@ static void frames_match_the_old_code_with_the_light_on_the_camera(
 {
     static const int levels[] = {2, 4, 8};
     for (int i = 0; i < 3; i++) {
-        check(*state, "orbit", "camera", levels[i], 8);
-        check(*state, "dolly", "camera", levels[i], 8);
+        check(*state, "bunny", "orbit", "camera", levels[i]);
+        check(*state, "bunny", "dolly", "camera", levels[i]);
     }
 }
 
-static void frames_match_the_old_code_drawn_in_one_part(void **state)
+static void frames_match_the_old_code_on_a_second_mesh(void **state)
 {
-    check(*state, "orbit", "camera", 4, 1);
-    check(*state, "orbit", "object", 8, 1);
+    check(*state, "torus", "orbit", "camera", 4);
+    check(*state, "torus", "dolly", "object", 8);
 }
 
 int main(void)
@@ -135,7 +133,7 @@ int main(void)
             frames_match_the_old_code_with_the_light_on_the_model),
         cmocka_unit_test(
             frames_match_the_old_code_with_the_light_on_the_camera),
-        cmocka_unit_test(frames_match_the_old_code_drawn_in_one_part),
+        cmocka_unit_test(frames_match_the_old_code_on_a_second_mesh),
     };
     return cmocka_run_group_tests(tests, gl_test_group_setup,
                                   gl_test_group_teardown);

@@ -19,10 +19,11 @@
  * What reaches GL is made cheap for llvmpipe without changing a pixel:
  * positions and normals interleaved in one buffer (the mesh's once, the
  * new vertices after them when the bins change), 16-bit indices while
- * the mesh's and the new vertices number at most 65536, and the bins'
- * triangles, in the same order, drawn in split= parts with a glFlush
- * between (mesh_gl.h: llvmpipe rasterizes one part while the next is
- * transformed). The triangles, their order and their vertices' bits are
+ * the mesh's and the new vertices number at most 65536, and no upload at
+ * all while the bins stand. One draw a band and no flush between: cutting
+ * the draws into split= parts with flushes (mesh_gl.h) measured slower
+ * here (README, pencil.bins' speed). The triangles, their order and their
+ * vertices' bits are
  * those of re-binning every frame, so every frame is byte-identical to
  * test.pencil_2004's (the variant before its cache), which
  * tests/test_pencil_cache.c checks.
@@ -41,7 +42,6 @@ typedef struct state {
     npr_pencil pencil;
     npr_bins bins;
     const npr_mesh *mesh;
-    int parts;            /* split= */
     GLuint vao, vbo, ibo; /* interleaved position and normal; indices */
     size_t vertex_cap;    /* vertices the vertex buffer holds */
     size_t index_bytes;   /* bytes of the index buffer's store */
@@ -124,7 +124,6 @@ static int setup(const npr_scene *scene, void **out, char *err,
         return -1;
     }
     s->mesh = scene->mesh;
-    s->parts = scene->split > 0 ? scene->split : 1;
     if (npr_bins_init(&s->bins, s->mesh, s->pencil.levels) != 0) {
         snprintf(err, errlen, "%s: out of memory for the bins", v->name);
         teardown(s);
@@ -236,32 +235,16 @@ static void draw(void *p, const npr_frame *f)
             s->binned = 0;
         }
     }
-    size_t total = 0;
-    for (int k = 0; k < b->levels; k++)
-        total += b->bin_len[k];
     npr_pencil_bind(&s->pencil, f);
-    /* The parts cut the bins' triangles, in order, into split= runs of
-     * about equal length; a run never spans two bins (each has its own
-     * band uniform), so a bin may be drawn in several calls. */
-    size_t per = (total / 3 + (size_t)s->parts - 1) / (size_t)s->parts * 3;
     size_t isize = s->index_type == GL_UNSIGNED_SHORT ? 2 : 4;
-    size_t off = 0, cut = per;
+    size_t off = 0;
     for (int k = 0; k < b->levels; k++) {
-        size_t end = off + b->bin_len[k];
-        if (b->bin_len[k])
+        if (b->bin_len[k]) {
             gl.Uniform1i(s->pencil.u_bin_level, k);
-        while (off < end) {
-            size_t stop = end < cut ? end : cut;
-            gl.DrawElements(GL_TRIANGLES, (GLsizei)(stop - off),
+            gl.DrawElements(GL_TRIANGLES, (GLsizei)b->bin_len[k],
                             s->index_type, (const void *)(off * isize));
-            off = stop;
-            if (off == cut) {
-                cut += per;
-                /* Hands the run to the rasterizer now (mesh_gl.h). */
-                if (off < total)
-                    gl.Flush();
-            }
         }
+        off += b->bin_len[k];
     }
     gl.BindVertexArray(0);
 }

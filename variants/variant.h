@@ -64,10 +64,6 @@ typedef struct npr_scene {
     const npr_value *params;  /* one per entry of the variant's table */
     int width, height;
     unsigned seed;
-    /* The split= key: parts to draw a mesh in, flushed in between
-     * (mesh_gl.h says why); variants drawing their own buffers use it too.
-     * 0 (a scene made outside the runner) is 1. */
-    int split;
 } npr_scene;
 
 /* What draw receives each frame. The model matrix is the identity (models
