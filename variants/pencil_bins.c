@@ -23,10 +23,9 @@
  * all while the bins stand. One draw a band and no flush between: cutting
  * the draws into split= parts with flushes (mesh_gl.h) measured slower
  * here (README, pencil.bins' speed). The triangles, their order and their
- * vertices' bits are
- * those of re-binning every frame, so every frame is byte-identical to
- * test.pencil_2004's (the variant before its cache), which
- * tests/test_pencil_cache.c checks.
+ * vertices' bits are those of re-binning every frame, so every frame is
+ * byte-identical to test.pencil_2004's (the variant before its cache),
+ * which tests/test_pencil_cache.c checks.
  */
 #include <stdio.h>
 #include <stdlib.h>
