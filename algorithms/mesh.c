@@ -280,6 +280,18 @@ int npr_mesh_optimise(npr_mesh *m)
     return fetch_order(m, ic);
 }
 
+int npr_mesh_optimise_overdraw(npr_mesh *m, float threshold)
+{
+    if (m->face_count == 0)
+        return 0;
+    size_t ic = (size_t)m->face_count * 3;
+    meshopt_optimizeVertexCache(m->indices, m->indices, ic, m->vertex_count);
+    /* In place: meshoptimizer copies the indices first when dst is src. */
+    meshopt_optimizeOverdraw(m->indices, m->indices, ic, m->positions,
+                             m->vertex_count, 3 * sizeof(float), threshold);
+    return fetch_order(m, ic);
+}
+
 int npr_mesh_simplify(npr_mesh *m, double ratio, double *error)
 {
     assert(!m->normals);

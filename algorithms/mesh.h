@@ -74,6 +74,14 @@ int npr_mesh_topology(npr_mesh *m);
  * normals (if built) are reordered together. Returns 0 or -1. */
 int npr_mesh_optimise(npr_mesh *m);
 
+/* As npr_mesh_optimise, with meshoptimizer's overdraw order between the
+ * cache and fetch orders (Sander, Nehab and Barczak, "Fast triangle
+ * reordering for vertex locality and reduced overdraw", SIGGRAPH 2007):
+ * clusters of the cache order sorted so that the ones facing outwards
+ * come first, trading at most `threshold` (1.05: 5%) of the cache
+ * efficiency for less overdraw. Returns 0 or -1 (memory). */
+int npr_mesh_optimise_overdraw(npr_mesh *m, float threshold);
+
 /* Simplifies to about ratio * face_count faces with meshopt_simplify
  * (topology-preserving edge collapses), then drops unused vertices. Normals
  * must not be built yet. *error gets meshoptimizer's resulting error,

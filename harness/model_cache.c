@@ -29,6 +29,21 @@ static void add_built(npr_cell_result *res, const char *what)
              what);
 }
 
+/* Puts m in the order opt= (npr_opt) asks for; sets *what to the name
+ * built.csv gives the step, NULL for the file's order. Returns 0 or -1. */
+static int order_for(npr_mesh *m, long opt, const char **what)
+{
+    *what = NULL;
+    if (opt == NPR_OPT_NONE)
+        return 0;
+    if (opt == NPR_OPT_OVERDRAW) {
+        *what = "overdraw_order";
+        return npr_mesh_optimise_overdraw(m, 1.05f);
+    }
+    *what = "cache_order"; /* cache and the packed formats */
+    return npr_mesh_optimise(m);
+}
+
 /* Loads the cell's model into e: read, weld, normalise, level of detail,
  * topology, vertex order. Load time and the preparation steps go to res. */
 static void load_entry(model_entry *e, const npr_cell *c,
@@ -65,11 +80,13 @@ static void load_entry(model_entry *e, const npr_cell *c,
         e->failed = 1;
         return;
     }
-    if (e->opt == 0) {
+    if (!oom) {
+        const char *what;
         t0 = npr_now_ms();
-        oom |= npr_mesh_optimise(&e->mesh) != 0;
+        oom |= order_for(&e->mesh, e->opt, &what) != 0;
         res->prep_ms += npr_now_ms() - t0;
-        add_built(res, "cache_order");
+        if (what)
+            add_built(res, what);
     }
     if (oom) {
         snprintf(e->error, sizeof e->error, "%s: out of memory preparing it",
@@ -260,8 +277,9 @@ static void build_level(model_entry *e, const model_entry *full, int k,
     int oom = npr_mesh_simplify_to_error(&full->mesh, npr_lod_level_error(k),
                                          &e->mesh, &e->lod_error) != 0;
     oom |= !oom && npr_mesh_topology(&e->mesh) != 0;
-    if (!oom && full->opt == 0)
-        oom |= npr_mesh_optimise(&e->mesh) != 0;
+    const char *order;
+    if (!oom)
+        oom |= order_for(&e->mesh, full->opt, &order) != 0;
     e->lod_ms = npr_now_ms() - t0;
     e->extent = full->extent;
     res->prep_ms += e->lod_ms;

@@ -79,7 +79,15 @@ typedef enum npr_sync { NPR_SYNC_FINISH, NPR_SYNC_FENCE } npr_sync;
 /* ref=: off, on (the family's reference), analytic (on, and suggestive
  * contours against the closed-form truth). */
 typedef enum npr_ref { NPR_REF_OFF, NPR_REF_ON, NPR_REF_ANALYTIC } npr_ref;
-typedef enum npr_opt { NPR_OPT_CACHE, NPR_OPT_NONE } npr_opt;
+/* opt=: the mesh as the GPU gets it: its triangle and vertex order and
+ * its vertex format (npr_opt_order, npr_opt_format). */
+typedef enum npr_opt {
+    NPR_OPT_CACHE,
+    NPR_OPT_NONE,
+    NPR_OPT_OVERDRAW,
+    NPR_OPT_PACKED,
+    NPR_OPT_PACKED16
+} npr_opt;
 /* lod=: a fraction of the faces, or a level chosen by pixel error once
  * for the cell (auto) or each frame (path); the word's index + 1, as the
  * FLOAT parser gives it. */

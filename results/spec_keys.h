@@ -143,8 +143,14 @@ typedef enum npr_key_attr {
       "seed of every random choice")                                         \
     X(SYNC, "sync", ENUM, "finish", 0, 0, "finish|fence", 0, NULL, 0,        \
       "how a frame's end is waited for: glFinish or a fence")                \
-    X(OPT, "opt", ENUM, "cache", 0, 0, "cache|none", 0, NULL, 0,             \
-      "vertex order: meshoptimizer's cache and fetch order, or the file's")  \
+    X(OPT, "opt", ENUM, "cache", 0, 0, "cache|none|overdraw|packed|packed16", \
+      0, NULL, 0,                                                            \
+      "the mesh as the GPU gets it: cache: meshoptimizer's vertex-cache "    \
+      "and fetch order; none: the file's order; overdraw: the cache order "  \
+      "then meshoptimizer's overdraw order; packed: the cache order with "   \
+      "normals as 10-bit signed integers (16 bytes a vertex, not 24); "      \
+      "packed16: as packed, positions as 16-bit signed normalised integers " \
+      "too (12 bytes)")                                                      \
     X(LOD, "lod", FLOAT, "1", 0.0001, 1, "auto|path", 0, NULL, 0,            \
       "level of detail: a target fraction of the triangles "                 \
       "(meshopt_simplify); auto: the coarsest level whose error projects "   \

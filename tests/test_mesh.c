@@ -415,6 +415,37 @@ static void optimise_keeps_triangle_set_and_vertex_count(void **st)
     npr_mesh_free(&m);
 }
 
+static void optimise_overdraw_keeps_triangle_set_and_reorders(void **st)
+{
+    (void)st;
+    npr_mesh a, b;
+    assert_int_equal(npr_mesh_sphere(&a, 24, 48), 0);
+    assert_int_equal(npr_mesh_sphere(&b, 24, 48), 0);
+    face_key *before = face_keys(&a);
+    assert_int_equal(npr_mesh_optimise(&a), 0);
+    /* threshold 3: let the overdraw pass move clusters freely */
+    assert_int_equal(npr_mesh_optimise_overdraw(&b, 3.0f), 0);
+    assert_int_equal(b.vertex_count, a.vertex_count);
+    assert_int_equal(b.face_count, a.face_count);
+    size_t ibytes = (size_t)a.face_count * 3 * sizeof(uint32_t);
+    /* Not the cache order (else the check below proves nothing new). */
+    assert_true(memcmp(a.indices, b.indices, ibytes) != 0);
+    face_key *after = face_keys(&b);
+    for (uint32_t f = 0; f < b.face_count; f++)
+        assert_int_equal(face_key_cmp(&before[f], &after[f]), 0);
+    assert_int_equal(npr_mesh_topology(&b), 0);
+    assert_true(b.stats.closed);
+    assert_true(b.stats.oriented);
+    /* Empty input is a no-op. */
+    npr_mesh e;
+    memset(&e, 0, sizeof e);
+    assert_int_equal(npr_mesh_optimise_overdraw(&e, 1.05f), 0);
+    free(before);
+    free(after);
+    npr_mesh_free(&a);
+    npr_mesh_free(&b);
+}
+
 static void model_load_bunny_has_known_counts_closed_oriented(void **st)
 {
     (void)st;
@@ -560,6 +591,7 @@ int main(void)
         cmocka_unit_test(normalise_maps_box_into_unit_sphere),
         cmocka_unit_test(weld_exact_merges_duplicated_positions),
         cmocka_unit_test(optimise_keeps_triangle_set_and_vertex_count),
+        cmocka_unit_test(optimise_overdraw_keeps_triangle_set_and_reorders),
         cmocka_unit_test(model_load_bunny_has_known_counts_closed_oriented),
         cmocka_unit_test(
             model_load_missing_empty_garbage_fail_naming_the_path),

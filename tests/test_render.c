@@ -6,7 +6,8 @@
  * more; the centre pixel carries exactly the Gooch colour of the sphere
  * point facing the eye, for a camera-fixed and a world-fixed light; EGL
  * surfaceless and OSMesa render the same image; MSAA renders and resolves
- * with the same coverage; a cell with a missing model fails with the file
+ * with the same coverage; opt=overdraw and opt=packed render the cache
+ * order's coverage, colours within a step or two; a cell with a missing model fails with the file
  * named and the runner goes on to the next cell.
  *
  * One runner for the whole file (contexts are slow to create on
@@ -27,6 +28,7 @@
 #include "camera.h"
 #include "gooch.h"
 #include "image.h"
+#include "mesh_gl.h"
 #include "runner.h"
 #include "spec.h"
 #include "gl_test.h"
@@ -306,6 +308,68 @@ static void egl_surfaceless_and_osmesa_render_the_same_image(void **state)
     npr_cell_list_free(&l);
 }
 
+/* The packed formats' integers are GL's signed normalised ones
+ * (c / (2^(bits-1) - 1)), clamped, with x, y, z in the low 30 bits. */
+static void packed_normal_is_gl_int_2_10_10_10_rev(void **state)
+{
+    (void)state;
+    assert_int_equal(npr_snorm(1.0f, 10), 511);
+    assert_int_equal(npr_snorm(-1.0f, 10), -511);
+    assert_int_equal(npr_snorm(2.0f, 16), 32767);
+    assert_int_equal(npr_snorm(-1.0f, 16), -32767);
+    assert_int_equal(npr_snorm(0.25f, 10), 128); /* 127.75 */
+    const float x[3] = {1, 0, 0}, y[3] = {0, -1, 0}, z[3] = {0, 0, 0.25f};
+    assert_int_equal(npr_pack_normal(x), 511u);
+    assert_int_equal(npr_pack_normal(y), (uint32_t)(1024 - 511) << 10);
+    assert_int_equal(npr_pack_normal(z), 128u << 20);
+}
+
+/* opt=overdraw reorders triangles only: the same triangles, depth-tested,
+ * cover the same pixels; llvmpipe's interpolation may round a colour a
+ * step the other way (a triangle's plane equations start at its first
+ * vertex, which the reordering may rotate). opt=packed quantises normals only
+ * (positions stay floats): the same coverage, colours within a few steps.
+ * opt=packed16 quantises positions too: a silhouette pixel may flip. */
+static void opt_orders_and_packed_formats_render_as_documented(void **state)
+{
+    npr_runner *r = *state;
+    npr_cell_list l = gl_test_expand(
+        "model=bunny:shade=gooch.vertex:size=256x256:camera=orbit:"
+        "opt=cache,overdraw,packed,packed16");
+    assert_int_equal(l.count, 4);
+    int w = (int)l.cells[0].key[NPR_KEY_SIZE].i;
+    int h = (int)l.cells[0].key[NPR_KEY_SIZE].j;
+    npr_cell_result res[4];
+    unsigned char *px[4];
+    for (int i = 0; i < 4; i++)
+        px[i] = render(r, &l.cells[i], &res[i]);
+    long cov = coverage(px[0], w, h);
+    assert_true(cov > 0);
+    npr_image_diff diff;
+    npr_image_compare(px[0], px[1], w, h, 0.1, &diff);
+    print_message("overdraw: max error %.5f, %lld pixels over 0.1\n",
+                  diff.max_error, diff.fail_count);
+    assert_int_equal(coverage(px[1], w, h), cov);
+    assert_true(diff.max_error <= 1.0 / 255.0);
+    assert_int_equal(coverage(px[2], w, h), cov);
+    npr_image_compare(px[0], px[2], w, h, 0.1, &diff);
+    print_message("packed: max error %.5f, mean %.2e; packed16 coverage %ld "
+                  "of %ld\n", diff.max_error, diff.mean_error,
+                  coverage(px[3], w, h), cov);
+    /* A 10-bit normal is within 1/1022 a component: n.l moves by under
+     * 0.003, under one 8-bit step of the cool-to-warm ramp, plus one step
+     * of rounding. It does change something (else this proves nothing). */
+    assert_true(diff.max_error > 0.0);
+    assert_true(diff.max_error <= 2.0 / 255.0);
+    assert_int_equal(diff.fail_count, 0);
+    /* 16-bit positions move a vertex by under 2e-5 of the model's radius:
+     * at most a few silhouette pixels of 256x256 change coverage. */
+    assert_true(labs(coverage(px[3], w, h) - cov) <= 16);
+    for (int i = 0; i < 4; i++)
+        free(px[i]);
+    npr_cell_list_free(&l);
+}
+
 static void msaa_renders_with_the_same_coverage(void **state)
 {
     npr_runner *r = *state;
@@ -397,6 +461,8 @@ int main(void)
         cmocka_unit_test(centre_pixel_is_gooch_colour_of_eye_facing_point),
         cmocka_unit_test(egl_surfaceless_and_osmesa_render_the_same_image),
         cmocka_unit_test(msaa_renders_with_the_same_coverage),
+        cmocka_unit_test(packed_normal_is_gl_int_2_10_10_10_rev),
+        cmocka_unit_test(opt_orders_and_packed_formats_render_as_documented),
         cmocka_unit_test(missing_model_fails_naming_file_and_next_cell_runs),
     };
     return cmocka_run_group_tests(tests, gl_test_group_setup,

@@ -468,7 +468,7 @@ static void zero_vertex_normals_shade_as_perpendicular(void **state)
         npr_cell_result res;
         npr_cell_ctx *x = gl_test_open(*state, c, &res);
         npr_gpu_mesh g;
-        assert_int_equal(npr_gpu_mesh_create(&g, &m, 1), 0);
+        assert_int_equal(npr_gpu_mesh_create(&g, &m, 1, NPR_GPU_FLOAT), 0);
         npr_scene scene = {.variant = v, .gpu = &g,
                            .params = c->params[NPR_KIND_SHADE],
                            .width = W, .height = W};

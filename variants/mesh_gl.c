@@ -1,31 +1,109 @@
 #include "mesh_gl.h"
 
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
 
-int npr_gpu_mesh_create(npr_gpu_mesh *g, const npr_mesh *m, int parts)
+int npr_snorm(float x, int bits)
+{
+    float top = (float)((1 << (bits - 1)) - 1);
+    float c = x * top;
+    c = c > top ? top : c < -top ? -top : c;
+    return (int)lrintf(c);
+}
+
+uint32_t npr_pack_normal(const float n[3])
+{
+    uint32_t p = 0;
+    for (int k = 0; k < 3; k++)
+        p |= ((uint32_t)npr_snorm(n[k], 10) & 0x3ffu) << (10 * k);
+    return p;
+}
+
+/* Whether every position lies in [-1, 1], where a normalised short
+ * holds it. */
+static int fits_snorm(const npr_mesh *m)
+{
+    for (size_t i = 0; i < (size_t)m->vertex_count * 3; i++)
+        if (!(m->positions[i] >= -1.0f && m->positions[i] <= 1.0f))
+            return 0;
+    return 1;
+}
+
+/* Bytes a vertex takes in format f. */
+static size_t stride_of(npr_gpu_format f)
+{
+    return f == NPR_GPU_PACKED16 ? 12 : f == NPR_GPU_PACKED ? 16 : 24;
+}
+
+/* Writes vertex i of m into dst in format f. */
+static void put_vertex(unsigned char *dst, const npr_mesh *m, size_t i,
+                       npr_gpu_format f)
+{
+    const float *p = &m->positions[3 * i], *n = &m->normals[3 * i];
+    if (f == NPR_GPU_FLOAT) {
+        memcpy(dst, p, 3 * sizeof(float));
+        memcpy(dst + 12, n, 3 * sizeof(float));
+        return;
+    }
+    size_t at = 12;
+    if (f == NPR_GPU_PACKED16) {
+        int16_t s[4] = {(int16_t)npr_snorm(p[0], 16),
+                        (int16_t)npr_snorm(p[1], 16),
+                        (int16_t)npr_snorm(p[2], 16), 0};
+        memcpy(dst, s, sizeof s);
+        at = 8;
+    } else {
+        memcpy(dst, p, 3 * sizeof(float));
+    }
+    uint32_t q = npr_pack_normal(n);
+    memcpy(dst + at, &q, sizeof q);
+}
+
+/* Points attributes 0 and 1 of the bound VAO at the bound buffer in
+ * format f. */
+static void set_attributes(npr_gpu_format f)
+{
+    GLsizei stride = (GLsizei)stride_of(f);
+    gl.EnableVertexAttribArray(0);
+    if (f == NPR_GPU_PACKED16)
+        gl.VertexAttribPointer(0, 3, GL_SHORT, GL_TRUE, stride, (void *)0);
+    else
+        gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, (void *)0);
+    gl.EnableVertexAttribArray(1);
+    if (f == NPR_GPU_FLOAT)
+        gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                               (void *)(3 * sizeof(float)));
+    else /* the fourth component (w) is read and ignored: vec3 a_normal */
+        gl.VertexAttribPointer(1, 4, GL_INT_2_10_10_10_REV, GL_TRUE, stride,
+                               (void *)(size_t)(f == NPR_GPU_PACKED16 ? 8 : 12));
+}
+
+int npr_gpu_mesh_create(npr_gpu_mesh *g, const npr_mesh *m, int parts,
+                        npr_gpu_format format)
 {
     NPR_CHECK(m->normals && parts >= 1, "GPU mesh needs normals%s and at "
               "least one part (%d)", m->normals ? "" : " (none)", parts);
     memset(g, 0, sizeof *g);
+    if (format == NPR_GPU_PACKED16 && !fits_snorm(m))
+        format = NPR_GPU_PACKED;
     size_t nv = m->vertex_count, ni = (size_t)m->face_count * 3;
     int small = nv <= 65536;
-    size_t vbytes = nv * 6 * sizeof(float);
+    size_t stride = stride_of(format);
+    size_t vbytes = nv * stride;
     size_t ibytes = ni * (small ? sizeof(uint16_t) : sizeof(uint32_t));
-    float *v = malloc(vbytes + 1);
+    unsigned char *v = malloc(vbytes + 1);
     void *idx = malloc(ibytes + 1);
     if (!v || !idx) {
         free(v);
         free(idx);
         return -1;
     }
-    for (size_t i = 0; i < nv; i++) {
-        memcpy(&v[6 * i], &m->positions[3 * i], 3 * sizeof(float));
-        memcpy(&v[6 * i + 3], &m->normals[3 * i], 3 * sizeof(float));
-    }
+    for (size_t i = 0; i < nv; i++)
+        put_vertex(v + stride * i, m, i, format);
     if (small)
         for (size_t i = 0; i < ni; i++)
             ((uint16_t *)idx)[i] = (uint16_t)m->indices[i];
@@ -41,12 +119,7 @@ int npr_gpu_mesh_create(npr_gpu_mesh *g, const npr_mesh *m, int parts)
     gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g->ibo);
     gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)ibytes, idx,
                   GL_STATIC_DRAW);
-    gl.EnableVertexAttribArray(0);
-    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                           (void *)0);
-    gl.EnableVertexAttribArray(1);
-    gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                           (void *)(3 * sizeof(float)));
+    set_attributes(format);
     gl.BindVertexArray(0);
     free(v);
     free(idx);
@@ -54,6 +127,7 @@ int npr_gpu_mesh_create(npr_gpu_mesh *g, const npr_mesh *m, int parts)
     g->parts = parts;
     g->index_type = small ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT;
     g->bytes = vbytes + ibytes;
+    g->format = format;
     return 0;
 }
 
