@@ -194,7 +194,7 @@ printf '%s\n' "${lines[@]}"
 # The median ratio and, from 6 pairs on, the exact Wilcoxon signed-rank
 # 95% interval: order statistics of the Walsh averages of the log ratios.
 python3 - "${ratios[@]}" <<'PY'
-import itertools, math, statistics, sys
+import math, statistics, sys
 r = [float(x) for x in sys.argv[1:]]
 n = len(r)
 x = [math.log(v) for v in r]

@@ -19,7 +19,7 @@ enum { MAX_MODELS = 64 };
  * the derived data built for it so far. */
 typedef struct model_entry {
     char name[NPR_VALUE_TEXT_MAX];
-    long opt;   /* the cell's opt= index: cache order or the file's */
+    long opt;   /* the cell's opt= index (npr_opt): the order it is in */
     double lod; /* the cell's lod= ratio (1 for a chain level) */
     int level;  /* a chain level k of harness/lod.h, or -1: the file's mesh
                    (at lod=, a fraction) */

@@ -79,8 +79,9 @@ typedef enum npr_sync { NPR_SYNC_FINISH, NPR_SYNC_FENCE } npr_sync;
 /* ref=: off, on (the family's reference), analytic (on, and suggestive
  * contours against the closed-form truth). */
 typedef enum npr_ref { NPR_REF_OFF, NPR_REF_ON, NPR_REF_ANALYTIC } npr_ref;
-/* opt=: the mesh as the GPU gets it: its triangle and vertex order and
- * its vertex format (npr_opt_order, npr_opt_format). */
+/* opt=: the mesh as the GPU gets it: its triangle and vertex order (the
+ * model cache puts it in that order) and its vertex format (the runner
+ * uploads it in that one). */
 typedef enum npr_opt {
     NPR_OPT_CACHE,
     NPR_OPT_NONE,

@@ -143,8 +143,8 @@ typedef enum npr_key_attr {
       "seed of every random choice")                                         \
     X(SYNC, "sync", ENUM, "finish", 0, 0, "finish|fence", 0, NULL, 0,        \
       "how a frame's end is waited for: glFinish or a fence")                \
-    X(OPT, "opt", ENUM, "cache", 0, 0, "cache|none|overdraw|packed|packed16", \
-      0, NULL, 0,                                                            \
+    X(OPT, "opt", ENUM, "cache", 0, 0,                                       \
+      "cache|none|overdraw|packed|packed16", 0, NULL, 0,                     \
       "the mesh as the GPU gets it: cache: meshoptimizer's vertex-cache "    \
       "and fetch order; none: the file's order; overdraw: the cache order "  \
       "then meshoptimizer's overdraw order; packed: the cache order with "   \

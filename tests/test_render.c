@@ -7,8 +7,9 @@
  * point facing the eye, for a camera-fixed and a world-fixed light; EGL
  * surfaceless and OSMesa render the same image; MSAA renders and resolves
  * with the same coverage; opt=overdraw and opt=packed render the cache
- * order's coverage, colours within a step or two; a cell with a missing model fails with the file
- * named and the runner goes on to the next cell.
+ * order's coverage, colours within a step or two; a cell with a missing
+ * model fails with the file named and the runner goes on to the next
+ * cell.
  *
  * One runner for the whole file (contexts are slow to create on
  * llvmpipe); every test builds its own cells, so they stay independent.

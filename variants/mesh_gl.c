@@ -79,7 +79,8 @@ static void set_attributes(npr_gpu_format f)
                                (void *)(3 * sizeof(float)));
     else /* the fourth component (w) is read and ignored: vec3 a_normal */
         gl.VertexAttribPointer(1, 4, GL_INT_2_10_10_10_REV, GL_TRUE, stride,
-                               (void *)(size_t)(f == NPR_GPU_PACKED16 ? 8 : 12));
+                               (void *)(f == NPR_GPU_PACKED16 ? (size_t)8
+                                                              : (size_t)12));
 }
 
 int npr_gpu_mesh_create(npr_gpu_mesh *g, const npr_mesh *m, int parts,
