@@ -44,6 +44,13 @@ static int order_for(npr_mesh *m, long opt, const char **what)
     return npr_mesh_optimise(m);
 }
 
+npr_gpu_format npr_model_cache_gpu_format(const npr_cell *c)
+{
+    return c->opts.opt == NPR_OPT_PACKED16 ? NPR_GPU_PACKED16
+           : c->opts.opt == NPR_OPT_PACKED ? NPR_GPU_PACKED
+                                            : NPR_GPU_FLOAT;
+}
+
 /* Loads the cell's model into e: read, weld, normalise, level of detail,
  * topology, vertex order. Load time and the preparation steps go to res. */
 static void load_entry(model_entry *e, const npr_cell *c,

@@ -11,6 +11,7 @@
 
 #include "derived.h"
 #include "mesh.h"
+#include "mesh_gl.h"
 #include "runner.h"
 
 enum { MAX_MODELS = 64 };
@@ -55,6 +56,10 @@ void npr_model_cache_free(npr_model_cache *mc);
  * goes to res. */
 model_entry *npr_model_cache_get(npr_model_cache *mc, const npr_cell *c,
                                  double lod, npr_cell_result *res);
+
+/* The vertex format the cell's opt= uploads its GPU meshes in; the
+ * entries hold the order opt= asks for (load and level building). */
+npr_gpu_format npr_model_cache_gpu_format(const npr_cell *c);
 
 /* Chain level k (harness/lod.h) of the full model `full` (level -1,
  * lod 1), built from it if no earlier cell did, with the same vertex

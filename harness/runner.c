@@ -261,14 +261,6 @@ static int setup_level(npr_cell_ctx *x, cell_level *lv, npr_cell_result *res)
     return 0;
 }
 
-/* The vertex format the cell's opt= asks for. */
-static npr_gpu_format gpu_format(const npr_cell *c)
-{
-    return c->opts.opt == NPR_OPT_PACKED16 ? NPR_GPU_PACKED16
-           : c->opts.opt == NPR_OPT_PACKED ? NPR_GPU_PACKED
-                                            : NPR_GPU_FLOAT;
-}
-
 /* The levels' GPU meshes and variants, and the full model's GPU mesh for
  * the capture pass when the cell draws another. */
 static int open_levels(npr_cell_ctx *x, const cell_plan *p,
@@ -282,7 +274,7 @@ static int open_levels(npr_cell_ctx *x, const cell_plan *p,
         x->level_count++;
         int gpu = npr_cell_plan_needs(c, p, lv->entry) & NPR_NEED_GPU_MESH;
         if (gpu && npr_gpu_mesh_create(&lv->gpu, &lv->entry->mesh,
-                                       c->opts.split, gpu_format(c)) != 0) {
+                                       c->opts.split, npr_model_cache_gpu_format(c)) != 0) {
             snprintf(res->error, sizeof res->error, "out of memory "
                      "uploading the mesh");
             return -1;
@@ -300,7 +292,7 @@ static int open_levels(npr_cell_ctx *x, const cell_plan *p,
     x->full = &x->own_full;
     if (c->opts.captures > 0 &&
         npr_gpu_mesh_create(&x->own_full.gpu, &p->full->mesh,
-                            c->opts.split, gpu_format(c)) != 0) {
+                            c->opts.split, npr_model_cache_gpu_format(c)) != 0) {
         snprintf(res->error, sizeof res->error, "out of memory uploading "
                  "the full mesh");
         return -1;

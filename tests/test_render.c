@@ -326,9 +326,9 @@ static void packed_normal_is_gl_int_2_10_10_10_rev(void **state)
 }
 
 /* opt=overdraw reorders triangles only: the same triangles, depth-tested,
- * cover the same pixels; llvmpipe's interpolation may round a colour a
- * step the other way (a triangle's plane equations start at its first
- * vertex, which the reordering may rotate). opt=packed quantises normals only
+ * cover the same pixels; in some other frames of the orbit llvmpipe
+ * rounds one pixel a step the other way, so a step is allowed.
+ * opt=packed quantises normals only
  * (positions stay floats): the same coverage, colours within a few steps.
  * opt=packed16 quantises positions too: a silhouette pixel may flip. */
 static void opt_orders_and_packed_formats_render_as_documented(void **state)
