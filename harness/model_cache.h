@@ -11,6 +11,7 @@
 
 #include "derived.h"
 #include "mesh.h"
+#include "mesh_gl.h"
 #include "runner.h"
 
 enum { MAX_MODELS = 64 };
@@ -19,7 +20,7 @@ enum { MAX_MODELS = 64 };
  * the derived data built for it so far. */
 typedef struct model_entry {
     char name[NPR_VALUE_TEXT_MAX];
-    long opt;   /* the cell's opt= index: cache order or the file's */
+    long opt;   /* the cell's opt= index (npr_opt): the order it is in */
     double lod; /* the cell's lod= ratio (1 for a chain level) */
     int level;  /* a chain level k of harness/lod.h, or -1: the file's mesh
                    (at lod=, a fraction) */
@@ -55,6 +56,10 @@ void npr_model_cache_free(npr_model_cache *mc);
  * goes to res. */
 model_entry *npr_model_cache_get(npr_model_cache *mc, const npr_cell *c,
                                  double lod, npr_cell_result *res);
+
+/* The vertex format the cell's opt= uploads its GPU meshes in; the
+ * entries hold the order opt= asks for (load and level building). */
+npr_gpu_format npr_model_cache_gpu_format(const npr_cell *c);
 
 /* Chain level k (harness/lod.h) of the full model `full` (level -1,
  * lod 1), built from it if no earlier cell did, with the same vertex

@@ -274,7 +274,7 @@ static int open_levels(npr_cell_ctx *x, const cell_plan *p,
         x->level_count++;
         int gpu = npr_cell_plan_needs(c, p, lv->entry) & NPR_NEED_GPU_MESH;
         if (gpu && npr_gpu_mesh_create(&lv->gpu, &lv->entry->mesh,
-                                       c->opts.split) != 0) {
+                                       c->opts.split, npr_model_cache_gpu_format(c)) != 0) {
             snprintf(res->error, sizeof res->error, "out of memory "
                      "uploading the mesh");
             return -1;
@@ -292,7 +292,7 @@ static int open_levels(npr_cell_ctx *x, const cell_plan *p,
     x->full = &x->own_full;
     if (c->opts.captures > 0 &&
         npr_gpu_mesh_create(&x->own_full.gpu, &p->full->mesh,
-                            c->opts.split) != 0) {
+                            c->opts.split, npr_model_cache_gpu_format(c)) != 0) {
         snprintf(res->error, sizeof res->error, "out of memory uploading "
                  "the full mesh");
         return -1;
