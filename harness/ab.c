@@ -95,40 +95,6 @@ static const char usage[] =
     "row is not-compared); 2 bad arguments, suite or spec; 3 the output\n"
     "could not be written.\n";
 
-/* ---- CELL_SPEC ---------------------------------------------------------- */
-
-int npr_ab_cell_spec(const npr_cell *c, char *out, size_t n)
-{
-    char *a = malloc(SPEC_MAX), *b = malloc(SPEC_MAX);
-    int rc = -1;
-    if (!a || !b)
-        goto done;
-    npr_cell_spec_text(c, a, SPEC_MAX);
-    /* Substituted, not appended: the parser rejects a key given twice. */
-    if (npr_spec_with(a, "repeat", "1", b, SPEC_MAX) != 0 ||
-        npr_spec_with(b, "captures", "0", a, SPEC_MAX) != 0)
-        goto done;
-    /* The late keys at a default older builds implied too: left out, so
-     * that a build without them accepts the spec and runs it as this one
-     * does (npr_cell_spec_text leaves out all but the NPR_ATTR_WRITTEN
-     * ones already). */
-    const char *late[NPR_KEY_COUNT];
-    size_t nlate = 0;
-    for (int k = 0; k < NPR_KEY_COUNT; k++)
-        if (npr_key_default_is_implied((npr_key)k) &&
-            npr_cell_key_at_default(c, (npr_key)k))
-            late[nlate++] = npr_harness_params[k].name;
-    npr_spec_without_keys(a, late, nlate, b, SPEC_MAX);
-    if (strlen(b) + 1 > n)
-        goto done;
-    memcpy(out, b, strlen(b) + 1);
-    rc = 0;
-done:
-    free(a);
-    free(b);
-    return rc;
-}
-
 /* ---- one repetition ------------------------------------------------------ */
 
 typedef struct binary {

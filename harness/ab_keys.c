@@ -1,5 +1,6 @@
 /*
- * What `nprbench ab` gives a binary that may be older than this build:
+ * What `nprbench ab` gives each binary: a cell's spec with one repetition
+ * and no captures (CELL_SPEC), and, for a binary older than this build,
  * the keys it knows, read from its `list keys`, and each cell's spec
  * without the late keys it lacks where the cell holds the value builds
  * without them implied (results/spec_keys.h), or the reason it cannot
@@ -57,6 +58,46 @@ int npr_ab_parse_keys(const char *text, unsigned char known[NPR_KEY_COUNT])
     return 0;
 }
 
+/* spec less the keys drop[0..ndrop) into out (n bytes), through scratch
+ * (SPEC_MAX bytes). Returns 0, or -1 when it does not fit. */
+static int without_keys(const char *spec, const char *const *drop,
+                        size_t ndrop, char *scratch, char *out, size_t n)
+{
+    npr_spec_without_keys(spec, drop, ndrop, scratch, SPEC_MAX);
+    if (strlen(scratch) + 1 > n)
+        return -1;
+    memcpy(out, scratch, strlen(scratch) + 1);
+    return 0;
+}
+
+int npr_ab_cell_spec(const npr_cell *c, char *out, size_t n)
+{
+    char *a = malloc(SPEC_MAX), *b = malloc(SPEC_MAX);
+    int rc = -1;
+    if (!a || !b)
+        goto done;
+    npr_cell_spec_text(c, a, SPEC_MAX);
+    /* Substituted, not appended: the parser rejects a key given twice. */
+    if (npr_spec_with(a, "repeat", "1", b, SPEC_MAX) != 0 ||
+        npr_spec_with(b, "captures", "0", a, SPEC_MAX) != 0)
+        goto done;
+    /* The late keys at a default older builds implied too: left out, so
+     * that a build without them accepts the spec and runs it as this one
+     * does (npr_cell_spec_text leaves out all but the NPR_ATTR_WRITTEN
+     * ones already). */
+    const char *late[NPR_KEY_COUNT];
+    size_t nlate = 0;
+    for (int k = 0; k < NPR_KEY_COUNT; k++)
+        if (npr_key_default_is_implied((npr_key)k) &&
+            npr_cell_key_at_default(c, (npr_key)k))
+            late[nlate++] = npr_harness_params[k].name;
+    rc = without_keys(a, late, nlate, b, out, n);
+done:
+    free(a);
+    free(b);
+    return rc;
+}
+
 int npr_ab_binary_spec(const npr_cell *c, const unsigned char *known,
                        const char *binary, char *out, size_t n, char *why,
                        size_t nwhy)
@@ -106,11 +147,7 @@ int npr_ab_binary_spec(const npr_cell *c, const unsigned char *known,
         rc = 1;
         goto done;
     }
-    npr_spec_without_keys(a, drop, ndrop, b, SPEC_MAX);
-    if (strlen(b) + 1 > n)
-        goto done;
-    memcpy(out, b, strlen(b) + 1);
-    rc = 0;
+    rc = without_keys(a, drop, ndrop, b, out, n);
 done:
     free(a);
     free(b);
