@@ -16,7 +16,7 @@
 # ratio is taken pair by pair: drift that lasts a pair lands on both.
 #
 # Usage: harness/glmark2-baseline.sh [--pairs N] [--nprbench BIN]
-#            [--spec NPRBENCH_SPEC] [GLMARK2_SPEC]
+#            [--spec NPRBENCH_SPEC] [--lp-threads N] [GLMARK2_SPEC]
 #   --pairs N    pairs to run (default 6; at least 1).  From 6 pairs on,
 #                the ratio gets a 95% interval (the exact Wilcoxon
 #                signed-rank interval of the pairs' log ratios, about
@@ -25,6 +25,10 @@
 #   --nprbench BIN   the nprbench binary (default build/nprbench)
 #   --spec SPEC  nprbench's spec (default the line above:
 #                model=bunny:shade=gooch.vertex:size=512x512:frames=300)
+#   --lp-threads N  run nprbench with LP_NUM_THREADS=N (llvmpipe's
+#                rasterizer threads; its default is one per CPU). glmark2
+#                keeps llvmpipe's default, which is its fastest on the
+#                2-core VM (see README). nprbench's env.json records it.
 #   --pairs 0    glmark2 alone, as a baseline fps (no nprbench).
 #   GLMARK2_SPEC a glmark2 benchmark spec, default
 #                shading:shading=gouraud:model=bunny (e.g.
@@ -43,6 +47,7 @@ die() { echo "glmark2-baseline: $*" >&2; exit 1; }
 pairs=6
 npr_bin=build/nprbench
 npr_spec="model=bunny:shade=gooch.vertex:size=512x512:frames=300"
+lp_threads=
 specs=()
 while [ $# -gt 0 ]; do
     case "$1" in
@@ -52,11 +57,15 @@ while [ $# -gt 0 ]; do
                     npr_bin=$2; shift 2 ;;
         --spec) [ $# -ge 2 ] || die "--spec needs a spec"
                 npr_spec=$2; shift 2 ;;
+        --lp-threads) [ $# -ge 2 ] || die "--lp-threads needs a number"
+                      lp_threads=$2; shift 2 ;;
         -*) die "unknown option '$1' (see the comment at the top)" ;;
         *) specs+=("$1"); shift ;;
     esac
 done
 [[ "$pairs" =~ ^[0-9]+$ ]] || die "--pairs '$pairs' is not a number"
+[ -z "$lp_threads" ] || [[ "$lp_threads" =~ ^[1-9][0-9]*$ ]] ||
+    die "--lp-threads '$lp_threads' is not a positive number"
 [ ${#specs[@]} -gt 0 ] || specs=("shading:shading=gouraud:model=bunny")
 [ "$pairs" -eq 0 ] || [ ${#specs[@]} -eq 1 ] ||
     die "pairs compare one glmark2 spec, not ${#specs[@]}"
@@ -158,7 +167,10 @@ run_glmark2() {
 # npr_fps to runs.csv's fps (the median of the cell's repetitions).
 run_nprbench() {
     local dir="$npr_out/run-$1"
-    "$npr_bin" run --backend egl-surfaceless --out "$dir" -b "$npr_spec" ||
+    local env_args=()
+    [ -z "$lp_threads" ] || env_args=("LP_NUM_THREADS=$lp_threads")
+    env "${env_args[@]}" "$npr_bin" run --backend egl-surfaceless \
+        --out "$dir" -b "$npr_spec" ||
         die "nprbench run failed (spec $npr_spec)"
     npr_fps=$(python3 - "$dir/runs.csv" <<'PY'
 import csv, sys
