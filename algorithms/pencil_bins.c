@@ -25,6 +25,58 @@ int npr_bins_band(float t, int levels)
     return k;
 }
 
+/* The end of corner c's edge other than corner c itself. */
+static uint32_t next_corner(const npr_mesh *m, size_t c)
+{
+    return m->indices[c - c % 3 + (c % 3 + 1) % 3];
+}
+
+/* Numbers m's edges (vertex pairs, either way round) and fills
+ * b->face_edge. Each vertex has a run of slots, one per corner whose edge
+ * it is the lower end of; an edge takes the first slot of its lower end's
+ * run that is empty or already holds its upper end, so a face's edge is
+ * found by a scan of a few slots. Returns 0 or -1 (memory). */
+static int number_edges(npr_bins *b, const npr_mesh *m)
+{
+    size_t nf = m->face_count, nv = m->vertex_count;
+    uint32_t *run = calloc(nv + 1, sizeof *run);
+    uint32_t *upper = malloc((3 * nf + 1) * sizeof *upper);
+    uint32_t *id = malloc((3 * nf + 1) * sizeof *id);
+    b->face_edge = malloc((3 * nf + 1) * sizeof *b->face_edge);
+    int rc = -1;
+    if (!run || !upper || !id || !b->face_edge)
+        goto done;
+    for (size_t c = 0; c < 3 * nf; c++) {
+        uint32_t i = m->indices[c], j = next_corner(m, c);
+        run[(i < j ? i : j) + 1]++;
+    }
+    for (size_t v = 0; v < nv; v++)
+        run[v + 1] += run[v];
+    memset(upper, 0xff, (3 * nf + 1) * sizeof *upper);
+    uint32_t edges = 0;
+    for (size_t c = 0; c < 3 * nf; c++) {
+        uint32_t i = m->indices[c], j = next_corner(m, c);
+        uint32_t lo = i < j ? i : j, hi = i < j ? j : i;
+        uint32_t r = run[lo];
+        /* The run has a slot for this corner, so the scan stops in it. */
+        while (upper[r] != UINT32_MAX && upper[r] != hi)
+            r++;
+        if (upper[r] == UINT32_MAX) {
+            upper[r] = hi;
+            id[r] = edges++;
+        }
+        b->face_edge[c] = id[r];
+    }
+    b->edge_count = edges;
+    b->edge_cut = malloc(((size_t)edges + 1) * sizeof *b->edge_cut);
+    rc = b->edge_cut ? 0 : -1;
+done:
+    free(run);
+    free(upper);
+    free(id);
+    return rc;
+}
+
 int npr_bins_init(npr_bins *b, const npr_mesh *m, int levels)
 {
     NPR_CHECK(levels >= 1 && levels <= NPR_BINS_MAX_LEVELS,
@@ -34,7 +86,7 @@ int npr_bins_init(npr_bins *b, const npr_mesh *m, int levels)
     b->vertex_count = m->vertex_count;
     b->tone = malloc(((size_t)m->vertex_count + 1) * sizeof *b->tone);
     b->band = malloc((size_t)m->vertex_count + 1);
-    if (!b->tone || !b->band) {
+    if (!b->tone || !b->band || number_edges(b, m) != 0) {
         npr_bins_free(b);
         return -1;
     }
@@ -55,6 +107,8 @@ void npr_bins_free(npr_bins *b)
 {
     free(b->tone);
     free(b->band);
+    free(b->face_edge);
+    free(b->edge_cut);
     for (int k = 0; k < NPR_BINS_MAX_LEVELS; k++)
         free(b->bin[k]);
     free(b->new_pos);
@@ -171,11 +225,13 @@ static int push(npr_bins *b, int k, uint32_t i0, uint32_t i1, uint32_t i2)
     return 0;
 }
 
-/* Splits face f, whose bands run from lo to hi > lo. */
-static int split_face(npr_bins *b, const npr_mesh *m, const uint32_t *v,
-                      int lo, int hi)
+/* Splits face f (corners v = m's indices of f), whose bands run from lo
+ * to hi > lo. */
+static int split_face(npr_bins *b, const npr_mesh *m, size_t f, int lo,
+                      int hi)
 {
     const int L = b->levels;
+    const uint32_t *v = m->indices + 3 * f;
     ring_vertex ring[3 + 3 * NPR_BINS_MAX_LEVELS];
     int n = 0;
     if (grow_new(b, b->new_count + 3 * (size_t)(hi - lo)) != 0)
@@ -186,19 +242,53 @@ static int split_face(npr_bins *b, const npr_mesh *m, const uint32_t *v,
         uint32_t a = v[e], c = v[(e + 1) % 3];
         double ta = b->tone[a], tc = b->tone[c];
         ring[n++] = (ring_vertex){a, ta};
-        if (ta < tc) {
-            for (int k = lo + 1; k <= hi; k++) {
-                double t = npr_bins_boundary(k, L);
-                if (t > ta && t < tc)
-                    ring[n++] = (ring_vertex){cut_edge(b, m, a, c, t), t};
+        if (b->copy_cuts) {
+            /* The 2004 program's own copies, made in walking order. */
+            if (ta < tc) {
+                for (int k = lo + 1; k <= hi; k++) {
+                    double t = npr_bins_boundary(k, L);
+                    if (t > ta && t < tc)
+                        ring[n++] =
+                            (ring_vertex){cut_edge(b, m, a, c, t), t};
+                }
+            } else if (ta > tc) {
+                for (int k = hi; k > lo; k--) {
+                    double t = npr_bins_boundary(k, L);
+                    if (t > tc && t < ta)
+                        ring[n++] =
+                            (ring_vertex){cut_edge(b, m, a, c, t), t};
+                }
             }
-        } else if (ta > tc) {
-            for (int k = hi; k > lo; k--) {
-                double t = npr_bins_boundary(k, L);
-                if (t > tc && t < ta)
-                    ring[n++] = (ring_vertex){cut_edge(b, m, a, c, t), t};
-            }
+            continue;
         }
+        if (ta == tc)
+            continue;
+        /* The edge's boundaries, in rising tone k0 .. k1: those strictly
+         * between its end tones, which the face's lo .. hi always hold. */
+        double tlo = ta < tc ? ta : tc, thi = ta < tc ? tc : ta;
+        int k0 = lo + 1, k1 = hi;
+        while (k0 <= hi && !(npr_bins_boundary(k0, L) > tlo))
+            k0++;
+        while (k1 >= k0 && !(npr_bins_boundary(k1, L) < thi))
+            k1--;
+        if (k1 < k0)
+            continue;
+        uint32_t *cut = &b->edge_cut[b->face_edge[3 * f + e]];
+        if (*cut == UINT32_MAX) {
+            /* The edge's first face makes its cuts, in rising tone
+             * whichever way the face walks it. */
+            *cut = b->vertex_count + b->new_count;
+            for (int k = k0; k <= k1; k++)
+                cut_edge(b, m, a, c, npr_bins_boundary(k, L));
+        }
+        if (ta < tc)
+            for (int k = k0; k <= k1; k++)
+                ring[n++] = (ring_vertex){*cut + (uint32_t)(k - k0),
+                                          npr_bins_boundary(k, L)};
+        else
+            for (int k = k1; k >= k0; k--)
+                ring[n++] = (ring_vertex){*cut + (uint32_t)(k - k0),
+                                          npr_bins_boundary(k, L)};
     }
     /* Band k's piece: the ring's vertices with tones in [k/L, (k+1)/L], in
      * ring order (the piece is convex and its vertices lie on the face's
@@ -233,6 +323,8 @@ int npr_bins_build(npr_bins *b, const npr_mesh *m)
         b->bin_len[k] = 0;
     b->new_count = 0;
     b->split_faces = 0;
+    if (!b->copy_cuts)
+        memset(b->edge_cut, 0xff, (size_t)b->edge_count * sizeof *b->edge_cut);
     int rc = 0;
     for (uint32_t f = 0; f < m->face_count && rc == 0; f++) {
         const uint32_t *v = m->indices + 3 * (size_t)f;
@@ -254,7 +346,7 @@ int npr_bins_build(npr_bins *b, const npr_mesh *m)
             continue;
         }
         b->split_faces++;
-        rc = split_face(b, m, v, lo, hi);
+        rc = split_face(b, m, f, lo, hi);
     }
     return rc;
 }

@@ -29,11 +29,18 @@
  *     two end vertices (the lower index first) and the boundary tone, in
  *     double, so the two faces of an edge cut it at bit-identical points
  *     and a closed mesh stays closed (no cracks, no T-junctions);
+ *   - a cut point is a function of its edge and its boundary alone (the
+ *     boundaries strictly between the edge's two end tones), so the faces
+ *     of an edge share one new vertex for it: the first face to reach the
+ *     edge makes its cuts, in rising tone, and the others index them. The
+ *     edges are numbered once, at init, from the mesh's faces;
  *   - a vertex exactly on a boundary makes no zero-area piece: a face
  *     only touching a band (at a vertex or along an edge) is not cut for
  *     it.
- * New vertices are not shared between the two faces of an edge (that would
- * need an edge table each frame); they are bit-identical copies.
+ * The 2004 program did not share them: each face made its own bit-identical
+ * copies. copy_cuts = 1 (set after npr_bins_init) makes them so again, the
+ * same bits on more vertices, for test.pencil_2004, the reference that
+ * pencil.bins' frames are held to.
  */
 #ifndef NPR_PENCIL_BINS_H
 #define NPR_PENCIL_BINS_H
@@ -63,9 +70,14 @@ typedef struct npr_bins {
     uint32_t *new_edge;
     uint32_t new_count;
     uint32_t split_faces; /* faces cut this frame */
-    /* Internal: each vertex's band, and the capacities of the growable
-     * buffers, kept between frames. */
+    int copy_cuts;        /* 1: a face's own copies of its edges' cuts */
+    /* Internal: each vertex's band; the edge of each face's corner e
+     * (corners e, e + 1) and, per edge, its first new vertex this build
+     * (its cuts follow in rising tone) or UINT32_MAX; the capacities of
+     * the growable buffers, kept between frames. */
     uint8_t *band;
+    uint32_t *face_edge, *edge_cut;
+    uint32_t edge_count;
     size_t bin_cap[NPR_BINS_MAX_LEVELS], new_cap;
 } npr_bins;
 

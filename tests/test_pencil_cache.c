@@ -2,15 +2,18 @@
  * pencil.bins against test.pencil_2004, the variant as it was before it
  * kept its bins between frames (variants/pencil_bins.c says what changed:
  * the bins re-made only when the light moves in object space, one
- * interleaved vertex buffer, 16-bit indices where they fit).
+ * interleaved vertex buffer, 16-bit indices where they fit, and each cut
+ * edge's new vertex shared by its faces where the old code gave each face
+ * its own copy).
  *
  * Proves: every frame pencil.bins draws is byte-identical to the old
  * code's, along an orbit and a dolly, at 2, 4 and 8 levels, with the light
  * fixed to the model (light=object: binned once, never again) and to the
  * camera (light=camera: re-binned each frame), frame after frame in one
  * cell and after jumps back and forward along the path, on the bunny and
- * (a second mesh) the torus. Levels 2 keep the bunny's vertices under 65536
- * (16-bit indices); levels 8 cut enough faces to go over (32-bit).
+ * (a second mesh) the torus, and at 16 levels, where the bunny's vertices
+ * and the shared cut points number over 65536 (32-bit indices; at 2 to 8
+ * levels they fit 16 bits).
  *
  * The reference is the old code itself, kept as a test-only variant,
  * rather than checksums of frames the old build drew: llvmpipe's output
@@ -120,6 +123,12 @@ static void frames_match_the_old_code_with_the_light_on_the_camera(
     }
 }
 
+static void frames_match_the_old_code_past_16_bit_indices(void **state)
+{
+    check(*state, "bunny", "orbit", "camera", 16);
+    check(*state, "bunny", "dolly", "object", 16);
+}
+
 static void frames_match_the_old_code_on_a_second_mesh(void **state)
 {
     check(*state, "torus", "orbit", "camera", 4);
@@ -133,6 +142,7 @@ int main(void)
             frames_match_the_old_code_with_the_light_on_the_model),
         cmocka_unit_test(
             frames_match_the_old_code_with_the_light_on_the_camera),
+        cmocka_unit_test(frames_match_the_old_code_past_16_bit_indices),
         cmocka_unit_test(frames_match_the_old_code_on_a_second_mesh),
     };
     return cmocka_run_group_tests(tests, gl_test_group_setup,

@@ -2,7 +2,8 @@
  * test.pencil_2004: pencil.bins as it was before it cached its bins, kept
  * so that tests/test_pencil_cache.c can hold pencil.bins' frames to it
  * byte for byte. It is the 2004 program's way exactly: every frame the
- * tones, the binning and the cutting (algorithms/pencil_bins.h), the new
+ * tones, the binning and the cutting (algorithms/pencil_bins.h) with each
+ * face's own copies of its edges' cut points (copy_cuts), the new
  * vertices and all the indices uploaded, one draw call per band, no flush
  * between. No research result uses it; measure pencil.bins.
  */
@@ -76,6 +77,8 @@ static int setup(const npr_scene *scene, void **out, char *err,
         teardown(s);
         return -1;
     }
+    /* Each face its own copies of its edges' cuts, as in 2004. */
+    s->bins.copy_cuts = 1;
     gl.GenVertexArrays(1, &s->vao);
     gl.GenBuffers(2, s->vbo);
     gl.GenBuffers(1, &s->ibo);
