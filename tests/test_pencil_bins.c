@@ -7,7 +7,9 @@
  * they name; a closed mesh stays closed after splitting (no crack, no
  * T-junction: welding bit-identical positions leaves no border edge);
  * vertices exactly on boundaries make no zero-area piece; one band splits
- * nothing; tones follow the shaders' rule, NaN included.
+ * nothing; tones follow the shaders' rule, NaN included; the faces of a cut
+ * edge share one new vertex per boundary, and the pieces drawn, vertex by
+ * vertex and bit for bit, are those of each face's own copies (copy_cuts).
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -323,6 +325,79 @@ static void tones_follow_the_shader_rule(void **unused)
     npr_mesh_free(&m);
 }
 
+typedef struct cut_key {
+    uint32_t e0, e1;
+    float tone;
+} cut_key;
+
+static int cut_key_cmp(const void *pa, const void *pb)
+{
+    const cut_key *a = pa, *b = pb;
+    if (a->e0 != b->e0)
+        return a->e0 < b->e0 ? -1 : 1;
+    if (a->e1 != b->e1)
+        return a->e1 < b->e1 ? -1 : 1;
+    return (a->tone > b->tone) - (a->tone < b->tone);
+}
+
+static const float *nrm_of(const npr_bins *b, const npr_mesh *m, uint32_t i)
+{
+    return i < b->vertex_count ? m->normals + 3 * (size_t)i
+                               : b->new_nrm + 3 * (size_t)(i - b->vertex_count);
+}
+
+static void cut_edges_share_their_new_vertices_with_the_same_bits(
+    void **unused)
+{
+    npr_mesh m;
+    assert_int_equal(npr_shape_bumpy(&m, 20000), 0);
+    assert_int_equal(npr_mesh_vertex_normals(&m), 0);
+    static const int levels[] = {2, 5, 16};
+    for (int li = 0; li < 3; li++) {
+        npr_bins sh, cp;
+        assert_int_equal(npr_bins_init(&sh, &m, levels[li]), 0);
+        assert_int_equal(npr_bins_init(&cp, &m, levels[li]), 0);
+        cp.copy_cuts = 1;
+        const float l[3] = {0.36f, 0.48f, 0.8f};
+        npr_bins_tones(&sh, &m, l);
+        npr_bins_tones(&cp, &m, l);
+        assert_int_equal(npr_bins_build(&sh, &m), 0);
+        assert_int_equal(npr_bins_build(&cp, &m), 0);
+        assert_true(sh.split_faces > 100);
+        assert_int_equal(sh.split_faces, cp.split_faces);
+        /* A closed mesh's cut edge has two faces: half the copies. */
+        assert_int_equal(2 * sh.new_count, cp.new_count);
+        /* One new vertex per (edge, boundary): sorted, no two alike. */
+        cut_key *key = malloc(((size_t)sh.new_count + 1) * sizeof *key);
+        assert_non_null(key);
+        for (uint32_t i = 0; i < sh.new_count; i++)
+            key[i] = (cut_key){sh.new_edge[2 * i], sh.new_edge[2 * i + 1],
+                               sh.new_tone[i]};
+        qsort(key, sh.new_count, sizeof *key, cut_key_cmp);
+        for (uint32_t i = 1; i < sh.new_count; i++)
+            assert_int_not_equal(cut_key_cmp(&key[i - 1], &key[i]), 0);
+        free(key);
+        /* The same triangles in the same order, their corners' positions,
+         * normals and tones bit for bit. */
+        for (int k = 0; k < levels[li]; k++) {
+            assert_int_equal(sh.bin_len[k], cp.bin_len[k]);
+            for (size_t i = 0; i < sh.bin_len[k]; i++) {
+                uint32_t a = sh.bin[k][i], c = cp.bin[k][i];
+                assert_int_equal(a < sh.vertex_count, c < cp.vertex_count);
+                assert_memory_equal(pos_of(&sh, &m, a), pos_of(&cp, &m, c),
+                                    3 * sizeof(float));
+                assert_memory_equal(nrm_of(&sh, &m, a), nrm_of(&cp, &m, c),
+                                    3 * sizeof(float));
+                double ta = tone_of(&sh, a), tc = tone_of(&cp, c);
+                assert_memory_equal(&ta, &tc, sizeof ta);
+            }
+        }
+        npr_bins_free(&sh);
+        npr_bins_free(&cp);
+    }
+    npr_mesh_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -333,6 +408,8 @@ int main(void)
             tones_on_boundaries_keep_the_mesh_closed_without_slivers),
         cmocka_unit_test(one_band_splits_nothing),
         cmocka_unit_test(tones_follow_the_shader_rule),
+        cmocka_unit_test(
+            cut_edges_share_their_new_vertices_with_the_same_bits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
