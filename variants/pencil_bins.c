@@ -17,15 +17,18 @@
  * the 2004 program did.
  *
  * What reaches GL is made cheap for llvmpipe without changing a pixel:
- * positions and normals interleaved in one buffer (the mesh's once, the
- * new vertices after them when the bins change), 16-bit indices while
+ * each cut edge's new vertices shared by its faces (pencil_bins.h), so
+ * half as many new vertices to upload and transform; positions and
+ * normals interleaved in one buffer (the mesh's once, the new vertices
+ * after them when the bins change), 16-bit indices while
  * the mesh's and the new vertices number at most 65536, and no upload at
  * all while the bins stand. One draw a band and no flush between: cutting
  * the draws into split= parts with flushes (mesh_gl.h) measured slower
  * here (README, pencil.bins' speed). The triangles, their order and their
- * vertices' bits are those of re-binning every frame, so every frame is
- * byte-identical to test.pencil_2004's (the variant before its cache),
- * which tests/test_pencil_cache.c checks.
+ * vertices' bits are those of re-binning every frame with each face's own
+ * copies of its cuts (only the indices naming them differ), so every
+ * frame is byte-identical to test.pencil_2004's (the variant before its
+ * cache and its shared cuts), which tests/test_pencil_cache.c checks.
  */
 #include <stdio.h>
 #include <stdlib.h>
