@@ -88,8 +88,10 @@ target_compile_definitions(npr_algorithms PUBLIC
   NPR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   NPR_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   NPR_COMPILER="${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION}")
+# silhouette.tree searches with a second thread.
+find_package(Threads REQUIRED)
 target_link_libraries(npr_algorithms PUBLIC PkgConfig::CGLM
-  meshoptimizer::meshoptimizer ${MATH_LIBRARY})
+  meshoptimizer::meshoptimizer ${MATH_LIBRARY} Threads::Threads)
 npr_layer_options(npr_algorithms)
 # silhouette.tree decides its edges with a copy of npr_sil_test_d's
 # arithmetic: without fused multiply-adds in either (as -march= could

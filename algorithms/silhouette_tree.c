@@ -72,6 +72,8 @@
 
 #include <assert.h>
 #include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -104,6 +106,15 @@
 #define INNER UINT16_MAX
 /* Enough for any tree of median splits on 2^32 runs. */
 #define MAX_DEPTH 64
+/* The search is cut into at most TASKS_MAX subtrees (tasks), the largest
+ * split in two while it has at least 2 TASK_MIN_EDGES edges: bumpy-1m's
+ * 1.5 million edges make 32 tasks of 44,000-50,000, bumpy-100k's 150,000
+ * make 8, and a tree under 32,768 edges is one task, searched on the
+ * calling thread alone (a wake-up costs more than its search). Two
+ * threads take tasks as they finish them, so 32 for 2 balances the
+ * silhouette, not the edges. */
+#define TASKS_MAX 32
+#define TASK_MIN_EDGES 16384u
 
 /* A node as the builder makes it; the search reads them in pairs. */
 typedef struct node {
@@ -138,6 +149,29 @@ typedef struct pair {
 } pair;
 _Static_assert(sizeof(pair) == 64, "a pair is one cache line");
 
+/* The subtree under node `child` of pair `pair`; the task writes its
+ * candidates to out[off] on, off being the edges of the tasks before it,
+ * so that no task can reach the next one's slice. */
+typedef struct task {
+    uint32_t pair, child, edges, off;
+} task;
+
+struct job;
+
+/* The second thread and its handoff. gen, quit and job are the mutex's;
+ * next is (generation << 32) | the next task to take, done the tasks
+ * finished in this generation. */
+typedef struct worker {
+    pthread_t thread;
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    uint32_t gen;
+    int quit;
+    struct job *job;
+    _Atomic uint64_t next;
+    _Atomic uint32_t done;
+} worker;
+
 struct npr_sil_tree {
     const npr_sil_mesh *s;
     pair *pairs;         /* pairs[0] holds the root and an empty leaf */
@@ -145,7 +179,14 @@ struct npr_sil_tree {
     uint32_t node_count, edge_count;
     double r;            /* >= R + |o|_1 in every node (R: |p - o| +
                             |dt| there), for the margin */
+    task tasks[TASKS_MAX];
+    uint32_t task_count;
+    int threads;         /* 1 or 2 (npr_sil_tree_set_threads) */
+    worker *w;           /* NULL: one task, or no thread could start */
 };
+
+static void worker_start(npr_sil_tree *t);
+static void worker_stop(npr_sil_tree *t);
 
 /* A leaf to be: edges first .. first + count - 1, all TESTED or FLIPPED,
  * and its split key (normal sum, weighted mean position). */
@@ -517,6 +558,57 @@ static void store_pairs(const node *nodes, uint32_t count, pair *out)
     }
 }
 
+/* Edges under node c of pair p. */
+static uint32_t subtree_edges(const pair *pairs, uint32_t p, int c)
+{
+    const pair *pr = &pairs[p];
+    if (pr->count[c] != INNER)
+        return pr->count[c];
+    return subtree_edges(pairs, pr->link[c], 0) +
+           subtree_edges(pairs, pr->link[c], 1);
+}
+
+/* Cuts the tree into tasks (TASKS_MAX's comment), in left-to-right
+ * order, each a whole subtree: the nodes above them are not tested (they
+ * can only skip what their subtrees' roots would, less often: a node's
+ * normals include its children's). */
+static void make_tasks(npr_sil_tree *t)
+{
+    t->task_count = 0;
+    if (t->node_count == 0)
+        return;
+    t->tasks[0] = (task){.pair = 0, .child = 0,
+                         .edges = subtree_edges(t->pairs, 0, 0)};
+    t->task_count = 1;
+    while (t->task_count < TASKS_MAX) {
+        uint32_t big = UINT32_MAX;
+        for (uint32_t k = 0; k < t->task_count; k++) {
+            const task *tk = &t->tasks[k];
+            if (t->pairs[tk->pair].count[tk->child] == INNER &&
+                tk->edges >= 2 * TASK_MIN_EDGES &&
+                (big == UINT32_MAX || tk->edges > t->tasks[big].edges))
+                big = k;
+        }
+        if (big == UINT32_MAX)
+            break;
+        uint32_t below = t->pairs[t->tasks[big].pair].link[t->tasks[big].child];
+        memmove(&t->tasks[big + 2], &t->tasks[big + 1],
+                (t->task_count - big - 1) * sizeof *t->tasks);
+        for (int c = 0; c < 2; c++)
+            t->tasks[big + c] = (task){.pair = below, .child = (uint32_t)c,
+                                       .edges = subtree_edges(t->pairs,
+                                                              below, c)};
+        t->task_count++;
+    }
+    uint32_t off = 0;
+    for (uint32_t k = 0; k < t->task_count; k++) {
+        t->tasks[k].off = off;
+        off += t->tasks[k].edges;
+    }
+    NPR_CHECK(off == t->edge_count, "tasks hold %u of the tree's %u edges",
+              (unsigned)off, (unsigned)t->edge_count);
+}
+
 npr_sil_tree *npr_sil_tree_create(const npr_sil_mesh *s)
 {
     NPR_CHECK(s && s->mesh && s->adj && s->cls && s->faces && s->normals_d,
@@ -567,6 +659,10 @@ npr_sil_tree *npr_sil_tree_create(const npr_sil_mesh *s)
     t->node_count = b.count;
     t->edge_count = b.nedges;
     t->r = b.r;
+    t->threads = 2;
+    make_tasks(t);
+    if (t->task_count > 1)
+        worker_start(t);
     free(b.nodes);
     free(b.runs);
     free(b.pairs);
@@ -583,9 +679,15 @@ void npr_sil_tree_destroy(npr_sil_tree *t)
 {
     if (!t)
         return;
+    worker_stop(t);
     free(t->pairs);
     free(t->edges);
     free(t);
+}
+
+uint32_t npr_sil_tree_tasks(const npr_sil_tree *t)
+{
+    return t->task_count ? t->task_count : 1;
 }
 
 size_t npr_sil_tree_bytes(const npr_sil_tree *t)
@@ -715,17 +817,18 @@ static int edge_test(const leaf_edge *x, const npr_sil_view *v)
     return s0 * s1 <= 0;
 }
 
-/* Tests the sibling pair at p: pushes the pairs below nodes that are not
- * skipped, appends the edges of leaves that are not. */
+/* Tests the nodes of the sibling pair at p that `mask` names (bit c for
+ * node c): pushes the pairs below nodes that are not skipped, appends the
+ * leaf_edge indices of leaves that are not. */
 static void visit_pair(const npr_sil_tree *t, const npr_sil_view *v,
                        double persp, double margin, uint32_t p,
-                       uint32_t *stack, uint32_t *sp, uint32_t *out,
-                       uint32_t *cand)
+                       unsigned mask, uint32_t *stack, uint32_t *sp,
+                       uint32_t *out, uint32_t *cand)
 {
     const pair *pr = &t->pairs[p];
     unsigned skipped = pair_skipped(pr, v->eye, persp, margin);
     for (int c = 0; c < 2; c++) {
-        if (skipped & (1u << c))
+        if ((skipped & (1u << c)) || !(mask & (1u << c)))
             continue;
         if (pr->count[c] == INNER) {
             NPR_CHECK(*sp < STACK_CAP, "traversal stack full (%d)", STACK_CAP);
@@ -738,45 +841,191 @@ static void visit_pair(const npr_sil_tree *t, const npr_sil_view *v,
     }
 }
 
+/* One find: what every task reads, and what each writes of its own. */
+typedef struct job {
+    const npr_sil_tree *t;
+    const npr_sil_view *v;
+    uint32_t *out;
+    double margin, persp;
+    uint32_t cand[TASKS_MAX];  /* task k's candidates */
+    uint32_t found[TASKS_MAX]; /* its silhouette edges, at out[off] on */
+} job;
+
+/* Task k: the subtree's leaves that are not skipped, depth first with
+ * the FIFO of prefetched pairs, their leaf_edge indices into out[] from
+ * the task's offset on; then npr_sil_test_d's test on each, the edges
+ * found kept in place at the front of the slice. */
+static void run_task(job *j, uint32_t k)
+{
+    const npr_sil_tree *t = j->t;
+    const npr_sil_view *v = j->v;
+    const task *tk = &t->tasks[k];
+    uint32_t *out = j->out + tk->off, cand = 0;
+    uint32_t stack[STACK_CAP], sp = 0;
+    uint32_t fifo[LAG], head = 0, len = 0;
+    visit_pair(t, v, j->persp, j->margin, tk->pair, 1u << tk->child, stack,
+               &sp, out, &cand);
+    for (;;) {
+        uint32_t p;
+        if (sp > STACK_SOFT) {
+            p = stack[--sp];
+        } else {
+            while (len < LAG && sp > 0) {
+                uint32_t q = stack[--sp];
+                PREFETCH(&t->pairs[q]);
+                fifo[(head + len++) % LAG] = q;
+            }
+            if (len == 0)
+                break;
+            p = fifo[head];
+            head = (head + 1) % LAG;
+            len--;
+        }
+        visit_pair(t, v, j->persp, j->margin, p, 3u, stack, &sp, out,
+                   &cand);
+    }
+    uint32_t n = 0;
+    for (uint32_t i = 0; i < cand; i++) {
+        if (i + AHEAD < cand)
+            PREFETCH(&t->edges[out[i + AHEAD]]);
+        const leaf_edge *x = &t->edges[out[i]];
+        if (edge_test(x, v))
+            out[n++] = x->edge;
+    }
+    j->cand[k] = cand;
+    j->found[k] = n;
+}
+
+/* Takes tasks of generation gen from w->next and runs them until none is
+ * left; a claim fails once the generation has moved on, so a thread that
+ * comes late to a find never touches the next one's job. */
+static void take_tasks(worker *w, job *j, uint32_t gen, uint32_t tasks)
+{
+    for (;;) {
+        uint64_t cur = atomic_load_explicit(&w->next, memory_order_relaxed);
+        do {
+            if ((uint32_t)(cur >> 32) != gen || (uint32_t)cur >= tasks)
+                return;
+        } while (!atomic_compare_exchange_weak_explicit(
+            &w->next, &cur, cur + 1, memory_order_acquire,
+            memory_order_relaxed));
+        run_task(j, (uint32_t)cur);
+        atomic_fetch_add_explicit(&w->done, 1, memory_order_release);
+    }
+}
+
+/* The second thread: sleeps on the condition variable until a find
+ * publishes a new generation, then takes that find's tasks. */
+static void *worker_main(void *arg)
+{
+    npr_sil_tree *t = arg;
+    worker *w = t->w;
+    uint32_t seen = 0;
+    pthread_mutex_lock(&w->mu);
+    for (;;) {
+        while (w->gen == seen && !w->quit)
+            pthread_cond_wait(&w->cv, &w->mu);
+        if (w->quit)
+            break;
+        seen = w->gen;
+        job *j = w->job;
+        pthread_mutex_unlock(&w->mu);
+        take_tasks(w, j, seen, t->task_count);
+        pthread_mutex_lock(&w->mu);
+    }
+    pthread_mutex_unlock(&w->mu);
+    return NULL;
+}
+
+static void worker_start(npr_sil_tree *t)
+{
+    worker *w = calloc(1, sizeof *w);
+    if (!w)
+        return;
+    atomic_init(&w->next, 0);
+    atomic_init(&w->done, 0);
+    if (pthread_mutex_init(&w->mu, NULL) != 0) {
+        free(w);
+        return;
+    }
+    if (pthread_cond_init(&w->cv, NULL) != 0) {
+        pthread_mutex_destroy(&w->mu);
+        free(w);
+        return;
+    }
+    t->w = w;
+    if (pthread_create(&w->thread, NULL, worker_main, t) != 0) {
+        pthread_cond_destroy(&w->cv);
+        pthread_mutex_destroy(&w->mu);
+        free(w);
+        t->w = NULL;
+    }
+}
+
+static void worker_stop(npr_sil_tree *t)
+{
+    worker *w = t->w;
+    if (!w)
+        return;
+    pthread_mutex_lock(&w->mu);
+    w->quit = 1;
+    pthread_mutex_unlock(&w->mu);
+    pthread_cond_signal(&w->cv);
+    pthread_join(w->thread, NULL);
+    pthread_cond_destroy(&w->cv);
+    pthread_mutex_destroy(&w->mu);
+    free(w);
+    t->w = NULL;
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+#define CPU_RELAX() __builtin_ia32_pause()
+#else
+#define CPU_RELAX() ((void)0)
+#endif
+
+void npr_sil_tree_set_threads(npr_sil_tree *t, int threads)
+{
+    NPR_CHECK(t && (threads == 1 || threads == 2),
+              "npr_sil_tree_set_threads takes 1 or 2 threads, not %d",
+              threads);
+    t->threads = threads;
+}
+
 uint32_t npr_sil_tree_find(const npr_sil_tree *t, const npr_sil_view *v,
                            uint32_t *out, uint32_t *tested)
 {
-    double margin = frame_margin(t, v), persp = v->ortho ? 0.0 : 1.0;
-    uint32_t cand = 0;
-    /* First the tree: the edges of the leaves that are not skipped go to
-     * out[]. The root is pair 0, whose second node is an empty leaf. */
-    if (t->node_count > 0) {
-        uint32_t stack[STACK_CAP], sp = 0;
-        uint32_t fifo[LAG], head = 0, len = 0;
-        stack[sp++] = 0;
-        for (;;) {
-            uint32_t p;
-            if (sp > STACK_SOFT) {
-                p = stack[--sp];
-            } else {
-                while (len < LAG && sp > 0) {
-                    uint32_t q = stack[--sp];
-                    PREFETCH(&t->pairs[q]);
-                    fifo[(head + len++) % LAG] = q;
-                }
-                if (len == 0)
-                    break;
-                p = fifo[head];
-                head = (head + 1) % LAG;
-                len--;
-            }
-            visit_pair(t, v, persp, margin, p, stack, &sp, out, &cand);
-        }
+    job j = {.t = t, .v = v, .out = out, .margin = frame_margin(t, v),
+             .persp = v->ortho ? 0.0 : 1.0};
+    uint32_t tasks = t->task_count;
+    worker *w = t->w;
+    if (tasks > 1 && w && t->threads == 2) {
+        /* Publish the job under the mutex (the worker reads it there with
+         * the generation), start the worker, and take tasks alongside. */
+        pthread_mutex_lock(&w->mu);
+        uint32_t gen = ++w->gen;
+        w->job = &j;
+        atomic_store_explicit(&w->done, 0, memory_order_relaxed);
+        atomic_store_explicit(&w->next, (uint64_t)gen << 32,
+                              memory_order_relaxed);
+        pthread_mutex_unlock(&w->mu);
+        pthread_cond_signal(&w->cv);
+        take_tasks(w, &j, gen, tasks);
+        /* The worker's last task is short; it is not worth a sleep. */
+        while (atomic_load_explicit(&w->done, memory_order_acquire) < tasks)
+            CPU_RELAX();
+    } else {
+        for (uint32_t k = 0; k < tasks; k++)
+            run_task(&j, k);
     }
-    /* Then npr_sil_test_d's test on each, the edges found kept in place
-     * (n <= j). */
-    uint32_t n = 0;
-    for (uint32_t j = 0; j < cand; j++) {
-        if (j + AHEAD < cand)
-            PREFETCH(&t->edges[out[j + AHEAD]]);
-        const leaf_edge *x = &t->edges[out[j]];
-        if (edge_test(x, v))
-            out[n++] = x->edge;
+    /* The slices' silhouette edges, one after another in task order: the
+     * list does not depend on which thread ran which task. */
+    uint32_t n = 0, cand = 0;
+    for (uint32_t k = 0; k < tasks; k++) {
+        memmove(&out[n], &out[t->tasks[k].off],
+                (size_t)j.found[k] * sizeof *out);
+        n += j.found[k];
+        cand += j.cand[k];
     }
     if (tested)
         *tested = cand;

@@ -29,9 +29,17 @@
  * adjacency edge more, and 32 per leaf, for the time of
  * npr_sil_tree_create.
  *
- * Thread safety: npr_sil_tree_find keeps no state in the tree (its
- * traversal stack is local), so any number of threads may search one
- * tree at once, each with its own `out`.
+ * Threads: the search is cut into up to 32 subtrees (tasks), each
+ * writing its candidates to its own slice of `out`, and the silhouette
+ * edges are gathered in task order, so the list is the same, element for
+ * element, whichever thread ran which task and with one thread or two.
+ * A tree of more than one task (32,768 edges or more) owns a second
+ * thread, started by npr_sil_tree_create and joined by
+ * npr_sil_tree_destroy, that sleeps between searches; a search wakes it
+ * and both take tasks. So with two threads (the default) one search at a
+ * time may run on a tree; with npr_sil_tree_set_threads(t, 1) the search
+ * keeps no state in the tree and any number of threads may search it at
+ * once, each with its own `out`.
  */
 #ifndef NPR_SILHOUETTE_TREE_H
 #define NPR_SILHOUETTE_TREE_H
@@ -46,20 +54,30 @@ typedef struct npr_sil_tree npr_sil_tree;
 /* Builds the hierarchy over s's TESTED and FLIPPED edges. s (and its mesh
  * and adjacency) must outlive the tree and not change while it lives. A
  * mesh with no such edge gives an empty tree, whose search finds nothing.
- * Returns NULL on out of memory; the caller frees the tree with
+ * Returns NULL on out of memory (a thread that cannot start is not an
+ * error: the tree searches with one); the caller frees the tree with
  * npr_sil_tree_destroy. */
 npr_sil_tree *npr_sil_tree_create(const npr_sil_mesh *s);
 
-/* Frees t; NULL is a no-op. */
+/* Searches with 1 thread (the calling one) or 2 (it and the tree's
+ * own, the default). A tree that could not start its thread, or of one
+ * task, searches with one either way. Not while a search runs. */
+void npr_sil_tree_set_threads(npr_sil_tree *t, int threads);
+
+/* Frees t, joining its thread; NULL is a no-op. */
 void npr_sil_tree_destroy(npr_sil_tree *t);
 
 /* Every silhouette edge for v: the same set as npr_sil_exact, without
- * duplicates, in the tree's order rather than edge order. `out` must hold
+ * duplicates, in the tree's order rather than edge order (the same order
+ * for the same view and tree, with either thread count). `out` must hold
  * s->adj->edge_count entries (the search also uses it for its
  * candidates). `tested`, unless NULL, gets how many edges npr_sil_test_d
  * decided in this call. Returns the count. */
 uint32_t npr_sil_tree_find(const npr_sil_tree *t, const npr_sil_view *v,
                            uint32_t *out, uint32_t *tested);
+
+/* How many tasks the search is cut into (1 for an empty tree). */
+uint32_t npr_sil_tree_tasks(const npr_sil_tree *t);
 
 /* Bytes the tree holds (its nodes and itself), for reporting. */
 size_t npr_sil_tree_bytes(const npr_sil_tree *t);

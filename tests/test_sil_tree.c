@@ -11,7 +11,10 @@
  * orthographic direction) exactly in the plane of a cube face, taken from
  * the mesh itself, makes that face's edges silhouettes in both; that it
  * decides fewer than a fifth of bumpy-100k's edges on every orbit frame;
- * that a mesh with only border edges gives an empty tree that finds
+ * that two threads and one give the same list, element for element, in
+ * every comparison above, with bumpy-100k and bumpy-1m cut into several
+ * tasks (so that the second thread takes part) and the small models
+ * into one; that a mesh with only border edges gives an empty tree that finds
  * nothing; and that the flat grid shows no silhouette from off its plane
  * (none of it tested) and all of its inner edges from in it.
  */
@@ -40,7 +43,7 @@ typedef struct fixture {
     float *normals;
     npr_sil_mesh sil;
     npr_sil_tree *tree;
-    uint32_t *found, *truth;
+    uint32_t *found, *truth, *single;
 } fixture;
 
 static void fixture_load(fixture *x, const char *name)
@@ -57,9 +60,15 @@ static void fixture_load(fixture *x, const char *name)
         npr_sil_mesh_build(&x->mesh, &x->adj, x->normals, &x->sil), 0);
     x->tree = npr_sil_tree_create(&x->sil);
     assert_non_null(x->tree);
+    /* Trees of 32,768 edges or more are searched by both threads. */
+    uint32_t tasks = npr_sil_tree_tasks(x->tree);
+    assert_true(tasks >= 1 && tasks <= 32);
+    assert_int_equal(tasks > 1, x->sil.tested >= 32768);
     size_t n = (size_t)x->adj.edge_count + 1;
     x->found = malloc(n * sizeof *x->found);
     x->truth = malloc(n * sizeof *x->truth);
+    x->single = malloc(n * sizeof *x->single);
+    assert_non_null(x->single);
     assert_non_null(x->found);
     assert_non_null(x->truth);
 }
@@ -73,6 +82,7 @@ static void fixture_free(fixture *x)
     free(x->normals);
     free(x->found);
     free(x->truth);
+    free(x->single);
 }
 
 static int cmp_u32(const void *a, const void *b)
@@ -81,13 +91,29 @@ static int cmp_u32(const void *a, const void *b)
     return (p > q) - (p < q);
 }
 
-/* Searches v both ways and fails, naming the first difference, unless the
- * sets are equal. Returns the silhouette count; *tested gets the tree's. */
+/* Searches v with the tree's two threads and with one, and fails unless
+ * the two lists are the same element for element, and unless their set
+ * is the exact search's, naming the first difference. Returns the
+ * silhouette count; *tested gets the tree's. */
 static uint32_t expect_same_set(fixture *x, const char *what,
                                 const npr_sil_view *v, uint32_t *tested)
 {
-    uint32_t t = UINT32_MAX;
+    uint32_t t = UINT32_MAX, t1 = UINT32_MAX;
     uint32_t n = npr_sil_tree_find(x->tree, v, x->found, &t);
+    npr_sil_tree_set_threads(x->tree, 1);
+    uint32_t n1 = npr_sil_tree_find(x->tree, v, x->single, &t1);
+    npr_sil_tree_set_threads(x->tree, 2);
+    if (n1 != n || t1 != t)
+        fail_msg("%s: eye (%.17g, %.17g, %.17g)%s: two threads find %u "
+                 "edges (%u tested), one %u (%u)",
+                 what, v->eye[0], v->eye[1], v->eye[2],
+                 v->ortho ? " ortho" : "", n, t, n1, t1);
+    for (uint32_t i = 0; i < n; i++)
+        if (x->found[i] != x->single[i])
+            fail_msg("%s: eye (%.17g, %.17g, %.17g)%s: at %u two threads "
+                     "give edge %u, one %u",
+                     what, v->eye[0], v->eye[1], v->eye[2],
+                     v->ortho ? " ortho" : "", i, x->found[i], x->single[i]);
     uint32_t m = npr_sil_exact(&x->sil, v, x->truth);
     qsort(x->found, n, sizeof *x->found, cmp_u32);
     for (uint32_t i = 0; i < n && i < m; i++)
