@@ -68,6 +68,8 @@
  * at a vertex makes LB <= 0 <= UB for the nodes holding that face: they
  * are searched, and npr_sil_test_d decides, ties included.
  */
+/* madvise and MADV_HUGEPAGE are not POSIX. */
+#define _DEFAULT_SOURCE
 #include "silhouette_tree.h"
 
 #include <assert.h>
@@ -76,6 +78,9 @@
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "check.h"
 
@@ -452,6 +457,25 @@ static void leaf_edge_fill(const npr_sil_mesh *s, uint32_t e, leaf_edge *x)
     x->edge = e;
 }
 
+/* The search's arrays, on 2 MB pages where the system gives them: its
+ * 19,000 scattered cache lines a frame (bumpy-1m) lie in 160 MB, which
+ * with 4 KB pages is as many page-table walks, mostly from DRAM, after
+ * llvmpipe's frame; 80 large pages stay in the TLB. Freed with free(). */
+static void *search_alloc(size_t bytes)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    enum { LARGE = 2u << 20 };
+    if (bytes >= LARGE) {
+        size_t n = (bytes + LARGE - 1) / LARGE * LARGE;
+        void *p = aligned_alloc(LARGE, n);
+        if (p)
+            (void)madvise(p, n, MADV_HUGEPAGE); /* a hint: may fail */
+        return p;
+    }
+#endif
+    return aligned_alloc(64, (bytes + 63) / 64 * 64);
+}
+
 /* Two consecutive nodes, from the array sized for them in advance. */
 static uint32_t new_pair(builder *b)
 {
@@ -643,9 +667,9 @@ npr_sil_tree *npr_sil_tree_create(const npr_sil_mesh *s)
         /* A root pair and a pair under each of the runs - 1 inner nodes. */
         b.cap = 2 * runs;
         b.nodes = malloc((size_t)b.cap * sizeof *b.nodes);
-        t->pairs = aligned_alloc(64, (size_t)runs * sizeof *t->pairs);
+        t->pairs = search_alloc((size_t)runs * sizeof *t->pairs);
         b.edges = t->edges =
-            aligned_alloc(64, (size_t)s->tested * sizeof *t->edges);
+            search_alloc((size_t)s->tested * sizeof *t->edges);
         b.edge_cap = s->tested;
         if (!b.nodes || !t->pairs || !t->edges)
             goto fail;
