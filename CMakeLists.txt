@@ -97,7 +97,8 @@ npr_layer_options(npr_algorithms)
 # arithmetic: without fused multiply-adds in either (as -march= could
 # allow), their signs are the same bit for bit.
 set_source_files_properties(algorithms/silhouette.c
-  algorithms/silhouette_tree.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+  algorithms/silhouette_tree.c algorithms/silhouette_tree_find.c
+  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 add_library(npr_results STATIC
   results/cell_family.c

@@ -708,7 +708,7 @@ static void one_line_cells_keep_their_params_and_spec_text(void **state)
               NULL, &l, 1);
     npr_cell_params_text(&l.cells[0], buf, sizeof buf);
     assert_string_equal(buf, "cool=#ffffff:warm=#f2c84b" GOOCH_REST
-                             ":width=3:color=#000000:crease=60");
+                             ":width=3:color=#000000:crease=60:threads=2");
     npr_cell_spec_text(&l.cells[0], buf, sizeof buf);
     assert_string_equal(
         buf, "model=bunny:shade=gooch.vertex:lines=silhouette.tree:faces=on:"
@@ -718,7 +718,8 @@ static void one_line_cells_keep_their_params_and_spec_text(void **state)
              "light_azimuth=-75:light_elevation=30:seed=1:sync=finish:"
              "opt=cache:lod=1:duration=0:captures=32:capture_stride=1:"
              "save=first:ref=off:cell_timeout=120:split=8:cool=#ffffff:"
-             "warm=#f2c84b" GOOCH_REST ":width=3:color=#000000:crease=60");
+             "warm=#f2c84b" GOOCH_REST
+             ":width=3:color=#000000:crease=60:threads=2");
     npr_cell_list_free(&l);
 
     /* a qualified key sets a one-line cell as a plain one would */
@@ -742,7 +743,7 @@ static void composite_cell_params_name_each_values_variant(void **state)
              "gooch.vertex.b=0.4:gooch.vertex.y=0.4:gooch.vertex.alpha=0.2:"
              "gooch.vertex.beta=0.6:silhouette.tree.width=2:"
              "silhouette.tree.color=#000000:silhouette.tree.crease=60:"
-             "silhouette.image.width=3:silhouette.image.color=#000000:"
+             "silhouette.tree.threads=2:silhouette.image.width=3:silhouette.image.color=#000000:"
              "silhouette.image.depth_threshold=0.02:"
              "silhouette.image.normal_threshold=60");
     char key[256];
