@@ -25,9 +25,9 @@
  *     double normals, the second negated on a FLIPPED edge), one cache
  *     line an edge, the leaves' edges one after another in the order the
  *     search meets the leaves, where npr_sil_test_d reads six arrays for
- *     an edge, three of them at random. edge_test below is
- *     npr_sil_test_d's arithmetic, operation for operation (negating a
- *     normal negates the dot product exactly, and its sign), and both
+ *     an edge, three of them at random. edge_test (silhouette_tree_find.c)
+ *     is npr_sil_test_d's arithmetic, operation for operation (negating a
+ *     normal negates the dot product exactly, and its sign), and the
  *     files are compiled without contraction into fused multiply-adds
  *     (CMakeLists.txt), so that its signs are npr_sil_test_d's, bit for
  *     bit.
@@ -59,10 +59,10 @@
  * is the true one when m . (x - p) > gamma_4 |x - p|. The stored values
  * are exact numbers for which the inequalities above hold exactly
  * (node_bound's slacks cover the float normals of the build and every
- * rounding there), and node_skipped evaluates LB and UB in double from
- * them with an error below 20 u (|q| + R), where the tree's R bounds
- * |p - o| + |dt| over every node, so that |x - p| <= |q| + R. A node is
- * skipped only when
+ * rounding there), and pair_skipped (silhouette_tree_find.c) evaluates LB
+ * and UB in double from them with an error below 20 u (|q| + R), where
+ * the tree's R bounds |p - o| + |dt| over every node, so that
+ * |x - p| <= |q| + R. A node is skipped only when
  *     LB > EPS (|q|_1 + R)   or   UB < -EPS (|q|_1 + R),   EPS = 1e-9,
  * more than 10^5 times both errors together: then every sign
  * npr_sil_test_d computes below the node is strictly the same, s0 s1 = 1,
@@ -536,7 +536,8 @@ static void make_tasks(npr_sil_tree *t)
         }
         if (big == UINT32_MAX)
             break;
-        uint32_t below = t->pairs[t->tasks[big].pair].link[t->tasks[big].child];
+        const task *tb = &t->tasks[big];
+        uint32_t below = t->pairs[tb->pair].link[tb->child];
         memmove(&t->tasks[big + 2], &t->tasks[big + 1],
                 (t->task_count - big - 1) * sizeof *t->tasks);
         for (int c = 0; c < 2; c++)
