@@ -25,13 +25,15 @@
  *     double normals, the second negated on a FLIPPED edge), one cache
  *     line an edge, the leaves' edges one after another in the order the
  *     search meets the leaves, where npr_sil_test_d reads six arrays for
- *     an edge, three of them at random. edge_test below is
- *     npr_sil_test_d's arithmetic, operation for operation (negating a
- *     normal negates the dot product exactly, and its sign), and both
+ *     an edge, three of them at random. edge_test (silhouette_tree_find.c)
+ *     is npr_sil_test_d's arithmetic, operation for operation (negating a
+ *     normal negates the dot product exactly, and its sign), and the
  *     files are compiled without contraction into fused multiply-adds
  *     (CMakeLists.txt), so that its signs are npr_sil_test_d's, bit for
  *     bit.
  *   - The node test is the paper's, made conservative for floating point.
+ *   - The search is cut into subtrees that two threads share (make_tasks,
+ *     npr_sil_tree_find), each writing to its own slice of the output.
  *
  * The node test. A node stands for the pairs (m, p) of its edges: for
  * each edge and each of its two faces, m = n / |n| for the face normal n
@@ -57,10 +59,10 @@
  * is the true one when m . (x - p) > gamma_4 |x - p|. The stored values
  * are exact numbers for which the inequalities above hold exactly
  * (node_bound's slacks cover the float normals of the build and every
- * rounding there), and node_skipped evaluates LB and UB in double from
- * them with an error below 20 u (|q| + R), where the tree's R bounds
- * |p - o| + |dt| over every node, so that |x - p| <= |q| + R. A node is
- * skipped only when
+ * rounding there), and pair_skipped (silhouette_tree_find.c) evaluates LB
+ * and UB in double from them with an error below 20 u (|q| + R), where
+ * the tree's R bounds |p - o| + |dt| over every node, so that
+ * |x - p| <= |q| + R. A node is skipped only when
  *     LB > EPS (|q|_1 + R)   or   UB < -EPS (|q|_1 + R),   EPS = 1e-9,
  * more than 10^5 times both errors together: then every sign
  * npr_sil_test_d computes below the node is strictly the same, s0 s1 = 1,
@@ -68,12 +70,18 @@
  * at a vertex makes LB <= 0 <= UB for the nodes holding that face: they
  * are searched, and npr_sil_test_d decides, ties included.
  */
+/* madvise and MADV_HUGEPAGE are not POSIX. */
+#define _DEFAULT_SOURCE
 #include "silhouette_tree.h"
+#include "silhouette_tree_impl.h"
 
 #include <assert.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "check.h"
 
@@ -90,21 +98,9 @@
  * (length up to 2) in the split key. The edges tested on bumpy-1m along
  * the orbit move by under 1% between 0.3 and 2. */
 #define POSITION_WEIGHT 1.0f
-/* The relative margin of a skip; see the bound above. */
-#define EPS 1e-9
 /* Cones wider than acos(MIN_COS) are not stored (their apexes would go
  * far away): such a node is always searched. */
 #define MIN_COS 1e-3
-/* The axis is stored as int16 (AXIS_SCALE times the unit vector), cos and
- * sin as uint16 in units of 1 / TRIG_SCALE. */
-#define AXIS_SCALE 32767.0
-#define AXIS_NORM_MAX 32768.0 /* >= |A| after rounding */
-#define TRIG_SCALE 65535.0
-/* node.count of an inner node. */
-#define INNER UINT16_MAX
-/* Enough for any tree of median splits on 2^32 runs. */
-#define MAX_DEPTH 64
-
 /* A node as the builder makes it; the search reads them in pairs. */
 typedef struct node {
     float o[3];     /* apex of the front cone */
@@ -116,36 +112,6 @@ typedef struct node {
     uint32_t link;  /* leaf: its first leaf_edge; inner: the left child,
                        the right is link + 1 */
 } node;
-
-/* What npr_sil_test_d reads of one edge of the tree: one cache line. */
-typedef struct leaf_edge {
-    double n0[3]; /* normals_d of its first face */
-    double n1[3]; /* of its second, negated on a FLIPPED edge */
-    float p[3];   /* its v0, as the mesh holds it */
-    uint32_t edge;
-} leaf_edge;
-_Static_assert(sizeof(leaf_edge) == 64, "a leaf edge is one cache line");
-
-/* Two siblings as the search reads them, member by member so that both
- * are tested at once: 64 bytes, one cache line (the array is aligned). */
-typedef struct pair {
-    float ox[2], oy[2], oz[2], dt[2];
-    int16_t ax[2], ay[2], az[2];
-    uint16_t cos_a[2], sin_a[2];
-    uint16_t count[2];
-    uint32_t link[2]; /* leaf: its first leaf_edge; inner: the pair
-                         below */
-} pair;
-_Static_assert(sizeof(pair) == 64, "a pair is one cache line");
-
-struct npr_sil_tree {
-    const npr_sil_mesh *s;
-    pair *pairs;         /* pairs[0] holds the root and an empty leaf */
-    leaf_edge *edges;    /* the leaves' edges, leaf after leaf */
-    uint32_t node_count, edge_count;
-    double r;            /* >= R + |o|_1 in every node (R: |p - o| +
-                            |dt| there), for the margin */
-};
 
 /* A leaf to be: edges first .. first + count - 1, all TESTED or FLIPPED,
  * and its split key (normal sum, weighted mean position). */
@@ -411,6 +377,25 @@ static void leaf_edge_fill(const npr_sil_mesh *s, uint32_t e, leaf_edge *x)
     x->edge = e;
 }
 
+/* The search's arrays, on 2 MB pages where the system gives them: its
+ * 19,000 scattered cache lines a frame (bumpy-1m) lie in 160 MB, which
+ * with 4 KB pages is as many page-table walks, mostly from DRAM, after
+ * llvmpipe's frame; 80 large pages stay in the TLB. Freed with free(). */
+static void *search_alloc(size_t bytes)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    enum { LARGE = 2u << 20 };
+    if (bytes >= LARGE) {
+        size_t n = (bytes + LARGE - 1) / LARGE * LARGE;
+        void *p = aligned_alloc(LARGE, n);
+        if (p)
+            (void)madvise(p, n, MADV_HUGEPAGE); /* a hint: may fail */
+        return p;
+    }
+#endif
+    return aligned_alloc(64, (bytes + 63) / 64 * 64);
+}
+
 /* Two consecutive nodes, from the array sized for them in advance. */
 static uint32_t new_pair(builder *b)
 {
@@ -517,6 +502,59 @@ static void store_pairs(const node *nodes, uint32_t count, pair *out)
     }
 }
 
+/* Edges under node c of pair p. */
+static uint32_t subtree_edges(const pair *pairs, uint32_t p, int c)
+{
+    const pair *pr = &pairs[p];
+    if (pr->count[c] != INNER)
+        return pr->count[c];
+    return subtree_edges(pairs, pr->link[c], 0) +
+           subtree_edges(pairs, pr->link[c], 1);
+}
+
+/* Cuts the tree into tasks (TASKS_MAX's comment), in left-to-right
+ * order, each a whole subtree. The nodes above them are not tested:
+ * exactness does not need them (each node's test stands alone), and on a
+ * closed mesh they see normals all round, so node_bound gives most of
+ * them no cones and they would never be skipped anyway. */
+static void make_tasks(npr_sil_tree *t)
+{
+    t->task_count = 0;
+    if (t->node_count == 0)
+        return;
+    t->tasks[0] = (task){.pair = 0, .child = 0,
+                         .edges = subtree_edges(t->pairs, 0, 0)};
+    t->task_count = 1;
+    while (t->task_count < TASKS_MAX) {
+        uint32_t big = UINT32_MAX;
+        for (uint32_t k = 0; k < t->task_count; k++) {
+            const task *tk = &t->tasks[k];
+            if (t->pairs[tk->pair].count[tk->child] == INNER &&
+                tk->edges >= 2 * TASK_MIN_EDGES &&
+                (big == UINT32_MAX || tk->edges > t->tasks[big].edges))
+                big = k;
+        }
+        if (big == UINT32_MAX)
+            break;
+        const task *tb = &t->tasks[big];
+        uint32_t below = t->pairs[tb->pair].link[tb->child];
+        memmove(&t->tasks[big + 2], &t->tasks[big + 1],
+                (t->task_count - big - 1) * sizeof *t->tasks);
+        for (int c = 0; c < 2; c++)
+            t->tasks[big + c] = (task){.pair = below, .child = (uint32_t)c,
+                                       .edges = subtree_edges(t->pairs,
+                                                              below, c)};
+        t->task_count++;
+    }
+    uint32_t off = 0;
+    for (uint32_t k = 0; k < t->task_count; k++) {
+        t->tasks[k].off = off;
+        off += t->tasks[k].edges;
+    }
+    NPR_CHECK(off == t->edge_count, "tasks hold %u of the tree's %u edges",
+              (unsigned)off, (unsigned)t->edge_count);
+}
+
 npr_sil_tree *npr_sil_tree_create(const npr_sil_mesh *s)
 {
     NPR_CHECK(s && s->mesh && s->adj && s->cls && s->faces && s->normals_d,
@@ -551,9 +589,9 @@ npr_sil_tree *npr_sil_tree_create(const npr_sil_mesh *s)
         /* A root pair and a pair under each of the runs - 1 inner nodes. */
         b.cap = 2 * runs;
         b.nodes = malloc((size_t)b.cap * sizeof *b.nodes);
-        t->pairs = aligned_alloc(64, (size_t)runs * sizeof *t->pairs);
+        t->pairs = search_alloc((size_t)runs * sizeof *t->pairs);
         b.edges = t->edges =
-            aligned_alloc(64, (size_t)s->tested * sizeof *t->edges);
+            search_alloc((size_t)s->tested * sizeof *t->edges);
         b.edge_cap = s->tested;
         if (!b.nodes || !t->pairs || !t->edges)
             goto fail;
@@ -567,6 +605,10 @@ npr_sil_tree *npr_sil_tree_create(const npr_sil_mesh *s)
     t->node_count = b.count;
     t->edge_count = b.nedges;
     t->r = b.r;
+    t->threads = 2;
+    make_tasks(t);
+    if (t->task_count > 1)
+        npr_sil_tree_worker_start(t);
     free(b.nodes);
     free(b.runs);
     free(b.pairs);
@@ -583,202 +625,19 @@ void npr_sil_tree_destroy(npr_sil_tree *t)
 {
     if (!t)
         return;
+    npr_sil_tree_worker_stop(t);
     free(t->pairs);
     free(t->edges);
     free(t);
+}
+
+uint32_t npr_sil_tree_tasks(const npr_sil_tree *t)
+{
+    return t->task_count ? t->task_count : 1;
 }
 
 size_t npr_sil_tree_bytes(const npr_sil_tree *t)
 {
     return sizeof *t + (size_t)t->node_count / 2 * sizeof *t->pairs +
            (size_t)t->edge_count * sizeof *t->edges;
-}
-
-/* EPS (|q|_1 + R) of the file's comment, scaled as node_skipped's LB and
- * UB are (by TRIG_SCALE |A|), bounded for every node at once:
- * |q|_1 <= |x|_1 + |o|_1. */
-static double frame_margin(const npr_sil_tree *t, const npr_sil_view *v)
-{
-    double x1 = fabs(v->eye[0]) + fabs(v->eye[1]) + fabs(v->eye[2]);
-    return EPS * AXIS_NORM_MAX * TRIG_SCALE *
-           (x1 + (v->ortho ? 0.0 : t->r)) * (1.0 + 1e-6);
-}
-
-#if defined(__GNUC__)
-#define PREFETCH(p) __builtin_prefetch(p)
-#else
-#define PREFETCH(p) ((void)(p))
-#endif
-
-/* The walk is depth first, but keeps up to LAG sibling pairs asked for
- * from memory before it tests them: memory latency, not arithmetic,
- * bounds the search. Past STACK_SOFT pending pairs it takes the newest
- * at once, a plain depth-first step, which grows the stack by at most one
- * per level of the tree (and the tree has fewer than MAX_DEPTH): so
- * STACK_CAP is never passed. The second pass asks for the leaf_edge of
- * the candidate AHEAD. */
-#define LAG 16
-#define STACK_SOFT 256
-#define STACK_CAP (STACK_SOFT + 2 * MAX_DEPTH + 2)
-#define AHEAD 16
-
-/* With GCC or Clang the two siblings are tested in one pass of two-wide
- * vectors; the scalar loop below is the same arithmetic (and is what
- * NPR_SIL_TREE_SCALAR builds, to test it). */
-#if defined(__GNUC__) && !defined(NPR_SIL_TREE_SCALAR)
-typedef double v2d __attribute__((vector_size(16)));
-typedef float v2f __attribute__((vector_size(8)));
-typedef int16_t v2s __attribute__((vector_size(4)));
-typedef uint16_t v2u __attribute__((vector_size(4)));
-typedef int64_t v2l __attribute__((vector_size(16)));
-
-static v2d v2d_f(const float *x)
-{
-    v2f v;
-    memcpy(&v, x, sizeof v);
-    return __builtin_convertvector(v, v2d);
-}
-
-static v2d v2d_s(const int16_t *x)
-{
-    v2s v;
-    memcpy(&v, x, sizeof v);
-    return __builtin_convertvector(v, v2d);
-}
-
-static v2d v2d_u(const uint16_t *x)
-{
-    v2u v;
-    memcpy(&v, x, sizeof v);
-    return __builtin_convertvector(v, v2d);
-}
-
-/* Bit c set when node c of the pair is skipped: every face below it is
- * strictly on one side of the eye, by the margin of the file's comment
- * (frame_margin). persp is 0 under an orthographic view (o and dt drop
- * out), else 1. The comparison is squared, z > sin_a rho as z^2 >
- * sin_a^2 rho^2 for z > 0, which moves the bound by a relative 6 u at
- * most. A node without cones (cos_a 0, o and dt 0) gets z = -margin: it
- * is never skipped. */
-static unsigned pair_skipped(const pair *p, const double e[3], double persp,
-                             double margin)
-{
-    v2d q0 = e[0] - persp * v2d_f(p->ox);
-    v2d q1 = e[1] - persp * v2d_f(p->oy);
-    v2d q2 = e[2] - persp * v2d_f(p->oz);
-    v2d dt = persp * v2d_f(p->dt);
-    v2d a0 = v2d_s(p->ax), a1 = v2d_s(p->ay), a2 = v2d_s(p->az);
-    v2d cs = v2d_u(p->cos_a), sn = v2d_u(p->sin_a);
-    v2d h = q0 * a0 + q1 * a1 + q2 * a2;
-    v2d x0 = q1 * a2 - q2 * a1;
-    v2d x1 = q2 * a0 - q0 * a2;
-    v2d x2 = q0 * a1 - q1 * a0;
-    v2d front = h * cs - margin, back = (dt - h) * cs - margin;
-    v2l pick = front > back;
-    v2d z = (v2d)((pick & (v2l)front) | (~pick & (v2l)back));
-    v2l yes = (z > 0.0) & (z * z > sn * sn * (x0 * x0 + x1 * x1 + x2 * x2));
-    return (unsigned)(yes[0] & 1) | (unsigned)(yes[1] & 2);
-}
-#else
-static unsigned pair_skipped(const pair *p, const double e[3], double persp,
-                             double margin)
-{
-    unsigned yes = 0;
-    for (int c = 0; c < 2; c++) {
-        double q0 = e[0] - persp * p->ox[c], q1 = e[1] - persp * p->oy[c];
-        double q2 = e[2] - persp * p->oz[c], dt = persp * p->dt[c];
-        double a0 = p->ax[c], a1 = p->ay[c], a2 = p->az[c];
-        double cs = p->cos_a[c], sn = p->sin_a[c];
-        double h = q0 * a0 + q1 * a1 + q2 * a2;
-        double x0 = q1 * a2 - q2 * a1;
-        double x1 = q2 * a0 - q0 * a2;
-        double x2 = q0 * a1 - q1 * a0;
-        double front = h * cs - margin, back = (dt - h) * cs - margin;
-        double z = front > back ? front : back;
-        if (z > 0.0 && z * z > sn * sn * (x0 * x0 + x1 * x1 + x2 * x2))
-            yes |= 1u << c;
-    }
-    return yes;
-}
-#endif
-
-/* npr_sil_test_d on the edge x copies, operation for operation: 1 when
- * its faces' signs differ or one is 0. */
-static int edge_test(const leaf_edge *x, const npr_sil_view *v)
-{
-    double d[3];
-    for (int k = 0; k < 3; k++)
-        d[k] = v->ortho ? v->eye[k] : v->eye[k] - (double)x->p[k];
-    double a = d[0] * x->n0[0] + d[1] * x->n0[1] + d[2] * x->n0[2];
-    double b = d[0] * x->n1[0] + d[1] * x->n1[1] + d[2] * x->n1[2];
-    int s0 = (a > 0.0) - (a < 0.0), s1 = (b > 0.0) - (b < 0.0);
-    return s0 * s1 <= 0;
-}
-
-/* Tests the sibling pair at p: pushes the pairs below nodes that are not
- * skipped, appends the edges of leaves that are not. */
-static void visit_pair(const npr_sil_tree *t, const npr_sil_view *v,
-                       double persp, double margin, uint32_t p,
-                       uint32_t *stack, uint32_t *sp, uint32_t *out,
-                       uint32_t *cand)
-{
-    const pair *pr = &t->pairs[p];
-    unsigned skipped = pair_skipped(pr, v->eye, persp, margin);
-    for (int c = 0; c < 2; c++) {
-        if (skipped & (1u << c))
-            continue;
-        if (pr->count[c] == INNER) {
-            NPR_CHECK(*sp < STACK_CAP, "traversal stack full (%d)", STACK_CAP);
-            stack[(*sp)++] = pr->link[c];
-        } else {
-            for (uint32_t j = 0; j < pr->count[c]; j++)
-                out[*cand + j] = pr->link[c] + j;
-            *cand += pr->count[c];
-        }
-    }
-}
-
-uint32_t npr_sil_tree_find(const npr_sil_tree *t, const npr_sil_view *v,
-                           uint32_t *out, uint32_t *tested)
-{
-    double margin = frame_margin(t, v), persp = v->ortho ? 0.0 : 1.0;
-    uint32_t cand = 0;
-    /* First the tree: the edges of the leaves that are not skipped go to
-     * out[]. The root is pair 0, whose second node is an empty leaf. */
-    if (t->node_count > 0) {
-        uint32_t stack[STACK_CAP], sp = 0;
-        uint32_t fifo[LAG], head = 0, len = 0;
-        stack[sp++] = 0;
-        for (;;) {
-            uint32_t p;
-            if (sp > STACK_SOFT) {
-                p = stack[--sp];
-            } else {
-                while (len < LAG && sp > 0) {
-                    uint32_t q = stack[--sp];
-                    PREFETCH(&t->pairs[q]);
-                    fifo[(head + len++) % LAG] = q;
-                }
-                if (len == 0)
-                    break;
-                p = fifo[head];
-                head = (head + 1) % LAG;
-                len--;
-            }
-            visit_pair(t, v, persp, margin, p, stack, &sp, out, &cand);
-        }
-    }
-    /* Then npr_sil_test_d's test on each, the edges found kept in place
-     * (n <= j). */
-    uint32_t n = 0;
-    for (uint32_t j = 0; j < cand; j++) {
-        if (j + AHEAD < cand)
-            PREFETCH(&t->edges[out[j + AHEAD]]);
-        const leaf_edge *x = &t->edges[out[j]];
-        if (edge_test(x, v))
-            out[n++] = x->edge;
-    }
-    if (tested)
-        *tested = cand;
-    return n;
 }
