@@ -338,6 +338,7 @@ typedef struct ab_main {
     FILE *csv;
     binary bins[2];
     unsigned char known[2][NPR_KEY_COUNT]; /* the keys each binary knows */
+    char *params[2]; /* the variant parameters each shows (NULL: all) */
 } ab_main;
 
 /* Parses the command line into m. Returns 0, 1 after --help, or -1 after
@@ -423,12 +424,14 @@ static int ab_parse(int argc, char **argv, ab_main *m)
 static int ab_plan(ab_main *m)
 {
     char err[2048];
-    for (int b = 0; b < 2; b++)
+    for (int b = 0; b < 2; b++) {
         if (npr_ab_query_keys(m->bin_path[b], m->known[b]) != 0)
             fprintf(stderr, "nprbench ab: BINARY_%c %s: `list keys` and "
                     "`list` show no \"harness keys\" section; taking it to "
                     "know every key this build does\n", 'A' + b,
                     m->bin_path[b]);
+        m->params[b] = npr_ab_query_params(m->bin_path[b]);
+    }
     for (int i = 0; i < m->nsuites; i++) {
         char sp[4096];
         npr_suite_path(m->suites[i], sp, sizeof sp);
@@ -484,8 +487,9 @@ static int ab_plan(ab_main *m)
          * before anything runs: its row is not compared. */
         for (int b = 0; b < 2 && !c->failed; b++) {
             int r = npr_ab_binary_spec(&m->list.cells[i], m->known[b],
-                                       m->bin_path[b], c->bspec[b], SPEC_MAX,
-                                       c->why, sizeof c->why);
+                                       m->params[b], m->bin_path[b],
+                                       c->bspec[b], SPEC_MAX, c->why,
+                                       sizeof c->why);
             if (r < 0) {
                 free(cspecs);
                 fprintf(stderr, "nprbench ab: %s: the cell's spec is longer "
@@ -729,6 +733,8 @@ done:
     free(m.order);
     free(m.label);
     npr_cell_list_free(&m.list);
+    free(m.params[0]);
+    free(m.params[1]);
     free(m.specs);
     free(m.suites);
     return rc;

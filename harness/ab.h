@@ -62,8 +62,23 @@ int npr_ab_parse_keys(const char *text, unsigned char known[NPR_KEY_COUNT]);
  * this build would (why says which key, value and binary); -1 when the
  * spec does not fit in n bytes. */
 int npr_ab_binary_spec(const npr_cell *c, const unsigned char *known,
-                       const char *binary, char *out, size_t n, char *why,
-                       size_t nwhy);
+                       const char *params, const char *binary, char *out,
+                       size_t n, char *why, size_t nwhy);
+
+/* Which variant parameters a `nprbench list` text shows: each variant a
+ * line indented by two spaces, "NAME: summary" (a name with a dot), each
+ * of its parameters a line below it indented by four, its name the first
+ * word. Returns a malloc'd "variant.param\n..." list, or NULL when text
+ * shows none (or on no memory). npr_ab_binary_spec's params: where it is
+ * not NULL, each parameter of the cell's variants that it lacks is left
+ * out where the cell holds the value the variant's `late` says builds
+ * without it implied, and refused (1, why naming variant, parameter and
+ * value) otherwise. params NULL: the binary knows every parameter. */
+char *npr_ab_parse_params(const char *text);
+
+/* npr_ab_parse_params of the binary's whole `list` (NULL where it shows
+ * no parameters: every one is then taken as known). */
+char *npr_ab_query_params(const char *path);
 
 /* Which keys the binary at path (a bare name is looked up on PATH) knows:
  * npr_ab_parse_keys of its `list keys`, or of its whole `list` where it

@@ -3,8 +3,10 @@
  * and no captures (CELL_SPEC), and, for a binary older than this build,
  * the keys it knows, read from its `list keys`, and each cell's spec
  * without the late keys it lacks where the cell holds the value builds
- * without them implied (results/spec_keys.h), or the reason it cannot
- * run the cell as this build would. ab.h states the contracts.
+ * without them implied (results/spec_keys.h), and likewise the variants'
+ * parameters its `list` does not show (a variant's late list), or the
+ * reason it cannot run the cell as this build would. ab.h states the
+ * contracts.
  */
 #include "ab.h"
 
@@ -70,6 +72,87 @@ static int without_keys(const char *spec, const char *const *drop,
     return 0;
 }
 
+char *npr_ab_parse_params(const char *text)
+{
+    size_t cap = 4096, len = 0;
+    char *set = malloc(cap), variant[128] = "";
+    if (!set)
+        return NULL;
+    set[0] = '\0';
+    for (const char *p = text; *p;) {
+        size_t n = line_len(p);
+        /* "  NAME: summary" opens a variant (a name with a dot); any other
+         * line indented by two spaces, or by none, closes it */
+        if (n > 2 && p[0] == ' ' && p[1] == ' ' && p[2] != ' ') {
+            size_t w = strcspn(p + 2, " \t\n");
+            variant[0] = '\0';
+            if (w > 1 && w < sizeof variant && p[2 + w - 1] == ':' &&
+                memchr(p + 2, '.', w)) {
+                memcpy(variant, p + 2, w - 1);
+                variant[w - 1] = '\0';
+            }
+        } else if (n > 4 && strncmp(p, "    ", 4) == 0 && p[4] != ' ' &&
+                   variant[0]) {
+            /* "    PARAM  what is allowed": one of its parameters */
+            size_t w = strcspn(p + 4, " \t\n");
+            size_t need = strlen(variant) + 1 + w + 2;
+            if (len + need >= cap) {
+                char *more = realloc(set, cap * 2 + need);
+                if (!more) {
+                    free(set);
+                    return NULL;
+                }
+                set = more;
+                cap = cap * 2 + need;
+            }
+            len += (size_t)sprintf(set + len, "%s.%.*s\n", variant, (int)w,
+                                   p + 4);
+        } else if (n > 0 && p[0] != ' ') {
+            variant[0] = '\0';
+        }
+        p += n;
+        if (*p)
+            p++;
+    }
+    if (len == 0) { /* no variant shows its parameters: not a list */
+        free(set);
+        return NULL;
+    }
+    return set;
+}
+
+/* 1 when params (npr_ab_parse_params) names variant's param. */
+static int param_known(const char *params, const char *variant,
+                       const char *param)
+{
+    char want[300];
+    snprintf(want, sizeof want, "%s.%s\n", variant, param);
+    size_t w = strlen(want);
+    for (const char *p = params; (p = strstr(p, want)) != NULL; p += w)
+        if (p == params || p[-1] == '\n')
+            return 1;
+    return 0;
+}
+
+/* The value v->late gives param (what builds before it implied) into out,
+ * or 0 when param is not one of v's late parameters. */
+static int late_value(const npr_variant *v, const char *param, char *out,
+                      size_t n)
+{
+    size_t w = strlen(param);
+    for (const char *p = v->late; p && *p;) {
+        size_t len = strcspn(p, ":");
+        if (len > w && strncmp(p, param, w) == 0 && p[w] == '=') {
+            snprintf(out, n, "%.*s", (int)(len - w - 1), p + w + 1);
+            return 1;
+        }
+        p += len;
+        if (*p)
+            p++;
+    }
+    return 0;
+}
+
 int npr_ab_cell_spec(const npr_cell *c, char *out, size_t n)
 {
     char *a = malloc(SPEC_MAX), *b = malloc(SPEC_MAX);
@@ -99,16 +182,18 @@ done:
 }
 
 int npr_ab_binary_spec(const npr_cell *c, const unsigned char *known,
-                       const char *binary, char *out, size_t n, char *why,
-                       size_t nwhy)
+                       const char *params, const char *binary, char *out,
+                       size_t n, char *why, size_t nwhy)
 {
     char *a = malloc(SPEC_MAX), *b = malloc(SPEC_MAX);
     int rc = -1;
     why[0] = '\0';
     if (!a || !b || npr_ab_cell_spec(c, a, SPEC_MAX) != 0)
         goto done;
-    const char *drop[NPR_KEY_COUNT];
-    size_t ndrop = 0, used = 0;
+    /* room for the harness keys and every variant parameter */
+    const char *drop[NPR_KEY_COUNT + NPR_CELL_SLOTS * NPR_MAX_PARAMS];
+    char pkeys[NPR_CELL_SLOTS * NPR_MAX_PARAMS][160];
+    size_t ndrop = 0, used = 0, npkeys = 0;
     int refused = 0;
     /* Every key that stops the binary, in one message, so that one change
      * of the spec can answer them all. */
@@ -138,6 +223,47 @@ int npr_ab_binary_spec(const npr_cell *c, const unsigned char *known,
                                      "known that builds without it implied)",
                                      refused > 1 ? "," : "", name, name,
                                      c->key[k].text);
+    }
+    /* The variants' parameters the binary's `list` does not show: late
+     * ones at what older builds implied are left out, as late keys are. */
+    for (int sl = 0; params && sl < npr_cell_slot_count(c); sl++) {
+        const npr_variant *v = c->variant[sl];
+        for (int i = 0; v && v->params && v->params[i].name; i++) {
+            const npr_param_def *d = &v->params[i];
+            if (param_known(params, v->name, d->name))
+                continue;
+            char key[160], implied[NPR_VALUE_TEXT_MAX], err[256];
+            npr_value want;
+            npr_cell_param_key(c, sl, d->name, key, sizeof key);
+            int late = late_value(v, d->name, implied, sizeof implied);
+            if (late && npr_param_parse(d, implied, &want, err,
+                                        sizeof err) == 0 &&
+                strcmp(want.text, c->params[sl][i].text) == 0) {
+                snprintf(pkeys[npkeys], sizeof pkeys[npkeys], "%s", key);
+                drop[ndrop++] = pkeys[npkeys++];
+                continue;
+            }
+            if (!refused++)
+                used = (size_t)snprintf(why, nwhy, "%s does not know",
+                                        binary);
+            if (used >= nwhy)
+                continue;
+            if (late)
+                used += (size_t)snprintf(
+                    why + used, nwhy - used,
+                    "%s %s's parameter %s (the cell's %s=%s; builds without "
+                    "it implied %s)",
+                    refused > 1 ? "," : "", v->name, d->name, key,
+                    c->params[sl][i].text, implied);
+            else
+                used += (size_t)snprintf(
+                    why + used, nwhy - used,
+                    "%s %s's parameter %s (the cell's %s=%s; not in the "
+                    "variant's late list, so no value is known that builds "
+                    "without it implied)",
+                    refused > 1 ? "," : "", v->name, d->name, key,
+                    c->params[sl][i].text);
+        }
     }
     if (refused) {
         if (used < nwhy)
@@ -215,6 +341,14 @@ static char *list_output(const char *path, const char *topic)
     if (buf)
         buf[len] = '\0';
     return buf;
+}
+
+char *npr_ab_query_params(const char *path)
+{
+    char *text = list_output(path, NULL);
+    char *set = text ? npr_ab_parse_params(text) : NULL;
+    free(text);
+    return set;
 }
 
 int npr_ab_query_keys(const char *path, unsigned char known[NPR_KEY_COUNT])

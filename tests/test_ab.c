@@ -205,7 +205,7 @@ static int spec_without_light_keys(const char *spec, char *out, size_t n,
     if (npr_spec_expand(spec, NULL, "test", &l, err, sizeof err) != 0)
         fail_msg("%s", err);
     assert_int_equal(l.count, 1);
-    int rc = npr_ab_binary_spec(&l.cells[0], known, "old-nprbench", out, n,
+    int rc = npr_ab_binary_spec(&l.cells[0], known, NULL, "old-nprbench", out, n,
                                 why, nwhy);
     npr_cell_list_free(&l);
     return rc;
@@ -244,19 +244,134 @@ static void a_lacking_key_that_is_not_late_is_refused(void **unused)
     char err[1024], s[8192], why[2048];
     if (npr_spec_expand(TINY, NULL, "test", &l, err, sizeof err) != 0)
         fail_msg("%s", err);
-    assert_int_equal(npr_ab_binary_spec(&l.cells[0], known, "old", s,
+    assert_int_equal(npr_ab_binary_spec(&l.cells[0], known, NULL, "old", s,
                                         sizeof s, why, sizeof why),
                      1);
     assert_non_null(strstr(why, "split=8"));
     assert_non_null(strstr(why, "not a late key"));
     /* known NULL: every key known, the spec is CELL_SPEC */
     char want[8192];
-    assert_int_equal(npr_ab_binary_spec(&l.cells[0], NULL, "new", s,
+    assert_int_equal(npr_ab_binary_spec(&l.cells[0], NULL, NULL, "new", s,
                                         sizeof s, why, sizeof why),
                      0);
     assert_int_equal(npr_ab_cell_spec(&l.cells[0], want, sizeof want), 0);
     assert_string_equal(s, want);
     npr_cell_list_free(&l);
+}
+
+/* This build's `list`, less every line of silhouette.tree's threads=
+ * (the parameter and its help), as an older build's would read; and
+ * less width= too where drop_width. */
+static char *list_without(int drop_width)
+{
+    FILE *p = popen("'" NPR_BINARY "' list", "r");
+    assert_non_null(p);
+    static char text[1 << 18];
+    size_t len = fread(text, 1, sizeof text - 1, p);
+    text[len] = '\0';
+    assert_int_equal(pclose(p), 0);
+    char *out = malloc(len + 1);
+    assert_non_null(out);
+    size_t used = 0;
+    int in_tree = 0, skip = 0;
+    for (char *l = text; *l;) {
+        size_t n = strcspn(l, "\n");
+        if (strncmp(l, "  ", 2) == 0 && l[2] != ' ')
+            in_tree = strncmp(l + 2, "silhouette.tree:", 16) == 0;
+        if (strncmp(l, "    ", 4) == 0 && l[4] != ' ')
+            skip = in_tree && (strncmp(l + 4, "threads ", 8) == 0 ||
+                               (drop_width && strncmp(l + 4, "width ", 6) == 0));
+        else if (strncmp(l, "    ", 4) != 0)
+            skip = 0;
+        if (!skip) {
+            memcpy(out + used, l, n);
+            used += n;
+            out[used++] = '\n';
+        }
+        l += n + (l[n] == '\n');
+    }
+    out[used] = '\0';
+    return out;
+}
+
+static int tree_spec_for(const char *params, const char *spec, char *out,
+                         size_t n, char *why, size_t nwhy)
+{
+    npr_cell_list l = {0};
+    char err[1024];
+    if (npr_spec_expand(spec, NULL, "test", &l, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_int_equal(l.count, 1);
+    int rc = npr_ab_binary_spec(&l.cells[0], NULL, params, "old", out, n,
+                                why, nwhy);
+    npr_cell_list_free(&l);
+    return rc;
+}
+
+#define TREE TINY ":lines=silhouette.tree"
+
+static void a_lacking_variant_parameter_is_left_out_at_its_late_value(
+    void **unused)
+{
+    char s[8192], why[2048];
+    /* this build's own list shows every parameter: nothing left out */
+    FILE *p = popen("'" NPR_BINARY "' list", "r");
+    assert_non_null(p);
+    static char text[1 << 18];
+    size_t len = fread(text, 1, sizeof text - 1, p);
+    text[len] = '\0';
+    assert_int_equal(pclose(p), 0);
+    char *all = npr_ab_parse_params(text);
+    assert_non_null(all);
+    assert_non_null(strstr(all, "\nsilhouette.tree.threads\n"));
+    assert_non_null(strstr(all, "gooch.vertex.cool\n"));
+    assert_null(strstr(all, "harness")); /* not the key section */
+    assert_int_equal(tree_spec_for(all, TREE, s, sizeof s, why, sizeof why),
+                     0);
+    assert_int_equal(count_key(s, "threads"), 1);
+    free(all);
+
+    /* an older list without threads=: the late value 1 is left out, the
+     * default 2 is refused naming variant, parameter, value and implied */
+    char *old = list_without(0), *known = npr_ab_parse_params(old);
+    assert_non_null(known);
+    assert_null(strstr(known, "silhouette.tree.threads"));
+    assert_non_null(strstr(known, "silhouette.tree.width"));
+    assert_int_equal(tree_spec_for(known, TREE ":threads=1", s, sizeof s,
+                                   why, sizeof why),
+                     0);
+    assert_int_equal(count_key(s, "threads"), 0);
+    assert_int_equal(count_key(s, "width"), 1);
+    assert_int_equal(tree_spec_for(known, TREE, s, sizeof s, why,
+                                   sizeof why),
+                     1);
+    assert_non_null(strstr(why, "silhouette.tree's parameter threads"));
+    assert_non_null(strstr(why, "threads=2"));
+    assert_non_null(strstr(why, "implied 1"));
+    /* qualified in a cell of two line variants */
+    assert_int_equal(tree_spec_for(known, TINY ":lines=silhouette.tree+"
+                                   "silhouette.cached:silhouette.tree.threads=1",
+                                   s, sizeof s, why, sizeof why),
+                     0);
+    assert_int_equal(count_key(s, "silhouette.tree.threads"), 0);
+    assert_int_equal(count_key(s, "silhouette.tree.width"), 1);
+    free(known);
+    free(old);
+
+    /* a lacking parameter with no late value is refused as such */
+    old = list_without(1);
+    known = npr_ab_parse_params(old);
+    assert_int_equal(tree_spec_for(known, TREE ":threads=1", s, sizeof s,
+                                   why, sizeof why),
+                     1);
+    assert_non_null(strstr(why, "parameter width (the cell's width=2"));
+    assert_non_null(strstr(why, "not in the variant's late list"));
+    free(known);
+    free(old);
+
+    /* a text that shows no variant's parameters is not taken for one
+     * without any */
+    assert_null(npr_ab_parse_params("usage: nprbench list\n"));
 }
 
 static void read_table(const char *dir, const char *file, npr_table *t)
@@ -570,6 +685,8 @@ int main(void)
         cmocka_unit_test(keys_are_read_from_the_list_section_only),
         cmocka_unit_test(a_lacking_key_is_left_out_only_at_the_implied_value),
         cmocka_unit_test(a_lacking_key_that_is_not_late_is_refused),
+        cmocka_unit_test(
+            a_lacking_variant_parameter_is_left_out_at_its_late_value),
         cmocka_unit_test(against_a_binary_without_a_key),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

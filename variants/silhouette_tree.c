@@ -64,6 +64,8 @@ const npr_variant npr_variant_silhouette_tree = {
                "cones that skips groups of edges",
     .cite = "Sander et al. 2000, SIGGRAPH (silhouette clipping, sec. 4)",
     .params = tree_params,
+    /* builds before threads= searched on the frame's thread alone */
+    .late = "threads=1",
     .needs = NPR_SIL_NEEDS | NPR_NEED_CREASES,
     .exact = 1,
     .setup = setup,

@@ -111,6 +111,12 @@ typedef struct npr_variant {
     const char *summary;  /* one line for `nprbench list` */
     const char *cite;     /* the paper or program it follows */
     const npr_param_def *params; /* NULL-terminated; may be NULL */
+    /* Parameters added after runs were recorded, as results/spec_keys.h's
+     * late harness keys are: "NAME=VALUE[:NAME=VALUE...]", each VALUE what
+     * builds before NAME behaved as if it held. `nprbench ab` leaves NAME
+     * out of the spec it gives a build that lacks it where the cell holds
+     * VALUE, and refuses the cell otherwise (harness/ab.h). NULL: none. */
+    const char *late;
     unsigned needs;       /* NPR_NEED bits */
     /* Line variants: 1 when the edge set it finds is exactly the
      * reference's (an exact search, not an approximation); runs.csv's
