@@ -3,8 +3,8 @@
 # comparisons of identical work come out within noise or cannot-tell at
 # the rate their 95% intervals promise, and that real differences are
 # found. Not a test: it takes about 45 minutes on a 2-core llvmpipe VM,
-# and what it measures is the machine as much as the code. The README's
-# "Statistics" notes give its figures.
+# and what it measures is the machine as much as the code. The
+# statistics notes (docs/benchmarking.md) give its figures.
 #
 #   harness/bench-stats.sh [OUT_DIR] [STEP...]
 #

@@ -28,7 +28,7 @@
 #   --lp-threads N  run nprbench with LP_NUM_THREADS=N (llvmpipe's
 #                rasterizer threads; its default is one per CPU). glmark2
 #                keeps llvmpipe's default, which is its fastest on the
-#                2-core VM (see README). nprbench's env.json records it.
+#                2-core VM (docs/glmark2.md). nprbench's env.json records it.
 #   --pairs 0    glmark2 alone, as a baseline fps (no nprbench).
 #   GLMARK2_SPEC a glmark2 benchmark spec, default
 #                shading:shading=gouraud:model=bunny (e.g.

@@ -7,7 +7,7 @@
  * thresholds and the top pad (mallopt, as the MALLOC_*_ environment
  * variables would) made that loop 2.5-2.8x faster on a 2-core Debian 12
  * machine. Inside this harness, which renders into an FBO, the gain is
- * far smaller (README, "Benchmarking notes"). Keeping the memory in the
+ * far smaller (docs/benchmarking.md). Keeping the memory in the
  * process costs resident memory, so it is recorded with the results
  * (runs.csv's malloc_tuning) and can be switched off.
  */

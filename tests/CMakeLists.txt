@@ -151,7 +151,7 @@ target_compile_definitions(test_ab PRIVATE NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_ab nprbench)
 
 # Not a test: the bare GL loop that the harness's own cost is measured
-# against (README, benchmarking notes).
+# against (docs/benchmarking.md).
 add_executable(npr_bare_loop bare_loop.c)
 target_link_libraries(npr_bare_loop PRIVATE npr)
 target_compile_options(npr_bare_loop PRIVATE ${NPR_WARNINGS})
@@ -200,3 +200,26 @@ npr_test(test_line_ref)
 target_compile_definitions(test_line_ref PRIVATE
   NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_line_ref nprbench)
+
+# The documentation (tests/check_links.py): every relative link and
+# #anchor of README.md, docs/ and the other Markdown files leads to a file
+# and heading that exist, and README.md stays short; and the checker
+# itself finds each kind of broken link in a fake tree.
+add_test(NAME links COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/check_links.py ${CMAKE_SOURCE_DIR})
+add_test(NAME links_self_test COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/check_links.py --self-test)
+# The README's marked copy-paste blocks (tests/test_readme.py), each in a
+# fresh directory with this build's nprbench first on PATH; and the
+# runner itself on blocks that pass and fail.
+add_test(NAME readme COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_readme.py $<TARGET_FILE:nprbench>
+  ${CMAKE_SOURCE_DIR}/README.md --tmp ${CMAKE_CURRENT_BINARY_DIR}/tmp/readme)
+set_tests_properties(readme PROPERTIES TIMEOUT 900 ENVIRONMENT
+  "NPR_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache;${NPR_SANITIZER_ENV}")
+if(NPR_SANITIZE) # as npr_test: a leak reaching our own code fails it
+  set_tests_properties(readme PROPERTIES FAIL_REGULAR_EXPRESSION
+    "${NPR_OWN_FRAME_RE}")
+endif()
+add_test(NAME readme_self_test COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_readme.py --self-test)

@@ -5,7 +5,7 @@
  * same way, without specs, cells, processes or a runner. Compare its median
  * frame time with that of
  *   nprbench run -b model=cube:shade=test.triangle:size=512x512:frames=2000
- * run right after it on the same machine (README, benchmarking notes).
+ * run right after it on the same machine (docs/benchmarking.md).
  *
  * usage: npr_bare_loop [frames] [backend]   (default 2000, egl)
  */

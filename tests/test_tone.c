@@ -517,7 +517,7 @@ static void sphere_band_errors(npr_runner *r, const char *model,
     enum { W = 256 };
     char colors[400], spec[600];
     distinct_colors(L, colors, sizeof colors);
-    /* The light of the figures in the README's tone section: mostly
+    /* The light of the figures in docs/tone.md: mostly
      * towards the viewer, where the bands lie across the sphere's face
      * (the default light since lies well to the side). */
     snprintf(spec, sizeof spec, "model=%s:shade=%s:levels=%d:colors=%s:"

@@ -24,7 +24,7 @@
  * the mesh's and the new vertices number at most 65536, and no upload at
  * all while the bins stand. One draw a band and no flush between: cutting
  * the draws into split= parts with flushes (mesh_gl.h) measured slower
- * here (README, pencil.bins' speed). The triangles, their order and their
+ * here (docs/pencil.md). The triangles, their order and their
  * vertices' bits are those of re-binning every frame with each face's own
  * copies of its cuts (only the indices naming them differ), so every
  * frame is byte-identical to test.pencil_2004's (the variant before its
