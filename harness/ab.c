@@ -88,7 +88,7 @@ static const char usage[] =
     "DIR holds compare.csv (compare's columns; base is A, new is B, reps\n"
     "are pairs), ab.csv (every repetition: cell, pair, binary, order within\n"
     "the pair, ms, status, error, run_dir), ab.json (each binary's path,\n"
-    "git revision, git_dirty and build type) and runs/. Progress goes to\n"
+    "revision built from, git_dirty and build type) and runs/. Progress goes to\n"
     "stderr, the table to stdout.\n"
     "\n"
     "exit status: 0 every cell ran; 1 a cell failed (stderr names it; its\n"
@@ -185,10 +185,21 @@ static void run_rep(binary *bin, const char *spec, const char *dir,
         res->ms = v;
     }
     if (res->ok && !bin->have_env && d.env) {
-        npr_json_flat_value(d.env, "git_revision", bin->revision,
+        /* The revision the binary was built from (env.json's
+         * binary_revision, compiled in); git_revision is the source
+         * tree's at run time, which a copied binary has moved on from.
+         * Builds before binary_revision have git_revision only. */
+        npr_json_flat_value(d.env, "binary_revision", bin->revision,
                             sizeof bin->revision);
-        npr_json_flat_value(d.env, "git_dirty", bin->dirty,
-                            sizeof bin->dirty);
+        if (bin->revision[0]) {
+            snprintf(bin->dirty, sizeof bin->dirty, "%s",
+                     strstr(bin->revision, "-dirty") ? "true" : "false");
+        } else {
+            npr_json_flat_value(d.env, "git_revision", bin->revision,
+                                sizeof bin->revision);
+            npr_json_flat_value(d.env, "git_dirty", bin->dirty,
+                                sizeof bin->dirty);
+        }
         npr_json_flat_value(d.env, "build_type", bin->build_type,
                             sizeof bin->build_type);
         bin->have_env = 1;
