@@ -203,8 +203,9 @@ add_dependencies(test_line_ref nprbench)
 
 # The documentation (tests/check_links.py): every relative link and
 # #anchor of README.md, docs/ and the other Markdown files leads to a file
-# and heading that exist, and README.md stays short; and the checker
-# itself finds each kind of broken link in a fake tree.
+# and heading that exist, README.md stays short, and its test command is
+# the one .ci/run runs; and the checker itself finds each kind of broken
+# link in a fake tree.
 add_test(NAME links COMMAND ${Python3_EXECUTABLE}
   ${CMAKE_CURRENT_SOURCE_DIR}/check_links.py ${CMAKE_SOURCE_DIR})
 add_test(NAME links_self_test COMMAND ${Python3_EXECUTABLE}

@@ -15,7 +15,9 @@ target's headings (or of the file's own, for a bare #anchor), as GitHub
 makes them: lower case, punctuation but '-' and '_' dropped, spaces to
 '-', and -1, -2 ... after a repeated one. README.md must have at most
 MAX_README_LINES lines (issue 31: a README a newcomer reads in ten
-minutes; the details live in docs/).
+minutes; the details live in docs/), and its test command (the line of
+its code that starts `harness/setup.sh && ctest`) must be a line of
+.ci/run, which CI runs as the README gives it.
 
 Prints each broken link as FILE:LINE: TARGET: why, and exits 1 when there
 is one or the README is too long, 0 otherwise.
@@ -141,7 +143,26 @@ def check(root):
         if n > MAX_README_LINES:
             bad.append("README.md: %d lines, more than %d: move the detail "
                        "into docs/" % (n, MAX_README_LINES))
+        bad += check_ci(root, readme)
     return bad
+
+
+def check_ci(root, readme):
+    """The README's test command is one of .ci/run's lines."""
+    ci = os.path.join(root, ".ci", "run")
+    if not os.path.exists(ci):
+        return []
+    with open(readme, encoding="utf-8") as f:
+        text = f.read()
+    fenced = set(text.split("\n")) - set(l for _, l in outside_fences(text))
+    cmds = [l for l in fenced if l.startswith("harness/setup.sh && ctest")]
+    if not cmds:
+        return ["README.md: no test command (a line `harness/setup.sh && "
+                "ctest ...` in a code block)"]
+    with open(ci, encoding="utf-8") as f:
+        ci_lines = set(l.strip() for l in f.read().split("\n"))
+    return ["README.md: its test command `%s` is not a line of .ci/run"
+            % c for c in sorted(cmds) if c not in ci_lines]
 
 
 def self_test():
@@ -150,18 +171,21 @@ def self_test():
     with tempfile.TemporaryDirectory() as root:
         os.makedirs(os.path.join(root, "docs"))
         os.makedirs(os.path.join(root, "build", "x"))
+        os.makedirs(os.path.join(root, ".ci"))
         files = {
             "README.md": "# Top\n\n"
                          "[ok](docs/a.md) [ok](docs/a.md#the-mesh-opt)\n"
                          "![img](docs/pic.png) [web](https://example.org/x)\n"
                          "[gone](docs/missing.md) [bad anchor](docs/a.md#nope)\n"
                          "`[code](not/a/link.md)` [self](#top)\n"
-                         "```sh\n[fenced](no/link.md)\n```\n"
+                         "```sh\n[fenced](no/link.md)\n"
+                         "harness/setup.sh && ctest --test-dir build\n```\n"
                          "[def]: docs/gone.png\n",
             "docs/a.md": "# A\n\n## The mesh (`opt=`)\n\n## Twice\n\n"
                          "## Twice\n\n[back](../README.md#top) "
                          "[second](#twice-1) [no third](#twice-2)\n",
             "docs/pic.png": "",
+            ".ci/run": "set -e\nharness/setup.sh && ctest --test-dir b\n",
             "build/x/b.md": "[ignored](nowhere.md)\n",
         }
         for name, text in files.items():
@@ -172,7 +196,9 @@ def self_test():
             "README.md:5: docs/missing.md: no such file",
             "README.md:5: docs/a.md#nope: no heading with anchor #nope in "
             "docs/a.md",
-            "README.md:10: docs/gone.png: no such file",
+            "README.md:11: docs/gone.png: no such file",
+            "README.md: its test command `harness/setup.sh && ctest "
+            "--test-dir build` is not a line of .ci/run",
             "docs/a.md:9: #twice-2: no heading with anchor #twice-2 in "
             "docs/a.md",
         ])
