@@ -154,7 +154,9 @@ npr_layer_options(npr_results)
 # variants/variant_list.h); CONFIGURE_DEPENDS re-globs at build time.
 file(GLOB NPR_VARIANT_SOURCES CONFIGURE_DEPENDS variants/*.c)
 add_library(npr_variants STATIC ${NPR_VARIANT_SOURCES})
-target_include_directories(npr_variants PUBLIC variants)
+# include/: the installed plugin interface, which variants/plugin_variant.c
+# adapts (<nprbench/plugin.h>, below).
+target_include_directories(npr_variants PUBLIC variants include)
 target_link_libraries(npr_variants PUBLIC npr_algorithms)
 npr_layer_options(npr_variants)
 
@@ -183,6 +185,7 @@ add_library(npr_harness STATIC
   harness/mesh_cache.c
   harness/model.c
   harness/model_cache.c
+  harness/plugin.c
   harness/resume.c
   harness/run.c
   harness/runner.c
@@ -197,7 +200,7 @@ add_library(npr_harness STATIC
 target_include_directories(npr_harness PUBLIC harness)
 target_link_libraries(npr_harness PUBLIC npr_variants npr_results
   npr_algorithms PkgConfig::EGL PkgConfig::ASSIMP)
-target_link_libraries(npr_harness PRIVATE PkgConfig::XXHASH)
+target_link_libraries(npr_harness PRIVATE PkgConfig::XXHASH ${CMAKE_DL_LIBS})
 if(OSMESA_FOUND)
   target_link_libraries(npr_harness PUBLIC PkgConfig::OSMESA)
   target_compile_definitions(npr_harness PUBLIC NPR_HAVE_OSMESA=1)
@@ -251,5 +254,49 @@ npr_layer_options(npr_viewer)
 add_executable(nprbench app/main.c)
 target_link_libraries(nprbench PRIVATE npr npr_viewer)
 target_compile_options(nprbench PRIVATE ${NPR_WARNINGS})
+
+# ---- Installed: the plugin interface --------------------------------------
+# What a plugin built outside the tree compiles against (include/nprbench/
+# plugin.h, self-contained): the header, a pkg-config file (nprbench.pc:
+# Cflags only; a plugin links nothing of nprbench's, nor GL) and a CMake
+# package (find_package(nprbench) gives nprbench::plugin, an INTERFACE
+# target of the include directory). All in the install component `dev`,
+# so `cmake --install BUILD --component dev` installs just these.
+# examples/plugin/ is a plugin built against them.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+add_library(nprbench_plugin INTERFACE)
+add_library(nprbench::plugin ALIAS nprbench_plugin)
+set_target_properties(nprbench_plugin PROPERTIES EXPORT_NAME plugin)
+target_include_directories(nprbench_plugin INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(DIRECTORY include/nprbench DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  COMPONENT dev)
+install(TARGETS nprbench_plugin EXPORT nprbenchTargets COMPONENT dev)
+set(NPR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/nprbench)
+install(EXPORT nprbenchTargets NAMESPACE nprbench::
+  DESTINATION ${NPR_CMAKE_DIR} COMPONENT dev)
+# the header's NPR_PLUGIN_ABI, for the package's nprbench_PLUGIN_ABI
+file(STRINGS include/nprbench/plugin.h NPR_PLUGIN_ABI
+  REGEX "^#define NPR_PLUGIN_ABI [0-9]+$")
+string(REGEX REPLACE ".* " "" NPR_PLUGIN_ABI "${NPR_PLUGIN_ABI}")
+configure_package_config_file(cmake/nprbenchConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/nprbenchConfig.cmake
+  INSTALL_DESTINATION ${NPR_CMAKE_DIR})
+write_basic_package_version_file(
+  ${CMAKE_CURRENT_BINARY_DIR}/nprbenchConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/nprbenchConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/nprbenchConfigVersion.cmake
+  DESTINATION ${NPR_CMAKE_DIR} COMPONENT dev)
+# The .pc finds its prefix from where it lies (${pcfiledir}), so that an
+# install under any --prefix (or a .deb's root) is found as it is.
+file(RELATIVE_PATH NPR_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+configure_file(cmake/nprbench.pc.in ${CMAKE_CURRENT_BINARY_DIR}/nprbench.pc
+  @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/nprbench.pc
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT dev)
+# ---- end of the plugin interface's install ---------------------------------
 
 add_subdirectory(tests)

@@ -130,11 +130,32 @@ const npr_family *npr_family_find(const char *name)
     return NULL;
 }
 
+/* Variants that joined a family at run time (npr_family_join). */
+static struct {
+    const char *variant;
+    const npr_family *family;
+} joined[NPR_FAMILY_JOINED_MAX];
+static int njoined;
+
 const npr_family *npr_family_of_variant(const char *variant)
 {
     for (const npr_family *f = npr_families; variant && f->name; f++)
         for (const char *const *v = f->variants; *v; v++)
             if (strcmp(*v, variant) == 0)
                 return f;
+    for (int i = 0; variant && i < njoined; i++)
+        if (strcmp(joined[i].variant, variant) == 0)
+            return joined[i].family;
     return NULL;
+}
+
+int npr_family_join(const char *variant, const char *family)
+{
+    const npr_family *f = npr_family_find(family);
+    if (!f || npr_family_of_variant(variant) ||
+        njoined == NPR_FAMILY_JOINED_MAX)
+        return -1;
+    joined[njoined].variant = variant;
+    joined[njoined++].family = f;
+    return 0;
 }

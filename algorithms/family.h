@@ -103,4 +103,13 @@ const npr_family *npr_family_find(const char *name);
  * lists it: an unknown or unregistered name, or "none"). */
 const npr_family *npr_family_of_variant(const char *variant);
 
+/* Places a variant registered at run time (a plugin's, whose family
+ * no table here can list) in the family of that name: from then on
+ * npr_family_of_variant gives it, in this process. variant must outlive
+ * the process's use of the table. Returns 0, or -1 when there is no such
+ * family, the variant has a family already, or NPR_FAMILY_JOINED_MAX
+ * have joined. */
+enum { NPR_FAMILY_JOINED_MAX = 256 };
+int npr_family_join(const char *variant, const char *family);
+
 #endif

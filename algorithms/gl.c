@@ -5,10 +5,17 @@
 #include <string.h>
 
 npr_gl_api gl;
+static npr_gl_getproc loaded_from; /* npr_gl_load's, for npr_gl_proc_address */
+
+npr_gl_proc npr_gl_proc_address(const char *name)
+{
+    return loaded_from && name ? loaded_from(name) : NULL;
+}
 
 int npr_gl_load(npr_gl_getproc getproc, char *err, size_t errlen)
 {
     npr_gl_proc p;
+    loaded_from = getproc;
 #define NPR_GL_LOAD(type, name)                                              \
     p = getproc("gl" #name);                                                 \
     if (!p) {                                                                \
@@ -25,6 +32,7 @@ int npr_gl_load(npr_gl_getproc getproc, char *err, size_t errlen)
 void npr_gl_unload(void)
 {
     memset(&gl, 0, sizeof gl);
+    loaded_from = NULL;
 }
 
 static GLuint compile(const char *name, GLenum type, const char *src,

@@ -30,6 +30,11 @@ typedef npr_gl_proc (*npr_gl_getproc)(const char *name);
  * function named in err. */
 int npr_gl_load(npr_gl_getproc getproc, char *err, size_t errlen);
 
+/* The current context's entry point of that name, through the getproc
+ * npr_gl_load was given (for plugins, which call GL functions the table
+ * lacks); NULL when none is loaded or the driver has no such function. */
+npr_gl_proc npr_gl_proc_address(const char *name);
+
 /* Clears the table, so a call after the context is gone crashes loudly at
  * a NULL pointer instead of reaching a dead driver. */
 void npr_gl_unload(void);

@@ -21,6 +21,7 @@
 #include "json.h"
 #include "labels.h"
 #include "params.h"
+#include "plugin.h"
 #include "rng.h"
 #include "run_dir.h"
 #include "spec_text.h"
@@ -144,8 +145,15 @@ static void run_rep(binary *bin, const char *spec, const char *dir,
             dup2(in, 0);
             close(in);
         }
-        char *argv[] = {(char *)bin->path, "run", "-b", (char *)spec,
-                        "--out", (char *)dir, NULL};
+        /* the plugins this process loaded, so that both builds know
+         * their variants */
+        char *argv[7 + 2 * NPR_PLUGINS_MAX] = {(char *)bin->path, "run"};
+        int k = 2 + npr_plugin_argv(argv + 2);
+        argv[k++] = "-b";
+        argv[k++] = (char *)spec;
+        argv[k++] = "--out";
+        argv[k++] = (char *)dir;
+        argv[k] = NULL;
         execvp(bin->path, argv);
         dprintf(2, "nprbench ab: cannot execute %s: %s\n", bin->path,
                 strerror(errno));

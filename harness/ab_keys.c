@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "params.h"
+#include "plugin.h"
 #include "spec_text.h"
 
 enum { SPEC_MAX = 8192 };
@@ -305,7 +306,10 @@ static char *list_output(const char *path, const char *topic)
         }
         close(fd[0]);
         close(fd[1]);
-        char *argv[] = {(char *)path, "list", (char *)topic, NULL};
+        char *argv[4 + 2 * NPR_PLUGINS_MAX] = {(char *)path, "list"};
+        int k = 2 + npr_plugin_argv(argv + 2); /* as ab.c's runs have */
+        argv[k++] = (char *)topic;
+        argv[k] = NULL;
         execvp(path, argv);
         _exit(127);
     }

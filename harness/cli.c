@@ -19,6 +19,7 @@
 #include "malloc_tuning.h"
 #include "merge.h"
 #include "model.h"
+#include "plugin_variant.h"
 #include "report.h"
 #include "resume.h"
 #include "run.h"
@@ -49,6 +50,10 @@ static const char usage_main[] =
     "  view [SPEC]        open a window on one cell, live, with the 2004\n"
     "                     program's keys and a panel (needs a display)\n"
     "\n"
+    "every command takes --plugin FILE.so (repeatable) to load the variants\n"
+    "of a plugin built against the installed <nprbench/plugin.h>; so does\n"
+    "NPR_PLUGIN_PATH, directories (':'-separated) whose *.so all load.\n"
+    "\n"
     "`nprbench COMMAND --help` tells more.\n";
 
 static const char usage_run[] =
@@ -76,6 +81,8 @@ static const char usage_run[] =
     "\n"
     "options:\n"
     "  -b, --bench SPEC     run SPEC (repeatable)\n"
+    "  --plugin FILE.so     load a plugin's variants (repeatable; see\n"
+    "                       `nprbench --help`); runs.csv's `plugin` names it\n"
     "  --backend NAME       default backend for cells that name none:\n"
     "                       egl (default), egl-device, egl-surfaceless, osmesa\n"
     "  --out DIR            write the run into DIR (created; must not hold a\n"
@@ -164,7 +171,10 @@ static void list_variants(int all)
             if ((int)v->kind != kind || (!all && hidden_variant(v)))
                 continue;
             any = 1;
-            printf("  %s: %s [%s]\n", v->name, v->summary, v->cite);
+            const char *file = npr_plugin_variant_file(v);
+            printf("  %s: %s [%s]%s%s%s\n", v->name, v->summary, v->cite,
+                   file ? " (plugin " : "", file ? file : "",
+                   file ? ")" : "");
             for (const npr_param_def *d = v->params; d && d->name; d++) {
                 npr_param_describe(d, allowed, sizeof allowed);
                 printf("    %-8s %s; default %s\n             %s\n", d->name,
@@ -194,6 +204,10 @@ static void list_families(int all)
                               : "nothing");
         for (const char *const *v = f->variants; *v; v++)
             printf(" %s", *v);
+        for (int i = 0; npr_variants[i]; i++) /* plugins' that joined it */
+            if (npr_plugin_variant_file(npr_variants[i]) &&
+                npr_family_of_variant(npr_variants[i]->name) == f)
+                printf(" %s (plugin)", npr_variants[i]->name);
         printf("\n");
     }
 }

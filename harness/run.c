@@ -18,6 +18,8 @@
 #include "isolate.h"
 #include "model.h"
 #include "pareto.h"
+#include "plugin.h"
+#include "plugin_variant.h"
 #include "runner.h"
 #include "report.h"
 #include "resume.h"
@@ -171,6 +173,22 @@ static int call_unit(void *arg, npr_cell_result *out, double **ms,
     return do_unit(k->r, k->c, k->u, k->save_dir, out, ms, frames);
 }
 
+/* A crashed or hung cell whose variants come from a plugin: its error
+ * says which, as the plugin's code is the first suspect. */
+static void plugin_crash_note(const npr_cell *c, npr_cell_result *cell)
+{
+    if (cell->status != NPR_CELL_CRASHED && cell->status != NPR_CELL_TIMEOUT)
+        return;
+    for (int k = 0; k < NPR_CELL_SLOTS; k++) {
+        const char *file = npr_plugin_variant_file(c->variant[k]);
+        size_t used = strlen(cell->error);
+        if (file)
+            snprintf(cell->error + used, sizeof cell->error - used,
+                     "; variant %s is plugin %s's", c->variant[k]->name,
+                     file);
+    }
+}
+
 /* Runs a unit in a child process with `seconds` to finish. On success the
  * reply is merged into cell; otherwise cell gets status and error. */
 static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
@@ -182,8 +200,10 @@ static int run_unit_isolated(npr_runner *r, const npr_cell *c, const unit *u,
     double *ms;
     int frames;
     if (npr_isolate_unit(call_unit, &k, seconds, cell, &res, &ms, &frames) !=
-        0)
+        0) {
+        plugin_crash_note(c, cell);
         return -1;
+    }
     npr_unit_merge(cell, &res, u->rep, ms, frames, rep_m);
     return 0;
 }
@@ -705,6 +725,19 @@ static void free_ctx(run_ctx *x)
     summaries = NULL;
 }
 
+/* The plugins loaded, for env.json. */
+static void env_plugins(npr_env_info *env)
+{
+    static const char *paths[NPR_PLUGINS_MAX], *hashes[NPR_PLUGINS_MAX];
+    env->plugins = npr_plugin_count();
+    for (int i = 0; i < env->plugins; i++) {
+        paths[i] = npr_plugin_path(i);
+        hashes[i] = npr_plugin_hash(i);
+    }
+    env->plugin_paths = paths;
+    env->plugin_hashes = hashes;
+}
+
 int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
 {
     run_ctx x = {.cells = cells, .o = o, .tty = isatty(STDERR_FILENO)};
@@ -737,6 +770,7 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
                            .suite_digest = o->suite_digest,
                            .schedule = o->interleave ? "rounds" : "sequential",
                            .schedule_seed = o->interleave_seed};
+    env_plugins(&x.env);
     if (npr_env_write(env_path, &x.env) != 0)
         write_fail(&x, "env.json");
 

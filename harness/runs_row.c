@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "csv.h"
+#include "plugin_variant.h"
 #include "runs_csv.h"
 #include "runs_metrics.h"
 
@@ -118,6 +119,21 @@ int npr_runs_csv_row(FILE *f, int index, const npr_cell *c,
     v[NPR_RUNS_COL_warning] = res->warning;
     if (res->resumed_reps > 0)
         NUM(NPR_RUNS_COL_resumed, "%d", res->resumed_reps);
+    /* the plugin files of the cell's variants, each once, joined by '+' */
+    static char plugins[NPR_CELL_SLOTS * 1024];
+    used = 0;
+    plugins[0] = '\0';
+    for (int k = 0; k < NPR_CELL_SLOTS; k++) {
+        const char *file = npr_plugin_variant_file(c->variant[k]);
+        int again = 0;
+        for (int j = 0; file && j < k; j++)
+            again |= npr_plugin_variant_file(c->variant[j]) &&
+                     strcmp(npr_plugin_variant_file(c->variant[j]), file) == 0;
+        if (file && !again && used < sizeof plugins)
+            used += (size_t)snprintf(plugins + used, sizeof plugins - used,
+                                     "%s%s", used ? "+" : "", file);
+    }
+    v[NPR_RUNS_COL_plugin] = plugins;
     if (res->ok && res->scored.has_line_precision)
         v[NPR_RUNS_COL_line_scoring] =
             res->scored.has_line_tol_px ? "pixels" : "edges";

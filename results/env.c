@@ -198,6 +198,16 @@ int npr_env_write(const char *path, const npr_env_info *info)
     fprintf(f, "%ld", info->resumes);
     json_field(f, "resume_time", info->resume_time);
     json_field(f, "resume_forced", info->resume_forced);
+    json_key(f, "plugins", 0);
+    fputc('[', f);
+    for (int i = 0; i < info->plugins; i++) {
+        fputs(i ? ", {\"path\": " : "{\"path\": ", f);
+        npr_json_string(f, info->plugin_paths[i]);
+        fputs(", \"xxh3\": ", f);
+        npr_json_string(f, info->plugin_hashes[i]);
+        fputc('}', f);
+    }
+    fputc(']', f);
     fputs("\n}\n", f);
     return npr_atomic_close(&out);
 }

@@ -44,6 +44,8 @@
  *   resume_forced    what did not match env.json when a resume went ahead
  *                    with --force (every forced resume's, joined with
  *                    "; "), null when none was forced
+ *   plugins          [{"path": real path, "xxh3": 16 hex digits}, ...]:
+ *                    every plugin loaded (harness/plugin.h), [] for none
  *
  * Strings are escaped per RFC 8259; bytes that are not valid UTF-8 are
  * written as U+FFFD, so the file always parses.
@@ -72,6 +74,9 @@ typedef struct npr_env_info {
     long resumes;              /* times resumed (--resume) */
     const char *resume_time;   /* the last resume's, or NULL */
     const char *resume_forced; /* see resume_forced above, or NULL */
+    int plugins;               /* entries of plugin_paths and _hashes */
+    const char *const *plugin_paths;
+    const char *const *plugin_hashes;
 } npr_env_info;
 
 /* "model name : X" from /proc/cpuinfo into out (env.json's cpu_model);

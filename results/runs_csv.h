@@ -36,7 +36,7 @@
     X(line_tol_px) X(line_chamfer_px) X(edges_tested)                        \
     X(nan_pixels)                                                            \
     X(pareto) X(spec) X(status) X(error) X(warning) X(lines_exact)  \
-    X(resumed)
+    X(resumed) X(plugin)
 
 typedef enum npr_runs_column {
 #define NPR_RUNS_ENUM(name) NPR_RUNS_COL_##name,

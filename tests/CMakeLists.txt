@@ -200,3 +200,37 @@ npr_test(test_line_ref)
 target_compile_definitions(test_line_ref PRIVATE
   NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_line_ref nprbench)
+
+# Plugins (include/nprbench/plugin.h) for test_plugin, built as a plugin
+# author builds one: against the public header alone (nprbench::plugin,
+# the installed package's target), linking nothing of nprbench's.
+add_library(test_plugin_ok MODULE plugin_ok.c)
+add_library(test_plugin_bad_abi MODULE plugin_bad.c)
+target_compile_definitions(test_plugin_bad_abi PRIVATE PLUGIN_BAD_ABI=1)
+add_library(test_plugin_dup MODULE plugin_bad.c)
+target_compile_definitions(test_plugin_dup PRIVATE PLUGIN_DUP=1)
+add_library(test_plugin_ctor MODULE plugin_bad.c)
+target_compile_definitions(test_plugin_ctor PRIVATE PLUGIN_CTOR=1)
+set(NPR_TEST_PLUGINS test_plugin_ok test_plugin_bad_abi test_plugin_dup
+  test_plugin_ctor)
+foreach(p ${NPR_TEST_PLUGINS})
+  target_link_libraries(${p} PRIVATE nprbench::plugin)
+  target_include_directories(${p} PRIVATE ${GLCOREARB_INCLUDE_DIR})
+  target_compile_options(${p} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  set_target_properties(${p} PROPERTIES PREFIX "")
+endforeach()
+# test_plugin also installs this build (component dev) and builds
+# examples/plugin against it, out of tree.
+npr_test(test_plugin)
+target_compile_definitions(test_plugin PRIVATE
+  NPR_BINARY="$<TARGET_FILE:nprbench>"
+  NPR_BUILD_DIR="${CMAKE_BINARY_DIR}" NPR_SOURCE="${CMAKE_SOURCE_DIR}"
+  PLUGIN_OK="$<TARGET_FILE:test_plugin_ok>"
+  PLUGIN_BAD_ABI="$<TARGET_FILE:test_plugin_bad_abi>"
+  PLUGIN_DUP="$<TARGET_FILE:test_plugin_dup>"
+  PLUGIN_CTOR="$<TARGET_FILE:test_plugin_ctor>")
+add_dependencies(test_plugin nprbench ${NPR_TEST_PLUGINS})
+if(NPR_HAVE_VIEWER) # it also opens the viewer on a plugin variant
+  target_compile_definitions(test_plugin PRIVATE NPR_XVFB_RUN="${XVFB_RUN}")
+  set_tests_properties(test_plugin PROPERTIES RESOURCE_LOCK xvfb)
+endif()

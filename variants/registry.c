@@ -1,4 +1,5 @@
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
@@ -9,12 +10,44 @@
 #include "variant_list.h"
 #undef X
 
-const npr_variant *const npr_variants[] = {
+static const npr_variant *const builtin[] = {
 #define X(id) &npr_variant_##id,
 #include "variant_list.h"
 #undef X
     NULL,
 };
+
+/* The built-ins, until a variant is registered at run time: then a copy
+ * of them with the registered ones after, which stays until exit. */
+const npr_variant *const *npr_variants = builtin;
+static const npr_variant **grown;
+
+int npr_variant_register(const npr_variant *v, char *err, size_t errlen)
+{
+    size_t n = 0;
+    while (npr_variants[n])
+        n++;
+    for (size_t i = 0; i < n; i++)
+        if (strcmp(npr_variants[i]->name, v->name) == 0) {
+            snprintf(err, errlen, "the variant name %s is taken (by %s)",
+                     v->name, i + 1 < sizeof builtin / sizeof *builtin
+                                  ? "a built-in variant"
+                                  : "a plugin loaded before");
+            return -1;
+        }
+    const npr_variant **all = realloc(grown, (n + 2) * sizeof *all);
+    if (!all) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    if (!grown)
+        memcpy(all, builtin, n * sizeof *all);
+    all[n] = v;
+    all[n + 1] = NULL;
+    grown = all;
+    npr_variants = all;
+    return 0;
+}
 
 const npr_variant *npr_variant_find(npr_variant_kind kind, const char *name)
 {

@@ -11,7 +11,9 @@
  *
  * Adding a variant is one file in variants/, one line in
  * variants/variant_list.h and its name in its family's list
- * (algorithms/family.c), which also gives its reference.
+ * (algorithms/family.c), which also gives its reference. A variant built
+ * outside the tree is a plugin instead: include/nprbench/plugin.h is its
+ * stable interface, which variants/plugin_variant.c adapts to this one.
  */
 #ifndef NPR_VARIANT_H
 #define NPR_VARIANT_H
@@ -149,9 +151,15 @@ typedef struct npr_variant {
     void (*teardown)(void *state);
 } npr_variant;
 
-/* The registry: a static NULL-terminated list, generated from
- * variants/variant_list.h (variants/registry.c). */
-extern const npr_variant *const npr_variants[];
+/* The registry: a NULL-terminated list, the built-ins generated from
+ * variants/variant_list.h (variants/registry.c), then any registered at
+ * run time (plugins, harness/plugin.h). */
+extern const npr_variant *const *npr_variants;
+
+/* Adds v (which must outlive the process's use of the registry) after
+ * the variants there. Returns 0, or -1 with a message when its name is
+ * taken, by a variant of either kind. */
+int npr_variant_register(const npr_variant *v, char *err, size_t errlen);
 
 /* The variant of that kind and name, or NULL. */
 const npr_variant *npr_variant_find(npr_variant_kind kind, const char *name);
