@@ -66,9 +66,9 @@ static int load_gl(const npr_plugin_scene *scene, char *err, size_t errlen)
 /* The parameters, in the order scene->params gives their values. */
 enum { P_SKY, P_GROUND, P_EXPOSURE, P_SHADING };
 static const npr_plugin_param params[] = {
-    {"sky", NPR_PLUGIN_COLOR, "#e8f0ff", 0, 0, NULL,
+    {"sky", NPR_PLUGIN_COLOR, "#a8d0ff", 0, 0, NULL,
      "colour of the light's side"},
-    {"ground", NPR_PLUGIN_COLOR, "#403020", 0, 0, NULL,
+    {"ground", NPR_PLUGIN_COLOR, "#6a4a2a", 0, 0, NULL,
      "colour of the side away from the light"},
     {"exposure", NPR_PLUGIN_FLOAT, "1", 0, 4, NULL,
      "scale of the mixed colour"},
