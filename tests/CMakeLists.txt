@@ -218,6 +218,12 @@ foreach(p ${NPR_TEST_PLUGINS})
   target_include_directories(${p} PRIVATE ${GLCOREARB_INCLUDE_DIR})
   target_compile_options(${p} PRIVATE -Wall -Wextra -Wno-unused-parameter)
   set_target_properties(${p} PROPERTIES PREFIX "")
+  # as an author's plugin is: not instrumented (UBSan would report
+  # plugin_ok.c's deliberate NULL write instead of letting it fault)
+  if(NPR_SANITIZE)
+    target_compile_options(${p} PRIVATE -fno-sanitize=all)
+    target_link_options(${p} PRIVATE -fno-sanitize=all)
+  endif()
 endforeach()
 # test_plugin also installs this build (component dev) and builds
 # examples/plugin against it, out of tree.
