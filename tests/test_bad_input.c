@@ -5,10 +5,13 @@
  * Model files run as one suite, each bad line followed by a good
  * model=cube line: the bad rows say error, every good row is ok and no
  * row is lost. A model file without read permission fails its row with
- * "Permission denied"; as root (CI), whom modes do not stop, the binary
- * runs for that case as nobody (65534), so it is tested there too. Suite,
- * spec and command-line cases exit 2 (3 for an output directory that
- * cannot be made) and write nothing.
+ * "Permission denied"; as root (CI), whom modes do not stop, that case
+ * runs as nobody (65534), so it is tested there too. It runs nprbench's
+ * command line in a forked child (npr_cli_main) rather than the binary,
+ * so that it needs nothing on the build tree's path: nobody cannot search
+ * a clone under a 0700 home directory, root's usually. Suite, spec and
+ * command-line cases exit 2 (3 for an output directory that cannot be
+ * made) and write nothing.
  */
 /* setgroups(), to drop root's supplementary groups with its uid. */
 #define _DEFAULT_SOURCE
@@ -56,18 +59,24 @@ static void write_bytes(const char *path, const void *p, size_t n)
 /* nobody and nogroup (Debian's uid and gid 65534). */
 enum { NOBODY = 65534 };
 
-/* Exit statuses of run_binary_as's child when it cannot set the case up
+/* Exit statuses of run_child's child when it cannot set the case up
  * (nprbench itself exits 0 to 3). */
 enum { CHILD_NO_DROP = 121, CHILD_CAN_READ = 122, CHILD_NO_BINARY = 123 };
 
-/* Runs the binary with argv (NULL-terminated, argv[0] included), stderr
+/* How run_child runs nprbench: the binary, or its command line in the
+ * forked child itself (npr_cli_main, as `main` calls it), which needs no
+ * path to the binary and no library beside it. */
+typedef enum { BY_EXEC, IN_PROCESS } run_how;
+
+/* Runs nprbench with argv (NULL-terminated, argv[0] included), stderr
  * into err_path; fails on a death by signal or after 120 s. Returns the
  * exit status. With `as_nobody`, the child first drops to nobody (groups,
  * gid, then uid, checked irreversible), and with `unreadable`, checks that
- * it cannot open that file, before it runs the binary. */
-static int run_binary_as(const char *const *argv, const char *err_path,
-                         int as_nobody, const char *unreadable)
+ * it cannot open that file, before it runs nprbench. */
+static int run_child(const char *const *argv, const char *err_path,
+                     int as_nobody, const char *unreadable, run_how how)
 {
+    fflush(NULL); /* cmocka's lines are not the child's to write again */
     pid_t pid = fork();
     assert_true(pid >= 0);
     if (pid == 0) {
@@ -88,10 +97,26 @@ static int run_binary_as(const char *const *argv, const char *err_path,
             if (probe >= 0 || errno != EACCES)
                 _exit(CHILD_CAN_READ);
         }
-        if (access(NPR_BINARY, X_OK) != 0)
+        if (how == BY_EXEC && access(NPR_BINARY, X_OK) != 0)
             _exit(CHILD_NO_BINARY);
         dup2(null, 1);
         dup2(fd, 2);
+        if (how == IN_PROCESS) {
+            /* cmocka's handlers, which would go on with the tests in a
+             * crashed child of nprbench's, are not nprbench's own */
+            static const int caught[] = {SIGFPE, SIGILL, SIGSEGV, SIGBUS,
+                                         SIGSYS};
+            for (size_t k = 0; k < sizeof caught / sizeof *caught; k++)
+                signal(caught[k], SIG_DFL);
+            int argc = 0;
+            while (argv[argc])
+                argc++;
+            /* npr_cli_main takes argv as main() does; it never writes to
+             * it. Its status is nprbench's, 0 to 3. */
+            int rc = npr_cli_main(argc, (char **)argv);
+            fflush(NULL);
+            _exit(rc);
+        }
         execv(NPR_BINARY, (char *const *)argv);
         _exit(127);
     }
@@ -110,7 +135,7 @@ static int run_binary_as(const char *const *argv, const char *err_path,
         fail_msg("%s: still running after 120 s", argv[2]);
     }
     if (WIFSIGNALED(st))
-        fail_msg("the binary died of signal %d", WTERMSIG(st));
+        fail_msg("nprbench died of signal %d", WTERMSIG(st));
     assert_true(WIFEXITED(st));
     int rc = WEXITSTATUS(st);
     if (rc == CHILD_NO_DROP)
@@ -119,16 +144,15 @@ static int run_binary_as(const char *const *argv, const char *err_path,
         fail_msg("%s can be opened: the unreadable case would test nothing",
                  unreadable);
     if (rc == CHILD_NO_BINARY)
-        fail_msg("%s cannot run %s%s", as_nobody ? "nobody" : "this user",
-                 NPR_BINARY, as_nobody ? " (a directory above it is not "
-                 "searchable by others?)" : "");
+        fail_msg("%s cannot run %s", as_nobody ? "nobody" : "this user",
+                 NPR_BINARY);
     assert_int_not_equal(WEXITSTATUS(st), 127);
     return WEXITSTATUS(st);
 }
 
 static int run_binary(const char *const *argv, const char *err_path)
 {
-    return run_binary_as(argv, err_path, 0, NULL);
+    return run_child(argv, err_path, 0, NULL, BY_EXEC);
 }
 
 static char *read_text(const char *path)
@@ -328,11 +352,12 @@ static void bad_model_files_fail_their_rows_and_every_other_row_runs(
     npr_table_free(&t);
 }
 
-/* A mode-000 model file, then a good line. As root the binary runs as
- * nobody: the case directory is nobody's (the run is written there) and
- * the temp directory searchable by others, so that only the file's own
- * mode refuses it; the child checks that it cannot open the file before
- * it runs the binary. */
+/* A mode-000 model file, then a good line, run in process in a child
+ * (run_child's IN_PROCESS) for any user. As root the child is nobody: the
+ * case directory is nobody's (the run is written there) and the temp
+ * directory searchable by others, so that only the file's own mode
+ * refuses it; the child checks that it cannot open the file before it
+ * runs nprbench. */
 static void unreadable_model_file_fails_its_row_as_any_user(void **unused)
 {
     const int root = geteuid() == 0;
@@ -356,7 +381,8 @@ static void unreadable_model_file_fails_its_row_as_any_user(void **unused)
     assert_int_equal(chmod(suite, 0644), 0);
 
     const char *argv[] = {"nprbench", "run", suite, "--out", out, NULL};
-    assert_int_equal(run_binary_as(argv, err, root, file), NPR_EXIT_CELLS);
+    assert_int_equal(run_child(argv, err, root, file, IN_PROCESS),
+                     NPR_EXIT_CELLS);
     npr_table t;
     runs_test_read(out, &t);
     assert_int_equal(t.nrows, 2);
