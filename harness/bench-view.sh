@@ -34,9 +34,20 @@ run_rep() { # repetition r of run
         --out "$out/run-$1" >"$out/run-$1.log" 2>&1
 }
 view_rep() { # repetition r of the viewer
+    echo "1 state $out/view-$1.state" >"$out/view-$1.script"
     "${xvfb[@]}" "$bin" view --size "$size" --frames $((frames + warmup)) \
-        --warmup "$warmup" --times "$out/view-$1.csv" "$spec" \
-        >"$out/view-$1.log" 2>&1
+        --warmup "$warmup" --times "$out/view-$1.csv" \
+        --script "$out/view-$1.script" "$spec" >"$out/view-$1.log" 2>&1
+    # The viewer's cell is the part of the window its panel leaves free:
+    # only where that is the whole window is it the spec's size.
+    local cell
+    cell=$(sed -n 's/^cell_size: //p' "$out/view-$1.state")
+    [ "$cell" = "$size" ] || {
+        echo "bench-view: the viewer drew a ${cell} cell beside its panel," \
+            "not $size: give a size narrow enough that the panel leaves" \
+            "no room beside it (512x512 does)" >&2
+        exit 2
+    }
 }
 for r in $(seq 1 "$rounds"); do
     if [ $((r % 2)) -eq 1 ]; then run_rep "$r"; view_rep "$r"

@@ -18,7 +18,10 @@
  *     a name that failed opens once the file exists (the 2004 bug);
  *   - a space typed into the file box goes to the box, not to quit;
  *   - "Copy spec" run through `nprbench run -b` gives the same first frame;
- *   - a recorded flight replays in `nprbench run` frame for frame.
+ *   - a recorded flight replays in `nprbench run` frame for frame;
+ *   - the model is drawn in the part of the window the panel leaves free,
+ *     centred there, and in the whole window, centred, once h hides the
+ *     panel (the window read back as shown, panel included).
  * Without a display the viewer exits 4 (cannot start).
  */
 #include <setjmp.h>
@@ -40,6 +43,7 @@
 #include "spec.h"
 #include "spec_text.h"
 #include "view.h"
+#include "view_int.h" /* npr_view_free_region and its constants */
 #include "tmp_test.h"
 
 static char tmpdir[256];
@@ -57,8 +61,9 @@ static void path_in(char *out, size_t n, const char *name)
 }
 
 /* Runs the viewer on spec with the script text (%s in it stands for the
- * test's directory), at 160x160. Returns its exit status. */
-static int view(const char *spec, const char *script_fmt)
+ * test's directory), in a window of size WxH. Returns its exit status. */
+static int view_at(const char *size, const char *spec,
+                   const char *script_fmt)
 {
     char script[4096], text[8192], path[400];
     snprintf(text, sizeof text, script_fmt, tmpdir, tmpdir, tmpdir, tmpdir,
@@ -69,9 +74,16 @@ static int view(const char *spec, const char *script_fmt)
     fputs(text, f);
     fclose(f);
     snprintf(script, sizeof script, "%s", path);
-    char *argv[] = {"--size", "160x160", "--out", tmpdir, "--script",
+    char *argv[] = {"--size", (char *)size, "--out", tmpdir, "--script",
                     script, "--frames", "400", (char *)spec, NULL};
     return npr_view_main(9, argv);
+}
+
+/* At 160x160 the panel (430 wide) leaves no room: the cell is the whole
+ * window, as `run`'s size=160x160. */
+static int view(const char *spec, const char *script_fmt)
+{
+    return view_at("160x160", spec, script_fmt);
 }
 
 /* The value of "key: " in a state file the script wrote. */
@@ -434,6 +446,161 @@ static void a_recorded_flight_replays_frame_for_frame(void **unused)
     assert_true(rms("f0.png", "f1.png") > 0.01);
 }
 
+/* The rule for the free region: beside the panel when the strip is at
+ * least NPR_VIEW_MIN_ASPECT of the height wide, on the wider side. */
+static void the_free_region_is_beside_the_panel_when_it_is_wide_enough(
+    void **unused)
+{
+    int x, w;
+    npr_view_free_region(900, 500, 8, 438, &x, &w);
+    assert_int_equal(x, 446);
+    assert_int_equal(w, 454);
+    npr_view_free_region(1086, 640, 8, 438, &x, &w); /* the default */
+    assert_int_equal(x, 446);
+    assert_int_equal(w, 640);
+    npr_view_free_region(640, 640, 8, 438, &x, &w); /* 194 < 0.86 * 640 */
+    assert_int_equal(x, 0);
+    assert_int_equal(w, 640);
+    npr_view_free_region(900, 500, 8, 0, &x, &w); /* hidden, collapsed */
+    assert_int_equal(x, 0);
+    assert_int_equal(w, 900);
+    npr_view_free_region(1000, 500, 560, 990, &x, &w); /* moved right */
+    assert_int_equal(x, 0);
+    assert_int_equal(w, 552);
+}
+
+/* The bounding box of a frame's pixels that are not the background's
+ * white, as x0, y0, x1, y1 (inclusive, PNG rows from the top). Returns
+ * how many there are. */
+static long model_box(const unsigned char *p, int w, int h, int box[4])
+{
+    long n = 0;
+    box[0] = w;
+    box[1] = h;
+    box[2] = box[3] = -1;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            const unsigned char *q = p + 4 * ((size_t)y * w + x);
+            if (q[0] == 255 && q[1] == 255 && q[2] == 255)
+                continue;
+            n++;
+            box[0] = x < box[0] ? x : box[0];
+            box[1] = y < box[1] ? y : box[1];
+            box[2] = x > box[2] ? x : box[2];
+            box[3] = y > box[3] ? y : box[3];
+        }
+    return n;
+}
+
+static int state_int(const char *name, const char *key)
+{
+    char v[64];
+    state(name, key, v, sizeof v);
+    return atoi(v);
+}
+
+/* The window's columns from x on are the cell's frame (w x h), colour
+ * for colour (the window's alpha is not the cell's to keep). */
+static void assert_shown_at(const unsigned char *win, int ww,
+                            const unsigned char *cell, int w, int h, int x)
+{
+    for (int y = 0; y < h; y++)
+        for (int i = 0; i < w; i++) {
+            const unsigned char *a = win + 4 * ((size_t)y * ww + x + i);
+            const unsigned char *b = cell + 4 * ((size_t)y * w + i);
+            if (memcmp(a, b, 3) != 0)
+                fail_msg("pixel (%d, %d) of the window is not the cell's "
+                         "(%d, %d)", x + i, y, i, y);
+        }
+}
+
+/* The sphere's box in a frame is centred in it (within 2 pixels: the
+ * mesh's silhouette is a polygon) and not cut at the sides. */
+static void assert_centred(const int box[4], int w, int h)
+{
+    double cx = (box[0] + box[2]) / 2.0, cy = (box[1] + box[3]) / 2.0;
+    print_message("sphere from x %d to %d, y %d to %d, in %dx%d\n", box[0],
+                  box[2], box[1], box[3], w, h);
+    assert_true(fabs(cx - (w - 1) / 2.0) <= 2.0);
+    assert_true(fabs(cy - (h - 1) / 2.0) <= 2.0);
+    assert_true(box[0] > 0 && box[2] < w - 1);
+}
+
+/* The window's pixel (x, y) (PNG rows from the top) is its clear grey,
+ * 0.2: neither the cell nor the panel is drawn there. */
+static int window_grey(const unsigned char *win, int ww, int x, int y)
+{
+    const unsigned char *p = win + 4 * ((size_t)y * ww + x);
+    return p[0] == 51 && p[1] == 51 && p[2] == 51;
+}
+
+static void the_model_is_framed_beside_the_panel_and_without_it(
+    void **unused)
+{
+    /* 900x500: the panel leaves 454 pixels beside it, above 0.86 * 500 */
+    assert_int_equal(view_at("900x500", "model=sphere:shade=gooch.vertex",
+                             "1 state %s/w0.state\n1 window %s/w0-win.png\n"
+                             "2 dump %s/w0.png\n3 key h\n"
+                             "3 window %s/w1-win.png\n4 dump %s/w1.png\n"
+                             "4 state %s/w1.state\n5 key h\n"
+                             "6 dump %s/w2.png\n6 state %s/w2.state\n"
+                             "7 quit\n"),
+                     0);
+    int ww, wh, w, h, box[4];
+    /* with the panel: the panel as ImGui drew it, the cell beside it */
+    int x0 = state_int("w0.state", "panel_x0");
+    int x1 = state_int("w0.state", "panel_x1");
+    int vx = state_int("w0.state", "view_x");
+    print_message("panel from x %d to %d, the model's region from %d\n", x0,
+                  x1, vx);
+    assert_int_equal(state_int("w0.state", "panel"), 1);
+    assert_true(x1 > x0 && x1 < 900);
+    assert_int_equal(vx, x1 + NPR_VIEW_GAP);
+    char v[64];
+    state("w0.state", "cell_size", v, sizeof v);
+    char want[64];
+    snprintf(want, sizeof want, "%dx500", 900 - vx);
+    assert_string_equal(v, want); /* the cell is the free region's */
+    unsigned char *win = image("w0-win.png", &ww, &wh);
+    unsigned char *cell = image("w0.png", &w, &h);
+    assert_int_equal(ww, 900);
+    assert_int_equal(wh, 500);
+    assert_int_equal(w, 900 - vx);
+    assert_int_equal(h, 500);
+    assert_shown_at(win, ww, cell, w, h, vx);
+    assert_true(model_box(cell, w, h, box) > 1000);
+    assert_centred(box, w, h);
+    /* in the window, right of the panel's edge, which the window shows
+     * where the state says: the panel left of it, the bare gap right */
+    assert_true(vx + box[0] > x1);
+    assert_false(window_grey(win, ww, x1 - 4, wh / 2));
+    assert_true(window_grey(win, ww, x1 + NPR_VIEW_GAP / 2, wh / 2));
+    free(win);
+    free(cell);
+
+    /* h: no panel, the whole window, the sphere centred in it */
+    assert_int_equal(state_int("w1.state", "panel"), 0);
+    assert_int_equal(state_int("w1.state", "view_x"), 0);
+    state("w1.state", "cell_size", v, sizeof v);
+    assert_string_equal(v, "900x500");
+    win = image("w1-win.png", &ww, &wh);
+    cell = image("w1.png", &w, &h);
+    assert_int_equal(w, 900);
+    assert_shown_at(win, ww, cell, w, h, 0);
+    int hidden_box[4];
+    assert_true(model_box(cell, w, h, hidden_box) > 1000);
+    assert_centred(hidden_box, w, h);
+    /* the fit is the view height's in both: the same sphere, to a pixel */
+    assert_true(abs((hidden_box[3] - hidden_box[1]) - (box[3] - box[1])) <=
+                1);
+    free(win);
+    free(cell);
+
+    /* h again: back beside the panel, the first frame again */
+    assert_int_equal(state_int("w2.state", "view_x"), vx);
+    assert_true(rms("w0.png", "w2.png") == 0.0);
+}
+
 static void a_script_out_of_frame_order_is_refused(void **unused)
 {
     assert_int_equal(view("model=sphere", "5 quit\n2 key a\n"), 2);
@@ -464,6 +631,9 @@ int main(void)
         cmocka_unit_test(a_space_typed_in_the_file_box_does_not_quit),
         cmocka_unit_test(copy_spec_renders_the_same_first_frame_in_run),
         cmocka_unit_test(a_recorded_flight_replays_frame_for_frame),
+        cmocka_unit_test(
+            the_free_region_is_beside_the_panel_when_it_is_wide_enough),
+        cmocka_unit_test(the_model_is_framed_beside_the_panel_and_without_it),
         cmocka_unit_test(a_script_out_of_frame_order_is_refused),
         cmocka_unit_test(without_a_display_it_cannot_start),
     };

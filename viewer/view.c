@@ -3,7 +3,11 @@
  * (view.h). A GLFW window with a GL 3.3 core context is the harness's
  * `window` backend; the cell renders into its own FBO through the runner,
  * timed as `nprbench run` times a frame, and is then copied to the window
- * under the panel (view_panel.cpp).
+ * beside the panel (view_panel.cpp). The cell's size is the part of the
+ * window the panel leaves free, so that its size= (and so its camera's
+ * fit, and what is timed) is what the window shows: hiding the panel,
+ * moving it or resizing the window sets size= again, re-running the
+ * setup as `run` would set up a cell of that size.
  */
 #include "view.h"
 
@@ -17,6 +21,7 @@
 
 #include "clock.h"
 #include "exit_codes.h"
+#include "image.h"
 #include "view_int.h"
 #include "view_panel.h"
 
@@ -28,9 +33,12 @@ static const char usage_head[] =
     "live through the same variant setup and timed frame as nprbench run.\n"
     "The camera starts at camera=static's pose (azimuth=, elevation=,\n"
     "distance=); \"Copy spec\" (k) prints the spec of what is shown, which\n"
-    "`nprbench run -b` renders the same.\n"
+    "`nprbench run -b` renders the same. The model is drawn in the part of\n"
+    "the window the panel leaves free, a cell of that size (the whole window\n"
+    "while the panel is hidden, or where the part left is too narrow).\n"
     "\n"
-    "  --size WxH      the window's size (default 640x640)\n"
+    "  --size WxH      the window's size (default 1086x640: the panel and\n"
+    "                  640x640 for the model beside it)\n"
     "  --out DIR       where screenshots and flights go (default .)\n"
     "  --script FILE   input events by frame number, for tests (see\n"
     "                  viewer/view_script.c)\n"
@@ -146,8 +154,52 @@ static GLFWwindow *open_window(int w, int h)
     return win;
 }
 
-/* The cell's frame onto the window, scaled to fit (none yet while the
- * first model loads). */
+void npr_view_free_region(int fw, int fh, int x0, int x1, int *x, int *w)
+{
+    *x = 0;
+    *w = fw;
+    if (x1 <= 0)
+        return;
+    int left = x0 - NPR_VIEW_GAP, right = fw - (x1 + NPR_VIEW_GAP);
+    int at = left > right ? 0 : x1 + NPR_VIEW_GAP;
+    int width = left > right ? left : right;
+    if (width >= NPR_VIEW_MIN_ASPECT * fh) {
+        *x = at;
+        *w = width;
+    }
+}
+
+/* The region the cell is drawn in, for the panel as last drawn. */
+static void place(npr_viewer *v, int fw, int fh)
+{
+    npr_view_free_region(fw, fh, v->panel_x0, v->panel ? v->panel_x1 : 0,
+                         &v->view_x, &v->view_w);
+}
+
+/* A script's `window` dump: the window's back buffer as this frame left
+ * it (the cell beside the panel), as PNG, opaque as the window shows it. */
+static void dump_window(npr_viewer *v, int fw, int fh)
+{
+    unsigned char *rgba = malloc((size_t)fw * fh * 4);
+    char err[1024];
+    if (!rgba) {
+        npr_view_say(v, 1, "out of memory for a window dump");
+        return;
+    }
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl.ReadPixels(0, 0, fw, fh, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+    for (size_t i = 0; i < (size_t)fw * fh; i++)
+        rgba[4 * i + 3] = 255;
+    if (npr_image_write_png(v->window_shot, rgba, fw, fh, 1, err,
+                            sizeof err) != 0)
+        npr_view_say(v, 1, "%s", err);
+    free(rgba);
+}
+
+/* The cell's frame onto the window, in its region, scaled to fit (none
+ * yet while the first model loads; 1:1 once the cell has the region's
+ * size). */
 static void blit(npr_viewer *v, int fw, int fh)
 {
     gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
@@ -159,8 +211,8 @@ static void blit(npr_viewer *v, int fw, int fh)
         int w = npr_cell_width(v->ctx), h = npr_cell_height(v->ctx);
         gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
         gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-        gl.BlitFramebuffer(0, 0, w, h, 0, 0, fw, fh, GL_COLOR_BUFFER_BIT,
-                           GL_NEAREST);
+        gl.BlitFramebuffer(0, 0, w, h, v->view_x, 0, v->view_x + v->view_w,
+                           fh, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
 }
@@ -170,13 +222,14 @@ static void frame(npr_viewer *v, GLFWwindow *win)
 {
     int fw, fh;
     glfwGetFramebufferSize(win, &fw, &fh);
-    if (v->ctx && !v->loading && fw > 0 && fh > 0 &&
-        (fw != v->width || fh != v->height)) {
+    place(v, fw, fh);
+    if (v->ctx && !v->loading && v->view_w > 0 && fh > 0 &&
+        (v->view_w != v->width || fh != v->height)) {
         char size[48];
-        snprintf(size, sizeof size, "%dx%d", fw, fh);
-        v->width = fw;
+        snprintf(size, sizeof size, "%dx%d", v->view_w, fh);
+        v->width = v->view_w;
         v->height = fh;
-        npr_view_set(v, "size", size); /* a resize re-runs the setup */
+        npr_view_set(v, "size", size); /* a new size re-runs the setup */
     }
     npr_view_times t;
     npr_view_render(v, &t);
@@ -189,11 +242,17 @@ static void frame(npr_viewer *v, GLFWwindow *win)
     npr_panel_frame(v, v->panel);
     gl.Finish();
     double t2 = npr_now_ms();
-    glfwSwapBuffers(win);
-    double t3 = npr_now_ms();
     t.blit_ms = t1 - t0;
     t.panel_ms = t2 - t1;
-    t.swap_ms = t3 - t2;
+    if (v->panel) /* where it is, for the next frame's region */
+        npr_panel_extent(&v->panel_x0, &v->panel_x1);
+    if (v->window_shot[0]) { /* untimed */
+        dump_window(v, fw, fh);
+        v->window_shot[0] = '\0';
+        t2 = npr_now_ms();
+    }
+    glfwSwapBuffers(win);
+    t.swap_ms = npr_now_ms() - t2;
     if (!v->ctx)
         return; /* the first model is loading: no cell frame yet */
     v->hist[v->frame % NPR_VIEW_HISTORY] = t;
@@ -211,7 +270,7 @@ typedef struct view_args {
 static int parse_args(int argc, char **argv, view_args *a)
 {
     *a = (view_args){.spec = "model=bunny:shade=gooch.vertex",
-                     .width = 640, .height = 640};
+                     .width = 1086, .height = 640};
     for (int i = 0; i < argc; i++) {
         const char *s = argv[i];
         int more = i + 1 < argc;
@@ -298,15 +357,22 @@ int npr_view_main(int argc, char **argv)
     snprintf(v.out_dir, sizeof v.out_dir, "%s", a.out ? a.out : ".");
     glfwSetWindowUserPointer(win, &v);
     glfwSetKeyCallback(win, on_key);
-    int fw, fh;
+    int fw, fh, ww, wh;
     glfwGetFramebufferSize(win, &fw, &fh);
+    glfwGetWindowSize(win, &ww, &wh);
+    /* the panel where it will open, until it has been drawn, so that the
+     * first cell already has the free region's size */
+    double scale = ww > 0 ? (double)fw / ww : 1.0;
+    v.panel_x0 = (int)(NPR_PANEL_X * scale + 0.5);
+    v.panel_x1 = (int)((NPR_PANEL_X + NPR_PANEL_WIDTH) * scale + 0.5);
+    place(&v, fw, fh);
     rc = NPR_EXIT_OK;
     int panel_ok = npr_panel_init(win) == 0;
     if (!panel_ok) {
         fprintf(stderr, "nprbench view: Dear ImGui could not start on the "
                 "window's context\n");
         rc = NPR_EXIT_START;
-    } else if (npr_view_open(&v, a.spec, fw, fh) != 0) {
+    } else if (npr_view_open(&v, a.spec, v.view_w, fh) != 0) {
         rc = NPR_EXIT_USAGE; /* the message is on stderr */
     }
     while (rc == NPR_EXIT_OK && !v.quit && !glfwWindowShouldClose(win) &&

@@ -36,7 +36,8 @@
                   "2004 program's lines family's base when no line "         \
                   "variant is on); again: back")                             \
     X(SWAP, "z", "the shower-door fix on or off (pencil swap=random/none)")  \
-    X(PANEL, "h", "hide or show the panel")                                  \
+    X(PANEL, "h", "hide or show the panel (the model framed anew in the "  \
+                  "window's free part: size= changes)")                      \
     X(SHADE, "c", "next shading variant (none after the last)")             \
     X(LINES, "v", "next line variant (none after the last)")                \
     X(SHOT, "p", "screenshot: PNG and a .txt of its spec and camera")       \
@@ -107,7 +108,13 @@ typedef struct npr_viewer {
     int frame;      /* frames shown */
     int quit;
     int panel;      /* the panel is shown */
-    int width, height; /* the window's framebuffer */
+    int width, height; /* the cell's size: the free region's (size=) */
+    /* the panel's edges as last drawn (framebuffer pixels; x1 0: none),
+     * and the free region beside it that the cell is drawn in: from
+     * view_x, view_w wide, the window's height (npr_view_free_region) */
+    int panel_x0, panel_x1;
+    int view_x, view_w;
+    char window_shot[1024]; /* a script's window dump, after this frame */
 
     /* x: the spec before the press turned the faces off, restored by the
      * next */
@@ -146,6 +153,22 @@ typedef struct npr_viewer {
     int load_done; /* under load_lock */
     npr_cell_result load_res;
 } npr_viewer;
+
+/* The gap between the panel and the model's region, in pixels. */
+#define NPR_VIEW_GAP 8
+/* The least width of a free region, as a fraction of its height: every
+ * model lies in the unit sphere, which at the default pose (distance 3,
+ * 45 degrees of view height) spans 2 tan(asin(1/3)) / (2 tan(22.5 deg)),
+ * 0.854 of the view's height. A narrower region would cut the model's
+ * sides, so the cell then takes the whole window, under the panel. */
+#define NPR_VIEW_MIN_ASPECT 0.86
+
+/* The part of an fw x fh window the cell is drawn in, beside a panel
+ * whose edges are x0 and x1 (x1 <= 0: none shown): the wider of the
+ * strips left and right of it, less NPR_VIEW_GAP, when that is at least
+ * NPR_VIEW_MIN_ASPECT of fh wide, else the whole window. Its left edge
+ * goes to *x and its width to *w; its height is fh. */
+void npr_view_free_region(int fw, int fh, int x0, int x1, int *x, int *w);
 
 /* Finishes a load that is done (the GL part of its open). Returns 1 while
  * one is still loading, 0 when none is (or it opened), -1 when it failed

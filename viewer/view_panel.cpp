@@ -21,6 +21,10 @@
 #include <backends/imgui_impl_opengl3.h>
 
 static bool focus_file_box;
+/* The panel's edges in framebuffer pixels, as npr_panel_extent gives them;
+ * drawn: whether the last frame showed it. */
+static int extent_x0, extent_x1;
+static bool drawn;
 
 extern "C" int npr_panel_init(GLFWwindow *w)
 {
@@ -31,6 +35,15 @@ extern "C" int npr_panel_init(GLFWwindow *w)
     if (!ImGui_ImplGlfw_InitForOpenGL(w, true))
         return -1;
     return ImGui_ImplOpenGL3_Init("#version 330") ? 0 : -1;
+}
+
+extern "C" int npr_panel_extent(int *x0, int *x1)
+{
+    if (!drawn)
+        return 0;
+    *x0 = extent_x0;
+    *x1 = extent_x1;
+    return 1;
 }
 
 extern "C" void npr_panel_shutdown(void)
@@ -261,11 +274,20 @@ extern "C" void npr_panel_frame(npr_viewer *v, int shown)
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
+    drawn = shown;
     if (shown) {
-        ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-        ImGui::SetNextWindowSize(ImVec2(430, 0), ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowPos(ImVec2(NPR_PANEL_X, 8),
+                                ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowSize(ImVec2(NPR_PANEL_WIDTH, 0),
+                                 ImGuiCond_FirstUseEver);
         ImGui::SetNextWindowBgAlpha(0.85f);
-        ImGui::Begin("nprbench view (h hides)");
+        bool expanded = ImGui::Begin("nprbench view (h hides)");
+        /* where it is now, moved or resized by the mouse included */
+        float scale = ImGui::GetIO().DisplayFramebufferScale.x;
+        ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+        extent_x0 = (int)std::lround(pos.x * scale);
+        extent_x1 =
+            expanded ? (int)std::lround((pos.x + size.x) * scale) : 0;
         ImGui::TextWrapped("%s", npr_viewp_title(v));
         int err;
         const char *msg = npr_viewp_message(v, &err);

@@ -28,6 +28,14 @@ void npr_panel_shutdown(void);
 /* Builds the panel for this frame (when shown) and draws it over what the
  * window holds. */
 void npr_panel_frame(struct npr_viewer *v, int shown);
+/* Where the panel opens, in the window's coordinates (GLFW's screen
+ * units): its left edge and its width. Until the panel has been drawn
+ * once, the viewer frames the model beside this place. */
+enum { NPR_PANEL_X = 8, NPR_PANEL_WIDTH = 430 };
+/* The panel's left and right edges as drawn by the last npr_panel_frame,
+ * in framebuffer pixels (*x1 0 while it is collapsed to its title bar).
+ * Returns 0, leaving them, when that frame did not show it. */
+int npr_panel_extent(int *x0, int *x1);
 /* 1 while a widget has the keyboard: keys then go to the panel. */
 int npr_panel_wants_keyboard(void);
 /* The next frame gives the file box the keyboard (for scripts). */

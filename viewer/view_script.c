@@ -18,6 +18,8 @@
  *   focus file    gives the file box the keyboard
  *   type TEXT     characters to the widget with the keyboard
  *   dump PATH     the frame as PNG (and PATH's .txt: spec and camera)
+ *   window PATH   the window as PNG (the cell in its region beside the
+ *                 panel), as this frame, drawn next, leaves it
  *   spec PATH     the copied spec into a file
  *   state PATH    what the viewer shows, as key: value lines
  *   quit          ends the viewer (status 0)
@@ -35,9 +37,9 @@ typedef struct npr_view_step {
     char arg[1024];
 } npr_view_step;
 
-static const char *const commands[] = {"key",   "set",  "crease", "param",
-                                       "open",  "focus", "type", "dump",
-                                       "spec",  "state", "quit"};
+static const char *const commands[] = {
+    "key",  "set",  "crease", "param", "open", "focus",
+    "type", "dump", "window", "spec",  "state", "quit"};
 
 static int known(const char *cmd)
 {
@@ -117,14 +119,19 @@ static void write_state(npr_viewer *v, const char *path)
             "crease_edges: %ld\nsegments: %ld\nbuilt: %s\nmessage: %s\n"
             "error: %d\nframe: %d\n"
             "panel_keyboard: %d\nfile_box: %s\nflicker: %.6f\n"
-            "shower_door: %.6f\nstability_pairs: %d\nready_s: %.3f\n",
+            "shower_door: %.6f\nstability_pairs: %d\nready_s: %.3f\n"
+            "panel: %d\npanel_x0: %d\npanel_x1: %d\nview_x: %d\n"
+            "view_width: %d\ncell_size: %dx%d\n",
             c->key[NPR_KEY_MODEL].text, v->res.faces,
             c->key[NPR_KEY_SHADE].text, c->key[NPR_KEY_LINES].text,
             c->key[NPR_KEY_FACES].text, c->opts.azimuth, c->opts.elevation,
             c->opts.distance, crease, creases, segments, v->res.built,
             v->message, v->message_is_error, v->frame,
             npr_panel_wants_keyboard(), v->file_box, v->stab.flicker,
-            v->stab.shower_door, v->stab.pairs, v->first_shown_s);
+            v->stab.shower_door, v->stab.pairs, v->first_shown_s, v->panel,
+            v->panel_x0, v->panel_x1, v->view_x, v->view_w,
+            v->ctx ? npr_cell_width(v->ctx) : 0,
+            v->ctx ? npr_cell_height(v->ctx) : 0);
     fclose(f);
 }
 
@@ -174,6 +181,8 @@ static void run_step(npr_viewer *v, const npr_view_step *st)
             npr_view_key_char(v, (unsigned char)*p);
     } else if (strcmp(st->cmd, "dump") == 0) {
         npr_view_screenshot(v, a);
+    } else if (strcmp(st->cmd, "window") == 0) {
+        snprintf(v->window_shot, sizeof v->window_shot, "%s", a);
     } else if (strcmp(st->cmd, "spec") == 0) {
         FILE *f = fopen(a, "w");
         if (f) {
