@@ -11,7 +11,8 @@ and shows the panel, that a turns the model (the window's pixels change,
 and d turns it back), that x leaves only lines and brings the faces back, and that
 space ends the process with status 0. Then, in a window where the panel
 leaves room beside it, that the model is drawn there, centred, and in
-the whole window, centred, once h hides the panel. Waits poll for the
+the whole window, centred, once h hides the panel, and beside it again
+once h shows it and the window is made wider. Waits poll for the
 change asked for, with a generous limit, so that the test does not
 depend on speed.
 """
@@ -113,6 +114,7 @@ def framing(binary, tmp):
             sys.exit("view_window: no gap right of the panel (cell from x "
                      "%d)" % start)
         centred("beside the panel", start, w, box[0], box[2])
+        start_beside = start
         key(win, "h")
         whole = wait_for(win, tmp, "whole",
                          lambda p: layout(p)[1] == 0)
@@ -122,6 +124,16 @@ def framing(binary, tmp):
         if abs((box2[3] - box2[1]) - (box[3] - box[1])) > 1:
             sys.exit("view_window: the model's height changed with the "
                      "panel: %s, %s" % (box, box2))
+        # the panel back, then a wider window: framed beside it again
+        key(win, "h")
+        wait_for(win, tmp, "back", lambda p: layout(p)[1] == start_beside)
+        run("xdotool", "windowsize", "--sync", win, "1000", "500")
+        wide = wait_for(win, tmp, "wide",
+                        lambda p: layout(p)[0] == 1000 and
+                        layout(p)[1] == start_beside)
+        w, start, box3 = layout(wide)
+        print("view_window: in a 1000x500 window, the model %s" % box3)
+        centred("beside the panel, resized", start, w, box3[0], box3[2])
         key(win, "space")
         rc = proc.wait(timeout=LIMIT_S)
         if rc != 0:
@@ -190,7 +202,8 @@ def main():
             proc.wait()
     framing(binary, tmp)
     print("view_window: a, d, h, x and space did what they say, and the "
-          "model is framed beside the panel and without it (%s)" % tmp)
+          "model is framed beside the panel, without it and resized (%s)"
+          % tmp)
 
 
 if __name__ == "__main__":
