@@ -128,9 +128,13 @@ def framing(binary, tmp):
         key(win, "h")
         wait_for(win, tmp, "back", lambda p: layout(p)[1] == start_beside)
         run("xdotool", "windowsize", "--sync", win, "1000", "500")
-        wide = wait_for(win, tmp, "wide",
-                        lambda p: layout(p)[0] == 1000 and
-                        layout(p)[1] == start_beside)
+
+        def redrawn(p):  # a frame the viewer drew at the new size: the
+            # window's new columns are no longer what X left there
+            w, start, b = layout(p)
+            return (w == 1000 and start == start_beside and
+                    abs(b[1] - box[1]) <= 1 and abs(b[3] - box[3]) <= 1)
+        wide = wait_for(win, tmp, "wide", redrawn)
         w, start, box3 = layout(wide)
         print("view_window: in a 1000x500 window, the model %s" % box3)
         centred("beside the panel, resized", start, w, box3[0], box3[2])
