@@ -7,11 +7,16 @@ usage: test_readme.py NPRBENCH README [--tmp DIR] [--only NAME]
 A block is tested when the line `<!-- readme-test: NAME -->` stands
 right before its ```sh fence (blank lines between are allowed). Each
 such block runs in bash with -e and -o pipefail, as a user pasting it
-would see it stop at the first command that fails, in a fresh empty
-directory of its own (under --tmp, default the system's), with the
-folder of NPRBENCH first on PATH: what the README asks of its reader
-("nprbench is on PATH"). The blocks run in the README's order, each
-with its own directory, so none depends on another.
+would see it stop at the first command that fails, where the README's
+reader stands after its two commands: in the repository's root, with
+nprbench on PATH. The root is a fresh directory of its own (under --tmp,
+default the system's) holding a link to each entry of the README's
+folder but .git and build trees, and `build`, a link to NPRBENCH's
+folder (the build under test); so `build/nprbench`, `examples/...` and
+`cmake --install build` work, and what a block writes lands in that
+directory, not in the checkout. NPRBENCH's folder is also first on PATH.
+The blocks run in the README's order, each in its own directory, so
+none depends on another.
 
 A marker followed by an HTML comment that starts with TODO instead of a
 block is pending: it is named on stdout and not run (the README's GLSL
@@ -70,12 +75,24 @@ def blocks(text):
     return found, pending, errors
 
 
-def run_block(name, code, nprbench, tmp):
-    """Runs one block in a fresh directory; (exit status, directory)."""
+def fresh_root(name, repo, bindir, tmp):
+    """A new directory that reads as the repository's root after the two
+    commands: links to repo's entries, and build linked to bindir."""
     d = tempfile.mkdtemp(prefix="readme-%s-" % name, dir=tmp)
+    for entry in sorted(os.listdir(repo)):
+        if entry == ".git" or entry.startswith("build"):
+            continue
+        os.symlink(os.path.join(repo, entry), os.path.join(d, entry))
+    os.symlink(bindir, os.path.join(d, "build"))
+    return d
+
+
+def run_block(name, code, nprbench, repo, tmp):
+    """Runs one block in a fresh root; (exit status, directory)."""
+    bindir = os.path.dirname(os.path.abspath(nprbench))
+    d = fresh_root(name, repo, bindir, tmp)
     env = dict(os.environ)
-    env["PATH"] = (os.path.dirname(os.path.abspath(nprbench)) + os.pathsep
-                   + env.get("PATH", ""))
+    env["PATH"] = bindir + os.pathsep + env.get("PATH", "")
     script = d + ".sh"  # beside the directory, which stays empty
     with open(script, "w", encoding="utf-8") as f:
         f.write(code)
@@ -104,7 +121,8 @@ def run(nprbench, readme, tmp=None, only=None):
             continue
         print("=== readme-test %s (%s:%d)\n%s---" % (
             name, os.path.basename(readme), line, code), flush=True)
-        rc, d = run_block(name, code, nprbench, tmp)
+        rc, d = run_block(name, code, nprbench,
+                          os.path.dirname(os.path.abspath(readme)), tmp)
         if rc == 0:
             shutil.rmtree(d, ignore_errors=True)
             print("=== readme-test %s: ok" % name)
@@ -125,8 +143,9 @@ def run(nprbench, readme, tmp=None, only=None):
 
 def self_test():
     """A passing block passes, a failing one fails at the command that
-    fails, each in an empty directory of its own with NPRBENCH's folder
-    on PATH, and a marker without a block is an error."""
+    fails, each in a fresh root of its own (the README's folder's
+    entries, build as NPRBENCH's folder, which is on PATH, writes kept
+    out of the folder), and a marker without a block is an error."""
     with tempfile.TemporaryDirectory() as root:
         bindir = os.path.join(root, "bin")
         os.makedirs(bindir)
@@ -134,11 +153,17 @@ def self_test():
         with open(fake, "w") as f:
             f.write("#!/bin/sh\necho \"fake nprbench $*\"\n")
         os.chmod(fake, 0o755)
+        os.makedirs(os.path.join(root, "examples"))
+        with open(os.path.join(root, "examples", "e.txt"), "w") as f:
+            f.write("example\n")
         cases = {
             "pass": "# T\n\n<!-- readme-test: one -->\n\n```sh\n"
-                    "test -z \"$(ls -A)\"\n"
+                    "grep -q example examples/e.txt\n"
+                    "test ! -e .git\n"
                     "nprbench run -b x > out.txt\n"
-                    "grep -q 'fake nprbench run -b x' out.txt\n```\n"
+                    "grep -q 'fake nprbench run -b x' out.txt\n"
+                    "build/nprbench list | grep -q 'fake nprbench list'\n"
+                    "```\n"
                     "<!-- readme-test: two -->\n```sh\ntest ! -e out.txt\n"
                     "```\n<!-- readme-test: later -->\n<!-- TODO: -->\n",
             "fail": "<!-- readme-test: stops -->\n```sh\nfalse\n"
@@ -153,16 +178,21 @@ def self_test():
         }
         want = {"pass": 0, "fail": 1, "pipe": 1, "noblock": 1, "twice": 1,
                 "none": 1}
+        os.makedirs(os.path.join(root, ".git"))
         bad = 0
         for case, text in cases.items():
             path = os.path.join(root, case + ".md")
             with open(path, "w") as f:
                 f.write(text)
-            tmp = os.path.join(root, "tmp-" + case)
+            tmp = os.path.join(root, "build-tmp-" + case)
             got = run(fake, path, tmp)
             if got != want[case]:
                 print("self-test: %s gave %d, not %d" % (case, got,
                                                          want[case]))
+                bad = 1
+            if case == "pass" and os.path.exists(
+                    os.path.join(root, "out.txt")):
+                print("self-test: a block wrote into the README's folder")
                 bad = 1
             if case == "fail":
                 left = [os.path.join(tmp, d) for d in os.listdir(tmp)
