@@ -13,8 +13,10 @@ nprbench on PATH. The root is a fresh directory of its own (under --tmp,
 default the system's) holding a link to each entry of the README's
 folder but .git and build trees, and `build`, a link to NPRBENCH's
 folder (the build under test); so `build/nprbench`, `examples/...` and
-`cmake --install build` work, and what a block writes lands in that
-directory, not in the checkout. NPRBENCH's folder is also first on PATH.
+`cmake --install build` work, and a file or folder a block makes at the
+top (`--out first`, `prefix/`) lands in that directory, not in the
+checkout (one made inside a linked folder would not: blocks should not
+write there). NPRBENCH's folder is also first on PATH.
 The blocks run in the README's order, each in its own directory, so
 none depends on another.
 
@@ -93,7 +95,7 @@ def run_block(name, code, nprbench, repo, tmp):
     d = fresh_root(name, repo, bindir, tmp)
     env = dict(os.environ)
     env["PATH"] = bindir + os.pathsep + env.get("PATH", "")
-    script = d + ".sh"  # beside the directory, which stays empty
+    script = d + ".sh"  # beside the root, not among its entries
     with open(script, "w", encoding="utf-8") as f:
         f.write(code)
     try:
