@@ -172,6 +172,7 @@ add_library(npr_harness STATIC
   harness/backend.c
   harness/camera.c
   harness/capture.c
+  harness/cell_files.c
   harness/cell_plan.c
   harness/cell_result.c
   harness/cli.c

@@ -1,6 +1,7 @@
 #include "family.h"
 
 #include <stddef.h>
+#include <stdio.h>
 #include <string.h>
 
 const char *const npr_accuracy_names[] = {
@@ -32,6 +33,8 @@ static const char *const gooch_variants[] = {"gooch.vertex", "gooch.pixel",
 static const char *const cel_variants[] = {"cel.texture", "cel.pixel", NULL};
 static const char *const pencil_variants[] = {"pencil.bins", "pencil.shader",
                                               "pencil.tam", NULL};
+/* variants/glsl.c: the user's own shader files. */
+static const char *const glsl_variants[] = {"glsl", NULL};
 /* variants/test_variants.c, and test_pencil_2004.c */
 static const char *const test_variants[] = {
     "test.screen", "test.surface", "test.random", "test.nan",
@@ -102,6 +105,11 @@ const npr_family npr_families[] = {
      .reference = "apparent.exact",
      .accuracy = NPR_ACCURACY_LINE_F1,
      .truth = "apparent.truth"},
+    {.name = "glsl",
+     .title = "the user's own shaders",
+     .kind = NPR_FAMILY_SHADE,
+     .variants = glsl_variants,
+     .family_key = "glsl_family"},
     {.name = "test",
      .title = "the harness's own tests",
      .kind = NPR_FAMILY_SHADE,
@@ -137,4 +145,35 @@ const npr_family *npr_family_of_variant(const char *variant)
             if (strcmp(*v, variant) == 0)
                 return f;
     return NULL;
+}
+
+const npr_family *npr_family_named_by_key(const char *value)
+{
+    const npr_family *f = npr_family_find(value);
+    return f && !f->family_key ? f : NULL;
+}
+
+const npr_family *npr_family_of_cell(const char *variant, const char *params)
+{
+    const npr_family *f = npr_family_of_variant(variant);
+    if (!f || !f->family_key || !params)
+        return f;
+    /* KEY=VALUE, or VARIANT.KEY=VALUE in a cell of several line variants
+     * (spec.h, npr_cell_params_text) */
+    size_t klen = strlen(f->family_key), vlen = strlen(variant);
+    for (const char *p = params; *p;) {
+        size_t len = strcspn(p, ":");
+        const char *k = p;
+        if (strncmp(k, variant, vlen) == 0 && k[vlen] == '.')
+            k += vlen + 1;
+        if (strncmp(k, f->family_key, klen) == 0 && k[klen] == '=') {
+            char value[64];
+            const char *v = k + klen + 1;
+            snprintf(value, sizeof value, "%.*s", (int)(p + len - v), v);
+            const npr_family *named = npr_family_named_by_key(value);
+            return named ? named : f;
+        }
+        p += len + (p[len] == ':');
+    }
+    return f;
 }

@@ -89,6 +89,14 @@ typedef struct npr_family {
     /* 1: the harness's own test variants, left out of `nprbench list`
      * and of the viewer's cycling (specs may still name them). */
     int hidden;
+    /* The parameter of its variants that names, cell by cell, the family
+     * a cell is judged as (shade=glsl's glsl_family=gooch: the user's own
+     * shaders, whose technique only the user knows); NULL for a family
+     * whose variants are its own. A cell whose parameter names a family
+     * takes that family's base, reference, accuracy and plot
+     * (npr_family_of_cell); one whose parameter is "none" stays in this
+     * family, which has none of them. */
+    const char *family_key;
     npr_family_2004 in_2004;
 } npr_family;
 
@@ -102,5 +110,16 @@ const npr_family *npr_family_find(const char *name);
 /* The family that lists the variant of that name, or NULL (no family
  * lists it: an unknown or unregistered name, or "none"). */
 const npr_family *npr_family_of_variant(const char *variant);
+
+/* The family a cell's variant of that name is judged as, params being
+ * the cell's params text as runs.csv's params column writes it
+ * ("vert=...:glsl_family=gooch:..."; NULL or "" for none): the family the
+ * variant's family_key names in params where it has one, else
+ * npr_family_of_variant's. */
+const npr_family *npr_family_of_cell(const char *variant, const char *params);
+
+/* The family of that name that a family_key value names: "none" and an
+ * unknown name give NULL. */
+const npr_family *npr_family_named_by_key(const char *value);
 
 #endif

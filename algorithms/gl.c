@@ -27,18 +27,28 @@ void npr_gl_unload(void)
     memset(&gl, 0, sizeof gl);
 }
 
+/* Whether src opens with its own #version line (after white space):
+ * then it is compiled as it is. */
+static int has_version(const char *src)
+{
+    while (*src == ' ' || *src == '\t' || *src == '\n' || *src == '\r')
+        src++;
+    return strncmp(src, "#version", 8) == 0;
+}
+
 static GLuint compile(const char *name, GLenum type, const char *src,
                       char *err, size_t errlen)
 {
     const char *parts[2] = {"#version 330 core\n", src};
+    int own = has_version(src);
     GLuint s = gl.CreateShader(type);
     GLint ok = 0;
 
-    gl.ShaderSource(s, 2, parts, NULL);
+    gl.ShaderSource(s, own ? 1 : 2, own ? parts + 1 : parts, NULL);
     gl.CompileShader(s);
     gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
     if (!ok) {
-        char log[1024] = "";
+        char log[2048] = "";
         gl.GetShaderInfoLog(s, sizeof log, NULL, log);
         snprintf(err, errlen, "%s: %s shader does not compile: %s", name,
                  type == GL_VERTEX_SHADER     ? "vertex"
@@ -49,6 +59,12 @@ static GLuint compile(const char *name, GLenum type, const char *src,
         return 0;
     }
     return s;
+}
+
+GLuint npr_gl_shader(const char *name, GLenum type, const char *src,
+                     char *err, size_t errlen)
+{
+    return compile(name, type, src, err, errlen);
 }
 
 GLuint npr_gl_program(const char *name, const char *vs, const char *fs,

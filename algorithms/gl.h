@@ -34,6 +34,13 @@ int npr_gl_load(npr_gl_getproc getproc, char *err, size_t errlen);
  * a NULL pointer instead of reaching a dead driver. */
 void npr_gl_unload(void);
 
+/* Compiles one stage (GL_VERTEX_SHADER, ...) from src, with "#version 330
+ * core" put before it unless it opens with a #version line of its own.
+ * Returns the shader, or 0 with "NAME: vertex shader does not compile:
+ * LOG" in err. The caller deletes it. */
+GLuint npr_gl_shader(const char *name, GLenum type, const char *src,
+                     char *err, size_t errlen);
+
 /* Compiles and links a program from GLSL sources (without #version; the
  * helper prepends "#version 330 core"). attribs is a NULL-terminated list
  * bound to locations 0, 1, ...; the fragment output is "frag_color".

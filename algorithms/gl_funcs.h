@@ -97,4 +97,16 @@
     X(PFNGLTEXSUBIMAGE3DPROC, TexSubImage3D)                                \
     X(PFNGLGENERATEMIPMAPPROC, GenerateMipmap)                              \
     X(PFNGLUNIFORM1IVPROC, Uniform1iv)                                      \
-    X(PFNGLUNIFORM4FPROC, Uniform4f)
+    X(PFNGLUNIFORM4FPROC, Uniform4f)                                        \
+    X(PFNGLGETACTIVEUNIFORMPROC, GetActiveUniform)                          \
+    X(PFNGLUNIFORM1FVPROC, Uniform1fv)                                      \
+    X(PFNGLUNIFORM2FVPROC, Uniform2fv)                                      \
+    X(PFNGLUNIFORM4FVPROC, Uniform4fv)                                      \
+    X(PFNGLUNIFORM2IVPROC, Uniform2iv)                                      \
+    X(PFNGLUNIFORM3IVPROC, Uniform3iv)                                      \
+    X(PFNGLUNIFORM4IVPROC, Uniform4iv)                                      \
+    X(PFNGLUNIFORM1UIVPROC, Uniform1uiv)                                    \
+    X(PFNGLUNIFORM2UIVPROC, Uniform2uiv)                                    \
+    X(PFNGLUNIFORM3UIVPROC, Uniform3uiv)                                    \
+    X(PFNGLUNIFORM4UIVPROC, Uniform4uiv)                                    \
+    X(PFNGLUNIFORMMATRIX2FVPROC, UniformMatrix2fv)

@@ -20,6 +20,7 @@
 
 #include "params.h"
 #include "spec_text.h"
+#include "variant.h"
 
 enum { SPEC_MAX = 8192 };
 
@@ -81,15 +82,19 @@ char *npr_ab_parse_params(const char *text)
     set[0] = '\0';
     for (const char *p = text; *p;) {
         size_t n = line_len(p);
-        /* "  NAME: summary" opens a variant (a name with a dot); any other
-         * line indented by two spaces, or by none, closes it */
+        /* "  NAME: summary" opens a variant (a name with a dot, or one
+         * this build registers without: glsl); any other line indented by
+         * two spaces, or by none, closes it */
         if (n > 2 && p[0] == ' ' && p[1] == ' ' && p[2] != ' ') {
             size_t w = strcspn(p + 2, " \t\n");
             variant[0] = '\0';
-            if (w > 1 && w < sizeof variant && p[2 + w - 1] == ':' &&
-                memchr(p + 2, '.', w)) {
+            if (w > 1 && w < sizeof variant && p[2 + w - 1] == ':') {
                 memcpy(variant, p + 2, w - 1);
                 variant[w - 1] = '\0';
+                if (!memchr(p + 2, '.', w) &&
+                    !npr_variant_find(NPR_KIND_SHADE, variant) &&
+                    !npr_variant_find(NPR_KIND_LINES, variant))
+                    variant[0] = '\0';
             }
         } else if (n > 4 && strncmp(p, "    ", 4) == 0 && p[4] != ' ' &&
                    variant[0]) {

@@ -30,7 +30,7 @@ static const npr_variant *reference_of(const npr_cell *c, int k,
     const npr_variant *v = c->variant[k];
     if (c->opts.captures <= 0 || !v)
         return NULL;
-    const npr_variant *ref = npr_variant_reference(v);
+    const npr_variant *ref = npr_variant_reference_at(v, c->params[k]);
     char err[256];
     if (!ref || npr_variant_shared_params(v, c->params[k], ref, params, err,
                                           sizeof err) != 0)

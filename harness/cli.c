@@ -195,6 +195,9 @@ static void list_families(int all)
         for (const char *const *v = f->variants; *v; v++)
             printf(" %s", *v);
         printf("\n");
+        if (f->family_key)
+            printf("    a cell with %s=FAMILY is judged as that family\n",
+                   f->family_key);
     }
 }
 

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "capture.h"
+#include "cell_files.h"
 #include "clock.h"
 #include "csv.h"
 #include "env.h"
@@ -68,6 +69,7 @@ typedef struct run_ctx {
     char **row_spec;     /* each written cell's full spec, for labels */
     FILE *csv, *frames, *reps;
     npr_env_info env;
+    npr_env_file *files; /* env.json's shader_files */
     char gl_strings[4][256];
     int tty;
     double t0;
@@ -701,6 +703,7 @@ static void free_ctx(run_ctx *x)
     free(x->res);
     free(x->st);
     free(x->row_spec);
+    npr_cell_files_free(x->files, x->env.file_count);
     free(summaries);
     summaries = NULL;
 }
@@ -737,6 +740,10 @@ int npr_run_cells(const npr_cell_list *cells, const npr_run_opts *o)
                            .suite_digest = o->suite_digest,
                            .schedule = o->interleave ? "rounds" : "sequential",
                            .schedule_seed = o->interleave_seed};
+    /* the shaders' hashes as the run starts: what its cells will time */
+    long nfiles = npr_cell_files(cells, o->numbers, &x.files);
+    x.env.files = x.files;
+    x.env.file_count = nfiles > 0 ? (size_t)nfiles : 0;
     if (npr_env_write(env_path, &x.env) != 0)
         write_fail(&x, "env.json");
 

@@ -28,7 +28,8 @@ typedef struct reference {
 static int applies(const npr_cell *c)
 {
     const npr_variant *v = c->variant[NPR_KIND_SHADE];
-    return c->opts.ref && v && npr_variant_reference(v) &&
+    return c->opts.ref && v &&
+           npr_variant_reference_at(v, c->params[NPR_KIND_SHADE]) &&
            !c->variant[NPR_KIND_LINES];
 }
 
@@ -58,7 +59,8 @@ static int ref_open(npr_cell_ctx *x, void **state, npr_cell_result *res,
         return -1;
     }
     *state = ref;
-    ref->variant = npr_variant_reference(v); /* applies: not NULL */
+    /* applies: not NULL */
+    ref->variant = npr_variant_reference_at(v, c->params[NPR_KIND_SHADE]);
     if (npr_variant_shared_params(v, c->params[NPR_KIND_SHADE], ref->variant,
                                   ref->params, err, errlen) != 0)
         return -1;

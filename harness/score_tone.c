@@ -23,7 +23,8 @@ typedef struct tone_score {
 static int applies(const npr_cell *c)
 {
     const npr_variant *v = c->variant[NPR_KIND_SHADE];
-    return c->opts.ref && v && npr_variant_target_tone(v) &&
+    return c->opts.ref && v &&
+           npr_variant_target_tone_at(v, c->params[NPR_KIND_SHADE]) &&
            !c->variant[NPR_KIND_LINES];
 }
 

@@ -75,12 +75,22 @@ static int split(const char *text, parsed *p, int later_wins,
     int text_id = p->nbufs;
 
     char *save = NULL;
+    const char *prev = NULL; /* the key before, for a path cut by ':' */
     for (char *tok = strtok_r(buf, ":", &save); tok;
          tok = strtok_r(NULL, ":", &save)) {
         tok = npr_spec_trim(tok);
         if (!*tok)
             continue;
         char *eq = strchr(tok, '=');
+        if (!eq && prev && npr_key_is_path(prev)) {
+            snprintf(err, errlen, "%s: '%s' is not key=value: if it is the "
+                     "rest of %s='s file, a file path in a spec cannot "
+                     "contain ':' or ',' (the spec grammar separates keys "
+                     "with ':' and sweep values with ','): rename the file "
+                     "or link it under a name without them", origin, tok,
+                     prev);
+            return -1;
+        }
         if (!eq) {
             snprintf(err, errlen, "%s: '%s' is not key=value", origin, tok);
             return -1;
@@ -107,6 +117,15 @@ static int split(const char *text, parsed *p, int later_wins,
         pr->key = key;
         pr->nvalues = 0;
         pr->text = text_id;
+        prev = key;
+        struct stat st;
+        if (strchr(val, ',') && npr_key_is_path(key) && stat(val, &st) == 0) {
+            snprintf(err, errlen, "%s: %s=%s: a file path in a spec cannot "
+                     "contain ',' (it separates sweep values) nor ':': rename "
+                     "the file or link it under a name without them", origin,
+                     key, val);
+            return -1;
+        }
         /* A sweep: split on commas; every item must be non-empty. */
         char *item = val;
         for (;;) {
@@ -171,8 +190,19 @@ static int set_variant_key(expansion *x, npr_cell *c, const pair *pr,
     for (int s = 0; s < npr_cell_slot_count(c); s++) {
         const npr_variant *v = c->variant[s];
         int i = npr_variant_key_param(v, pr->key);
-        if (i >= 0 && npr_param_parse(&v->params[i], val, &c->params[s][i],
-                                      msg, sizeof msg) != 0) {
+        const char *dot = strrchr(pr->key, '.');
+        if (i >= 0 && v->params[i].type == NPR_PARAM_UNIFORMS) {
+            /* a u_NAME key: added to the uniforms the cell sets */
+            if (npr_param_uniform_set(&c->params[s][i],
+                                      dot ? dot + 1 : pr->key, val, msg,
+                                      sizeof msg) != 0) {
+                snprintf(x->err, x->errlen, "%s: %s (a uniform of %s)",
+                         x->origin, msg, v->name);
+                return -1;
+            }
+        } else if (i >= 0 &&
+                   npr_param_parse(&v->params[i], val, &c->params[s][i], msg,
+                                   sizeof msg) != 0) {
             snprintf(x->err, x->errlen, "%s: %s (a parameter of %s)",
                      x->origin, msg, v->name);
             return -1;

@@ -22,6 +22,13 @@
  * alone, and over a plain one given at the same level (the defaults, or
  * the spec itself). A qualified key of the spec must name a variant of
  * its line and a parameter that variant has.
+ *
+ * shade=glsl (variants/glsl.c) takes any key u_NAME (u_tint=0.2/0.4/0.6,
+ * u_cool=#3045b5): its uniforms are known only once its shaders link, so
+ * the parser checks the value's grammar (params.h, UNIFORMS) and the
+ * setup its name and type. A file path (vert=FILE) is made absolute at
+ * parse time and cannot hold ':' or ',', which the grammar takes; the
+ * parser says so where one cut a path.
  */
 #ifndef NPR_SPEC_H
 #define NPR_SPEC_H

@@ -25,8 +25,13 @@ char *npr_spec_trim(char *s);
 /* The index of v's parameter that the variant key `key` sets, or -1 (also
  * for v NULL): a plain key ("width") sets its parameter in every variant
  * that declares it, a qualified one ("silhouette.tree.width") only in the
- * variant it names. */
+ * variant it names. A u_NAME key sets v's UNIFORMS parameter, if it has
+ * one (params.h). */
 int npr_variant_key_param(const npr_variant *v, const char *key);
+
+/* 1 when key sets a PATH parameter (params.h) of some variant: for the
+ * parser's word on a path that a ':' or ',' cut. */
+int npr_key_is_path(const char *key);
 
 /* The variants of one shade= or lines= value into out, in slot order:
  * none, one, or for lines= up to NPR_MAX_LINE_VARIANTS. Returns their

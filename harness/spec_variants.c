@@ -77,15 +77,39 @@ int npr_lines_split(const char *text,
     return n;
 }
 
+/* The index of v's parameter called name, or of its UNIFORMS parameter
+ * for a name that starts with u_ (params.h: the keys of the uniforms of
+ * the user's shaders, which no table can list), or -1. */
+static int param_of(const npr_variant *v, const char *name)
+{
+    int i = npr_param_find(v->params, name);
+    size_t p = strlen(NPR_UNIFORM_PREFIX);
+    for (int j = 0; i < 0 && strncmp(name, NPR_UNIFORM_PREFIX, p) == 0 &&
+                    v->params && v->params[j].name; j++)
+        if (v->params[j].type == NPR_PARAM_UNIFORMS)
+            i = j;
+    return i;
+}
+
 int npr_variant_key_param(const npr_variant *v, const char *key)
 {
     const char *dot = strrchr(key, '.');
     if (!v || !dot)
-        return v ? npr_param_find(v->params, key) : -1;
+        return v ? param_of(v, key) : -1;
     size_t len = (size_t)(dot - key);
     if (strlen(v->name) != len || strncmp(v->name, key, len) != 0)
         return -1;
-    return npr_param_find(v->params, dot + 1);
+    return param_of(v, dot + 1);
+}
+
+int npr_key_is_path(const char *key)
+{
+    for (int i = 0; npr_variants[i]; i++) {
+        int k = npr_variant_key_param(npr_variants[i], key);
+        if (k >= 0 && npr_variants[i]->params[k].type == NPR_PARAM_PATH)
+            return 1;
+    }
+    return 0;
 }
 
 const char *const npr_kind_key[NPR_KIND_COUNT] = {"shade", "lines"};
@@ -178,13 +202,26 @@ void npr_cell_params_text(const npr_cell *c, char *buf, size_t n)
     buf[0] = '\0';
     for (int s = 0; s < npr_cell_slot_count(c); s++) {
         const npr_variant *v = c->variant[s];
-        for (int i = 0; v && v->params && v->params[i].name; i++)
-            if (used < n) {
-                char key[256];
+        for (int i = 0; v && v->params && v->params[i].name; i++) {
+            char key[256], item[NPR_VALUE_TEXT_MAX], val[NPR_VALUE_TEXT_MAX];
+            size_t at = 0;
+            /* UNIFORMS: its items, each as the u_ key that set it */
+            while (v->params[i].type == NPR_PARAM_UNIFORMS && used < n &&
+                   npr_param_uniform_next(&c->params[s][i], &at, item,
+                                          sizeof item, val, sizeof val)) {
+                npr_cell_param_key(c, s, item, key, sizeof key);
+                used += (size_t)snprintf(buf + used, n - used, "%s%s=%s",
+                                         used ? ":" : "", key, val);
+            }
+            /* an unset file (geom=) is left out: a spec cannot give an
+             * empty value, and leaving it out gives the same */
+            if (v->params[i].type != NPR_PARAM_UNIFORMS && used < n &&
+                c->params[s][i].text[0]) {
                 npr_cell_param_key(c, s, v->params[i].name, key, sizeof key);
                 used += (size_t)snprintf(buf + used, n - used, "%s%s=%s",
                                          used ? ":" : "", key,
                                          c->params[s][i].text);
             }
+        }
     }
 }

@@ -28,6 +28,12 @@ static void add_family(npr_cell_family *out, const npr_family *f)
 int npr_cell_family_of(const char *shade, const char *lines,
                        npr_cell_family *out)
 {
+    return npr_cell_family_of_row(shade, lines, NULL, out);
+}
+
+int npr_cell_family_of_row(const char *shade, const char *lines,
+                           const char *params, npr_cell_family *out)
+{
     memset(out, 0, sizeof *out);
     out->lines = !is_none(lines);
     const char *v = out->lines ? lines : shade;
@@ -37,7 +43,7 @@ int npr_cell_family_of(const char *shade, const char *lines,
         char name[128];
         size_t len = strcspn(p, "+");
         snprintf(name, sizeof name, "%.*s", (int)len, p);
-        const npr_family *f = npr_family_of_variant(name);
+        const npr_family *f = npr_family_of_cell(name, params);
         if (!f) { /* a variant no family lists: no family at all */
             memset(out, 0, sizeof *out);
             return 0;

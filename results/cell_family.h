@@ -48,6 +48,12 @@ typedef struct npr_cell_family {
 int npr_cell_family_of(const char *shade, const char *lines,
                        npr_cell_family *out);
 
+/* The same for a row whose params column is params (NULL: none): a
+ * variant whose family is placed by a key (shade=glsl:glsl_family=gooch,
+ * algorithms/family.h) is placed in the family it names. */
+int npr_cell_family_of_row(const char *shade, const char *lines,
+                           const char *params, npr_cell_family *out);
+
 /* ratio_base=auto's base of a row placed as f, whose shade= is shade:
  * the variant to look for in *variant (NULL: none) and whether it is
  * looked for as lines= (*as_lines 1: a cell of that line variant and the

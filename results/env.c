@@ -198,6 +198,20 @@ int npr_env_write(const char *path, const npr_env_info *info)
     fprintf(f, "%ld", info->resumes);
     json_field(f, "resume_time", info->resume_time);
     json_field(f, "resume_forced", info->resume_forced);
+    /* one object a line, so that a reader of lines finds each */
+    json_key(f, "shader_files", 0);
+    fputc('[', f);
+    for (size_t i = 0; i < info->file_count; i++) {
+        const npr_env_file *e = &info->files[i];
+        fprintf(f, "%s\n  {\"cell\": %ld, \"key\": ", i ? "," : "", e->cell);
+        npr_json_string(f, e->key);
+        fputs(", \"file\": ", f);
+        npr_json_string(f, e->path);
+        fputs(", \"hash\": ", f);
+        npr_json_string(f, e->hash);
+        fputc('}', f);
+    }
+    fputs(info->file_count ? "\n]" : "]", f);
     fputs("\n}\n", f);
     return npr_atomic_close(&out);
 }

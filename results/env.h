@@ -44,6 +44,12 @@
  *   resume_forced    what did not match env.json when a resume went ahead
  *                    with --force (every forced resume's, joined with
  *                    "; "), null when none was forced
+ *   shader_files     the files the cells' file parameters name (shade=glsl's
+ *                    vert=, frag=, geom=), one object a cell and file:
+ *                    {"cell": N (runs.csv's cell), "key": "vert",
+ *                    "file": absolute path, "hash": XXH3-64 of its
+ *                    contents as 16 hex digits when the run started, or
+ *                    null when it could not be read}; [] when none
  *
  * Strings are escaped per RFC 8259; bytes that are not valid UTF-8 are
  * written as U+FFFD, so the file always parses.
@@ -53,6 +59,14 @@
 
 #include <stddef.h>
 #include <time.h>
+
+/* One entry of env.json's shader_files. */
+typedef struct npr_env_file {
+    long cell;        /* runs.csv's cell */
+    const char *key;  /* the parameter: "vert" */
+    const char *path; /* as the cell holds it (absolute) */
+    const char *hash; /* 16 hex digits, or NULL: unreadable */
+} npr_env_file;
 
 /* What only the caller knows. Valid when zero-initialised: a NULL string
  * is written as null, start_time NULL as the time of the call. Nothing is
@@ -72,6 +86,8 @@ typedef struct npr_env_info {
     long resumes;              /* times resumed (--resume) */
     const char *resume_time;   /* the last resume's, or NULL */
     const char *resume_forced; /* see resume_forced above, or NULL */
+    const npr_env_file *files; /* shader_files: file_count of them */
+    size_t file_count;
 } npr_env_info;
 
 /* "model name : X" from /proc/cpuinfo into out (env.json's cpu_model);

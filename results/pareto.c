@@ -45,9 +45,10 @@ int npr_pareto_front(const npr_run_dir *d, signed char *front)
     for (size_t i = 0; i < n; i++) {
         npr_runs_metrics m;
         npr_run_dir_metrics(d, i, &m);
-        npr_cell_family_of(npr_run_dir_get(d, i, NPR_RUNS_COL_shade),
-                           npr_run_dir_get(d, i, NPR_RUNS_COL_lines),
-                           &p[i].fam);
+        npr_cell_family_of_row(npr_run_dir_get(d, i, NPR_RUNS_COL_shade),
+                               npr_run_dir_get(d, i, NPR_RUNS_COL_lines),
+                               npr_run_dir_get(d, i, NPR_RUNS_COL_params),
+                               &p[i].fam);
         p[i].fps = m.fps;
         p[i].in = m.has_fps &&
                   npr_cell_family_error(&p[i].fam, &m, &p[i].err);

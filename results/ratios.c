@@ -275,7 +275,8 @@ static void base_variant_of(const npr_ratio_run *run, size_t i, char *out,
     }
     npr_cell_family f;
     const char *v;
-    npr_cell_family_of(shade, lines, &f);
+    npr_cell_family_of_row(shade, lines, fld(run, i, NPR_RUNS_COL_params),
+                           &f);
     npr_cell_family_base(&f, shade, &v, as_lines);
     snprintf(out, n, "%s", v ? v : "");
 }

@@ -13,8 +13,9 @@
 static npr_cell_family family_of(const run *r, size_t i)
 {
     npr_cell_family f;
-    npr_cell_family_of(fld(r, i, NPR_RUNS_COL_shade),
-                       fld(r, i, NPR_RUNS_COL_lines), &f);
+    npr_cell_family_of_row(fld(r, i, NPR_RUNS_COL_shade),
+                           fld(r, i, NPR_RUNS_COL_lines),
+                           fld(r, i, NPR_RUNS_COL_params), &f);
     return f;
 }
 

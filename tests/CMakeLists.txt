@@ -57,6 +57,9 @@ npr_test(test_mesh_cache)
 # It forges checksums, to show what they are and what they catch.
 target_link_libraries(test_mesh_cache PRIVATE PkgConfig::XXHASH)
 npr_test(test_derived)
+npr_test(test_glsl)
+# It checks env.json's hashes against XXH3 computed here.
+target_link_libraries(test_glsl PRIVATE PkgConfig::XXHASH)
 npr_test(test_scorers)
 npr_test(test_lod)
 npr_test(test_cli)

@@ -31,6 +31,7 @@
 
 #include "cell_family.h"
 #include "family.h"
+#include "spec.h"
 #include "variant.h"
 
 static npr_family_kind kind_of(npr_variant_kind k)
@@ -100,8 +101,11 @@ static void bases_and_references_are_the_familys_own(void **state)
         if (f->reference && !lists(f, f->reference))
             fail_msg("family %s: reference %s is none of its variants",
                      f->name, f->reference);
-        if (f->hidden) {
+        /* a family placed by a key (shade=glsl) is judged as the family
+         * its cells name, and by nothing of its own */
+        if (f->hidden || f->family_key) {
             assert_int_equal(f->accuracy, NPR_ACCURACY_NONE);
+            assert_null(f->reference);
             continue;
         }
         judged++;
@@ -207,6 +211,59 @@ static void rows_are_placed_by_their_lines_else_their_shading(void **state)
     assert_int_equal(npr_cell_family_of("gooch.future", "none", &f), 0);
 }
 
+/* shade=glsl is judged as the family its glsl_family= names: a runs.csv
+ * row through its params column, a cell through its values. */
+static void a_glsl_cell_is_judged_as_the_family_its_key_names(void **state)
+{
+    (void)state;
+    npr_cell_family f;
+    const char *v;
+    int as_lines;
+    assert_int_equal(npr_cell_family_of_row("glsl", "none",
+                                            "vert=/a.vert:frag=/a.frag:"
+                                            "glsl_family=gooch:u_k=1", &f),
+                     1);
+    assert_string_equal(f.name, "gooch");
+    assert_int_equal(f.accuracy, NPR_ACCURACY_RMSE_REF);
+    npr_cell_family_base(&f, "glsl", &v, &as_lines);
+    assert_string_equal(v, "gooch.vertex");
+    /* none, or no params: the family glsl, judged by nothing */
+    assert_int_equal(npr_cell_family_of_row("glsl", "none",
+                                            "glsl_family=none", &f),
+                     1);
+    assert_string_equal(f.name, "glsl");
+    assert_int_equal(f.accuracy, NPR_ACCURACY_NONE);
+    npr_cell_family_base(&f, "glsl", &v, &as_lines);
+    assert_null(v);
+    npr_cell_family_of("glsl", "none", &f);
+    assert_string_equal(f.name, "glsl");
+    /* a key names families, not the variant's own */
+    assert_ptr_equal(npr_family_of_cell("glsl", "glsl_family=glsl"),
+                     npr_family_find("glsl"));
+    assert_ptr_equal(npr_family_of_cell("gooch.pixel", "glsl_family=cel"),
+                     npr_family_find("gooch"));
+
+    /* the harness's side: the reference and the target tone */
+    static const char *const fam[] = {"cel", "pencil", "none"};
+    for (int k = 0; k < 3; k++) {
+        char spec[256], err[512];
+        snprintf(spec, sizeof spec, "model=bunny:shade=glsl:vert=a:frag=b:"
+                 "glsl_family=%s", fam[k]);
+        npr_cell_list l = {0};
+        assert_int_equal(npr_spec_expand(spec, NULL, "test", &l, err,
+                                         sizeof err), 0);
+        const npr_variant *g = l.cells[0].variant[NPR_KIND_SHADE];
+        const npr_value *p = l.cells[0].params[NPR_KIND_SHADE];
+        const npr_variant *ref = npr_variant_reference_at(g, p);
+        assert_int_equal(npr_variant_target_tone_at(g, p), k == 1);
+        if (k == 0)
+            assert_string_equal(ref->name, "cel.pixel");
+        else
+            assert_null(ref);
+        npr_cell_list_free(&l);
+    }
+}
+
 /* The table has one lines family of research variants so far; the test
  * family (whose variants are shading ones, which results/ does not check)
  * stands in for a second in a lines= value. */
@@ -275,6 +332,7 @@ int main(void)
         cmocka_unit_test(bases_and_references_are_the_familys_own),
         cmocka_unit_test(the_2004_rows_have_bases_and_one_is_the_tables),
         cmocka_unit_test(rows_are_placed_by_their_lines_else_their_shading),
+        cmocka_unit_test(a_glsl_cell_is_judged_as_the_family_its_key_names),
         cmocka_unit_test(
             composites_are_their_own_family_with_the_shading_as_base),
         cmocka_unit_test(each_measure_reads_its_column),

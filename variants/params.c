@@ -7,6 +7,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+
+#include "family.h"
 
 static const char *const type_words[] = {
 #define NPR_PARAM_TYPE_WORD(id, what) what,
@@ -46,6 +49,18 @@ void npr_param_describe(const npr_param_def *d, char *buf, size_t n)
         break;
     case NPR_PARAM_ENUM:
         snprintf(buf, n, "one of %s", d->choices);
+        break;
+    case NPR_PARAM_FAMILY: {
+        size_t used = (size_t)snprintf(buf, n, "one of none");
+        for (const npr_family *f = npr_families; f->name && used < n; f++)
+            if (f->kind == NPR_FAMILY_SHADE && !f->hidden && !f->family_key)
+                used += (size_t)snprintf(buf + used, n - used, "|%s",
+                                         f->name);
+        break;
+    }
+    case NPR_PARAM_UNIFORMS:
+        snprintf(buf, n, "u_NAME=VALUE keys, VALUE a number, numbers joined "
+                 "by '/' (0.2/0.4/0.6) or #rrggbb");
         break;
     default:
         snprintf(buf, n, "%s", type_words[d->type]);
@@ -156,6 +171,175 @@ int npr_param_color_list(const npr_value *v, float out[][3], int max)
     return n;
 }
 
+/* The shading family FAMILY takes (not hidden, not one placed by a key). */
+static int is_shade_family(const char *name)
+{
+    const npr_family *f = npr_family_find(name);
+    return f && f->kind == NPR_FAMILY_SHADE && !f->hidden && !f->family_key;
+}
+
+int npr_param_uniform_numbers(const char *text, double *out, int max,
+                              int *is_color)
+{
+    float rgb[3];
+    *is_color = 0;
+    if (text[0] == '#') {
+        if (parse_color(text, strlen(text), rgb) != 0)
+            return -1;
+        *is_color = 1;
+        for (int k = 0; k < 3 && k < max; k++)
+            out[k] = rgb[k];
+        return 3;
+    }
+    int n = 0;
+    for (const char *c = text;; n++) {
+        char *end;
+        errno = 0;
+        double x = strtod(c, &end);
+        if (errno || end == c || !isfinite(x) || isspace((unsigned char)*c) ||
+            (*end && *end != '/'))
+            return -1;
+        if (n < max)
+            out[n] = x;
+        if (!*end)
+            return n + 1;
+        c = end + 1;
+    }
+}
+
+/* A uniform key: u_ then letters, digits and '_' (a GLSL identifier). */
+static int uniform_key_ok(const char *key)
+{
+    size_t p = strlen(NPR_UNIFORM_PREFIX);
+    if (strncmp(key, NPR_UNIFORM_PREFIX, p) != 0 || !key[p])
+        return 0;
+    for (const char *c = key + p; *c; c++)
+        if (!isalnum((unsigned char)*c) && *c != '_')
+            return 0;
+    return 1;
+}
+
+int npr_param_uniform_next(const npr_value *v, size_t *at, char *key,
+                           size_t keylen, char *val, size_t vallen)
+{
+    const char *s = v->text + *at;
+    if (!*s)
+        return 0;
+    size_t len = strcspn(s, ":"), klen = strcspn(s, "=");
+    if (klen > len)
+        klen = len;
+    snprintf(key, keylen, "%.*s", (int)klen, s);
+    snprintf(val, vallen, "%.*s", klen < len ? (int)(len - klen - 1) : 0,
+             klen < len ? s + klen + 1 : "");
+    *at += len + (s[len] == ':');
+    return 1;
+}
+
+int npr_param_uniform_get(const npr_value *v, const char *key, char *out,
+                          size_t n)
+{
+    char k[NPR_VALUE_TEXT_MAX], val[NPR_VALUE_TEXT_MAX];
+    size_t at = 0;
+    while (npr_param_uniform_next(v, &at, k, sizeof k, val, sizeof val))
+        if (strcmp(k, key) == 0) {
+            snprintf(out, n, "%s", val);
+            return 0;
+        }
+    return -1;
+}
+
+/* Checks one item of a UNIFORMS value; 0, or -1 with a message. */
+static int uniform_item_check(const char *key, const char *text, char *err,
+                              size_t errlen)
+{
+    double x[16];
+    int is_color;
+    if (!uniform_key_ok(key)) {
+        snprintf(err, errlen, "%s: a uniform key is u_ and then the "
+                 "uniform's GLSL name (letters, digits, '_'), as the shader "
+                 "declares it (u_tint sets uniform u_tint)", key);
+        return -1;
+    }
+    if (npr_param_uniform_numbers(text, x, 16, &is_color) < 0) {
+        snprintf(err, errlen, "%s=%s: a uniform's value is a number, "
+                 "numbers joined by '/' for a vector or matrix "
+                 "(0.2/0.4/0.6; ',' would start a sweep), or #rrggbb",
+                 key, text);
+        return -1;
+    }
+    return 0;
+}
+
+int npr_param_uniform_set(npr_value *v, const char *key, const char *text,
+                          char *err, size_t errlen)
+{
+    if (uniform_item_check(key, text, err, errlen) != 0)
+        return -1;
+    if (strlen(key) + strlen(text) + 1 >= NPR_VALUE_TEXT_MAX) {
+        snprintf(err, errlen, "%s=%s: the u_ keys of a cell hold at most %d "
+                 "characters together", key, text, NPR_VALUE_TEXT_MAX - 1);
+        return -1;
+    }
+    /* Rebuilt in name order, key's item replaced or inserted. */
+    char out[NPR_VALUE_TEXT_MAX * 2] = "", k[NPR_VALUE_TEXT_MAX],
+         val[NPR_VALUE_TEXT_MAX];
+    size_t at = 0, used = 0;
+    int put = 0;
+    while (npr_param_uniform_next(v, &at, k, sizeof k, val, sizeof val)) {
+        int cmp = strcmp(k, key);
+        if (cmp >= 0 && !put && used < sizeof out) {
+            used += (size_t)snprintf(out + used, sizeof out - used, "%s%s=%s",
+                                     used ? ":" : "", key, text);
+            put = 1;
+        }
+        if (cmp != 0 && used < sizeof out)
+            used += (size_t)snprintf(out + used, sizeof out - used, "%s%s=%s",
+                                     used ? ":" : "", k, val);
+    }
+    if (!put && used < sizeof out)
+        used += (size_t)snprintf(out + used, sizeof out - used, "%s%s=%s",
+                                 used ? ":" : "", key, text);
+    if (used >= sizeof v->text) {
+        snprintf(err, errlen, "%s=%s: the u_ keys of a cell hold at most %d "
+                 "characters together", key, text, NPR_VALUE_TEXT_MAX - 1);
+        return -1;
+    }
+    snprintf(v->text, sizeof v->text, "%s", out);
+    return 0;
+}
+
+/* PATH: checked, and made absolute into out->text; 0 or -1 with err. */
+static int parse_path(const npr_param_def *d, const char *text,
+                      npr_value *out, char *err, size_t errlen)
+{
+    if (strpbrk(text, ":,")) {
+        snprintf(err, errlen, "%s=%s: a file path in a spec cannot contain "
+                 "':' or ',' (the spec grammar separates keys with ':' and "
+                 "sweep values with ','): rename the file or link it under "
+                 "a name without them", d->name, text);
+        return -1;
+    }
+    if (!text[0] || text[0] == '/')
+        return 0;
+    char cwd[4096];
+    if (!getcwd(cwd, sizeof cwd)) {
+        snprintf(err, errlen, "%s=%s: the current directory, against which "
+                 "a relative path is taken, is unknown: %s", d->name, text,
+                 strerror(errno));
+        return -1;
+    }
+    const char *rel = strncmp(text, "./", 2) == 0 ? text + 2 : text;
+    int n = snprintf(out->text, sizeof out->text, "%s/%s",
+                     strcmp(cwd, "/") == 0 ? "" : cwd, rel);
+    if (n < 0 || (size_t)n >= sizeof out->text) {
+        snprintf(err, errlen, "%s=%s: the path made absolute (%s/%s) is "
+                 "longer than %d characters", d->name, text, cwd, rel,
+                 NPR_VALUE_TEXT_MAX - 1);
+        return -1;
+    }
+    return 0;
+}
+
 int npr_param_parse(const npr_param_def *d, const char *text, npr_value *out,
                     char *err, size_t errlen)
 {
@@ -239,6 +423,23 @@ int npr_param_parse(const npr_param_def *d, const char *text, npr_value *out,
         bad = out->i < 0;
         for (char *c = out->text; !bad && *c; c++)
             *c = (char)tolower((unsigned char)*c);
+        break;
+    case NPR_PARAM_PATH:
+        return parse_path(d, text, out, err, errlen);
+    case NPR_PARAM_UNIFORMS: {
+        /* the gathered text: each item checked, and put in name order */
+        npr_value v;
+        memset(&v, 0, sizeof v);
+        char k[NPR_VALUE_TEXT_MAX], val[NPR_VALUE_TEXT_MAX];
+        size_t at = 0;
+        while (npr_param_uniform_next(out, &at, k, sizeof k, val, sizeof val))
+            if (npr_param_uniform_set(&v, k, val, err, errlen) != 0)
+                return -1;
+        *out = v;
+        break;
+    }
+    case NPR_PARAM_FAMILY:
+        bad = strcmp(text, "none") != 0 && !is_shade_family(text);
         break;
     default:
         assert(!"unknown parameter type");

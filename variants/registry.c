@@ -59,25 +59,63 @@ int npr_variant_shared_params(const npr_variant *from,
 {
     const npr_param_def *defs = to->params;
     char msg[512];
+    int u = -1; /* from's UNIFORMS parameter, if any */
+    for (int j = 0; from->params && from->params[j].name; j++)
+        if (from->params[j].type == NPR_PARAM_UNIFORMS)
+            u = j;
     for (int i = 0; defs && defs[i].name; i++) {
         int j = npr_param_find(from->params, defs[i].name);
         const char *text = j >= 0 ? values[j].text : defs[i].def;
+        char key[NPR_VALUE_TEXT_MAX], ut[NPR_VALUE_TEXT_MAX];
+        snprintf(key, sizeof key, NPR_UNIFORM_PREFIX "%s", defs[i].name);
+        int by_uniform = j < 0 && u >= 0 &&
+                         npr_param_uniform_get(&values[u], key, ut,
+                                               sizeof ut) == 0;
+        if (by_uniform)
+            text = ut;
         if (npr_param_parse(&defs[i], text, &out[i], msg, sizeof msg) != 0) {
-            snprintf(err, errlen, "reference %s: %s", to->name, msg);
+            if (by_uniform)
+                snprintf(err, errlen, "reference %s: %s=%s also sets its "
+                         "parameter %s, which it does not fit: %s", to->name,
+                         key, ut, defs[i].name, msg);
+            else
+                snprintf(err, errlen, "reference %s: %s", to->name, msg);
             return -1;
         }
     }
     return 0;
 }
 
-const npr_variant *npr_variant_reference(const npr_variant *v)
+const npr_family *npr_variant_family(const npr_variant *v,
+                                     const npr_value *params)
 {
     const npr_family *f = npr_family_of_variant(v->name);
+    if (!f || !f->family_key || !params)
+        return f;
+    const npr_family *named = npr_family_named_by_key(
+        npr_variant_param(v, params, f->family_key)->text);
+    return named ? named : f;
+}
+
+const npr_variant *npr_variant_reference_at(const npr_variant *v,
+                                            const npr_value *params)
+{
+    const npr_family *f = npr_variant_family(v, params);
     return f && f->reference ? npr_variant_find(v->kind, f->reference) : NULL;
+}
+
+int npr_variant_target_tone_at(const npr_variant *v, const npr_value *params)
+{
+    const npr_family *f = npr_variant_family(v, params);
+    return f && f->target_tone;
+}
+
+const npr_variant *npr_variant_reference(const npr_variant *v)
+{
+    return npr_variant_reference_at(v, NULL);
 }
 
 int npr_variant_target_tone(const npr_variant *v)
 {
-    const npr_family *f = npr_family_of_variant(v->name);
-    return f && f->target_tone;
+    return npr_variant_target_tone_at(v, NULL);
 }

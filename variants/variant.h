@@ -163,9 +163,11 @@ const npr_value *npr_variant_param(const npr_variant *v,
                                    const npr_value *params, const char *name);
 
 /* Values for the parameters of `to` (out: one per entry of its table):
- * those of `from` (values) where the two share a name, else to's
- * defaults, as a family's reference gets them. Returns 0, or -1 with a
- * message. */
+ * those of `from` (values) where the two share a name, else, where from
+ * has a UNIFORMS parameter (params.h) holding u_NAME, that value for
+ * to's parameter NAME (shade=glsl's u_cool=#3045b5 is gooch.pixel's
+ * cool=), else to's defaults, as a family's reference gets them.
+ * Returns 0, or -1 with a message. */
 int npr_variant_shared_params(const npr_variant *from,
                               const npr_value *values, const npr_variant *to,
                               npr_value *out, char *err, size_t errlen);
@@ -179,6 +181,21 @@ const npr_variant *npr_variant_reference(const npr_variant *v);
 /* 1 when v's family is judged against the target tone t = (1 + n.l) / 2
  * its strokes are meant to convey (pencil; results/tone_repro.h). */
 int npr_variant_target_tone(const npr_variant *v);
+
+struct npr_family; /* algorithms/family.h */
+
+/* The family a cell's variant v with those parameter values (one per
+ * entry of v's table) is judged as: the one v's family_key parameter
+ * names (shade=glsl:glsl_family=gooch is judged as gooch), else v's
+ * family (algorithms/family.h). NULL when no family lists v. */
+const struct npr_family *npr_variant_family(const npr_variant *v,
+                                            const npr_value *params);
+
+/* npr_variant_reference and npr_variant_target_tone of v as a cell with
+ * those parameter values is judged (npr_variant_family). */
+const npr_variant *npr_variant_reference_at(const npr_variant *v,
+                                            const npr_value *params);
+int npr_variant_target_tone_at(const npr_variant *v, const npr_value *params);
 
 /* npr_variant_param of the scene's variant and parameters. */
 const npr_value *npr_scene_param(const npr_scene *scene, const char *name);
