@@ -103,9 +103,13 @@ static void bases_and_references_are_the_familys_own(void **state)
                      f->name, f->reference);
         /* a family placed by a key (shade=glsl) is judged as the family
          * its cells name, and by nothing of its own */
+        if (f->family_key) {
+            assert_null(f->reference);
+            assert_null(f->base);
+            assert_false(f->target_tone);
+        }
         if (f->hidden || f->family_key) {
             assert_int_equal(f->accuracy, NPR_ACCURACY_NONE);
-            assert_null(f->reference);
             continue;
         }
         judged++;

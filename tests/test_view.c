@@ -18,7 +18,9 @@
  *     a name that failed opens once the file exists (the 2004 bug);
  *   - a space typed into the file box goes to the box, not to quit;
  *   - "Copy spec" run through `nprbench run -b` gives the same first frame;
- *   - a recorded flight replays in `nprbench run` frame for frame.
+ *   - a recorded flight replays in `nprbench run` frame for frame;
+ *   - shade=glsl reloads a shader edited on disk, and keeps the last good
+ *     program while the edited one does not compile.
  * Without a display the viewer exits 4 (cannot start).
  */
 #include <setjmp.h>
@@ -434,6 +436,53 @@ static void a_recorded_flight_replays_frame_for_frame(void **unused)
     assert_true(rms("f0.png", "f1.png") > 0.01);
 }
 
+/* shade=glsl: a shader edited on disk is reloaded; one that does not
+ * compile leaves the last good program drawing and its error shown. */
+static void an_edited_shader_reloads_and_a_broken_one_keeps_the_last(
+    void **unused)
+{
+    char frag[400], spec[1200];
+    path_in(frag, sizeof frag, "my.frag");
+    FILE *in = fopen(NPR_TEST_DATA "/glsl/gooch.frag", "rb");
+    FILE *out = fopen(frag, "wb");
+    assert_non_null(in);
+    assert_non_null(out);
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, in)) > 0)
+        assert_int_equal(fwrite(buf, 1, n, out), n);
+    fclose(in);
+    assert_int_equal(fclose(out), 0);
+    snprintf(spec, sizeof spec, "model=sphere:shade=glsl:vert="
+             NPR_TEST_DATA "/glsl/gooch.vert:frag=%s", frag);
+    assert_int_equal(
+        view(spec, "1 dump %s/g0.png
+"
+                   "2 copy " NPR_TEST_DATA "/glsl/broken.frag %s/my.frag
+"
+                   "4 dump %s/g1.png
+5 state %s/g1.state
+"
+                   "6 copy " NPR_TEST_DATA "/glsl/red.frag %s/my.frag
+"
+                   "8 dump %s/g2.png
+9 state %s/g2.state
+10 quit
+"),
+        0);
+    char v[1200];
+    state("g1.state", "error", v, sizeof v);
+    assert_string_equal(v, "1");
+    state("g1.state", "message", v, sizeof v);
+    assert_non_null(strstr(v, "my.frag: fragment shader does not compile"));
+    assert_true(rms("g0.png", "g1.png") == 0.0); /* the last good one */
+    state("g2.state", "error", v, sizeof v);
+    assert_string_equal(v, "0");
+    state("g2.state", "message", v, sizeof v);
+    assert_non_null(strstr(v, "reloaded"));
+    assert_true(rms("g0.png", "g2.png") > 0.05); /* now red */
+}
+
 static void a_script_out_of_frame_order_is_refused(void **unused)
 {
     assert_int_equal(view("model=sphere", "5 quit\n2 key a\n"), 2);
@@ -464,6 +513,8 @@ int main(void)
         cmocka_unit_test(a_space_typed_in_the_file_box_does_not_quit),
         cmocka_unit_test(copy_spec_renders_the_same_first_frame_in_run),
         cmocka_unit_test(a_recorded_flight_replays_frame_for_frame),
+        cmocka_unit_test(
+            an_edited_shader_reloads_and_a_broken_one_keeps_the_last),
         cmocka_unit_test(a_script_out_of_frame_order_is_refused),
         cmocka_unit_test(without_a_display_it_cannot_start),
     };

@@ -111,7 +111,8 @@ static void toggle_swap(npr_viewer *v)
 
 /* c and v: the next variant of a kind after the one shown, none after
  * the last; the harness's own test variants (a hidden family's) are left
- * out, as `nprbench list` does. */
+ * out, as `nprbench list` does, and so is shade=glsl (a family placed by
+ * a key), which draws nothing without the user's files. */
 static void cycle(npr_viewer *v, npr_variant_kind kind)
 {
     const npr_variant *cur = npr_view_cell(v)->variant[kind];
@@ -120,7 +121,7 @@ static void cycle(npr_viewer *v, npr_variant_kind kind)
     for (int i = 0; npr_variants[i]; i++) {
         const npr_variant *x = npr_variants[i];
         const npr_family *f = npr_family_of_variant(x->name);
-        if (x->kind != kind || (f && f->hidden))
+        if (x->kind != kind || (f && (f->hidden || f->family_key)))
             continue;
         if (passed) {
             next = x;

@@ -12,6 +12,7 @@
  */
 #include <pthread.h>
 #include <stdarg.h>
+#include <sys/stat.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -67,6 +68,33 @@ static void drop_key(char *spec, char *tmp, size_t n, const char *key)
     memcpy(spec, tmp, n);
 }
 
+/* The modification times and sizes of the files cell c reads (its
+ * variants' PATH parameters), folded into one number (FNV-1a); a file
+ * that is gone counts as a change too. */
+static unsigned long long files_stamp(const npr_cell *c)
+{
+    unsigned long long h = 0xcbf29ce484222325ull;
+    for (int s = 0; s < npr_cell_slot_count(c); s++) {
+        const npr_variant *var = c->variant[s];
+        for (int i = 0; var && var->params && var->params[i].name; i++) {
+            struct stat st;
+            if (var->params[i].type != NPR_PARAM_PATH ||
+                !c->params[s][i].text[0])
+                continue;
+            long long w[3] = {-1, -1, -1};
+            if (stat(c->params[s][i].text, &st) == 0) {
+                w[0] = (long long)st.st_mtim.tv_sec;
+                w[1] = (long long)st.st_mtim.tv_nsec;
+                w[2] = (long long)st.st_size;
+            }
+            const unsigned char *b = (const unsigned char *)w;
+            for (size_t k = 0; k < sizeof w; k++)
+                h = (h ^ b[k]) * 0x100000001b3ull;
+        }
+    }
+    return h;
+}
+
 /* The GL part of opening slot `into`, its model prepared, in place of the
  * cell shown. */
 static int finish_open(npr_viewer *v, int into)
@@ -84,6 +112,7 @@ static int finish_open(npr_viewer *v, int into)
     v->ctx = x;
     v->res = res;
     v->cur = into;
+    v->files_stamp = files_stamp(c);
     if (v->first_shown_s == 0.0) {
         v->first_shown_s = (npr_now_ms() - v->start_ms) / 1000.0;
         npr_view_say(v, 0, "%s: %u faces, ready %.2f s after start",
@@ -204,7 +233,14 @@ int npr_view_set_spec(npr_viewer *v, const char *changes)
     for (int s = 0; s < npr_cell_slot_count(cur); s++) {
         const npr_variant *old = cur->variant[s];
         for (int i = 0; old && old->params && old->params[i].name; i++) {
-            char qualified[256];
+            char qualified[256], item[NPR_VALUE_TEXT_MAX];
+            char val[NPR_VALUE_TEXT_MAX];
+            size_t at = 0; /* a UNIFORMS parameter's u_ keys, each */
+            while (old->params[i].type == NPR_PARAM_UNIFORMS &&
+                   !declared(&probe, old->params[i].name) &&
+                   npr_param_uniform_next(&cur->params[s][i], &at, item,
+                                          sizeof item, val, sizeof val))
+                drop_key(spec, next, sizeof next, item);
             snprintf(qualified, sizeof qualified, "%s.%s", old->name,
                      old->params[i].name);
             if (!declared(&probe, old->params[i].name))
@@ -316,9 +352,38 @@ double npr_view_crease(const npr_viewer *v, long *count)
         ->f;
 }
 
+/* Reopens the cell shown when a file it reads changed on disk, looked at
+ * every FILES_POLL_MS: the new cell replaces it only if it opens, so that
+ * while an edited shader fails the last good one goes on drawing, its
+ * error shown in the panel and on stderr. */
+enum { FILES_POLL_MS = 250 };
+
+static void poll_files(npr_viewer *v)
+{
+    double now = npr_now_ms();
+    if (v->loading || now - v->files_polled_ms < FILES_POLL_MS)
+        return;
+    v->files_polled_ms = now;
+    const npr_cell *c = npr_view_cell(v);
+    unsigned long long stamp = files_stamp(c);
+    if (stamp == v->files_stamp)
+        return;
+    v->files_stamp = stamp; /* a failing version is tried once */
+    static char spec[NPR_VIEW_SPEC_MAX];
+    npr_cell_spec_text(c, spec, sizeof spec);
+    int other = 1 - v->cur;
+    if (expand_into(v, spec, other) == 0 && open_slot(v, other) == 0)
+        npr_view_say(v, 0, "reloaded the shaders of shade=%s",
+                     c->key[NPR_KEY_SHADE].text);
+    v->files_stamp = stamp;
+}
+
 void npr_view_render(npr_viewer *v, npr_view_times *t)
 {
     memset(t, 0, sizeof *t);
+    if (!v->ctx)
+        return;
+    poll_files(v);
     if (!v->ctx)
         return;
     double cpu0 = v->res.cpu_ms_sum, tested0 = v->res.tested_sum;

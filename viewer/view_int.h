@@ -145,6 +145,13 @@ typedef struct npr_viewer {
     pthread_mutex_t load_lock;
     int load_done; /* under load_lock */
     npr_cell_result load_res;
+
+    /* The files the cell shown reads (shade=glsl's shaders): their
+     * modification times and sizes folded into one stamp when last
+     * looked at, and when that was; a change reopens the cell, which
+     * replaces the one shown only if it opens (view_cell.c). */
+    unsigned long long files_stamp;
+    double files_polled_ms;
 } npr_viewer;
 
 /* Finishes a load that is done (the GL part of its open). Returns 1 while

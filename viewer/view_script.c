@@ -20,6 +20,9 @@
  *   dump PATH     the frame as PNG (and PATH's .txt: spec and camera)
  *   spec PATH     the copied spec into a file
  *   state PATH    what the viewer shows, as key: value lines
+ *   copy SRC DST  copies file SRC over DST (an edit of a shader the cell
+ *                 reads), and has the next frame look at the cell's files
+ *                 at once rather than after its poll interval
  *   quit          ends the viewer (status 0)
  */
 #include <stdio.h>
@@ -37,7 +40,7 @@ typedef struct npr_view_step {
 
 static const char *const commands[] = {"key",   "set",  "crease", "param",
                                        "open",  "focus", "type", "dump",
-                                       "spec",  "state", "quit"};
+                                       "spec",  "state", "copy", "quit"};
 
 static int known(const char *cmd)
 {
@@ -149,6 +152,25 @@ static void set_param(npr_viewer *v, const char *arg)
     npr_view_say(v, 1, "param: no variant shown has a parameter %s", name);
 }
 
+/* "SRC DST": SRC's bytes written over DST. */
+static void copy_file(npr_viewer *v, const char *arg)
+{
+    char src[512], dst[512], buf[8192];
+    if (sscanf(arg, "%511s %511s", src, dst) != 2) {
+        npr_view_say(v, 1, "copy: give SRC DST, not %s", arg);
+        return;
+    }
+    FILE *in = fopen(src, "rb"), *out = in ? fopen(dst, "wb") : NULL;
+    size_t n;
+    while (out && (n = fread(buf, 1, sizeof buf, in)) > 0)
+        fwrite(buf, 1, n, out);
+    if (!out || fclose(out) != 0)
+        npr_view_say(v, 1, "copy: cannot copy %s to %s", src, dst);
+    if (in)
+        fclose(in);
+    v->files_polled_ms = 0.0;
+}
+
 static void run_step(npr_viewer *v, const npr_view_step *st)
 {
     const char *a = st->arg;
@@ -182,6 +204,8 @@ static void run_step(npr_viewer *v, const npr_view_step *st)
         }
     } else if (strcmp(st->cmd, "state") == 0) {
         write_state(v, a);
+    } else if (strcmp(st->cmd, "copy") == 0) {
+        copy_file(v, a);
     } else if (strcmp(st->cmd, "quit") == 0) {
         v->quit = 1;
     }
