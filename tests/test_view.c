@@ -456,21 +456,13 @@ static void an_edited_shader_reloads_and_a_broken_one_keeps_the_last(
     snprintf(spec, sizeof spec, "model=sphere:shade=glsl:vert="
              NPR_TEST_DATA "/glsl/gooch.vert:frag=%s", frag);
     assert_int_equal(
-        view(spec, "1 dump %s/g0.png
-"
-                   "2 copy " NPR_TEST_DATA "/glsl/broken.frag %s/my.frag
-"
-                   "4 dump %s/g1.png
-5 state %s/g1.state
-"
-                   "6 copy " NPR_TEST_DATA "/glsl/red.frag %s/my.frag
-"
-                   "8 dump %s/g2.png
-9 state %s/g2.state
-10 quit
-"),
+        view(spec, "1 dump %s/g0.png\n"
+                   "2 copy " NPR_TEST_DATA "/glsl/broken.frag %s/my.frag\n"
+                   "4 state %s/g1.state\n5 dump %s/g1.png\n"
+                   "6 copy " NPR_TEST_DATA "/glsl/red.frag %s/my.frag\n"
+                   "8 state %s/g2.state\n9 dump %s/g2.png\n10 quit\n"),
         0);
-    char v[1200];
+    char v[1200]; /* the state before the dump, whose message it replaces */
     state("g1.state", "error", v, sizeof v);
     assert_string_equal(v, "1");
     state("g1.state", "message", v, sizeof v);
