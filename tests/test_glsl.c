@@ -232,7 +232,7 @@ static void parse_refuses_bad_paths_and_keys_and_keeps_the_rest(void **state)
     char text[8192], again[8192], want[1200];
     npr_cell_params_text(&l.cells[0], text, sizeof text);
     snprintf(want, sizeof want, "vert=%s/my.vert:frag=%s/my.frag:"
-             "glsl_family=gooch:u_a=#FF0000:u_b=1", cwd, cwd);
+             "glsl_family=gooch:u_a=#ff0000:u_b=1", cwd, cwd);
     assert_string_equal(text, want);
     npr_cell_spec_text(&l.cells[1], text, sizeof text);
     npr_cell_list m = gl_test_expand(text);

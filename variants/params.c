@@ -280,9 +280,14 @@ int npr_param_uniform_set(npr_value *v, const char *key, const char *text,
                  "characters together", key, text, NPR_VALUE_TEXT_MAX - 1);
         return -1;
     }
-    /* Rebuilt in name order, key's item replaced or inserted. */
+    /* Rebuilt in name order, key's item replaced or inserted; a colour
+     * in lower case, as COLOR writes it back. */
     char out[NPR_VALUE_TEXT_MAX * 2] = "", k[NPR_VALUE_TEXT_MAX],
-         val[NPR_VALUE_TEXT_MAX];
+         val[NPR_VALUE_TEXT_MAX], low[NPR_VALUE_TEXT_MAX];
+    snprintf(low, sizeof low, "%s", text);
+    for (char *c = low; low[0] == '#' && *c; c++)
+        *c = (char)tolower((unsigned char)*c);
+    text = low;
     size_t at = 0, used = 0;
     int put = 0;
     while (npr_param_uniform_next(v, &at, k, sizeof k, val, sizeof val)) {
