@@ -475,6 +475,22 @@ static void an_edited_shader_reloads_and_a_broken_one_keeps_the_last(
     assert_true(rms("g0.png", "g2.png") > 0.05); /* now red */
 }
 
+/* The panel's box of shade=glsl's u_ keys sets them: the warm colour
+ * turned black changes the picture. */
+static void the_uniforms_box_sets_u_keys(void **unused)
+{
+    assert_int_equal(
+        view("model=sphere:shade=glsl:vert=" NPR_TEST_DATA "/glsl/gooch.vert"
+             ":frag=" NPR_TEST_DATA "/glsl/gooch.frag:u_cool=#3045b5",
+             "1 dump %s/u0.png\n2 param u_NAME u_warm=#000000\n"
+             "4 state %s/u1.state\n5 dump %s/u1.png\n6 quit\n"),
+        0);
+    char v[1200];
+    state("u1.state", "error", v, sizeof v);
+    assert_string_equal(v, "0");
+    assert_true(rms("u0.png", "u1.png") > 0.05);
+}
+
 static void a_script_out_of_frame_order_is_refused(void **unused)
 {
     assert_int_equal(view("model=sphere", "5 quit\n2 key a\n"), 2);
@@ -507,6 +523,7 @@ int main(void)
         cmocka_unit_test(a_recorded_flight_replays_frame_for_frame),
         cmocka_unit_test(
             an_edited_shader_reloads_and_a_broken_one_keeps_the_last),
+        cmocka_unit_test(the_uniforms_box_sets_u_keys),
         cmocka_unit_test(a_script_out_of_frame_order_is_refused),
         cmocka_unit_test(without_a_display_it_cannot_start),
     };

@@ -131,6 +131,10 @@ void npr_viewp_param_set(npr_viewer *v, int i, const char *text)
     const npr_cell *c = npr_view_cell(v);
     if (!d || strcmp(c->params[k][j].text, text) == 0)
         return;
+    if (d->type == NPR_PARAM_UNIFORMS) { /* its text is u_NAME=VALUE keys */
+        npr_view_set_spec(v, text);
+        return;
+    }
     char key[256]; /* the key the cell's spec text sets it by */
     npr_cell_param_key(c, k, d->name, key, sizeof key);
     npr_view_set(v, key, text);
