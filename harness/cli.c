@@ -209,6 +209,9 @@ static void list_families(int all)
                 npr_family_of_variant(npr_variants[i]->name) == f)
                 printf(" %s (plugin)", npr_variants[i]->name);
         printf("\n");
+        if (f->family_key)
+            printf("    a cell with %s=FAMILY is judged as that family\n",
+                   f->family_key);
     }
 }
 

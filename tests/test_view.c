@@ -22,6 +22,8 @@
  *   - the model is drawn in the part of the window the panel leaves free,
  *     centred there, and in the whole window, centred, once h hides the
  *     panel (the window read back as shown, panel included).
+ *   - shade=glsl reloads a shader edited on disk, and keeps the last good
+ *     program while the edited one does not compile.
  * Without a display the viewer exits 4 (cannot start).
  */
 #include <setjmp.h>
@@ -601,6 +603,61 @@ static void the_model_is_framed_beside_the_panel_and_without_it(
     assert_true(rms("w0.png", "w2.png") == 0.0);
 }
 
+/* shade=glsl: a shader edited on disk is reloaded; one that does not
+ * compile leaves the last good program drawing and its error shown. */
+static void an_edited_shader_reloads_and_a_broken_one_keeps_the_last(
+    void **unused)
+{
+    char frag[400], spec[1200];
+    path_in(frag, sizeof frag, "my.frag");
+    FILE *in = fopen(NPR_TEST_DATA "/glsl/gooch.frag", "rb");
+    FILE *out = fopen(frag, "wb");
+    assert_non_null(in);
+    assert_non_null(out);
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, in)) > 0)
+        assert_int_equal(fwrite(buf, 1, n, out), n);
+    fclose(in);
+    assert_int_equal(fclose(out), 0);
+    snprintf(spec, sizeof spec, "model=sphere:shade=glsl:vert="
+             NPR_TEST_DATA "/glsl/gooch.vert:frag=%s", frag);
+    assert_int_equal(
+        view(spec, "1 dump %s/g0.png\n"
+                   "2 copy " NPR_TEST_DATA "/glsl/broken.frag %s/my.frag\n"
+                   "4 state %s/g1.state\n5 dump %s/g1.png\n"
+                   "6 copy " NPR_TEST_DATA "/glsl/red.frag %s/my.frag\n"
+                   "8 state %s/g2.state\n9 dump %s/g2.png\n10 quit\n"),
+        0);
+    char v[1200]; /* the state before the dump, whose message it replaces */
+    state("g1.state", "error", v, sizeof v);
+    assert_string_equal(v, "1");
+    state("g1.state", "message", v, sizeof v);
+    assert_non_null(strstr(v, "my.frag: fragment shader does not compile"));
+    assert_true(rms("g0.png", "g1.png") == 0.0); /* the last good one */
+    state("g2.state", "error", v, sizeof v);
+    assert_string_equal(v, "0");
+    state("g2.state", "message", v, sizeof v);
+    assert_non_null(strstr(v, "reloaded"));
+    assert_true(rms("g0.png", "g2.png") > 0.05); /* now red */
+}
+
+/* The panel's box of shade=glsl's u_ keys sets them: the warm colour
+ * turned black changes the picture. */
+static void the_uniforms_box_sets_u_keys(void **unused)
+{
+    assert_int_equal(
+        view("model=sphere:shade=glsl:vert=" NPR_TEST_DATA "/glsl/gooch.vert"
+             ":frag=" NPR_TEST_DATA "/glsl/gooch.frag:u_cool=#3045b5",
+             "1 dump %s/u0.png\n2 param u_NAME u_warm=#000000\n"
+             "4 state %s/u1.state\n5 dump %s/u1.png\n6 quit\n"),
+        0);
+    char v[1200];
+    state("u1.state", "error", v, sizeof v);
+    assert_string_equal(v, "0");
+    assert_true(rms("u0.png", "u1.png") > 0.05);
+}
+
 static void a_script_out_of_frame_order_is_refused(void **unused)
 {
     assert_int_equal(view("model=sphere", "5 quit\n2 key a\n"), 2);
@@ -634,6 +691,9 @@ int main(void)
         cmocka_unit_test(
             the_free_region_is_beside_the_panel_when_it_is_wide_enough),
         cmocka_unit_test(the_model_is_framed_beside_the_panel_and_without_it),
+        cmocka_unit_test(
+            an_edited_shader_reloads_and_a_broken_one_keeps_the_last),
+        cmocka_unit_test(the_uniforms_box_sets_u_keys),
         cmocka_unit_test(a_script_out_of_frame_order_is_refused),
         cmocka_unit_test(without_a_display_it_cannot_start),
     };
