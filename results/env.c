@@ -55,46 +55,6 @@ int npr_env_cpu_model(char *out, size_t n)
     return found;
 }
 
-/* Runs `git -C <source dir> <args>` and keeps the first line of its
- * output in out (which may be NULL to only drain it). Returns the number
- * of bytes git printed, or -1 when it could not run or failed. */
-static long git(const char *args, char *out, size_t n)
-{
-    /* The directory single-quoted for sh: ' becomes '\''. */
-    char cmd[4096], *p = cmd;
-    const char *dir = NPR_SOURCE_DIR, *end = cmd + sizeof cmd - 64;
-    p += snprintf(p, (size_t)(end - p), "git -C '");
-    for (; *dir && p + 4 < end; dir++) {
-        if (*dir == '\'') {
-            memcpy(p, "'\\''", 4);
-            p += 4;
-        } else {
-            *p++ = *dir;
-        }
-    }
-    if (*dir || strlen(args) >= sizeof cmd - (size_t)(p - cmd) - 32)
-        return -1;
-    snprintf(p, sizeof cmd - (size_t)(p - cmd), "' %s 2>/dev/null", args);
-
-    FILE *f = popen(cmd, "r");
-    if (!f)
-        return -1;
-    char buf[512];
-    long total = 0;
-    size_t got;
-    /* Read to the end, so git never dies of SIGPIPE and fails. */
-    while ((got = fread(buf, 1, sizeof buf, f)) > 0) {
-        if (out && total == 0) {
-            size_t k = got < n - 1 ? got : n - 1;
-            memcpy(out, buf, k);
-            out[k] = '\0';
-            out[strcspn(out, "\r\n")] = '\0';
-        }
-        total += (long)got;
-    }
-    return pclose(f) == 0 ? total : -1;
-}
-
 unsigned long long npr_env_digest_add(unsigned long long h, const char *s)
 {
     for (const unsigned char *c = (const unsigned char *)s;; c++) {
@@ -115,19 +75,34 @@ extern const char npr_binary_revision[];
 
 const char *npr_env_binary_revision(void) { return npr_binary_revision; }
 
+/* git_revision and git_dirty, from the compiled-in binary_revision
+ * ("COMMIT", "COMMIT-dirty-HASH" or "unknown"), not from a source tree
+ * read at run time, which an installed binary has not got: the commit
+ * into rev, and -1 unknown, 0 clean, 1 built with uncommitted changes. */
+static int built_commit(char *rev, size_t n)
+{
+    const char *dirty = strstr(npr_binary_revision, "-dirty-");
+    if (!npr_binary_revision[0] ||
+        strcmp(npr_binary_revision, "unknown") == 0) {
+        snprintf(rev, n, "unknown");
+        return -1;
+    }
+    size_t len = dirty ? (size_t)(dirty - npr_binary_revision)
+                       : strlen(npr_binary_revision);
+    snprintf(rev, n, "%.*s", (int)len, npr_binary_revision);
+    return dirty != NULL;
+}
+
 int npr_env_write(const char *path, const npr_env_info *info)
 {
     NPR_CHECK(path, "no path for env.json");
     static const npr_env_info none;
     if (!info)
         info = &none;
-    char now[NPR_ENV_TIME_LEN], cpu[256], rev[128] = "", host[256];
+    char now[NPR_ENV_TIME_LEN], cpu[256], rev[128], host[256];
     npr_env_format_time(time(NULL), now);
     int have_cpu = npr_env_cpu_model(cpu, sizeof cpu) == 0;
-    int have_rev = git("rev-parse HEAD", rev, sizeof rev) > 0 && rev[0];
-    /* --no-optional-locks: status must not rewrite the index under a
-     * concurrent git command. */
-    long dirty = git("--no-optional-locks status --porcelain", NULL, 0);
+    int dirty = built_commit(rev, sizeof rev);
     int have_host = gethostname(host, sizeof host) == 0;
     host[sizeof host - 1] = '\0';
     struct utsname un;
@@ -172,7 +147,7 @@ int npr_env_write(const char *path, const npr_env_info *info)
     fputc('}', f);
     json_field(f, "build_type", NPR_BUILD_TYPE);
     json_field(f, "compiler", NPR_COMPILER);
-    json_field(f, "git_revision", have_rev ? rev : "unknown");
+    json_field(f, "git_revision", rev);
     json_field(f, "binary_revision", npr_binary_revision);
     json_key(f, "git_dirty", 0);
     fputs(dirty < 0 ? "null" : dirty > 0 ? "true" : "false", f);

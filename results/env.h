@@ -15,16 +15,18 @@
  *   build_type, compiler
  *                    of the npr library (CMAKE_BUILD_TYPE, compiler id and
  *                    version)
- *   git_revision     `git rev-parse HEAD` of the source tree at run time,
- *                    "unknown" when git or the repository is not there
+ *   git_revision     the commit the binary was built from (40 hex
+ *                    digits), binary_revision without its "-dirty-"
+ *                    part; "unknown" for a build without git
  *   binary_revision  the commit the binary was built from, compiled in
  *                    (cmake/revision.cmake): "-dirty-" and a hash of the
  *                    uncommitted diff follow it for a build of a changed
- *                    tree; "unknown" for a build without git. Unlike
- *                    git_revision it names what was timed, whatever the
- *                    source tree holds now
- *   git_dirty        true when `git status --porcelain` lists anything
- *                    (untracked files included), null when unknown
+ *                    tree; "unknown" for a build without git. Both name
+ *                    what was timed, whatever the source tree holds now
+ *                    or wherever the binary is installed
+ *   git_dirty        true when the build's tracked files had uncommitted
+ *                    changes (binary_revision has "-dirty-"), false when
+ *                    not, null when unknown
  *   hostname, os     gethostname; uname's sysname, release and machine
  *   shard            "i/N" for a run of shard i of N (--shard), else null
  *   cells_total      cells of the whole suite, before sharding
@@ -96,8 +98,7 @@ void npr_env_digest_format(unsigned long long h, char out[17]);
 
 /* Gathers the machine's details, writes env.json to path (whole or not
  * at all, atomic_file.h) and returns 0; -1 with errno set when the file
- * cannot be written. info may be NULL (as if zero-initialised). Runs git
- * twice through popen (tens of ms). */
+ * cannot be written. info may be NULL (as if zero-initialised). */
 int npr_env_write(const char *path, const npr_env_info *info);
 
 #endif
