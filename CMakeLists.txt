@@ -175,6 +175,7 @@ add_library(npr_harness STATIC
   harness/cell_plan.c
   harness/cell_result.c
   harness/cli.c
+  harness/complete.c
   harness/flight.c
   harness/fs.c
   harness/isolate.c
@@ -183,6 +184,7 @@ add_library(npr_harness STATIC
   harness/mesh_cache.c
   harness/model.c
   harness/model_cache.c
+  harness/paths.c
   harness/resume.c
   harness/run.c
   harness/runner.c
@@ -206,6 +208,18 @@ else()
                   "that it was not built (install libosmesa6-dev)")
 endif()
 npr_layer_options(npr_harness)
+# Where the binary finds its suites (harness/paths.h): the source tree from
+# the build tree, else share/nprbench beside its bin/ folder, as the path
+# from one to the other; and the version `nprbench --version` names. For
+# these files alone, so that only they recompile when these change.
+include(GNUInstallDirs)
+file(RELATIVE_PATH NPR_INSTALL_DATA_REL ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/nprbench)
+set_property(SOURCE harness/paths.c APPEND PROPERTY COMPILE_DEFINITIONS
+  NPR_BINARY_DIR="${CMAKE_BINARY_DIR}"
+  NPR_INSTALL_DATA_REL="${NPR_INSTALL_DATA_REL}")
+set_property(SOURCE harness/cli.c APPEND PROPERTY COMPILE_DEFINITIONS
+  NPR_VERSION="${PROJECT_VERSION}")
 
 add_library(npr INTERFACE)
 target_link_libraries(npr INTERFACE npr_harness npr_variants npr_results
@@ -251,5 +265,42 @@ npr_layer_options(npr_viewer)
 add_executable(nprbench app/main.c)
 target_link_libraries(nprbench PRIVATE npr npr_viewer)
 target_compile_options(nprbench PRIVATE ${NPR_WARNINGS})
+
+# `cmake --install build --prefix PREFIX`: the binary, the suites it finds
+# beside itself (harness/paths.h) and bash's completion. The shaders are
+# compiled into the binary.
+install(TARGETS nprbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY harness/suites/
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/nprbench/suites
+  FILES_MATCHING PATTERN "*.suite")
+install(FILES harness/nprbench.bash
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+  RENAME nprbench)
+# (The public headers, pkg-config file and CMake package config for
+# plugins install here.)
+
+# A .deb of that: cpack --config build/CPackConfig.cmake -G DEB -B DIR.
+# dpkg-shlibdeps (dpkg-dev) fills Depends from the libraries the binary
+# links; what it loads at run time (EGL's Mesa vendor library, llvmpipe,
+# and libGL, which the viewer's GL loader opens) is named by hand, and
+# what only some commands use is
+# recommended: the `standard` model set's models, the contact sheets'
+# font, the report's plots.
+set(CPACK_PACKAGE_NAME nprbench)
+set(CPACK_PACKAGE_VENDOR "nprbench")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "benchmarking harness for non-photorealistic rendering")
+set(NPR_PACKAGE_CONTACT "nprbench maintainers <maintainers@nprbench.invalid>"
+  CACHE STRING "the .deb's Maintainer")
+set(CPACK_PACKAGE_CONTACT "${NPR_PACKAGE_CONTACT}")
+set(CPACK_GENERATOR DEB)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libegl-mesa0, libgl1-mesa-dri, libgl1")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
+  "glmark2-data, assimp-testmodels, fonts-dejavu-core, gnuplot-nox")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)
 
 add_subdirectory(tests)

@@ -12,6 +12,7 @@
 #include "ab.h"
 #include "backend.h"
 #include "compare.h"
+#include "complete.h"
 #include "env.h"
 #include "family.h"
 #include "fs.h"
@@ -19,6 +20,7 @@
 #include "malloc_tuning.h"
 #include "merge.h"
 #include "model.h"
+#include "paths.h"
 #include "report.h"
 #include "resume.h"
 #include "run.h"
@@ -26,15 +28,14 @@
 #include "spec_text.h"
 #include "table.h"
 
-#define RUNS_DIR NPR_SOURCE_DIR "/results/runs"
-
 static const char usage_main[] =
     "usage: nprbench COMMAND [options]\n"
     "\n"
     "A benchmarking harness for non-photorealistic rendering variants.\n"
     "\n"
     "commands:\n"
-    "  run SUITE...       run suites (a file, or a name in harness/suites/)\n"
+    "  run SUITE...       run suites (a file, or a name in the suites\n"
+    "                     folder: `nprbench help paths`)\n"
     "  run -b SPEC ...    run specs given on the command line\n"
     "  list [--all] [TOPIC]\n"
     "                     keys, variants and parameters, models, suites\n"
@@ -48,6 +49,10 @@ static const char usage_main[] =
     "                     contact sheets, and summary.md\n"
     "  view [SPEC]        open a window on one cell, live, with the 2004\n"
     "                     program's keys and a panel (needs a display)\n"
+    "  help [COMMAND|paths]\n"
+    "                     this text, a command's --help, or where this\n"
+    "                     binary finds its suites and writes its runs\n"
+    "  version, --version the version and the revision built from\n"
     "\n"
     "`nprbench COMMAND --help` tells more.\n";
 
@@ -80,6 +85,8 @@ static const char usage_run[] =
     "                       egl (default), egl-device, egl-surfaceless, osmesa\n"
     "  --out DIR            write the run into DIR (created; must not hold a\n"
     "                       run already). Default: results/runs/NAME-UTCTIME\n"
+    "                       in the source tree (a build-tree binary) or in\n"
+    "                       the current directory (an installed one)\n"
     "  --no-malloc-tuning   leave glibc's allocator as it is (see README)\n"
     "  --sequential         run each cell's repetitions one after another,\n"
     "                       cell by cell, instead of in rounds (ratios are\n"
@@ -289,10 +296,11 @@ static int by_name(const void *a, const void *b)
 
 static void list_suites(void)
 {
-    printf("suites (%s):\n", NPR_SUITES_DIR);
+    const char *dir = npr_suites_dir();
+    printf("suites (%s):\n", dir);
     char *names[256];
     size_t count = 0;
-    DIR *d = opendir(NPR_SUITES_DIR);
+    DIR *d = opendir(dir);
     for (struct dirent *e; d && (e = readdir(d)) && count < 256;) {
         size_t n = strlen(e->d_name);
         if (n > 6 && strcmp(e->d_name + n - 6, ".suite") == 0 &&
@@ -304,7 +312,7 @@ static void list_suites(void)
     qsort(names, count, sizeof *names, by_name);
     for (size_t i = 0; i < count; i++) {
         char path[4400], about[128];
-        snprintf(path, sizeof path, "%s/%s", NPR_SUITES_DIR, names[i]);
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
         suite_summary(path, about, sizeof about);
         printf("  %-10.*s %s\n", (int)(strlen(names[i]) - 6), names[i],
                about);
@@ -314,6 +322,9 @@ static void list_suites(void)
 
 static int cmd_list(int argc, char **argv)
 {
+    /* not in the usage: the words of bash's completion (complete.h) */
+    if (argc >= 1 && strcmp(argv[0], "--complete") == 0)
+        return npr_complete_main(argc - 1, argv + 1);
     /* --all before or after the topic */
     int all = argc && strcmp(argv[0], "--all") == 0;
     argc -= all;
@@ -392,23 +403,24 @@ static int make_run_dir(const char *out_opt, const char *label, char *dir,
     char stamp[32];
     time_t t = time(NULL);
     strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", gmtime(&t));
-    if (npr_mkdir_p(RUNS_DIR) != 0) {
-        fprintf(stderr, "nprbench: cannot create %s: %s\n", RUNS_DIR,
+    const char *runs = npr_runs_dir();
+    if (npr_mkdir_p(runs) != 0) {
+        fprintf(stderr, "nprbench: cannot create %s: %s\n", runs,
                 strerror(errno));
         return -1;
     }
     for (int i = 1; i < 1000; i++) {
         if (i == 1)
-            snprintf(dir, n, "%s/%s-%s", RUNS_DIR, label, stamp);
+            snprintf(dir, n, "%s/%s-%s", runs, label, stamp);
         else
-            snprintf(dir, n, "%s/%s-%s-%d", RUNS_DIR, label, stamp, i);
+            snprintf(dir, n, "%s/%s-%s-%d", runs, label, stamp, i);
         if (mkdir(dir, 0777) == 0)
             return 0;
         if (errno != EEXIST)
             break;
     }
     fprintf(stderr, "nprbench: cannot create a run directory under %s: %s\n",
-            RUNS_DIR, strerror(errno));
+            runs, strerror(errno));
     return -1;
 }
 
@@ -754,6 +766,39 @@ done:
     return rc;
 }
 
+/* `nprbench help paths`: where this binary reads and writes (paths.h). */
+static void print_paths(void)
+{
+    const char *self = npr_self_path(), *env = getenv("NPR_SUITES_DIR");
+    printf("binary  %s\n        %s\n", self[0] ? self : "(unknown)",
+           npr_build_tree() ? "of its build tree: reads the source tree "
+                              NPR_SOURCE_DIR
+                            : "installed: reads only its install tree");
+    printf("suites  %s%s\n", npr_suites_dir(),
+           env && *env ? " (NPR_SUITES_DIR)" : "");
+    printf("runs    %s\n        (where `run` puts a run without --out)\n",
+           npr_runs_dir());
+}
+
+/* `nprbench help [TOPIC]`: a command's own --help, or paths. */
+static int cmd_help(int argc, char **argv)
+{
+    if (argc < 3) {
+        fputs(usage_main, stdout);
+        return NPR_EXIT_OK;
+    }
+    if (strcmp(argv[2], "paths") == 0) {
+        print_paths();
+        return NPR_EXIT_OK;
+    }
+    if (strcmp(argv[2], "help") != 0) {
+        char *again[] = {argv[0], argv[2], "--help", NULL};
+        return npr_cli_main(3, again);
+    }
+    fputs(usage_main, stdout);
+    return NPR_EXIT_OK;
+}
+
 int npr_cli_main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -761,9 +806,14 @@ int npr_cli_main(int argc, char **argv)
         return NPR_EXIT_USAGE;
     }
     const char *cmd = argv[1];
-    if (strcmp(cmd, "-h") == 0 || strcmp(cmd, "--help") == 0 ||
-        strcmp(cmd, "help") == 0) {
-        fputs(usage_main, stdout);
+    if (strcmp(cmd, "-h") == 0 || strcmp(cmd, "--help") == 0)
+        cmd = "help";
+    if (strcmp(cmd, "help") == 0)
+        return cmd_help(argc, argv);
+    if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
+        /* NPR_VERSION: CMake's project VERSION, compiled into this file */
+        printf("nprbench %s (revision %s)\n", NPR_VERSION,
+               npr_env_binary_revision());
         return NPR_EXIT_OK;
     }
     if (strcmp(cmd, "run") == 0)

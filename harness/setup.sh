@@ -24,6 +24,7 @@ packages=(
     libopenimageio-dev libassimp-dev libcglm-dev libmeshoptimizer-dev
     libcmocka-dev glmark2-data assimp-testmodels
     libxxhash-dev  # the mesh cache's checksums
+    dpkg-dev  # the .deb (cpack, tests/test_install.sh): dpkg-shlibdeps
     python3  # the tests check env.json with its json module
     parallel  # the shard test runs two shards at once with GNU parallel
     clang libclang-rt-14-dev  # the libFuzzer build in build-fuzz/ (fuzz/)

@@ -11,6 +11,7 @@
 #include "analytic.h"
 #include "check.h"
 #include "model.h"
+#include "paths.h"
 #include "spec_int.h"
 
 const npr_param_def npr_harness_params[] = {
@@ -860,5 +861,5 @@ void npr_suite_path(const char *arg, char *out, size_t n)
     if (stat(arg, &st) == 0 || strchr(arg, '/'))
         snprintf(out, n, "%s", arg);
     else
-        snprintf(out, n, "%s/%s.suite", NPR_SUITES_DIR, arg);
+        snprintf(out, n, "%s/%s.suite", npr_suites_dir(), arg);
 }

@@ -213,11 +213,9 @@ int npr_spec_expand(const char *spec, const char *defaults,
 int npr_suite_load(const char *path, const char *base, npr_cell_list *out,
                    char *err, size_t errlen);
 
-/* The named suites' folder. */
-#define NPR_SUITES_DIR NPR_SOURCE_DIR "/harness/suites"
-
 /* A suite argument as `run` and `ab` take it: an existing path, or a name
- * in harness/suites/ ("default" -> .../harness/suites/default.suite). */
+ * in the suites folder, npr_suites_dir() (harness/paths.h): "default" ->
+ * .../default.suite. */
 void npr_suite_path(const char *arg, char *out, size_t n);
 
 /* npr_suite_load for suite text in memory: n bytes (no NUL needed), `name`

@@ -200,3 +200,20 @@ npr_test(test_line_ref)
 target_compile_definitions(test_line_ref PRIVATE
   NPR_BINARY="$<TARGET_FILE:nprbench>")
 add_dependencies(test_line_ref nprbench)
+
+# Installed like other tools (tests/test_install.sh): `cmake --install`
+# and the .deb (cpack), each tree away from the source tree, running a
+# suite; and bash's completion (tests/test_completion.sh).
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh
+  ${CMAKE_BINARY_DIR} ${PROJECT_VERSION} $<TARGET_FILE:nprbench>)
+set_tests_properties(install PROPERTIES TIMEOUT 600 ENVIRONMENT
+  "${NPR_SANITIZER_ENV}")
+add_test(NAME completion COMMAND bash
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_completion.sh $<TARGET_FILE:nprbench>
+  ${CMAKE_SOURCE_DIR}/harness/nprbench.bash)
+set_tests_properties(completion PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "${NPR_SANITIZER_ENV}")
+if(NPR_SANITIZE) # as npr_test: a leak reaching our own code fails them
+  set_tests_properties(install completion PROPERTIES FAIL_REGULAR_EXPRESSION
+    "${NPR_OWN_FRAME_RE}")
+endif()
