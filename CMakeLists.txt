@@ -301,6 +301,10 @@ set(CPACK_DEBIAN_PACKAGE_DEPENDS "libegl-mesa0, libgl1-mesa-dri, libgl1")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
   "glmark2-data, assimp-testmodels, fonts-dejavu-core, gnuplot-nox")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+# cpack and `make install` package what was built, as `cmake --install`
+# does, without building first: so tests/test_install.sh, under CTest,
+# never relinks binaries other tests are running.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 include(CPack)
 
 add_subdirectory(tests)

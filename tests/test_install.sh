@@ -143,10 +143,12 @@ if "${ns[@]}" mount --bind "$tmp/empty" "$tmp/work-hidden" 2>/dev/null; then
     # The sanitizer build's LeakSanitizer reads its suppressions from the
     # source tree: a copy, to be read once that is hidden.
     lsan=${LSAN_OPTIONS-}
-    if [[ $lsan == *suppressions=* ]]; then
-        supp=${lsan#*suppressions=}
-        cp "${supp%%:*}" "$tmp/lsan.supp"
-        lsan=${lsan/"${supp%%:*}"/"$tmp/lsan.supp"}
+    if [[ :$lsan == *:suppressions=* ]]; then
+        supp=:$lsan
+        supp=${supp#*:suppressions=}
+        supp=${supp%%:*}
+        cp "$supp" "$tmp/lsan.supp"
+        lsan=${lsan/"suppressions=$supp"/"suppressions=$tmp/lsan.supp"}
     fi
     # the build tree first: it may lie inside the source tree
     "${ns[@]}" "${run_env[@]}" LSAN_OPTIONS="$lsan" sh -c '
