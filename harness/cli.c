@@ -94,7 +94,7 @@ static const char usage_run[] =
     "                       run already). Default: results/runs/NAME-UTCTIME\n"
     "                       in the source tree (a build-tree binary) or in\n"
     "                       the current directory (an installed one)\n"
-    "  --no-malloc-tuning   leave glibc's allocator as it is (see README)\n"
+    "  --no-malloc-tuning   leave glibc's allocator as it is (docs/benchmarking.md)\n"
     "  --sequential         run each cell's repetitions one after another,\n"
     "                       cell by cell, instead of in rounds (ratios are\n"
     "                       then unpaired, and drift lands on single cells)\n"
