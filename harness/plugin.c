@@ -14,10 +14,10 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include <xxhash.h>
 
 #include <nprbench/plugin.h>
 
+#include "cell_files.h"
 #include "clock.h"
 #include "family.h"
 #include "plugin_variant.h"
@@ -202,29 +202,6 @@ static int probe(const char *path, char *err, size_t errlen)
     return 0;
 }
 
-/* XXH3-64 of the file's bytes into hex[17]. Returns 0 or -1. */
-static int hash_file(const char *path, char hex[17])
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return -1;
-    XXH3_state_t *s = XXH3_createState();
-    if (!s) {
-        fclose(f);
-        return -1;
-    }
-    XXH3_64bits_reset(s);
-    unsigned char buf[65536];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, f)) > 0)
-        XXH3_64bits_update(s, buf, n);
-    int bad = ferror(f);
-    fclose(f);
-    snprintf(hex, 17, "%016llx", (unsigned long long)XXH3_64bits_digest(s));
-    XXH3_freeState(s);
-    return bad ? -1 : 0;
-}
-
 int npr_plugin_load(const char *path, char *err, size_t errlen)
 {
     char real[PATH_MAX];
@@ -241,7 +218,7 @@ int npr_plugin_load(const char *path, char *err, size_t errlen)
         return -1;
     }
     char hash[17];
-    if (hash_file(real, hash) != 0) {
+    if (npr_file_xxh3(real, hash) != 0) {
         snprintf(err, errlen, "plugin %s cannot be read: %s", real,
                  strerror(errno));
         return -1;
