@@ -185,6 +185,7 @@ static void parse_error(const char *spec, char *err, size_t n)
     assert_int_equal(npr_spec_expand(spec, NULL, "test", &l, err, n), -1);
     assert_int_equal(l.count, 0);
     print_message("%s\n", err);
+    npr_cell_list_free(&l); /* the list may have grown before the error */
 }
 
 static void parse_refuses_bad_paths_and_keys_and_keeps_the_rest(void **state)
